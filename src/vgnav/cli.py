@@ -1,0 +1,264 @@
+"""The ``vgnav`` command line: parsing and printing only.
+
+Every failure a user can cause is a :class:`~vgnav.errors.VgnavError`,
+printed as one line ``vgnav: error: SOURCE: MESSAGE`` on stderr with exit
+status 2; nothing goes to stdout and no output file is left behind.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import sys
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from vgnav import __version__
+from vgnav.errors import ArgumentError, VgnavError
+
+__all__ = ["main", "build_parser"]
+
+log = logging.getLogger("vgnav")
+
+PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that raises :class:`ArgumentError` instead of printing usage and exiting."""
+
+    def error(self, message):  # noqa: D401 - argparse's hook
+        raise ArgumentError(f"{message} (see '{self.prog} --help')")
+
+
+def _floats(text: str, n: int, flag: str) -> list[float]:
+    parts = text.split(",")
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        values = []
+    if len(values) != n or not all(math.isfinite(v) for v in values):
+        raise ArgumentError(f"expected {n} comma-separated numbers, got {text!r}", flag)
+    return values
+
+
+def _plot_path(text: str | None, flag: str = "--plot") -> Path | None:
+    if text is None:
+        return None
+    path = Path(text)
+    if path.suffix.lower() not in PLOT_SUFFIXES:
+        raise ArgumentError(f"picture must end in {', '.join(PLOT_SUFFIXES)}, got {text!r}", flag)
+    if not (path.parent if str(path.parent) else Path(".")).is_dir():
+        raise ArgumentError(f"folder {str(path.parent)!r} does not exist", flag)
+    return path
+
+
+def _load_robot(args):
+    from vgnav.io import load_robot_config
+
+    return load_robot_config(args.robot)
+
+
+# --- vgnav robot --------------------------------------------------------------------------
+
+
+def cmd_robot(args) -> int:
+    from vgnav.io import dump_robot_config
+    from vgnav.robot import robot_config_to_mapping
+
+    cfg = _load_robot(args)
+    if args.json:
+        print(json.dumps(robot_config_to_mapping(cfg), indent=2))
+    else:
+        print(f"# robot configuration from {cfg.source}")
+        print(dump_robot_config(cfg), end="")
+    return 0
+
+
+# --- vgnav servo ibvs ---------------------------------------------------------------------
+
+
+def cmd_servo_ibvs(args) -> int:
+    from vgnav.geometry.se3 import se3_inverse
+    from vgnav.servo import AdaptiveGain, ConstantGain, ServoTask
+    from vgnav.sim.free_camera import (
+        StartOffset,
+        desired_pose_facing,
+        perturbed_pose,
+        point_features,
+        run_free_camera_ibvs,
+        sample_start_offsets,
+        square_target,
+    )
+
+    plot = _plot_path(args.plot)
+    cfg = _load_robot(args)
+    K = cfg.camera.intrinsics
+    if not args.side > 0:
+        raise ArgumentError(f"must be positive, got {args.side:g}", "--side")
+    if not args.depth > 0:
+        raise ArgumentError(f"must be positive, got {args.depth:g}", "--depth")
+    if args.max_steps < 1:
+        raise ArgumentError(f"must be at least 1, got {args.max_steps}", "--max-steps")
+    points = square_target(args.side)
+    wTc_d = desired_pose_facing(args.depth)
+    desired_proj, desired = point_features(wTc_d, points, K)
+    if not desired_proj.in_image.all():
+        raise ArgumentError(
+            f"a {args.side:g} m square at {args.depth:g} m does not fit the image", "--side/--depth"
+        )
+
+    if args.start is not None:
+        tx, ty, dz, rx, ry, rz = _floats(args.start, 6, "--start")
+        offset = StartOffset(tx, ty, dz, *np.radians([rx, ry, rz]))
+        proj, _ = point_features(perturbed_pose(wTc_d, offset), points, K)
+        if not proj.in_image.all():
+            raise ArgumentError("not every point is in the image from this start pose", "--start")
+    else:
+        drawn = sample_start_offsets(np.random.default_rng(args.seed), 1, K, points, wTc_d)
+        if not drawn:
+            raise ArgumentError("no start pose with every point in the image could be drawn", "--seed")
+        offset = drawn[0]
+
+    if args.adaptive is not None:
+        l0, linf, slope = _floats(args.adaptive, 3, "--adaptive")
+        try:
+            gain = AdaptiveGain(l0, linf, slope)
+        except VgnavError as err:
+            raise ArgumentError(err.message, "--adaptive") from None
+    else:
+        try:
+            gain = ConstantGain(args.gain)
+        except VgnavError as err:
+            raise ArgumentError(err.message, "--gain") from None
+
+    task = ServoTask(desired, gain=gain, interaction=args.interaction)
+    dt = cfg.camera.frame_period_s
+    run = run_free_camera_ibvs(task, points, perturbed_pose(wTc_d, offset), K, dt, max_steps=args.max_steps)
+
+    final = se3_inverse(wTc_d) @ run.poses[-1]
+    rot_err_deg = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(final[:3, :3]) - 1.0) / 2.0))))
+    ratios = run.error_ratios()
+    tail = ratios[run.error_norms[1:] < 1e-3 * run.error_norms[0]] if run.succeeded else ratios[:0]
+    summary = {
+        "status": run.status,
+        "reason": run.reason,
+        "interaction": task.interaction.value,
+        "gain": args.gain if args.adaptive is None else {"lambda_0": gain.lambda_0, "lambda_inf": gain.lambda_inf,
+                                                          "slope_0": gain.slope_0},
+        "start": dict(zip(["tx_m", "ty_m", "dz_m", "rx_deg", "ry_deg", "rz_deg"], offset.as_list())),
+        "steps": run.steps,
+        "time_s": run.time_s,
+        "dt_s": dt,
+        "initial_error": float(run.error_norms[0]),
+        "final_error": float(run.error_norms[-1]),
+        "error_ratio_near_goal": float(np.median(tail)) if tail.size else None,
+        "expected_ratio": 1.0 - (gain.lambda_0 if args.adaptive is not None else args.gain) * dt,
+        "min_margin_px": run.min_margin_px,
+        "final_position_error_m": float(np.linalg.norm(final[:3, 3])),
+        "final_rotation_error_deg": rot_err_deg,
+    }
+    if plot is not None:
+        from vgnav.io import atomic_output
+        from vgnav.viz import plot_free_camera_run
+
+        title = f"4-point IBVS, {task.interaction.value} L, start {np.round(offset.as_list(), 2).tolist()}"
+        with atomic_output(plot, "--plot") as tmp:
+            plot_free_camera_run(run, K, tmp, title=title)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        s = summary
+        line = f"4-point IBVS ({s['interaction']} L): {s['status']}"
+        if s["reason"]:
+            line += f" ({s['reason']})"
+        print(line + f" after {s['steps']} steps ({s['time_s']:.2f} s simulated)")
+        print(f"  start offset: {', '.join(f'{k}={v:.3g}' for k, v in s['start'].items())}")
+        print(f"  feature error {s['initial_error']:.3g} -> {s['final_error']:.3g}; "
+              f"points stayed >= {s['min_margin_px']:.0f} px inside the image")
+        if s["error_ratio_near_goal"] is not None:
+            print(f"  per-step error ratio near the goal {s['error_ratio_near_goal']:.6f} "
+                  f"(1 - lambda dt = {s['expected_ratio']:.6f})")
+        print(f"  final pose error {s['final_position_error_m']:.3g} m, {s['final_rotation_error_deg']:.3g} deg")
+        if plot is not None:
+            print(f"  picture: {plot}")
+    return 0 if run.succeeded else 1
+
+
+def _choose_servo_task(args) -> int:
+    raise ArgumentError("choose a servo task: ibvs (see 'vgnav servo --help')")
+
+
+# --- the parser ---------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="vgnav",
+        description="Visually guided navigation: visual servoing for local moves, a place graph for global ones.",
+    )
+    parser.add_argument("--version", action="version", version=f"vgnav {__version__}")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log progress to stderr")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    robot_file = _Parser(add_help=False)
+    robot_file.add_argument("--robot", metavar="FILE", help="robot configuration YAML (default: the packaged one)")
+
+    p = sub.add_parser("robot", parents=[robot_file], help="check and print the robot configuration",
+                       description="Validate a robot configuration file and print the values in effect.")
+    p.add_argument("--json", action="store_true", help="print JSON instead of YAML")
+    p.set_defaults(func=cmd_robot)
+
+    servo = sub.add_parser("servo", help="run a visual servoing task in simulation",
+                           description="Closed-loop visual servoing in simulation.")
+    servo_sub = servo.add_subparsers(dest="servo_command", metavar="TASK", parser_class=_Parser)
+    p = servo_sub.add_parser(
+        "ibvs", parents=[robot_file], help="4-point IBVS of a free-flying 6-DOF camera",
+        description="Servo a free-flying camera onto four points (a square target) with "
+                    "T = -lambda pinv(L) (s - s_d). Exit status 1 when the task fails.",
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the random start pose (default 0)")
+    p.add_argument("--start", metavar="TX,TY,DZ,RX,RY,RZ",
+                   help="start offset from the desired pose: metres, then degrees about the camera's x, y, z")
+    p.add_argument("--interaction", choices=["desired", "current", "mean"], default="mean",
+                   help="where L is evaluated (default mean)")
+    p.add_argument("--gain", type=float, default=1.0, help="constant gain lambda in 1/s (default 1)")
+    p.add_argument("--adaptive", metavar="L0,LINF,SLOPE", help="adaptive gain lambda(0), lambda(inf), slope at 0")
+    p.add_argument("--depth", type=float, default=1.0, help="desired depth of the target in m (default 1)")
+    p.add_argument("--side", type=float, default=0.3, help="side of the square target in m (default 0.3)")
+    p.add_argument("--max-steps", type=int, default=3000, help="step budget (default 3000)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
+    p.set_defaults(func=cmd_servo_ibvs)
+    servo.set_defaults(func=_choose_servo_task)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                            format="vgnav: %(message)s", stream=sys.stderr)
+        func = getattr(args, "func", None)
+        if func is None:
+            raise ArgumentError("choose a command (see 'vgnav --help')")
+        return func(args)
+    except VgnavError as err:
+        print(f"vgnav: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("vgnav: interrupted", file=sys.stderr)
+        return 130
+    except Exception as err:  # never a traceback to a user
+        log.debug("internal error", exc_info=True)
+        print(f"vgnav: internal error: {type(err).__name__}: {' '.join(str(err).split())} "
+              "(please report it)", file=sys.stderr)
+        return 3
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,18 @@
+"""Angle helpers (radians)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["wrap_angle"]
+
+
+def wrap_angle(angle_rad):
+    """Wrap angles to (-pi, pi].
+
+    ``wrap(a) = a - 2 pi * ceil((a - pi) / (2 pi))``; works element-wise on
+    arrays and returns a float for a scalar.
+    """
+    a = np.asarray(angle_rad, dtype=float)
+    wrapped = a - 2.0 * np.pi * np.ceil((a - np.pi) / (2.0 * np.pi))
+    return float(wrapped) if wrapped.ndim == 0 else wrapped

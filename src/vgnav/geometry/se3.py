@@ -1,0 +1,79 @@
+"""Rotations and rigid transforms as 3x3 / 4x4 numpy arrays.
+
+Frame-pair names follow the ``aTb`` habit: ``aTb`` maps coordinates in frame
+b to frame a, ``p_a = aTb @ p_b``. A velocity screw is
+``xi = [vx, vy, vz, wx, wy, wz]`` (m/s, rad/s) expressed in the moving frame.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["rot_x", "rot_y", "rot_z", "skew", "se3_exp", "se3_inverse", "transform_points"]
+
+
+def rot_x(angle_rad: float) -> np.ndarray:
+    """Rotation about x: ``[[1,0,0],[0,c,-s],[0,s,c]]``."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_y(angle_rad: float) -> np.ndarray:
+    """Rotation about y: ``[[c,0,s],[0,1,0],[-s,0,c]]``."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rot_z(angle_rad: float) -> np.ndarray:
+    """Rotation about z: ``[[c,-s,0],[s,c,0],[0,0,1]]``."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def skew(w) -> np.ndarray:
+    """The cross-product matrix ``[w]x`` with ``[w]x p = w x p``."""
+    wx, wy, wz = np.asarray(w, dtype=float)
+    return np.array([[0.0, -wz, wy], [wz, 0.0, -wx], [-wy, wx, 0.0]])
+
+
+def se3_exp(xi) -> np.ndarray:
+    """The rigid motion after moving with the constant screw ``xi`` for unit time.
+
+    ``exp([xi]^) = [[R, V v], [0, 1]]`` with Rodrigues'
+    ``R = I + sin(t)/t K + (1-cos t)/t^2 K^2`` and
+    ``V = I + (1-cos t)/t^2 K + (t - sin t)/t^3 K^2``, ``K = [w]x``, ``t = |w|``.
+    Multiply ``xi`` by ``dt`` for a step of ``dt`` seconds; the result is
+    ``aTa'``, the pose after the step in the frame before it.
+    """
+    xi = np.asarray(xi, dtype=float)
+    v, w = xi[:3], xi[3:]
+    t = float(np.linalg.norm(w))
+    K = skew(w)
+    K2 = K @ K
+    if t < 1e-6:  # Taylor series, exact to machine precision below this
+        A = 1.0 - t * t / 6.0
+        B = 0.5 - t * t / 24.0
+        C = 1.0 / 6.0 - t * t / 120.0
+    else:
+        A = np.sin(t) / t
+        B = (1.0 - np.cos(t)) / (t * t)
+        C = (t - np.sin(t)) / (t**3)
+    T = np.eye(4)
+    T[:3, :3] = np.eye(3) + A * K + B * K2
+    T[:3, 3] = (np.eye(3) + B * K + C * K2) @ v
+    return T
+
+
+def se3_inverse(aTb: np.ndarray) -> np.ndarray:
+    """``bTa = inv(aTb) = [[R^T, -R^T t], [0, 1]]``."""
+    R, t = aTb[:3, :3], aTb[:3, 3]
+    out = np.eye(4)
+    out[:3, :3] = R.T
+    out[:3, 3] = -R.T @ t
+    return out
+
+
+def transform_points(aTb: np.ndarray, p_b) -> np.ndarray:
+    """Map points (N, 3) or (3,) from frame b to frame a: ``p_a = R p_b + t``."""
+    p_b = np.asarray(p_b, dtype=float)
+    return p_b @ aTb[:3, :3].T + aTb[:3, 3]

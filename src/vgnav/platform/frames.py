@@ -1,0 +1,49 @@
+"""Frames of the mobile camera platform (MODEL.md 2 and 4).
+
+World and base frames: x forward, y left, z up (REP 103); base pose
+``(x, y, theta)`` on the floor. The camera's optical centre sits at
+``offset_m = (dx, dy, dz)`` in the base frame. The pan head turns the
+camera by ``pan_rad`` about the vertical through the optical centre
+(positive to the left); the camera is pitched down by ``tilt_rad``.
+Camera frame: z along the optical axis, x right, y down. At pan 0 the
+camera axes in the base frame are
+
+``x_c = (sin psi, -cos psi, 0)``,
+``y_c = (-sin phi cos psi, -sin phi sin psi, -cos phi)``,
+``z_c = (cos phi cos psi, cos phi sin psi, -sin phi)``
+
+for pan ``psi`` and tilt ``phi``; the columns of ``bRc``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["base_R_camera", "world_T_base", "world_T_camera"]
+
+
+def base_R_camera(pan_rad: float, tilt_rad: float) -> np.ndarray:
+    """``bRc``: the camera axes (columns x_c, y_c, z_c) in the base frame."""
+    cp, sp = np.cos(pan_rad), np.sin(pan_rad)
+    ct, st = np.cos(tilt_rad), np.sin(tilt_rad)
+    x_c = [sp, -cp, 0.0]
+    y_c = [-st * cp, -st * sp, -ct]
+    z_c = [ct * cp, ct * sp, -st]
+    return np.column_stack([x_c, y_c, z_c])
+
+
+def world_T_base(x_m: float, y_m: float, theta_rad: float) -> np.ndarray:
+    """``wTb`` of a base at ``(x, y)`` with heading ``theta`` on the floor (z = 0)."""
+    c, s = np.cos(theta_rad), np.sin(theta_rad)
+    T = np.eye(4)
+    T[:2, :2] = [[c, -s], [s, c]]
+    T[:2, 3] = [x_m, y_m]
+    return T
+
+
+def world_T_camera(x_m, y_m, theta_rad, pan_rad, tilt_rad, offset_m) -> np.ndarray:
+    """``wTc = wTb bTc`` with ``bTc = [[bRc(pan, tilt), offset], [0, 1]]``."""
+    bTc = np.eye(4)
+    bTc[:3, :3] = base_R_camera(pan_rad, tilt_rad)
+    bTc[:3, 3] = np.asarray(offset_m, dtype=float)
+    return world_T_base(x_m, y_m, theta_rad) @ bTc

@@ -1,0 +1,314 @@
+"""The robot configuration: base, camera, pan head and per-strategy tilt.
+
+One immutable :class:`RobotConfig`, read by places, strategies and the
+simulator alike (nothing hard-codes a camera). Values are SI inside
+(metres, radians, seconds). :func:`robot_config_from_mapping` validates a
+nested mapping (as read from YAML) whose keys carry their unit as a
+suffix: ``radius_m``, ``max_speed_m_s``, ``hfov_deg`` or ``hfov_rad``,
+``max_rate_rad_s`` or ``max_rate_deg_s``. The documented default is the
+package's ``data/robot_default.yaml`` (see :mod:`vgnav.io.robot_file`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from vgnav.errors import ConfigError
+from vgnav.vision.camera import CameraIntrinsics
+
+__all__ = [
+    "BaseConfig",
+    "CameraConfig",
+    "PanConfig",
+    "TiltConfig",
+    "RobotConfig",
+    "STRATEGIES",
+    "robot_config_from_mapping",
+    "robot_config_to_mapping",
+]
+
+STRATEGIES = ("wall_following", "door_servoing")
+
+
+@dataclass(frozen=True)
+class BaseConfig:
+    """The unicycle base: disc radius and limits on ``v``, ``w`` and their rates."""
+
+    radius_m: float
+    max_speed_m_s: float
+    max_accel_m_s2: float
+    max_turn_rate_rad_s: float
+    max_turn_accel_rad_s2: float
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """Intrinsics, frame rate, optical-centre offset ``(dx, dy, dz)`` in the base frame, range."""
+
+    intrinsics: CameraIntrinsics
+    frame_rate_hz: float
+    offset_m: tuple[float, float, float]
+    max_range_m: float
+
+    @property
+    def frame_period_s(self) -> float:
+        return 1.0 / self.frame_rate_hz
+
+    @property
+    def height_m(self) -> float:
+        """Height of the optical centre above the floor."""
+        return self.offset_m[2]
+
+
+@dataclass(frozen=True)
+class PanConfig:
+    """Pan limits ``min_rad <= psi <= max_rad`` and rate limit ``|w_c| <= max_rate_rad_s``."""
+
+    min_rad: float
+    max_rad: float
+    max_rate_rad_s: float
+
+    def clip(self, pan_rad: float) -> float:
+        return min(max(pan_rad, self.min_rad), self.max_rad)
+
+
+@dataclass(frozen=True)
+class TiltConfig:
+    """The downward pitch ``phi`` of the camera held during each strategy."""
+
+    wall_following_rad: float
+    door_servoing_rad: float
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """The whole robot. ``source`` names where it came from (a file, or ``"default"``)."""
+
+    base: BaseConfig
+    camera: CameraConfig
+    pan: PanConfig
+    tilt: TiltConfig
+    source: str = "default"
+
+    def tilt_rad(self, strategy: str) -> float:
+        """The tilt used by ``strategy`` (``"wall_following"`` or ``"door_servoing"``)."""
+        if strategy not in STRATEGIES:
+            raise ConfigError(f"unknown strategy {strategy!r}; choose from {', '.join(STRATEGIES)}", self.source)
+        return getattr(self.tilt, f"{strategy}_rad")
+
+
+# --- the schema: (stem, kind, check) per section -----------------------------------
+
+_UNITS = {
+    # kind: {suffix: factor to SI}
+    "m": {"_m": 1.0},
+    "m_s": {"_m_s": 1.0},
+    "m_s2": {"_m_s2": 1.0},
+    "angle": {"_rad": 1.0, "_deg": math.pi / 180.0},
+    "rate": {"_rad_s": 1.0, "_deg_s": math.pi / 180.0},
+    "ang_accel": {"_rad_s2": 1.0, "_deg_s2": math.pi / 180.0},
+    "px": {"_px": 1.0},
+    "hz": {"_hz": 1.0},
+    "vec3_m": {"_m": 1.0},
+}
+_SCHEMA: dict[str, list[tuple[str, str]]] = {
+    "base": [
+        ("radius", "m"),
+        ("max_speed", "m_s"),
+        ("max_accel", "m_s2"),
+        ("max_turn_rate", "rate"),
+        ("max_turn_accel", "ang_accel"),
+    ],
+    "camera": [
+        ("width", "px"),
+        ("height", "px"),
+        ("hfov", "angle"),
+        ("fx", "px"),
+        ("fy", "px"),
+        ("cx", "px"),
+        ("cy", "px"),
+        ("frame_rate", "hz"),
+        ("offset", "vec3_m"),
+        ("max_range", "m"),
+    ],
+    "pan": [("min", "angle"), ("max", "angle"), ("max_rate", "rate")],
+    "tilt": [(f"{s}", "angle") for s in STRATEGIES],
+}
+
+
+def _number(value: Any, where: str, source: str | None) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{where}: must be a number, got {value!r}", source)
+    if not math.isfinite(value):
+        raise ConfigError(f"{where}: must be finite, got {value!r}", source)
+    return float(value)
+
+
+def _key_lookup(name: str) -> dict[str, tuple[str, str, float]]:
+    """File key -> (stem, kind, factor to SI) for one section."""
+    lookup = {}
+    for stem, kind in _SCHEMA[name]:
+        for suffix, factor in _UNITS[kind].items():
+            lookup[stem + suffix] = (stem, kind, factor)
+    return lookup
+
+
+def _check_section(name: str, raw: Any, source: str | None) -> Mapping[str, Any]:
+    """Refuse a section that is not a mapping, has unknown keys, or gives a value twice."""
+    if not isinstance(raw, Mapping):
+        raise ConfigError(f"{name}: must be a mapping of keys to values, got {type(raw).__name__}", source)
+    lookup = _key_lookup(name)
+    seen: dict[str, str] = {}
+    for key in raw:
+        if key not in lookup:
+            raise ConfigError(f"{name}.{key}: unknown key (allowed: {', '.join(sorted(lookup))})", source)
+        stem = lookup[key][0]
+        if stem in seen:
+            raise ConfigError(f"{name}.{key}: {name}.{seen[stem]} gives the same value in another unit", source)
+        seen[stem] = key
+    return raw
+
+
+def _read_section(name: str, raw: Mapping[str, Any], source: str | None) -> dict[str, Any]:
+    """SI values by stem for one (checked) section."""
+    lookup = _key_lookup(name)
+    out: dict[str, Any] = {}
+    for key, value in raw.items():
+        stem, kind, factor = lookup[key]
+        where = f"{name}.{key}"
+        if kind == "vec3_m":
+            if not isinstance(value, (list, tuple)) or len(value) != 3:
+                raise ConfigError(f"{where}: must be a list of three numbers [dx, dy, dz], got {value!r}", source)
+            out[stem] = tuple(_number(v, where, source) for v in value)
+        elif stem in ("width", "height"):
+            if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
+                raise ConfigError(f"{where}: must be a positive whole number of pixels, got {value!r}", source)
+            out[stem] = int(value)
+        else:
+            out[stem] = _number(value, where, source) * factor
+    return out
+
+
+_INTRINSIC_STEMS = {"hfov", "fx", "fy", "cx", "cy"}
+
+
+def _merge(defaults: Mapping[str, Mapping[str, Any]], data: Mapping[str, Mapping[str, Any]]) -> dict:
+    """Overlay ``data`` on ``defaults`` section by section, by stem (so a value's unit may change).
+
+    Giving any of hfov / fx / fy / cx / cy replaces all of the default intrinsics.
+    """
+    merged = {name: dict(defaults.get(name, {})) for name in _SCHEMA}
+    for name, user in data.items():
+        lookup = _key_lookup(name)
+        stems = {lookup[k][0] for k in user}
+        if name == "camera" and stems & _INTRINSIC_STEMS:
+            stems |= _INTRINSIC_STEMS
+        merged[name] = {k: v for k, v in merged[name].items() if lookup[k][0] not in stems}
+        merged[name].update(user)
+    return merged
+
+
+def _positive(section: dict, name: str, stems, source):
+    for stem in stems:
+        if not section[stem] > 0:
+            raise ConfigError(f"{name}.{stem}: must be positive, got {section[stem]!r}", source)
+
+
+def robot_config_from_mapping(
+    data: Any, source: str | None = None, defaults: Mapping[str, Mapping[str, Any]] | None = None
+) -> RobotConfig:
+    """Validate a nested mapping into a :class:`RobotConfig`.
+
+    ``defaults`` (a mapping in the same file form, normally the packaged
+    default) fills the keys ``data`` leaves out. Raises
+    :class:`~vgnav.errors.ConfigError` naming ``source`` and the key.
+    """
+    if data is None:
+        data = {}
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"must be a mapping with sections {', '.join(_SCHEMA)}, got {type(data).__name__}", source)
+    for key in data:
+        if key not in _SCHEMA:
+            raise ConfigError(f"{key}: unknown section (allowed: {', '.join(_SCHEMA)})", source)
+    checked = {name: _check_section(name, data[name] if data[name] is not None else {}, source) for name in data}
+    merged = _merge(defaults or {}, checked)
+    resolved: dict[str, dict[str, Any]] = {}
+    for name in _SCHEMA:
+        section = _read_section(name, merged[name], source)
+        required = [stem for stem, _ in _SCHEMA[name] if stem not in _INTRINSIC_STEMS]
+        missing = [stem for stem in required if stem not in section]
+        if missing:
+            raise ConfigError(f"{name}: missing {', '.join(missing)}", source)
+        resolved[name] = section
+
+    b, c, p, t = (resolved[k] for k in ("base", "camera", "pan", "tilt"))
+    _positive(b, "base", ("radius", "max_speed", "max_accel", "max_turn_rate", "max_turn_accel"), source)
+    _positive(c, "camera", ("frame_rate", "max_range"), source)
+    _positive(p, "pan", ("max_rate",), source)
+
+    if "fx" in c and "hfov" in c:
+        raise ConfigError("camera: give either hfov or fx_px, not both", source)
+    try:
+        if "fx" in c:
+            fx = c["fx"]
+            intr = CameraIntrinsics(
+                c["width"], c["height"], fx, c.get("fy", fx), c.get("cx", c["width"] / 2), c.get("cy", c["height"] / 2)
+            )
+        else:
+            if "fy" in c or "cx" in c or "cy" in c:
+                raise ConfigError("camera: fy_px, cx_px and cy_px need fx_px", source)
+            if "hfov" not in c:
+                raise ConfigError("camera: give hfov_deg (or hfov_rad) or fx_px", source)
+            intr = CameraIntrinsics.from_fov(c["width"], c["height"], c["hfov"])
+    except ConfigError as err:
+        raise ConfigError(err.message, source) from None
+
+    if not p["min"] < p["max"]:
+        raise ConfigError(
+            f"pan: min ({math.degrees(p['min']):g} deg) must be below max ({math.degrees(p['max']):g} deg)", source
+        )
+    if p["min"] < -2 * math.pi or p["max"] > 2 * math.pi:
+        raise ConfigError("pan: limits must lie within +-360 deg", source)
+    for stem in STRATEGIES:
+        if not -math.pi / 2 < t[stem] < math.pi / 2:
+            raise ConfigError(
+                f"tilt.{stem}: must be between -90 and 90 deg, got {math.degrees(t[stem]):g} deg", source
+            )
+
+    return RobotConfig(
+        base=BaseConfig(b["radius"], b["max_speed"], b["max_accel"], b["max_turn_rate"], b["max_turn_accel"]),
+        camera=CameraConfig(intr, c["frame_rate"], c["offset"], c["max_range"]),
+        pan=PanConfig(p["min"], p["max"], p["max_rate"]),
+        tilt=TiltConfig(t["wall_following"], t["door_servoing"]),
+        source=source or "default",
+    )
+
+
+def robot_config_to_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
+    """The configuration as a nested mapping in file form (angles in degrees), loadable again."""
+    deg = math.degrees
+    K = cfg.camera.intrinsics
+    return {
+        "base": {
+            "radius_m": cfg.base.radius_m,
+            "max_speed_m_s": cfg.base.max_speed_m_s,
+            "max_accel_m_s2": cfg.base.max_accel_m_s2,
+            "max_turn_rate_rad_s": cfg.base.max_turn_rate_rad_s,
+            "max_turn_accel_rad_s2": cfg.base.max_turn_accel_rad_s2,
+        },
+        "camera": {
+            "width_px": K.width_px,
+            "height_px": K.height_px,
+            "fx_px": K.fx_px,
+            "fy_px": K.fy_px,
+            "cx_px": K.cx_px,
+            "cy_px": K.cy_px,
+            "frame_rate_hz": cfg.camera.frame_rate_hz,
+            "offset_m": list(cfg.camera.offset_m),
+            "max_range_m": cfg.camera.max_range_m,
+        },
+        "pan": {"min_deg": deg(cfg.pan.min_rad), "max_deg": deg(cfg.pan.max_rad), "max_rate_rad_s": cfg.pan.max_rate_rad_s},
+        "tilt": {f"{s}_deg": deg(cfg.tilt_rad(s)) for s in STRATEGIES},
+    }

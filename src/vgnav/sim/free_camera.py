@@ -1,0 +1,220 @@
+"""Closed-loop IBVS of a free-flying 6-DOF camera (the paper's section 2 core).
+
+The camera looks at static 3-D points; each control period it measures
+their images (true depths), asks a :class:`~vgnav.servo.ServoTask` for the
+screw ``T`` and moves with it held constant for ``dt`` (zero-order hold,
+integrated exactly: ``wTc <- wTc exp(dt [T]^)``). The run ends in success
+when ``|e| <= tol_ratio |e_0|``, or in a failure with a reason: a point
+left the image (``features_lost``), the error stopped decreasing
+(``not_converging``), the task became singular (``singular``) or the step
+budget ran out (``timeout``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vgnav.errors import UnderconstrainedTaskError
+from vgnav.geometry.se3 import rot_x, rot_y, rot_z, se3_exp, se3_inverse, transform_points
+from vgnav.servo.task import ServoTask
+from vgnav.vision.camera import CameraIntrinsics, project_points
+from vgnav.vision.features import PointFeature
+
+__all__ = [
+    "square_target",
+    "desired_pose_facing",
+    "perturbed_pose",
+    "StartOffset",
+    "sample_start_offsets",
+    "point_features",
+    "FreeCameraRun",
+    "run_free_camera_ibvs",
+]
+
+
+def square_target(side_m: float = 0.3) -> np.ndarray:
+    """Four coplanar points (4, 3): a square of side ``side_m`` in the plane z = 0, centred on the origin."""
+    h = side_m / 2.0
+    return np.array([[-h, -h, 0.0], [h, -h, 0.0], [h, h, 0.0], [-h, h, 0.0]])
+
+
+def desired_pose_facing(depth_m: float = 1.0) -> np.ndarray:
+    """``wTc``: the camera on the target's z axis at ``depth_m``, optical axis along +z (parallel views)."""
+    T = np.eye(4)
+    T[2, 3] = -depth_m
+    return T
+
+
+@dataclass(frozen=True)
+class StartOffset:
+    """A start pose relative to the desired one, in the desired camera frame.
+
+    ``tx_m, ty_m``: sideways; ``dz_m``: change of depth (positive: farther
+    from the target); ``rx, ry, rz``: rotation of the camera about its own
+    centre, ``R = Rz(rz) Ry(ry) Rx(rx)`` (rz about the optical axis).
+    """
+
+    tx_m: float
+    ty_m: float
+    dz_m: float
+    rx_rad: float
+    ry_rad: float
+    rz_rad: float
+
+    def as_list(self) -> list[float]:
+        """``[tx, ty, dz (m), rx, ry, rz (deg)]``."""
+        return [self.tx_m, self.ty_m, self.dz_m, *(math.degrees(a) for a in (self.rx_rad, self.ry_rad, self.rz_rad))]
+
+
+def perturbed_pose(wTc_desired: np.ndarray, offset: StartOffset) -> np.ndarray:
+    """``wTc = wTc_d [[Rz Ry Rx, (tx, ty, -dz)], [0, 1]]``."""
+    d = np.eye(4)
+    d[:3, :3] = rot_z(offset.rz_rad) @ rot_y(offset.ry_rad) @ rot_x(offset.rx_rad)
+    d[:3, 3] = [offset.tx_m, offset.ty_m, -offset.dz_m]
+    return wTc_desired @ d
+
+
+def point_features(wTc: np.ndarray, points_world: np.ndarray, intrinsics: CameraIntrinsics):
+    """The projection of the points seen from ``wTc`` and their features (true depths)."""
+    P = transform_points(se3_inverse(wTc), points_world)
+    proj = project_points(P, intrinsics)
+    feats = [PointFeature(float(x), float(y), float(z)) for (x, y), z in zip(proj.xy, proj.depth_m)]
+    return proj, feats
+
+
+def sample_start_offsets(
+    rng: np.random.Generator,
+    n: int,
+    intrinsics: CameraIntrinsics,
+    points_world: np.ndarray,
+    wTc_desired: np.ndarray,
+    translation_m: float = 0.25,
+    depth_m: tuple[float, float] = (-0.5, 0.3),
+    tilt_deg: float = 20.0,
+    roll_deg: float = 90.0,
+    margin_px: float = 20.0,
+    max_draws: int = 100000,
+) -> list[StartOffset]:
+    """Draw ``n`` start offsets uniformly in the ranges, keeping those with every point in the image.
+
+    Ranges: ``tx, ty`` in ``+-translation_m``, ``dz`` in ``depth_m``, ``rx, ry``
+    in ``+-tilt_deg``, ``rz`` (about the optical axis) in ``+-roll_deg``.
+    Draws whose points do not all start at least ``margin_px`` inside the
+    image are rejected (a servo task needs its features in view).
+    """
+    out: list[StartOffset] = []
+    for _ in range(max_draws):
+        if len(out) == n:
+            break
+        tx, ty = rng.uniform(-translation_m, translation_m, 2)
+        dz = rng.uniform(*depth_m)
+        rx, ry = np.radians(rng.uniform(-tilt_deg, tilt_deg, 2))
+        rz = math.radians(rng.uniform(-roll_deg, roll_deg))
+        off = StartOffset(float(tx), float(ty), float(dz), float(rx), float(ry), float(rz))
+        proj, _ = point_features(perturbed_pose(wTc_desired, off), points_world, intrinsics)
+        if np.all(intrinsics.in_image(proj.xy, margin_px) & proj.in_front):
+            out.append(off)
+    return out
+
+
+@dataclass
+class FreeCameraRun:
+    """The record of one closed-loop run.
+
+    ``error_norms`` (K+1,): ``|s - s_d|`` at each measurement; ``image_xy``
+    (K+1, N, 2): normalized image points; ``screws`` (K, 6): commands;
+    ``poses`` (K+1, 4, 4): ``wTc``; ``gains`` (K,).
+    """
+
+    status: str
+    reason: str | None
+    dt_s: float
+    error_norms: np.ndarray
+    image_xy: np.ndarray
+    screws: np.ndarray
+    poses: np.ndarray
+    gains: np.ndarray
+    desired_xy: np.ndarray
+    min_margin_px: float = field(default=float("nan"))
+
+    @property
+    def steps(self) -> int:
+        return len(self.screws)
+
+    @property
+    def time_s(self) -> float:
+        return self.steps * self.dt_s
+
+    @property
+    def succeeded(self) -> bool:
+        return self.status == "succeeded"
+
+    def error_ratios(self) -> np.ndarray:
+        """Per-step ratios ``|e_{k+1}| / |e_k|``."""
+        return self.error_norms[1:] / self.error_norms[:-1]
+
+
+def run_free_camera_ibvs(
+    task: ServoTask,
+    points_world: np.ndarray,
+    wTc_start: np.ndarray,
+    intrinsics: CameraIntrinsics,
+    dt_s: float,
+    max_steps: int = 5000,
+    tol_ratio: float = 1e-6,
+    patience_s: float = 10.0,
+) -> FreeCameraRun:
+    """Servo the camera from ``wTc_start`` with ``task`` until it converges or fails."""
+    wTc = np.array(wTc_start, dtype=float)
+    errors, images, screws, poses, gains = [], [], [], [wTc.copy()], []
+    status, reason = "failed", "timeout"
+    best, best_step = math.inf, 0
+    min_margin = math.inf
+    for k in range(max_steps + 1):
+        proj, feats = point_features(wTc, points_world, intrinsics)
+        images.append(proj.xy)
+        uv = proj.uv
+        margin = float(np.nanmin(np.minimum.reduce(
+            [uv[:, 0], intrinsics.width_px - uv[:, 0], uv[:, 1], intrinsics.height_px - uv[:, 1]]
+        ))) if np.all(proj.in_front) else -math.inf
+        min_margin = min(min_margin, margin)
+        if not np.all(proj.in_image):
+            errors.append(errors[-1] if errors else math.nan)
+            status, reason = "failed", "features_lost"
+            break
+        e_norm = float(np.linalg.norm(task.error(feats)))
+        errors.append(e_norm)
+        if e_norm <= tol_ratio * errors[0]:
+            status, reason = "succeeded", None
+            break
+        if e_norm < 0.99 * best:
+            best, best_step = e_norm, k
+        elif (k - best_step) * dt_s > patience_s:
+            status, reason = "failed", "not_converging"
+            break
+        if k == max_steps:
+            break
+        try:
+            cmd = task.command(feats)
+        except UnderconstrainedTaskError:
+            status, reason = "failed", "singular"
+            break
+        screws.append(cmd.u)
+        gains.append(cmd.gain)
+        wTc = wTc @ se3_exp(cmd.u * dt_s)
+        poses.append(wTc.copy())
+    return FreeCameraRun(
+        status=status,
+        reason=reason,
+        dt_s=dt_s,
+        error_norms=np.array(errors),
+        image_xy=np.array(images),
+        screws=np.array(screws).reshape(-1, 6),
+        poses=np.array(poses),
+        gains=np.array(gains),
+        desired_xy=np.array([f.s for f in task.desired]),
+        min_margin_px=min_margin,
+    )

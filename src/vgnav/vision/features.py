@@ -1,0 +1,156 @@
+"""Image features and their interaction matrices (MODEL.md 3).
+
+The interaction matrix ``L`` relates the feature velocity to the camera's
+velocity screw ``T = [vx, vy, vz, wx, wy, wz]`` (m/s, rad/s, camera frame,
+the camera moving among static landmarks): ``ds/dt = L T``.
+
+Functions broadcast: scalar inputs give one ``(2, 6)`` matrix, arrays of N
+features give ``(N, 2, 6)``; :func:`stack_interaction_matrices` turns that
+into the ``(2N, 6)`` matrix of a task. The feature classes, like ViSP's
+``vpFeaturePoint`` / ``vpFeatureLine``, hold a measurement and know their
+interaction matrix and their error with respect to a desired feature.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from vgnav.errors import VgnavError
+from vgnav.geometry.angles import wrap_angle
+from vgnav.vision.lines import nearest_line_representation
+
+__all__ = [
+    "point_interaction_matrix",
+    "line_interaction_matrix",
+    "stack_interaction_matrices",
+    "Feature",
+    "PointFeature",
+    "LineFeature",
+]
+
+
+def point_interaction_matrix(x, y, Z) -> np.ndarray:
+    """Interaction matrix of a normalized image point ``(x, y)`` at depth ``Z`` (m).
+
+    ``L_x = [-1/Z, 0, x/Z, x y, -(1 + x^2), y]``
+    ``L_y = [0, -1/Z, y/Z, 1 + y^2, -x y, -x]``
+
+    Scalars give ``(2, 6)``; arrays of shape ``(N,)`` give ``(N, 2, 6)``.
+    """
+    x, y, Z = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, Z)))
+    if np.any(~(Z > 0)):
+        raise VgnavError(f"point depth Z must be positive, got {Z[~(Z > 0)].ravel()[0]!r}")
+    iz = 1.0 / Z
+    zero = np.zeros_like(x)
+    Lx = np.stack([-iz, zero, x * iz, x * y, -(1.0 + x * x), y], axis=-1)
+    Ly = np.stack([zero, -iz, y * iz, 1.0 + y * y, -x * y, -x], axis=-1)
+    return np.stack([Lx, Ly], axis=-2)
+
+
+def line_interaction_matrix(rho, theta, plane) -> np.ndarray:
+    """Interaction matrix of the image line ``x cos(theta) + y sin(theta) = rho``.
+
+    The line lies on the 3-D plane ``A X + B Y + C Z + D = 0`` (camera
+    frame, ``plane = (A, B, C, D)``, ``D != 0``: the plane must not contain
+    the optical centre). Espiau, Chaumette and Rives (1992):
+
+    ``lambda_rho   = (A rho cos(theta) + B rho sin(theta) + C) / D``
+    ``lambda_theta = (A sin(theta) - B cos(theta)) / D``
+    ``L_rho   = [lambda_rho cos, lambda_rho sin, -lambda_rho rho, (1 + rho^2) sin, -(1 + rho^2) cos, 0]``
+    ``L_theta = [lambda_theta cos, lambda_theta sin, -lambda_theta rho, -rho cos, -rho sin, -1]``
+
+    Rows are rho then theta. Any plane through the 3-D line gives the same
+    matrix. Scalars with ``plane`` (4,) give ``(2, 6)``; N lines with
+    planes (N, 4) give ``(N, 2, 6)``.
+    """
+    rho = np.asarray(rho, dtype=float)
+    theta = np.asarray(theta, dtype=float)
+    plane = np.asarray(plane, dtype=float)
+    A, B, C, D = (plane[..., i] for i in range(4))
+    rho, theta, A, B, C, D = np.broadcast_arrays(rho, theta, A, B, C, D)
+    if np.any(np.abs(D) < 1e-12):
+        raise VgnavError("line plane passes through the optical centre (D = 0): choose another plane through the line")
+    c, s = np.cos(theta), np.sin(theta)
+    lam_rho = (A * rho * c + B * rho * s + C) / D
+    lam_theta = (A * s - B * c) / D
+    q = 1.0 + rho * rho
+    zero = np.zeros_like(rho)
+    L_rho = np.stack([lam_rho * c, lam_rho * s, -lam_rho * rho, q * s, -q * c, zero], axis=-1)
+    L_theta = np.stack([lam_theta * c, lam_theta * s, -lam_theta * rho, -rho * c, -rho * s, -np.ones_like(rho)], axis=-1)
+    return np.stack([L_rho, L_theta], axis=-2)
+
+
+def stack_interaction_matrices(L) -> np.ndarray:
+    """``(N, k, 6)`` per-feature matrices to the ``(N k, 6)`` matrix of a task."""
+    L = np.asarray(L, dtype=float)
+    return L.reshape(-1, L.shape[-1])
+
+
+@runtime_checkable
+class Feature(Protocol):
+    """What a servo task needs of a feature."""
+
+    @property
+    def s(self) -> np.ndarray:  # the measured values, (k,)
+        ...
+
+    def interaction_matrix(self) -> np.ndarray:  # (k, 6)
+        ...
+
+    def error(self, desired: "Feature") -> np.ndarray:  # s - s_d, (k,), angles wrapped
+        ...
+
+    def aligned_to(self, desired: "Feature") -> "Feature":  # same feature, representation nearest desired
+        ...
+
+
+@dataclass(frozen=True)
+class PointFeature:
+    """A normalized image point ``(x, y)`` and its depth ``Z`` (m)."""
+
+    x: float
+    y: float
+    Z: float
+
+    @property
+    def s(self) -> np.ndarray:
+        return np.array([self.x, self.y])
+
+    def interaction_matrix(self) -> np.ndarray:
+        return point_interaction_matrix(self.x, self.y, self.Z)
+
+    def error(self, desired: "PointFeature") -> np.ndarray:
+        """``s - s_d = [x - x_d, y - y_d]``."""
+        return self.s - desired.s
+
+    def aligned_to(self, desired: "PointFeature") -> "PointFeature":
+        return self
+
+
+@dataclass(frozen=True)
+class LineFeature:
+    """An image line ``(rho, theta)`` and a 3-D plane ``(A, B, C, D)`` through it (camera frame)."""
+
+    rho: float
+    theta: float
+    plane: tuple[float, float, float, float]
+
+    @property
+    def s(self) -> np.ndarray:
+        return np.array([self.rho, self.theta])
+
+    def interaction_matrix(self) -> np.ndarray:
+        return line_interaction_matrix(self.rho, self.theta, self.plane)
+
+    def aligned_to(self, desired: "LineFeature") -> "LineFeature":
+        """The same line written ``(rho, theta)`` or ``(-rho, theta + pi)``, whichever is nearer ``desired``."""
+        rho, theta = nearest_line_representation(self.rho, self.theta, desired.rho, desired.theta)
+        return LineFeature(rho, theta, tuple(self.plane))
+
+    def error(self, desired: "LineFeature") -> np.ndarray:
+        """``[rho - rho_d, wrap(theta - theta_d)]`` in the representation nearest ``desired``."""
+        a = self.aligned_to(desired)
+        return np.array([a.rho - desired.rho, wrap_angle(a.theta - desired.theta)])
