@@ -93,6 +93,11 @@ def inputs_from_image_law(L, s_dot_desired, jacobian, free=None, fixed: Mapping[
     ``fixed`` values (default 0): with an image-space law
     ``s_dot_desired = -lambda (s - s_d)`` this is the servo law on the
     reachable directions. Returns the full ``(v, w, w_c)``.
+
+    When the optical centre is on the base's axis (``dx = dy = 0``) the
+    columns of ``w`` and ``w_c`` coincide: only ``w + w_c`` is constrained
+    and the least-norm solution splits it equally. Fix one of them (as
+    door servoing fixes ``w`` from the heading law) to get the other.
     """
     mask = _input_mask(free)
     u = np.zeros(3)

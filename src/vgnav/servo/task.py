@@ -84,6 +84,8 @@ class ServoTask:
     jacobian:
         A 6 x m matrix mapping the controlled inputs to the camera screw
         (e.g. :func:`vgnav.platform.platform_jacobian`).
+    input_names:
+        Names of the m inputs for messages (with ``jacobian``).
 
     Raises :class:`~vgnav.errors.UnderconstrainedTaskError` when ``L(s_d) J``
     lacks full column rank: the features cannot constrain the inputs.
@@ -96,6 +98,7 @@ class ServoTask:
         interaction: str | InteractionChoice = InteractionChoice.DESIRED,
         dof: Sequence[str | int] | None = None,
         jacobian=None,
+        input_names: Sequence[str] | None = None,
         condition_limit: float = 1e6,
     ):
         self.desired = tuple(desired)
@@ -109,7 +112,10 @@ class ServoTask:
         self.condition_limit = condition_limit
         if jacobian is not None:
             self.jacobian = np.asarray(jacobian, dtype=float)
-            self.input_names = tuple(f"u{i}" for i in range(self.jacobian.shape[1]))
+            if self.jacobian.ndim != 2 or self.jacobian.shape[0] != 6:
+                raise VgnavError(f"jacobian must be 6 x m, got shape {self.jacobian.shape}")
+            m = self.jacobian.shape[1]
+            self.input_names = tuple(input_names) if input_names is not None else tuple(f"u{i}" for i in range(m))
         else:
             idx = [DOF_NAMES.index(d) if isinstance(d, str) else int(d) for d in (dof or range(6))]
             self.jacobian = np.eye(6)[:, idx]

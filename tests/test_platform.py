@@ -1,0 +1,123 @@
+"""The mobile camera platform: screw against finite differences of the camera frame's motion."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vgnav import camera_screw, inputs_from_image_law, inputs_from_screw, platform_jacobian
+from vgnav.platform import base_R_camera, unicycle_step, world_T_camera
+from vgnav.geometry.se3 import se3_inverse
+
+H = 1e-5
+
+
+def camera_pose_at(t, pose, u, pan, tilt, offset):
+    """wTc after t seconds of constant (v, w, pan rate) from the base pose, exact arcs."""
+    v, w, wc = u
+    x, y, th = unicycle_step(*pose, v, w, t)
+    return world_T_camera(x, y, th, pan + wc * t, tilt, offset)
+
+
+def fd_screw(pose, u, pan, tilt, offset):
+    """The camera screw in the camera frame by central differences of cTc(t) = inv(wTc(0)) wTc(t)."""
+    c0 = se3_inverse(camera_pose_at(0.0, pose, u, pan, tilt, offset))
+    plus = c0 @ camera_pose_at(H, pose, u, pan, tilt, offset)
+    minus = c0 @ camera_pose_at(-H, pose, u, pan, tilt, offset)
+    v = (plus[:3, 3] - minus[:3, 3]) / (2 * H)
+    dR = (plus[:3, :3] - minus[:3, :3]) / (2 * H)  # = [w]x
+    return np.concatenate([v, [dR[2, 1], dR[0, 2], dR[1, 0]]])
+
+
+def test_camera_axes_are_a_rotation():
+    for pan, tilt in [(0, 0), (0.3, 0.35), (-2.0, -0.2)]:
+        R = base_R_camera(pan, tilt)
+        np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-12)
+        assert np.linalg.det(R) == pytest.approx(1.0)
+    R = base_R_camera(0.0, 0.0)
+    np.testing.assert_allclose(R[:, 2], [1, 0, 0])   # optical axis forward
+    np.testing.assert_allclose(R[:, 0], [0, -1, 0])  # image x to the right
+    np.testing.assert_allclose(R[:, 1], [0, 0, -1])  # image y down
+
+
+def test_platform_screw_finite_differences(rng):
+    worst = 0.0
+    for _ in range(300):
+        pose = (*rng.uniform(-5, 5, 2), rng.uniform(-np.pi, np.pi))
+        u = (rng.uniform(-0.5, 0.5), rng.uniform(-1.5, 1.5), rng.uniform(-2, 2))
+        pan, tilt = rng.uniform(-3, 3), rng.uniform(-0.6, 0.6)
+        offset = rng.uniform([-0.3, -0.3, 0.2], [0.3, 0.3, 1.0])
+        T = camera_screw(*u, pan, tilt, offset)
+        fd = fd_screw(pose, u, pan, tilt, offset)
+        worst = max(worst, np.linalg.norm(fd - T) / np.linalg.norm(T))
+    assert worst < 1e-5
+
+
+def test_screw_special_case_of_the_model():
+    """psi = 0, dy = 0: T = [-dx w, -v sin(phi), v cos(phi), 0, -w cos(phi), -w sin(phi)]."""
+    v, w, phi, dx = 0.3, 0.7, 0.35, 0.12
+    T = camera_screw(v, w, 0.0, 0.0, phi, (dx, 0.0, 0.5))
+    np.testing.assert_allclose(T, [-dx * w, -v * math.sin(phi), v * math.cos(phi), 0, -w * math.cos(phi), -w * math.sin(phi)])
+
+
+def test_height_drops_out():
+    a = camera_screw(0.3, 0.4, 0.2, 0.5, 0.3, (0.1, 0.05, 0.2))
+    b = camera_screw(0.3, 0.4, 0.2, 0.5, 0.3, (0.1, 0.05, 1.7))
+    np.testing.assert_array_equal(a, b)
+
+
+def test_inverse_recovers_reachable_screws(rng):
+    for _ in range(50):
+        pan, tilt = rng.uniform(-3, 3), rng.uniform(-0.6, 0.6)
+        offset = rng.uniform(-0.3, 0.3, 3)
+        J = platform_jacobian(pan, tilt, offset)
+        u = rng.normal(size=3)
+        np.testing.assert_allclose(inputs_from_screw(J @ u, J), u, atol=1e-10)
+
+
+def test_inverse_of_an_unreachable_screw_is_its_projection():
+    J = platform_jacobian(0.0, 0.0, (0.0, 0.0, 0.5))
+    # a sideways camera translation (vx) is not reachable with the camera on the base axis
+    u = inputs_from_screw([1.0, 0, 0, 0, 0, 0], J)
+    np.testing.assert_allclose(u, 0, atol=1e-12)
+    # a forward screw plus an unreachable roll keeps the reachable forward speed
+    u = inputs_from_screw([0, 0, 0.3, 0.5, 0, 0], J)
+    np.testing.assert_allclose(u, [0.3, 0, 0], atol=1e-12)
+
+
+def test_image_law_with_fixed_speed(rng):
+    """Wall following's shape: v held, w and the pan rate from the image law."""
+    tilt, offset = 0.35, (0.15, 0.0, 0.5)  # camera ahead of the base axis: w and pan rate separable
+    J = platform_jacobian(0.2, tilt, offset)
+    L = rng.normal(size=(4, 6))
+    u_true = np.array([0.3, -0.4, 0.25])
+    s_dot = L @ J @ u_true
+    u = inputs_from_image_law(L, s_dot, J, free=("w", "pan_rate"), fixed={"v": 0.3})
+    np.testing.assert_allclose(u, u_true, atol=1e-10)
+    u_all = inputs_from_image_law(L, s_dot, J)
+    np.testing.assert_allclose(u_all, u_true, atol=1e-10)
+
+
+def test_unicycle_exact_arcs():
+    x, y, th = unicycle_step(0.0, 0.0, 0.0, 1.0, math.pi / 2, 1.0)  # a quarter circle of radius 2/pi
+    r = 2 / math.pi
+    assert (x, y, th) == pytest.approx((r, r, math.pi / 2))
+    # two half steps equal one step (exact, not Euler)
+    half = unicycle_step(*unicycle_step(1.0, 2.0, 0.3, 0.4, 0.9, 0.5), 0.4, 0.9, 0.5)
+    assert half == pytest.approx(unicycle_step(1.0, 2.0, 0.3, 0.4, 0.9, 1.0), abs=1e-12)
+    # continuous at w -> 0
+    assert unicycle_step(0, 0, 0.4, 0.5, 1e-12, 2.0) == pytest.approx(unicycle_step(0, 0, 0.4, 0.5, 1e-8, 2.0), abs=1e-7)
+
+
+def test_camera_on_the_base_axis_sees_only_the_total_turn_rate(rng):
+    """With dx = dy = 0, w and the pan rate move the camera alike: only w + w_c is constrained."""
+    J = platform_jacobian(0.2, 0.35, (0.0, 0.0, 0.5))
+    np.testing.assert_allclose(J[:, 1], J[:, 2])
+    L = rng.normal(size=(4, 6))
+    s_dot = L @ J @ np.array([0.3, -0.4, 0.25])
+    u = inputs_from_image_law(L, s_dot, J, free=("w", "pan_rate"), fixed={"v": 0.3})
+    assert u[1] + u[2] == pytest.approx(-0.15)
+    assert u[1] == pytest.approx(u[2])  # the least-norm split
+    # fixing the base turn rate makes the pan rate unique again
+    u = inputs_from_image_law(L, s_dot, J, free=("pan_rate",), fixed={"v": 0.3, "w": -0.4})
+    np.testing.assert_allclose(u, [0.3, -0.4, 0.25], atol=1e-10)
