@@ -56,6 +56,7 @@ class RankReport:
             )
             if dof_names is not None and self.unconstrained.size:
                 v = self.unconstrained[:, 0]
+                v = v * np.sign(v[np.flatnonzero(np.abs(v) > 1e-6)[0]])  # sign-canonical: first term positive
                 parts = [f"{c:+.2f} {n}" for c, n in zip(v, dof_names) if abs(c) > 1e-6]
                 text += f"; e.g. the motion {' '.join(parts)} changes no feature"
             return text + "; add features or control fewer degrees of freedom"
