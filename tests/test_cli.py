@@ -1,0 +1,116 @@
+"""The command line: subcommands, the error contract, outputs."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from vgnav.cli import main
+
+
+def run_cli(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_help_lists_the_subcommands(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--help"])
+    assert info.value.code == 0
+    out = capsys.readouterr().out
+    for name in ("robot", "servo"):
+        assert name in out
+
+
+def test_console_script_is_installed():
+    proc = subprocess.run([sys.executable, "-m", "vgnav.cli", "--version"], capture_output=True, text=True)
+    assert proc.returncode == 0 and proc.stdout.startswith("vgnav ")
+
+
+def test_robot_prints_the_configuration(capsys):
+    code, out, err = run_cli(capsys, "robot", "--json")
+    assert code == 0 and err == ""
+    data = json.loads(out)
+    assert data["base"]["radius_m"] == 0.2 and data["camera"]["width_px"] == 640
+
+
+@pytest.mark.parametrize(
+    "argv, names",
+    [
+        (["robot", "--robot", "{bad}"], "{bad}: not valid YAML"),
+        (["robot", "--robot", "{missing}"], "{missing}: no such file"),
+        (["servo", "ibvs", "--robot", "{bad}"], "{bad}: not valid YAML"),
+        (["servo", "ibvs", "--seed", "x"], "argument --seed: invalid int value"),
+        (["servo", "ibvs", "--start", "1,2"], "--start: expected 6 comma-separated numbers"),
+        (["servo", "ibvs", "--start", "0,0,0,0,0,0", "--gain", "-1"], "--gain: gain lambda must be positive"),
+        (["servo", "ibvs", "--adaptive", "0.1,1,1"], "--adaptive: adaptive gain needs"),
+        (["servo", "ibvs", "--interaction", "avg"], "argument --interaction: invalid choice"),
+        (["servo", "ibvs", "--start", "2,0,0,0,0,0"], "--start: not every point is in the image"),
+        (["servo", "ibvs", "--plot", "out.gif"], "--plot: picture must end in .png"),
+        (["servo", "ibvs", "--plot", "{missing}/sub/out.png"], "--plot: folder"),
+        (["servo"], "choose a servo task"),
+        ([], "choose a command"),
+        (["fly"], "argument COMMAND: invalid choice"),
+    ],
+)
+def test_errors_are_one_line_with_status_2(capsys, tmp_path, argv, names):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("base: [radius_m\n")
+    fill = {"bad": str(bad), "missing": str(tmp_path / "missing")}
+    argv = [a.format(**fill) for a in argv]
+    code, out, err = run_cli(capsys, *argv)
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("vgnav: error: ")
+    assert names.format(**fill) in err
+    assert "Traceback" not in err
+
+
+def test_failure_leaves_no_output_file(capsys, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("camera:\n  hfov_deg: 500\n")
+    plot = tmp_path / "run.png"
+    code, out, _ = run_cli(capsys, "servo", "ibvs", "--robot", str(bad), "--plot", str(plot), "--json")
+    assert code == 2 and out == "" and not plot.exists()
+    assert list(tmp_path.iterdir()) == [bad]
+
+
+def test_ibvs_json_and_plot(capsys, tmp_path):
+    plot = tmp_path / "run.png"
+    code, out, err = run_cli(capsys, "servo", "ibvs", "--seed", "4", "--json", "--plot", str(plot))
+    assert code == 0, err
+    data = json.loads(out)
+    for key in ("status", "reason", "steps", "time_s", "initial_error", "final_error", "error_ratio_near_goal",
+                "min_margin_px", "final_position_error_m", "start"):
+        assert key in data
+    assert data["status"] == "succeeded" and data["reason"] is None
+    assert data["final_error"] <= 1e-6 * data["initial_error"]
+    assert abs(data["error_ratio_near_goal"] - data["expected_ratio"]) < 1e-3
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["run.png"]  # no temporary left
+
+
+def test_ibvs_same_seed_same_run(capsys):
+    _, a, _ = run_cli(capsys, "servo", "ibvs", "--seed", "9", "--json")
+    _, b, _ = run_cli(capsys, "servo", "ibvs", "--seed", "9", "--json")
+    _, c, _ = run_cli(capsys, "servo", "ibvs", "--seed", "10", "--json")
+    assert a == b and json.loads(a)["start"] != json.loads(c)["start"]
+
+
+def test_ibvs_failed_task_exits_1(capsys):
+    code, out, _ = run_cli(capsys, "servo", "ibvs", "--interaction", "desired", "--json",
+                           "--start", "0.128,-0.167,0.236,3.866,-6.823,78.596")
+    data = json.loads(out)
+    assert code == 1 and data["status"] == "failed" and data["reason"] == "features_lost"
+
+
+def test_installed_command_runs(tmp_path):
+    exe = os.path.join(os.path.dirname(sys.executable), "vgnav")
+    if not os.path.exists(exe):
+        pytest.skip("console script not installed in this environment")
+    proc = subprocess.run([exe, "servo", "ibvs", "--seed", "1"], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "succeeded" in proc.stdout

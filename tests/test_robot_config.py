@@ -1,0 +1,120 @@
+import math
+
+import pytest
+import yaml
+
+from vgnav import ConfigError
+from vgnav.io import default_robot_config, dump_robot_config, load_robot_config
+
+
+def test_default_is_the_documented_one(robot):
+    assert robot.source == "default"
+    assert robot.base.radius_m == 0.2
+    assert robot.base.max_speed_m_s == 0.4
+    assert robot.base.max_turn_rate_rad_s == 1.0
+    K = robot.camera.intrinsics
+    assert (K.width_px, K.height_px) == (640, 480)
+    assert math.degrees(K.hfov_rad) == pytest.approx(60)
+    assert robot.camera.frame_rate_hz == 30
+    assert robot.camera.offset_m == (0.0, 0.0, 0.5)
+    assert math.degrees(robot.pan.min_rad) == pytest.approx(-170)
+    assert math.degrees(robot.pan.max_rad) == pytest.approx(170)
+    assert robot.pan.max_rate_rad_s == 2.0
+    assert math.degrees(robot.tilt_rad("wall_following")) == pytest.approx(20)
+    assert robot.tilt_rad("door_servoing") == 0.0
+
+
+def test_load_none_is_the_default():
+    assert load_robot_config(None) == default_robot_config()
+
+
+def test_partial_file_keeps_the_other_defaults(tmp_path):
+    f = tmp_path / "r.yaml"
+    f.write_text("base:\n  radius_m: 0.25\npan:\n  max_rate_deg_s: 90\ntilt:\n  wall_following_rad: 0.3\n")
+    cfg = load_robot_config(f)
+    assert cfg.base.radius_m == 0.25 and cfg.base.max_speed_m_s == 0.4
+    assert cfg.pan.max_rate_rad_s == pytest.approx(math.pi / 2)
+    assert cfg.tilt_rad("wall_following") == 0.3
+    assert cfg.source == str(f)
+
+
+def test_explicit_intrinsics_replace_the_default_fov(tmp_path):
+    f = tmp_path / "r.yaml"
+    f.write_text("camera:\n  width_px: 1280\n  height_px: 720\n  fx_px: 900\n  cy_px: 350\n")
+    K = load_robot_config(f).camera.intrinsics
+    assert (K.fx_px, K.fy_px, K.cx_px, K.cy_px) == (900, 900, 640, 350)
+
+
+def test_width_alone_keeps_the_fov(tmp_path):
+    f = tmp_path / "r.yaml"
+    f.write_text("camera:\n  width_px: 1280\n  height_px: 960\n")
+    K = load_robot_config(f).camera.intrinsics
+    assert math.degrees(K.hfov_rad) == pytest.approx(60) and K.cx_px == 640
+
+
+def test_dump_round_trips(tmp_path):
+    cfg = default_robot_config()
+    f = tmp_path / "dumped.yaml"
+    f.write_text(dump_robot_config(cfg))
+    again = load_robot_config(f)
+    assert again.base == cfg.base and again.pan.max_rate_rad_s == cfg.pan.max_rate_rad_s
+    assert again.camera.intrinsics == cfg.camera.intrinsics
+    assert again.tilt.wall_following_rad == pytest.approx(cfg.tilt.wall_following_rad)
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("base: [radius_m: 0.2\n", "not valid YAML at line"),
+        ("base:\n  radius_m: 0.2\n   max_speed_m_s: 1\n", "not valid YAML"),
+        ("- 1\n- 2\n", "must be a mapping"),
+        ("bases:\n  radius_m: 0.2\n", "bases: unknown section"),
+        ("base:\n  radius: 0.2\n", "base.radius: unknown key"),
+        ("base:\n  radius_m: -0.2\n", "base.radius: must be positive"),
+        ("base:\n  radius_m: abc\n", "base.radius_m: must be a number"),
+        ("base:\n  radius_m: .nan\n", "must be finite"),
+        ("base:\n  radius_m: true\n", "must be a number"),
+        ("camera:\n  width_px: 64.5\n", "whole number of pixels"),
+        ("camera:\n  offset_m: [0, 0]\n", "three numbers"),
+        ("camera:\n  hfov_deg: 200\n", "between 0 and 180"),
+        ("camera:\n  hfov_deg: 60\n  fx_px: 500\n", "either hfov or fx_px"),
+        ("pan:\n  min_deg: 10\n  max_deg: -10\n", "must be below max"),
+        ("pan:\n  max_rate_rad_s: 1\n  max_rate_deg_s: 50\n", "in another unit"),
+        ("tilt:\n  wall_following_deg: 95\n", "between -90 and 90"),
+        ("base: 3\n", "base: must be a mapping"),
+    ],
+)
+def test_broken_files_get_the_error_contract(tmp_path, text, expected):
+    f = tmp_path / "broken.yaml"
+    f.write_text(text)
+    with pytest.raises(ConfigError) as info:
+        load_robot_config(f)
+    message = str(info.value)
+    assert message.startswith(str(f) + ": ")
+    assert expected in message
+    assert "\n" not in message
+
+
+def test_missing_file_and_directory(tmp_path):
+    with pytest.raises(ConfigError, match="no such file"):
+        load_robot_config(tmp_path / "nope.yaml")
+    with pytest.raises(ConfigError, match="is a directory"):
+        load_robot_config(tmp_path)
+
+
+def test_empty_file_is_the_default(tmp_path):
+    f = tmp_path / "empty.yaml"
+    f.write_text("")
+    assert load_robot_config(f).base == default_robot_config().base
+
+
+def test_unknown_strategy(robot):
+    with pytest.raises(ConfigError, match="unknown strategy"):
+        robot.tilt_rad("flying")
+
+
+def test_packaged_default_file_is_valid_yaml():
+    from importlib import resources
+
+    data = yaml.safe_load(resources.files("vgnav.data").joinpath("robot_default.yaml").read_text())
+    assert set(data) == {"base", "camera", "pan", "tilt"}
