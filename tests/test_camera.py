@@ -48,3 +48,9 @@ def test_in_image_margin(intrinsics):
 def test_bad_fov_is_a_config_error(hfov_deg):
     with pytest.raises(ConfigError):
         CameraIntrinsics.from_fov(640, 480, math.radians(hfov_deg))
+
+
+def test_margin_px(intrinsics):
+    xy = intrinsics.to_normalized(np.array([[5.0, 240.0], [320.0, 240.0], [-3.0, 100.0]]))
+    xy = np.vstack([xy, [np.nan, np.nan]])
+    np.testing.assert_allclose(intrinsics.margin_px(xy), [5.0, 240.0, -3.0, -np.inf])

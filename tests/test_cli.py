@@ -103,7 +103,7 @@ def test_ibvs_same_seed_same_run(capsys):
 def test_ibvs_failed_task_exits_1(capsys):
     code, out, _ = run_cli(capsys, "servo", "ibvs", "--interaction", "desired", "--json",
                            "--start", "0.128,-0.167,0.236,3.866,-6.823,78.596")
-    data = json.loads(out)
+    data = json.loads(out, parse_constant=lambda c: pytest.fail(f"non-JSON constant {c}"))
     assert code == 1 and data["status"] == "failed" and data["reason"] == "features_lost"
 
 

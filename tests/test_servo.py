@@ -137,3 +137,11 @@ def test_mismatched_features():
     task = ServoTask(square())
     with pytest.raises(VgnavError, match="do not match"):
         task.command(square()[:3])
+
+
+def test_ill_conditioned_task_is_logged(caplog):
+    # three points all but collinear constrain the task only barely (condition about 4e6)
+    feats = [PointFeature(-0.1, 0.0, 1.0), PointFeature(0.0, 1e-3, 1.0), PointFeature(0.1, 0.0, 1.0)]
+    with caplog.at_level("WARNING", logger="vgnav"):
+        ServoTask(feats)
+    assert "ill-conditioned" in caplog.text

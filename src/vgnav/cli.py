@@ -56,6 +56,21 @@ def _plot_path(text: str | None, flag: str = "--plot") -> Path | None:
     return path
 
 
+def _json_safe(value):
+    """NaN and infinities become null, so the output is strict JSON."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    return value
+
+
+def _print_json(obj) -> None:
+    print(json.dumps(_json_safe(obj), indent=2, allow_nan=False))
+
+
 def _load_robot(args):
     from vgnav.io import load_robot_config
 
@@ -71,7 +86,7 @@ def cmd_robot(args) -> int:
 
     cfg = _load_robot(args)
     if args.json:
-        print(json.dumps(robot_config_to_mapping(cfg), indent=2))
+        _print_json(robot_config_to_mapping(cfg))
     else:
         print(f"# robot configuration from {cfg.source}")
         print(dump_robot_config(cfg), end="")
@@ -169,7 +184,7 @@ def cmd_servo_ibvs(args) -> int:
         with atomic_output(plot, "--plot") as tmp:
             plot_free_camera_run(run, K, tmp, title=title)
     if args.json:
-        print(json.dumps(summary, indent=2))
+        _print_json(summary)
     else:
         s = summary
         line = f"4-point IBVS ({s['interaction']} L): {s['status']}"

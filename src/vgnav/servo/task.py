@@ -15,16 +15,19 @@ that the law gives ``(v, w, pan rate)`` directly:
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from enum import Enum
 from typing import Sequence
 
 import numpy as np
 
-from vgnav.errors import VgnavError
+from vgnav.errors import UnderconstrainedTaskError, VgnavError
 from vgnav.servo.gain import ConstantGain
 from vgnav.servo.rank import RankReport, check_rank, require_full_rank
 from vgnav.vision.features import Feature
+
+log = logging.getLogger(__name__)
 
 __all__ = ["DOF_NAMES", "InteractionChoice", "ServoCommand", "ServoTask"]
 
@@ -124,6 +127,8 @@ class ServoTask:
         self.desired_rank = require_full_rank(
             self.L_desired @ self.jacobian, self.input_names, condition_limit=condition_limit
         )
+        if not self.desired_rank.ok:
+            log.warning("servo task: %s", self.desired_rank.describe(self.input_names))
 
     def error(self, current: Sequence[Feature]) -> np.ndarray:
         """``e = s - s_d``, feature by feature (line angles wrapped, representation matched)."""
@@ -150,7 +155,7 @@ class ServoTask:
         L = self.interaction_matrix(current, jacobian)
         report = check_rank(L, condition_limit=self.condition_limit)
         if not report.full_rank:
-            require_full_rank(L, self.input_names, condition_limit=self.condition_limit)
+            raise UnderconstrainedTaskError(report.describe(self.input_names))
         lam = float(self.gain(float(np.max(np.abs(e)))))
         u = -lam * (np.linalg.pinv(L) @ e)
         return ServoCommand(u=u, error=e, L=L, gain=lam, rank=report)

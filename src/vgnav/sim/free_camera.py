@@ -124,7 +124,8 @@ def sample_start_offsets(
 class FreeCameraRun:
     """The record of one closed-loop run.
 
-    ``error_norms`` (K+1,): ``|s - s_d|`` at each measurement; ``image_xy``
+    ``error_norms`` (K+1,): ``|s - s_d|`` at each measurement (NaN once a
+    point is behind the camera); ``image_xy``
     (K+1, N, 2): normalized image points; ``screws`` (K, 6): commands;
     ``poses`` (K+1, 4, 4): ``wTc``; ``gains`` (K,).
     """
@@ -138,7 +139,7 @@ class FreeCameraRun:
     poses: np.ndarray
     gains: np.ndarray
     desired_xy: np.ndarray
-    min_margin_px: float = field(default=float("nan"))
+    min_margin_px: float = field(default=float("nan"))  # closest approach of a point to the border
 
     @property
     def steps(self) -> int:
@@ -176,13 +177,10 @@ def run_free_camera_ibvs(
     for k in range(max_steps + 1):
         proj, feats = point_features(wTc, points_world, intrinsics)
         images.append(proj.xy)
-        uv = proj.uv
-        margin = float(np.nanmin(np.minimum.reduce(
-            [uv[:, 0], intrinsics.width_px - uv[:, 0], uv[:, 1], intrinsics.height_px - uv[:, 1]]
-        ))) if np.all(proj.in_front) else -math.inf
-        min_margin = min(min_margin, margin)
+        min_margin = min(min_margin, float(np.min(intrinsics.margin_px(proj.xy))))
         if not np.all(proj.in_image):
-            errors.append(errors[-1] if errors else math.nan)
+            in_front = bool(np.all(proj.in_front))
+            errors.append(float(np.linalg.norm(task.error(feats))) if in_front else math.nan)
             status, reason = "failed", "features_lost"
             break
         e_norm = float(np.linalg.norm(task.error(feats)))

@@ -93,6 +93,15 @@ class CameraIntrinsics:
         uv = np.asarray(uv, dtype=float)
         return np.stack([(uv[..., 0] - self.cx_px) / self.fx_px, (uv[..., 1] - self.cy_px) / self.fy_px], axis=-1)
 
+    def margin_px(self, xy) -> np.ndarray:
+        """Signed distance (pixels) of normalized points ``(..., 2)`` to the image border.
+
+        Positive inside, negative outside, ``-inf`` for NaN (no image).
+        """
+        uv = self.to_pixels(xy)
+        m = np.minimum.reduce([uv[..., 0], self.width_px - uv[..., 0], uv[..., 1], self.height_px - uv[..., 1]])
+        return np.where(np.isnan(m), -np.inf, m)
+
     def in_image(self, xy, margin_px: float = 0.0) -> np.ndarray:
         """Boolean mask: normalized points ``(..., 2)`` inside the image, ``margin_px`` from its edges.
 
