@@ -21,11 +21,12 @@ def test_help_lists_the_subcommands(capsys):
         main(["--help"])
     assert info.value.code == 0
     out = capsys.readouterr().out
-    for name in ("robot", "servo"):
-        assert name in out
+    listed = {line.split()[0] for line in out.split("positional arguments:")[1].split("options:")[0].splitlines()
+              if line.startswith("    ")}
+    assert {"robot", "servo"} <= listed
 
 
-def test_console_script_is_installed():
+def test_module_entry_point():
     proc = subprocess.run([sys.executable, "-m", "vgnav.cli", "--version"], capture_output=True, text=True)
     assert proc.returncode == 0 and proc.stdout.startswith("vgnav ")
 
@@ -51,6 +52,15 @@ def test_robot_prints_the_configuration(capsys):
         (["servo", "ibvs", "--start", "2,0,0,0,0,0"], "--start: not every point is in the image"),
         (["servo", "ibvs", "--plot", "out.gif"], "--plot: picture must end in .png"),
         (["servo", "ibvs", "--plot", "{missing}/sub/out.png"], "--plot: folder"),
+        (["servo", "ibvs", "--plot", "{dir}"], "is a folder"),
+        (["servo", "ibvs", "--seed", "-1"], "--seed: must be a non-negative integer"),
+        (["servo", "ibvs", "--gain", "100"], "--gain: lambda 100/s times the control period"),
+        (["servo", "ibvs", "--gain", "1e308"], "--gain: lambda"),
+        (["servo", "ibvs", "--adaptive", "1e308,0.5,1"], "--adaptive: lambda"),
+        (["servo", "ibvs", "--gain", "1", "--adaptive", "2,1,1"], "not allowed with argument"),
+        (["servo", "ibvs", "--side", "1e308"], "--side: must be between 0 and 100 m"),
+        (["servo", "ibvs", "--depth", "inf"], "--depth: must be between 0 and 100 m"),
+        (["robot", "--robot", ""], "--robot: the robot file name is empty"),
         (["servo"], "choose a servo task"),
         ([], "choose a command"),
         (["fly"], "argument COMMAND: invalid choice"),
@@ -59,7 +69,8 @@ def test_robot_prints_the_configuration(capsys):
 def test_errors_are_one_line_with_status_2(capsys, tmp_path, argv, names):
     bad = tmp_path / "bad.yaml"
     bad.write_text("base: [radius_m\n")
-    fill = {"bad": str(bad), "missing": str(tmp_path / "missing")}
+    (tmp_path / "d.png").mkdir()
+    fill = {"bad": str(bad), "missing": str(tmp_path / "missing"), "dir": str(tmp_path / "d.png")}
     argv = [a.format(**fill) for a in argv]
     code, out, err = run_cli(capsys, *argv)
     assert code == 2
@@ -76,6 +87,30 @@ def test_failure_leaves_no_output_file(capsys, tmp_path):
     code, out, _ = run_cli(capsys, "servo", "ibvs", "--robot", str(bad), "--plot", str(plot), "--json")
     assert code == 2 and out == "" and not plot.exists()
     assert list(tmp_path.iterdir()) == [bad]
+
+
+def test_a_failing_write_leaves_nothing(capsys, tmp_path, monkeypatch):
+    """The picture is half written when drawing fails: neither it nor its temporary survives."""
+    import vgnav.viz
+
+    def broken_plot(run, intrinsics, path, title=None):
+        with open(path, "wb") as f:
+            f.write(b"\x89PNG partial")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(vgnav.viz, "plot_free_camera_run", broken_plot)
+    plot = tmp_path / "run.png"
+    code, out, err = run_cli(capsys, "servo", "ibvs", "--plot", str(plot), "--json")
+    assert code != 0 and out == "" and err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_picture_gets_the_usual_file_mode(capsys, tmp_path):
+    plot = tmp_path / "run.png"
+    assert run_cli(capsys, "servo", "ibvs", "--plot", str(plot))[0] == 0
+    umask = os.umask(0)
+    os.umask(umask)
+    assert plot.stat().st_mode & 0o777 == 0o666 & ~umask
 
 
 def test_ibvs_json_and_plot(capsys, tmp_path):
@@ -108,6 +143,7 @@ def test_ibvs_failed_task_exits_1(capsys):
 
 
 def test_installed_command_runs(tmp_path):
+    """The console script the package declares, as a user runs it."""
     exe = os.path.join(os.path.dirname(sys.executable), "vgnav")
     if not os.path.exists(exe):
         pytest.skip("console script not installed in this environment")

@@ -61,6 +61,17 @@ def test_project_line_degenerate_through_optical_centre():
     assert not ok and math.isnan(rho)
 
 
+def test_project_line_wholly_behind_the_camera():
+    rho, theta, ok = project_line(np.array([-1.0, 0.5, -2.0]), np.array([1.0, 0.5, -2.0]))
+    assert not ok and math.isnan(rho) and math.isnan(theta)
+    # the same line in front is fine
+    assert project_line(np.array([-1.0, 0.5, 2.0]), np.array([1.0, 0.5, 2.0]))[2]
+
+
+def test_normalize_line_has_no_negative_zero():
+    assert math.copysign(1.0, normalize_line(-0.0, 0.3)[0]) == 1.0
+
+
 def test_line_through_image_points():
     rho, theta = line_through_image_points([0.0, 0.2], [1.0, 0.2])  # y = 0.2
     assert rho == pytest.approx(0.2) and theta == pytest.approx(math.pi / 2)
@@ -71,8 +82,11 @@ def test_liang_barsky():
     b = np.array([[2.0, 0.0], [0.6, 0.6], [3.0, 3.0]])
     ac, bc, inside = clip_segment_to_rectangle(a, b, (-1, 1, -1, 1))
     assert inside.tolist() == [True, True, False]
-    np.testing.assert_allclose(ac[0], [-1, 0]) and np.testing.assert_allclose(bc[0], [1, 0])
-    np.testing.assert_allclose(ac[1], [0.5, 0.5]) and np.testing.assert_allclose(bc[1], [0.6, 0.6])
+    np.testing.assert_allclose(ac[0], [-1, 0])
+    np.testing.assert_allclose(bc[0], [1, 0])
+    np.testing.assert_allclose(ac[1], [0.5, 0.5])
+    np.testing.assert_allclose(bc[1], [0.6, 0.6])
+    assert np.isnan(ac[2]).all() and np.isnan(bc[2]).all()
 
 
 def test_segment_partly_behind_and_partly_outside(intrinsics):
@@ -88,7 +102,8 @@ def test_segment_partly_behind_and_partly_outside(intrinsics):
     # the 3-D ends lie on the segment and image onto the 2-D ends
     cam = seg.ends_cam[0]
     np.testing.assert_allclose(cam[:, :2] / cam[:, 2:3], ends, atol=1e-12)
-    np.testing.assert_allclose(cam[:, 0], 0.3) and np.testing.assert_allclose(cam[:, 1], 0.5)
+    np.testing.assert_allclose(cam[:, 0], 0.3)
+    np.testing.assert_allclose(cam[:, 1], 0.5)
     assert abs(on_line(ends, seg.rho[0], seg.theta[0])).max() < 1e-12
 
 

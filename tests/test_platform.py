@@ -105,6 +105,11 @@ def test_unicycle_exact_arcs():
     # two half steps equal one step (exact, not Euler)
     half = unicycle_step(*unicycle_step(1.0, 2.0, 0.3, 0.4, 0.9, 0.5), 0.4, 0.9, 0.5)
     assert half == pytest.approx(unicycle_step(1.0, 2.0, 0.3, 0.4, 0.9, 1.0), abs=1e-12)
+    # exact near w = 0 too: against the closed form in long double-free terms
+    for w in (1.01e-9, 1e-7, 1e-4):
+        x, y, th = unicycle_step(0.0, 0.0, 0.0, 0.5, w, 1.0)
+        assert x == pytest.approx(math.sin(w) * 0.5 / w, abs=1e-15)
+        assert y == pytest.approx(0.5 * w / 2, rel=1e-6)  # (1 - cos w) / w * 0.5 ~ 0.5 w / 2
     # continuous at w -> 0
     assert unicycle_step(0, 0, 0.4, 0.5, 1e-12, 2.0) == pytest.approx(unicycle_step(0, 0, 0.4, 0.5, 1e-8, 2.0), abs=1e-7)
 

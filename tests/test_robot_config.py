@@ -82,6 +82,8 @@ def test_dump_round_trips(tmp_path):
         ("pan:\n  max_rate_rad_s: 1\n  max_rate_deg_s: 50\n", "in another unit"),
         ("tilt:\n  wall_following_deg: 95\n", "between -90 and 90"),
         ("base: 3\n", "base: must be a mapping"),
+        ("base:\n  radius_m: 0.2\n  radius_m: 0.3\n", "duplicate key 'radius_m'"),
+        ("camera:\n  offset_m: [0, 0, -1]\n", "above the floor"),
     ],
 )
 def test_broken_files_get_the_error_contract(tmp_path, text, expected):
@@ -100,6 +102,18 @@ def test_missing_file_and_directory(tmp_path):
         load_robot_config(tmp_path / "nope.yaml")
     with pytest.raises(ConfigError, match="is a directory"):
         load_robot_config(tmp_path)
+
+
+def test_scientific_notation_is_a_number(tmp_path):
+    f = tmp_path / "sci.yaml"
+    f.write_text("camera:\n  frame_rate_hz: 3e1\nbase:\n  max_accel_m_s2: 5E-1\n")
+    cfg = load_robot_config(f)
+    assert cfg.camera.frame_rate_hz == 30.0 and cfg.base.max_accel_m_s2 == 0.5
+
+
+def test_empty_file_name():
+    with pytest.raises(ConfigError, match="--robot: the robot file name is empty"):
+        load_robot_config("")
 
 
 def test_empty_file_is_the_default(tmp_path):

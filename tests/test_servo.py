@@ -69,7 +69,7 @@ def test_one_line_cannot_constrain_a_free_camera():
     plane = (0.0, 0.94, 0.34, -0.5)
     with pytest.raises(UnderconstrainedTaskError):
         ServoTask([LineFeature(0.3, math.pi / 2, plane)])
-    # but it constrains two inputs, e.g. vx and wz
+    # but it constrains two inputs, e.g. vy and wz
     ServoTask([LineFeature(0.3, math.pi / 2, plane)], dof=["vy", "wz"])
 
 
@@ -122,7 +122,8 @@ def test_adaptive_gain_in_the_task_uses_the_inf_norm():
     assert cmd.gain == pytest.approx(g(0.05))
 
 
-@pytest.mark.parametrize("bad", [dict(lambda_0=0.3, lambda_inf=0.4, slope_0=1.0), dict(lambda_0=1, lambda_inf=0, slope_0=1)])
+@pytest.mark.parametrize("bad", [dict(lambda_0=0.3, lambda_inf=0.4, slope_0=1.0), dict(lambda_0=1, lambda_inf=0, slope_0=1),
+                                 dict(lambda_0=float("inf"), lambda_inf=1, slope_0=1)])
 def test_bad_adaptive_gain(bad):
     with pytest.raises(VgnavError):
         AdaptiveGain(**bad)
@@ -131,6 +132,40 @@ def test_bad_adaptive_gain(bad):
 def test_bad_constant_gain():
     with pytest.raises(VgnavError):
         ConstantGain(-1.0)
+
+
+@pytest.mark.parametrize("dof, match", [(["vx", "yaw"], "unknown degree of freedom"), ([0, 0], "named twice"),
+                                        ([], "at least one"), ([7], "index 0-5")])
+def test_bad_dof(dof, match):
+    with pytest.raises(VgnavError, match=match):
+        ServoTask(square(), dof=dof)
+
+
+def test_feedforward_and_weights():
+    """u = pinv(L J) (-lambda W e - L T_ff): held inputs are compensated, values decay at their own rates."""
+    desired = square()
+    current = square(1.1, dx=0.03)
+    J = np.eye(6)[:, 3:]  # control the three rotations, the translation is imposed
+    T_ff = np.array([0.0, 0.0, 0.2, 0, 0, 0])
+    W = np.array([1, 1, 1, 1, 2, 2, 2, 2.0])
+    task = ServoTask(desired, gain=ConstantGain(0.5), interaction="current", jacobian=J, weights=W,
+                     input_names=("wx", "wy", "wz"))
+    cmd = task.command(current, feedforward_screw=T_ff)
+    L = np.vstack([f.interaction_matrix() for f in current])
+    e = cmd.error
+    np.testing.assert_allclose(cmd.u, np.linalg.pinv(L @ J) @ (-0.5 * W * e - L @ T_ff), atol=1e-12)
+    # the feed-forward changes the answer: the rotation compensates the imposed advance
+    assert np.linalg.norm(cmd.u - task.command(current).u) > 1e-3
+    with pytest.raises(VgnavError, match="weights"):
+        ServoTask(desired, weights=[1, 2])
+
+
+def test_task_is_read_only():
+    task = ServoTask(square())
+    with pytest.raises(AttributeError):
+        task.desired = square(2.0)
+    with pytest.raises(ValueError):
+        task.s_d[0] = 1.0
 
 
 def test_mismatched_features():

@@ -49,6 +49,8 @@ def _plot_path(text: str | None, flag: str = "--plot") -> Path | None:
     if text is None:
         return None
     path = Path(text)
+    if path.is_dir():
+        raise ArgumentError(f"{text!r} is a folder, not a file name", flag)
     if path.suffix.lower() not in PLOT_SUFFIXES:
         raise ArgumentError(f"picture must end in {', '.join(PLOT_SUFFIXES)}, got {text!r}", flag)
     if not (path.parent if str(path.parent) else Path(".")).is_dir():
@@ -112,10 +114,11 @@ def cmd_servo_ibvs(args) -> int:
     plot = _plot_path(args.plot)
     cfg = _load_robot(args)
     K = cfg.camera.intrinsics
-    if not args.side > 0:
-        raise ArgumentError(f"must be positive, got {args.side:g}", "--side")
-    if not args.depth > 0:
-        raise ArgumentError(f"must be positive, got {args.depth:g}", "--depth")
+    for flag, value in (("--side", args.side), ("--depth", args.depth)):
+        if not 0 < value <= 100:
+            raise ArgumentError(f"must be between 0 and 100 m, got {value:g}", flag)
+    if args.seed < 0:
+        raise ArgumentError(f"must be a non-negative integer, got {args.seed}", "--seed")
     if args.max_steps < 1:
         raise ArgumentError(f"must be at least 1, got {args.max_steps}", "--max-steps")
     points = square_target(args.side)
@@ -138,21 +141,30 @@ def cmd_servo_ibvs(args) -> int:
             raise ArgumentError("no start pose with every point in the image could be drawn", "--seed")
         offset = drawn[0]
 
+    dt = cfg.camera.frame_period_s
     if args.adaptive is not None:
         l0, linf, slope = _floats(args.adaptive, 3, "--adaptive")
         try:
             gain = AdaptiveGain(l0, linf, slope)
         except VgnavError as err:
             raise ArgumentError(err.message, "--adaptive") from None
+        lambda_max, flag = gain.lambda_0, "--adaptive"
     else:
         try:
-            gain = ConstantGain(args.gain)
+            gain = ConstantGain(args.gain if args.gain is not None else 1.0)
         except VgnavError as err:
             raise ArgumentError(err.message, "--gain") from None
+        lambda_max, flag = gain.lambda_, "--gain"
+    if lambda_max * dt >= 1.0:
+        raise ArgumentError(
+            f"lambda {lambda_max:g}/s times the control period {dt:g} s must stay below 1 "
+            f"(the discrete loop overshoots beyond), so lambda < {1 / dt:g}/s",
+            flag,
+        )
 
     task = ServoTask(desired, gain=gain, interaction=args.interaction)
-    dt = cfg.camera.frame_period_s
-    run = run_free_camera_ibvs(task, points, perturbed_pose(wTc_d, offset), K, dt, max_steps=args.max_steps)
+    with np.errstate(all="ignore"):  # a diverging run reports its status; no numpy warnings on stderr
+        run = run_free_camera_ibvs(task, points, perturbed_pose(wTc_d, offset), K, dt, max_steps=args.max_steps)
 
     final = se3_inverse(wTc_d) @ run.poses[-1]
     rot_err_deg = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(final[:3, :3]) - 1.0) / 2.0))))
@@ -162,8 +174,8 @@ def cmd_servo_ibvs(args) -> int:
         "status": run.status,
         "reason": run.reason,
         "interaction": task.interaction.value,
-        "gain": args.gain if args.adaptive is None else {"lambda_0": gain.lambda_0, "lambda_inf": gain.lambda_inf,
-                                                          "slope_0": gain.slope_0},
+        "gain": gain.lambda_ if args.adaptive is None else {"lambda_0": gain.lambda_0, "lambda_inf": gain.lambda_inf,
+                                                             "slope_0": gain.slope_0},
         "start": dict(zip(["tx_m", "ty_m", "dz_m", "rx_deg", "ry_deg", "rz_deg"], offset.as_list())),
         "steps": run.steps,
         "time_s": run.time_s,
@@ -171,7 +183,7 @@ def cmd_servo_ibvs(args) -> int:
         "initial_error": float(run.error_norms[0]),
         "final_error": float(run.error_norms[-1]),
         "error_ratio_near_goal": float(np.median(tail)) if tail.size else None,
-        "expected_ratio": 1.0 - (gain.lambda_0 if args.adaptive is not None else args.gain) * dt,
+        "expected_ratio": 1.0 - lambda_max * dt,
         "min_margin_px": run.min_margin_px,
         "final_position_error_m": float(np.linalg.norm(final[:3, 3])),
         "final_rotation_error_deg": rot_err_deg,
@@ -237,11 +249,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the random start pose (default 0)")
     p.add_argument("--start", metavar="TX,TY,DZ,RX,RY,RZ",
-                   help="start offset from the desired pose: metres, then degrees about the camera's x, y, z")
+                   help="start offset from the desired pose: metres, then degrees about the camera's x, y, z "
+                        "(write --start=-0.1,... when it begins with a minus sign)")
     p.add_argument("--interaction", choices=["desired", "current", "mean"], default="mean",
                    help="where L is evaluated (default mean)")
-    p.add_argument("--gain", type=float, default=1.0, help="constant gain lambda in 1/s (default 1)")
-    p.add_argument("--adaptive", metavar="L0,LINF,SLOPE", help="adaptive gain lambda(0), lambda(inf), slope at 0")
+    gains = p.add_mutually_exclusive_group()
+    gains.add_argument("--gain", type=float, help="constant gain lambda in 1/s (default 1)")
+    gains.add_argument("--adaptive", metavar="L0,LINF,SLOPE", help="adaptive gain lambda(0), lambda(inf), slope at 0")
     p.add_argument("--depth", type=float, default=1.0, help="desired depth of the target in m (default 1)")
     p.add_argument("--side", type=float, default=0.3, help="side of the square target in m (default 0.3)")
     p.add_argument("--max-steps", type=int, default=3000, help="step budget (default 3000)")
@@ -269,7 +283,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("vgnav: interrupted", file=sys.stderr)
         return 130
     except Exception as err:  # never a traceback to a user
-        log.debug("internal error", exc_info=True)
+        log.info("internal error", exc_info=True)  # the traceback, with --verbose
         print(f"vgnav: internal error: {type(err).__name__}: {' '.join(str(err).split())} "
               "(please report it)", file=sys.stderr)
         return 3

@@ -247,6 +247,8 @@ def robot_config_from_mapping(
     _positive(b, "base", ("radius", "max_speed", "max_accel", "max_turn_rate", "max_turn_accel"), source)
     _positive(c, "camera", ("frame_rate", "max_range"), source)
     _positive(p, "pan", ("max_rate",), source)
+    if not c["offset"][2] > 0:
+        raise ConfigError(f"camera.offset_m: the optical centre must be above the floor (dz > 0), got {c['offset'][2]:g}", source)
 
     if "fx" in c and "hfov" in c:
         raise ConfigError("camera: give either hfov or fx_px, not both", source)

@@ -50,10 +50,12 @@ def se3_exp(xi) -> np.ndarray:
     t = float(np.linalg.norm(w))
     K = skew(w)
     K2 = K @ K
-    if t < 1e-6:  # Taylor series, exact to machine precision below this
-        A = 1.0 - t * t / 6.0
-        B = 0.5 - t * t / 24.0
-        C = 1.0 / 6.0 - t * t / 120.0
+    if t < 1e-2:  # Taylor series (avoids the cancellation in t - sin t); next terms < 1e-20
+        t2 = t * t
+        t4 = t2 * t2
+        A = 1.0 - t2 / 6.0 + t4 / 120.0 - t4 * t2 / 5040.0
+        B = 0.5 - t2 / 24.0 + t4 / 720.0 - t4 * t2 / 40320.0
+        C = 1.0 / 6.0 - t2 / 120.0 + t4 / 5040.0 - t4 * t2 / 362880.0
     else:
         A = np.sin(t) / t
         B = (1.0 - np.cos(t)) / (t * t)

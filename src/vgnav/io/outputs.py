@@ -26,14 +26,26 @@ def atomic_output(path: str | Path, argument: str | None = None):
     naming ``argument`` (or the path).
     """
     path = Path(path)
+    source = argument or str(path)
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
-        raise ArgumentError(f"folder {str(folder)!r} does not exist", argument or str(path))
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
+        raise ArgumentError(f"folder {str(folder)!r} does not exist", source)
+    if path.is_dir():
+        raise ArgumentError(f"{str(path)!r} is a folder, not a file name", source)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
+    except OSError as err:
+        raise ArgumentError(f"cannot write in {str(folder)!r}: {err.strerror or err}", source) from None
     os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; give it the mode a plain open() would
     try:
         yield Path(tmp)
-        os.replace(tmp, path)
+        try:
+            os.replace(tmp, path)
+        except OSError as err:
+            raise ArgumentError(f"cannot write {str(path)!r}: {err.strerror or err}", source) from None
     except BaseException:
         try:
             os.unlink(tmp)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
+import re
 from importlib import resources
 from pathlib import Path
 
@@ -16,9 +16,31 @@ __all__ = ["DEFAULT_ROBOT_FILE", "default_robot_config", "load_robot_config", "d
 DEFAULT_ROBOT_FILE = "robot_default.yaml"
 
 
+class _StrictLoader(yaml.SafeLoader):
+    """Safe YAML that refuses duplicate keys and reads ``1e-9`` as a number (YAML 1.1 wants ``1.0e-9``)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r}", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+_StrictLoader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
+
+
 def _parse_yaml(text: str, source: str):
     try:
-        return yaml.safe_load(text)
+        return yaml.load(text, Loader=_StrictLoader)
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
@@ -26,7 +48,6 @@ def _parse_yaml(text: str, source: str):
         raise ConfigError(f"not valid YAML{where}: {problem}", source) from None
 
 
-@lru_cache(maxsize=1)
 def _default_mapping() -> dict:
     text = resources.files("vgnav.data").joinpath(DEFAULT_ROBOT_FILE).read_text(encoding="utf-8")
     return _parse_yaml(text, DEFAULT_ROBOT_FILE)
@@ -47,6 +68,8 @@ def load_robot_config(path: str | Path | None = None) -> RobotConfig:
     if path is None:
         return default_robot_config()
     source = str(path)
+    if not source.strip():
+        raise ConfigError("the robot file name is empty", "--robot")
     try:
         text = Path(path).read_text(encoding="utf-8")
     except FileNotFoundError:

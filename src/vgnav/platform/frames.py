@@ -5,14 +5,14 @@ World and base frames: x forward, y left, z up (REP 103); base pose
 ``offset_m = (dx, dy, dz)`` in the base frame. The pan head turns the
 camera by ``pan_rad`` about the vertical through the optical centre
 (positive to the left); the camera is pitched down by ``tilt_rad``.
-Camera frame: z along the optical axis, x right, y down. At pan 0 the
-camera axes in the base frame are
+Camera frame: z along the optical axis, x right, y down. At pan ``psi``
+and tilt ``phi`` the camera axes in the base frame are
 
 ``x_c = (sin psi, -cos psi, 0)``,
 ``y_c = (-sin phi cos psi, -sin phi sin psi, -cos phi)``,
-``z_c = (cos phi cos psi, cos phi sin psi, -sin phi)``
+``z_c = (cos phi cos psi, cos phi sin psi, -sin phi)``,
 
-for pan ``psi`` and tilt ``phi``; the columns of ``bRc``.
+the columns of ``bRc`` (at ``psi = phi = 0``: z_c forward, x_c right, y_c down).
 """
 
 from __future__ import annotations

@@ -102,6 +102,8 @@ def inputs_from_image_law(L, s_dot_desired, jacobian, free=None, fixed: Mapping[
     mask = _input_mask(free)
     u = np.zeros(3)
     for name, value in (fixed or {}).items():
+        if name not in PLATFORM_INPUTS:
+            raise VgnavError(f"unknown platform input {name!r}; choose from {', '.join(PLATFORM_INPUTS)}")
         i = PLATFORM_INPUTS.index(name)
         if mask[i]:
             raise VgnavError(f"input {name!r} is both free and fixed")

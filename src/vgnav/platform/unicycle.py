@@ -1,27 +1,30 @@
 """The unicycle base, integrated exactly over a control period.
 
-With constant ``(v, w)`` for ``dt`` seconds the base moves on an arc:
-``theta' = theta + w dt``,
-``x' = x + v (sin(theta') - sin(theta)) / w``,
-``y' = y - v (cos(theta') - cos(theta)) / w``,
-and on a straight line when ``w = 0`` (the limit, used below
-``|w dt| < 1e-9`` with its series).
+With constant ``(v, w)`` for ``dt`` seconds the base moves on an arc of
+radius ``v / w`` through the angle ``d = w dt``, whose chord has length
+``v dt sinc(d / 2)`` (``sinc(x) = sin(x) / x``) and direction
+``theta + d / 2``:
+
+``theta' = theta + d``,
+``x' = x + v dt sinc(d/2) cos(theta + d/2)``,
+``y' = y + v dt sinc(d/2) sin(theta + d/2)``.
+
+This equals ``x + v (sin(theta') - sin(theta)) / w`` etc., and stays exact
+and well conditioned down to ``w = 0`` (a straight line).
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
+
 __all__ = ["unicycle_step"]
 
 
 def unicycle_step(x_m: float, y_m: float, theta_rad: float, v_m_s: float, w_rad_s: float, dt_s: float):
     """The pose ``(x, y, theta)`` after ``dt_s`` at constant ``(v, w)``; theta is not wrapped."""
-    dth = w_rad_s * dt_s
-    if abs(dth) < 1e-9:
-        # chord of an almost straight arc: heading at mid-step, length v dt
-        mid = theta_rad + 0.5 * dth
-        return x_m + v_m_s * dt_s * math.cos(mid), y_m + v_m_s * dt_s * math.sin(mid), theta_rad + dth
-    th1 = theta_rad + dth
-    r = v_m_s / w_rad_s
-    return x_m + r * (math.sin(th1) - math.sin(theta_rad)), y_m - r * (math.cos(th1) - math.cos(theta_rad)), th1
+    d = w_rad_s * dt_s
+    chord = v_m_s * dt_s * float(np.sinc(d / (2.0 * math.pi)))  # numpy's sinc is sin(pi x) / (pi x)
+    mid = theta_rad + 0.5 * d
+    return x_m + chord * math.cos(mid), y_m + chord * math.sin(mid), theta_rad + d

@@ -18,7 +18,7 @@ class ConstantGain:
 
     def __post_init__(self):
         if not (math.isfinite(self.lambda_) and self.lambda_ > 0):
-            raise VgnavError(f"gain lambda must be positive, got {self.lambda_!r}")
+            raise VgnavError(f"gain lambda must be positive and finite, got {float(self.lambda_):g}")
 
     def __call__(self, error_norm_inf: float) -> float:
         return self.lambda_
@@ -40,10 +40,11 @@ class AdaptiveGain:
     slope_0: float = 30.0
 
     def __post_init__(self):
-        if not (self.lambda_0 > self.lambda_inf > 0 and self.slope_0 > 0):
+        values = (self.lambda_0, self.lambda_inf, self.slope_0)
+        if not (all(math.isfinite(v) for v in values) and self.lambda_0 > self.lambda_inf > 0 and self.slope_0 > 0):
             raise VgnavError(
-                f"adaptive gain needs lambda_0 > lambda_inf > 0 and slope_0 > 0, got "
-                f"{self.lambda_0!r}, {self.lambda_inf!r}, {self.slope_0!r}"
+                "adaptive gain needs finite lambda_0 > lambda_inf > 0 and slope_0 > 0, got "
+                f"{float(self.lambda_0):g}, {float(self.lambda_inf):g}, {float(self.slope_0):g}"
             )
 
     def __call__(self, error_norm_inf: float) -> float:

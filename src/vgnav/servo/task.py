@@ -4,18 +4,23 @@ A :class:`ServoTask` holds the desired features ``s_d``, a gain and the
 choice of interaction matrix (as ViSP's ``vpServo``): at the desired value
 ``L(s_d)`` (``"desired"``), at the current value ``L(s)`` (``"current"``),
 or their mean ``(L(s) + L(s_d)) / 2`` (``"mean"``). Given the current
-features it returns the command; the task itself never changes.
+features it returns the command; the task itself is immutable.
 
 The controlled inputs ``u`` reach the camera screw through a Jacobian
 ``T = J u`` (6 x m): by default a column selection of the six screw
-components (a free-flying camera), or the mobile platform's Jacobian so
-that the law gives ``(v, w, pan rate)`` directly:
-``u = -lambda pinv(L J) e``.
+components (a free-flying camera), or (columns of) the mobile platform's
+Jacobian, so that the law gives platform inputs directly. Inputs held at
+known values (wall following's forward speed) enter as a feed-forward
+screw ``T_ff``, and per-value gains ``W = diag(weights)`` shape the
+desired error decay ``de/dt = -lambda W e``:
+
+``u = pinv(L J) (-lambda W e - L T_ff)``.
 """
 
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 from enum import Enum
 from typing import Sequence
@@ -49,7 +54,8 @@ class ServoCommand:
     ``u``: the command for the controlled inputs (the camera screw
     components selected, or the platform inputs); ``error``: ``s - s_d``
     (angles wrapped); ``L``: the matrix inverted (``L J``); ``gain``: the
-    lambda used; ``rank``: its rank report.
+    lambda used; ``rank``: its rank report (``rank.ok`` is false when it is
+    ill-conditioned: the command is then unreliable along some directions).
     """
 
     u: np.ndarray
@@ -69,6 +75,25 @@ def _stack(features: Sequence[Feature]) -> tuple[np.ndarray, np.ndarray]:
     return s, L
 
 
+def _dof_columns(dof) -> tuple[list[int], tuple[str, ...]]:
+    names = list(DOF_NAMES if dof is None else dof)
+    if not names:
+        raise VgnavError("dof must name at least one degree of freedom")
+    idx = []
+    for d in names:
+        if isinstance(d, str):
+            if d not in DOF_NAMES:
+                raise VgnavError(f"unknown degree of freedom {d!r}; choose from {', '.join(DOF_NAMES)}")
+            idx.append(DOF_NAMES.index(d))
+        elif isinstance(d, (int, np.integer)) and 0 <= d < 6:
+            idx.append(int(d))
+        else:
+            raise VgnavError(f"degree of freedom must be a name or an index 0-5, got {d!r}")
+    if len(set(idx)) != len(idx):
+        raise VgnavError(f"a degree of freedom is named twice in {names}")
+    return idx, tuple(DOF_NAMES[i] for i in idx)
+
+
 class ServoTask:
     """Features to reach, a gain and an interaction-matrix choice.
 
@@ -83,12 +108,16 @@ class ServoTask:
         ``"desired"``, ``"current"`` or ``"mean"``.
     dof:
         Names or indices of the camera-screw components to control (default
-        all six); ignored when ``jacobian`` is given.
+        all six); not used when ``jacobian`` is given.
     jacobian:
         A 6 x m matrix mapping the controlled inputs to the camera screw
-        (e.g. :func:`vgnav.platform.platform_jacobian`).
+        (e.g. columns of :func:`vgnav.platform.platform_jacobian`); it may
+        be replaced at each :meth:`command` (the platform's depends on the pan).
     input_names:
-        Names of the m inputs for messages (with ``jacobian``).
+        Names of the m inputs, for messages (with ``jacobian``).
+    weights:
+        Per-value gains ``W`` (length k, default ones): value i of the
+        error is asked to decay at ``lambda W_i``.
 
     Raises :class:`~vgnav.errors.UnderconstrainedTaskError` when ``L(s_d) J``
     lacks full column rank: the features cannot constrain the inputs.
@@ -102,73 +131,111 @@ class ServoTask:
         dof: Sequence[str | int] | None = None,
         jacobian=None,
         input_names: Sequence[str] | None = None,
+        weights=None,
         condition_limit: float = 1e6,
     ):
-        self.desired = tuple(desired)
-        if not self.desired:
+        self._desired = tuple(desired)
+        if not self._desired:
             raise VgnavError("a servo task needs at least one desired feature")
-        self.gain = ConstantGain() if gain is None else gain
+        self._gain = ConstantGain() if gain is None else gain
         try:
-            self.interaction = InteractionChoice(interaction)
+            self._interaction = InteractionChoice(interaction)
         except ValueError:
             raise VgnavError(f"interaction must be desired, current or mean, got {interaction!r}") from None
-        self.condition_limit = condition_limit
+        self._condition_limit = float(condition_limit)
         if jacobian is not None:
-            self.jacobian = np.asarray(jacobian, dtype=float)
-            if self.jacobian.ndim != 2 or self.jacobian.shape[0] != 6:
-                raise VgnavError(f"jacobian must be 6 x m, got shape {self.jacobian.shape}")
-            m = self.jacobian.shape[1]
-            self.input_names = tuple(input_names) if input_names is not None else tuple(f"u{i}" for i in range(m))
+            J = np.array(jacobian, dtype=float)
+            if J.ndim != 2 or J.shape[0] != 6 or J.shape[1] < 1:
+                raise VgnavError(f"jacobian must be 6 x m, got shape {J.shape}")
+            names = tuple(input_names) if input_names is not None else tuple(f"u{i}" for i in range(J.shape[1]))
+            if len(names) != J.shape[1]:
+                raise VgnavError(f"{len(names)} input names for a jacobian of {J.shape[1]} columns")
         else:
-            idx = [DOF_NAMES.index(d) if isinstance(d, str) else int(d) for d in (dof or range(6))]
-            self.jacobian = np.eye(6)[:, idx]
-            self.input_names = tuple(DOF_NAMES[i] for i in idx)
-        self.s_d, self.L_desired = _stack(self.desired)
-        self.desired_rank = require_full_rank(
-            self.L_desired @ self.jacobian, self.input_names, condition_limit=condition_limit
+            idx, names = _dof_columns(dof)
+            J = np.eye(6)[:, idx]
+        J.setflags(write=False)
+        self._jacobian, self._input_names = J, names
+        self._s_d, self._L_desired = _stack(self._desired)
+        self._s_d.setflags(write=False)
+        self._L_desired.setflags(write=False)
+        k = len(self._s_d)
+        W = np.ones(k) if weights is None else np.array(weights, dtype=float)
+        if W.shape != (k,) or not np.all(np.isfinite(W) & (W > 0)):
+            raise VgnavError(f"weights must be {k} positive numbers, got {weights!r}")
+        W.setflags(write=False)
+        self._weights = W
+        self._desired_rank = require_full_rank(
+            self._L_desired @ self._jacobian, self._input_names, condition_limit=self._condition_limit
         )
-        if not self.desired_rank.ok:
-            log.warning("servo task: %s", self.desired_rank.describe(self.input_names))
+        if not self._desired_rank.ok:
+            log.warning("servo task: %s", self._desired_rank.describe(self._input_names))
+
+    # read-only views of the task
+    desired = property(lambda self: self._desired, doc="The desired features.")
+    gain = property(lambda self: self._gain, doc="The gain lambda(|e|_inf).")
+    interaction = property(lambda self: self._interaction, doc="Where L is evaluated.")
+    jacobian = property(lambda self: self._jacobian, doc="Default input Jacobian J (6 x m), read-only.")
+    input_names = property(lambda self: self._input_names, doc="Names of the controlled inputs.")
+    weights = property(lambda self: self._weights, doc="Per-value gains W, read-only.")
+    s_d = property(lambda self: self._s_d, doc="Stacked desired values, read-only.")
+    L_desired = property(lambda self: self._L_desired, doc="L(s_d) (k x 6), read-only.")
+    desired_rank = property(lambda self: self._desired_rank, doc="Rank report of L(s_d) J.")
 
     def error(self, current: Sequence[Feature]) -> np.ndarray:
         """``e = s - s_d``, feature by feature (line angles wrapped, representation matched)."""
         self._check_match(current)
-        return np.concatenate([c.error(d) for c, d in zip(current, self.desired)])
+        return np.concatenate([c.error(d) for c, d in zip(current, self._desired)])
 
     def interaction_matrix(self, current: Sequence[Feature], jacobian=None) -> np.ndarray:
         """The matrix the law inverts, ``L J``, for the task's interaction choice."""
-        J = self.jacobian if jacobian is None else np.asarray(jacobian, dtype=float)
-        if self.interaction is InteractionChoice.DESIRED:
-            L = self.L_desired
-        else:
-            _, L_s = _stack([c.aligned_to(d) for c, d in zip(current, self.desired)])
-            L = L_s if self.interaction is InteractionChoice.CURRENT else 0.5 * (L_s + self.L_desired)
-        return L @ J
+        return self._matrix(current) @ self._J(jacobian)
 
-    def command(self, current: Sequence[Feature], jacobian=None) -> ServoCommand:
-        """``u = -lambda(|e|_inf) pinv(L J) e``.
+    def command(self, current: Sequence[Feature], jacobian=None, feedforward_screw=None) -> ServoCommand:
+        """``u = pinv(L J) (-lambda(|e|_inf) W e - L T_ff)``.
 
-        Raises :class:`~vgnav.errors.UnderconstrainedTaskError` when the
-        matrix in use has lost rank (a singular configuration).
+        ``feedforward_screw`` is the camera screw ``T_ff`` caused by inputs
+        held outside the task (default none). Raises
+        :class:`~vgnav.errors.UnderconstrainedTaskError` when ``L J`` has
+        lost rank (a singular configuration).
         """
         e = self.error(current)
-        L = self.interaction_matrix(current, jacobian)
-        report = check_rank(L, condition_limit=self.condition_limit)
+        L = self._matrix(current)
+        LJ = L @ self._J(jacobian)
+        report = check_rank(LJ, condition_limit=self._condition_limit)
         if not report.full_rank:
-            raise UnderconstrainedTaskError(report.describe(self.input_names))
-        lam = float(self.gain(float(np.max(np.abs(e)))))
-        u = -lam * (np.linalg.pinv(L) @ e)
-        return ServoCommand(u=u, error=e, L=L, gain=lam, rank=report)
+            raise UnderconstrainedTaskError(report.describe(self._input_names))
+        lam = float(self._gain(float(np.max(np.abs(e)))))
+        e_dot = -lam * self._weights * e
+        if feedforward_screw is not None:
+            e_dot = e_dot - L @ np.asarray(feedforward_screw, dtype=float)
+        u = np.linalg.pinv(LJ) @ e_dot
+        return ServoCommand(u=u, error=e, L=LJ, gain=lam, rank=report)
 
     def is_locally_stable(self, current: Sequence[Feature], jacobian=None) -> bool:
-        """The convergence condition ``C L > 0``: every eigenvalue of ``pinv(L_used) L(s) J`` has a positive real part."""
-        J = self.jacobian if jacobian is None else np.asarray(jacobian, dtype=float)
-        _, L_s = _stack([c.aligned_to(d) for c, d in zip(current, self.desired)])
-        M = np.linalg.pinv(self.interaction_matrix(current, J)) @ (L_s @ J)
+        """The convergence condition ``C L > 0``: every eigenvalue of ``pinv(L_used J) L(s) J W`` has a positive real part."""
+        J = self._J(jacobian)
+        _, L_s = _stack([c.aligned_to(d) for c, d in zip(current, self._desired)])
+        M = np.linalg.pinv(self._matrix(current) @ J) @ (self._weights[:, None] * (L_s @ J))
         return bool(np.all(np.linalg.eigvals(M).real > 0))
 
+    def _J(self, jacobian) -> np.ndarray:
+        if jacobian is None:
+            return self._jacobian
+        J = np.asarray(jacobian, dtype=float)
+        if J.shape != self._jacobian.shape:
+            raise VgnavError(f"jacobian must have shape {self._jacobian.shape}, got {J.shape}")
+        return J
+
+    def _matrix(self, current: Sequence[Feature]) -> np.ndarray:
+        """L (k x 6) for the interaction choice."""
+        if self._interaction is InteractionChoice.DESIRED:
+            return self._L_desired
+        self._check_match(current)
+        _, L_s = _stack([c.aligned_to(d) for c, d in zip(current, self._desired)])
+        return L_s if self._interaction is InteractionChoice.CURRENT else 0.5 * (L_s + self._L_desired)
+
     def _check_match(self, current: Sequence[Feature]) -> None:
-        if len(current) != len(self.desired) or any(type(c) is not type(d) for c, d in zip(current, self.desired)):
+        if len(current) != len(self._desired) or any(type(c) is not type(d) for c, d in zip(current, self._desired)):
             raise VgnavError(
-                f"current features ({len(current)}) do not match the task's desired features ({len(self.desired)})"
+                f"current features ({len(current)}) do not match the task's desired features ({len(self._desired)})"
             )

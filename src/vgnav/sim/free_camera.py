@@ -103,7 +103,11 @@ def sample_start_offsets(
     Ranges: ``tx, ty`` in ``+-translation_m``, ``dz`` in ``depth_m``, ``rx, ry``
     in ``+-tilt_deg``, ``rz`` (about the optical axis) in ``+-roll_deg``.
     Draws whose points do not all start at least ``margin_px`` inside the
-    image are rejected (a servo task needs its features in view).
+    image are rejected (a servo task needs its features in view). The
+    rejection biases the accepted starts: close starts (large negative
+    ``dz``) combined with large sideways or tilt offsets put the target out
+    of view, so they are rarer than the uniform ranges suggest (with the
+    defaults about 2 in 3 draws are rejected).
     """
     out: list[StartOffset] = []
     for _ in range(max_draws):

@@ -42,7 +42,7 @@ def point_interaction_matrix(x, y, Z) -> np.ndarray:
     """
     x, y, Z = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, Z)))
     if np.any(~(Z > 0)):
-        raise VgnavError(f"point depth Z must be positive, got {Z[~(Z > 0)].ravel()[0]!r}")
+        raise VgnavError(f"point depth Z must be positive, got {float(Z[~(Z > 0)].ravel()[0]):g}")
     iz = 1.0 / Z
     zero = np.zeros_like(x)
     Lx = np.stack([-iz, zero, x * iz, x * y, -(1.0 + x * x), y], axis=-1)

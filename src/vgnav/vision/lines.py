@@ -43,7 +43,7 @@ def normalize_line(rho, theta):
     rho = np.asarray(rho, dtype=float)
     theta = np.asarray(theta, dtype=float)
     flip = rho < 0
-    rho_n = np.where(flip, -rho, rho)
+    rho_n = np.where(flip, -rho, rho) + 0.0  # + 0.0 turns -0.0 into 0.0
     theta_n = np.asarray(wrap_angle(np.where(flip, theta + np.pi, theta)))
     at_centre = rho_n == 0
     theta_half = np.asarray(wrap_angle(2.0 * theta_n)) / 2.0  # representative in (-pi/2, pi/2]
@@ -107,10 +107,19 @@ def project_line(P1, P2):
 
     Returns ``(rho, theta, ok)``: canonical parameters of its image, NaN
     with ``ok = False`` when the line passes through the optical centre (it
-    images to a point) or lies in the plane ``Z = 0`` (its image is at
-    infinity). Scalars for (3,) inputs, arrays for (N, 3).
+    images to a point), lies in the plane ``Z = 0`` (its image is at
+    infinity) or has no point in front of the camera (parallel to the image
+    plane at ``Z < 0``). Scalars for (3,) inputs, arrays for (N, 3). For a
+    segment, and whether any of it is in the image, use
+    :func:`project_segments`.
     """
-    rho, theta, ok = _line_from_homogeneous(np.cross(np.atleast_2d(P1), np.atleast_2d(P2)))
+    A, B = np.atleast_2d(np.asarray(P1, float)), np.atleast_2d(np.asarray(P2, float))
+    rho, theta, ok = _line_from_homogeneous(np.cross(A, B))
+    scale = np.maximum(np.abs(A[:, 2]) + np.abs(B[:, 2]), 1e-300)
+    behind = (np.abs(B[:, 2] - A[:, 2]) <= 1e-12 * scale) & (A[:, 2] <= 0)
+    ok = ok & ~behind
+    rho = np.where(ok, rho, np.nan)
+    theta = np.where(ok, theta, np.nan)
     if np.ndim(P1) == 1:
         return float(rho[0]), float(theta[0]), bool(ok[0])
     return rho, theta, ok
