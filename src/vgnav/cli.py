@@ -204,8 +204,9 @@ def cmd_servo_ibvs(args) -> int:
             line += f" ({s['reason']})"
         print(line + f" after {s['steps']} steps ({s['time_s']:.2f} s simulated)")
         print(f"  start offset: {', '.join(f'{k}={v:.3g}' for k, v in s['start'].items())}")
-        print(f"  feature error {s['initial_error']:.3g} -> {s['final_error']:.3g}; "
-              f"points stayed >= {s['min_margin_px']:.0f} px inside the image")
+        where = (f"points stayed >= {s['min_margin_px']:.0f} px inside the image" if s["min_margin_px"] >= 0
+                 else "a point left the image")
+        print(f"  feature error {s['initial_error']:.3g} -> {s['final_error']:.3g}; {where}")
         if s["error_ratio_near_goal"] is not None:
             print(f"  per-step error ratio near the goal {s['error_ratio_near_goal']:.6f} "
                   f"(1 - lambda dt = {s['expected_ratio']:.6f})")
