@@ -25,6 +25,7 @@ __all__ = [
     "normalize_line",
     "nearest_line_representation",
     "line_through_image_points",
+    "rotate_line",
     "project_line",
     "plane_through_line",
     "clip_segment_to_rectangle",
@@ -100,6 +101,18 @@ def line_through_image_points(xy1, xy2):
     if np.ndim(xy1) == 1:
         return float(rho[0]), float(theta[0])
     return rho, theta
+
+
+def rotate_line(rho, theta, R):
+    """The image line ``(rho, theta)`` seen by a camera rotated by ``R`` about its optical centre.
+
+    Points map by ``x' ~ R x``; the homogeneous line ``l = (cos theta,
+    sin theta, -rho)`` maps by ``l' = R l`` (R orthonormal). Returns the
+    canonical ``(rho', theta')``; NaN when the line goes to infinity.
+    """
+    l = np.array([np.cos(theta), np.sin(theta), -rho], dtype=float)
+    r, t, _ = _line_from_homogeneous((np.asarray(R, float) @ l)[None, :])
+    return float(r[0]), float(t[0])
 
 
 def project_line(P1, P2):

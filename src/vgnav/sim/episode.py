@@ -1,0 +1,78 @@
+"""Run one strategy in closed loop: sensor -> strategy -> robot, at the camera's frame rate."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vgnav.sim.robot import SimulatedRobot
+from vgnav.sim.sensor import Sensor
+from vgnav.sim.world import World
+from vgnav.strategies.base import Reason, Status
+
+__all__ = ["Episode", "run_episode"]
+
+
+@dataclass
+class Episode:
+    """The record of a run: ``trajectory`` rows ``[t, x, y, theta, pan]``, per-tick infos and measurements."""
+
+    status: str
+    reason: str | None
+    dt_s: float
+    trajectory: np.ndarray
+    commands: np.ndarray  # (K, 3) commanded v, w, pan rate
+    infos: list = field(default_factory=list)
+    measurements: list = field(default_factory=list)
+    min_clearance_m: float = float("inf")
+    contacts: int = 0
+    travel_m: float = 0.0
+
+    @property
+    def steps(self) -> int:
+        return len(self.commands)
+
+    @property
+    def time_s(self) -> float:
+        return float(self.trajectory[-1, 0] - self.trajectory[0, 0]) if len(self.trajectory) else 0.0
+
+
+def run_episode(world: World, robot: SimulatedRobot, sensor: Sensor, strategy, max_time_s: float = 120.0) -> Episode:
+    """Tick until the strategy succeeds or fails, or ``max_time_s`` runs out (``timeout``)."""
+    dt = robot.config.camera.frame_period_s
+    robot.tilt_rad = strategy.tilt_rad
+    radius = robot.config.base.radius_m
+    rows, commands, infos, measurements = [], [], [], []
+    status, reason = Status.FAILED.value, Reason.TIMEOUT
+    min_clear, contacts, touching = float("inf"), 0, False
+    n_max = int(round(max_time_s / dt))
+    for _ in range(n_max + 1):
+        s = robot.state
+        rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
+        clear = world.clearance_m(s.x_m, s.y_m, radius)
+        min_clear = min(min_clear, clear)
+        if clear < 0 and not touching:
+            contacts += 1
+        touching = clear < 0
+        m = sensor.measure(s.t_s, robot.camera_pose())
+        measurements.append(m)
+        step = strategy.update(m, robot.proprioception())
+        infos.append(step.info)
+        if step.status is not Status.RUNNING:
+            status, reason = step.status.value, step.reason
+            break
+        commands.append([step.command.v_m_s, step.command.w_rad_s, step.command.pan_rate_rad_s])
+        robot.apply(step.command, dt)
+    return Episode(
+        status=status,
+        reason=reason,
+        dt_s=dt,
+        trajectory=np.array(rows),
+        commands=np.array(commands).reshape(-1, 3),
+        infos=infos,
+        measurements=measurements,
+        min_clearance_m=min_clear,
+        contacts=contacts,
+        travel_m=robot.travel_m,
+    )

@@ -1,0 +1,50 @@
+"""Figures of merit of closed-loop runs, from the simulator's true trajectory."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from vgnav.geometry.angles import wrap_angle
+from vgnav.sim.episode import Episode
+
+__all__ = ["travel_along", "wall_following_metrics"]
+
+
+def travel_along(trajectory: np.ndarray) -> np.ndarray:
+    """Cumulative path length (m) at each row of a ``[t, x, y, theta, pan]`` trajectory."""
+    steps = np.hypot(np.diff(trajectory[:, 1]), np.diff(trajectory[:, 2]))
+    return np.concatenate([[0.0], np.cumsum(steps)])
+
+
+def wall_following_metrics(ep: Episode, scenario, settle_m: float = 6.0, lateral_tol_m: float = 0.02,
+                           heading_tol_deg: float = 1.0, stop_before_m: float = 1.0) -> dict:
+    """Lateral and heading errors against the desired line, before and after ``settle_m`` of travel.
+
+    ``converged_after_m``: the travel after which both errors stay within
+    tolerance until the end (``None`` if they never do);
+    ``max_*_after_m``: the largest errors from ``settle_m`` of travel on.
+    """
+    tr = ep.trajectory
+    s = travel_along(tr)
+    lat = np.abs([scenario.lateral_error_m(y) for y in tr[:, 2]])
+    head = np.degrees(np.abs(wrap_angle(tr[:, 3])))
+    ok = (lat < lateral_tol_m) & (head < heading_tol_deg)
+    bad = np.flatnonzero(~ok)
+    if not ok[-1]:
+        converged = None
+    else:
+        converged = float(s[bad[-1] + 1]) if bad.size else 0.0
+    after = s >= settle_m
+    return {
+        "converged_after_m": converged,
+        "settle_m": settle_m,
+        "max_lateral_error_after_m": float(lat[after].max()) if after.any() else None,
+        "max_heading_error_after_deg": float(head[after].max()) if after.any() else None,
+        "final_lateral_error_m": float(scenario.lateral_error_m(tr[-1, 2])),
+        "final_heading_error_deg": float(math.degrees(wrap_angle(tr[-1, 3]))),
+        "stop_x_m": float(tr[-1, 1]),
+        "stop_error_m": float(tr[-1, 1] - (scenario.wall_end_x_m() - stop_before_m)),
+        "travel_m": float(s[-1]),
+    }

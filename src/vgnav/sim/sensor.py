@@ -1,0 +1,236 @@
+"""The camera as a sensor: image features of the visible landmarks, with noise and faults.
+
+Each frame a :class:`Sensor` turns the camera pose (known only to the
+simulator) into a :class:`Measurement`: the pixel and normalized image
+coordinates of every visible landmark feature, tagged with the landmark's
+id (as fiducial markers would be). Strategies consume measurements and the
+landmark model only. :class:`GeometricSensor` projects the world's
+landmarks; a later sensor may render images and detect features behind the
+same interface.
+
+Visible means: in front of the camera, inside the image, within range and
+not occluded by walls. A wall/floor line may be partly visible: the
+measurement is its visible part, with its two end points in the image.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from vgnav.geometry.se3 import se3_inverse, transform_points
+from vgnav.sim.world import WallLandmark, World
+from vgnav.vision.camera import CameraIntrinsics, project_points
+from vgnav.vision.lines import line_through_image_points, project_segments
+
+__all__ = [
+    "PointObservation",
+    "LineObservation",
+    "Measurement",
+    "SensorNoise",
+    "Sensor",
+    "GeometricSensor",
+]
+
+
+@dataclass(frozen=True)
+class PointObservation:
+    """Feature ``index`` (0 = post A, 1 = post B) of landmark ``landmark_id``: pixels ``uv`` and normalized ``xy``."""
+
+    landmark_id: str
+    index: int
+    uv: np.ndarray
+    xy: np.ndarray
+
+
+@dataclass(frozen=True)
+class LineObservation:
+    """The visible part of a line landmark: ``(rho, theta)`` (normalized) and its end points (pixels and normalized)."""
+
+    landmark_id: str
+    rho: float
+    theta: float
+    ends_uv: np.ndarray  # (2, 2)
+    ends_xy: np.ndarray  # (2, 2)
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """What one camera frame saw, captured at ``t_s`` (simulated seconds)."""
+
+    t_s: float
+    points: tuple[PointObservation, ...] = ()
+    lines: tuple[LineObservation, ...] = ()
+
+    def point(self, landmark_id: str, index: int) -> PointObservation | None:
+        for p in self.points:
+            if p.landmark_id == landmark_id and p.index == index:
+                return p
+        return None
+
+    def line(self, landmark_id: str) -> LineObservation | None:
+        for ln in self.lines:
+            if ln.landmark_id == landmark_id:
+                return ln
+        return None
+
+
+@dataclass(frozen=True)
+class SensorNoise:
+    """Noise and faults: Gaussian pixel noise ``pixel_sigma_px`` on every point and line end point,
+    ``latency_frames`` of delay, and frames dropped with ``drop_probability``."""
+
+    pixel_sigma_px: float = 0.0
+    latency_frames: int = 0
+    drop_probability: float = 0.0
+
+    def __post_init__(self):
+        if not (self.pixel_sigma_px >= 0 and math.isfinite(self.pixel_sigma_px)):
+            raise ValueError("pixel_sigma_px must be a non-negative number")
+        if self.latency_frames < 0:
+            raise ValueError("latency_frames must be >= 0")
+        if not 0 <= self.drop_probability < 1:
+            raise ValueError("drop_probability must be in [0, 1)")
+
+
+class Sensor(Protocol):
+    """One frame from a camera pose; ``None`` when the frame is dropped (or not yet delivered)."""
+
+    def measure(self, t_s: float, wTc: np.ndarray) -> Measurement | None: ...
+
+
+@dataclass
+class GeometricSensor:
+    """Projects the world's landmarks through the pinhole model, then applies :class:`SensorNoise`.
+
+    ``rng`` (a seeded ``numpy.random.Generator``) drives the noise and the
+    dropped frames, so the same seed gives the same measurements.
+    """
+
+    world: World
+    intrinsics: CameraIntrinsics
+    max_range_m: float
+    noise: SensorNoise = field(default_factory=SensorNoise)
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+    occlusion_step_m: float = 0.05
+    _queue: deque = field(default_factory=deque, init=False, repr=False)
+
+    def measure(self, t_s: float, wTc: np.ndarray) -> Measurement | None:
+        m = self._noisy(self.true_measurement(t_s, wTc))
+        self._queue.append(m)
+        if len(self._queue) <= self.noise.latency_frames:
+            return None
+        out = self._queue.popleft()
+        if self.noise.drop_probability > 0 and self.rng.random() < self.noise.drop_probability:
+            return None
+        return out
+
+    # --- the noiseless projection --------------------------------------------------------
+
+    def true_measurement(self, t_s: float, wTc: np.ndarray) -> Measurement:
+        """Every visible feature without noise or faults."""
+        cTw = se3_inverse(wTc)
+        eye = wTc[:3, 3]
+        points = []
+        for door in self.world.doors:
+            P = transform_points(cTw, door.posts)
+            proj = project_points(P, self.intrinsics)
+            in_range = np.linalg.norm(door.posts - eye, axis=1) <= self.max_range_m
+            seen = self.world.line_of_sight(eye[:2], door.posts[:, :2])
+            for i in np.flatnonzero(proj.in_image & in_range & seen):
+                points.append(PointObservation(door.id, int(i), proj.uv[i].copy(), proj.xy[i].copy()))
+        lines = []
+        for wall in self.world.walls:
+            obs = self._wall_observation(wall, wTc, cTw, eye)
+            if obs is not None:
+                lines.append(obs)
+        return Measurement(t_s, tuple(points), tuple(lines))
+
+    def _wall_observation(self, wall: WallLandmark, wTc, cTw, eye) -> LineObservation | None:
+        ends_w = np.array([[*wall.start, 0.0], [*wall.end, 0.0]])
+        P = transform_points(cTw, ends_w)
+        seg = project_segments(P[0], P[1], self.intrinsics)
+        if not seg.visible[0]:
+            return None
+        # the part in the image, as parameters t along the wall
+        in_image_w = transform_points(wTc, seg.ends_cam[0])[:, :2]
+        t = np.sort([(q - wall.start) @ wall.direction for q in in_image_w])
+        t = self._clip_to_range(wall, eye, t)
+        if t is None:
+            return None
+        t = self._longest_unoccluded(wall, eye, t)
+        if t is None:
+            return None
+        floor = np.array([[*(wall.start + ti * wall.direction), 0.0] for ti in t])
+        Pc = transform_points(cTw, floor)
+        xy = Pc[:, :2] / Pc[:, 2:3]
+        rho, theta = line_through_image_points(xy[0], xy[1])
+        return LineObservation(wall.id, rho, theta, self.intrinsics.to_pixels(xy), xy)
+
+    def _clip_to_range(self, wall: WallLandmark, eye, t):
+        """Restrict [t0, t1] to floor points within ``max_range_m`` of the optical centre."""
+        # |s + t d - e|^2 <= r^2 with s, d on the floor (z = 0) and e the eye
+        s = np.array([*wall.start, 0.0]) - eye
+        d = np.array([*wall.direction, 0.0])
+        b, c = s @ d, s @ s - self.max_range_m**2
+        disc = b * b - c
+        if disc < 0:
+            return None
+        lo, hi = max(t[0], -b - math.sqrt(disc)), min(t[1], -b + math.sqrt(disc))
+        return (lo, hi) if hi - lo > 1e-6 else None
+
+    def _longest_unoccluded(self, wall: WallLandmark, eye, t):
+        """The longest run of [t0, t1] seen from the eye, its ends refined by bisection to 1 mm."""
+        t0, t1 = t
+        n = max(2, int(math.ceil((t1 - t0) / self.occlusion_step_m)) + 1)
+        ts = np.linspace(t0, t1, n)
+        pts = wall.start + ts[:, None] * wall.direction + 1e-4 * wall.normal  # just off the wall, in free space
+        seen = self.world.line_of_sight(eye[:2], pts)
+        if not seen.any():
+            return None
+        if seen.all():
+            return t0, t1
+        # runs of True
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], seen.astype(int), [0]])))
+        starts, stops = edges[::2], edges[1::2] - 1
+        k = int(np.argmax(ts[stops] - ts[starts]))
+        a, b = starts[k], stops[k]
+
+        def refine(inside_t, outside_t):
+            for _ in range(60):
+                if abs(outside_t - inside_t) < 1e-3:
+                    break
+                mid = 0.5 * (inside_t + outside_t)
+                p = wall.start + mid * wall.direction + 1e-4 * wall.normal
+                if self.world.line_of_sight(eye[:2], p[None])[0]:
+                    inside_t = mid
+                else:
+                    outside_t = mid
+            return inside_t
+
+        lo = ts[a] if a == 0 else refine(ts[a], ts[a - 1])
+        hi = ts[b] if b == n - 1 else refine(ts[b], ts[b + 1])
+        return (lo, hi) if hi - lo > 1e-6 else None
+
+    # --- noise ----------------------------------------------------------------------------
+
+    def _noisy(self, m: Measurement) -> Measurement:
+        sigma = self.noise.pixel_sigma_px
+        if sigma == 0:
+            return m
+        K = self.intrinsics
+        points = []
+        for p in m.points:
+            uv = p.uv + self.rng.normal(0.0, sigma, 2)
+            points.append(PointObservation(p.landmark_id, p.index, uv, K.to_normalized(uv)))
+        lines = []
+        for ln in m.lines:
+            uv = ln.ends_uv + self.rng.normal(0.0, sigma, (2, 2))
+            xy = K.to_normalized(uv)
+            rho, theta = line_through_image_points(xy[0], xy[1])
+            lines.append(LineObservation(ln.landmark_id, rho, theta, uv, xy))
+        return Measurement(m.t_s, tuple(points), tuple(lines))

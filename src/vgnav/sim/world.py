@@ -1,0 +1,143 @@
+"""The simulated world: the floor plan extruded to 3-D, with its landmarks.
+
+The floor is z = 0; every boundary of free space is a wall taller than the
+camera, so a line of sight is blocked exactly when its projection on the
+floor crosses the boundary (occlusion is 2-D). Landmarks carry stable ids:
+
+- ``door:NAME``: a doorway's two posts, points at ``post_height_m`` (a
+  height the camera sees, by default the camera's own);
+- ``wall:W<i>``: a boundary edge's wall/floor line, oriented so that free
+  space lies on its left.
+
+Panels placed across door openings at run time (``blocks``) occlude and
+obstruct like walls; the plan does not know of them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterable
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, MultiLineString, Point
+
+from vgnav.floorplan import Doorway, FloorPlan
+
+__all__ = ["DoorLandmark", "WallLandmark", "World"]
+
+
+@dataclass(frozen=True)
+class DoorLandmark:
+    """A doorway as two 3-D points (posts A and B, world frame, m)."""
+
+    id: str
+    doorway: Doorway
+    posts: np.ndarray  # (2, 3)
+
+
+@dataclass(frozen=True)
+class WallLandmark:
+    """A wall/floor line from ``start`` to ``end`` ((x, y), m); free space on its left."""
+
+    id: str
+    start: np.ndarray
+    end: np.ndarray
+
+    @property
+    def length_m(self) -> float:
+        return float(np.linalg.norm(self.end - self.start))
+
+    @property
+    def direction(self) -> np.ndarray:
+        d = self.end - self.start
+        return d / np.linalg.norm(d)
+
+    @property
+    def normal(self) -> np.ndarray:
+        """Unit normal into free space (the direction turned +90 deg)."""
+        dx, dy = self.direction
+        return np.array([-dy, dx])
+
+
+def _rings(poly) -> list[np.ndarray]:
+    """Exterior counter-clockwise and holes clockwise, so free space is left of every edge."""
+    poly = shapely.geometry.polygon.orient(poly, sign=1.0)
+    return [np.asarray(poly.exterior.coords)] + [np.asarray(r.coords) for r in poly.interiors]
+
+
+@dataclass
+class World:
+    """A floor plan with walls of ``wall_height_m`` and its landmarks."""
+
+    plan: FloorPlan
+    wall_height_m: float = 2.5
+    post_height_m: float = 0.5
+    min_wall_length_m: float = 0.3
+    blocks: tuple[LineString, ...] = ()
+    doors: tuple[DoorLandmark, ...] = field(init=False)
+    walls: tuple[WallLandmark, ...] = field(init=False)
+
+    def __post_init__(self):
+        self.doors = tuple(
+            DoorLandmark(
+                id=f"door:{d.name}",
+                doorway=d,
+                posts=np.array([[*d.post_a, self.post_height_m], [*d.post_b, self.post_height_m]], dtype=float),
+            )
+            for d in self.plan.doorways
+        )
+        walls = []
+        for ring in _rings(self.plan.free_space):
+            for a, b in zip(ring[:-1], ring[1:]):
+                if np.linalg.norm(b - a) >= self.min_wall_length_m:
+                    walls.append(WallLandmark(id=f"wall:W{len(walls) + 1}", start=a.copy(), end=b.copy()))
+        self.walls = tuple(walls)
+        self._obstacles = self._build_obstacles()
+
+    def _build_obstacles(self):
+        geoms = [self.plan.free_space.boundary, *self.blocks]
+        merged = shapely.union_all(geoms)
+        shapely.prepare(merged)
+        return merged
+
+    def with_blocks(self, blocks: Iterable[LineString]) -> "World":
+        """The same world with panels across openings (e.g. a blocked door)."""
+        return World(self.plan, self.wall_height_m, self.post_height_m, self.min_wall_length_m, tuple(blocks))
+
+    def landmark(self, landmark_id: str):
+        for lm in (*self.doors, *self.walls):
+            if lm.id == landmark_id:
+                return lm
+        raise KeyError(landmark_id)
+
+    def wall_along(self, a_xy, b_xy, tol_m: float = 1e-6) -> WallLandmark:
+        """The wall whose segment runs from ``a_xy`` to ``b_xy`` (either way round)."""
+        a, b = np.asarray(a_xy, float), np.asarray(b_xy, float)
+        for w in self.walls:
+            if (np.allclose(w.start, a, atol=tol_m) and np.allclose(w.end, b, atol=tol_m)) or (
+                np.allclose(w.start, b, atol=tol_m) and np.allclose(w.end, a, atol=tol_m)
+            ):
+                return w
+        raise KeyError(f"no wall from {a_xy} to {b_xy}")
+
+    def line_of_sight(self, eye_xy, targets_xy, nudge_m: float = 1e-3) -> np.ndarray:
+        """Mask (N,): whether each target point is seen from ``eye_xy`` without crossing a wall.
+
+        Targets on a wall are pulled ``nudge_m`` towards the eye first, so
+        touching their own wall does not count as occlusion.
+        """
+        eye = np.asarray(eye_xy, float)
+        t = np.atleast_2d(np.asarray(targets_xy, float))
+        d = eye - t
+        dist = np.linalg.norm(d, axis=1)
+        pulled = t + d * (np.minimum(nudge_m, 0.5 * dist) / np.maximum(dist, 1e-300))[:, None]
+        lines = shapely.linestrings(np.stack([np.broadcast_to(eye, t.shape), pulled], axis=1))
+        return ~shapely.intersects(lines, self._obstacles)
+
+    def clearance_m(self, x_m: float, y_m: float, radius_m: float = 0.0) -> float:
+        """Distance from the robot's disc (centre (x, y), radius) to the nearest wall or panel; negative inside one."""
+        p = Point(x_m, y_m)
+        d = self._obstacles.distance(p)
+        inside = self.plan.free_space.covers(p)
+        return (d if inside else -d) - radius_m

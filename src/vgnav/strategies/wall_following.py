@@ -1,0 +1,311 @@
+"""Wall following (paper 2.2, MODEL.md 5): servo on the wall/floor line seen by a tilted camera.
+
+Feature: the image line ``s = (rho, theta)`` of the wall/floor line,
+mapped to a *virtual camera at pan 0* (a pure rotation about the optical
+centre, exact and depth-free: :func:`~vgnav.platform.floor.virtual_pan_rotation`),
+so the pan head may look wherever it needs to. The desired ``s_d`` is the
+projection of the wall line from the desired relative pose (aligned, at
+``distance_m``, pan 0).
+
+Control:
+
+- ``w = -k_rho (rho - rho_d) - k_theta wrap(theta - theta_d)``. Aligned
+  with the wall the line's interaction with ``v`` vanishes (forward motion
+  does not move it), so only ``w`` is servoed; the theta term is what
+  makes it converge. The gains come from the desired-pose Jacobian
+  ``M = d(rho, theta) / d(y_e, psi_e)`` so that near the goal
+  ``w = -k_y y_e - k_psi psi_e`` with ``k_psi = 2 a v``, ``k_y = a^2 v``:
+  critically damped in distance travelled, ``y_e ~ (1 + a s) e^(-a s)``.
+- ``v`` is the set speed while the heading error is under 45 deg, falls
+  linearly to 0 at 90 deg and stays 0 beyond (turn in place, never back).
+  The heading and lateral errors ``psi_e, y_e`` are estimated by
+  back-projecting the line onto the floor (the landmark model: the floor
+  plane, the camera's height, tilt and pan).
+- The pan turns the camera towards the wall's direction (``pan -> -psi_e``,
+  so 0 once aligned) and sweeps while the line is not in view.
+
+The end: when the visible line ahead is shorter than ``end_length_m`` on
+the floor (its far end is the wall's end), the robot finishes on
+odometry, holding the wall line estimated in the odometry frame, and stops
+``stop_before_m`` before the end.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from vgnav.geometry.angles import wrap_angle
+from vgnav.platform.floor import (
+    floor_line_from_image_line,
+    floor_points_from_image,
+    image_line_of_floor_line,
+    virtual_pan_rotation,
+)
+from vgnav.robot import RobotConfig
+from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep
+from vgnav.vision.lines import nearest_line_representation, rotate_line
+
+__all__ = ["WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired_wall_line"]
+
+
+@dataclass(frozen=True)
+class WallFollowingParams:
+    """Tuning of wall following (SI units)."""
+
+    distance_m: float = 1.5          # desired distance from the wall
+    speed_m_s: float = 0.3           # set forward speed
+    side: str = "right"              # which side the wall is on
+    spatial_rate_per_m: float = 1.5  # a: convergence rate per metre travelled
+    stop_before_m: float = 1.0       # stop this far before the wall's end
+    end_length_m: float = 0.5        # visible line shorter than this: the end is near
+    pan_gain_per_s: float = 3.0
+    search_rate_rad_s: float = 1.0
+    lost_after_s: float = 0.5        # line unseen this long: search
+    filter_time_s: float = 0.5       # time constant of the odometry-frame wall estimate
+    not_converging_after_m: float = 20.0
+    min_image_length_px: float = 120.0  # a shorter visible line steers on the odometry-frame estimate
+
+    def __post_init__(self):
+        if self.side not in ("right", "left"):
+            raise ValueError("side must be 'right' or 'left'")
+
+
+def wall_line_in_base(lateral_error_m: float, heading_error_rad: float, distance_m: float, side: str):
+    """Two floor points (base frame) of the wall line for a robot ``y_e`` away from its desired line, turned ``psi_e``.
+
+    In the wall's frame (x along the travel direction) the wall is at
+    ``y = -(d + y_e)`` (right) or ``+(d + y_e)`` (left); the base frame is
+    that frame rotated by ``psi_e``.
+    """
+    sgn = -1.0 if side == "right" else 1.0
+    y = sgn * (distance_m + lateral_error_m)
+    c, s = math.cos(-heading_error_rad), math.sin(-heading_error_rad)
+    pts = np.array([[0.0, y], [5.0, y]])
+    return pts @ np.array([[c, s], [-s, c]])  # rotate by -psi_e
+
+
+def desired_wall_line(robot: RobotConfig, params: WallFollowingParams):
+    """``(rho_d, theta_d)``: the wall line projected from the desired pose (aligned, at the distance, pan 0)."""
+    tilt = robot.tilt_rad("wall_following")
+    a, b = wall_line_in_base(0.0, 0.0, params.distance_m, params.side)
+    return image_line_of_floor_line(a, b, 0.0, tilt, robot.camera.offset_m)
+
+
+class WallFollowing:
+    """Follow ``wall_id`` on its ``side`` at ``distance_m`` to its end; a :class:`~vgnav.strategies.base.Strategy`."""
+
+    def __init__(self, wall_id: str, robot: RobotConfig, params: WallFollowingParams | None = None):
+        self.wall_id = wall_id
+        self.robot = robot
+        self.params = params or WallFollowingParams()
+        p = self.params
+        self.tilt_rad = robot.tilt_rad("wall_following")
+        self.offset_m = robot.camera.offset_m
+        self.s_d = np.array(desired_wall_line(robot, p))
+        # gains: w = -[k_y, k_psi] M^-1 (s - s_d), M = d s / d (y_e, psi_e) at the goal
+        M = self._feature_jacobian()
+        k_y, k_psi = p.spatial_rate_per_m**2 * p.speed_m_s, 2.0 * p.spatial_rate_per_m * p.speed_m_s
+        self.k_s = np.array([k_y, k_psi]) @ np.linalg.inv(M)  # (k_rho, k_theta)
+        self.phase = "following"
+        self._last_seen_t = -math.inf
+        self._search_dir = -1.0 if p.side == "right" else 1.0
+        self._search_started_t = None
+        self._line_odom = None  # filtered (alpha, c) of the wall line in the odometry frame
+        self._end_s = None
+        self._start_travel = None
+        self._last_command = Command()
+        self._last_psi_e = math.pi
+
+    # --- geometry from one measurement ---------------------------------------------------
+
+    def _feature_jacobian(self, h: float = 1e-6) -> np.ndarray:
+        def s_of(y_e, psi_e):
+            a, b = wall_line_in_base(y_e, psi_e, self.params.distance_m, self.params.side)
+            rho, theta = image_line_of_floor_line(a, b, 0.0, self.tilt_rad, self.offset_m)
+            return np.array(nearest_line_representation(rho, theta, *self.s_d))
+
+        M = np.empty((2, 2))
+        M[:, 0] = (s_of(h, 0.0) - s_of(-h, 0.0)) / (2 * h)
+        M[:, 1] = (s_of(0.0, h) - s_of(0.0, -h)) / (2 * h)
+        return M
+
+    def relative_pose(self, line, pan_rad: float):
+        """``(y_e, psi_e, floor_ends)`` of the robot relative to the wall, from one line observation.
+
+        The wall line on the floor is the back-projection of the image line
+        (:func:`~vgnav.platform.floor.floor_line_from_image_line`), oriented
+        along the travel direction (the robot left of a right wall, right of
+        a left one): ``psi_e`` is the robot's heading relative to it,
+        ``y_e`` its distance less the desired one. ``floor_ends`` (2, 2) are
+        the visible part's ends on the floor, base frame, in travel order.
+        """
+        floor = floor_line_from_image_line(line.rho, line.theta, pan_rad, self.tilt_rad, self.offset_m)
+        q = floor_points_from_image(line.ends_xy, pan_rad, self.tilt_rad, self.offset_m)
+        if floor is None or not np.all(np.isfinite(q)):
+            return None
+        n, c = floor  # n . q = c on the wall line
+        if c > 0:
+            n, c = -n, -c  # n now points from the wall to the robot (origin): n . 0 - c > 0
+        # travel direction: n is its left normal for a right wall, its right normal for a left one
+        u = np.array([n[1], -n[0]]) if self.params.side == "right" else np.array([-n[1], n[0]])
+        dist = -c
+        if (q[1] - q[0]) @ u < 0:
+            q = q[::-1]
+        return dist - self.params.distance_m, -math.atan2(u[1], u[0]), q
+
+    # --- the control law ------------------------------------------------------------------
+
+    def image_error(self, rho: float, theta: float, pan_rad: float) -> np.ndarray:
+        """``s - s_d`` in the virtual pan-0 camera (theta wrapped, representation matched)."""
+        rho0, theta0 = rotate_line(rho, theta, virtual_pan_rotation(pan_rad, self.tilt_rad))
+        rho0, theta0 = nearest_line_representation(rho0, theta0, *self.s_d)
+        return np.array([rho0 - self.s_d[0], wrap_angle(theta0 - self.s_d[1])])
+
+    def turn_rate(self, error: np.ndarray) -> float:
+        """``w = -k_rho e_rho - k_theta e_theta``."""
+        return float(-(self.k_s @ error))
+
+    def speed(self, heading_error_rad: float) -> float:
+        """Set speed below 45 deg of heading error, linearly to 0 at 90 deg, 0 beyond."""
+        a = abs(heading_error_rad)
+        return self.params.speed_m_s * min(1.0, max(0.0, (math.pi / 2 - a) / (math.pi / 4)))
+
+    def _pan_rate(self, target_rad: float, pan_rad: float, feedforward: float = 0.0) -> float:
+        pan = self.robot.pan
+        target = pan.clip(target_rad)
+        rate = self.params.pan_gain_per_s * (target - pan_rad) + feedforward
+        return float(np.clip(rate, -pan.max_rate_rad_s, pan.max_rate_rad_s))
+
+    # --- the odometry-frame estimate of the wall ------------------------------------------
+
+    def _update_line_odom(self, y_e, psi_e, proprio: Proprioception, dt: float):
+        """Low-pass the wall line ``(alpha, c)`` in the odometry frame: direction ``alpha``, ``n . p = c`` on it."""
+        alpha = proprio.odom_theta_rad - psi_e
+        n = np.array([-math.sin(alpha), math.cos(alpha)])
+        p = np.array([proprio.odom_x_m, proprio.odom_y_m])
+        d = self.params.distance_m + y_e
+        c = n @ p - (d if self.params.side == "right" else -d)  # right wall: the robot is left of it, n . p = c + d
+        if self._line_odom is None or abs(psi_e) > math.radians(20):
+            self._line_odom = (alpha, c)
+            return
+        a0, c0 = self._line_odom
+        k = min(1.0, dt / self.params.filter_time_s)
+        alpha_f = a0 + k * wrap_angle(alpha - a0)
+        # re-express c0 with the new normal before blending (small angle change)
+        self._line_odom = (alpha_f, c0 + k * (c - c0))
+
+    def _errors_from_odometry(self, proprio: Proprioception):
+        alpha, c = self._line_odom
+        n = np.array([-math.sin(alpha), math.cos(alpha)])
+        p = np.array([proprio.odom_x_m, proprio.odom_y_m])
+        d = (n @ p - c) if self.params.side == "right" else (c - n @ p)
+        return d - self.params.distance_m, wrap_angle(proprio.odom_theta_rad - alpha), alpha, p
+
+    # --- update ---------------------------------------------------------------------------
+
+    def update(self, measurement, proprio: Proprioception) -> StrategyStep:
+        p = self.params
+        dt = self.robot.camera.frame_period_s
+        if self._start_travel is None:
+            self._start_travel = proprio.travel_m
+        line = measurement.line(self.wall_id) if measurement is not None else None
+
+        if self.phase == "finishing":
+            return self._finish(proprio, line)
+
+        if line is None:
+            if proprio.t_s - self._last_seen_t < p.lost_after_s:
+                # a brief loss: keep turning as commanded; keep driving only if aligned with the wall
+                last = self._last_command
+                v = last.v_m_s if abs(self._last_psi_e) < math.pi / 4 else 0.0
+                return StrategyStep(Command(v, last.w_rad_s, last.pan_rate_rad_s), info={"phase": "coasting"})
+            return self._search(proprio)
+        self._search_started_t = None
+        self._last_seen_t = proprio.t_s
+
+        pose = self.relative_pose(line, proprio.pan_rad)
+        if pose is None:
+            return self._search(proprio)
+        y_e, psi_e, floor_ends = pose
+        error = self.image_error(line.rho, line.theta, proprio.pan_rad)
+        image_length_px = float(np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]))
+        reliable = image_length_px >= p.min_image_length_px or self._line_odom is None
+        if reliable:
+            w = self.turn_rate(error)
+            self._update_line_odom(y_e, psi_e, proprio, dt)
+        else:  # too short a line to steer on: hold the wall estimated in the odometry frame
+            y_o, psi_o, _, _ = self._errors_from_odometry(proprio)
+            w = self._odometry_turn_rate(y_o, psi_o)
+        v = self.speed(psi_e)
+        # look along the wall: pan -> -psi_e, with the base's turn fed forward
+        pan_rate = self._pan_rate(-psi_e, proprio.pan_rad, feedforward=-w)
+        self._last_psi_e = psi_e
+        info = {"phase": "following", "y_e": y_e, "psi_e": psi_e, "e_rho": float(error[0]),
+                "e_theta": float(error[1]), "image_length_px": image_length_px, "steer": "image" if reliable else "odometry"}
+
+        visible_m = float(np.linalg.norm(floor_ends[1] - floor_ends[0]))
+        far_ahead = floor_ends[1][0] > 0
+        if visible_m < p.end_length_m and abs(psi_e) < math.radians(10) and far_ahead:
+            self._end_s = self._along(floor_ends[1], proprio)
+            self.phase = "finishing"
+            info["wall_end_detected"] = True
+            return self._finish(proprio, line, info)
+
+        if proprio.travel_m - self._start_travel > p.not_converging_after_m and abs(y_e) > 0.1:
+            return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
+        self._last_command = Command(v, w, pan_rate)
+        if pan_rate != 0:
+            self._search_dir = math.copysign(1.0, pan_rate)
+        return StrategyStep(self._last_command, info=info)
+
+    def _along(self, point_b, proprio: Proprioception) -> float:
+        """Coordinate along the odometry-frame wall direction of a base-frame point."""
+        alpha = self._line_odom[0]
+        c, s = math.cos(proprio.odom_theta_rad), math.sin(proprio.odom_theta_rad)
+        q = np.array([proprio.odom_x_m + c * point_b[0] - s * point_b[1], proprio.odom_y_m + s * point_b[0] + c * point_b[1]])
+        return float(q @ np.array([math.cos(alpha), math.sin(alpha)]))
+
+    def _finish(self, proprio: Proprioception, line, info=None) -> StrategyStep:
+        """Drive on odometry along the estimated wall line to ``stop_before_m`` before its end, then stop."""
+        p = self.params
+        info = dict(info or {}, phase="finishing")
+        if line is not None:
+            pose = self.relative_pose(line, proprio.pan_rad)
+            if pose is not None and np.linalg.norm(pose[2][1] - pose[2][0]) < 2 * p.end_length_m:
+                # refine the end while it is still in view
+                self._end_s = 0.8 * self._end_s + 0.2 * self._along(pose[2][1], proprio)
+        y_e, psi_e, alpha, pos = self._errors_from_odometry(proprio)
+        s_now = float(pos @ np.array([math.cos(alpha), math.sin(alpha)]))
+        remaining = self._end_s - p.stop_before_m - s_now
+        info.update(y_e=y_e, psi_e=psi_e, remaining_m=remaining)
+        decel = 0.8 * self.robot.base.max_accel_m_s2
+        v = min(p.speed_m_s, math.sqrt(2 * decel * max(remaining, 0.0)))
+        if remaining <= 0.005:
+            v = 0.0
+            if abs(proprio.v_m_s) < 1e-6:
+                return StrategyStep(Command(), Status.SUCCEEDED, None, info)
+        w = self._odometry_turn_rate(y_e, psi_e) if v > 0 else 0.0
+        return StrategyStep(Command(v, w, self._pan_rate(0.0, proprio.pan_rad)), info=info)
+
+    def _odometry_turn_rate(self, y_e: float, psi_e: float) -> float:
+        """``w = -k_y y_e - k_psi psi_e``: the law the image gains reproduce near the goal, on estimated errors."""
+        p = self.params
+        return -(p.spatial_rate_per_m**2 * p.speed_m_s) * y_e - (2.0 * p.spatial_rate_per_m * p.speed_m_s) * psi_e
+
+    def _search(self, proprio: Proprioception) -> StrategyStep:
+        """Stop the base and sweep the pan between its limits; fail after a full sweep finds nothing."""
+        pan = self.robot.pan
+        if self._search_started_t is None:
+            self._search_started_t = proprio.t_s
+        if proprio.pan_rad <= pan.min_rad + 1e-3:
+            self._search_dir = 1.0
+        elif proprio.pan_rad >= pan.max_rad - 1e-3:
+            self._search_dir = -1.0
+        sweep_s = 2.0 * (pan.max_rad - pan.min_rad) / self.params.search_rate_rad_s + 1.0
+        info = {"phase": "searching"}
+        if proprio.t_s - self._search_started_t > sweep_s:
+            return StrategyStep(Command(), Status.FAILED, Reason.FEATURES_LOST, info)
+        return StrategyStep(Command(0.0, 0.0, self._search_dir * self.params.search_rate_rad_s), info=info)
