@@ -216,8 +216,121 @@ def cmd_servo_ibvs(args) -> int:
     return 0 if run.succeeded else 1
 
 
+FIGURE4_STARTS = ((-30.0, 1.0), (-120.0, 0.5), (0.0, -1.0), (-90.0, 1.0))  # (heading deg, offset m)
+
+
+def _wall_run(scenario, cfg, heading_deg, offset_m, noise_px, seed, stop_before_m):
+    from vgnav.sim.episode import run_episode
+    from vgnav.sim.evaluate import wall_following_metrics
+    from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.strategies import WallFollowing, WallFollowingParams
+
+    x, y, th = scenario.start_pose(offset_m, heading_deg)
+    robot = SimulatedRobot(cfg, RobotState(x, y, th))
+    sensor = GeometricSensor(scenario.world, cfg.camera.intrinsics, cfg.camera.max_range_m,
+                             SensorNoise(pixel_sigma_px=noise_px), np.random.default_rng(seed))
+    params = WallFollowingParams(distance_m=scenario.distance_m, stop_before_m=stop_before_m)
+    strategy = WallFollowing(scenario.wall_id, cfg, params)
+    with np.errstate(all="ignore"):
+        ep = run_episode(scenario.world, robot, sensor, strategy, max_time_s=180.0)
+    metrics = wall_following_metrics(ep, scenario, stop_before_m=stop_before_m)
+    return ep, strategy, metrics
+
+
+def cmd_servo_wall(args) -> int:
+    from vgnav.sim.scenarios import wall_scenario
+
+    plot = _plot_path(args.plot)
+    cfg = _load_robot(args)
+    if not 0.3 <= args.distance <= 5.0:
+        raise ArgumentError(f"must be between 0.3 and 5 m, got {args.distance:g}", "--distance")
+    if args.distance <= cfg.base.radius_m + 0.05:
+        raise ArgumentError(f"must exceed the robot radius ({cfg.base.radius_m:g} m) with a margin", "--distance")
+    if not 0.0 <= args.stop_before <= 8.0:
+        raise ArgumentError(f"must be between 0 and 8 m, got {args.stop_before:g}", "--stop-before")
+    if not (0.0 <= args.noise_px <= 20.0):
+        raise ArgumentError(f"must be between 0 and 20 px, got {args.noise_px:g}", "--noise-px")
+    if args.seed < 0:
+        raise ArgumentError(f"must be a non-negative integer, got {args.seed}", "--seed")
+    scenario = wall_scenario(distance_m=args.distance, post_height_m=cfg.camera.height_m)
+    if args.figure4:
+        if plot is None:
+            raise ArgumentError("needs --plot FILE", "--figure4")
+        from vgnav.io import atomic_output
+        from vgnav.viz.run_plots import plot_wall_runs
+
+        runs, summaries = [], []
+        for h, o in FIGURE4_STARTS:
+            ep, _, m = _wall_run(scenario, cfg, h, o, args.noise_px, args.seed, args.stop_before)
+            runs.append((f"heading {h:g} deg, offset {o:+g} m: {ep.status}", ep))
+            summaries.append({"heading_deg": h, "offset_m": o, "status": ep.status, "reason": ep.reason, **m})
+        with atomic_output(plot, "--plot") as tmp:
+            plot_wall_runs(runs, scenario, cfg, tmp, title="wall following from the paper's Fig. 4 headings")
+        if args.json:
+            _print_json({"runs": summaries})
+        else:
+            for s in summaries:
+                print(f"heading {s['heading_deg']:g} deg, offset {s['offset_m']:+g} m: {s['status']}, "
+                      f"converged after {s['converged_after_m']} m, stop at x = {s['stop_x_m']:.3f} m")
+            print(f"  picture: {plot}")
+        return 0 if all(s["status"] == "succeeded" for s in summaries) else 1
+    if args.heading is None or args.offset is None:
+        raise ArgumentError("needs --heading DEG and --offset M (or --figure4)", "servo wall")
+    if not -180.0 <= args.heading <= 180.0:
+        raise ArgumentError(f"must be between -180 and 180 deg, got {args.heading:g}", "--heading")
+    if not -args.distance + cfg.base.radius_m < args.offset <= 3.0:
+        raise ArgumentError(f"puts the robot's disc into the wall or off the floor: {args.offset:g} m", "--offset")
+    ep, strategy, m = _wall_run(scenario, cfg, args.heading, args.offset, args.noise_px, args.seed, args.stop_before)
+    end_detected = any(i.get("wall_end_detected") for i in ep.infos)
+    summary = {
+        "status": ep.status,
+        "reason": ep.reason,
+        "steps": ep.steps,
+        "time_s": ep.time_s,
+        "converged_after_m": m["converged_after_m"],
+        "settle_m": m["settle_m"],
+        "max_lateral_error_after_m": m["max_lateral_error_after_m"],
+        "max_heading_error_after_deg": m["max_heading_error_after_deg"],
+        "final_lateral_error_m": m["final_lateral_error_m"],
+        "final_heading_error_deg": m["final_heading_error_deg"],
+        "wall_end_detected": end_detected,
+        "stop_x_m": m["stop_x_m"],
+        "stop_target_x_m": scenario.wall_end_x_m() - args.stop_before,
+        "min_clearance_m": ep.min_clearance_m,
+        "contacts": ep.contacts,
+        "travel_m": m["travel_m"],
+        "trajectory": [[round(float(v), 5) for v in row] for row in ep.trajectory[:, :4].tolist()],
+    }
+    for row, pan in zip(summary["trajectory"], ep.trajectory[:, 4]):
+        row[3] = round(float(np.degrees(row[3])), 4)
+        row.append(round(float(np.degrees(pan)), 4))
+    if plot is not None:
+        from vgnav.io import atomic_output
+        from vgnav.viz.run_plots import plot_wall_run
+
+        title = (f"wall following: heading {args.heading:g} deg, offset {args.offset:+g} m, "
+                 f"noise {args.noise_px:g} px: {ep.status}" + (f" ({ep.reason})" if ep.reason else ""))
+        with atomic_output(plot, "--plot") as tmp:
+            plot_wall_run(ep, scenario, cfg, strategy, m, tmp, title=title)
+    if args.json:
+        _print_json(summary)
+    else:
+        s = summary
+        print(f"wall following: {s['status']}" + (f" ({s['reason']})" if s["reason"] else "")
+              + f" after {s['steps']} steps ({s['time_s']:.1f} s simulated, {s['travel_m']:.2f} m travelled)")
+        conv = "never" if s["converged_after_m"] is None else f"after {s['converged_after_m']:.2f} m"
+        print(f"  within 2 cm / 1 deg {conv}; after {s['settle_m']:g} m: max lateral error "
+              f"{(s['max_lateral_error_after_m'] or 0) * 100:.2f} cm, max heading error {s['max_heading_error_after_deg'] or 0:.3f} deg")
+        print(f"  wall end detected: {s['wall_end_detected']}; stopped at x = {s['stop_x_m']:.3f} m "
+              f"(target {s['stop_target_x_m']:.2f} m); closest approach to the wall {s['min_clearance_m']:.3f} m")
+        if plot is not None:
+            print(f"  picture: {plot}")
+    return 0 if ep.status == "succeeded" else 1
+
+
 def _choose_servo_task(args) -> int:
-    raise ArgumentError("choose a servo task: ibvs (see 'vgnav servo --help')")
+    raise ArgumentError("choose a servo task: ibvs or wall (see 'vgnav servo --help')")
 
 
 # --- the parser ---------------------------------------------------------------------------
@@ -263,6 +376,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
     p.set_defaults(func=cmd_servo_ibvs)
+    p = servo_sub.add_parser(
+        "wall", parents=[robot_file], help="wall following in closed loop (the paper's Fig. 4 set-up)",
+        description="Follow a 12 m wall along y = -distance (wall on the right) from x = 2 m, at a lateral "
+                    "offset from the desired line (positive away from the wall) and a heading measured "
+                    "counter-clockwise from the wall's direction; stop before its end. Exit 1 when it fails.",
+    )
+    p.add_argument("--heading", type=float, metavar="DEG", help="start heading relative to the wall (deg)")
+    p.add_argument("--offset", type=float, metavar="M", help="start offset from the desired line (m)")
+    p.add_argument("--distance", type=float, default=1.5, metavar="M", help="desired distance (default 1.5 m)")
+    p.add_argument("--stop-before", type=float, default=1.0, metavar="M", help="stop this far before the end (default 1 m)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
+    p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    p.add_argument("--figure4", action="store_true", help="the four runs of the paper's Fig. 4 on one page (with --plot)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
+    p.set_defaults(func=cmd_servo_wall)
     servo.set_defaults(func=_choose_servo_task)
     return parser
 

@@ -144,20 +144,21 @@ class GeometricSensor:
             for i in np.flatnonzero(proj.in_image & in_range & seen):
                 points.append(PointObservation(door.id, int(i), proj.uv[i].copy(), proj.xy[i].copy()))
         lines = []
-        for wall in self.world.walls:
-            obs = self._wall_observation(wall, wTc, cTw, eye)
-            if obs is not None:
-                lines.append(obs)
+        walls = self.world.walls
+        if walls:
+            starts = np.array([[*w.start, 0.0] for w in walls])
+            ends = np.array([[*w.end, 0.0] for w in walls])
+            seg = project_segments(transform_points(cTw, starts), transform_points(cTw, ends), self.intrinsics)
+            for i in np.flatnonzero(seg.visible):
+                obs = self._wall_observation(walls[i], seg.ends_cam[i], wTc, cTw, eye)
+                if obs is not None:
+                    lines.append(obs)
         return Measurement(t_s, tuple(points), tuple(lines))
 
-    def _wall_observation(self, wall: WallLandmark, wTc, cTw, eye) -> LineObservation | None:
-        ends_w = np.array([[*wall.start, 0.0], [*wall.end, 0.0]])
-        P = transform_points(cTw, ends_w)
-        seg = project_segments(P[0], P[1], self.intrinsics)
-        if not seg.visible[0]:
-            return None
+    def _wall_observation(self, wall: WallLandmark, ends_cam, wTc, cTw, eye) -> LineObservation | None:
+        """The visible part of a wall whose segment reaches into the image (``ends_cam``: that part's ends)."""
         # the part in the image, as parameters t along the wall
-        in_image_w = transform_points(wTc, seg.ends_cam[0])[:, :2]
+        in_image_w = transform_points(wTc, ends_cam)[:, :2]
         t = np.sort([(q - wall.start) @ wall.direction for q in in_image_w])
         t = self._clip_to_range(wall, eye, t)
         if t is None:
@@ -186,6 +187,10 @@ class GeometricSensor:
     def _longest_unoccluded(self, wall: WallLandmark, eye, t):
         """The longest run of [t0, t1] seen from the eye, its ends refined by bisection to 1 mm."""
         t0, t1 = t
+        off = 1e-4 * wall.normal  # just off the wall, in free space
+        a, b = wall.start + t0 * wall.direction + off, wall.start + t1 * wall.direction + off
+        if self.world.sees_whole_segment(eye[:2], a, b):
+            return t0, t1
         n = max(2, int(math.ceil((t1 - t0) / self.occlusion_step_m)) + 1)
         ts = np.linspace(t0, t1, n)
         pts = wall.start + ts[:, None] * wall.direction + 1e-4 * wall.normal  # just off the wall, in free space

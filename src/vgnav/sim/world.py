@@ -43,21 +43,16 @@ class WallLandmark:
     id: str
     start: np.ndarray
     end: np.ndarray
+    length_m: float = field(init=False)
+    direction: np.ndarray = field(init=False)  # unit vector start -> end
+    normal: np.ndarray = field(init=False)  # unit normal into free space (direction turned +90 deg)
 
-    @property
-    def length_m(self) -> float:
-        return float(np.linalg.norm(self.end - self.start))
-
-    @property
-    def direction(self) -> np.ndarray:
-        d = self.end - self.start
-        return d / np.linalg.norm(d)
-
-    @property
-    def normal(self) -> np.ndarray:
-        """Unit normal into free space (the direction turned +90 deg)."""
-        dx, dy = self.direction
-        return np.array([-dy, dx])
+    def __post_init__(self):
+        d = np.asarray(self.end, float) - np.asarray(self.start, float)
+        n = float(np.linalg.norm(d))
+        object.__setattr__(self, "length_m", n)
+        object.__setattr__(self, "direction", d / n)
+        object.__setattr__(self, "normal", np.array([-d[1], d[0]]) / n)
 
 
 def _rings(poly) -> list[np.ndarray]:
@@ -134,6 +129,11 @@ class World:
         pulled = t + d * (np.minimum(nudge_m, 0.5 * dist) / np.maximum(dist, 1e-300))[:, None]
         lines = shapely.linestrings(np.stack([np.broadcast_to(eye, t.shape), pulled], axis=1))
         return ~shapely.intersects(lines, self._obstacles)
+
+    def sees_whole_segment(self, eye_xy, a_xy, b_xy) -> bool:
+        """Whether the triangle from the eye to the segment a-b (just off its wall) is free of walls."""
+        tri = shapely.polygons([eye_xy, a_xy, b_xy, eye_xy])
+        return not shapely.intersects(tri, self._obstacles)
 
     def clearance_m(self, x_m: float, y_m: float, radius_m: float = 0.0) -> float:
         """Distance from the robot's disc (centre (x, y), radius) to the nearest wall or panel; negative inside one."""

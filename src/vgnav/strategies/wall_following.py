@@ -233,18 +233,22 @@ class WallFollowing:
         error = self.image_error(line.rho, line.theta, proprio.pan_rad)
         image_length_px = float(np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]))
         reliable = image_length_px >= p.min_image_length_px or self._line_odom is None
-        if reliable:
-            w = self.turn_rate(error)
-            self._update_line_odom(y_e, psi_e, proprio, dt)
+        if abs(psi_e) > math.pi / 4:
+            # far from aligned the image error no longer tells the way to turn: steer on the pose estimate
+            w, steer = self._odometry_turn_rate(y_e, psi_e), "pose"
+        elif reliable:
+            w, steer = self.turn_rate(error), "image"
         else:  # too short a line to steer on: hold the wall estimated in the odometry frame
             y_o, psi_o, _, _ = self._errors_from_odometry(proprio)
-            w = self._odometry_turn_rate(y_o, psi_o)
+            w, steer = self._odometry_turn_rate(y_o, psi_o), "odometry"
+        if reliable:
+            self._update_line_odom(y_e, psi_e, proprio, dt)
         v = self.speed(psi_e)
         # look along the wall: pan -> -psi_e, with the base's turn fed forward
         pan_rate = self._pan_rate(-psi_e, proprio.pan_rad, feedforward=-w)
         self._last_psi_e = psi_e
         info = {"phase": "following", "y_e": y_e, "psi_e": psi_e, "e_rho": float(error[0]),
-                "e_theta": float(error[1]), "image_length_px": image_length_px, "steer": "image" if reliable else "odometry"}
+                "e_theta": float(error[1]), "image_length_px": image_length_px, "steer": steer}
 
         visible_m = float(np.linalg.norm(floor_ends[1] - floor_ends[0]))
         far_ahead = floor_ends[1][0] > 0

@@ -1,0 +1,267 @@
+"""Door servoing (paper 2.3, MODEL.md 5): reach a point in front of a doorway, align, pass through.
+
+Features: the images of the doorway's two posts A and B (points at a
+known height above the camera, the landmark model together with the
+doorway's width). Pan and base are decoupled:
+
+- ServoC, the pan, keeps the image midpoint ``x_m = (x_A + x_B) / 2``
+  centred: ``d x_m / dt = L_m J [v, w, w_c]`` with ``L_m`` the mean of the
+  two points' x rows (depths from the measurement), solved for the pan
+  rate ``w_c`` with the base's ``(v, w)`` fed forward
+  (:func:`~vgnav.platform.inputs_from_image_law`);
+- ServoM, the base, follows a holonomic velocity ``V = k (P - p)``
+  towards the setpoint ``P`` on the door's axis, projected on the heading
+  (``v = V . h``, reversing allowed) while the base turns towards its line
+  (``w = k_w angle(h, +-V)``). ``P`` lies where the visual angle is
+  ``margin`` below the largest whose two posts fit the image; a guard
+  pushes away from the door whenever the visual angle nears that largest
+  one, so the posts stay in view.
+
+Depth: a post ``dh`` above the optical centre images at
+``y = -dh / Z`` (tilt 0), so ``Z = -dh / y``; its bearing gives the rest.
+The door's pose is low-passed in the odometry frame (it does not move),
+which also carries the pass through the door once the posts leave the
+view. Phases: search (sweep the pan until both posts are seen), approach,
+align (turn to the door's axis), pass, done once the centre is
+``pass_m`` beyond the near face.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from vgnav.geometry.angles import wrap_angle
+from vgnav.platform.frames import base_R_camera
+from vgnav.platform.kinematics import inputs_from_image_law, platform_jacobian
+from vgnav.robot import RobotConfig
+from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep
+from vgnav.vision.features import point_interaction_matrix
+
+__all__ = ["DoorServoingParams", "DoorServoing", "largest_visual_angle", "setpoint_distance", "visual_angle"]
+
+
+def largest_visual_angle(hfov_rad: float, tilt_rad: float = 0.0) -> float:
+    """The largest visual angle at which two posts at camera height both fit the image: ``2 atan(tan(hfov/2) cos(phi))``."""
+    return 2.0 * math.atan(math.tan(hfov_rad / 2.0) * math.cos(tilt_rad))
+
+
+def setpoint_distance(width_m: float, visual_angle_rad: float) -> float:
+    """On the door's axis the visual angle is ``alpha`` at distance ``(w/2) / tan(alpha/2)``."""
+    return 0.5 * width_m / math.tan(0.5 * visual_angle_rad)
+
+
+def visual_angle(p, a, b) -> float:
+    """The angle (rad) under which segment a-b is seen from p (2-D points)."""
+    u, v = np.asarray(a, float) - p, np.asarray(b, float) - p
+    return float(abs(math.atan2(u[0] * v[1] - u[1] * v[0], u @ v)))
+
+
+@dataclass(frozen=True)
+class DoorServoingParams:
+    """Tuning of door servoing (SI units)."""
+
+    setpoint_margin_rad: float = math.radians(10.0)  # setpoint angle: this much below the largest that fits
+    guard_margin_rad: float = math.radians(3.0)      # push away when the angle comes this close to the largest
+    approach_gain_per_s: float = 0.6
+    turn_gain_per_s: float = 1.5
+    pan_gain_per_s: float = 3.0
+    pass_speed_m_s: float = 0.25
+    position_tolerance_m: float = 0.03   # the approach ends this close to the (estimated) setpoint
+    align_tolerance_rad: float = math.radians(1.5)
+    pass_m: float = 0.5                  # done once the centre is this far past the near face
+    filter_time_s: float = 0.3           # time constant of the odometry-frame door estimate
+    search_rate_rad_s: float = 1.0
+    lost_after_s: float = 0.5
+    approach_timeout_s: float = 90.0
+
+
+class DoorServoing:
+    """Servo on ``door_id`` (posts A, B of ``width_m`` at ``post_height_m``), then pass through it."""
+
+    def __init__(self, door_id: str, width_m: float, post_height_m: float, robot: RobotConfig,
+                 params: DoorServoingParams | None = None):
+        self.door_id = door_id
+        self.width_m = width_m
+        self.robot = robot
+        self.params = params or DoorServoingParams()
+        self.tilt_rad = robot.tilt_rad("door_servoing")
+        self.offset_m = np.asarray(robot.camera.offset_m, float)
+        self.dh_m = post_height_m - self.offset_m[2]
+        self.alpha_max = largest_visual_angle(robot.camera.intrinsics.hfov_rad, self.tilt_rad)
+        self.alpha_setpoint = self.alpha_max - self.params.setpoint_margin_rad
+        self.setpoint_distance_m = setpoint_distance(width_m, self.alpha_setpoint)
+        self.phase = "search"
+        self._door_odom = None  # filtered (A, B) in the odometry frame
+        self._front_sign = None
+        self._last_seen_t = -math.inf
+        self._search_started_t = None
+        self._search_dir = 1.0
+        self._approach_started_t = None
+        self.reached = None  # odometry pose when the setpoint was reached
+
+    # --- measurement -> door in the base frame ----------------------------------------------
+
+    def posts_in_base(self, xy_a, xy_b, pan_rad: float):
+        """Base-frame floor positions of posts A and B from their normalized images (depth from the elevation)."""
+        R = base_R_camera(pan_rad, self.tilt_rad)
+        out = []
+        for x, y in (xy_a, xy_b):
+            if self.dh_m == 0 or y * self.dh_m >= 0:
+                return None  # at camera height, or on the wrong side of the horizon: no depth
+            Z = -self.dh_m / y if self.tilt_rad == 0 else self._depth_tilted(x, y)
+            P_b = self.offset_m + R @ (np.array([x, y, 1.0]) * Z)
+            out.append(P_b[:2])
+        return out
+
+    def _depth_tilted(self, x, y):
+        """Depth of a point at height dh above the optical centre seen at (x, y) by a tilted camera."""
+        R = base_R_camera(0.0, self.tilt_rad)
+        up = R.T @ np.array([0.0, 0.0, 1.0])  # the vertical in the camera frame
+        return self.dh_m / (up @ np.array([x, y, 1.0]))
+
+    def _to_odom(self, p_b, proprio: Proprioception):
+        c, s = math.cos(proprio.odom_theta_rad), math.sin(proprio.odom_theta_rad)
+        return np.array([proprio.odom_x_m + c * p_b[0] - s * p_b[1], proprio.odom_y_m + s * p_b[0] + c * p_b[1]])
+
+    def _to_base(self, p_o, proprio: Proprioception):
+        c, s = math.cos(proprio.odom_theta_rad), math.sin(proprio.odom_theta_rad)
+        d = np.asarray(p_o) - [proprio.odom_x_m, proprio.odom_y_m]
+        return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+
+    def _update_door(self, a_b, b_b, proprio: Proprioception):
+        a_o, b_o = self._to_odom(a_b, proprio), self._to_odom(b_b, proprio)
+        if self._door_odom is None:
+            self._door_odom = (a_o, b_o)
+            return
+        k = min(1.0, self.robot.camera.frame_period_s / self.params.filter_time_s)
+        a0, b0 = self._door_odom
+        self._door_odom = (a0 + k * (a_o - a0), b0 + k * (b_o - b0))
+
+    def door_frame(self, proprio: Proprioception):
+        """Door midpoint ``M``, unit normal ``n`` towards the robot's side, axis through the door ``-n`` (base frame)."""
+        a, b = (self._to_base(p, proprio) for p in self._door_odom)
+        m = 0.5 * (a + b)
+        d = (b - a) / np.linalg.norm(b - a)
+        n = np.array([-d[1], d[0]])
+        if self._front_sign is None:  # fixed while the robot is in front of the door, kept after it passes
+            self._front_sign = 1.0 if n @ (-m) >= 0 else -1.0
+        return a, b, m, self._front_sign * n
+
+    # --- the laws ---------------------------------------------------------------------------
+
+    def _pan_rate(self, xy_a, xy_b, depths, pan_rad, v, w) -> float:
+        """ServoC: the pan rate that centres the image midpoint, with the base's motion fed forward."""
+        L = 0.5 * (point_interaction_matrix(*xy_a, depths[0])[0] + point_interaction_matrix(*xy_b, depths[1])[0])
+        x_m = 0.5 * (xy_a[0] + xy_b[0])
+        J = platform_jacobian(pan_rad, self.tilt_rad, self.offset_m)
+        u = inputs_from_image_law(L[None, :], [-self.params.pan_gain_per_s * x_m], J, free=("pan_rate",),
+                                  fixed={"v": v, "w": w})
+        return float(np.clip(u[2], -self.robot.pan.max_rate_rad_s, self.robot.pan.max_rate_rad_s))
+
+    def _base_towards(self, V) -> tuple[float, float]:
+        """ServoM: project the holonomic velocity on the heading, turn the base towards its line."""
+        vmax = self.robot.base.max_speed_m_s
+        speed = float(np.linalg.norm(V))
+        if speed > vmax:
+            V = V * (vmax / speed)
+        if np.linalg.norm(V) < 1e-9:
+            return 0.0, 0.0
+        bearing = math.atan2(V[1], V[0])
+        if abs(bearing) > math.pi / 2:  # reversing is allowed: turn the back towards it
+            bearing = wrap_angle(bearing + math.pi)
+        return float(V[0]), self.params.turn_gain_per_s * bearing
+
+    def update(self, measurement, proprio: Proprioception) -> StrategyStep:
+        p = self.params
+        obs_a = measurement.point(self.door_id, 0) if measurement is not None else None
+        obs_b = measurement.point(self.door_id, 1) if measurement is not None else None
+        both = obs_a is not None and obs_b is not None
+        posts = self.posts_in_base(obs_a.xy, obs_b.xy, proprio.pan_rad) if both else None
+        if posts is not None:
+            self._update_door(*posts, proprio)
+            self._last_seen_t = proprio.t_s
+        info = {"phase": self.phase}
+
+        if self.phase in ("align", "pass"):
+            return self._align_and_pass(proprio, both, obs_a, obs_b, posts, info)
+
+        if posts is None:
+            if self._door_odom is not None and proprio.t_s - self._last_seen_t < p.lost_after_s:
+                return StrategyStep(Command(0.0, 0.0, 0.0), info={**info, "lost": True})
+            return self._search(proprio, info)
+        self._search_started_t = None
+        if self.phase == "search":
+            self.phase = "approach"
+            self._approach_started_t = proprio.t_s
+        a, b, m, n = self.door_frame(proprio)
+        target = m + n * self.setpoint_distance_m
+        V = p.approach_gain_per_s * target
+        alpha = visual_angle(np.zeros(2), a, b)
+        if alpha > self.alpha_max - p.guard_margin_rad:  # keep both posts in the image: back away from the door
+            V = V + 0.3 * (-m / np.linalg.norm(m))
+        v, w = self._base_towards(V)
+        depths = self._depths(obs_a.xy, obs_b.xy)
+        pan_rate = self._pan_rate(obs_a.xy, obs_b.xy, depths, proprio.pan_rad, v, w)
+        info.update(distance_to_setpoint_m=float(np.linalg.norm(target)), visual_angle_deg=math.degrees(alpha),
+                    x_m=float(0.5 * (obs_a.xy[0] + obs_b.xy[0])))
+        if np.linalg.norm(target) < p.position_tolerance_m:
+            self.phase = "align"
+            self.reached = (proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad)
+            info["setpoint_reached"] = True
+            return StrategyStep(Command(0.0, 0.0, pan_rate), info=info)
+        if proprio.t_s - self._approach_started_t > p.approach_timeout_s:
+            return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
+        return StrategyStep(Command(v, w, pan_rate), info=info)
+
+    def _depths(self, xy_a, xy_b):
+        return [(-self.dh_m / y) if self.tilt_rad == 0 else self._depth_tilted(x, y) for x, y in (xy_a, xy_b)]
+
+    def _align_and_pass(self, proprio, both, obs_a, obs_b, posts, info) -> StrategyStep:
+        """Turn to the door's axis, then drive through it on the odometry-frame door estimate."""
+        p = self.params
+        a, b, m, n = self.door_frame(proprio)
+        axis = -n
+        heading_err = math.atan2(axis[1], axis[0])  # robot heading is +x in its own frame
+        lateral = float(np.cross(axis, -m))  # signed offset of the robot from the door's axis (left positive)
+        along = float(-(m @ axis))  # robot position along the axis, relative to the near face (negative before it)
+        info.update(heading_error_deg=math.degrees(heading_err), lateral_m=lateral, along_m=along)
+        pan_rate = 0.0
+        if both and posts is not None:
+            pan_rate = self._pan_rate(obs_a.xy, obs_b.xy, self._depths(obs_a.xy, obs_b.xy), proprio.pan_rad, 0.0, 0.0)
+        else:
+            pan_rate = float(np.clip(-p.pan_gain_per_s * proprio.pan_rad, -self.robot.pan.max_rate_rad_s,
+                                     self.robot.pan.max_rate_rad_s))
+        if self.phase == "align":
+            if abs(heading_err) < p.align_tolerance_rad and abs(proprio.w_rad_s) < 0.05:
+                self.phase = "pass"
+            else:
+                return StrategyStep(Command(0.0, p.turn_gain_per_s * heading_err, pan_rate), info=info)
+        if along >= p.pass_m:
+            if abs(proprio.v_m_s) < 1e-6:
+                return StrategyStep(Command(), Status.SUCCEEDED, None, {**info, "passed": True})
+            return StrategyStep(Command(0.0, 0.0, pan_rate), info=info)
+        # line following along the door's axis: w = -k_y y - k_psi psi (heading error is -psi)
+        a_rate = 2.0
+        v = p.pass_speed_m_s
+        decel = 0.8 * self.robot.base.max_accel_m_s2
+        v = min(v, math.sqrt(2 * decel * max(p.pass_m - along, 0.0)) + 0.02)
+        w = a_rate * a_rate * v * (-lateral) + 2 * a_rate * v * heading_err
+        return StrategyStep(Command(v, w, pan_rate), info=info)
+
+    def _search(self, proprio: Proprioception, info) -> StrategyStep:
+        """InitServo's Search: stop the base, sweep the pan until both posts are seen; fail after a full sweep."""
+        pan = self.robot.pan
+        if self._search_started_t is None:
+            self._search_started_t = proprio.t_s
+        if proprio.pan_rad >= pan.max_rad - 1e-3:
+            self._search_dir = -1.0
+        elif proprio.pan_rad <= pan.min_rad + 1e-3:
+            self._search_dir = 1.0
+        sweep_s = 2.0 * (pan.max_rad - pan.min_rad) / self.params.search_rate_rad_s + 1.0
+        info = {**info, "phase": "search"}
+        if proprio.t_s - self._search_started_t > sweep_s:
+            return StrategyStep(Command(), Status.FAILED, Reason.FEATURES_LOST, info)
+        return StrategyStep(Command(0.0, 0.0, self._search_dir * self.params.search_rate_rad_s), info=info)
