@@ -329,8 +329,98 @@ def cmd_servo_wall(args) -> int:
     return 0 if ep.status == "succeeded" else 1
 
 
+DOOR_POST_ABOVE_CAMERA_M = 0.25  # door fiducials this far above the optical centre: depth from their elevation
+
+
+def cmd_servo_door(args) -> int:
+    from vgnav.sim.episode import run_episode
+    from vgnav.sim.evaluate import door_servoing_metrics
+    from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.sim.scenarios import door_scenario, in_door_place, sample_door_starts
+    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.strategies.door_servoing import DoorServoing
+
+    plot = _plot_path(args.plot)
+    cfg = _load_robot(args)
+    if not 0.5 <= args.width <= 2.0:
+        raise ArgumentError(f"must be between 0.5 and 2 m, got {args.width:g}", "--width")
+    if args.width <= 2 * cfg.base.radius_m + 0.05:
+        raise ArgumentError(f"{args.width:g} m is too narrow for the robot's {2 * cfg.base.radius_m:g} m disc", "--width")
+    if not 0.0 <= args.noise_px <= 20.0:
+        raise ArgumentError(f"must be between 0 and 20 px, got {args.noise_px:g}", "--noise-px")
+    if args.seed < 0:
+        raise ArgumentError(f"must be a non-negative integer, got {args.seed}", "--seed")
+    post_h = cfg.camera.height_m + DOOR_POST_ABOVE_CAMERA_M
+    scenario = door_scenario(args.width, post_height_m=post_h)
+    strategy = DoorServoing(scenario.door_id, args.width, post_h, cfg)
+    if args.start is not None:
+        x, y, th_deg = _floats(args.start, 3, "--start")
+        if x >= 0:
+            raise ArgumentError(f"the robot must start in front of the door (x < 0), got x = {x:g}", "--start")
+        if scenario.world.clearance_m(x, y, cfg.base.radius_m) < 0:
+            raise ArgumentError(f"the robot's disc at ({x:g}, {y:g}) overlaps a wall or leaves the floor", "--start")
+        start = (x, y, math.radians(th_deg))
+    else:
+        drawn = sample_door_starts(scenario, cfg, np.random.default_rng(args.seed), 1)
+        start = drawn[0]
+    in_place = in_door_place(scenario, start[0], start[1], math.radians(10), strategy.alpha_max, cfg.camera.max_range_m)
+    robot = SimulatedRobot(cfg, RobotState(*start))
+    sensor = GeometricSensor(scenario.world, cfg.camera.intrinsics, cfg.camera.max_range_m,
+                             SensorNoise(pixel_sigma_px=args.noise_px), np.random.default_rng(args.seed))
+    with np.errstate(all="ignore"):
+        ep = run_episode(scenario.world, robot, sensor, strategy, max_time_s=180.0)
+    setpoint = (-strategy.setpoint_distance_m, 0.0)
+    m = door_servoing_metrics(ep, scenario, setpoint)
+    traj = [[round(float(t), 4), round(float(x), 5), round(float(y), 5), round(math.degrees(th), 4),
+             round(math.degrees(pan), 4)] for t, x, y, th, pan in ep.trajectory.tolist()]
+    summary = {
+        "status": ep.status,
+        "reason": ep.reason,
+        "steps": ep.steps,
+        "time_s": ep.time_s,
+        "width_m": args.width,
+        "start": [start[0], start[1], math.degrees(start[2])],
+        "start_in_place": in_place,
+        "setpoint": list(setpoint),
+        "setpoint_visual_angle_deg": math.degrees(strategy.alpha_setpoint),
+        "final_position_error_m": m["final_position_error_m"],
+        "max_visual_angle_deg": m["max_visual_angle_deg"],
+        "largest_fitting_visual_angle_deg": math.degrees(strategy.alpha_max),
+        "passed": m["passed"],
+        "min_clearance_m": ep.min_clearance_m,
+        "contacts": ep.contacts,
+        "trajectory": traj,
+    }
+    if plot is not None:
+        from vgnav.io import atomic_output
+        from vgnav.viz.run_plots import plot_door_run
+
+        title = (f"door servoing: {args.width:g} m door, start ({start[0]:.2f}, {start[1]:.2f}, "
+                 f"{math.degrees(start[2]):.0f} deg), noise {args.noise_px:g} px: {ep.status}"
+                 + (f" ({ep.reason})" if ep.reason else ""))
+        with atomic_output(plot, "--plot") as tmp:
+            plot_door_run(ep, scenario, cfg, strategy, setpoint, tmp, title=title)
+    if args.json:
+        _print_json(summary)
+    else:
+        s = summary
+        print(f"door servoing: {s['status']}" + (f" ({s['reason']})" if s["reason"] else "")
+              + f" after {s['steps']} steps ({s['time_s']:.1f} s simulated)")
+        err = s["final_position_error_m"]
+        print(f"  setpoint ({setpoint[0]:.3f}, 0) reached within "
+              + ("-" if err is None else f"{err * 100:.1f} cm")
+              + f"; largest visual angle {s['max_visual_angle_deg'] or 0:.1f} deg "
+              f"(fits up to {s['largest_fitting_visual_angle_deg']:.1f})")
+        print(f"  passed: {s['passed']}; closest approach to the door frame {s['min_clearance_m']:.3f} m")
+        if not in_place:
+            print("  note: the start is outside the doorway's place")
+        if plot is not None:
+            print(f"  picture: {plot}")
+    return 0 if ep.status == "succeeded" else 1
+
+
 def _choose_servo_task(args) -> int:
-    raise ArgumentError("choose a servo task: ibvs or wall (see 'vgnav servo --help')")
+    raise ArgumentError("choose a servo task: ibvs, wall or door (see 'vgnav servo --help')")
 
 
 # --- the parser ---------------------------------------------------------------------------
@@ -392,6 +482,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
     p.set_defaults(func=cmd_servo_wall)
+    p = servo_sub.add_parser(
+        "door", parents=[robot_file], help="door servoing in closed loop: reach the setpoint, pass through",
+        description="In the door's frame: the doorway centred at the origin, its axis along x, its posts at "
+                    "(0, +-width/2) in a 0.1 m wall; the robot starts at x < 0. Exit 1 when it fails.",
+    )
+    p.add_argument("--start", metavar="X,Y,THETA_DEG",
+                   help="start pose (default: drawn in the doorway's place with --seed); "
+                        "write --start=-2,0.5,10 for a negative x")
+    p.add_argument("--width", type=float, default=0.9, metavar="M", help="door width (default 0.9 m)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the start draw and the sensor noise (default 0)")
+    p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
+    p.set_defaults(func=cmd_servo_door)
     servo.set_defaults(func=_choose_servo_task)
     return parser
 

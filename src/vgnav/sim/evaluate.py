@@ -9,7 +9,7 @@ import numpy as np
 from vgnav.geometry.angles import wrap_angle
 from vgnav.sim.episode import Episode
 
-__all__ = ["travel_along", "wall_following_metrics"]
+__all__ = ["travel_along", "wall_following_metrics", "door_servoing_metrics"]
 
 
 def travel_along(trajectory: np.ndarray) -> np.ndarray:
@@ -47,4 +47,26 @@ def wall_following_metrics(ep: Episode, scenario, settle_m: float = 6.0, lateral
         "stop_x_m": float(tr[-1, 1]),
         "stop_error_m": float(tr[-1, 1] - (scenario.wall_end_x_m() - stop_before_m)),
         "travel_m": float(s[-1]),
+    }
+
+
+def door_servoing_metrics(ep: Episode, scenario, setpoint_xy, pass_x_m: float = 0.5) -> dict:
+    """Error at the setpoint (true position when the strategy declared it reached), whether the centre got
+    ``pass_x_m`` past the near face, the largest visual angle on the way there."""
+    from vgnav.strategies.door_servoing import visual_angle
+
+    tr = ep.trajectory
+    reached = [i for i, info in enumerate(ep.infos) if info.get("setpoint_reached")]
+    k = reached[0] if reached else None
+    err = float(np.hypot(*(tr[k, 1:3] - np.asarray(setpoint_xy)))) if k is not None else None
+    a, b = scenario.posts_xy
+    upto = k if k is not None else len(tr) - 1
+    angles = [visual_angle(tr[i, 1:3], a, b) for i in range(upto + 1) if tr[i, 1] < 0]
+    return {
+        "final_position_error_m": err,
+        "setpoint_reached_t_s": float(tr[k, 0]) if k is not None else None,
+        "passed": bool(tr[:, 1].max() >= pass_x_m),
+        "max_visual_angle_deg": float(np.degrees(max(angles))) if angles else None,
+        "final_x_m": float(tr[-1, 1]),
+        "final_y_m": float(tr[-1, 2]),
     }

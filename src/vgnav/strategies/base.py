@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, Protocol
 
-__all__ = ["Status", "Reason", "Command", "Proprioception", "StrategyStep", "Strategy"]
+__all__ = ["Status", "Reason", "Command", "Proprioception", "StrategyStep", "Strategy", "applied_base_rates"]
 
 
 class Status(str, Enum):
@@ -66,6 +66,19 @@ class StrategyStep:
     status: Status = Status.RUNNING
     reason: str | None = None
     info: dict[str, Any] = field(default_factory=dict)
+
+
+def applied_base_rates(v_cmd: float, w_cmd: float, proprio: Proprioception, base, dt_s: float) -> tuple[float, float]:
+    """The ``(v, w)`` the base will actually apply next period: commands clipped to the limits, rates
+    moved from the present ones by at most the acceleration limits (what a pan law must feed forward)."""
+
+    def toward(now, target, step):
+        return now + min(max(target - now, -step), step)
+
+    v = min(max(v_cmd, -base.max_speed_m_s), base.max_speed_m_s)
+    w = min(max(w_cmd, -base.max_turn_rate_rad_s), base.max_turn_rate_rad_s)
+    return (toward(proprio.v_m_s, v, base.max_accel_m_s2 * dt_s),
+            toward(proprio.w_rad_s, w, base.max_turn_accel_rad_s2 * dt_s))
 
 
 class Strategy(Protocol):

@@ -37,7 +37,7 @@ from vgnav.geometry.angles import wrap_angle
 from vgnav.platform.frames import base_R_camera
 from vgnav.platform.kinematics import inputs_from_image_law, platform_jacobian
 from vgnav.robot import RobotConfig
-from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep
+from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep, applied_base_rates
 from vgnav.vision.features import point_interaction_matrix
 
 __all__ = ["DoorServoingParams", "DoorServoing", "largest_visual_angle", "setpoint_distance", "visual_angle"]
@@ -74,7 +74,7 @@ class DoorServoingParams:
     pass_m: float = 0.5                  # done once the centre is this far past the near face
     filter_time_s: float = 0.3           # time constant of the odometry-frame door estimate
     search_rate_rad_s: float = 1.0
-    lost_after_s: float = 0.5
+    relook_s: float = 3.0                # posts lost: look where the door estimate says for this long, then sweep
     approach_timeout_s: float = 90.0
 
 
@@ -101,6 +101,17 @@ class DoorServoing:
         self._search_dir = 1.0
         self._approach_started_t = None
         self.reached = None  # odometry pose when the setpoint was reached
+
+    def desired_post_images(self) -> np.ndarray:
+        """``s_d``: the posts' normalized images (2, 2) from the desired pose (at the setpoint, facing the door, pan 0)."""
+        from vgnav.platform.floor import image_of_floor_points
+
+        h = self.width_m / 2
+        d = self.setpoint_distance_m
+        # the posts in the base frame at the setpoint: ahead at d, A on the right (y = -h), B on the left
+        eye = [self.offset_m[0], self.offset_m[1], -self.dh_m]  # floor points then sit dh above the eye
+        P = image_of_floor_points([[d, -h], [d, h]], 0.0, self.tilt_rad, eye)
+        return P[:, :2] / P[:, 2:3]
 
     # --- measurement -> door in the base frame ----------------------------------------------
 
@@ -189,8 +200,13 @@ class DoorServoing:
             return self._align_and_pass(proprio, both, obs_a, obs_b, posts, info)
 
         if posts is None:
-            if self._door_odom is not None and proprio.t_s - self._last_seen_t < p.lost_after_s:
-                return StrategyStep(Command(0.0, 0.0, 0.0), info={**info, "lost": True})
+            if self._door_odom is not None and proprio.t_s - self._last_seen_t < p.relook_s:
+                # Search proposes where to look: stop the base, point the pan at the estimated door
+                _, _, m, _ = self.door_frame(proprio)
+                target = self.robot.pan.clip(math.atan2(m[1], m[0]))
+                rate = float(np.clip(p.pan_gain_per_s * (target - proprio.pan_rad) - proprio.w_rad_s,
+                                     -self.robot.pan.max_rate_rad_s, self.robot.pan.max_rate_rad_s))
+                return StrategyStep(Command(0.0, 0.0, rate), info={**info, "lost": True})
             return self._search(proprio, info)
         self._search_started_t = None
         if self.phase == "search":
@@ -203,6 +219,7 @@ class DoorServoing:
         if alpha > self.alpha_max - p.guard_margin_rad:  # keep both posts in the image: back away from the door
             V = V + 0.3 * (-m / np.linalg.norm(m))
         v, w = self._base_towards(V)
+        v, w = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
         depths = self._depths(obs_a.xy, obs_b.xy)
         pan_rate = self._pan_rate(obs_a.xy, obs_b.xy, depths, proprio.pan_rad, v, w)
         info.update(distance_to_setpoint_m=float(np.linalg.norm(target)), visual_angle_deg=math.degrees(alpha),

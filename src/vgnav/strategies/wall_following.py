@@ -45,7 +45,7 @@ from vgnav.platform.floor import (
     virtual_pan_rotation,
 )
 from vgnav.robot import RobotConfig
-from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep
+from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep, applied_base_rates
 from vgnav.vision.lines import nearest_line_representation, rotate_line
 
 __all__ = ["WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired_wall_line"]
@@ -244,8 +244,9 @@ class WallFollowing:
         if reliable:
             self._update_line_odom(y_e, psi_e, proprio, dt)
         v = self.speed(psi_e)
-        # look along the wall: pan -> -psi_e, with the base's turn fed forward
-        pan_rate = self._pan_rate(-psi_e, proprio.pan_rad, feedforward=-w)
+        # look along the wall: pan -> -psi_e, with the base's turn (as it will be applied) fed forward
+        _, w_applied = applied_base_rates(v, w, proprio, self.robot.base, dt)
+        pan_rate = self._pan_rate(-psi_e, proprio.pan_rad, feedforward=-w_applied)
         self._last_psi_e = psi_e
         info = {"phase": "following", "y_e": y_e, "psi_e": psi_e, "e_rho": float(error[0]),
                 "e_theta": float(error[1]), "image_length_px": image_length_px, "steer": steer}

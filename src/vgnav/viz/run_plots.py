@@ -12,7 +12,7 @@ import numpy as np
 
 from vgnav.sim.evaluate import travel_along
 
-__all__ = ["draw_floor", "draw_view_cone", "plot_wall_run", "plot_wall_runs"]
+__all__ = ["draw_floor", "draw_view_cone", "plot_wall_run", "plot_wall_runs", "plot_door_run"]
 
 
 def _plt():
@@ -161,4 +161,75 @@ def plot_wall_runs(runs, scenario, robot, path, title=None):
     ax.set_title(title or "wall following")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_door_run(ep, scenario, robot, strategy, setpoint, path, title=None):
+    """One door-servoing run: map with horopters, post tracks in the image, distance and angle, commands."""
+    plt = _plt()
+    from vgnav.strategies.door_servoing import visual_angle
+
+    fig = plt.figure(figsize=(16, 9))
+    gs = fig.add_gridspec(2, 4, height_ratios=[1.2, 1.0])
+    ax_map = fig.add_subplot(gs[0, :2])
+    ax_img = fig.add_subplot(gs[0, 2:])
+    ax_d, ax_a, ax_vel = fig.add_subplot(gs[1, 0]), fig.add_subplot(gs[1, 1]), fig.add_subplot(gs[1, 2:])
+    tr = ep.trajectory
+    x_lo = min(-2.0, tr[:, 1].min() - 0.5)
+    y_lo, y_hi = min(-1.5, tr[:, 2].min() - 0.5), max(1.5, tr[:, 2].max() + 0.5)
+    draw_floor(ax_map, scenario.world, bounds=(x_lo, y_lo, 1.2, y_hi))
+    w = scenario.width_m
+    for alpha, style in ((math.radians(10.0), ":"), (strategy.alpha_max, "--"), (strategy.alpha_setpoint, "-.")):
+        c = -0.5 * w / math.tan(alpha)
+        r = 0.5 * w / math.sin(alpha)
+        t = np.linspace(0, 2 * math.pi, 200)
+        ax_map.plot(c + r * np.cos(t), r * np.sin(t), style, color="tab:purple", lw=0.8)
+    hfov = robot.camera.intrinsics.hfov_rad
+    for k in range(0, len(tr), max(1, len(tr) // 14)):
+        draw_view_cone(ax_map, tr[k, 1], tr[k, 2], tr[k, 3], tr[k, 4], hfov, reach_m=0.6)
+    ax_map.plot(tr[:, 1], tr[:, 2], color="tab:blue", lw=1.5)
+    ax_map.plot(*setpoint, "x", color="tab:red", ms=10, mew=2)
+    _draw_robot(ax_map, *tr[0, 1:4], robot.base.radius_m, "0.4")
+    _draw_robot(ax_map, *tr[-1, 1:4], robot.base.radius_m, "tab:blue")
+    ax_map.set_title("path; horopters 10 deg (dotted), setpoint angle (dash-dot), largest fitting (dashed)")
+    K = robot.camera.intrinsics
+    ax_img.add_patch(plt.Rectangle((0, 0), K.width_px, K.height_px, fill=False, color="0.3"))
+    for j, color in ((0, "tab:orange"), (1, "tab:green")):
+        pts = [(i, m.point(strategy.door_id, j)) for i, m in enumerate(ep.measurements) if m is not None]
+        pts = [(i, p) for i, p in pts if p is not None]
+        if pts:
+            uv = np.array([p.uv for _, p in pts])
+            ax_img.plot(uv[:, 0], uv[:, 1], ".", color=color, ms=2, label=f"post {'AB'[j]}")
+    sd = K.to_pixels(strategy.desired_post_images())
+    ax_img.plot(sd[:, 0], sd[:, 1], "rx", ms=10, mew=2, label="desired (from the setpoint)")
+    ax_img.set_xlim(-20, K.width_px + 20)
+    ax_img.set_ylim(K.height_px + 20, -20)
+    ax_img.set_aspect("equal")
+    ax_img.legend(fontsize=8)
+    ax_img.set_title("image: post tracks")
+    t = tr[:, 0]
+    ax_d.plot(t, np.hypot(tr[:, 1] - setpoint[0], tr[:, 2] - setpoint[1]))
+    ax_d.set_yscale("log")
+    ax_d.set_xlabel("time (s)")
+    ax_d.set_title("true distance to the setpoint (m)")
+    ax_d.grid(True, which="both", alpha=0.3)
+    a, b = scenario.posts_xy
+    ang = [math.degrees(visual_angle(p, a, b)) if p[0] < 0 else np.nan for p in tr[:, 1:3]]
+    ax_a.plot(t, ang)
+    ax_a.axhline(math.degrees(strategy.alpha_max), color="tab:red", ls="--", lw=0.8)
+    ax_a.axhline(math.degrees(strategy.alpha_setpoint), color="0.5", ls="-.", lw=0.8)
+    ax_a.set_xlabel("time (s)")
+    ax_a.set_title("visual angle (deg)")
+    ax_a.grid(True, alpha=0.3)
+    tc = t[: len(ep.commands)]
+    ax_vel.plot(tc, ep.commands[:, 0], label="v (m/s)")
+    ax_vel.plot(tc, ep.commands[:, 1], label="w (rad/s)")
+    ax_vel.plot(tc, ep.commands[:, 2], label="pan rate (rad/s)", lw=0.8)
+    ax_vel.legend(fontsize=8)
+    ax_vel.set_xlabel("time (s)")
+    ax_vel.grid(True, alpha=0.3)
+    ax_vel.set_title("commands")
+    fig.suptitle(title or "door servoing")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
     plt.close(fig)
