@@ -242,7 +242,7 @@ class DoorServoing:
         a, b, m, n = self.door_frame(proprio)
         axis = -n
         heading_err = math.atan2(axis[1], axis[0])  # robot heading is +x in its own frame
-        lateral = float(np.cross(axis, -m))  # signed offset of the robot from the door's axis (left positive)
+        lateral = float(axis[0] * -m[1] - axis[1] * -m[0])  # signed offset of the robot from the door's axis (left positive)
         along = float(-(m @ axis))  # robot position along the axis, relative to the near face (negative before it)
         info.update(heading_error_deg=math.degrees(heading_err), lateral_m=lateral, along_m=along)
         pan_rate = 0.0

@@ -67,6 +67,7 @@ class WallFollowingParams:
     filter_time_s: float = 0.5       # time constant of the odometry-frame wall estimate
     not_converging_after_m: float = 20.0
     min_image_length_px: float = 120.0  # a shorter visible line steers on the odometry-frame estimate
+    error_filter_s: float = 0.1          # time constant of the low-pass on the image error (pixel noise)
 
     def __post_init__(self):
         if self.side not in ("right", "left"):
@@ -117,6 +118,7 @@ class WallFollowing:
         self._end_s = None
         self._start_travel = None
         self._last_command = Command()
+        self._error_f = None
         self._last_psi_e = math.pi
 
     # --- geometry from one measurement ---------------------------------------------------
@@ -230,7 +232,13 @@ class WallFollowing:
         if pose is None:
             return self._search(proprio)
         y_e, psi_e, floor_ends = pose
-        error = self.image_error(line.rho, line.theta, proprio.pan_rad)
+        raw_error = self.image_error(line.rho, line.theta, proprio.pan_rad)
+        if self._error_f is None or abs(psi_e) > math.pi / 4:
+            self._error_f = raw_error
+        else:
+            k = min(1.0, dt / p.error_filter_s)
+            self._error_f = self._error_f + k * (raw_error - self._error_f)
+        error = self._error_f
         image_length_px = float(np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]))
         reliable = image_length_px >= p.min_image_length_px or self._line_odom is None
         if abs(psi_e) > math.pi / 4:

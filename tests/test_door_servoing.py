@@ -1,0 +1,112 @@
+"""Door servoing in closed loop: starts across the doorway's place, widths 0.7 to 1.2 m, with and without noise."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vgnav.sim.episode import run_episode
+from vgnav.sim.evaluate import door_servoing_metrics
+from vgnav.sim.robot import RobotState, SimulatedRobot
+from vgnav.sim.scenarios import door_scenario, in_door_place, sample_door_starts
+from vgnav.sim.sensor import GeometricSensor, SensorNoise
+from vgnav.strategies.door_servoing import DoorServoing, largest_visual_angle, setpoint_distance, visual_angle
+
+POST_ABOVE_M = 0.25
+
+
+def run(robot, width, start, noise_px=0.0, seed=0):
+    post_h = robot.camera.height_m + POST_ABOVE_M
+    sc = door_scenario(width, post_height_m=post_h)
+    strategy = DoorServoing(sc.door_id, width, post_h, robot)
+    sim = SimulatedRobot(robot, RobotState(*start))
+    sensor = GeometricSensor(sc.world, robot.camera.intrinsics, robot.camera.max_range_m,
+                             SensorNoise(pixel_sigma_px=noise_px), np.random.default_rng(seed))
+    ep = run_episode(sc.world, sim, sensor, strategy, max_time_s=120.0)
+    return ep, door_servoing_metrics(ep, sc, (-strategy.setpoint_distance_m, 0.0)), strategy, sc
+
+
+def starts_for(robot, width, n, seed):
+    sc = door_scenario(width, post_height_m=robot.camera.height_m + POST_ABOVE_M)
+    return sample_door_starts(sc, robot, np.random.default_rng(seed), n)
+
+
+CASES = [(w, noise, i) for w in (0.7, 0.9, 1.2) for noise in (0.0, 1.0) for i in range(1)]
+
+
+@pytest.mark.parametrize("width, noise_px, i", CASES)
+def test_reaches_the_setpoint_and_passes(robot, width, noise_px, i):
+    start = starts_for(robot, width, 2, seed=int(width * 10) + 7 * int(noise_px))[i]
+    ep, m, strategy, sc = run(robot, width, start, noise_px, seed=i + 1)
+    assert ep.status == "succeeded", ep.reason
+    assert m["final_position_error_m"] < 0.05
+    assert m["passed"]
+    assert ep.contacts == 0 and ep.min_clearance_m > 0
+    assert m["max_visual_angle_deg"] < math.degrees(strategy.alpha_max)
+
+
+@pytest.mark.parametrize("start", [(-1.35, 0.3, 0.0), (-4.5, 0.0, math.radians(80)), (-1.2, -1.0, math.radians(-30)),
+                                   (-3.0, 1.6, math.radians(-110))])
+def test_named_starts_near_far_and_aside(robot, start):
+    """Close in, far out, well off the axis, and facing almost away: all in the place of a 0.9 m door."""
+    sc = door_scenario(0.9, post_height_m=robot.camera.height_m + POST_ABOVE_M)
+    alpha_max = largest_visual_angle(robot.camera.intrinsics.hfov_rad)
+    assert in_door_place(sc, start[0], start[1], math.radians(10), alpha_max)
+    ep, m, _, _ = run(robot, 0.9, start, noise_px=1.0, seed=3)
+    assert ep.status == "succeeded" and m["final_position_error_m"] < 0.05 and m["passed"] and ep.contacts == 0
+
+
+def test_start_sampler_respects_the_place(robot):
+    sc = door_scenario(1.0, post_height_m=0.75)
+    a, b = sc.posts_xy
+    alpha_max = largest_visual_angle(robot.camera.intrinsics.hfov_rad)
+    starts = sample_door_starts(sc, robot, np.random.default_rng(0), 200)
+    assert len(starts) == 200
+    for x, y, th in starts:
+        alpha = visual_angle(np.array([x, y]), a, b)
+        assert math.radians(10) <= alpha <= alpha_max and x < 0 and math.hypot(x, y) >= 1.3
+        bearing = math.atan2(-y, -x)
+        assert abs(math.remainder(th - bearing, 2 * math.pi)) <= math.pi / 2
+    xs = np.array([s[0] for s in starts])
+    assert xs.min() < -4.0 and xs.max() > -1.4  # spread across the place
+
+
+def test_setpoint_geometry():
+    # 60 deg fits for a level camera with a 60 deg field of view; 50 deg at (w/2) / tan(25 deg)
+    assert math.degrees(largest_visual_angle(math.radians(60))) == pytest.approx(60)
+    assert math.degrees(largest_visual_angle(math.radians(60), math.radians(20))) < 60
+    assert setpoint_distance(1.0, math.radians(50)) == pytest.approx(0.5 / math.tan(math.radians(25)))
+    # inscribed angle: every point of the horopter sees the door under the same angle
+    w, alpha = 1.0, math.radians(30)
+    c, r = -0.5 * w / math.tan(alpha), 0.5 * w / math.sin(alpha)
+    for t in np.linspace(2.2, 4.0, 7):
+        p = np.array([c + r * math.cos(t), r * math.sin(t)])
+        assert visual_angle(p, (0, -0.5), (0, 0.5)) == pytest.approx(alpha)
+
+
+def test_desired_images_are_the_projection_from_the_setpoint(robot):
+    post_h = robot.camera.height_m + POST_ABOVE_M
+    st = DoorServoing("door:D1", 1.0, post_h, robot)
+    s_d = st.desired_post_images()
+    d = st.setpoint_distance_m
+    np.testing.assert_allclose(s_d[:, 0], [0.5 / d, -0.5 / d])  # A on the right (x > 0)
+    np.testing.assert_allclose(s_d[:, 1], [-POST_ABOVE_M / d] * 2)  # above the centre (y < 0)
+    # their visual angle is the setpoint's
+    assert 2 * math.atan(0.5 / d) == pytest.approx(st.alpha_setpoint)
+
+
+class Blackout:
+    def __init__(self, inner, t_off):
+        self.inner, self.t_off = inner, t_off
+
+    def measure(self, t_s, wTc):
+        return self.inner.measure(t_s, wTc) if t_s < self.t_off else None
+
+
+def test_posts_lost_for_good_is_a_failure(robot):
+    post_h = robot.camera.height_m + POST_ABOVE_M
+    sc = door_scenario(0.9, post_height_m=post_h)
+    sim = SimulatedRobot(robot, RobotState(-4.0, 0.5, 0.0))
+    sensor = Blackout(GeometricSensor(sc.world, robot.camera.intrinsics, 10.0), 3.0)
+    ep = run_episode(sc.world, sim, sensor, DoorServoing(sc.door_id, 0.9, post_h, robot), max_time_s=60.0)
+    assert ep.status == "failed" and ep.reason == "features_lost"

@@ -1,0 +1,105 @@
+"""Wall following in closed loop on the paper's Fig. 4 set-up (a coarse grid; the full one is in benchmarks/)."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from vgnav.sim.episode import run_episode
+from vgnav.sim.evaluate import wall_following_metrics
+from vgnav.sim.robot import RobotState, SimulatedRobot
+from vgnav.sim.scenarios import wall_scenario
+from vgnav.sim.sensor import GeometricSensor, SensorNoise
+from vgnav.strategies import WallFollowing
+from vgnav.strategies.wall_following import desired_wall_line
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return wall_scenario()
+
+
+def run(scenario, robot, heading_deg, offset_m, noise_px=0.0, seed=0, sensor=None, strategy=None):
+    x, y, th = scenario.start_pose(offset_m, heading_deg)
+    sim = SimulatedRobot(robot, RobotState(x, y, th))
+    sensor = sensor or GeometricSensor(scenario.world, robot.camera.intrinsics, robot.camera.max_range_m,
+                                       SensorNoise(pixel_sigma_px=noise_px), np.random.default_rng(seed))
+    strategy = strategy or WallFollowing(scenario.wall_id, robot)
+    ep = run_episode(scenario.world, sim, sensor, strategy, max_time_s=120.0)
+    return ep, wall_following_metrics(ep, scenario)
+
+
+GRID = [(h, o) for h in (-120, -90, -30, 0) for o in (-1.0, 1.0)] + [(-60, 0.0)]
+
+
+@pytest.mark.parametrize("noise_px", [0.0, 1.0])
+@pytest.mark.parametrize("heading_deg, offset_m", GRID)
+def test_converges_follows_and_stops_before_the_end(scenario, robot, heading_deg, offset_m, noise_px):
+    ep, m = run(scenario, robot, heading_deg, offset_m, noise_px, seed=int(abs(heading_deg) + 10 * offset_m + 20))
+    assert ep.status == "succeeded", ep.reason
+    assert m["converged_after_m"] is not None and m["converged_after_m"] <= 6.0
+    assert m["max_lateral_error_after_m"] < 0.02
+    assert m["max_heading_error_after_deg"] < 1.0
+    assert any(i.get("wall_end_detected") for i in ep.infos)
+    assert abs(m["stop_error_m"]) < 0.1  # stopped within 0.1 m of x = 12 - 1
+    assert ep.contacts == 0 and ep.min_clearance_m > 0
+    # never backwards
+    assert ep.commands[:, 0].min() >= 0.0
+
+
+def test_desired_line_is_the_projection_from_the_desired_pose(robot):
+    """s_d is computed, not typed: it moves with the distance and the tilt."""
+    from vgnav.strategies import WallFollowingParams
+
+    near = desired_wall_line(robot, WallFollowingParams(distance_m=1.0))
+    far = desired_wall_line(robot, WallFollowingParams(distance_m=2.0))
+    assert near != far
+    # the line passes through the image of the wall point straight abeam... projected by hand:
+    from vgnav.platform.frames import base_R_camera
+
+    tilt = robot.tilt_rad("wall_following")
+    P = base_R_camera(0.0, tilt).T @ (np.array([4.0, -1.5, 0.0]) - robot.camera.offset_m)
+    rho, theta = desired_wall_line(robot, WallFollowingParams(distance_m=1.5))
+    x, y = P[:2] / P[2]
+    assert x * math.cos(theta) + y * math.sin(theta) == pytest.approx(rho, abs=1e-12)
+
+
+def test_speed_schedule(robot, scenario):
+    st = WallFollowing(scenario.wall_id, robot)
+    v = st.params.speed_m_s
+    assert st.speed(math.radians(30)) == v
+    assert st.speed(math.radians(67.5)) == pytest.approx(v / 2)
+    assert st.speed(math.radians(90)) == 0.0 and st.speed(math.radians(150)) == 0.0
+
+
+def test_never_ends_at_the_walls_start(scenario, robot):
+    """Facing back towards the wall's start (x = 0), the robot turns round and stops at the far end."""
+    ep, m = run(scenario, robot, -170 + 50, 0.5)  # heading -120 deg: looking back along the wall
+    assert ep.status == "succeeded"
+    assert m["stop_x_m"] > 10.5
+
+
+class Blackout:
+    """A sensor that goes dark for good after ``t_off`` seconds (a camera failure)."""
+
+    def __init__(self, inner, t_off):
+        self.inner, self.t_off = inner, t_off
+
+    def measure(self, t_s, wTc):
+        return self.inner.measure(t_s, wTc) if t_s < self.t_off else None
+
+
+def test_line_lost_for_good_is_a_failure(scenario, robot):
+    inner = GeometricSensor(scenario.world, robot.camera.intrinsics, robot.camera.max_range_m)
+    ep, _ = run(scenario, robot, 0.0, 0.5, sensor=Blackout(inner, 5.0))
+    assert ep.status == "failed" and ep.reason == "features_lost"
+    assert any(i.get("phase") == "searching" for i in ep.infos)  # it searched before giving up
+    assert ep.trajectory[-1, 1] < 6.0  # it stopped instead of driving on blind
+
+
+def test_wall_out_of_range_is_a_failure(scenario, robot):
+    myopic = dataclasses.replace(robot, camera=dataclasses.replace(robot.camera, max_range_m=1.0))
+    sensor = GeometricSensor(scenario.world, myopic.camera.intrinsics, myopic.camera.max_range_m)
+    ep, _ = run(scenario, myopic, 0.0, 1.0, sensor=sensor, strategy=WallFollowing(scenario.wall_id, myopic))
+    assert ep.status == "failed" and ep.reason == "features_lost"

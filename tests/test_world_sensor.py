@@ -1,0 +1,156 @@
+"""The simulated world and the geometric sensor."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from shapely.geometry import LineString, Polygon, box
+
+from vgnav import FloorPlan
+from vgnav.platform import world_T_camera
+from vgnav.platform.floor import image_line_of_floor_line
+from vgnav.sim.scenarios import door_scenario, wall_scenario
+from vgnav.sim.sensor import GeometricSensor, SensorNoise
+from vgnav.sim.world import World
+from vgnav.vision.lines import nearest_line_representation
+
+
+def test_walls_have_free_space_on_their_left():
+    sc = wall_scenario()
+    for wall in sc.world.walls:
+        mid = 0.5 * (wall.start + wall.end)
+        assert sc.world.plan.contains(*(mid + 0.01 * wall.normal))
+        assert not sc.world.plan.contains(*(mid - 0.01 * wall.normal)) or sc.world.plan.free_space.boundary.distance(
+            __import__("shapely").geometry.Point(*(mid - 0.01 * wall.normal))) < 0.02
+    face = sc.world.landmark(sc.wall_id)
+    np.testing.assert_allclose(face.start, [0, -1.5])
+    np.testing.assert_allclose(face.end, [12, -1.5])
+
+
+def test_door_landmark_and_line_of_sight():
+    sc = door_scenario(1.0, post_height_m=0.75)
+    door = sc.world.landmark("door:D1")
+    np.testing.assert_allclose(door.posts, [[0, -0.5, 0.75], [0, 0.5, 0.75]])
+    np.testing.assert_allclose(door.doorway.normal, [-1, 0])  # the front is the near side
+    seen = sc.world.line_of_sight((-2.0, 0.0), door.posts[:, :2])
+    assert seen.all()
+    # from the far room, close to the wall and off the axis, the near-face posts are hidden
+    assert not sc.world.line_of_sight((0.2, 3.0), door.posts[:, :2]).any()
+    # but through the opening one can be seen from farther back
+    assert sc.world.line_of_sight((1.0, 3.0), door.posts[:, :2]).tolist() == [True, False]
+
+
+def test_clearance():
+    sc = wall_scenario()
+    assert sc.world.clearance_m(5.0, 0.0, 0.2) == pytest.approx(1.3)
+    assert sc.world.clearance_m(5.0, -1.4, 0.2) == pytest.approx(-0.1)
+
+
+def sensor_for(world, robot, **noise):
+    return GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m, SensorNoise(**noise),
+                           np.random.default_rng(5))
+
+
+@pytest.mark.parametrize("pose", [(2.0, 0.0, 0.0, 0.0), (3.0, 0.4, -0.3, 0.2), (6.0, -0.6, 0.2, -0.4),
+                                  (4.0, 0.8, -1.2, 0.9)])
+def test_measured_wall_line_matches_the_analytic_projection(robot, pose):
+    """(rho, theta) of the sensor equals the projection of the wall's floor line y = -1.5 through the pinhole."""
+    sc = wall_scenario()
+    x, y, th, pan = pose
+    tilt = robot.tilt_rad("wall_following")
+    m = sensor_for(sc.world, robot).measure(0.0, world_T_camera(x, y, th, pan, tilt, robot.camera.offset_m))
+    line = m.line(sc.wall_id)
+    assert line is not None
+    # the wall line in the base frame, then through the camera model
+    c, s = math.cos(th), math.sin(th)
+    to_base = lambda p: np.array([c * (p[0] - x) + s * (p[1] - y), -s * (p[0] - x) + c * (p[1] - y)])
+    rho, theta = image_line_of_floor_line(to_base((0.0, -1.5)), to_base((12.0, -1.5)), pan, tilt, robot.camera.offset_m)
+    got = nearest_line_representation(line.rho, line.theta, rho, theta)
+    assert got == pytest.approx((rho, theta), abs=1e-9)
+    # the reported end points are inside the image and on that line
+    K = robot.camera.intrinsics
+    assert np.all(K.in_image(line.ends_xy, margin_px=-1e-6))
+    assert np.abs(line.ends_xy @ [math.cos(theta), math.sin(theta)] - rho).max() < 1e-9
+
+
+def test_partly_occluded_wall_reports_its_visible_part(robot):
+    """A pillar hides the middle of a wall: the sensor reports the longest visible part, ending at the shadow."""
+    floor = box(-5, -5, 15, 5)
+    pillar = box(3.45, -2.05, 3.65, -1.85)
+    plan = FloorPlan(Polygon(floor.exterior.coords, [pillar.exterior.coords]))
+    world = World(plan)
+    # the wall y = -5 (the floor's bottom edge); camera at (2, 0) looking right-forward and down
+    wall = world.wall_along((-5, -5), (15, -5))
+    tilt = robot.tilt_rad("wall_following")
+    wTc = world_T_camera(2.0, 0.0, math.radians(-60), 0.0, tilt, robot.camera.offset_m)
+    m = sensor_for(world, robot).measure(0.0, wTc)
+    line = m.line(wall.id)
+    assert line is not None
+    # back on the floor, the visible ends: the shadow of the pillar's corners from the eye
+    from vgnav.platform.floor import floor_points_from_image
+
+    q = floor_points_from_image(line.ends_xy, 0.0, tilt, robot.camera.offset_m)
+    c, s = math.cos(math.radians(-60)), math.sin(math.radians(-60))
+    ends_w = np.array([[2.0 + c * p[0] - s * p[1], s * p[0] + c * p[1]] for p in q])
+    np.testing.assert_allclose(ends_w[:, 1], -5.0, atol=1e-6)
+    # the pillar's shadow on y = -5 seen from (2, 0) spans the rays through its extreme corners
+    corners = np.asarray(pillar.exterior.coords)[:4]
+    hits = 2.0 + (corners[:, 0] - 2.0) * 5.0 / (-corners[:, 1])
+    shadow = [hits.min(), hits.max()]
+    assert 4.0 < shadow[0] < shadow[1] < 9.0  # in view and in range
+    xs = sorted(ends_w[:, 0])
+    assert any(abs(x - sh) < 2e-3 for x in xs for sh in shadow)
+    assert not (shadow[0] + 0.01 < xs[0] < shadow[1] - 0.01 or shadow[0] + 0.01 < xs[1] < shadow[1] - 0.01)
+
+
+def test_range_limit_and_behind(robot):
+    sc = wall_scenario()
+    tilt = robot.tilt_rad("wall_following")
+    short = dataclasses.replace(robot.camera, max_range_m=1.0)
+    sensor = GeometricSensor(sc.world, robot.camera.intrinsics, short.max_range_m)
+    assert sensor.measure(0.0, world_T_camera(2.0, 0.0, 0.0, 0.0, tilt, robot.camera.offset_m)).line(sc.wall_id) is None
+    # facing away from the wall, the line is behind the camera
+    far = sensor_for(sc.world, robot).measure(0.0, world_T_camera(2.0, 0.0, math.pi / 2, 0.0, tilt, robot.camera.offset_m))
+    assert far.line(sc.wall_id) is None
+
+
+def test_posts_seen_and_hidden(robot):
+    sc = door_scenario(0.9, post_height_m=0.75)
+    s = sensor_for(sc.world, robot)
+    m = s.measure(0.0, world_T_camera(-2.0, 0.0, 0.0, 0.0, 0.0, robot.camera.offset_m))
+    assert m.point("door:D1", 0) is not None and m.point("door:D1", 1) is not None
+    # post A (y = -0.45) lies to the right: its image x is positive
+    assert m.point("door:D1", 0).xy[0] > 0 > m.point("door:D1", 1).xy[0]
+    m = s.measure(0.0, world_T_camera(-2.0, 0.0, math.pi, 0.0, 0.0, robot.camera.offset_m))
+    assert m.points == ()
+
+
+def test_noise_is_seeded_and_has_the_asked_spread(robot):
+    sc = door_scenario(0.9, post_height_m=0.75)
+    wTc = world_T_camera(-2.0, 0.1, 0.05, 0.0, 0.0, robot.camera.offset_m)
+    clean = sensor_for(sc.world, robot).measure(0.0, wTc).point("door:D1", 0).uv
+
+    def draws(seed):
+        s = GeometricSensor(sc.world, robot.camera.intrinsics, 10.0, SensorNoise(pixel_sigma_px=2.0),
+                            np.random.default_rng(seed))
+        return np.array([s.measure(0.0, wTc).point("door:D1", 0).uv for _ in range(200)])
+
+    a, b = draws(1), draws(1)
+    np.testing.assert_array_equal(a, b)
+    assert np.std(a - clean, axis=0) == pytest.approx([2.0, 2.0], rel=0.2)
+    assert not np.array_equal(a, draws(2))
+
+
+def test_latency_and_dropped_frames(robot):
+    sc = door_scenario(0.9, post_height_m=0.75)
+    poses = [world_T_camera(-2.0, 0.0, 0.0, 0.0, 0.0, robot.camera.offset_m),
+             world_T_camera(-1.9, 0.0, 0.0, 0.0, 0.0, robot.camera.offset_m),
+             world_T_camera(-1.8, 0.0, 0.0, 0.0, 0.0, robot.camera.offset_m)]
+    late = GeometricSensor(sc.world, robot.camera.intrinsics, 10.0, SensorNoise(latency_frames=2))
+    out = [late.measure(float(t), p) for t, p in enumerate(poses)]
+    assert out[0] is None and out[1] is None and out[2].t_s == 0.0  # the frame captured two periods ago
+    lossy = GeometricSensor(sc.world, robot.camera.intrinsics, 10.0, SensorNoise(drop_probability=0.5),
+                            np.random.default_rng(0))
+    got = [lossy.measure(0.0, poses[0]) for _ in range(200)]
+    assert 0.38 < sum(m is None for m in got) / 200 < 0.62
