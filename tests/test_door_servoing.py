@@ -7,6 +7,7 @@ import pytest
 
 from vgnav.sim.episode import run_episode
 from vgnav.sim.evaluate import door_servoing_metrics
+from vgnav.sim.faults import Blackout
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import door_scenario, in_door_place, sample_door_starts
 from vgnav.sim.sensor import GeometricSensor, SensorNoise
@@ -93,14 +94,6 @@ def test_desired_images_are_the_projection_from_the_setpoint(robot):
     np.testing.assert_allclose(s_d[:, 1], [-POST_ABOVE_M / d] * 2)  # above the centre (y < 0)
     # their visual angle is the setpoint's
     assert 2 * math.atan(0.5 / d) == pytest.approx(st.alpha_setpoint)
-
-
-class Blackout:
-    def __init__(self, inner, t_off):
-        self.inner, self.t_off = inner, t_off
-
-    def measure(self, t_s, wTc):
-        return self.inner.measure(t_s, wTc) if t_s < self.t_off else None
 
 
 def test_posts_lost_for_good_is_a_failure(robot):

@@ -8,6 +8,7 @@ import pytest
 
 from vgnav.sim.episode import run_episode
 from vgnav.sim.evaluate import wall_following_metrics
+from vgnav.sim.faults import Blackout
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import wall_scenario
 from vgnav.sim.sensor import GeometricSensor, SensorNoise
@@ -80,21 +81,11 @@ def test_never_ends_at_the_walls_start(scenario, robot):
     assert m["stop_x_m"] > 10.5
 
 
-class Blackout:
-    """A sensor that goes dark for good after ``t_off`` seconds (a camera failure)."""
-
-    def __init__(self, inner, t_off):
-        self.inner, self.t_off = inner, t_off
-
-    def measure(self, t_s, wTc):
-        return self.inner.measure(t_s, wTc) if t_s < self.t_off else None
-
-
 def test_line_lost_for_good_is_a_failure(scenario, robot):
     inner = GeometricSensor(scenario.world, robot.camera.intrinsics, robot.camera.max_range_m)
     ep, _ = run(scenario, robot, 0.0, 0.5, sensor=Blackout(inner, 5.0))
     assert ep.status == "failed" and ep.reason == "features_lost"
-    assert any(i.get("phase") == "searching" for i in ep.infos)  # it searched before giving up
+    assert any(i.get("phase") == "search" for i in ep.infos)  # it searched before giving up
     assert ep.trajectory[-1, 1] < 6.0  # it stopped instead of driving on blind
 
 

@@ -216,6 +216,12 @@ def cmd_servo_ibvs(args) -> int:
     return 0 if run.succeeded else 1
 
 
+def _trajectory_rows(trajectory) -> list[list[float]]:
+    """``[t (s), x (m), y (m), theta (deg), pan (deg)]`` rows for JSON."""
+    return [[round(t, 4), round(x, 5), round(y, 5), round(math.degrees(th), 4), round(math.degrees(pan), 4)]
+            for t, x, y, th, pan in trajectory.tolist()]
+
+
 FIGURE4_STARTS = ((-30.0, 1.0), (-120.0, 0.5), (0.0, -1.0), (-90.0, 1.0))  # (heading deg, offset m)
 
 
@@ -271,8 +277,9 @@ def cmd_servo_wall(args) -> int:
             _print_json({"runs": summaries})
         else:
             for s in summaries:
+                conv = "never" if s["converged_after_m"] is None else f"after {s['converged_after_m']:.2f} m"
                 print(f"heading {s['heading_deg']:g} deg, offset {s['offset_m']:+g} m: {s['status']}, "
-                      f"converged after {s['converged_after_m']} m, stop at x = {s['stop_x_m']:.3f} m")
+                      f"within 2 cm / 1 deg {conv}, stopped at x = {s['stop_x_m']:.3f} m")
             print(f"  picture: {plot}")
         return 0 if all(s["status"] == "succeeded" for s in summaries) else 1
     if args.heading is None or args.offset is None:
@@ -300,11 +307,8 @@ def cmd_servo_wall(args) -> int:
         "min_clearance_m": ep.min_clearance_m,
         "contacts": ep.contacts,
         "travel_m": m["travel_m"],
-        "trajectory": [[round(float(v), 5) for v in row] for row in ep.trajectory[:, :4].tolist()],
+        "trajectory": _trajectory_rows(ep.trajectory),
     }
-    for row, pan in zip(summary["trajectory"], ep.trajectory[:, 4]):
-        row[3] = round(float(np.degrees(row[3])), 4)
-        row.append(round(float(np.degrees(pan)), 4))
     if plot is not None:
         from vgnav.io import atomic_output
         from vgnav.viz.run_plots import plot_wall_run
@@ -344,7 +348,7 @@ def cmd_servo_door(args) -> int:
     cfg = _load_robot(args)
     if not 0.5 <= args.width <= 2.0:
         raise ArgumentError(f"must be between 0.5 and 2 m, got {args.width:g}", "--width")
-    if args.width <= 2 * cfg.base.radius_m + 0.05:
+    if args.width <= 2 * cfg.base.radius_m + 0.1:  # 5 cm each side at the least
         raise ArgumentError(f"{args.width:g} m is too narrow for the robot's {2 * cfg.base.radius_m:g} m disc", "--width")
     if not 0.0 <= args.noise_px <= 20.0:
         raise ArgumentError(f"must be between 0 and 20 px, got {args.noise_px:g}", "--noise-px")
@@ -371,8 +375,7 @@ def cmd_servo_door(args) -> int:
         ep = run_episode(scenario.world, robot, sensor, strategy, max_time_s=180.0)
     setpoint = (-strategy.setpoint_distance_m, 0.0)
     m = door_servoing_metrics(ep, scenario, setpoint)
-    traj = [[round(float(t), 4), round(float(x), 5), round(float(y), 5), round(math.degrees(th), 4),
-             round(math.degrees(pan), 4)] for t, x, y, th, pan in ep.trajectory.tolist()]
+    traj = _trajectory_rows(ep.trajectory)
     summary = {
         "status": ep.status,
         "reason": ep.reason,

@@ -38,6 +38,7 @@ from vgnav.platform.frames import base_R_camera
 from vgnav.platform.kinematics import inputs_from_image_law, platform_jacobian
 from vgnav.robot import RobotConfig
 from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep, applied_base_rates
+from vgnav.strategies.search import PanSearch
 from vgnav.vision.features import point_interaction_matrix
 
 __all__ = ["DoorServoingParams", "DoorServoing", "largest_visual_angle", "setpoint_distance", "visual_angle"]
@@ -97,8 +98,7 @@ class DoorServoing:
         self._door_odom = None  # filtered (A, B) in the odometry frame
         self._front_sign = None
         self._last_seen_t = -math.inf
-        self._search_started_t = None
-        self._search_dir = 1.0
+        self._search = PanSearch(robot.pan, self.params.search_rate_rad_s)
         self._approach_started_t = None
         self.reached = None  # odometry pose when the setpoint was reached
 
@@ -207,8 +207,8 @@ class DoorServoing:
                 rate = float(np.clip(p.pan_gain_per_s * (target - proprio.pan_rad) - proprio.w_rad_s,
                                      -self.robot.pan.max_rate_rad_s, self.robot.pan.max_rate_rad_s))
                 return StrategyStep(Command(0.0, 0.0, rate), info={**info, "lost": True})
-            return self._search(proprio, info)
-        self._search_started_t = None
+            return self._search.step(proprio, info)
+        self._search.reset()
         if self.phase == "search":
             self.phase = "approach"
             self._approach_started_t = proprio.t_s
@@ -267,18 +267,3 @@ class DoorServoing:
         v = min(v, math.sqrt(2 * decel * max(p.pass_m - along, 0.0)) + 0.02)
         w = a_rate * a_rate * v * (-lateral) + 2 * a_rate * v * heading_err
         return StrategyStep(Command(v, w, pan_rate), info=info)
-
-    def _search(self, proprio: Proprioception, info) -> StrategyStep:
-        """InitServo's Search: stop the base, sweep the pan until both posts are seen; fail after a full sweep."""
-        pan = self.robot.pan
-        if self._search_started_t is None:
-            self._search_started_t = proprio.t_s
-        if proprio.pan_rad >= pan.max_rad - 1e-3:
-            self._search_dir = -1.0
-        elif proprio.pan_rad <= pan.min_rad + 1e-3:
-            self._search_dir = 1.0
-        sweep_s = 2.0 * (pan.max_rad - pan.min_rad) / self.params.search_rate_rad_s + 1.0
-        info = {**info, "phase": "search"}
-        if proprio.t_s - self._search_started_t > sweep_s:
-            return StrategyStep(Command(), Status.FAILED, Reason.FEATURES_LOST, info)
-        return StrategyStep(Command(0.0, 0.0, self._search_dir * self.params.search_rate_rad_s), info=info)

@@ -46,6 +46,7 @@ from vgnav.platform.floor import (
 )
 from vgnav.robot import RobotConfig
 from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep, applied_base_rates
+from vgnav.strategies.search import PanSearch
 from vgnav.vision.lines import nearest_line_representation, rotate_line
 
 __all__ = ["WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired_wall_line"]
@@ -112,8 +113,7 @@ class WallFollowing:
         self.k_s = np.array([k_y, k_psi]) @ np.linalg.inv(M)  # (k_rho, k_theta)
         self.phase = "following"
         self._last_seen_t = -math.inf
-        self._search_dir = -1.0 if p.side == "right" else 1.0
-        self._search_started_t = None
+        self._search = PanSearch(robot.pan, p.search_rate_rad_s, direction=-1.0 if p.side == "right" else 1.0)
         self._line_odom = None  # filtered (alpha, c) of the wall line in the odometry frame
         self._end_s = None
         self._start_travel = None
@@ -224,13 +224,13 @@ class WallFollowing:
                 last = self._last_command
                 v = last.v_m_s if abs(self._last_psi_e) < math.pi / 4 else 0.0
                 return StrategyStep(Command(v, last.w_rad_s, last.pan_rate_rad_s), info={"phase": "coasting"})
-            return self._search(proprio)
-        self._search_started_t = None
+            return self._search.step(proprio, {})
+        self._search.reset()
         self._last_seen_t = proprio.t_s
 
         pose = self.relative_pose(line, proprio.pan_rad)
         if pose is None:
-            return self._search(proprio)
+            return self._search.step(proprio, {})
         y_e, psi_e, floor_ends = pose
         raw_error = self.image_error(line.rho, line.theta, proprio.pan_rad)
         if self._error_f is None or abs(psi_e) > math.pi / 4:
@@ -271,7 +271,7 @@ class WallFollowing:
             return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
         self._last_command = Command(v, w, pan_rate)
         if pan_rate != 0:
-            self._search_dir = math.copysign(1.0, pan_rate)
+            self._search.direction = math.copysign(1.0, pan_rate)
         return StrategyStep(self._last_command, info=info)
 
     def _along(self, point_b, proprio: Proprioception) -> float:
@@ -307,18 +307,3 @@ class WallFollowing:
         """``w = -k_y y_e - k_psi psi_e``: the law the image gains reproduce near the goal, on estimated errors."""
         p = self.params
         return -(p.spatial_rate_per_m**2 * p.speed_m_s) * y_e - (2.0 * p.spatial_rate_per_m * p.speed_m_s) * psi_e
-
-    def _search(self, proprio: Proprioception) -> StrategyStep:
-        """Stop the base and sweep the pan between its limits; fail after a full sweep finds nothing."""
-        pan = self.robot.pan
-        if self._search_started_t is None:
-            self._search_started_t = proprio.t_s
-        if proprio.pan_rad <= pan.min_rad + 1e-3:
-            self._search_dir = 1.0
-        elif proprio.pan_rad >= pan.max_rad - 1e-3:
-            self._search_dir = -1.0
-        sweep_s = 2.0 * (pan.max_rad - pan.min_rad) / self.params.search_rate_rad_s + 1.0
-        info = {"phase": "searching"}
-        if proprio.t_s - self._search_started_t > sweep_s:
-            return StrategyStep(Command(), Status.FAILED, Reason.FEATURES_LOST, info)
-        return StrategyStep(Command(0.0, 0.0, self._search_dir * self.params.search_rate_rad_s), info=info)

@@ -137,14 +137,14 @@ def plot_wall_run(ep, scenario, robot, strategy, metrics, path, title=None):
     plt.close(fig)
 
 
-def _wall_map(ax, ep, scenario, robot, color="tab:blue", label=None):
+def _wall_map(ax, ep, scenario, robot, color="tab:blue", label=None, cones=12):
     tr = ep.trajectory
     draw_floor(ax, scenario.world, bounds=(-1.0, -scenario.distance_m - 0.8, scenario.length_m + 1.0, 2.2))
     ax.axhline(0.0, color="tab:green", ls="--", lw=0.8)
     ax.axvline(scenario.wall_end_x_m() - 1.0, color="0.5", ls=":", lw=0.8)
     hfov = robot.camera.intrinsics.hfov_rad
-    for k in range(0, len(tr), max(1, len(tr) // 12)):
-        draw_view_cone(ax, tr[k, 1], tr[k, 2], tr[k, 3], tr[k, 4], hfov)
+    for k in range(0, len(tr), max(1, len(tr) // cones)):
+        draw_view_cone(ax, tr[k, 1], tr[k, 2], tr[k, 3], tr[k, 4], hfov, color=color)
     ax.plot(tr[:, 1], tr[:, 2], color=color, lw=1.5, label=label)
     _draw_robot(ax, *tr[0, 1:4], robot.base.radius_m, "0.4")
     _draw_robot(ax, *tr[-1, 1:4], robot.base.radius_m, color)
@@ -156,7 +156,7 @@ def plot_wall_runs(runs, scenario, robot, path, title=None):
     fig, ax = plt.subplots(figsize=(14, 5.5))
     colors = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
     for (label, ep), c in zip(runs, colors):
-        _wall_map(ax, ep, scenario, robot, color=c, label=label)
+        _wall_map(ax, ep, scenario, robot, color=c, label=label, cones=5)
     ax.legend(fontsize=9, loc="upper right")
     ax.set_title(title or "wall following")
     fig.tight_layout()

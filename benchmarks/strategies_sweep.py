@@ -1,0 +1,119 @@
+"""Full evaluation grids of the two strategies (issue: strategies in closed loop).
+
+Wall following: every start of h = -120, -110, ..., 0 deg by o = -1.0, -0.75, ..., +1.0 m,
+with and without 1 px noise. Door servoing: N seeded starts drawn in the place for widths
+0.7, 0.9 and 1.2 m, with and without 1 px noise. Prints pass counts and the worst figures.
+
+Run: python benchmarks/strategies_sweep.py [--door-starts N] [--jobs J]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+
+def wall_case(args):
+    heading, offset, noise = args
+    from vgnav.io import default_robot_config
+    from vgnav.sim.episode import run_episode
+    from vgnav.sim.evaluate import wall_following_metrics
+    from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.sim.scenarios import wall_scenario
+    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.strategies import WallFollowing
+
+    robot = default_robot_config()
+    sc = wall_scenario()
+    x, y, th = sc.start_pose(offset, heading)
+    seed = [int(-heading), int(round((offset + 1) * 100)), int(noise * 10)]
+    sensor = GeometricSensor(sc.world, robot.camera.intrinsics, robot.camera.max_range_m,
+                             SensorNoise(pixel_sigma_px=noise), np.random.default_rng(seed))
+    ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)), sensor, WallFollowing(sc.wall_id, robot))
+    m = wall_following_metrics(ep, sc)
+    ok = (ep.status == "succeeded" and m["converged_after_m"] is not None and m["converged_after_m"] <= 6.0
+          and m["max_lateral_error_after_m"] < 0.02 and m["max_heading_error_after_deg"] < 1.0
+          and abs(m["stop_error_m"]) < 0.1 and ep.contacts == 0
+          and any(i.get("wall_end_detected") for i in ep.infos))
+    return {"case": (heading, offset, noise), "ok": ok, "status": ep.status, "reason": ep.reason,
+            "clearance": ep.min_clearance_m, **m}
+
+
+def door_case(args):
+    width, noise, start, seed = args
+    from vgnav.io import default_robot_config
+    from vgnav.sim.episode import run_episode
+    from vgnav.sim.evaluate import door_servoing_metrics
+    from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.sim.scenarios import door_scenario
+    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.strategies.door_servoing import DoorServoing
+
+    robot = default_robot_config()
+    post_h = robot.camera.height_m + 0.25
+    sc = door_scenario(width, post_height_m=post_h)
+    st = DoorServoing(sc.door_id, width, post_h, robot)
+    sensor = GeometricSensor(sc.world, robot.camera.intrinsics, robot.camera.max_range_m,
+                             SensorNoise(pixel_sigma_px=noise), np.random.default_rng(seed))
+    ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(*start)), sensor, st, max_time_s=120.0)
+    m = door_servoing_metrics(ep, sc, (-st.setpoint_distance_m, 0.0))
+    ok = (ep.status == "succeeded" and m["final_position_error_m"] is not None and m["final_position_error_m"] < 0.05
+          and m["passed"] and ep.contacts == 0 and m["max_visual_angle_deg"] < math.degrees(st.alpha_max))
+    return {"case": (width, noise, tuple(round(v, 3) for v in start)), "ok": ok, "status": ep.status,
+            "reason": ep.reason, "clearance": ep.min_clearance_m, "time_s": ep.time_s, **m}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--door-starts", type=int, default=20)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--skip-wall", action="store_true")
+    args = ap.parse_args()
+    from vgnav.io import default_robot_config
+    from vgnav.sim.scenarios import door_scenario, sample_door_starts
+
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(args.jobs) as pool:
+        if not args.skip_wall:
+            cases = [(h, o, n) for n in (0.0, 1.0) for h in range(-120, 1, 10) for o in np.arange(-1.0, 1.01, 0.25)]
+            res = list(pool.map(wall_case, cases))
+            for noise in (0.0, 1.0):
+                r = [x for x in res if x["case"][2] == noise]
+                conv = [x["converged_after_m"] for x in r if x["converged_after_m"] is not None]
+                print(f"wall following, noise {noise:g} px: {sum(x['ok'] for x in r)}/{len(r)} meet every criterion; "
+                      f"worst: converged after {max(conv):.2f} m, lateral after 6 m "
+                      f"{max(x['max_lateral_error_after_m'] for x in r) * 100:.2f} cm, heading after 6 m "
+                      f"{max(x['max_heading_error_after_deg'] for x in r):.3f} deg, stop error "
+                      f"{max(abs(x['stop_error_m']) for x in r) * 100:.1f} cm, closest approach "
+                      f"{min(x['clearance'] for x in r):.3f} m")
+                for x in r:
+                    if not x["ok"]:
+                        print("   FAILED", x["case"], x["status"], x["reason"])
+        robot = default_robot_config()
+        cases = []
+        for width in (0.7, 0.9, 1.2):
+            sc = door_scenario(width, post_height_m=robot.camera.height_m + 0.25)
+            for noise in (0.0, 1.0):
+                starts = sample_door_starts(sc, robot, np.random.default_rng(int(width * 100) + int(noise)), args.door_starts)
+                cases += [(width, noise, s, k) for k, s in enumerate(starts)]
+        res = list(pool.map(door_case, cases))
+        for width in (0.7, 0.9, 1.2):
+            for noise in (0.0, 1.0):
+                r = [x for x in res if x["case"][0] == width and x["case"][1] == noise]
+                print(f"door servoing, {width:g} m door, noise {noise:g} px: {sum(x['ok'] for x in r)}/{len(r)} ok; "
+                      f"worst setpoint error {max(x['final_position_error_m'] or 9 for x in r) * 100:.1f} cm, "
+                      f"largest visual angle {max(x['max_visual_angle_deg'] or 0 for x in r):.1f} deg, "
+                      f"closest approach {min(x['clearance'] for x in r):.3f} m, "
+                      f"median time {np.median([x['time_s'] for x in r]):.1f} s")
+                for x in r:
+                    if not x["ok"]:
+                        print("   FAILED", x["case"], x["status"], x["reason"])
+    print(f"({time.perf_counter() - t0:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()
