@@ -183,7 +183,7 @@ class DoorServoing:
         bearing = math.atan2(V[1], V[0])
         if abs(bearing) > math.pi / 2:  # reversing is allowed: turn the back towards it
             bearing = wrap_angle(bearing + math.pi)
-        return float(V[0]), self.params.turn_gain_per_s * bearing
+        return float(V[0]), self._clip_w(self.params.turn_gain_per_s * bearing)
 
     def update(self, measurement, proprio: Proprioception) -> StrategyStep:
         p = self.params
@@ -245,25 +245,34 @@ class DoorServoing:
         lateral = float(axis[0] * -m[1] - axis[1] * -m[0])  # signed offset of the robot from the door's axis (left positive)
         along = float(-(m @ axis))  # robot position along the axis, relative to the near face (negative before it)
         info.update(heading_error_deg=math.degrees(heading_err), lateral_m=lateral, along_m=along)
-        pan_rate = 0.0
-        if both and posts is not None:
-            pan_rate = self._pan_rate(obs_a.xy, obs_b.xy, self._depths(obs_a.xy, obs_b.xy), proprio.pan_rad, 0.0, 0.0)
-        else:
-            pan_rate = float(np.clip(-p.pan_gain_per_s * proprio.pan_rad, -self.robot.pan.max_rate_rad_s,
-                                     self.robot.pan.max_rate_rad_s))
+        dt = self.robot.camera.frame_period_s
+
+        def pan_rate_for(v, w):
+            """Centre the posts while they are seen (the base's applied motion fed forward), else back to 0."""
+            v, w = applied_base_rates(v, w, proprio, self.robot.base, dt)
+            if both and posts is not None:
+                return self._pan_rate(obs_a.xy, obs_b.xy, self._depths(obs_a.xy, obs_b.xy), proprio.pan_rad, v, w)
+            return float(np.clip(-p.pan_gain_per_s * proprio.pan_rad - w, -self.robot.pan.max_rate_rad_s,
+                                 self.robot.pan.max_rate_rad_s))
+
         if self.phase == "align":
             if abs(heading_err) < p.align_tolerance_rad and abs(proprio.w_rad_s) < 0.05:
                 self.phase = "pass"
             else:
-                return StrategyStep(Command(0.0, p.turn_gain_per_s * heading_err, pan_rate), info=info)
+                w = self._clip_w(p.turn_gain_per_s * heading_err)
+                return StrategyStep(Command(0.0, w, pan_rate_for(0.0, w)), info=info)
         if along >= p.pass_m:
             if abs(proprio.v_m_s) < 1e-6:
                 return StrategyStep(Command(), Status.SUCCEEDED, None, {**info, "passed": True})
-            return StrategyStep(Command(0.0, 0.0, pan_rate), info=info)
+            return StrategyStep(Command(0.0, 0.0, pan_rate_for(0.0, 0.0)), info=info)
         # line following along the door's axis: w = -k_y y - k_psi psi (heading error is -psi)
         a_rate = 2.0
         v = p.pass_speed_m_s
         decel = 0.8 * self.robot.base.max_accel_m_s2
         v = min(v, math.sqrt(2 * decel * max(p.pass_m - along, 0.0)) + 0.02)
-        w = a_rate * a_rate * v * (-lateral) + 2 * a_rate * v * heading_err
-        return StrategyStep(Command(v, w, pan_rate), info=info)
+        w = self._clip_w(a_rate * a_rate * v * (-lateral) + 2 * a_rate * v * heading_err)
+        return StrategyStep(Command(v, w, pan_rate_for(v, w)), info=info)
+
+    def _clip_w(self, w: float) -> float:
+        limit = self.robot.base.max_turn_rate_rad_s
+        return float(min(max(w, -limit), limit))

@@ -249,6 +249,8 @@ class WallFollowing:
         else:  # too short a line to steer on: hold the wall estimated in the odometry frame
             y_o, psi_o, _, _ = self._errors_from_odometry(proprio)
             w, steer = self._odometry_turn_rate(y_o, psi_o), "odometry"
+        limit = self.robot.base.max_turn_rate_rad_s
+        w = min(max(w, -limit), limit)
         if reliable:
             self._update_line_odom(y_e, psi_e, proprio, dt)
         v = self.speed(psi_e)
