@@ -20,25 +20,14 @@ import numpy as np
 def wall_case(args):
     heading, offset, noise = args
     from vgnav.io import default_robot_config
-    from vgnav.sim.episode import run_episode
-    from vgnav.sim.evaluate import wall_following_metrics
-    from vgnav.sim.robot import RobotState, SimulatedRobot
-    from vgnav.sim.scenarios import wall_scenario
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
-    from vgnav.strategies import WallFollowing
+    from vgnav.sim.experiments import wall_following_run
 
-    robot = default_robot_config()
-    sc = wall_scenario()
-    x, y, th = sc.start_pose(offset, heading)
     seed = [int(-heading), int(round((offset + 1) * 100)), int(noise * 10)]
-    sensor = GeometricSensor(sc.world, robot.camera.intrinsics, robot.camera.max_range_m,
-                             SensorNoise(pixel_sigma_px=noise), np.random.default_rng(seed))
-    ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)), sensor, WallFollowing(sc.wall_id, robot))
-    m = wall_following_metrics(ep, sc)
+    r = wall_following_run(default_robot_config(), heading, offset, noise_px=noise, seed=seed)
+    ep, m = r.episode, r.metrics
     ok = (ep.status == "succeeded" and m["converged_after_m"] is not None and m["converged_after_m"] <= 6.0
           and m["max_lateral_error_after_m"] < 0.02 and m["max_heading_error_after_deg"] < 1.0
-          and abs(m["stop_error_m"]) < 0.1 and ep.contacts == 0
-          and any(i.get("wall_end_detected") for i in ep.infos))
+          and abs(m["stop_error_m"]) < 0.1 and ep.contacts == 0 and r.wall_end_detected)
     return {"case": (heading, offset, noise), "ok": ok, "status": ep.status, "reason": ep.reason,
             "clearance": ep.min_clearance_m, **m}
 
@@ -46,23 +35,12 @@ def wall_case(args):
 def door_case(args):
     width, noise, start, seed = args
     from vgnav.io import default_robot_config
-    from vgnav.sim.episode import run_episode
-    from vgnav.sim.evaluate import door_servoing_metrics
-    from vgnav.sim.robot import RobotState, SimulatedRobot
-    from vgnav.sim.scenarios import door_scenario
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
-    from vgnav.strategies.door_servoing import DoorServoing
+    from vgnav.sim.experiments import door_servoing_run
 
-    robot = default_robot_config()
-    post_h = robot.camera.height_m + 0.25
-    sc = door_scenario(width, post_height_m=post_h)
-    st = DoorServoing(sc.door_id, width, post_h, robot)
-    sensor = GeometricSensor(sc.world, robot.camera.intrinsics, robot.camera.max_range_m,
-                             SensorNoise(pixel_sigma_px=noise), np.random.default_rng(seed))
-    ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(*start)), sensor, st, max_time_s=120.0)
-    m = door_servoing_metrics(ep, sc, (-st.setpoint_distance_m, 0.0))
+    r = door_servoing_run(default_robot_config(), start, width, noise_px=noise, seed=seed, max_time_s=120.0)
+    ep, m = r.episode, r.metrics
     ok = (ep.status == "succeeded" and m["final_position_error_m"] is not None and m["final_position_error_m"] < 0.05
-          and m["passed"] and ep.contacts == 0 and m["max_visual_angle_deg"] < math.degrees(st.alpha_max))
+          and m["passed"] and ep.contacts == 0 and m["max_visual_angle_deg"] < math.degrees(r.strategy.alpha_max))
     return {"case": (width, noise, tuple(round(v, 3) for v in start)), "ok": ok, "status": ep.status,
             "reason": ep.reason, "clearance": ep.min_clearance_m, "time_s": ep.time_s, **m}
 
@@ -74,7 +52,8 @@ def main():
     ap.add_argument("--skip-wall", action="store_true")
     args = ap.parse_args()
     from vgnav.io import default_robot_config
-    from vgnav.sim.scenarios import door_scenario, sample_door_starts
+    from vgnav.sim.experiments import door_world
+    from vgnav.sim.scenarios import sample_door_starts
 
     t0 = time.perf_counter()
     with ProcessPoolExecutor(args.jobs) as pool:
@@ -96,7 +75,7 @@ def main():
         robot = default_robot_config()
         cases = []
         for width in (0.7, 0.9, 1.2):
-            sc = door_scenario(width, post_height_m=robot.camera.height_m + 0.25)
+            sc = door_world(robot, width)
             for noise in (0.0, 1.0):
                 starts = sample_door_starts(sc, robot, np.random.default_rng(int(width * 100) + int(noise)), args.door_starts)
                 cases += [(width, noise, s, k) for k, s in enumerate(starts)]

@@ -5,26 +5,15 @@ import math
 import numpy as np
 import pytest
 
-from vgnav.sim.episode import run_episode
-from vgnav.sim.evaluate import door_servoing_metrics
+from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M as POST_ABOVE_M
+from vgnav.sim.experiments import door_servoing_run
 from vgnav.sim.faults import Blackout
-from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import door_scenario, in_door_place, sample_door_starts
-from vgnav.sim.sensor import GeometricSensor, SensorNoise
 from vgnav.strategies.door_servoing import DoorServoing, largest_visual_angle, setpoint_distance, visual_angle
 
-POST_ABOVE_M = 0.25
-
-
-def run(robot, width, start, noise_px=0.0, seed=0):
-    post_h = robot.camera.height_m + POST_ABOVE_M
-    sc = door_scenario(width, post_height_m=post_h)
-    strategy = DoorServoing(sc.door_id, width, post_h, robot)
-    sim = SimulatedRobot(robot, RobotState(*start))
-    sensor = GeometricSensor(sc.world, robot.camera.intrinsics, robot.camera.max_range_m,
-                             SensorNoise(pixel_sigma_px=noise_px), np.random.default_rng(seed))
-    ep = run_episode(sc.world, sim, sensor, strategy, max_time_s=120.0)
-    return ep, door_servoing_metrics(ep, sc, (-strategy.setpoint_distance_m, 0.0)), strategy, sc
+def run(robot, width, start, noise_px=0.0, seed=0, fault=None):
+    r = door_servoing_run(robot, start, width, noise_px=noise_px, seed=seed, fault=fault, max_time_s=120.0)
+    return r.episode, r.metrics, r.strategy, r.scenario
 
 
 def starts_for(robot, width, n, seed):
@@ -97,9 +86,6 @@ def test_desired_images_are_the_projection_from_the_setpoint(robot):
 
 
 def test_posts_lost_for_good_is_a_failure(robot):
-    post_h = robot.camera.height_m + POST_ABOVE_M
-    sc = door_scenario(0.9, post_height_m=post_h)
-    sim = SimulatedRobot(robot, RobotState(-4.0, 0.5, 0.0))
-    sensor = Blackout(GeometricSensor(sc.world, robot.camera.intrinsics, 10.0), 3.0)
-    ep = run_episode(sc.world, sim, sensor, DoorServoing(sc.door_id, 0.9, post_h, robot), max_time_s=60.0)
+    ep, m, _, _ = run(robot, 0.9, (-4.0, 0.5, 0.0), fault=lambda sensor: Blackout(sensor, 3.0))
     assert ep.status == "failed" and ep.reason == "features_lost"
+    assert not m["passed"]

@@ -4,7 +4,7 @@ import re
 import shlex
 from pathlib import Path
 
-import pytest
+
 
 ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text()

@@ -6,12 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from vgnav.sim.episode import run_episode
-from vgnav.sim.evaluate import wall_following_metrics
+from vgnav.sim.experiments import wall_following_run
 from vgnav.sim.faults import Blackout
-from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import wall_scenario
-from vgnav.sim.sensor import GeometricSensor, SensorNoise
 from vgnav.strategies import WallFollowing
 from vgnav.strategies.wall_following import desired_wall_line
 
@@ -21,14 +18,10 @@ def scenario():
     return wall_scenario()
 
 
-def run(scenario, robot, heading_deg, offset_m, noise_px=0.0, seed=0, sensor=None, strategy=None):
-    x, y, th = scenario.start_pose(offset_m, heading_deg)
-    sim = SimulatedRobot(robot, RobotState(x, y, th))
-    sensor = sensor or GeometricSensor(scenario.world, robot.camera.intrinsics, robot.camera.max_range_m,
-                                       SensorNoise(pixel_sigma_px=noise_px), np.random.default_rng(seed))
-    strategy = strategy or WallFollowing(scenario.wall_id, robot)
-    ep = run_episode(scenario.world, sim, sensor, strategy, max_time_s=120.0)
-    return ep, wall_following_metrics(ep, scenario)
+def run(scenario, robot, heading_deg, offset_m, noise_px=0.0, seed=0, fault=None):
+    r = wall_following_run(robot, heading_deg, offset_m, noise_px=noise_px, seed=seed, fault=fault,
+                           max_time_s=120.0, scenario=scenario)
+    return r.episode, r.metrics
 
 
 GRID = [(h, o) for h in (-120, -90, -30, 0) for o in (-1.0, 1.0)] + [(-60, 0.0)]
@@ -82,8 +75,7 @@ def test_never_ends_at_the_walls_start(scenario, robot):
 
 
 def test_line_lost_for_good_is_a_failure(scenario, robot):
-    inner = GeometricSensor(scenario.world, robot.camera.intrinsics, robot.camera.max_range_m)
-    ep, _ = run(scenario, robot, 0.0, 0.5, sensor=Blackout(inner, 5.0))
+    ep, _ = run(scenario, robot, 0.0, 0.5, fault=lambda sensor: Blackout(sensor, 5.0))
     assert ep.status == "failed" and ep.reason == "features_lost"
     assert any(i.get("phase") == "search" for i in ep.infos)  # it searched before giving up
     assert ep.trajectory[-1, 1] < 6.0  # it stopped instead of driving on blind
@@ -91,6 +83,5 @@ def test_line_lost_for_good_is_a_failure(scenario, robot):
 
 def test_wall_out_of_range_is_a_failure(scenario, robot):
     myopic = dataclasses.replace(robot, camera=dataclasses.replace(robot.camera, max_range_m=1.0))
-    sensor = GeometricSensor(scenario.world, myopic.camera.intrinsics, myopic.camera.max_range_m)
-    ep, _ = run(scenario, myopic, 0.0, 1.0, sensor=sensor, strategy=WallFollowing(scenario.wall_id, myopic))
+    ep, _ = run(scenario, myopic, 0.0, 1.0)
     assert ep.status == "failed" and ep.reason == "features_lost"

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 import pytest
-from shapely.geometry import LineString, Polygon, box
+from shapely.geometry import Polygon, box
 
 from vgnav import FloorPlan
 from vgnav.platform import world_T_camera

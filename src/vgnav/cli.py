@@ -225,26 +225,8 @@ def _trajectory_rows(trajectory) -> list[list[float]]:
 FIGURE4_STARTS = ((-30.0, 1.0), (-120.0, 0.5), (0.0, -1.0), (-90.0, 1.0))  # (heading deg, offset m)
 
 
-def _wall_run(scenario, cfg, heading_deg, offset_m, noise_px, seed, stop_before_m):
-    from vgnav.sim.episode import run_episode
-    from vgnav.sim.evaluate import wall_following_metrics
-    from vgnav.sim.robot import RobotState, SimulatedRobot
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
-    from vgnav.strategies import WallFollowing, WallFollowingParams
-
-    x, y, th = scenario.start_pose(offset_m, heading_deg)
-    robot = SimulatedRobot(cfg, RobotState(x, y, th))
-    sensor = GeometricSensor(scenario.world, cfg.camera.intrinsics, cfg.camera.max_range_m,
-                             SensorNoise(pixel_sigma_px=noise_px), np.random.default_rng(seed))
-    params = WallFollowingParams(distance_m=scenario.distance_m, stop_before_m=stop_before_m)
-    strategy = WallFollowing(scenario.wall_id, cfg, params)
-    with np.errstate(all="ignore"):
-        ep = run_episode(scenario.world, robot, sensor, strategy, max_time_s=180.0)
-    metrics = wall_following_metrics(ep, scenario, stop_before_m=stop_before_m)
-    return ep, strategy, metrics
-
-
 def cmd_servo_wall(args) -> int:
+    from vgnav.sim.experiments import wall_following_run
     from vgnav.sim.scenarios import wall_scenario
 
     plot = _plot_path(args.plot)
@@ -268,7 +250,10 @@ def cmd_servo_wall(args) -> int:
 
         runs, summaries = [], []
         for h, o in FIGURE4_STARTS:
-            ep, _, m = _wall_run(scenario, cfg, h, o, args.noise_px, args.seed, args.stop_before)
+            with np.errstate(all="ignore"):
+                r = wall_following_run(cfg, h, o, stop_before_m=args.stop_before, noise_px=args.noise_px,
+                                       seed=args.seed, scenario=scenario)
+            ep, m = r.episode, r.metrics
             runs.append((f"heading {h:g} deg, offset {o:+g} m: {ep.status}", ep))
             summaries.append({"heading_deg": h, "offset_m": o, "status": ep.status, "reason": ep.reason, **m})
         with atomic_output(plot, "--plot") as tmp:
@@ -288,8 +273,11 @@ def cmd_servo_wall(args) -> int:
         raise ArgumentError(f"must be between -180 and 180 deg, got {args.heading:g}", "--heading")
     if not -args.distance + cfg.base.radius_m < args.offset <= 3.0:
         raise ArgumentError(f"puts the robot's disc into the wall or off the floor: {args.offset:g} m", "--offset")
-    ep, strategy, m = _wall_run(scenario, cfg, args.heading, args.offset, args.noise_px, args.seed, args.stop_before)
-    end_detected = any(i.get("wall_end_detected") for i in ep.infos)
+    with np.errstate(all="ignore"):
+        run = wall_following_run(cfg, args.heading, args.offset, stop_before_m=args.stop_before,
+                                 noise_px=args.noise_px, seed=args.seed, scenario=scenario)
+    ep, strategy, m = run.episode, run.strategy, run.metrics
+    end_detected = run.wall_end_detected
     summary = {
         "status": ep.status,
         "reason": ep.reason,
@@ -333,16 +321,10 @@ def cmd_servo_wall(args) -> int:
     return 0 if ep.status == "succeeded" else 1
 
 
-DOOR_POST_ABOVE_CAMERA_M = 0.25  # door fiducials this far above the optical centre: depth from their elevation
-
-
 def cmd_servo_door(args) -> int:
-    from vgnav.sim.episode import run_episode
-    from vgnav.sim.evaluate import door_servoing_metrics
-    from vgnav.sim.robot import RobotState, SimulatedRobot
-    from vgnav.sim.scenarios import door_scenario, in_door_place, sample_door_starts
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
-    from vgnav.strategies.door_servoing import DoorServoing
+    from vgnav.sim.experiments import door_servoing_run, door_world
+    from vgnav.sim.scenarios import in_door_place, sample_door_starts
+    from vgnav.strategies.door_servoing import largest_visual_angle
 
     plot = _plot_path(args.plot)
     cfg = _load_robot(args)
@@ -354,9 +336,7 @@ def cmd_servo_door(args) -> int:
         raise ArgumentError(f"must be between 0 and 20 px, got {args.noise_px:g}", "--noise-px")
     if args.seed < 0:
         raise ArgumentError(f"must be a non-negative integer, got {args.seed}", "--seed")
-    post_h = cfg.camera.height_m + DOOR_POST_ABOVE_CAMERA_M
-    scenario = door_scenario(args.width, post_height_m=post_h)
-    strategy = DoorServoing(scenario.door_id, args.width, post_h, cfg)
+    scenario = door_world(cfg, args.width)
     if args.start is not None:
         x, y, th_deg = _floats(args.start, 3, "--start")
         if x >= 0:
@@ -367,14 +347,11 @@ def cmd_servo_door(args) -> int:
     else:
         drawn = sample_door_starts(scenario, cfg, np.random.default_rng(args.seed), 1)
         start = drawn[0]
-    in_place = in_door_place(scenario, start[0], start[1], math.radians(10), strategy.alpha_max, cfg.camera.max_range_m)
-    robot = SimulatedRobot(cfg, RobotState(*start))
-    sensor = GeometricSensor(scenario.world, cfg.camera.intrinsics, cfg.camera.max_range_m,
-                             SensorNoise(pixel_sigma_px=args.noise_px), np.random.default_rng(args.seed))
+    alpha_max = largest_visual_angle(cfg.camera.intrinsics.hfov_rad, cfg.tilt_rad("door_servoing"))
+    in_place = in_door_place(scenario, start[0], start[1], math.radians(10), alpha_max, cfg.camera.max_range_m)
     with np.errstate(all="ignore"):
-        ep = run_episode(scenario.world, robot, sensor, strategy, max_time_s=180.0)
-    setpoint = (-strategy.setpoint_distance_m, 0.0)
-    m = door_servoing_metrics(ep, scenario, setpoint)
+        run = door_servoing_run(cfg, start, args.width, noise_px=args.noise_px, seed=args.seed)
+    ep, strategy, m, setpoint = run.episode, run.strategy, run.metrics, run.setpoint
     traj = _trajectory_rows(ep.trajectory)
     summary = {
         "status": ep.status,

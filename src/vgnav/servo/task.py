@@ -20,7 +20,6 @@ desired error decay ``de/dt = -lambda W e``:
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass
 from enum import Enum
 from typing import Sequence

@@ -5,10 +5,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
 from shapely.geometry import Polygon, box
 
 from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.sim.world import World
+from vgnav.strategies.door_servoing import largest_visual_angle, visual_angle
 
 __all__ = ["WallScenario", "wall_scenario", "DoorScenario", "door_scenario", "in_door_place", "sample_door_starts"]
 
@@ -83,10 +85,6 @@ def in_door_place(scenario: DoorScenario, x_m: float, y_m: float, min_angle_rad:
                   range_m: float = 10.0) -> bool:
     """The point-wise test of a doorway place (MODEL.md 6): on the front side, both posts in line of sight,
     visual angle between the two horopters' angles, within range."""
-    import numpy as np
-
-    from vgnav.strategies.door_servoing import visual_angle
-
     a, b = scenario.posts_xy
     p = np.array([x_m, y_m])
     if x_m >= 0 or np.hypot(x_m, y_m) > range_m:
@@ -106,10 +104,6 @@ def sample_door_starts(scenario: DoorScenario, robot, rng, n: int, min_distance_
     robot's disc is clear of the walls; heading within 90 deg of the
     bearing to the door, pan 0.
     """
-    import numpy as np
-
-    from vgnav.strategies.door_servoing import largest_visual_angle
-
     if max_angle_rad is None:
         max_angle_rad = largest_visual_angle(robot.camera.intrinsics.hfov_rad, robot.tilt_rad("door_servoing"))
     out = []

@@ -20,7 +20,7 @@ from typing import Iterable
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString, MultiLineString, Point
+from shapely.geometry import LineString, Point
 
 from vgnav.floorplan import Doorway, FloorPlan
 
