@@ -75,6 +75,8 @@ class DoorServoingParams:
     pass_m: float = 0.5                  # done once the centre is this far past the near face
     filter_time_s: float = 0.3           # time constant of the odometry-frame door estimate
     search_rate_rad_s: float = 1.0
+    post_distance_margin: float = 1.3     # keep posts this many times their vertical-view limit away
+    post_guard_gain_per_s: float = 2.0
     relook_s: float = 3.0                # posts lost: look where the door estimate says for this long, then sweep
     approach_timeout_s: float = 90.0
 
@@ -93,6 +95,10 @@ class DoorServoing:
         self.dh_m = post_height_m - self.offset_m[2]
         self.alpha_max = largest_visual_angle(robot.camera.intrinsics.hfov_rad, self.tilt_rad)
         self.alpha_setpoint = self.alpha_max - self.params.setpoint_margin_rad
+        # a post dh above the camera leaves the image's top edge closer than dh / tan(vfov_top)
+        K = robot.camera.intrinsics
+        top = math.atan(K.cy_px / K.fy_px) - self.tilt_rad if self.dh_m > 0 else math.atan((K.height_px - K.cy_px) / K.fy_px) + self.tilt_rad
+        self.min_post_distance_m = abs(self.dh_m) / math.tan(top) if top > 0 else math.inf
         self.setpoint_distance_m = setpoint_distance(width_m, self.alpha_setpoint)
         self.phase = "search"
         self._door_odom = None  # filtered (A, B) in the odometry frame
@@ -172,8 +178,24 @@ class DoorServoing:
                                   fixed={"v": v, "w": w})
         return float(np.clip(u[2], -self.robot.pan.max_rate_rad_s, self.robot.pan.max_rate_rad_s))
 
-    def _base_towards(self, V) -> tuple[float, float]:
-        """ServoM: project the holonomic velocity on the heading, turn the base towards its line."""
+    def _post_guard(self, a, b) -> np.ndarray:
+        """Push away from a post closer than its vertical-view limit (with a margin), so it stays in the image."""
+        safe = self.params.post_distance_margin * self.min_post_distance_m
+        V = np.zeros(2)
+        for post in (a, b):
+            d = float(np.linalg.norm(post))
+            if d < safe:
+                V -= self.params.post_guard_gain_per_s * (safe - d) * post / d
+        return V
+
+    def _base_towards(self, V, door_bearing_rad: float | None = None, visual_angle_rad: float = 0.0):
+        """ServoM: project the holonomic velocity on the heading, turn the base towards its line.
+
+        Reversing is allowed (the back turns towards ``V``) when the pan can
+        still hold the door in view from the heading that results, i.e. the
+        door's bearing from it plus half the visual angle stays within the
+        pan limit plus half the field of view (less 5 deg).
+        """
         vmax = self.robot.base.max_speed_m_s
         speed = float(np.linalg.norm(V))
         if speed > vmax:
@@ -181,8 +203,13 @@ class DoorServoing:
         if np.linalg.norm(V) < 1e-9:
             return 0.0, 0.0
         bearing = math.atan2(V[1], V[0])
-        if abs(bearing) > math.pi / 2:  # reversing is allowed: turn the back towards it
-            bearing = wrap_angle(bearing + math.pi)
+        if abs(bearing) > math.pi / 2:
+            back = wrap_angle(bearing + math.pi)
+            if door_bearing_rad is None or abs(wrap_angle(door_bearing_rad - back)) + visual_angle_rad / 2 <= (
+                min(self.robot.pan.max_rad, -self.robot.pan.min_rad) + self.robot.camera.intrinsics.hfov_rad / 2
+                - math.radians(5.0)
+            ):
+                bearing = back
         return float(V[0]), self._clip_w(self.params.turn_gain_per_s * bearing)
 
     def update(self, measurement, proprio: Proprioception) -> StrategyStep:
@@ -202,11 +229,13 @@ class DoorServoing:
         if posts is None:
             if self._door_odom is not None and proprio.t_s - self._last_seen_t < p.relook_s:
                 # Search proposes where to look: stop the base, point the pan at the estimated door
-                _, _, m, _ = self.door_frame(proprio)
+                a, b, m, _ = self.door_frame(proprio)
                 target = self.robot.pan.clip(math.atan2(m[1], m[0]))
                 rate = float(np.clip(p.pan_gain_per_s * (target - proprio.pan_rad) - proprio.w_rad_s,
                                      -self.robot.pan.max_rate_rad_s, self.robot.pan.max_rate_rad_s))
-                return StrategyStep(Command(0.0, 0.0, rate), info={**info, "lost": True})
+                # a post too close to be in view: back off from it while looking
+                v, w = self._base_towards(self._post_guard(a, b))
+                return StrategyStep(Command(v, w, rate), info={**info, "lost": True})
             return self._search.step(proprio, info)
         self._search.reset()
         if self.phase == "search":
@@ -218,7 +247,8 @@ class DoorServoing:
         alpha = visual_angle(np.zeros(2), a, b)
         if alpha > self.alpha_max - p.guard_margin_rad:  # keep both posts in the image: back away from the door
             V = V + 0.3 * (-m / np.linalg.norm(m))
-        v, w = self._base_towards(V)
+        V = V + self._post_guard(a, b)
+        v, w = self._base_towards(V, math.atan2(m[1], m[0]), alpha)
         v, w = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
         depths = self._depths(obs_a.xy, obs_b.xy)
         pan_rate = self._pan_rate(obs_a.xy, obs_b.xy, depths, proprio.pan_rad, v, w)
