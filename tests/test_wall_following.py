@@ -42,6 +42,35 @@ def test_converges_follows_and_stops_before_the_end(scenario, robot, heading_deg
     assert ep.commands[:, 0].min() >= 0.0
 
 
+@pytest.mark.parametrize("heading_deg, offset_m", [(30, 0.5), (120, -0.5), (0, 1.0)])
+def test_wall_on_the_left(robot, heading_deg, offset_m):
+    """The mirror image: the wall on the robot's left, headings mirrored."""
+    sc = wall_scenario(side="left")
+    ep, m = run(sc, robot, heading_deg, offset_m, noise_px=1.0, seed=4)
+    assert ep.status == "succeeded", ep.reason
+    assert m["converged_after_m"] is not None and m["converged_after_m"] <= 6.0
+    assert m["max_lateral_error_after_m"] < 0.02 and m["max_heading_error_after_deg"] < 1.0
+    assert abs(m["stop_error_m"]) < 0.1 and ep.contacts == 0
+
+
+def test_stop_point_already_passed_is_a_failure(scenario, robot):
+    """Asked to stop 5 m before the end, the robot sees the end only about 3 m ahead: it says so."""
+    r = wall_following_run(robot, 0.0, 0.0, stop_before_m=5.0, scenario=scenario)
+    assert r.episode.status == "failed" and r.episode.reason == "stop_point_passed"
+
+
+def test_range_cut_is_not_the_end(robot):
+    """Far from the wall the visible line is short because the range cuts it: the end is declared only once
+    the wall's real end (x = 12) is within range."""
+    sc = wall_scenario(distance_m=4.7)
+    r = wall_following_run(robot, 0.0, 0.0, distance_m=4.7, scenario=sc)
+    ep = r.episode
+    first = next(i for i, info in enumerate(ep.infos) if info.get("wall_end_detected"))
+    x, y = ep.trajectory[first, 1:3]
+    assert math.hypot(12.0 - x, -4.7 - y) <= robot.camera.max_range_m
+    assert ep.status == "succeeded" and abs(r.metrics["stop_error_m"]) < 0.1
+
+
 def test_desired_line_is_the_projection_from_the_desired_pose(robot):
     """s_d is computed, not typed: it moves with the distance and the tilt."""
     from vgnav.strategies import WallFollowingParams

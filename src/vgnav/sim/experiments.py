@@ -58,7 +58,8 @@ def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, 
     """Wall following from ``(offset, heading)`` on the Fig. 4 wall; ``fault`` wraps the sensor (e.g. a blackout)."""
     sc = scenario or wall_scenario(distance_m=distance_m, post_height_m=robot.camera.height_m)
     x, y, th = sc.start_pose(offset_m, heading_deg)
-    strategy = WallFollowing(sc.wall_id, robot, WallFollowingParams(distance_m=sc.distance_m, stop_before_m=stop_before_m))
+    params = WallFollowingParams(distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side)
+    strategy = WallFollowing(sc.wall_id, robot, params)
     ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)), _sensor(sc.world, robot, noise_px, seed, fault),
                      strategy, max_time_s=max_time_s)
     return WallRun(ep, sc, strategy, wall_following_metrics(ep, sc, stop_before_m=stop_before_m))

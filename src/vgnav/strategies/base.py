@@ -30,6 +30,7 @@ class Reason:
     NOT_CONVERGING = "not_converging"
     TIMEOUT = "timeout"
     TOO_CLOSE = "too_close"
+    STOP_POINT_PASSED = "stop_point_passed"  # the stop point was behind the robot when it came into view
 
 
 @dataclass(frozen=True)

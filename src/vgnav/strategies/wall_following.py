@@ -109,8 +109,11 @@ class WallFollowing:
         self.s_d = np.array(desired_wall_line(robot, p))
         # gains: w = -[k_y, k_psi] M^-1 (s - s_d), M = d s / d (y_e, psi_e) at the goal
         M = self._feature_jacobian()
-        k_y, k_psi = p.spatial_rate_per_m**2 * p.speed_m_s, 2.0 * p.spatial_rate_per_m * p.speed_m_s
-        self.k_s = np.array([k_y, k_psi]) @ np.linalg.inv(M)  # (k_rho, k_theta)
+        # away from a right wall is to the left of the path (turn right to return), from a left one to the right
+        self._side_sign = 1.0 if p.side == "right" else -1.0
+        self.k_y = self._side_sign * p.spatial_rate_per_m**2 * p.speed_m_s
+        self.k_psi = 2.0 * p.spatial_rate_per_m * p.speed_m_s
+        self.k_s = np.array([self.k_y, self.k_psi]) @ np.linalg.inv(M)  # (k_rho, k_theta)
         self.phase = "following"
         self._last_seen_t = -math.inf
         self._search = PanSearch(robot.pan, p.search_rate_rad_s, direction=-1.0 if p.side == "right" else 1.0)
@@ -225,12 +228,11 @@ class WallFollowing:
                 v = last.v_m_s if abs(self._last_psi_e) < math.pi / 4 else 0.0
                 return StrategyStep(Command(v, last.w_rad_s, last.pan_rate_rad_s), info={"phase": "coasting"})
             return self._search.step(proprio, {})
+        pose = self.relative_pose(line, proprio.pan_rad)
+        if pose is None:  # only the horizon of the line is in view: keep searching
+            return self._search.step(proprio, {})
         self._search.reset()
         self._last_seen_t = proprio.t_s
-
-        pose = self.relative_pose(line, proprio.pan_rad)
-        if pose is None:
-            return self._search.step(proprio, {})
         y_e, psi_e, floor_ends = pose
         raw_error = self.image_error(line.rho, line.theta, proprio.pan_rad)
         if self._error_f is None or abs(psi_e) > math.pi / 4:
@@ -263,8 +265,13 @@ class WallFollowing:
 
         visible_m = float(np.linalg.norm(floor_ends[1] - floor_ends[0]))
         far_ahead = floor_ends[1][0] > 0
-        if visible_m < p.end_length_m and abs(psi_e) < math.radians(10) and far_ahead:
+        if (visible_m < p.end_length_m and abs(psi_e) < math.radians(10) and far_ahead
+                and self._is_true_end(line, floor_ends, proprio.pan_rad)):
             self._end_s = self._along(floor_ends[1], proprio)
+            remaining = self._end_s - p.stop_before_m - self._along(np.zeros(2), proprio)
+            if remaining < -0.05:  # the end came into view too late to stop where asked
+                info.update(wall_end_detected=True, remaining_m=remaining)
+                return StrategyStep(Command(), Status.FAILED, Reason.STOP_POINT_PASSED, info)
             self.phase = "finishing"
             info["wall_end_detected"] = True
             return self._finish(proprio, line, info)
@@ -275,6 +282,21 @@ class WallFollowing:
         if pan_rate != 0:
             self._search.direction = math.copysign(1.0, pan_rate)
         return StrategyStep(self._last_command, info=info)
+
+    def _is_true_end(self, line, floor_ends, pan_rad: float) -> bool:
+        """Whether the far end of the visible line is the wall's end, not a cut by the image border or the range.
+
+        Occlusion cuts cannot be told from ends in one image; the landmark
+        model's wall is followed to where it is seen to stop.
+        """
+        K = self.robot.camera.intrinsics
+        q = floor_points_from_image(line.ends_xy, pan_rad, self.tilt_rad, self.offset_m)
+        j = int(np.argmin(np.linalg.norm(q - floor_ends[1], axis=1)))  # the image end of the far floor point
+        u, v = line.ends_uv[j]
+        if min(u, K.width_px - u, v, K.height_px - v) <= 2.0:
+            return False
+        far_3d = np.array([floor_ends[1][0], floor_ends[1][1], 0.0]) - np.asarray(self.offset_m, float)
+        return float(np.linalg.norm(far_3d)) < self.robot.camera.max_range_m - 0.1
 
     def _along(self, point_b, proprio: Proprioception) -> float:
         """Coordinate along the odometry-frame wall direction of a base-frame point."""
@@ -306,6 +328,5 @@ class WallFollowing:
         return StrategyStep(Command(v, w, self._pan_rate(0.0, proprio.pan_rad)), info=info)
 
     def _odometry_turn_rate(self, y_e: float, psi_e: float) -> float:
-        """``w = -k_y y_e - k_psi psi_e``: the law the image gains reproduce near the goal, on estimated errors."""
-        p = self.params
-        return -(p.spatial_rate_per_m**2 * p.speed_m_s) * y_e - (2.0 * p.spatial_rate_per_m * p.speed_m_s) * psi_e
+        """``w = -k_y y_e - k_psi psi_e`` (``k_y`` signed by the side): the law the image gains reproduce near the goal."""
+        return -self.k_y * y_e - self.k_psi * psi_e
