@@ -89,3 +89,16 @@ def test_posts_lost_for_good_is_a_failure(robot):
     ep, m, _, _ = run(robot, 0.9, (-4.0, 0.5, 0.0), fault=lambda sensor: Blackout(sensor, 3.0))
     assert ep.status == "failed" and ep.reason == "features_lost"
     assert not m["passed"]
+
+
+def test_latency_and_dropped_frames(robot):
+    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+
+    def faulty(sensor):
+        return GeometricSensor(sensor.world, robot.camera.intrinsics, robot.camera.max_range_m,
+                               SensorNoise(pixel_sigma_px=1.0, latency_frames=3, drop_probability=0.3),
+                               np.random.default_rng(12))
+
+    ep, m, _, _ = run(robot, 0.8, (-3.0, 1.2, math.radians(60)), fault=faulty)
+    assert ep.status == "succeeded", ep.reason
+    assert m["final_position_error_m"] < 0.05 and m["passed"] and ep.contacts == 0

@@ -114,3 +114,18 @@ def test_wall_out_of_range_is_a_failure(scenario, robot):
     myopic = dataclasses.replace(robot, camera=dataclasses.replace(robot.camera, max_range_m=1.0))
     ep, _ = run(scenario, myopic, 0.0, 1.0)
     assert ep.status == "failed" and ep.reason == "features_lost"
+
+
+def test_latency_and_dropped_frames(scenario, robot):
+    """Three frames of latency and 30 % dropped frames: frames are read with their capture-time pan."""
+    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+
+    def faulty(_):
+        return GeometricSensor(scenario.world, robot.camera.intrinsics, robot.camera.max_range_m,
+                               SensorNoise(pixel_sigma_px=1.0, latency_frames=3, drop_probability=0.3),
+                               np.random.default_rng(11))
+
+    ep, m = run(scenario, robot, -90.0, 1.0, fault=faulty)
+    assert ep.status == "succeeded", ep.reason
+    assert m["max_lateral_error_after_m"] < 0.02 and m["max_heading_error_after_deg"] < 1.0
+    assert abs(m["stop_error_m"]) < 0.1 and ep.contacts == 0

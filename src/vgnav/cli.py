@@ -231,8 +231,8 @@ def cmd_servo_wall(args) -> int:
 
     plot = _plot_path(args.plot)
     cfg = _load_robot(args)
-    if not 0.3 <= args.distance <= 5.0:
-        raise ArgumentError(f"must be between 0.3 and 5 m, got {args.distance:g}", "--distance")
+    if not 0.3 <= args.distance <= 4.0:
+        raise ArgumentError(f"must be between 0.3 and 4 m, got {args.distance:g}", "--distance")
     if args.distance <= cfg.base.radius_m + 0.05:
         raise ArgumentError(f"must exceed the robot radius ({cfg.base.radius_m:g} m) with a margin", "--distance")
     if not 0.0 <= args.stop_before <= 8.0:
@@ -257,7 +257,8 @@ def cmd_servo_wall(args) -> int:
             runs.append((f"heading {h:g} deg, offset {o:+g} m: {ep.status}", ep))
             summaries.append({"heading_deg": h, "offset_m": o, "status": ep.status, "reason": ep.reason, **m})
         with atomic_output(plot, "--plot") as tmp:
-            plot_wall_runs(runs, scenario, cfg, tmp, title="wall following from the paper's Fig. 4 headings")
+            plot_wall_runs(runs, scenario, cfg, tmp, title="wall following from the paper's Fig. 4 headings",
+                           stop_before_m=args.stop_before)
         if args.json:
             _print_json({"runs": summaries})
         else:
@@ -345,7 +346,10 @@ def cmd_servo_door(args) -> int:
             raise ArgumentError(f"the robot's disc at ({x:g}, {y:g}) overlaps a wall or leaves the floor", "--start")
         start = (x, y, math.radians(th_deg))
     else:
-        drawn = sample_door_starts(scenario, cfg, np.random.default_rng(args.seed), 1)
+        drawn = sample_door_starts(scenario, cfg, np.random.default_rng(args.seed), 1, max_draws=20000)
+        if not drawn:
+            raise ArgumentError("the doorway's place is empty for this robot (range, field of view): "
+                                "no start could be drawn; give --start", "--robot" if args.robot else "--width")
         start = drawn[0]
     alpha_max = largest_visual_angle(cfg.camera.intrinsics.hfov_rad, cfg.tilt_rad("door_servoing"))
     in_place = in_door_place(scenario, start[0], start[1], math.radians(10), alpha_max, cfg.camera.max_range_m)

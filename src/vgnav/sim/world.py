@@ -67,7 +67,7 @@ class World:
 
     plan: FloorPlan
     wall_height_m: float = 2.5
-    post_height_m: float = 0.5
+    post_height_m: float = 0.75  # door fiducials: 0.25 m above the default camera, so their elevation gives depth
     min_wall_length_m: float = 0.3
     blocks: tuple[LineString, ...] = ()
     doors: tuple[DoorLandmark, ...] = field(init=False)

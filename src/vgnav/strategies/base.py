@@ -10,11 +10,13 @@ pose.
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any, Protocol
 
-__all__ = ["Status", "Reason", "Command", "Proprioception", "StrategyStep", "Strategy", "applied_base_rates"]
+__all__ = ["Status", "Reason", "Command", "Proprioception", "ProprioceptionHistory", "StrategyStep", "Strategy",
+           "applied_base_rates"]
 
 
 class Status(str, Enum):
@@ -57,6 +59,23 @@ class Proprioception:
     v_m_s: float
     w_rad_s: float
     travel_m: float
+
+
+class ProprioceptionHistory:
+    """Recent proprioception by time, so a delayed frame is read with the pan and odometry of its capture."""
+
+    def __init__(self, horizon_s: float = 2.0):
+        self.horizon_s = horizon_s
+        self._items: deque[Proprioception] = deque()
+
+    def record(self, p: Proprioception) -> None:
+        self._items.append(p)
+        while self._items and p.t_s - self._items[0].t_s > self.horizon_s:
+            self._items.popleft()
+
+    def at(self, t_s: float) -> Proprioception:
+        """The record nearest ``t_s`` (the latest when the history is empty of older ones)."""
+        return min(self._items, key=lambda q: abs(q.t_s - t_s))
 
 
 @dataclass(frozen=True)

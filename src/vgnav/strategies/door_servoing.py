@@ -37,7 +37,15 @@ from vgnav.geometry.angles import wrap_angle
 from vgnav.platform.frames import base_R_camera
 from vgnav.platform.kinematics import inputs_from_image_law, platform_jacobian
 from vgnav.robot import RobotConfig
-from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep, applied_base_rates
+from vgnav.strategies.base import (
+    Command,
+    Proprioception,
+    ProprioceptionHistory,
+    Reason,
+    Status,
+    StrategyStep,
+    applied_base_rates,
+)
 from vgnav.strategies.search import PanSearch
 from vgnav.vision.features import point_interaction_matrix
 
@@ -79,6 +87,7 @@ class DoorServoingParams:
     post_guard_gain_per_s: float = 2.0
     relook_s: float = 3.0                # posts lost: look where the door estimate says for this long, then sweep
     approach_timeout_s: float = 90.0
+    pass_timeout_s: float = 30.0         # align and pass must be done within this
 
 
 class DoorServoing:
@@ -106,6 +115,8 @@ class DoorServoing:
         self._last_seen_t = -math.inf
         self._search = PanSearch(robot.pan, self.params.search_rate_rad_s)
         self._approach_started_t = None
+        self._align_started_t = None
+        self._history = ProprioceptionHistory()
         self.reached = None  # odometry pose when the setpoint was reached
 
     def desired_post_images(self) -> np.ndarray:
@@ -124,20 +135,16 @@ class DoorServoing:
     def posts_in_base(self, xy_a, xy_b, pan_rad: float):
         """Base-frame floor positions of posts A and B from their normalized images (depth from the elevation)."""
         R = base_R_camera(pan_rad, self.tilt_rad)
+        up = base_R_camera(0.0, self.tilt_rad).T @ np.array([0.0, 0.0, 1.0])  # the vertical, camera frame
         out = []
         for x, y in (xy_a, xy_b):
-            if self.dh_m == 0 or y * self.dh_m >= 0:
+            height_rate = float(up @ np.array([x, y, 1.0]))  # rise of the ray per unit depth
+            if self.dh_m == 0 or height_rate * self.dh_m <= 0:
                 return None  # at camera height, or on the wrong side of the horizon: no depth
-            Z = -self.dh_m / y if self.tilt_rad == 0 else self._depth_tilted(x, y)
+            Z = self.dh_m / height_rate
             P_b = self.offset_m + R @ (np.array([x, y, 1.0]) * Z)
             out.append(P_b[:2])
         return out
-
-    def _depth_tilted(self, x, y):
-        """Depth of a point at height dh above the optical centre seen at (x, y) by a tilted camera."""
-        R = base_R_camera(0.0, self.tilt_rad)
-        up = R.T @ np.array([0.0, 0.0, 1.0])  # the vertical in the camera frame
-        return self.dh_m / (up @ np.array([x, y, 1.0]))
 
     def _to_odom(self, p_b, proprio: Proprioception):
         c, s = math.cos(proprio.odom_theta_rad), math.sin(proprio.odom_theta_rad)
@@ -217,9 +224,11 @@ class DoorServoing:
         obs_a = measurement.point(self.door_id, 0) if measurement is not None else None
         obs_b = measurement.point(self.door_id, 1) if measurement is not None else None
         both = obs_a is not None and obs_b is not None
-        posts = self.posts_in_base(obs_a.xy, obs_b.xy, proprio.pan_rad) if both else None
+        self._history.record(proprio)
+        cap = self._history.at(measurement.t_s) if measurement is not None else proprio  # capture-time pan, odometry
+        posts = self.posts_in_base(obs_a.xy, obs_b.xy, cap.pan_rad) if both else None
         if posts is not None:
-            self._update_door(*posts, proprio)
+            self._update_door(*posts, cap)
             self._last_seen_t = proprio.t_s
         info = {"phase": self.phase}
 
@@ -264,7 +273,9 @@ class DoorServoing:
         return StrategyStep(Command(v, w, pan_rate), info=info)
 
     def _depths(self, xy_a, xy_b):
-        return [(-self.dh_m / y) if self.tilt_rad == 0 else self._depth_tilted(x, y) for x, y in (xy_a, xy_b)]
+        """Camera-frame depths of the posts (``Z = dh / (up . [x, y, 1])``)."""
+        up = base_R_camera(0.0, self.tilt_rad).T @ np.array([0.0, 0.0, 1.0])
+        return [self.dh_m / float(up @ np.array([x, y, 1.0])) for x, y in (xy_a, xy_b)]
 
     def _align_and_pass(self, proprio, both, obs_a, obs_b, posts, info) -> StrategyStep:
         """Turn to the door's axis, then drive through it on the odometry-frame door estimate."""
@@ -285,6 +296,10 @@ class DoorServoing:
             return float(np.clip(-p.pan_gain_per_s * proprio.pan_rad - w, -self.robot.pan.max_rate_rad_s,
                                  self.robot.pan.max_rate_rad_s))
 
+        if self._align_started_t is None:
+            self._align_started_t = proprio.t_s
+        if proprio.t_s - self._align_started_t > p.pass_timeout_s:
+            return StrategyStep(Command(), Status.FAILED, Reason.TIMEOUT, info)
         if self.phase == "align":
             if abs(heading_err) < p.align_tolerance_rad and abs(proprio.w_rad_s) < 0.05:
                 self.phase = "pass"

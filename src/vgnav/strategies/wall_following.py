@@ -45,7 +45,15 @@ from vgnav.platform.floor import (
     virtual_pan_rotation,
 )
 from vgnav.robot import RobotConfig
-from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep, applied_base_rates
+from vgnav.strategies.base import (
+    Command,
+    Proprioception,
+    ProprioceptionHistory,
+    Reason,
+    Status,
+    StrategyStep,
+    applied_base_rates,
+)
 from vgnav.strategies.search import PanSearch
 from vgnav.vision.lines import nearest_line_representation, rotate_line
 
@@ -122,6 +130,7 @@ class WallFollowing:
         self._start_travel = None
         self._last_command = Command()
         self._error_f = None
+        self._history = ProprioceptionHistory()
         self._last_psi_e = math.pi
 
     # --- geometry from one measurement ---------------------------------------------------
@@ -216,10 +225,13 @@ class WallFollowing:
         dt = self.robot.camera.frame_period_s
         if self._start_travel is None:
             self._start_travel = proprio.travel_m
+        self._history.record(proprio)
         line = measurement.line(self.wall_id) if measurement is not None else None
+        # a frame is read with the pan and odometry of its capture (latency)
+        cap = self._history.at(measurement.t_s) if measurement is not None else proprio
 
         if self.phase == "finishing":
-            return self._finish(proprio, line)
+            return self._finish(proprio, line, cap=cap)
 
         if line is None:
             if proprio.t_s - self._last_seen_t < p.lost_after_s:
@@ -228,13 +240,13 @@ class WallFollowing:
                 v = last.v_m_s if abs(self._last_psi_e) < math.pi / 4 else 0.0
                 return StrategyStep(Command(v, last.w_rad_s, last.pan_rate_rad_s), info={"phase": "coasting"})
             return self._search.step(proprio, {})
-        pose = self.relative_pose(line, proprio.pan_rad)
+        pose = self.relative_pose(line, cap.pan_rad)
         if pose is None:  # only the horizon of the line is in view: keep searching
             return self._search.step(proprio, {})
         self._search.reset()
         self._last_seen_t = proprio.t_s
         y_e, psi_e, floor_ends = pose
-        raw_error = self.image_error(line.rho, line.theta, proprio.pan_rad)
+        raw_error = self.image_error(line.rho, line.theta, cap.pan_rad)
         if self._error_f is None or abs(psi_e) > math.pi / 4:
             self._error_f = raw_error
         else:
@@ -254,7 +266,7 @@ class WallFollowing:
         limit = self.robot.base.max_turn_rate_rad_s
         w = min(max(w, -limit), limit)
         if reliable:
-            self._update_line_odom(y_e, psi_e, proprio, dt)
+            self._update_line_odom(y_e, psi_e, cap, dt)
         v = self.speed(psi_e)
         # look along the wall: pan -> -psi_e, with the base's turn (as it will be applied) fed forward
         _, w_applied = applied_base_rates(v, w, proprio, self.robot.base, dt)
@@ -266,15 +278,15 @@ class WallFollowing:
         visible_m = float(np.linalg.norm(floor_ends[1] - floor_ends[0]))
         far_ahead = floor_ends[1][0] > 0
         if (visible_m < p.end_length_m and abs(psi_e) < math.radians(10) and far_ahead
-                and self._is_true_end(line, floor_ends, proprio.pan_rad)):
-            self._end_s = self._along(floor_ends[1], proprio)
+                and self._is_true_end(line, floor_ends, cap.pan_rad)):
+            self._end_s = self._along(floor_ends[1], cap)
             remaining = self._end_s - p.stop_before_m - self._along(np.zeros(2), proprio)
             if remaining < -0.05:  # the end came into view too late to stop where asked
                 info.update(wall_end_detected=True, remaining_m=remaining)
                 return StrategyStep(Command(), Status.FAILED, Reason.STOP_POINT_PASSED, info)
             self.phase = "finishing"
             info["wall_end_detected"] = True
-            return self._finish(proprio, line, info)
+            return self._finish(proprio, line, info, cap=cap)
 
         if proprio.travel_m - self._start_travel > p.not_converging_after_m and abs(y_e) > 0.1:
             return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
@@ -305,15 +317,16 @@ class WallFollowing:
         q = np.array([proprio.odom_x_m + c * point_b[0] - s * point_b[1], proprio.odom_y_m + s * point_b[0] + c * point_b[1]])
         return float(q @ np.array([math.cos(alpha), math.sin(alpha)]))
 
-    def _finish(self, proprio: Proprioception, line, info=None) -> StrategyStep:
+    def _finish(self, proprio: Proprioception, line, info=None, cap=None) -> StrategyStep:
         """Drive on odometry along the estimated wall line to ``stop_before_m`` before its end, then stop."""
         p = self.params
         info = dict(info or {}, phase="finishing")
+        cap = cap or proprio
         if line is not None:
-            pose = self.relative_pose(line, proprio.pan_rad)
+            pose = self.relative_pose(line, cap.pan_rad)
             if pose is not None and np.linalg.norm(pose[2][1] - pose[2][0]) < 2 * p.end_length_m:
                 # refine the end while it is still in view
-                self._end_s = 0.8 * self._end_s + 0.2 * self._along(pose[2][1], proprio)
+                self._end_s = 0.8 * self._end_s + 0.2 * self._along(pose[2][1], cap)
         y_e, psi_e, alpha, pos = self._errors_from_odometry(proprio)
         s_now = float(pos @ np.array([math.cos(alpha), math.sin(alpha)]))
         remaining = self._end_s - p.stop_before_m - s_now

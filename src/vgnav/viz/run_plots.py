@@ -73,6 +73,7 @@ def _image_line_endpoints(rho, theta, K):
 
 
 def plot_wall_run(ep, scenario, robot, strategy, metrics, path, title=None):
+    stop_before = strategy.params.stop_before_m
     """One wall-following run: map, image tracks, errors vs travel, velocities vs time."""
     plt = _plt()
     fig = plt.figure(figsize=(16, 9))
@@ -80,7 +81,7 @@ def plot_wall_run(ep, scenario, robot, strategy, metrics, path, title=None):
     ax_map = fig.add_subplot(gs[0, :])
     ax_img, ax_err = fig.add_subplot(gs[1, 0]), fig.add_subplot(gs[1, 1])
     ax_feat, ax_vel = fig.add_subplot(gs[1, 2]), fig.add_subplot(gs[1, 3])
-    _wall_map(ax_map, ep, scenario, robot)
+    _wall_map(ax_map, ep, scenario, robot, stop_before_m=stop_before)
     K = robot.camera.intrinsics
     # image: measured line end points over time, desired line dashed
     ax_img.add_patch(plt.Rectangle((0, 0), K.width_px, K.height_px, fill=False, color="0.3"))
@@ -108,7 +109,8 @@ def plot_wall_run(ep, scenario, robot, strategy, metrics, path, title=None):
     ax_err.axvline(metrics["settle_m"], color="0.5", ls=":")
     ax_err.axhspan(-2, 2, color="tab:green", alpha=0.1)
     ax_err.set_xlabel("travel (m)")
-    ax_err.set_ylim(-max(5, min(120, np.abs(head).max() * 1.05)), max(5, min(120, np.abs(lat * 100).max() * 1.05)))
+    span = max(5.0, min(130.0, 1.05 * max(np.abs(head).max(), np.abs(lat * 100).max())))
+    ax_err.set_ylim(-span, span)
     ax_err.legend(fontsize=8)
     ax_err.grid(True, alpha=0.3)
     ax_err.set_title("true errors vs travel (band: +-2)")
@@ -137,11 +139,13 @@ def plot_wall_run(ep, scenario, robot, strategy, metrics, path, title=None):
     plt.close(fig)
 
 
-def _wall_map(ax, ep, scenario, robot, color="tab:blue", label=None, cones=12):
+def _wall_map(ax, ep, scenario, robot, color="tab:blue", label=None, cones=12, stop_before_m=1.0):
     tr = ep.trajectory
-    draw_floor(ax, scenario.world, bounds=(-1.0, -scenario.distance_m - 0.8, scenario.length_m + 1.0, 2.2))
+    d = scenario.distance_m
+    y_lo, y_hi = (-d - 0.8, 2.2) if scenario.side == "right" else (-2.2, d + 0.8)
+    draw_floor(ax, scenario.world, bounds=(-1.0, y_lo, scenario.length_m + 1.0, y_hi))
     ax.axhline(0.0, color="tab:green", ls="--", lw=0.8)
-    ax.axvline(scenario.wall_end_x_m() - 1.0, color="0.5", ls=":", lw=0.8)
+    ax.axvline(scenario.wall_end_x_m() - stop_before_m, color="0.5", ls=":", lw=0.8)
     hfov = robot.camera.intrinsics.hfov_rad
     for k in range(0, len(tr), max(1, len(tr) // cones)):
         draw_view_cone(ax, tr[k, 1], tr[k, 2], tr[k, 3], tr[k, 4], hfov, color=color)
@@ -150,13 +154,13 @@ def _wall_map(ax, ep, scenario, robot, color="tab:blue", label=None, cones=12):
     _draw_robot(ax, *tr[-1, 1:4], robot.base.radius_m, color)
 
 
-def plot_wall_runs(runs, scenario, robot, path, title=None):
+def plot_wall_runs(runs, scenario, robot, path, title=None, stop_before_m=1.0):
     """Several runs on one page (the paper's Fig. 4): ``runs`` is a list of (label, episode)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(14, 5.5))
     colors = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
     for (label, ep), c in zip(runs, colors):
-        _wall_map(ax, ep, scenario, robot, color=c, label=label, cones=5)
+        _wall_map(ax, ep, scenario, robot, color=c, label=label, cones=5, stop_before_m=stop_before_m)
     ax.legend(fontsize=9, loc="upper right")
     ax.set_title(title or "wall following")
     fig.tight_layout()
@@ -208,10 +212,19 @@ def plot_door_run(ep, scenario, robot, strategy, setpoint, path, title=None):
     ax_img.legend(fontsize=8)
     ax_img.set_title("image: post tracks")
     t = tr[:, 0]
-    ax_d.plot(t, np.hypot(tr[:, 1] - setpoint[0], tr[:, 2] - setpoint[1]))
+    ax_d.plot(t, np.hypot(tr[:, 1] - setpoint[0], tr[:, 2] - setpoint[1]), label="true distance to setpoint (m)")
+    sd = strategy.desired_post_images()
+    err = []
+    for m_ in ep.measurements:
+        pa = m_.point(strategy.door_id, 0) if m_ is not None else None
+        pb = m_.point(strategy.door_id, 1) if m_ is not None else None
+        err.append(np.linalg.norm(np.concatenate([pa.xy - sd[0], pb.xy - sd[1]])) if pa is not None and pb is not None
+                   else np.nan)
+    ax_d.plot(t[: len(err)], err, label="|s - s_d| of the posts (image, pan-centred)", lw=0.8)
     ax_d.set_yscale("log")
     ax_d.set_xlabel("time (s)")
-    ax_d.set_title("true distance to the setpoint (m)")
+    ax_d.set_title("errors")
+    ax_d.legend(fontsize=7)
     ax_d.grid(True, which="both", alpha=0.3)
     a, b = scenario.posts_xy
     ang = [math.degrees(visual_angle(p, a, b)) if p[0] < 0 else np.nan for p in tr[:, 1:3]]
