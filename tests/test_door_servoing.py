@@ -9,7 +9,8 @@ from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M as POST_ABOVE_M
 from vgnav.sim.experiments import door_servoing_run
 from vgnav.sim.faults import Blackout
 from vgnav.sim.scenarios import door_scenario, in_door_place, sample_door_starts
-from vgnav.strategies.door_servoing import DoorServoing, largest_visual_angle, setpoint_distance, visual_angle
+from vgnav.places.horopter import horopter, largest_visual_angle, setpoint_distance, visual_angle
+from vgnav.strategies.door_servoing import DoorServoing
 
 def run(robot, width, start, noise_px=0.0, seed=0, fault=None):
     r = door_servoing_run(robot, start, width, noise_px=noise_px, seed=seed, fault=fault, max_time_s=120.0)
@@ -67,10 +68,11 @@ def test_setpoint_geometry():
     assert math.degrees(largest_visual_angle(math.radians(60), math.radians(20))) < 60
     assert setpoint_distance(1.0, math.radians(50)) == pytest.approx(0.5 / math.tan(math.radians(25)))
     # inscribed angle: every point of the horopter sees the door under the same angle
-    w, alpha = 1.0, math.radians(30)
-    c, r = -0.5 * w / math.tan(alpha), 0.5 * w / math.sin(alpha)
+    alpha = math.radians(30)
+    centre, r = horopter((0, -0.5), (0, 0.5), alpha, (-1, 0))
+    assert centre[1] == 0 and centre[0] < 0 and r == pytest.approx(1.0)
     for t in np.linspace(2.2, 4.0, 7):
-        p = np.array([c + r * math.cos(t), r * math.sin(t)])
+        p = centre + r * np.array([math.cos(t), math.sin(t)])
         assert visual_angle(p, (0, -0.5), (0, 0.5)) == pytest.approx(alpha)
 
 

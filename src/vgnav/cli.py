@@ -325,7 +325,7 @@ def cmd_servo_wall(args) -> int:
 def cmd_servo_door(args) -> int:
     from vgnav.sim.experiments import door_servoing_run, door_world
     from vgnav.sim.scenarios import in_door_place, sample_door_starts
-    from vgnav.strategies.door_servoing import largest_visual_angle
+    from vgnav.places.horopter import largest_visual_angle
 
     plot = _plot_path(args.plot)
     cfg = _load_robot(args)

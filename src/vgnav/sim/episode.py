@@ -64,6 +64,9 @@ def run_episode(world: World, robot: SimulatedRobot, sensor: Sensor, strategy, m
             break
         commands.append([step.command.v_m_s, step.command.w_rad_s, step.command.pan_rate_rad_s])
         robot.apply(step.command, dt)
+    else:  # timed out: record where the last command left the robot
+        s = robot.state
+        rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
     return Episode(
         status=status,
         reason=reason,

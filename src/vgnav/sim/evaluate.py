@@ -53,7 +53,7 @@ def wall_following_metrics(ep: Episode, scenario, settle_m: float = 6.0, lateral
 def door_servoing_metrics(ep: Episode, scenario, setpoint_xy, pass_x_m: float = 0.5) -> dict:
     """Error at the setpoint (true position when the strategy declared it reached), whether the centre got
     ``pass_x_m`` past the near face, the largest visual angle on the way there."""
-    from vgnav.strategies.door_servoing import visual_angle
+    from vgnav.places.horopter import visual_angle
 
     tr = ep.trajectory
     reached = [i for i, info in enumerate(ep.infos) if info.get("setpoint_reached")]

@@ -10,7 +10,7 @@ from shapely.geometry import Polygon, box
 
 from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.sim.world import World
-from vgnav.strategies.door_servoing import largest_visual_angle, visual_angle
+from vgnav.places.horopter import largest_visual_angle, visual_angle
 
 __all__ = ["WallScenario", "wall_scenario", "DoorScenario", "door_scenario", "in_door_place", "sample_door_starts"]
 

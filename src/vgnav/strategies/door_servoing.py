@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.geometry.angles import wrap_angle
+from vgnav.places.horopter import largest_visual_angle, setpoint_distance, visual_angle
 from vgnav.platform.frames import base_R_camera
 from vgnav.platform.kinematics import inputs_from_image_law, platform_jacobian
 from vgnav.robot import RobotConfig
@@ -50,22 +51,6 @@ from vgnav.strategies.search import PanSearch
 from vgnav.vision.features import point_interaction_matrix
 
 __all__ = ["DoorServoingParams", "DoorServoing", "largest_visual_angle", "setpoint_distance", "visual_angle"]
-
-
-def largest_visual_angle(hfov_rad: float, tilt_rad: float = 0.0) -> float:
-    """The largest visual angle at which two posts at camera height both fit the image: ``2 atan(tan(hfov/2) cos(phi))``."""
-    return 2.0 * math.atan(math.tan(hfov_rad / 2.0) * math.cos(tilt_rad))
-
-
-def setpoint_distance(width_m: float, visual_angle_rad: float) -> float:
-    """On the door's axis the visual angle is ``alpha`` at distance ``(w/2) / tan(alpha/2)``."""
-    return 0.5 * width_m / math.tan(0.5 * visual_angle_rad)
-
-
-def visual_angle(p, a, b) -> float:
-    """The angle (rad) under which segment a-b is seen from p (2-D points)."""
-    u, v = np.asarray(a, float) - p, np.asarray(b, float) - p
-    return float(abs(math.atan2(u[0] * v[1] - u[1] * v[0], u @ v)))
 
 
 @dataclass(frozen=True)

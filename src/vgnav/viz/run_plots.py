@@ -171,7 +171,7 @@ def plot_wall_runs(runs, scenario, robot, path, title=None, stop_before_m=1.0):
 def plot_door_run(ep, scenario, robot, strategy, setpoint, path, title=None):
     """One door-servoing run: map with horopters, post tracks in the image, distance and angle, commands."""
     plt = _plt()
-    from vgnav.strategies.door_servoing import visual_angle
+    from vgnav.places.horopter import visual_angle
 
     fig = plt.figure(figsize=(16, 9))
     gs = fig.add_gridspec(2, 4, height_ratios=[1.2, 1.0])

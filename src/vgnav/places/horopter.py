@@ -1,0 +1,39 @@
+"""Visual angles of a doorway and their loci, the horopters (MODEL.md 6; inscribed angle theorem).
+
+A doorway AB of width ``w`` is seen under the visual angle ``alpha`` from
+every point of a circular arc through A and B: centre ``M + n (w/2) cot(alpha)``
+(M the midpoint, n the unit normal towards the side) and radius
+``w / (2 sin(alpha))``; the angle is larger inside the circle.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["visual_angle", "largest_visual_angle", "setpoint_distance", "horopter"]
+
+
+def visual_angle(p, a, b) -> float:
+    """The angle (rad) under which segment a-b is seen from p (2-D points)."""
+    u, v = np.asarray(a, float) - p, np.asarray(b, float) - p
+    return float(abs(math.atan2(u[0] * v[1] - u[1] * v[0], u @ v)))
+
+
+def largest_visual_angle(hfov_rad: float, tilt_rad: float = 0.0) -> float:
+    """The largest visual angle at which two posts at camera height both fit the image: ``2 atan(tan(hfov/2) cos(phi))``."""
+    return 2.0 * math.atan(math.tan(hfov_rad / 2.0) * math.cos(tilt_rad))
+
+
+def setpoint_distance(width_m: float, visual_angle_rad: float) -> float:
+    """On the door's axis the visual angle is ``alpha`` at distance ``(w/2) / tan(alpha/2)``."""
+    return 0.5 * width_m / math.tan(0.5 * visual_angle_rad)
+
+
+def horopter(a, b, visual_angle_rad: float, side_normal) -> tuple[np.ndarray, float]:
+    """``(centre, radius)`` of the circle from which AB is seen under ``visual_angle_rad`` on the ``side_normal`` side."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    w = float(np.linalg.norm(b - a))
+    n = np.asarray(side_normal, float) / np.linalg.norm(side_normal)
+    return 0.5 * (a + b) + n * (0.5 * w / math.tan(visual_angle_rad)), 0.5 * w / math.sin(visual_angle_rad)
