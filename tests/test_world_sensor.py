@@ -154,3 +154,16 @@ def test_latency_and_dropped_frames(robot):
                             np.random.default_rng(0))
     got = [lossy.measure(0.0, poses[0]) for _ in range(200)]
     assert 0.38 < sum(m is None for m in got) / 200 < 0.62
+
+
+@pytest.mark.parametrize("d", [1.0, 1.5, 2.5])
+def test_measured_wall_line_matches_the_closed_form(robot, d):
+    """Aligned at distance d from a wall on the right, camera at height h pitched down by phi, pan 0:
+    the interpretation plane's normal is (h, -d cos phi, -d sin phi), so
+    rho = d sin(phi) / sqrt(h^2 + d^2 cos^2 phi) and theta = atan2(-d cos(phi), h)."""
+    sc = wall_scenario(distance_m=d)
+    tilt, h = robot.tilt_rad("wall_following"), robot.camera.offset_m[2]
+    m = sensor_for(sc.world, robot).measure(0.0, world_T_camera(4.0, 0.0, 0.0, 0.0, tilt, robot.camera.offset_m))
+    line = m.line(sc.wall_id)
+    k = math.sqrt(h * h + d * d * math.cos(tilt) ** 2)
+    assert (line.rho, line.theta) == pytest.approx((d * math.sin(tilt) / k, math.atan2(-d * math.cos(tilt), h)), abs=1e-9)
