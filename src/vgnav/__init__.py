@@ -13,7 +13,7 @@ from vgnav.errors import (
     UnderconstrainedTaskError,
     VgnavError,
 )
-from vgnav.floorplan import Doorway, FloorPlan
+from vgnav.floorplan import Doorway, FloorPlan, load_floor_plan
 from vgnav.platform import camera_screw, inputs_from_image_law, inputs_from_screw, platform_jacobian
 from vgnav.robot import RobotConfig
 from vgnav.servo import AdaptiveGain, ConstantGain, ServoTask, check_rank
@@ -37,6 +37,7 @@ __all__ = [
     "UnderconstrainedTaskError",
     "Doorway",
     "FloorPlan",
+    "load_floor_plan",
     "RobotConfig",
     "CameraIntrinsics",
     "PointFeature",
