@@ -14,6 +14,7 @@ from vgnav.errors import (
     VgnavError,
 )
 from vgnav.floorplan import Doorway, FloorPlan, load_floor_plan
+from vgnav.places import visibility_polygon
 from vgnav.platform import camera_screw, inputs_from_image_law, inputs_from_screw, platform_jacobian
 from vgnav.robot import RobotConfig
 from vgnav.servo import AdaptiveGain, ConstantGain, ServoTask, check_rank
@@ -38,6 +39,7 @@ __all__ = [
     "Doorway",
     "FloorPlan",
     "load_floor_plan",
+    "visibility_polygon",
     "RobotConfig",
     "CameraIntrinsics",
     "PointFeature",

@@ -32,7 +32,7 @@ import numpy as np
 import shapely
 import shapely.affinity
 import yaml
-from shapely.geometry import LineString, MultiPolygon, Polygon, box, shape
+from shapely.geometry import MultiPolygon, Polygon, box
 from shapely.validation import explain_validity
 
 from vgnav.errors import MapError
@@ -230,6 +230,9 @@ def floor_plan_from_map_server(data: dict, yaml_path: Path, source: str) -> Floo
         free_t = float(data.get("free_thresh", 0.196))
     except (KeyError, TypeError, ValueError, IndexError) as err:
         raise MapError(f"map_server YAML needs resolution, origin [x, y, yaw], negate, thresholds: {err}", source) from None
+    if not 0.0 <= free_t < occ_t <= 1.0:
+        raise MapError(f"thresholds must satisfy 0 <= free_thresh < occupied_thresh <= 1, got {free_t:g}, {occ_t:g}",
+                       source)
     if not (res > 0 and math.isfinite(res) and math.isfinite(ox) and math.isfinite(oy)):
         raise MapError("resolution must be positive and origin finite", source)
     if float(data["origin"][2] if len(data["origin"]) > 2 else 0.0) != 0.0:
