@@ -1,0 +1,102 @@
+"""The place of a doorway, one per side (MODEL.md 6, paper section 3).
+
+The robot positions (disc centres, so free space shrunk by the robot's
+radius) from which door servoing can start on doorway AB from the side of
+unit normal n:
+
+- both posts in line of sight: the intersection of the two posts'
+  visibility polygons (each post seen from 1 cm inside free space on that
+  side, so a post on a corner is not hidden by its own wall);
+- the visual angle between ``alpha_min`` and ``alpha_max`` (the latter
+  capped by what fits the image, ``2 atan(tan(hfov/2) cos(tilt))``): inside
+  the ``alpha_min`` horopter circle and outside the ``alpha_max`` one, on
+  that side (inscribed angle theorem);
+- both posts within ``range_m``;
+- on that side of the doorway's line.
+
+Each connected part is one place. :func:`in_door_place` is the same
+definition tested at one point, directly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from shapely.geometry import LineString, Point, Polygon
+
+from vgnav.floorplan.model import Doorway, FloorPlan
+from vgnav.places.horopter import horopter, visual_angle
+from vgnav.places.visibility import visibility_polygon
+
+__all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place"]
+
+
+@dataclass(frozen=True)
+class DoorPlaceParams:
+    """Angles in radians, lengths in metres."""
+
+    robot_radius_m: float = 0.2
+    alpha_min_rad: float = math.radians(10.0)
+    alpha_max_rad: float = math.radians(60.0)
+    range_m: float = 10.0
+    post_inset_m: float = 0.01
+
+
+def post_eye(plan: FloorPlan, door: Doorway, side: float, which: int, inset_m: float = 0.01) -> np.ndarray:
+    """Post A (0) or B (1) moved ``inset_m`` into free space on the ``side`` (+1: along the normal, -1: against)."""
+    post = np.asarray(door.post_a if which == 0 else door.post_b, float)
+    into = side * door.normal
+    along = door.direction if which == 0 else -door.direction  # towards the opening's middle
+    for step in (into, 0.5 * (into + along), along):
+        q = post + inset_m * step / np.linalg.norm(step)
+        if plan.free_space.covers(Point(q)):
+            return q
+    return post
+
+
+def _disc(c, r, n=256) -> Polygon:
+    t = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
+    return Polygon(np.column_stack([c[0] + r * np.cos(t), c[1] + r * np.sin(t)]))
+
+
+def _half_plane(door: Doorway, side: float, reach: float) -> Polygon:
+    m, d, n = door.midpoint, door.direction, side * door.normal
+    return Polygon([m - reach * d, m + reach * d, m + reach * d + reach * n, m - reach * d + reach * n])
+
+
+def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams):
+    """The (possibly multi-part) region of the doorway's place on ``side`` (+1 front, -1 back)."""
+    a, b = np.asarray(door.post_a, float), np.asarray(door.post_b, float)
+    shrunk = plan.free_space.buffer(-params.robot_radius_m)
+    if shrunk.is_empty:
+        return shrunk
+    seen = visibility_polygon(plan.free_space, post_eye(plan, door, side, 0, params.post_inset_m)).intersection(
+        visibility_polygon(plan.free_space, post_eye(plan, door, side, 1, params.post_inset_m)))
+    n = side * door.normal
+    c_min, r_min = horopter(a, b, params.alpha_min_rad, n)
+    c_max, r_max = horopter(a, b, params.alpha_max_rad, n)
+    x0, y0, x1, y1 = plan.free_space.bounds
+    reach = 2 * math.hypot(x1 - x0, y1 - y0)
+    angle = _disc(c_min, r_min, 512).difference(_disc(c_max, r_max, 512)).intersection(_half_plane(door, side, reach))
+    ranged = _disc(a, params.range_m).intersection(_disc(b, params.range_m))
+    return shrunk.intersection(seen).intersection(angle).intersection(ranged)
+
+
+def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams, p) -> bool:
+    """The definition tested directly at ``p``: shrunk free space, side, visual angle, range, line of sight."""
+    p = np.asarray(p, float)
+    if plan.free_space.boundary.distance(Point(p)) < params.robot_radius_m or not plan.free_space.covers(Point(p)):
+        return False
+    a, b = np.asarray(door.post_a, float), np.asarray(door.post_b, float)
+    if (p - door.midpoint) @ (side * door.normal) <= 0:
+        return False
+    if not params.alpha_min_rad <= visual_angle(p, a, b) <= params.alpha_max_rad:
+        return False
+    if np.linalg.norm(p - a) > params.range_m or np.linalg.norm(p - b) > params.range_m:
+        return False
+    return all(plan.free_space.covers(LineString([p, post_eye(plan, door, side, k, params.post_inset_m)]))
+               for k in (0, 1))
+
+

@@ -1,0 +1,66 @@
+"""Doorway places against a direct point-wise test of their definition."""
+
+import math
+
+import numpy as np
+import pytest
+from shapely.geometry import Point
+
+from vgnav.floorplan.loaders import load_floor_plan
+from vgnav.places import horopter, visual_angle
+from vgnav.places.door_place import DoorPlaceParams, door_place_region, in_door_place
+
+
+@pytest.mark.parametrize("alpha_deg", [10, 30, 60, 100])
+def test_every_point_of_a_horopter_sees_the_door_under_its_angle(alpha_deg):
+    """Inscribed angles: on the side of n the arc sees AB under alpha, on the other side under pi - alpha."""
+    a, b, n = np.array([1.0, 2.0]), np.array([2.0, 2.5]), np.array([-0.5, 1.0]) / math.hypot(0.5, 1.0)
+    alpha = math.radians(alpha_deg)
+    c, r = horopter(a, b, alpha, n)
+    m = 0.5 * (a + b)
+    checked = 0
+    for t in np.linspace(0, 2 * math.pi, 181):
+        p = c + r * np.array([math.cos(t), math.sin(t)])
+        if min(np.linalg.norm(p - a), np.linalg.norm(p - b)) < 1e-3:
+            continue
+        expected = alpha if (p - m) @ n > 0 else math.pi - alpha
+        assert visual_angle(p, a, b) == pytest.approx(expected, abs=1e-9)
+        checked += 1
+    assert checked > 170
+
+
+@pytest.fixture(scope="module")
+def office():
+    return load_floor_plan("default")
+
+
+@pytest.mark.parametrize("name", ["D1", "D2", "D3", "D4", "D5"])
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_place_agrees_with_the_pointwise_definition(office, name, side):
+    """2000 samples in the bounding box of the place united with the range discs clipped to free space,
+    leaving out a 1 cm band around the place's boundary: disagreement at most 1 % of the place's area."""
+    door = office.doorway(name)
+    params = DoorPlaceParams()
+    region = door_place_region(office, door, side, params)
+    assert not region.is_empty
+    window = region.union(Point(door.midpoint).buffer(params.range_m).intersection(office.free_space))
+    x0, y0, x1, y1 = window.bounds
+    rng = np.random.default_rng(hash((name, side)) % 2**32)
+    n = bad = 0
+    while n < 2000:
+        q = rng.uniform([x0, y0], [x1, y1])
+        if region.boundary.distance(Point(q)) < 0.01:
+            continue
+        n += 1
+        bad += region.covers(Point(q)) != in_door_place(office, door, side, params, q)
+    box_area = (x1 - x0) * (y1 - y0)
+    assert bad / n * box_area <= 0.01 * region.area
+
+
+def test_place_shrinks_with_the_robot_and_the_range(office):
+    door = office.doorway("D2")
+    big = door_place_region(office, door, 1.0, DoorPlaceParams(robot_radius_m=0.1))
+    small = door_place_region(office, door, 1.0, DoorPlaceParams(robot_radius_m=0.3))
+    near = door_place_region(office, door, 1.0, DoorPlaceParams(range_m=2.0))
+    assert small.area < big.area and small.difference(big).area < 1e-9
+    assert near.area < big.area
