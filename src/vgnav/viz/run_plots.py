@@ -12,7 +12,7 @@ import numpy as np
 
 from vgnav.sim.evaluate import travel_along
 
-__all__ = ["draw_floor", "draw_view_cone", "plot_wall_run", "plot_wall_runs", "plot_door_run"]
+__all__ = ["draw_floor", "draw_view_cone", "plot_wall_run", "plot_wall_runs", "plot_door_run", "plot_landmarks"]
 
 
 def _plt():
@@ -243,6 +243,31 @@ def plot_door_run(ep, scenario, robot, strategy, setpoint, path, title=None):
     ax_vel.grid(True, alpha=0.3)
     ax_vel.set_title("commands")
     fig.suptitle(title or "door servoing")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def plot_landmarks(plan, landmarks, path, title=None):
+    """The outline, walls (thin coloured), corners (dots) and doorways (green cuts with their ids)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(10, 8))
+    poly = plan.free_space
+    for ring in [poly.exterior, *poly.interiors]:
+        xy = np.asarray(ring.coords)
+        ax.plot(xy[:, 0], xy[:, 1], color="0.75", lw=3)
+    for w in landmarks.walls:
+        ax.plot([w.start[0], w.end[0]], [w.start[1], w.end[1]], color="tab:blue", lw=1)
+    if landmarks.corners:
+        c = np.array([k.point for k in landmarks.corners])
+        ax.plot(c[:, 0], c[:, 1], ".", color="tab:purple", ms=4)
+    for d in landmarks.doorways:
+        for a, b in d.faces:
+            ax.plot([a[0], b[0]], [a[1], b[1]], color="tab:green", lw=2.5)
+        m = d.doorway.midpoint
+        ax.annotate(d.id.split(":")[1], m, color="darkgreen", fontsize=9, ha="center", va="bottom")
+    ax.set_aspect("equal")
+    ax.set_title(title or f"{plan.name}: {len(landmarks.walls)} walls, {len(landmarks.doorways)} doorways")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

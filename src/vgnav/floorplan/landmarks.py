@@ -1,0 +1,229 @@
+"""Landmark extraction from a floor plan's outline: walls, corners, doorways (MODEL.md 6, beyond the paper).
+
+1. Simplify the outline (``simplify_m``, about 3 cm: HouseExpo's 1 cm
+   staircases and chamfers go) and merge near-collinear edges.
+2. Walls: the remaining boundary edges at least ``min_wall_m`` long, ids
+   ``wall:W<i>``; corners: the vertices where two walls meet, ``corner:C<i>``.
+3. Doorways: cuts between two wall ends (reflex vertices of free space: the
+   free space turns round an obstacle there) of width ``min_door_m`` to
+   ``max_door_m`` that lie in free space, are locally minimal (free space
+   widens on both sides: the chords parallel to the cut ``probe_m`` away on
+   either side are clearly longer, so a corridor's cross-section is not a
+   door) and split free space into two parts of at least ``min_part_m2``.
+   Parallel cuts closer than ``merge_m`` across one opening (the two faces
+   of a thick wall) are one doorway, each face kept: ``faces``.
+   Doorways given in the map are used as given.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Point, Polygon
+from shapely.ops import split
+
+from vgnav.floorplan.model import Doorway, FloorPlan
+
+__all__ = ["ExtractionParams", "Wall", "Corner", "ExtractedDoorway", "Landmarks", "simplify_outline",
+           "extract_landmarks"]
+
+
+@dataclass(frozen=True)
+class ExtractionParams:
+    simplify_m: float = 0.03
+    collinear_deg: float = 4.0
+    min_wall_m: float = 0.5
+    min_door_m: float = 0.6
+    max_door_m: float = 1.5
+    min_part_m2: float = 2.0
+    merge_m: float = 0.2
+    probe_m: float = 0.35
+    widen_factor: float = 1.25
+
+
+@dataclass(frozen=True)
+class Wall:
+    id: str
+    start: tuple[float, float]
+    end: tuple[float, float]
+
+    @property
+    def length_m(self) -> float:
+        return math.dist(self.start, self.end)
+
+
+@dataclass(frozen=True)
+class Corner:
+    id: str
+    point: tuple[float, float]
+    walls: tuple[str, str]
+
+
+@dataclass(frozen=True)
+class ExtractedDoorway:
+    """A doorway found in (or given with) the plan; ``faces`` are its cuts, one per face of a thick wall."""
+
+    id: str
+    doorway: Doorway
+    faces: tuple[tuple[tuple[float, float], tuple[float, float]], ...] = ()
+    given: bool = False
+
+
+@dataclass
+class Landmarks:
+    walls: list[Wall] = field(default_factory=list)
+    corners: list[Corner] = field(default_factory=list)
+    doorways: list[ExtractedDoorway] = field(default_factory=list)
+    outline: Polygon | None = None
+
+
+def _merge_collinear(coords: np.ndarray, max_deg: float) -> np.ndarray:
+    """Drop ring vertices where the direction turns by less than ``max_deg`` (ring without repeated end)."""
+    pts = list(coords)
+    changed = True
+    while changed and len(pts) > 3:
+        changed = False
+        keep = []
+        n = len(pts)
+        for i in range(n):
+            a, b, c = np.asarray(pts[i - 1]), np.asarray(pts[i]), np.asarray(pts[(i + 1) % n])
+            u, v = b - a, c - b
+            turn = abs(math.degrees(math.atan2(u[0] * v[1] - u[1] * v[0], u @ v)))
+            if turn < max_deg and np.linalg.norm(u) > 0 and np.linalg.norm(v) > 0 and not changed:
+                changed = True  # drop one vertex per pass, then re-evaluate its neighbours
+                continue
+            keep.append(pts[i])
+        pts = keep
+    return np.asarray(pts)
+
+
+def simplify_outline(poly: Polygon, params: ExtractionParams) -> Polygon:
+    """Douglas-Peucker at ``simplify_m`` (topology kept), then near-collinear edges merged."""
+    simple = poly.simplify(params.simplify_m, preserve_topology=True)
+    rings = []
+    for ring in [simple.exterior, *simple.interiors]:
+        c = np.asarray(ring.coords)[:-1]
+        rings.append(_merge_collinear(c, params.collinear_deg))
+    out = Polygon(rings[0], rings[1:])
+    return out if out.is_valid else simple
+
+
+def _reflex_vertices(poly: Polygon) -> list[np.ndarray]:
+    """Vertices where free space turns round an obstacle (interior angle > 180 deg)."""
+    out = []
+    oriented = shapely.geometry.polygon.orient(poly, 1.0)  # exterior CCW, holes CW: free space on the left
+    for ring in [oriented.exterior, *oriented.interiors]:
+        c = np.asarray(ring.coords)[:-1]
+        n = len(c)
+        for i in range(n):
+            a, b, d = c[i - 1], c[i], c[(i + 1) % n]
+            u, v = b - a, d - b
+            if u[0] * v[1] - u[1] * v[0] < -1e-12:  # a right turn with free space on the left: reflex
+                out.append(b)
+    return out
+
+
+def _chord(poly: Polygon, centre, direction, half_len: float) -> float:
+    """Length of the free-space chord through ``centre`` along ``direction`` (the piece containing centre)."""
+    line = LineString([centre - half_len * direction, centre + half_len * direction])
+    inter = poly.intersection(line)
+    pieces = list(getattr(inter, "geoms", [inter]))
+    here = Point(centre)
+    best = [g for g in pieces if g.geom_type == "LineString" and g.distance(here) < 1e-9]
+    return best[0].length if best else 0.0
+
+
+def _split_areas(poly: Polygon, a, b) -> list[float]:
+    d = (b - a) / np.linalg.norm(b - a)
+    cut = LineString([a - 1e-6 * d, b + 1e-6 * d])
+    try:
+        parts = split(poly, cut)
+    except (ValueError, shapely.errors.GEOSException):
+        return []
+    return sorted(g.area for g in parts.geoms)
+
+
+def _candidate_cuts(poly: Polygon, params: ExtractionParams):
+    verts = _reflex_vertices(poly)
+    cuts = []
+    for i in range(len(verts)):
+        for j in range(i + 1, len(verts)):
+            a, b = verts[i], verts[j]
+            w = float(np.linalg.norm(b - a))
+            if not params.min_door_m <= w <= params.max_door_m:
+                continue
+            seg = LineString([a, b])
+            if not poly.buffer(1e-7).covers(seg):
+                continue
+            cuts.append((w, a, b))
+    return cuts
+
+
+def _is_door(poly: Polygon, a, b, w: float, params: ExtractionParams) -> bool:
+    d = (b - a) / w
+    n = np.array([-d[1], d[0]])
+    m = 0.5 * (a + b)
+    for s in (1.0, -1.0):  # free space must widen on both sides of the cut
+        c = m + s * params.probe_m * n
+        if not poly.covers(Point(c)):
+            return False
+        if _chord(poly, c, d, 10.0 * w) < params.widen_factor * w:
+            return False
+    areas = _split_areas(poly, a, b)
+    return len(areas) >= 2 and areas[-2] >= params.min_part_m2
+
+
+def extract_landmarks(plan: FloorPlan, params: ExtractionParams | None = None) -> Landmarks:
+    """Walls, corners and doorways of ``plan`` (given doorways kept as they are)."""
+    params = params or ExtractionParams()
+    outline = simplify_outline(plan.free_space, params)
+    oriented = shapely.geometry.polygon.orient(outline, 1.0)
+    walls, corners = [], []
+    for ring in [oriented.exterior, *oriented.interiors]:
+        c = np.asarray(ring.coords)[:-1]
+        ring_walls = []
+        for i in range(len(c)):
+            a, b = c[i], c[(i + 1) % len(c)]
+            if np.linalg.norm(b - a) >= params.min_wall_m:
+                wall = Wall(f"wall:W{len(walls) + 1}", (float(a[0]), float(a[1])), (float(b[0]), float(b[1])))
+                walls.append(wall)
+                ring_walls.append((i, wall))
+            else:
+                ring_walls.append((i, None))
+        for (i, w0), (_, w1) in zip(ring_walls, ring_walls[1:] + ring_walls[:1]):
+            if w0 is not None and w1 is not None:
+                corners.append(Corner(f"corner:C{len(corners) + 1}", w0.end, (w0.id, w1.id)))
+    doorways = [ExtractedDoorway(f"door:{d.name}", d, ((d.post_a, d.post_b),), given=True) for d in plan.doorways]
+    if not plan.doorways:
+        found = []
+        for w, a, b in sorted(_candidate_cuts(outline, params), key=lambda t: t[0]):
+            if _is_door(outline, a, b, w, params):
+                found.append((a, b))
+        groups: list[list] = []
+        for a, b in found:  # one opening: cuts sharing an end or with midpoints within merge_m (thick-wall faces)
+            m = 0.5 * (a + b)
+            for g in groups:
+                if any(np.linalg.norm(m - 0.5 * (ga + gb)) < params.merge_m + 1e-9
+                       or min(np.linalg.norm(p - q) for p in (a, b) for q in (ga, gb)) < 1e-9 for ga, gb in g):
+                    g.append((a, b))
+                    break
+            else:
+                groups.append([(a, b)])
+        # within an opening keep the shortest cuts that share no end (its faces; diagonals go)
+        for g in groups:
+            used, faces = [], []
+            for a, b in sorted(g, key=lambda ab: np.linalg.norm(ab[1] - ab[0])):
+                if any(np.linalg.norm(a - u) < 1e-9 or np.linalg.norm(b - u) < 1e-9 for u in used):
+                    continue
+                faces.append((a, b))
+                used += [a, b]
+            g[:] = faces
+        for k, g in enumerate(groups, 1):
+            a, b = g[0]
+            door = Doorway(f"D{k}", (float(a[0]), float(a[1])), (float(b[0]), float(b[1])))
+            faces = tuple(((float(p[0]), float(p[1])), (float(q[0]), float(q[1]))) for p, q in g)
+            doorways.append(ExtractedDoorway(f"door:D{k}", door, faces))
+    return Landmarks(walls, corners, doorways, outline)
