@@ -145,15 +145,25 @@ class GeometricSensor:
                 points.append(PointObservation(door.id, int(i), proj.uv[i].copy(), proj.xy[i].copy()))
         lines = []
         walls = self.world.walls
-        if walls:
-            starts = np.array([[*w.start, 0.0] for w in walls])
-            ends = np.array([[*w.end, 0.0] for w in walls])
+        near = self._walls_in_range(eye)
+        if near.size:
+            starts, ends = self.world.wall_starts[near], self.world.wall_ends[near]
             seg = project_segments(transform_points(cTw, starts), transform_points(cTw, ends), self.intrinsics)
-            for i in np.flatnonzero(seg.visible):
-                obs = self._wall_observation(walls[i], seg.ends_cam[i], wTc, cTw, eye)
+            for k in np.flatnonzero(seg.visible):
+                obs = self._wall_observation(walls[near[k]], seg.ends_cam[k], wTc, cTw, eye)
                 if obs is not None:
                     lines.append(obs)
         return Measurement(t_s, tuple(points), tuple(lines))
+
+    def _walls_in_range(self, eye) -> np.ndarray:
+        """Indices of the walls with some point within range of the eye (distance to each segment, vectorized)."""
+        a, b = self.world.wall_starts, self.world.wall_ends
+        if not len(a):
+            return np.zeros(0, dtype=int)
+        d = b - a
+        t = np.clip(np.einsum("ij,ij->i", eye - a, d) / np.maximum(np.einsum("ij,ij->i", d, d), 1e-300), 0.0, 1.0)
+        closest = a + t[:, None] * d
+        return np.flatnonzero(np.linalg.norm(closest - eye, axis=1) <= self.max_range_m)
 
     def _wall_observation(self, wall: WallLandmark, ends_cam, wTc, cTw, eye) -> LineObservation | None:
         """The visible part of a wall whose segment reaches into the image (``ends_cam``: that part's ends)."""

@@ -88,6 +88,9 @@ class World:
                 if np.linalg.norm(b - a) >= self.min_wall_length_m:
                     walls.append(WallLandmark(id=f"wall:W{len(walls) + 1}", start=a.copy(), end=b.copy()))
         self.walls = tuple(walls)
+        # wall/floor lines as arrays (3-D, z = 0) for per-frame culling and projection
+        self.wall_starts = np.array([[*w.start, 0.0] for w in walls]).reshape(-1, 3)
+        self.wall_ends = np.array([[*w.end, 0.0] for w in walls]).reshape(-1, 3)
         self._obstacles = self._build_obstacles()
 
     def _build_obstacles(self):
