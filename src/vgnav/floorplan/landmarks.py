@@ -111,8 +111,8 @@ def simplify_outline(poly: Polygon, params: ExtractionParams) -> Polygon:
     return out if out.is_valid else simple
 
 
-def _reflex_vertices(poly: Polygon) -> list[np.ndarray]:
-    """Vertices where free space turns round an obstacle (interior angle > 180 deg)."""
+def _reflex_vertices(poly: Polygon) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Vertices where free space turns round an obstacle (interior angle > 180 deg), with their two neighbours."""
     out = []
     oriented = shapely.geometry.polygon.orient(poly, 1.0)  # exterior CCW, holes CW: free space on the left
     for ring in [oriented.exterior, *oriented.interiors]:
@@ -122,8 +122,18 @@ def _reflex_vertices(poly: Polygon) -> list[np.ndarray]:
             a, b, d = c[i - 1], c[i], c[(i + 1) % n]
             u, v = b - a, d - b
             if u[0] * v[1] - u[1] * v[0] < -1e-12:  # a right turn with free space on the left: reflex
-                out.append(b)
+                out.append((b, a, d))
     return out
+
+
+def _wall_continues(vertex, neighbours, outward, max_deg: float = 20.0) -> bool:
+    """Whether one of the vertex's edges runs on along the cut's line, away from the opening (a wall's face)."""
+    for q in neighbours:
+        e = q - vertex
+        n = np.linalg.norm(e)
+        if n > 0 and (e @ outward) / n > math.cos(math.radians(max_deg)):
+            return True
+    return False
 
 
 def _chord(poly: Polygon, centre, direction, half_len: float) -> float:
@@ -151,9 +161,13 @@ def _candidate_cuts(poly: Polygon, params: ExtractionParams):
     cuts = []
     for i in range(len(verts)):
         for j in range(i + 1, len(verts)):
-            a, b = verts[i], verts[j]
+            (a, *na), (b, *nb) = verts[i], verts[j]
             w = float(np.linalg.norm(b - a))
             if not params.min_door_m <= w <= params.max_door_m:
+                continue
+            d = (b - a) / w
+            # a doorway is a gap in a wall: at both ends the wall runs on along the cut's line
+            if not (_wall_continues(a, na, -d) and _wall_continues(b, nb, d)):
                 continue
             seg = LineString([a, b])
             if not poly.buffer(1e-7).covers(seg):
