@@ -97,15 +97,7 @@ def _ring(value: Any, where: str, source: str, closed_required: bool = False) ->
     """A list of at least 3 distinct finite (x, y) points; ``closed_required`` for GeoJSON's explicit closure."""
     if not isinstance(value, (list, tuple)) or len(value) < 3:
         raise MapError(f"{where}: a ring needs at least three [x, y] points", source)
-    pts = []
-    for i, v in enumerate(value):
-        if (not isinstance(v, (list, tuple)) or len(v) < 2
-                or not all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in v[:2])):
-            raise MapError(f"{where}[{i}]: expected [x, y], got {v!r}", source)
-        x, y = float(v[0]), float(v[1])
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise MapError(f"{where}[{i}]: NaN or infinite coordinate", source)
-        pts.append((x, y))
+    pts = [_point(v, f"{where}[{i}]", source) for i, v in enumerate(value)]
     if closed_required and pts[0] != pts[-1]:
         raise MapError(f"{where}: ring is not closed (its first and last points differ)", source)
     if pts[0] == pts[-1]:
