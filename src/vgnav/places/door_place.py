@@ -30,7 +30,7 @@ from vgnav.floorplan.model import Doorway, FloorPlan
 from vgnav.places.horopter import horopter, visual_angle
 from vgnav.places.visibility import visibility_polygon
 
-__all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place"]
+__all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", "door_places"]
 
 
 @dataclass(frozen=True)
@@ -100,3 +100,15 @@ def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlace
                for k in (0, 1))
 
 
+
+
+def door_places(plan: FloorPlan, params: DoorPlaceParams, doorways=None):
+    """Every doorway's places, ``door:NAME:front`` (the side its normal points to) and ``door:NAME:back``."""
+    from vgnav.places.cover import split_place
+
+    out = []
+    for door in doorways if doorways is not None else plan.doorways:
+        for side, label in ((1.0, "front"), (-1.0, "back")):
+            region = door_place_region(plan, door, side, params)
+            out += split_place(f"door:{door.name}:{label}", "door", f"door:{door.name}", region)
+    return out
