@@ -61,3 +61,24 @@ def test_simplification_removes_houseexpo_staircases():
     simple = simplify_outline(plan.free_space, ExtractionParams())
     assert len(simple.exterior.coords) < 0.25 * len(plan.free_space.exterior.coords)
     assert simple.symmetric_difference(plan.free_space).area < 0.02 * plan.free_space.area
+
+
+# Doorways labelled by hand from the outlines of two HouseExpo homes (centre of each opening, metres):
+# every gap of 0.6-1.5 m in a wall between two rooms; the corridor's cross-sections and the wide open
+# plan gaps are not doors.
+HAND_LABELLED = {
+    "0004d52d1aeeb8ae6de39d6bd993e992": [(7.58, 3.10), (5.15, 4.05), (2.90, 3.35)],
+    "0a1b29dba355df2ab02630133187bfab": [(5.60, 5.15), (10.70, 5.15), (1.00, 5.15), (6.30, 8.10), (2.60, 1.95)],
+}
+NOT_DOORS = {"0a1b29dba355df2ab02630133187bfab": [(1.65, 5.60), (2.70, 6.05)]}  # corridor mouth, open-plan gap
+
+
+@pytest.mark.parametrize("home", sorted(HAND_LABELLED))
+def test_houseexpo_doorways_match_the_hand_labels(home):
+    found = [d.doorway.midpoint for d in extract_landmarks(load_floor_plan(DATA / f"{home}.json")).doorways]
+    labels = [np.array(p) for p in HAND_LABELLED[home]]
+    assert len(found) == len(labels)
+    for lab in labels:
+        assert min(np.linalg.norm(f - lab) for f in found) < 0.2
+    for bad in NOT_DOORS.get(home, []):
+        assert min(np.linalg.norm(f - np.array(bad)) for f in found) > 0.4
