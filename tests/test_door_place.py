@@ -64,3 +64,21 @@ def test_place_shrinks_with_the_robot_and_the_range(office):
     near = door_place_region(office, door, 1.0, DoorPlaceParams(range_m=2.0))
     assert small.area < big.area and small.difference(big).area < 1e-9
     assert near.area < big.area
+
+
+def test_each_side_uses_the_posts_of_its_own_face(office):
+    """On the bare outline the doorways are found with both faces of the 0.15 m wall; the room side's place
+    is built on the room face's corners, the corridor side's on the corridor face's."""
+    from vgnav.floorplan import FloorPlan
+    from vgnav.floorplan.landmarks import extract_landmarks
+    from vgnav.places.door_place import door_places, face_for_side
+
+    bare = FloorPlan(office.free_space, ())
+    found = extract_landmarks(bare).doorways
+    d2 = next(d for d in found if abs(d.doorway.midpoint[0] - 10.45) < 0.1)
+    ys = sorted({round(face_for_side(d2, s).post_a[1], 3) for s in (1.0, -1.0)})
+    assert ys == [4.9, 5.05]
+    places = {p.id: p for p in door_places(bare, DoorPlaceParams(), found)}
+    room_side = [p for pid, p in places.items() if pid.startswith(d2.id) and p.polygon.centroid.y < 4.9]
+    corridor_side = [p for pid, p in places.items() if pid.startswith(d2.id) and p.polygon.centroid.y > 5.05]
+    assert room_side and corridor_side

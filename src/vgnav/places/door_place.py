@@ -30,7 +30,7 @@ from vgnav.floorplan.model import Doorway, FloorPlan
 from vgnav.places.horopter import horopter, visual_angle
 from vgnav.places.visibility import visibility_polygon
 
-__all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", "door_places"]
+__all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", "face_for_side", "door_places"]
 
 
 @dataclass(frozen=True)
@@ -102,13 +102,32 @@ def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlace
 
 
 
+def face_for_side(extracted, side: float) -> Doorway:
+    """The doorway as seen from ``side``: the face of a thick wall on that side, oriented like the doorway.
+
+    ``extracted`` is an :class:`~vgnav.floorplan.landmarks.ExtractedDoorway` (or a plain Doorway, returned as is).
+    """
+    door = getattr(extracted, "doorway", extracted)
+    faces = getattr(extracted, "faces", ()) or ((door.post_a, door.post_b),)
+    n = side * door.normal
+    a, b = max(faces, key=lambda f: (0.5 * (np.asarray(f[0]) + np.asarray(f[1])) - door.midpoint) @ n)
+    if (np.asarray(b) - np.asarray(a)) @ door.direction < 0:
+        a, b = b, a
+    return Doorway(door.name, tuple(map(float, a)), tuple(map(float, b)))
+
+
 def door_places(plan: FloorPlan, params: DoorPlaceParams, doorways=None):
-    """Every doorway's places, ``door:NAME:front`` (the side its normal points to) and ``door:NAME:back``."""
+    """Every doorway's places, ``door:NAME:front`` (the side its normal points to) and ``door:NAME:back``.
+
+    ``doorways`` may be :class:`~vgnav.floorplan.landmarks.ExtractedDoorway` items: each side's place then
+    uses the posts of its own face of the wall.
+    """
     from vgnav.places.cover import split_place
 
     out = []
-    for door in doorways if doorways is not None else plan.doorways:
+    for item in doorways if doorways is not None else plan.doorways:
         for side, label in ((1.0, "front"), (-1.0, "back")):
+            door = face_for_side(item, side)
             region = door_place_region(plan, door, side, params)
             out += split_place(f"door:{door.name}:{label}", "door", f"door:{door.name}", region)
     return out
