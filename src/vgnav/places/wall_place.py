@@ -1,0 +1,112 @@
+"""The place of a wall (MODEL.md 6): where at least ``min_length_m`` of its wall/floor line is seen.
+
+From a robot position p the tilted camera sees the floor from ``near_m``
+(the floor distance of the image's bottom edge, from the camera's height
+and tilt) out to ``range_m``; the base can turn, so any direction. The
+wall is visible from p when some piece of its floor line at least
+``min_length_m`` long lies wholly in that annulus and is unoccluded.
+
+Construction: the points that see a whole piece are the intersection of
+the visibility polygons of points along it (sampled every ``step_m``,
+each 1 cm off the wall); intersected with the range discs of the piece's
+ends, less the piece's ``near_m`` buffer, united over pieces sliding along
+the wall by ``step_m``, and clipped to free space shrunk by the robot's
+radius. :func:`in_wall_place` is the point-wise test of the definition.
+The footprint's angular width is not a constraint here: with the base free
+to turn and a 60 deg field of view, a piece within range and beyond
+``near_m`` can be framed unless it is both short and very close (then it
+subtends more than the field of view); that refinement is left to the
+strategy's start-up search.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Point
+
+from vgnav.floorplan.model import FloorPlan
+from vgnav.places.visibility import visibility_polygon
+
+__all__ = ["WallPlaceParams", "camera_near_distance", "wall_place_region", "in_wall_place"]
+
+
+@dataclass(frozen=True)
+class WallPlaceParams:
+    robot_radius_m: float = 0.2
+    min_length_m: float = 1.0
+    range_m: float = 10.0
+    near_m: float = 0.53
+    step_m: float = 0.1
+    inset_m: float = 0.01
+
+
+def camera_near_distance(robot) -> float:
+    """Floor distance from the optical centre's foot to the image's bottom edge, with the wall-following tilt."""
+    K = robot.camera.intrinsics
+    below = robot.tilt_rad("wall_following") + math.atan((K.height_px - K.cy_px) / K.fy_px)
+    if below >= math.pi / 2:
+        return 0.0
+    return robot.camera.height_m / math.tan(below)
+
+
+def _samples(start, end, step, inset, normal):
+    a, b = np.asarray(start, float), np.asarray(end, float)
+    n = max(1, int(math.ceil(np.linalg.norm(b - a) / step)))
+    ts = np.linspace(0.0, 1.0, n + 1)
+    return ts * np.linalg.norm(b - a), a + ts[:, None] * (b - a) + inset * np.asarray(normal, float)
+
+
+def _inward_normal(plan: FloorPlan, start, end) -> np.ndarray:
+    a, b = np.asarray(start, float), np.asarray(end, float)
+    d = (b - a) / np.linalg.norm(b - a)
+    n = np.array([-d[1], d[0]])
+    mid = 0.5 * (a + b)
+    return n if plan.free_space.covers(Point(mid + 0.01 * n)) else -n
+
+
+def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams):
+    """The region (possibly several parts) from which the wall ``start``-``end`` is visible."""
+    length = math.dist(start, end)
+    if length < params.min_length_m:
+        return shapely.geometry.Polygon()
+    normal = _inward_normal(plan, start, end)
+    s, pts = _samples(start, end, params.step_m, params.inset_m, normal)
+    vis = [visibility_polygon(plan.free_space, p) for p in pts]
+    k = int(math.ceil(params.min_length_m / (s[1] - s[0]) - 1e-9))
+    pieces = []
+    for i in range(0, len(pts) - k):
+        region = shapely.intersection_all(vis[i:i + k + 1])
+        a, b = pts[i], pts[i + k]
+        region = region.intersection(Point(a).buffer(params.range_m, 64)).intersection(Point(b).buffer(params.range_m, 64))
+        region = region.difference(LineString([a, b]).buffer(params.near_m, 32))
+        if not region.is_empty:
+            pieces.append(region)
+    if not pieces:
+        return shapely.geometry.Polygon()
+    return shapely.union_all(pieces).intersection(plan.free_space.buffer(-params.robot_radius_m))
+
+
+def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, resolution_m: float = 0.01) -> bool:
+    """The definition at p: some piece of at least ``min_length_m`` wholly seen, within range, beyond ``near_m``."""
+    p = np.asarray(p, float)
+    F = plan.free_space
+    if not F.covers(Point(p)) or F.boundary.distance(Point(p)) < params.robot_radius_m:
+        return False
+    normal = _inward_normal(plan, start, end)
+    s, pts = _samples(start, end, resolution_m, params.inset_m, normal)
+    d = np.linalg.norm(pts - p, axis=1)
+    ok = (d <= params.range_m) & (d >= params.near_m)
+    if ok.any():
+        lines = shapely.linestrings(np.stack([np.broadcast_to(p, pts[ok].shape), pts[ok]], axis=1))
+        seen = shapely.covers(F, lines)
+        ok[np.flatnonzero(ok)] = seen
+    # the longest run of good samples
+    best = run = 0.0
+    for i in range(1, len(s)):
+        run = run + (s[i] - s[i - 1]) if ok[i] and ok[i - 1] else 0.0
+        best = max(best, run)
+    return best >= params.min_length_m - 1e-9
