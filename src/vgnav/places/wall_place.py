@@ -68,8 +68,12 @@ def _inward_normal(plan: FloorPlan, start, end) -> np.ndarray:
     return n if plan.free_space.covers(Point(mid + 0.01 * n)) else -n
 
 
-def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams):
-    """The region (possibly several parts) from which the wall ``start``-``end`` is visible."""
+def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room=None):
+    """The region (possibly several parts) from which the wall ``start``-``end`` is visible.
+
+    With ``room`` (the wall's room: free space cut at the doorways) the place stays in it, so following
+    the wall never starts on the far side of a doorway.
+    """
     length = math.dist(start, end)
     if length < params.min_length_m:
         return shapely.geometry.Polygon()
@@ -87,7 +91,8 @@ def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams):
             pieces.append(region)
     if not pieces:
         return shapely.geometry.Polygon()
-    return shapely.union_all(pieces).intersection(plan.free_space.buffer(-params.robot_radius_m))
+    region = shapely.union_all(pieces).intersection(plan.free_space.buffer(-params.robot_radius_m))
+    return region.intersection(room) if room is not None else region
 
 
 def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, resolution_m: float = 0.01) -> bool:
