@@ -74,3 +74,35 @@ def test_plan_from_one_room_to_another(office_graph):
     texts = [G.edges[u, v]["text"] for u, v in zip(path, path[1:]) if G.edges[u, v]["strategy"]]
     assert any("door:D1" in t for t in texts) and any("door:D3" in t for t in texts)
     assert cost > 5.0  # a rough estimate: distances from each place's representative point (to refine)
+
+
+def test_goals_of_every_kind(office_graph):
+    from vgnav.places.graph import plan_route
+
+    _, G, _ = office_graph
+    for goal in ("door:D3", "door:D3:front", "15,2.5", "15,2.5,90"):
+        cost, steps = plan_route(G, (3.5, 2.5), goal)
+        assert steps and steps[0]["from"].startswith(("door:", "wall:")) and cost > 0
+    assert plan_route(G, (3.5, 2.5), "3.6,2.4") == (0.0, [])  # already there
+
+
+@pytest.mark.parametrize("goal, message", [("nowhere", "expected a landmark id"), ("door:D9", "no landmark or place"),
+                                           ("50,50", "no place holds the goal")])
+def test_bad_goals(office_graph, goal, message):
+    from vgnav import VgnavError
+    from vgnav.places.graph import plan_route
+
+    _, G, _ = office_graph
+    with pytest.raises(VgnavError, match=message):
+        plan_route(G, (3.5, 2.5), goal)
+
+
+def test_unreachable_goal_names_the_parts(office_graph):
+    from vgnav import VgnavError
+    from vgnav.places.graph import plan_route
+
+    _, G, _ = office_graph
+    H = G.copy()
+    H.remove_edges_from([(u, v) for u, v, d in G.edges(data=True) if d["landmark"] == "door:D3"])
+    with pytest.raises(VgnavError, match="unreachable: the start reaches only .* the goal lies in"):
+        plan_route(H, (3.5, 2.5), "15,2.5")

@@ -20,7 +20,7 @@ import networkx as nx
 import numpy as np
 from shapely.geometry import Point
 
-__all__ = ["GraphParams", "build_place_graph", "places_at", "shortest_plan"]
+__all__ = ["GraphParams", "build_place_graph", "places_at", "shortest_plan", "parse_goal", "goal_nodes", "plan_route"]
 
 
 @dataclass(frozen=True)
@@ -107,3 +107,71 @@ def shortest_plan(G: nx.DiGraph, sources, targets) -> tuple[float, list[str]]:
     return float(dist[best]), paths[best]
 
 
+
+
+def parse_goal(text: str):
+    """A goal as written on the command line: a landmark id (``door:D1``, ``wall:W3``), a place id
+    (``door:D1:front``), or a pose ``X,Y`` / ``X,Y,THETA_DEG``. Returns ``("node", id)`` or ``("pose", (x, y))``."""
+    from vgnav.errors import ArgumentError
+
+    parts = text.split(",")
+    if len(parts) in (2, 3):
+        try:
+            values = [float(v) for v in parts]
+        except ValueError:
+            values = None
+        if values is not None:
+            if not all(np.isfinite(values)):
+                raise ArgumentError(f"goal pose must be finite, got {text!r}", "--goal")
+            return "pose", (values[0], values[1])
+    if ":" in text and not any(c.isspace() for c in text):
+        return "node", text
+    raise ArgumentError(f"expected a landmark id (door:D1), a place id (door:D1:front) or X,Y[,THETA_DEG], got {text!r}",
+                        "--goal")
+
+
+def goal_nodes(G: nx.DiGraph, goal) -> list[str]:
+    """The place nodes that satisfy a parsed goal (a landmark's places, the place itself, or the places at a pose)."""
+    from vgnav.errors import ArgumentError
+
+    kind, value = goal
+    if kind == "pose":
+        nodes = places_at(G, value)
+        if not nodes:
+            raise ArgumentError(f"no place holds the goal ({value[0]:g}, {value[1]:g})", "--goal")
+        return nodes
+    if value in G.nodes and G.nodes[value]["kind"] == "place":
+        return [value]
+    nodes = [n for n, d in G.nodes(data=True) if d["kind"] == "place" and d["landmark"] == value]
+    if not nodes:
+        raise ArgumentError(f"no landmark or place {value!r} in the place graph", "--goal")
+    return nodes
+
+
+def plan_route(G: nx.DiGraph, start_xy, goal_text: str):
+    """From a start position to a goal: ``(cost_m, steps)``, each step the strategy edge's data with
+    ``from``/``to``. An unreachable goal is a :class:`~vgnav.errors.VgnavError` naming the disconnected parts."""
+    from vgnav.errors import ArgumentError, VgnavError
+
+    sources = places_at(G, start_xy)
+    if not sources:
+        raise ArgumentError(f"no place holds the start ({start_xy[0]:g}, {start_xy[1]:g})", "--start")
+    targets = goal_nodes(G, parse_goal(goal_text))
+    if set(sources) & set(targets):
+        return 0.0, []
+    try:
+        cost, path = shortest_plan(G, sources, targets)
+    except nx.NetworkXNoPath:
+        reach = set().union(*(nx.descendants(G, s) | {s} for s in sources))
+        def name(nodes):
+            shown = sorted(n for n in nodes if G.nodes[n]["kind"] == "place")
+            return ", ".join(shown[:4]) + (f" and {len(shown) - 4} more" if len(shown) > 4 else "")
+        raise VgnavError(f"goal {goal_text} is unreachable: the start reaches only {name(reach)}; "
+                         f"the goal lies in {name(targets)}") from None
+    steps = []
+    for u, v in zip(path, path[1:]):
+        d = G.edges[u, v]
+        if d["strategy"]:
+            steps.append({"strategy": d["strategy"], "landmark": d["landmark"], "from": u, "to": v,
+                          "text": d["text"], "cost_m": d["cost"]})
+    return cost, steps
