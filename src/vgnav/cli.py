@@ -403,6 +403,125 @@ def cmd_servo_door(args) -> int:
     return 0 if ep.status == "succeeded" else 1
 
 
+def _geojson_coords(geom):
+    """GeoJSON coordinates of a Polygon (or the largest part of a MultiPolygon)."""
+    from shapely.geometry import mapping
+
+    if geom.geom_type != "Polygon":
+        parts = [g for g in getattr(geom, "geoms", []) if g.geom_type == "Polygon"]
+        geom = max(parts, key=lambda g: g.area) if parts else geom
+    return mapping(geom)["coordinates"] if not geom.is_empty else []
+
+
+def _place_model(args):
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.places.build import build_place_model
+
+    for flag, value, lo, hi in (("--fov-deg", args.fov_deg, 1, 179), ("--min-visual-angle-deg", args.min_visual_angle_deg, 0.5, 170),
+                                ("--max-visual-angle-deg", args.max_visual_angle_deg, 1, 179), ("--range-m", args.range_m, 0.5, 100)):
+        if value is not None and not lo <= value <= hi:
+            raise ArgumentError(f"must be between {lo:g} and {hi:g}, got {value:g}", flag)
+    if args.min_visual_angle_deg >= args.max_visual_angle_deg:
+        raise ArgumentError("must be below --max-visual-angle-deg", "--min-visual-angle-deg")
+    plan = load_floor_plan(args.map)
+    cfg = _load_robot(args)
+    log.info("building places for %s", plan.name)
+    return build_place_model(plan, cfg, args.fov_deg, args.min_visual_angle_deg, args.max_visual_angle_deg,
+                             args.range_m)
+
+
+def cmd_places(args) -> int:
+    plot = _plot_path(args.plot)
+    save = Path(args.save) if args.save else None
+    if save is not None and not (save.parent if str(save.parent) else Path(".")).is_dir():
+        raise ArgumentError(f"folder {str(save.parent)!r} does not exist", "--save")
+    model = _place_model(args)
+    lm = model.landmarks
+    summary = {
+        "map": model.plan.name,
+        "free_area_m2": model.free_area_m2,
+        "uncovered_area_m2": model.uncovered_area_m2,
+        "robot_radius_m": model.robot_radius_m,
+        "landmarks": [{"id": d.id, "kind": "door", "posts": [list(d.doorway.post_a), list(d.doorway.post_b)]}
+                      for d in lm.doorways]
+        + [{"id": w.id, "kind": "wall", "segment": [list(w.start), list(w.end)]} for w in lm.walls]
+        + [{"id": c.id, "kind": "corner", "point": list(c.point)} for c in lm.corners],
+        "places": [{"id": p.id, "kind": p.kind, "landmark": p.landmark, "area_m2": p.polygon.area,
+                    "polygon": _geojson_coords(p.polygon)} for p in model.places],
+        "gateways": [{"id": g.id, "places": list(g.places), "polygon": _geojson_coords(g.polygon)} for g in model.gateways],
+    }
+    if save is not None:
+        import networkx as nx
+
+        from vgnav.io import atomic_output
+
+        data = nx.node_link_data(model.graph, edges="edges")
+        for node in data["nodes"]:
+            node["polygon"] = node["polygon"].wkt
+        with atomic_output(save, "--save") as tmp:
+            tmp.write_text(json.dumps({"vgnav_place_graph": 1, **data}))
+    if plot is not None:
+        from vgnav.io import atomic_output
+        from vgnav.viz.place_plots import plot_places
+
+        with atomic_output(plot, "--plot") as tmp:
+            plot_places(model, tmp)
+    if args.json:
+        _print_json(summary)
+    else:
+        shrunk = model.plan.free_space.buffer(-model.robot_radius_m).area
+        print(f"{model.plan.name}: {len(lm.doorways)} doorways, {len(lm.walls)} walls, {len(lm.corners)} corners; "
+              f"{len(model.places)} places, {len(model.gateways)} gateways")
+        print(f"  free area {model.free_area_m2:.2f} m2; uncovered {model.uncovered_area_m2:.3f} m2 "
+              f"({100 * model.uncovered_area_m2 / max(shrunk, 1e-9):.2f} % of free space shrunk by the robot radius)")
+        for path, what in ((plot, "picture"), (save, "place graph")):
+            if path is not None:
+                print(f"  {what}: {path}")
+    return 0
+
+
+def _load_graph(path: str):
+    import networkx as nx
+    from shapely import wkt
+
+    from vgnav.errors import MapError
+
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        if data.get("vgnav_place_graph") != 1:
+            raise ValueError("not a vgnav place graph")
+        for node in data["nodes"]:
+            node["polygon"] = wkt.loads(node["polygon"])
+        return nx.node_link_graph(data, edges="edges")
+    except FileNotFoundError:
+        raise MapError("no such file", path) from None
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise MapError(f"cannot read the place graph: {err}", path) from None
+
+
+def cmd_plan(args) -> int:
+    from vgnav.places.graph import plan_route
+
+    x, y, _ = _floats(args.start, 3, "--start")
+    G = _load_graph(args.graph) if args.graph else _place_model(args).graph
+    cost, steps = plan_route(G, (x, y), args.goal)
+    if args.json:
+        _print_json({"steps": steps, "cost_m": cost})
+    else:
+        for s in steps:
+            print(s["text"])
+        print(f"# cost {cost:.2f} m, {len(steps)} strategies")
+    return 0
+
+
+def _add_place_flags(p, robot_file):
+    p.add_argument("map", metavar="MAP", help="floor plan file, or 'default'")
+    p.add_argument("--fov-deg", type=float, help="horizontal field of view (default: the robot's)")
+    p.add_argument("--min-visual-angle-deg", type=float, default=10.0)
+    p.add_argument("--max-visual-angle-deg", type=float, default=60.0)
+    p.add_argument("--range-m", type=float, default=10.0)
+
+
 def _choose_servo_task(args) -> int:
     raise ArgumentError("choose a servo task: ibvs, wall or door (see 'vgnav servo --help')")
 
@@ -481,6 +600,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
     p.set_defaults(func=cmd_servo_door)
     servo.set_defaults(func=_choose_servo_task)
+
+    p = sub.add_parser("places", parents=[robot_file], help="landmarks, places, gateways and the place graph of a map",
+                       description="Extract landmarks and build the places (MODEL.md 6) of a floor plan.")
+    _add_place_flags(p, robot_file)
+    p.add_argument("--json", action="store_true")
+    p.add_argument("--plot", metavar="FILE")
+    p.add_argument("--save", metavar="FILE", help="write the place graph (node-link JSON)")
+    p.set_defaults(func=cmd_places)
+
+    p = sub.add_parser("plan", parents=[robot_file], help="plan a route as a sequence of strategies",
+                       description="Plan from a start pose to a goal (landmark id, place id, X,Y or X,Y,THETA_DEG).")
+    _add_place_flags(p, robot_file)
+    p.add_argument("--start", required=True, metavar="X,Y,THETA_DEG")
+    p.add_argument("--goal", required=True)
+    p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save'")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_plan)
     return parser
 
 

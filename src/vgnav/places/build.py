@@ -1,0 +1,53 @@
+"""Everything the relational model derives from a floor plan and a robot, in one call."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from vgnav.floorplan.landmarks import Landmarks, extract_landmarks
+from vgnav.floorplan.model import FloorPlan
+from vgnav.floorplan.rooms import room_of, rooms
+from vgnav.places.cover import Gateway, Place, find_gateways, split_place, uncovered
+from vgnav.places.door_place import DoorPlaceParams, door_places
+from vgnav.places.graph import GraphParams, build_place_graph
+from vgnav.places.horopter import largest_visual_angle
+from vgnav.places.wall_place import WallPlaceParams, camera_near_distance, wall_place_region
+
+__all__ = ["PlaceModel", "build_place_model"]
+
+
+@dataclass
+class PlaceModel:
+    plan: FloorPlan
+    landmarks: Landmarks
+    places: list[Place]
+    gateways: list[Gateway]
+    graph: object
+    free_area_m2: float
+    uncovered_area_m2: float
+    robot_radius_m: float
+
+
+def build_place_model(plan: FloorPlan, robot, fov_deg: float | None = None, min_visual_angle_deg: float = 10.0,
+                      max_visual_angle_deg: float = 60.0, range_m: float = 10.0) -> PlaceModel:
+    """Landmarks, door and wall places, gateways, the place graph and the uncovered area."""
+    hfov = math.radians(fov_deg) if fov_deg is not None else robot.camera.intrinsics.hfov_rad
+    fits = largest_visual_angle(hfov, robot.tilt_rad("door_servoing"))
+    lm = extract_landmarks(plan)
+    radius = robot.base.radius_m
+    dp = DoorPlaceParams(robot_radius_m=radius, alpha_min_rad=math.radians(min_visual_angle_deg),
+                         alpha_max_rad=min(math.radians(max_visual_angle_deg), fits), range_m=range_m)
+    places = door_places(plan, dp, lm.doorways)
+    cut = rooms(plan.free_space, lm.doorways)
+    wp = WallPlaceParams(robot_radius_m=radius, range_m=range_m, near_m=camera_near_distance(robot))
+    for w in lm.walls:
+        room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
+        places += split_place(w.id, "wall", w.id, wall_place_region(plan, w.start, w.end, wp, room))
+    gateways = find_gateways(places)
+    graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams(stop_before_m=1.0))
+    shrunk = plan.free_space.buffer(-radius)
+    return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
+                      float(uncovered(shrunk, places).area), radius)
