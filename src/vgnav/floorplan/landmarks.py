@@ -210,8 +210,8 @@ def extract_landmarks(plan: FloorPlan, params: ExtractionParams | None = None) -
         for (i, w0), (_, w1) in zip(ring_walls, ring_walls[1:] + ring_walls[:1]):
             if w0 is not None and w1 is not None:
                 corners.append(Corner(f"corner:C{len(corners) + 1}", w0.end, (w0.id, w1.id)))
-    doorways = [ExtractedDoorway(f"door:{d.name}", d, ((d.post_a, d.post_b),), given=True) for d in plan.doorways]
-    if not plan.doorways:
+    doorways = []
+    if True:  # cuts are found even when doorways are given: they supply a given doorway's other face
         found = []
         for w, a, b in sorted(_candidate_cuts(outline, params), key=lambda t: t[0]):
             if _is_door(outline, a, b, w, params):
@@ -235,9 +235,18 @@ def extract_landmarks(plan: FloorPlan, params: ExtractionParams | None = None) -
                 faces.append((a, b))
                 used += [a, b]
             g[:] = faces
-        for k, g in enumerate(groups, 1):
-            a, b = g[0]
-            door = Doorway(f"D{k}", (float(a[0]), float(a[1])), (float(b[0]), float(b[1])))
-            faces = tuple(((float(p[0]), float(p[1])), (float(q[0]), float(q[1]))) for p, q in g)
-            doorways.append(ExtractedDoorway(f"door:D{k}", door, faces))
+        as_faces = [tuple(((float(p[0]), float(p[1])), (float(q[0]), float(q[1]))) for p, q in g) for g in groups]
+        if plan.doorways:  # used as given; a detected opening at the same place adds its other face
+            for d in plan.doorways:
+                faces = [(d.post_a, d.post_b)]
+                for g in as_faces:
+                    mids = [0.5 * (np.asarray(f[0]) + np.asarray(f[1])) for f in g]
+                    if min(np.linalg.norm(m - d.midpoint) for m in mids) < params.merge_m + 0.05:
+                        faces += [f for f, m in zip(g, mids) if np.linalg.norm(m - d.midpoint) > 0.02]
+                        break
+                doorways.append(ExtractedDoorway(f"door:{d.name}", d, tuple(faces), given=True))
+        else:
+            for k, faces in enumerate(as_faces, 1):
+                (a, b) = faces[0]
+                doorways.append(ExtractedDoorway(f"door:D{k}", Doorway(f"D{k}", a, b), faces))
     return Landmarks(walls, corners, doorways, outline)
