@@ -211,42 +211,42 @@ def extract_landmarks(plan: FloorPlan, params: ExtractionParams | None = None) -
             if w0 is not None and w1 is not None:
                 corners.append(Corner(f"corner:C{len(corners) + 1}", w0.end, (w0.id, w1.id)))
     doorways = []
-    if True:  # cuts are found even when doorways are given: they supply a given doorway's other face
-        found = []
-        for w, a, b in sorted(_candidate_cuts(outline, params), key=lambda t: t[0]):
-            if _is_door(outline, a, b, w, params):
-                found.append((a, b))
-        groups: list[list] = []
-        for a, b in found:  # one opening: cuts sharing an end or with midpoints within merge_m (thick-wall faces)
-            m = 0.5 * (a + b)
-            for g in groups:
-                if any(np.linalg.norm(m - 0.5 * (ga + gb)) < params.merge_m + 1e-9
-                       or min(np.linalg.norm(p - q) for p in (a, b) for q in (ga, gb)) < 1e-9 for ga, gb in g):
-                    g.append((a, b))
-                    break
-            else:
-                groups.append([(a, b)])
-        # within an opening keep the shortest cuts that share no end (its faces; diagonals go)
+    # cuts are found even when doorways are given: they supply a given doorway's other face
+    found = []
+    for w, a, b in sorted(_candidate_cuts(outline, params), key=lambda t: t[0]):
+        if _is_door(outline, a, b, w, params):
+            found.append((a, b))
+    groups: list[list] = []
+    for a, b in found:  # one opening: cuts sharing an end or with midpoints within merge_m (thick-wall faces)
+        m = 0.5 * (a + b)
         for g in groups:
-            used, faces = [], []
-            for a, b in sorted(g, key=lambda ab: np.linalg.norm(ab[1] - ab[0])):
-                if any(np.linalg.norm(a - u) < 1e-9 or np.linalg.norm(b - u) < 1e-9 for u in used):
-                    continue
-                faces.append((a, b))
-                used += [a, b]
-            g[:] = faces
-        as_faces = [tuple(((float(p[0]), float(p[1])), (float(q[0]), float(q[1]))) for p, q in g) for g in groups]
-        if plan.doorways:  # used as given; a detected opening at the same place adds its other face
-            for d in plan.doorways:
-                faces = [(d.post_a, d.post_b)]
-                for g in as_faces:
-                    mids = [0.5 * (np.asarray(f[0]) + np.asarray(f[1])) for f in g]
-                    if min(np.linalg.norm(m - d.midpoint) for m in mids) < params.merge_m + 0.05:
-                        faces += [f for f, m in zip(g, mids) if np.linalg.norm(m - d.midpoint) > 0.02]
-                        break
-                doorways.append(ExtractedDoorway(f"door:{d.name}", d, tuple(faces), given=True))
+            if any(np.linalg.norm(m - 0.5 * (ga + gb)) < params.merge_m + 1e-9
+                   or min(np.linalg.norm(p - q) for p in (a, b) for q in (ga, gb)) < 1e-9 for ga, gb in g):
+                g.append((a, b))
+                break
         else:
-            for k, faces in enumerate(as_faces, 1):
-                (a, b) = faces[0]
-                doorways.append(ExtractedDoorway(f"door:D{k}", Doorway(f"D{k}", a, b), faces))
+            groups.append([(a, b)])
+    # within an opening keep the shortest cuts that share no end (its faces; diagonals go)
+    for g in groups:
+        used, faces = [], []
+        for a, b in sorted(g, key=lambda ab: np.linalg.norm(ab[1] - ab[0])):
+            if any(np.linalg.norm(a - u) < 1e-9 or np.linalg.norm(b - u) < 1e-9 for u in used):
+                continue
+            faces.append((a, b))
+            used += [a, b]
+        g[:] = faces
+    as_faces = [tuple(((float(p[0]), float(p[1])), (float(q[0]), float(q[1]))) for p, q in g) for g in groups]
+    if plan.doorways:  # used as given; a detected opening at the same place adds its other face
+        for d in plan.doorways:
+            faces = [(d.post_a, d.post_b)]
+            for g in as_faces:
+                mids = [0.5 * (np.asarray(f[0]) + np.asarray(f[1])) for f in g]
+                if min(np.linalg.norm(m - d.midpoint) for m in mids) < params.merge_m + 0.05:
+                    faces += [f for f, m in zip(g, mids) if np.linalg.norm(m - d.midpoint) > 0.02]
+                    break
+            doorways.append(ExtractedDoorway(f"door:{d.name}", d, tuple(faces), given=True))
+    else:
+        for k, faces in enumerate(as_faces, 1):
+            (a, b) = faces[0]
+            doorways.append(ExtractedDoorway(f"door:D{k}", Doorway(f"D{k}", a, b), faces))
     return Landmarks(walls, corners, doorways, outline)

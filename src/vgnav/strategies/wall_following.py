@@ -208,7 +208,6 @@ class WallFollowing:
         a0, c0 = self._line_odom
         k = min(1.0, dt / self.params.filter_time_s)
         alpha_f = a0 + k * wrap_angle(alpha - a0)
-        # re-express c0 with the new normal before blending (small angle change)
         self._line_odom = (alpha_f, c0 + k * (c - c0))
 
     def _errors_from_odometry(self, proprio: Proprioception):
