@@ -32,7 +32,8 @@ def test_plan_with_a_saved_graph(capsys, saved):
     assert main(["plan", "default", "--start", "3.5,2.5,0", "--goal", "door:D3", "--graph", str(saved / "g.json"),
                  "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["cost_m"] > 0 and "door:D3" in data["steps"][-1]["to"]  # it arrives in (a gateway of) a D3 place
+    # a landmark goal is met by its strategy: the last step passes D3
+    assert data["cost_m"] > 0 and data["steps"][-1]["landmark"] == "door:D3" and data["steps"][-1]["strategy"] == "door"
     for step in data["steps"]:
         assert set(step) >= {"strategy", "landmark", "from", "to", "text", "cost_m"}
 

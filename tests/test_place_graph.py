@@ -54,7 +54,7 @@ def office_graph():
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
         places += split_place(w.id, "wall", w.id, wall_place_region(plan, w.start, w.end, WallPlaceParams(), room))
     gws = find_gateways(places)
-    return plan, build_place_graph(places, gws, lm.doorways, lm.walls), places
+    return plan, build_place_graph(places, gws, lm.doorways, lm.walls, corners=lm.corners), places
 
 
 def test_every_strategy_edge_ends_in_the_node_it_leads_to(office_graph):
@@ -73,7 +73,8 @@ def test_plan_from_one_room_to_another(office_graph):
     cost, path = shortest_plan(G, places_at(G, start), places_at(G, goal))
     texts = [G.edges[u, v]["text"] for u, v in zip(path, path[1:]) if G.edges[u, v]["strategy"]]
     assert any("door:D1" in t for t in texts) and any("door:D3" in t for t in texts)
-    assert cost > 5.0  # a rough estimate: distances from each place's representative point (to refine)
+    # R1 (3.5, 2.5) to R3 (15, 2.5) is 11.5 m as the crow flies; the plan goes out of R1, along the corridor, into R3
+    assert 11.5 < cost < 40.0
 
 
 def test_goals_of_every_kind(office_graph):
@@ -106,3 +107,66 @@ def test_unreachable_goal_names_the_parts(office_graph):
     H.remove_edges_from([(u, v) for u, v, d in G.edges(data=True) if d["landmark"] == "door:D3"])
     with pytest.raises(VgnavError, match="unreachable: the start reaches only .* the goal lies in"):
         plan_route(H, (3.5, 2.5), "15,2.5")
+
+
+def test_edge_cost_is_the_mean_path_length_over_the_place(office_graph):
+    from vgnav.places.graph import door_path_length, place_samples, wall_path_length
+
+    _, G, places = office_graph
+    for u, v, d in G.edges(data=True):
+        if not d["strategy"]:
+            continue
+        pts = place_samples(G.nodes[u]["polygon"], 400)
+        assert len(pts) > 100
+        end = np.asarray(d["end"])
+        if d["strategy"] == "wall":
+            expected = wall_path_length(pts, end).mean()
+        else:  # at least the straight distance; at most the way via the door's setpoint
+            assert d["cost"] >= np.linalg.norm(pts - end, axis=1).mean() - 1e-9
+            continue
+        assert d["cost"] == pytest.approx(expected)
+    # the path via the setpoint: out to it, then along the axis
+    p, sp, e = np.array([[0.0, 3.0]]), np.array([0.0, 2.0]), np.array([0.0, -0.5])
+    assert door_path_length(p, sp, e)[0] == pytest.approx(1.0 + 2.5)
+
+
+def test_corners_are_approached_by_their_walls(office_graph):
+    from vgnav.floorplan.landmarks import extract_landmarks
+    from vgnav.places.graph import goal_edges, plan_route
+
+    plan, G, _ = office_graph
+    corners = extract_landmarks(plan).corners
+    assert len(corners) > 10
+    reached = 0
+    for c in corners:
+        edges = goal_edges(G, c.id)
+        # only the two walls that meet there lead to a corner, each followed towards it
+        assert {e["landmark"] for _, _, e in edges} <= set(c.walls)
+        for _, _, e in edges:
+            assert e["strategy"] == "wall" and f"Stop({c.id})" in e["text"]
+            assert np.linalg.norm(np.asarray(e["end"]) - c.point) < 1.0 + 1.5 + 1e-6  # stop before, at the distance
+        reached += bool(edges)
+    assert reached >= 0.8 * len(corners)
+    # a corner as a goal: the plan's last step follows one of its walls to it
+    target = next(c for c in corners if goal_edges(G, c.id))
+    cost, steps = plan_route(G, (3.5, 2.5), target.id)
+    assert steps and steps[-1]["strategy"] == "wall" and steps[-1]["landmark"] in target.walls
+    assert f"Stop({target.id})" in steps[-1]["text"]
+    # and nodes list it as approachable
+    assert any(target.id in d["approachable"] for _, d in G.nodes(data=True))
+
+
+def test_landmark_goals_need_the_strategy_done(office_graph):
+    from vgnav.places.graph import plan_route
+
+    _, G, _ = office_graph
+    start = (3.5, 2.5)
+    here = [n for n in places_at(G, start) if n.startswith("door:")]
+    assert here, "the start lies in a door place of R1"
+    door = G.nodes[here[0]]["landmark"]
+    cost, steps = plan_route(G, start, door)  # in the door's place already, yet the door must be passed
+    assert len(steps) == 1 and steps[0]["landmark"] == door and steps[0]["strategy"] == "door"
+    for n, d in G.nodes(data=True):
+        assert set(d["visible"]) | set(d["approachable"]) == set(d["landmarks"])
+        if d["kind"] == "place":
+            assert d["visible"] == [d["landmark"]]

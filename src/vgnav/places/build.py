@@ -47,7 +47,8 @@ def build_place_model(plan: FloorPlan, robot, fov_deg: float | None = None, min_
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
         places += split_place(w.id, "wall", w.id, wall_place_region(plan, w.start, w.end, wp, room))
     gateways = find_gateways(places)
-    graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams(stop_before_m=1.0))
+    graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams(stop_before_m=1.0, door_setpoint_angle_rad=dp.alpha_max_rad - math.radians(10.0)),
+                              lm.corners)
     shrunk = plan.free_space.buffer(-radius)
     return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
                       float(uncovered(shrunk, places).area), radius)

@@ -14,20 +14,27 @@ MODEL.md 7), ``cost`` (expected path length, m) and ``end`` (the end pose).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
+import shapely
 from shapely.geometry import Point
 
-__all__ = ["GraphParams", "build_place_graph", "places_at", "shortest_plan", "parse_goal", "goal_nodes", "plan_route"]
+from vgnav.places.horopter import setpoint_distance
+
+__all__ = ["GraphParams", "build_place_graph", "places_at", "shortest_plan", "parse_goal", "goal_nodes", "goal_edges", "plan_route",
+           "place_samples", "door_path_length", "wall_path_length"]
 
 
 @dataclass(frozen=True)
 class GraphParams:
-    pass_m: float = 0.5          # door servoing ends this far past the far face
+    pass_m: float = 0.5           # door servoing ends this far past the far face
     wall_distance_m: float = 1.5  # wall following's desired distance
     stop_before_m: float = 1.0
+    door_setpoint_angle_rad: float = math.radians(50.0)  # the door's setpoint: seen under this angle
+    cost_samples: int = 400       # points of a place averaged over for an edge's expected path length
 
 
 def places_at(G: nx.DiGraph, xy) -> list[str]:
@@ -44,9 +51,37 @@ def _targets(G: nx.DiGraph, xy, source: str) -> list[str]:
     return [n for n in places_at(G, xy) if n != source]
 
 
-def build_place_graph(places, gateways, doorways, walls, params: GraphParams | None = None) -> nx.DiGraph:
+def place_samples(polygon, n: int) -> np.ndarray:
+    """About ``n`` points of ``polygon`` on a square grid (deterministic), its representative point if none fall in."""
+    x0, y0, x1, y1 = polygon.bounds
+    step = math.sqrt(max(polygon.area, 1e-12) / max(n, 1))
+    xs, ys = np.meshgrid(np.arange(x0 + step / 2, x1, step), np.arange(y0 + step / 2, y1, step))
+    grid = np.column_stack([xs.ravel(), ys.ravel()])
+    inside = grid[shapely.contains_xy(polygon, grid[:, 0], grid[:, 1])] if len(grid) else grid
+    return inside if len(inside) else np.asarray(polygon.representative_point().coords)
+
+
+def door_path_length(p: np.ndarray, setpoint: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """Door servoing's path from positions p (N, 2): to the setpoint on the axis, then along the axis to the end."""
+    return np.linalg.norm(p - setpoint, axis=-1) + float(np.linalg.norm(end - setpoint))
+
+
+def wall_path_length(p: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """Wall following's path from positions p (N, 2) to its stop point (the converging path is near straight)."""
+    return np.linalg.norm(p - end, axis=-1)
+
+
+def build_place_graph(places, gateways, doorways, walls, params: GraphParams | None = None,
+                      corners=()) -> nx.DiGraph:
     """``places``/``gateways`` from :mod:`vgnav.places.cover`; ``doorways`` ExtractedDoorway items (or
-    Doorways); ``walls`` :class:`~vgnav.floorplan.landmarks.Wall` items (free space on their left)."""
+    Doorways); ``walls`` :class:`~vgnav.floorplan.landmarks.Wall` items (free space on their left);
+    ``corners`` :class:`~vgnav.floorplan.landmarks.Corner` items (a wall-following edge that runs to a
+    corner reaches it: ``corner`` on the edge, ``Stop(corner:C<i>)`` in its text).
+
+    Each edge's ``cost`` is its expected path length (m) over start positions spread evenly over the
+    place it leaves. Each node carries ``visible`` (the landmarks whose places hold it), ``approachable``
+    (the doors and corners a strategy from it reaches) and ``landmarks`` (both).
+    """
     params = params or GraphParams()
     G = nx.DiGraph()
     for p in places:
@@ -57,38 +92,63 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             G.add_edge(g.id, pid, strategy=None, landmark=None, text="", cost=0.0)
     doors = {f"door:{getattr(d, 'doorway', d).name}": d for d in doorways}
     wall_by_id = {w.id: w for w in walls}
+    corner_at = {}
+    for c in corners:
+        corner_at[(c.walls[0], "end")] = c.id    # the first wall runs into the corner at its end
+        corner_at[(c.walls[1], "start")] = c.id  # the second leaves it at its start
     for p in places:
-        centre = np.asarray(p.polygon.representative_point().coords[0])
+        samples = place_samples(p.polygon, params.cost_samples)
         if p.kind == "door":
             item = doors[p.landmark]
             door = getattr(item, "doorway", item)
-            side = 1.0 if p.id.split(":")[2].startswith("front") else -1.0
+            side_name = p.id.split(":")[2].split("#")[0]
+            side = 1.0 if side_name == "front" else -1.0
             faces = getattr(item, "faces", ()) or ((door.post_a, door.post_b),)
-            # the far face is the one farthest along the way through (-side * normal)
+            # the far face is the one farthest along the way through (-side * normal), the near one the closest
             through = -side * door.normal
-            far = max(faces, key=lambda f: (0.5 * (np.asarray(f[0]) + np.asarray(f[1])) - door.midpoint) @ through)
-            far_mid = 0.5 * (np.asarray(far[0]) + np.asarray(far[1]))
+            mids = [0.5 * (np.asarray(f[0]) + np.asarray(f[1])) for f in faces]
+            far_mid = max(mids, key=lambda m: (m - door.midpoint) @ through)
+            near_mid = min(mids, key=lambda m: (m - door.midpoint) @ through)
             end = far_mid + params.pass_m * through
-            cost = float(np.linalg.norm(end - centre))
-            text = f"RelPosition({p.landmark}, {p.id.split(':')[2]}) : Pass({p.landmark})"
-            ends = [(end, text, cost, "door")]
+            setpoint = near_mid - setpoint_distance(door.width_m, params.door_setpoint_angle_rad) * through
+            cost = float(door_path_length(samples, setpoint, end).mean())
+            text = f"RelPosition({p.landmark}, {side_name}) : Pass({p.landmark})"
+            ends = [(end, text, cost, "door", "")]
         elif p.kind == "wall":
             w = wall_by_id[p.landmark]
             a, b = np.asarray(w.start, float), np.asarray(w.end, float)
             d = (b - a) / np.linalg.norm(b - a)
             n = np.array([-d[1], d[0]])  # into free space
             ends = []
-            for tip, direction, side in ((b, d, "right"), (a, -d, "left")):
+            for tip, direction, side, which in ((b, d, "right", "end"), (a, -d, "left", "start")):
                 end = tip - params.stop_before_m * direction + params.wall_distance_m * n
-                text = f"FollowWall({p.landmark}, {side}) : Stop({'end' if side == 'right' else 'start'})"
-                ends.append((end, text, float(np.linalg.norm(end - centre)), "wall"))
+                corner = corner_at.get((p.landmark, which), "")
+                text = f"FollowWall({p.landmark}, {side}) : Stop({corner or which})"
+                ends.append((end, text, float(wall_path_length(samples, end).mean()), "wall", corner))
         else:
             continue
-        for end, text, cost, strategy in ends:
+        for end, text, cost, strategy, corner in ends:
             for target in _targets(G, end, p.id):
                 G.add_edge(p.id, target, strategy=strategy, landmark=p.landmark, text=text, cost=cost,
-                           end=[float(end[0]), float(end[1])])
+                           end=[float(end[0]), float(end[1])], corner=corner)
+    _landmark_sets(G)
     return G
+
+
+def _landmark_sets(G: nx.DiGraph) -> None:
+    for n, d in G.nodes(data=True):
+        own = [n] if d["kind"] == "place" else list(d["places"])
+        visible = sorted({G.nodes[q]["landmark"] for q in own if q in G.nodes})
+        reach = set()
+        for q in own:
+            for _, _, e in G.out_edges(q, data=True):
+                if e["strategy"] == "door":
+                    reach.add(e["landmark"])
+                elif e["strategy"] == "wall" and e.get("corner"):
+                    reach.add(e["corner"])
+        d["visible"] = visible
+        d["approachable"] = sorted(reach)
+        d["landmarks"] = sorted(set(visible) | reach)
 
 
 def shortest_plan(G: nx.DiGraph, sources, targets) -> tuple[float, list[str]]:
@@ -131,7 +191,11 @@ def parse_goal(text: str):
 
 
 def goal_nodes(G: nx.DiGraph, goal) -> list[str]:
-    """The place nodes that satisfy a parsed goal (a landmark's places, the place itself, or the places at a pose)."""
+    """The place nodes that satisfy a parsed goal: the place itself, or the places at a pose.
+
+    A landmark goal is met by completing its strategy, not by arriving somewhere: see
+    :func:`goal_edges`; here it gives the landmark's places (where that strategy starts).
+    """
     from vgnav.errors import ArgumentError
 
     kind, value = goal
@@ -142,27 +206,51 @@ def goal_nodes(G: nx.DiGraph, goal) -> list[str]:
         return nodes
     if value in G.nodes and G.nodes[value]["kind"] == "place":
         return [value]
-    nodes = [n for n, d in G.nodes(data=True) if d["kind"] == "place" and d["landmark"] == value]
+    nodes = sorted({u for u, _, e in goal_edges(G, value)})
     if not nodes:
         raise ArgumentError(f"no landmark or place {value!r} in the place graph", "--goal")
     return nodes
 
 
+def goal_edges(G: nx.DiGraph, landmark: str) -> list[tuple[str, str, dict]]:
+    """The strategy edges that complete a landmark goal: passing the door (either way), following the wall
+    (to either end), or following a wall that runs to the corner."""
+    return [(u, v, e) for u, v, e in G.edges(data=True)
+            if e["strategy"] and (e["landmark"] == landmark or e.get("corner") == landmark)]
+
+
+_SINK = "<goal>"
+
+
 def plan_route(G: nx.DiGraph, start_xy, goal_text: str):
     """From a start position to a goal: ``(cost_m, steps)``, each step the strategy edge's data with
-    ``from``/``to``. An unreachable goal is a :class:`~vgnav.errors.VgnavError` naming the disconnected parts."""
+    ``from``/``to``. A place or pose goal is met on arriving in a goal place (no steps when the start
+    already is in one); a landmark goal by completing one of its strategies (:func:`goal_edges`), so the
+    last step is that strategy. An unreachable goal is a :class:`~vgnav.errors.VgnavError` naming the
+    disconnected parts."""
     from vgnav.errors import ArgumentError, VgnavError
 
     sources = places_at(G, start_xy)
     if not sources:
         raise ArgumentError(f"no place holds the start ({start_xy[0]:g}, {start_xy[1]:g})", "--start")
-    targets = goal_nodes(G, parse_goal(goal_text))
-    if set(sources) & set(targets):
-        return 0.0, []
+    goal = parse_goal(goal_text)
+    is_place = goal[0] == "pose" or (goal[1] in G.nodes and G.nodes[goal[1]]["kind"] == "place")
+    targets = goal_nodes(G, goal)
+    if is_place:
+        if set(sources) & set(targets):
+            return 0.0, []
+        H, sinks = G, targets
+    else:  # a virtual sink after each edge that completes the landmark
+        H = G.copy()
+        for u, v, e in goal_edges(G, goal[1]):
+            if not H.has_edge(u, _SINK) or e["cost"] < H.edges[u, _SINK]["cost"]:
+                H.add_edge(u, _SINK, **e, via=v)
+        sinks = [_SINK]
     try:
-        cost, path = shortest_plan(G, sources, targets)
+        cost, path = shortest_plan(H, sources, sinks)
     except nx.NetworkXNoPath:
         reach = set().union(*(nx.descendants(G, s) | {s} for s in sources))
+
         def name(nodes):
             shown = sorted(n for n in nodes if G.nodes[n]["kind"] == "place")
             return ", ".join(shown[:4]) + (f" and {len(shown) - 4} more" if len(shown) > 4 else "")
@@ -170,8 +258,8 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str):
                          f"the goal lies in {name(targets)}") from None
     steps = []
     for u, v in zip(path, path[1:]):
-        d = G.edges[u, v]
+        d = H.edges[u, v]
         if d["strategy"]:
-            steps.append({"strategy": d["strategy"], "landmark": d["landmark"], "from": u, "to": v,
-                          "text": d["text"], "cost_m": d["cost"]})
+            steps.append({"strategy": d["strategy"], "landmark": d["landmark"], "from": u,
+                          "to": d.get("via", v), "text": d["text"], "cost_m": d["cost"]})
     return cost, steps

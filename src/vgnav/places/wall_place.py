@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
+import shapely.ops
 from shapely.geometry import LineString, Point
 
 from vgnav.floorplan.model import FloorPlan
@@ -53,11 +54,27 @@ def camera_near_distance(robot) -> float:
     return robot.camera.height_m / math.tan(below)
 
 
-def _samples(start, end, step, inset, normal):
+def _samples(plan: FloorPlan, start, end, step, inset, normal):
+    """Points along the wall every ``step`` (arc length s), each ``inset`` into free space.
+
+    The wall comes from the simplified outline, which may pass up to the
+    simplification tolerance outside the raw free space; a point that falls
+    outside goes to the nearest point of free space and ``inset`` further in
+    along the normal. ``ok`` is False where even that fails (then no piece
+    through it counts as seen).
+    """
     a, b = np.asarray(start, float), np.asarray(end, float)
     n = max(1, int(math.ceil(np.linalg.norm(b - a) / step)))
     ts = np.linspace(0.0, 1.0, n + 1)
-    return ts * np.linalg.norm(b - a), a + ts[:, None] * (b - a) + inset * np.asarray(normal, float)
+    normal = np.asarray(normal, float)
+    pts = a + ts[:, None] * (b - a) + inset * normal
+    F = plan.free_space
+    inside = shapely.covers(F, shapely.points(pts))
+    for i in np.flatnonzero(~inside):
+        near = np.asarray(shapely.ops.nearest_points(F, Point(pts[i]))[0].coords[0])
+        pts[i] = near + inset * normal
+        inside[i] = F.covers(Point(pts[i]))
+    return ts * np.linalg.norm(b - a), pts, inside
 
 
 def _inward_normal(plan: FloorPlan, start, end) -> np.ndarray:
@@ -65,7 +82,9 @@ def _inward_normal(plan: FloorPlan, start, end) -> np.ndarray:
     d = (b - a) / np.linalg.norm(b - a)
     n = np.array([-d[1], d[0]])
     mid = 0.5 * (a + b)
-    return n if plan.free_space.covers(Point(mid + 0.01 * n)) else -n
+    F = plan.free_space
+    # the side whose probe lies in (or nearest to) free space; the left one on a tie
+    return n if F.distance(Point(mid + 0.05 * n)) <= F.distance(Point(mid - 0.05 * n)) else -n
 
 
 def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room=None):
@@ -78,8 +97,8 @@ def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room
     if length < params.min_length_m:
         return shapely.geometry.Polygon()
     normal = _inward_normal(plan, start, end)
-    s, pts = _samples(start, end, params.step_m, params.inset_m, normal)
-    vis = [visibility_polygon(plan.free_space, p) for p in pts]
+    s, pts, inside = _samples(plan, start, end, params.step_m, params.inset_m, normal)
+    vis = [visibility_polygon(plan.free_space, p) if ok else shapely.geometry.Polygon() for p, ok in zip(pts, inside)]
     k = int(math.ceil(params.min_length_m / (s[1] - s[0]) - 1e-9))
     pieces = []
     for i in range(0, len(pts) - k):
@@ -102,9 +121,9 @@ def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, resol
     if not F.covers(Point(p)) or F.boundary.distance(Point(p)) < params.robot_radius_m:
         return False
     normal = _inward_normal(plan, start, end)
-    s, pts = _samples(start, end, resolution_m, params.inset_m, normal)
+    s, pts, inside = _samples(plan, start, end, resolution_m, params.inset_m, normal)
     d = np.linalg.norm(pts - p, axis=1)
-    ok = (d <= params.range_m) & (d >= params.near_m)
+    ok = inside & (d <= params.range_m) & (d >= params.near_m)
     if ok.any():
         lines = shapely.linestrings(np.stack([np.broadcast_to(p, pts[ok].shape), pts[ok]], axis=1))
         seen = shapely.covers(F, lines)
