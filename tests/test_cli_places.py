@@ -47,3 +47,54 @@ def test_errors(capsys, argv, message):
     assert main(argv) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and message in err
+
+
+def test_graph_command_draws_and_exports_graphml(capsys, saved):
+    from vgnav.io.place_graph_file import load_place_graph
+
+    code = main(["graph", "default", "--graph", str(saved / "g.json"), "--plot", str(saved / "g10.png"),
+                 "--save", str(saved / "g.graphml")])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "strategy edges" in out and (saved / "g10.png").read_bytes()[:4] == b"\x89PNG"
+    text = (saved / "g.graphml").read_text()
+    assert "<graphml" in text and "POLYGON" in text and "POINT" in text  # polygons and points as WKT
+    a, b = load_place_graph(saved / "g.json"), load_place_graph(saved / "g.graphml")
+    assert set(a.nodes) == set(b.nodes) and set(a.edges) == set(b.edges)
+    for n in a.nodes:
+        da, db = a.nodes[n], b.nodes[n]
+        assert set(da) == set(db)
+        assert da["polygon"].equals_exact(db["polygon"], 1e-9)
+        for k in set(da) - {"polygon"}:
+            assert da[k] == pytest.approx(db[k]) if k == "anchor" else da[k] == db[k], (n, k)
+    for u, v in a.edges:
+        ea, eb = a.edges[u, v], b.edges[u, v]
+        assert set(ea) == set(eb)
+        assert ea["cost"] == pytest.approx(eb["cost"]) and ea["text"] == eb["text"] and ea["strategy"] == eb["strategy"]
+        if "end" in ea:
+            assert ea["end"] == pytest.approx(eb["end"])
+    # the plan from either file is the same
+    plans = []
+    for name in ("g.json", "g.graphml"):
+        assert main(["plan", "default", "--start", "3.5,2.5,0", "--goal", "15,2.5", "--graph", str(saved / name),
+                     "--json"]) == 0
+        plans.append(json.loads(capsys.readouterr().out))
+    first, second = plans
+    assert first == second and len(first["steps"]) >= 3
+
+
+def test_graph_json_lists_landmark_sets(capsys, saved):
+    assert main(["graph", "default", "--graph", str(saved / "g.json"), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    d1 = next(n for n in data["nodes"] if n["id"] == "door:D1:front")
+    assert d1["visible"] == ["door:D1"] and "door:D1" in d1["approachable"]
+    assert all(e["strategy"] in ("door", "wall") and e["cost_m"] > 0 for e in data["edges"])
+    assert any("Stop(corner:C" in e["text"] for e in data["edges"])
+
+
+def test_a_file_that_is_not_a_place_graph(tmp_path, capsys):
+    bad = tmp_path / "bad.graphml"
+    bad.write_text("<graphml>nope")
+    assert main(["plan", "default", "--start", "3.5,2.5,0", "--goal", "door:D3", "--graph", str(bad)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and "bad.graphml: cannot read the place graph" in err

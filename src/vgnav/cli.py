@@ -445,21 +445,16 @@ def cmd_places(args) -> int:
         "landmarks": [{"id": d.id, "kind": "door", "posts": [list(d.doorway.post_a), list(d.doorway.post_b)]}
                       for d in lm.doorways]
         + [{"id": w.id, "kind": "wall", "segment": [list(w.start), list(w.end)]} for w in lm.walls]
-        + [{"id": c.id, "kind": "corner", "point": list(c.point)} for c in lm.corners],
+        + [{"id": c.id, "kind": "corner", "point": list(c.point), "walls": list(c.walls),
+            "approachable_from": [p.id for p in model.places if p.landmark in c.walls]} for c in lm.corners],
         "places": [{"id": p.id, "kind": p.kind, "landmark": p.landmark, "area_m2": p.polygon.area,
                     "polygon": _geojson_coords(p.polygon)} for p in model.places],
         "gateways": [{"id": g.id, "places": list(g.places), "polygon": _geojson_coords(g.polygon)} for g in model.gateways],
     }
     if save is not None:
-        import networkx as nx
+        from vgnav.io.place_graph_file import save_place_graph
 
-        from vgnav.io import atomic_output
-
-        data = nx.node_link_data(model.graph, edges="edges")
-        for node in data["nodes"]:
-            node["polygon"] = node["polygon"].wkt
-        with atomic_output(save, "--save") as tmp:
-            tmp.write_text(json.dumps({"vgnav_place_graph": 1, **data}))
+        save_place_graph(model.graph, save, "--save")
     if plot is not None:
         from vgnav.io import atomic_output
         from vgnav.viz.place_plots import plot_places
@@ -481,22 +476,9 @@ def cmd_places(args) -> int:
 
 
 def _load_graph(path: str):
-    import networkx as nx
-    from shapely import wkt
+    from vgnav.io.place_graph_file import load_place_graph
 
-    from vgnav.errors import MapError
-
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-        if data.get("vgnav_place_graph") != 1:
-            raise ValueError("not a vgnav place graph")
-        for node in data["nodes"]:
-            node["polygon"] = wkt.loads(node["polygon"])
-        return nx.node_link_graph(data, edges="edges")
-    except FileNotFoundError:
-        raise MapError("no such file", path) from None
-    except (OSError, ValueError, KeyError, TypeError) as err:
-        raise MapError(f"cannot read the place graph: {err}", path) from None
+    return load_place_graph(path)
 
 
 def cmd_plan(args) -> int:
@@ -511,6 +493,44 @@ def cmd_plan(args) -> int:
         for s in steps:
             print(s["text"])
         print(f"# cost {cost:.2f} m, {len(steps)} strategies")
+    return 0
+
+
+def cmd_graph(args) -> int:
+    from vgnav.floorplan.loaders import load_floor_plan
+    from vgnav.io.place_graph_file import save_place_graph
+
+    plot = _plot_path(args.plot)
+    if args.graph:
+        G, plan = _load_graph(args.graph), load_floor_plan(args.map)
+    else:
+        model = _place_model(args)
+        G, plan = model.graph, model.plan
+    if args.save:
+        save_place_graph(G, args.save, "--save")
+    if plot is not None:
+        from vgnav.io import atomic_output
+        from vgnav.viz.place_plots import plot_place_graph
+
+        with atomic_output(plot, "--plot") as tmp:
+            plot_place_graph(G, tmp, plan)
+    strategy = [(u, v, d) for u, v, d in G.edges(data=True) if d.get("strategy")]
+    if args.json:
+        _print_json({
+            "nodes": [{"id": n, "kind": d["kind"], "landmarks": d.get("landmarks", []),
+                       "visible": d.get("visible", []), "approachable": d.get("approachable", [])}
+                      for n, d in G.nodes(data=True)],
+            "edges": [{"from": u, "to": v, "strategy": d["strategy"], "landmark": d["landmark"], "text": d["text"],
+                       "cost_m": d["cost"]} for u, v, d in strategy],
+        })
+    else:
+        kinds = [d["kind"] for _, d in G.nodes(data=True)]
+        print(f"{plan.name}: {kinds.count('place')} places, {kinds.count('gateway')} gateways, "
+              f"{len(strategy)} strategy edges ({sum(d['strategy'] == 'door' for *_, d in strategy)} door servoing, "
+              f"{sum(d['strategy'] == 'wall' for *_, d in strategy)} wall following)")
+        for path, what in ((plot, "picture"), (args.save, "graph")):
+            if path is not None:
+                print(f"  {what}: {path}")
     return 0
 
 
@@ -606,7 +626,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_place_flags(p, robot_file)
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="FILE")
-    p.add_argument("--save", metavar="FILE", help="write the place graph (node-link JSON)")
+    p.add_argument("--save", metavar="FILE", help="write the place graph: GraphML when FILE ends in .graphml, node-link JSON otherwise")
     p.set_defaults(func=cmd_places)
 
     p = sub.add_parser("plan", parents=[robot_file], help="plan a route as a sequence of strategies",
@@ -614,9 +634,19 @@ def build_parser() -> argparse.ArgumentParser:
     _add_place_flags(p, robot_file)
     p.add_argument("--start", required=True, metavar="X,Y,THETA_DEG")
     p.add_argument("--goal", required=True)
-    p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save'")
+    p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("graph", parents=[robot_file], help="the place graph: draw it (paper Fig. 10), export it",
+                       description="Build (or load with --graph) the place graph of a map; draw it, export it, "
+                                   "summarise it.")
+    _add_place_flags(p, robot_file)
+    p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
+    p.add_argument("--plot", metavar="FILE", help="draw the place graph over the floor (.png, .pdf or .svg)")
+    p.add_argument("--save", metavar="FILE", help="write the graph: GraphML when FILE ends in .graphml, node-link JSON otherwise")
+    p.add_argument("--json", action="store_true", help="print the nodes and strategy edges as JSON")
+    p.set_defaults(func=cmd_graph)
     return parser
 
 

@@ -79,7 +79,7 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
     corner reaches it: ``corner`` on the edge, ``Stop(corner:C<i>)`` in its text).
 
     Each edge's ``cost`` is its expected path length (m) over start positions spread evenly over the
-    place it leaves. Each node carries ``visible`` (the landmarks whose places hold it), ``approachable``
+    place it leaves. A place node's ``anchor`` is a point beside its landmark (for drawing). Each node carries ``visible`` (the landmarks whose places hold it), ``approachable``
     (the doors and corners a strategy from it reaches) and ``landmarks`` (both).
     """
     params = params or GraphParams()
@@ -113,12 +113,14 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             setpoint = near_mid - setpoint_distance(door.width_m, params.door_setpoint_angle_rad) * through
             cost = float(door_path_length(samples, setpoint, end).mean())
             text = f"RelPosition({p.landmark}, {side_name}) : Pass({p.landmark})"
+            G.nodes[p.id]["anchor"] = [float(v) for v in near_mid - 0.6 * through]
             ends = [(end, text, cost, "door", "")]
         elif p.kind == "wall":
             w = wall_by_id[p.landmark]
             a, b = np.asarray(w.start, float), np.asarray(w.end, float)
             d = (b - a) / np.linalg.norm(b - a)
             n = np.array([-d[1], d[0]])  # into free space
+            G.nodes[p.id]["anchor"] = [float(v) for v in 0.5 * (a + b) + 0.5 * n]
             ends = []
             for tip, direction, side, which in ((b, d, "right", "end"), (a, -d, "left", "start")):
                 end = tip - params.stop_before_m * direction + params.wall_distance_m * n

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["plot_places"]
+__all__ = ["plot_places", "plot_place_graph", "place_transitions"]
 
 
 def plot_places(model, path, title=None):
@@ -36,6 +36,88 @@ def plot_places(model, path, title=None):
     ax.set_aspect("equal")
     ax.set_title(title or f"{model.plan.name}: {len(model.places)} places, {len(model.gateways)} gateways, "
                           f"uncovered {model.uncovered_area_m2:.2f} m2")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def place_transitions(G) -> list[tuple[str, str, str, str]]:
+    """The place graph seen place to place: ``(from_place, to_place, strategy, landmark)`` for each strategy edge,
+    a gateway target standing for each of its places other than the one left (duplicates dropped)."""
+    out = set()
+    for u, v, d in G.edges(data=True):
+        if not d.get("strategy"):
+            continue
+        to = [q for q in G.nodes[v]["places"] if q != u] if G.nodes[v]["kind"] == "gateway" else [v]
+        for q in to:
+            out.add((u, q, d["strategy"], d["landmark"]))
+    return sorted(out)
+
+
+def _short(place_id: str) -> str:
+    parts = place_id.split(":")  # door:D1:front -> D1 f, wall:W12 -> W12
+    return parts[1] + (" " + parts[2][0] + parts[2][len(parts[2].split("#")[0]):] if len(parts) > 2 else "")
+
+
+def plot_place_graph(G, path, plan=None, title=None):
+    """The place graph (the paper's Fig. 10), in two panels.
+
+    Left, over the floor: each place as a node at its anchor (beside its landmark; doors orange, walls
+    blue) and each strategy as an arrow from there to the pose it ends in. Right: the graph seen place
+    to place (:func:`place_transitions`), laid out as a diagram, door servoing edges thick orange,
+    wall following thin blue.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import networkx as nx
+    from matplotlib.patches import FancyArrowPatch
+
+    colour = {"door": "tab:orange", "wall": "tab:blue"}
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(18, 8), gridspec_kw={"width_ratios": [1.3, 1]})
+    if plan is not None:
+        for ring in [plan.free_space.exterior, *plan.free_space.interiors]:
+            xy = np.asarray(ring.coords)
+            ax.plot(xy[:, 0], xy[:, 1], color="0.6", lw=1.5)
+    places = [(n, d) for n, d in G.nodes(data=True) if d["kind"] == "place"]
+    anchor = {n: np.asarray(d.get("anchor") or d["polygon"].representative_point().coords[0]) for n, d in places}
+    drawn = set()
+    for u, v, d in G.edges(data=True):
+        if not d.get("strategy") or (u, d["text"]) in drawn:
+            continue
+        drawn.add((u, d["text"]))
+        ax.add_patch(FancyArrowPatch(anchor[u], d["end"], arrowstyle="-|>", mutation_scale=9,
+                                     connectionstyle="arc3,rad=0.12", color=colour[d["strategy"]],
+                                     lw=1.3 if d["strategy"] == "door" else 0.7, alpha=0.8, zorder=3))
+    for n, d in places:
+        ax.scatter(*anchor[n], s=36, color=colour.get(d["place_kind"], "0.3"), edgecolor="k", lw=0.5, zorder=4)
+        ax.annotate(_short(n), anchor[n], xytext=(3, 3), textcoords="offset points", fontsize=7, zorder=5)
+    ax.plot([], [], color="tab:orange", lw=1.3, label="RelPosition(door, side) : Pass(door)")
+    ax.plot([], [], color="tab:blue", lw=0.7, label="FollowWall(wall, side) : Stop(corner or end)")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_aspect("equal")
+    ax.set_title("strategies: from each place (at its landmark) to the pose they end in")
+    # the diagram
+    moves = place_transitions(G)
+    H = nx.DiGraph()
+    H.add_nodes_from(n for n, _ in places)
+    for u, q, strategy, _ in moves:
+        if not H.has_edge(u, q) or strategy == "door":
+            H.add_edge(u, q, strategy=strategy)
+    pos = nx.kamada_kawai_layout(H.to_undirected()) if H.number_of_edges() else nx.circular_layout(H)
+    for strategy, lw, alpha in (("wall", 0.4, 0.35), ("door", 1.6, 0.9)):
+        edges = [(u, q) for u, q, e in H.edges(data=True) if e["strategy"] == strategy]
+        nx.draw_networkx_edges(H, pos, edgelist=edges, ax=bx, edge_color=colour[strategy], width=lw, alpha=alpha,
+                               arrowsize=7, connectionstyle="arc3,rad=0.1", node_size=120)
+    nx.draw_networkx_nodes(H, pos, ax=bx, node_size=120, edgecolors="k", linewidths=0.5,
+                           node_color=[colour.get(G.nodes[n]["place_kind"], "0.3") for n in H.nodes])
+    nx.draw_networkx_labels(H, pos, {n: _short(n) for n in H.nodes}, ax=bx, font_size=7)
+    bx.set_axis_off()
+    n_gw = sum(d["kind"] == "gateway" for _, d in G.nodes(data=True))
+    bx.set_title(f"place to place: {len(places)} places, {H.number_of_edges()} transitions "
+                 f"(through {n_gw} gateways)")
+    fig.suptitle(title or f"place graph: {sum(bool(d.get('strategy')) for *_, d in G.edges(data=True))} strategy edges")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

@@ -1,0 +1,96 @@
+"""Saving and loading the place graph: node-link JSON (the default) and GraphML.
+
+Node-link JSON keeps every attribute as it is, polygons as WKT strings,
+under ``{"vgnav_place_graph": 1, ...}``. GraphML has only scalar
+attributes, so there polygons are WKT, points (an edge's end pose, a
+place's anchor) are WKT ``POINT``s, lists of ids (a gateway's ``places``, a node's ``visible``,
+``approachable`` and ``landmarks``) are JSON text (``["door:D1", "wall:W3"]``),
+and a missing value (a gateway's hand-over edge has no strategy) is the
+empty string. Both load back to the same graph.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import networkx as nx
+from shapely import wkt
+from shapely.geometry import Point
+
+from vgnav.errors import MapError
+from vgnav.io.outputs import atomic_output
+
+__all__ = ["save_place_graph", "load_place_graph", "FORMAT_VERSION"]
+
+FORMAT_VERSION = 1
+_LISTS = ("places", "visible", "approachable", "landmarks")
+_POINTS = ("end", "anchor")
+
+
+def _is_graphml(path: Path) -> bool:
+    return path.suffix.lower() == ".graphml"
+
+
+def save_place_graph(G: nx.DiGraph, path: str | Path, argument: str | None = None) -> None:
+    """Write ``G`` to ``path``: GraphML when it ends in ``.graphml``, node-link JSON otherwise (atomically)."""
+    path = Path(path)
+    with atomic_output(path, argument) as tmp:
+        if _is_graphml(path):
+            H = nx.DiGraph(vgnav_place_graph=FORMAT_VERSION)
+            for n, d in G.nodes(data=True):
+                attrs = {k: (v.wkt if k == "polygon" else json.dumps(list(v)) if k in _LISTS
+                             else Point(*v).wkt if k in _POINTS else v) for k, v in d.items() if v is not None}
+                H.add_node(n, **attrs)
+            for u, v, d in G.edges(data=True):
+                attrs = {k: ("" if val is None else Point(*val).wkt if k == "end" else val) for k, val in d.items()}
+                H.add_edge(u, v, **attrs)
+            nx.write_graphml(H, tmp)
+        else:
+            data = nx.node_link_data(G, edges="edges")
+            for node in data["nodes"]:
+                node["polygon"] = node["polygon"].wkt
+            tmp.write_text(json.dumps({"vgnav_place_graph": FORMAT_VERSION, **data}))
+
+
+def load_place_graph(path: str | Path) -> nx.DiGraph:
+    """Read a graph written by :func:`save_place_graph`; a bad file is a :class:`~vgnav.errors.MapError`."""
+    path = Path(path)
+    try:
+        if _is_graphml(path):
+            H = nx.read_graphml(path)
+            if int(H.graph.get("vgnav_place_graph", 0)) != FORMAT_VERSION:
+                raise ValueError("not a vgnav place graph")
+            G = nx.DiGraph()
+            for n, d in H.nodes(data=True):
+                G.add_node(n, **{k: (wkt.loads(v) if k == "polygon" else json.loads(v) if k in _LISTS
+                                     else list(wkt.loads(v).coords[0]) if k in _POINTS else v) for k, v in d.items()})
+            for u, v, d in H.edges(data=True):
+                attrs = dict(d)
+                for k in ("strategy", "landmark"):
+                    attrs[k] = attrs.get(k) or None
+                if attrs.get("end"):
+                    attrs["end"] = list(wkt.loads(attrs["end"]).coords[0])
+                else:
+                    attrs.pop("end", None)
+                attrs["cost"] = float(attrs["cost"])
+                G.add_edge(u, v, **attrs)
+        else:
+            data = json.loads(path.read_text(encoding="utf-8"))
+            if not isinstance(data, dict) or data.get("vgnav_place_graph") != FORMAT_VERSION:
+                raise ValueError("not a vgnav place graph")
+            for node in data["nodes"]:
+                node["polygon"] = wkt.loads(node["polygon"])
+            G = nx.node_link_graph(data, edges="edges")
+        for n, d in G.nodes(data=True):
+            if d.get("kind") not in ("place", "gateway") or "polygon" not in d:
+                raise ValueError(f"node {n!r} is neither a place nor a gateway with a polygon")
+        return G
+    except FileNotFoundError:
+        raise MapError("no such file", str(path)) from None
+    except IsADirectoryError:
+        raise MapError("is a folder, not a place graph file", str(path)) from None
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, nx.NetworkXError) as err:
+        raise MapError(f"cannot read the place graph: {err}", str(path)) from None
+    except Exception as err:  # shapely's WKT reader and the XML parser raise their own types
+        raise MapError(f"cannot read the place graph: {type(err).__name__}: {err}", str(path)) from None
