@@ -85,6 +85,7 @@ class FloorPlan:
             raise MapError(f"free space is not a valid polygon: {explain_validity(poly)}", src)
         if not poly.area > 0:
             raise MapError("free space has zero area", src)
+        shapely.prepare(poly)  # covers/contains queries against free space are the hot path of places and sensing
         seen: set[str] = set()
         boundary = poly.boundary
         for d in self.doorways:

@@ -7,11 +7,14 @@ wall is visible from p when some piece of its floor line at least
 ``min_length_m`` long lies wholly in that annulus and is unoccluded.
 
 Construction: the points that see a whole piece are the intersection of
-the visibility polygons of points along it (sampled every ``step_m``,
-each 1 cm off the wall); intersected with the range discs of the piece's
-ends, less the piece's ``near_m`` buffer, united over pieces sliding along
-the wall by ``step_m``, and clipped to free space shrunk by the robot's
-radius. :func:`in_wall_place` is the point-wise test of the definition.
+the visibility polygons of points along it (sampled every ``step_m`` or a
+little less, so that a piece is exactly ``min_length_m``), each
+``inset_m`` off the wall (4 cm: clear of the 1 cm staircases that
+HouseExpo's slanted walls leave within the 3 cm simplification, which
+would otherwise occlude grazing sight lines); intersected with the range
+discs of the piece's ends, less the piece's ``near_m`` buffer, united over
+pieces sliding along the wall by that step from both of its ends, and
+clipped to free space shrunk by the robot's radius. :func:`in_wall_place` is the point-wise test of the definition.
 The footprint's angular width is not a constraint here: with the base free
 to turn and a 60 deg field of view, a piece within range and beyond
 ``near_m`` can be framed unless it is both short and very close (then it
@@ -42,7 +45,7 @@ class WallPlaceParams:
     range_m: float = 10.0
     near_m: float = 0.53
     step_m: float = 0.1
-    inset_m: float = 0.01
+    inset_m: float = 0.04
 
 
 def camera_near_distance(robot) -> float:
@@ -54,27 +57,33 @@ def camera_near_distance(robot) -> float:
     return robot.camera.height_m / math.tan(below)
 
 
-def _samples(plan: FloorPlan, start, end, step, inset, normal):
-    """Points along the wall every ``step`` (arc length s), each ``inset`` into free space.
+def _points_at(plan: FloorPlan, start, end, s, inset, normal):
+    """Points of the wall at arc lengths ``s`` (m from ``start``), each ``inset`` into free space.
 
     The wall comes from the simplified outline, which may pass up to the
     simplification tolerance outside the raw free space; a point that falls
     outside goes to the nearest point of free space and ``inset`` further in
-    along the normal. ``ok`` is False where even that fails (then no piece
-    through it counts as seen).
+    along the normal. ``inside`` is False where even that fails (then no
+    piece through it counts as seen).
     """
     a, b = np.asarray(start, float), np.asarray(end, float)
-    n = max(1, int(math.ceil(np.linalg.norm(b - a) / step)))
-    ts = np.linspace(0.0, 1.0, n + 1)
+    u = (b - a) / np.linalg.norm(b - a)
     normal = np.asarray(normal, float)
-    pts = a + ts[:, None] * (b - a) + inset * normal
+    pts = a + np.asarray(s, float)[:, None] * u + inset * normal
     F = plan.free_space
     inside = shapely.covers(F, shapely.points(pts))
     for i in np.flatnonzero(~inside):
         near = np.asarray(shapely.ops.nearest_points(F, Point(pts[i]))[0].coords[0])
         pts[i] = near + inset * normal
         inside[i] = F.covers(Point(pts[i]))
-    return ts * np.linalg.norm(b - a), pts, inside
+    return pts, inside
+
+
+def _samples(plan: FloorPlan, start, end, step, inset, normal):
+    """Points along the wall every ``step`` or a little less, both ends included: ``(s, points, inside)``."""
+    length = math.dist(start, end)
+    s = np.linspace(0.0, length, max(1, int(math.ceil(length / step))) + 1)
+    return (s, *_points_at(plan, start, end, s, inset, normal))
 
 
 def _inward_normal(plan: FloorPlan, start, end) -> np.ndarray:
@@ -97,13 +106,21 @@ def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room
     if length < params.min_length_m:
         return shapely.geometry.Polygon()
     normal = _inward_normal(plan, start, end)
-    s, pts, inside = _samples(plan, start, end, params.step_m, params.inset_m, normal)
-    vis = [visibility_polygon(plan.free_space, p) if ok else shapely.geometry.Polygon() for p, ok in zip(pts, inside)]
-    k = int(math.ceil(params.min_length_m / (s[1] - s[0]) - 1e-9))
+    # pieces exactly min_length_m long, sliding by step (min_length_m / k), from the start and from the end
+    k = max(1, int(math.ceil(params.min_length_m / params.step_m - 1e-9)))
+    step = params.min_length_m / k
+    starts = np.arange(0.0, length - params.min_length_m + 1e-9, step)
+    starts = np.unique(np.round(np.concatenate([starts, length - params.min_length_m - starts]), 9))
+    s = np.unique(np.round((starts[:, None] + step * np.arange(k + 1)).ravel(), 9))
+    pts, inside = _points_at(plan, start, end, s, params.inset_m, normal)
+    vis = {round(float(si), 9): visibility_polygon(plan.free_space, p) if ok else shapely.geometry.Polygon()
+           for si, p, ok in zip(s, pts, inside)}
+    where = {round(float(si), 9): p for si, p in zip(s, pts)}
     pieces = []
-    for i in range(0, len(pts) - k):
-        region = shapely.intersection_all(vis[i:i + k + 1])
-        a, b = pts[i], pts[i + k]
+    for s0 in starts:
+        keys = [round(float(v), 9) for v in s0 + step * np.arange(k + 1)]
+        region = shapely.intersection_all([vis[key] for key in keys])
+        a, b = where[keys[0]], where[keys[-1]]
         region = region.intersection(Point(a).buffer(params.range_m, 64)).intersection(Point(b).buffer(params.range_m, 64))
         region = region.difference(LineString([a, b]).buffer(params.near_m, 32))
         if not region.is_empty:
