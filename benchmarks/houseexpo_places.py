@@ -45,6 +45,14 @@ def diagnose(model, part) -> str:
     """Why no place covers ``part``: the likeliest of a few geometric causes, tested in order."""
     c = np.asarray(part.representative_point().coords[0])
     wp = model.wall_params
+    for d in model.landmarks.doorways:
+        faces = [pt for f in (d.faces or ((d.doorway.post_a, d.doorway.post_b),)) for pt in f]
+        opening = shapely.MultiPoint(faces).convex_hull.buffer(0.05)
+        if opening.covers(Point(c)):
+            return f"inside {d.id}'s opening, between its faces (Pass crosses it; no side's place reaches in)"
+        if np.linalg.norm(c - d.doorway.midpoint) < 1.0:
+            return (f"beside {d.id}: too close to see both posts under the largest visual angle, "
+                    "and the walls there are short or belong to the other room")
     walls = [w for w in model.landmarks.walls if w.length_m >= wp.min_length_m]
     near = [w for w in walls if LineString([w.start, w.end]).distance(Point(c)) <= wp.range_m]
     room = room_of(model.rooms, c) if model.rooms else None
@@ -82,7 +90,8 @@ def evaluate(path: Path, samples: int) -> dict:
         "map": path.stem[:8], "vertices": len(plan.free_space.exterior.coords) - 1, "build_s": build_s,
         "doorways": len(model.landmarks.doorways), "walls": len(model.landmarks.walls), "places": len(model.places),
         "gateways": len(model.gateways), "shrunk_m2": shrunk.area, "uncovered_m2": model.uncovered_area_m2,
-        "parts": [(g.area, tuple(np.round(g.representative_point().coords[0], 2)), diagnose(model, g)) for g in parts],
+        "parts": [(g.area, tuple(round(float(v), 2) for v in g.representative_point().coords[0]), diagnose(model, g))
+                  for g in parts],
         "checked": len(checked), "worst": (worst.place, 100 * worst.fraction_of_place, worst.disagreements),
         "over_1pct": [a.place for a in checked if a.fraction_of_place > 0.01], "check_s": check_s,
         "samples": samples,

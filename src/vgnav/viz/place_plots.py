@@ -29,10 +29,19 @@ def plot_places(model, path, title=None):
             if part.geom_type == "Polygon":
                 xy = np.asarray(part.exterior.coords)
                 ax.plot(xy[:, 0], xy[:, 1], color="tab:red", lw=0.3, alpha=0.5)
+    from vgnav.places.cover import uncovered
+
+    gaps = uncovered(model.plan.free_space.buffer(-model.robot_radius_m), model.places)
+    for k, g in enumerate(getattr(gaps, "geoms", [gaps])):
+        if g.geom_type == "Polygon" and not g.is_empty:
+            xy = np.asarray(g.exterior.coords)
+            ax.fill(xy[:, 0], xy[:, 1], color="red", alpha=0.8, lw=0, label="uncovered" if k == 0 else None)
     for d in model.landmarks.doorways:
         for a, b in d.faces:
             ax.plot([a[0], b[0]], [a[1], b[1]], color="tab:green", lw=3)
         ax.annotate(d.id, d.doorway.midpoint, fontsize=8, color="darkgreen")
+    if not gaps.is_empty:
+        ax.legend(loc="upper right", fontsize=8)
     ax.set_aspect("equal")
     ax.set_title(title or f"{model.plan.name}: {len(model.places)} places, {len(model.gateways)} gateways, "
                           f"uncovered {model.uncovered_area_m2:.2f} m2")
