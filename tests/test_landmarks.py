@@ -82,3 +82,24 @@ def test_houseexpo_doorways_match_the_hand_labels(home):
         assert min(np.linalg.norm(f - lab) for f in found) < 0.2
     for bad in NOT_DOORS.get(home, []):
         assert min(np.linalg.norm(f - np.array(bad)) for f in found) > 0.4
+
+
+def test_the_faces_of_an_opening_never_cross():
+    """Where simplification bevels the wall ends the first cuts found are an opening's diagonals; they are
+    re-paired into its two faces (seen on 0a1b29db, 1ee1491a, 604846b5 and a13f74d4)."""
+    from pathlib import Path
+
+    from shapely.geometry import LineString
+
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.floorplan.landmarks import extract_landmarks
+
+    thick = 0
+    for f in sorted((Path(__file__).parent / "data" / "maps").glob("[0-9a-f]*.json")):
+        for d in extract_landmarks(load_floor_plan(f)).doorways:
+            for i, fa in enumerate(d.faces):
+                for fb in d.faces[i + 1:]:
+                    thick += 1
+                    assert not LineString(fa).crosses(LineString(fb)), (f.name, d.id, d.faces)
+                    assert LineString(fa).distance(LineString(fb)) < 0.2  # the two faces of one wall
+    assert thick >= 10

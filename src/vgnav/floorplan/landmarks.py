@@ -190,6 +190,18 @@ def _is_door(poly: Polygon, a, b, w: float, params: ExtractionParams) -> bool:
     return len(areas) >= 2 and areas[-2] >= params.min_part_m2
 
 
+def _uncross(faces):
+    """Two cuts across one opening that cross each other are its diagonals (the simplification bevelled the
+    wall ends): re-pair their ends into the two faces, which do not cross."""
+    faces = list(faces)
+    for i in range(len(faces)):
+        for j in range(i + 1, len(faces)):
+            (a, b), (c, d) = faces[i], faces[j]
+            if LineString([a, b]).crosses(LineString([c, d])) and not LineString([a, d]).crosses(LineString([c, b])):
+                faces[i], faces[j] = (a, d), (c, b)
+    return sorted(faces, key=lambda ab: np.linalg.norm(ab[1] - ab[0]))
+
+
 def extract_landmarks(plan: FloorPlan, params: ExtractionParams | None = None) -> Landmarks:
     """Walls, corners and doorways of ``plan`` (given doorways kept as they are)."""
     params = params or ExtractionParams()
@@ -234,7 +246,7 @@ def extract_landmarks(plan: FloorPlan, params: ExtractionParams | None = None) -
                 continue
             faces.append((a, b))
             used += [a, b]
-        g[:] = faces
+        g[:] = _uncross(faces)
     as_faces = [tuple(((float(p[0]), float(p[1])), (float(q[0]), float(q[1]))) for p, q in g) for g in groups]
     if plan.doorways:  # used as given; a detected opening at the same place adds its other face
         for d in plan.doorways:
