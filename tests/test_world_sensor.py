@@ -5,12 +5,14 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 from shapely.geometry import Polygon, box
 
 from vgnav import FloorPlan
 from vgnav.platform import world_T_camera
 from vgnav.platform.floor import image_line_of_floor_line
 from vgnav.sim.scenarios import door_scenario, wall_scenario
+from vgnav.sim.world import World
 from vgnav.sim.sensor import GeometricSensor, SensorNoise
 from vgnav.sim.world import World
 from vgnav.vision.lines import nearest_line_representation
@@ -167,3 +169,28 @@ def test_measured_wall_line_matches_the_closed_form(robot, d):
     line = m.line(sc.wall_id)
     k = math.sqrt(h * h + d * d * math.cos(tilt) ** 2)
     assert (line.rho, line.theta) == pytest.approx((d * math.sin(tilt) / k, math.atan2(-d * math.cos(tilt), h)), abs=1e-9)
+
+
+def test_world_from_landmarks_reports_the_place_graphs_ids_and_blocks_a_door():
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.floorplan.landmarks import extract_landmarks
+
+    plan = load_floor_plan("default")
+    lm = extract_landmarks(plan)
+    world = World(plan, landmarks=lm)
+    assert [w.id for w in world.walls] == [w.id for w in lm.walls]
+    assert [d.id for d in world.doors] == [d.id for d in lm.doorways]
+    w12 = world.landmark("wall:W12")
+    assert np.allclose(w12.start, lm.walls[11].start) and np.allclose(w12.end, lm.walls[11].end)
+    # free space lies left of every wall, as the sensor expects
+    for w in world.walls:
+        mid = 0.5 * (w.start + w.end) + 0.05 * w.normal
+        assert plan.free_space.covers(shapely.geometry.Point(mid)), w.id
+    # a blocked door: the panel stops sight through the opening and a robot in it touches the panel
+    d1 = world.landmark("door:D1").doorway
+    n = d1.normal
+    a, b = d1.midpoint + 1.0 * n, d1.midpoint - 1.0 * n
+    assert world.line_of_sight(a, [b])[0]
+    blocked = world.block_door("door:D1")
+    assert not blocked.line_of_sight(a, [b])[0]
+    assert blocked.clearance_m(*d1.midpoint, 0.2) < 0 < world.clearance_m(*d1.midpoint, 0.2)

@@ -63,30 +63,45 @@ def _rings(poly) -> list[np.ndarray]:
 
 @dataclass
 class World:
-    """A floor plan with walls of ``wall_height_m`` and its landmarks."""
+    """A floor plan with walls of ``wall_height_m`` and its landmarks.
+
+    Without ``landmarks`` the walls are the boundary's edges of at least ``min_wall_length_m`` and the doors
+    the plan's doorways. With ``landmarks`` (:func:`vgnav.floorplan.landmarks.extract_landmarks`, the ones the
+    place graph was built on) the sensor reports those walls and doorways under the same ids (``wall:W12``,
+    ``door:D1``), so a plan's landmarks are recognised by identity; occlusion still uses the raw boundary.
+    """
 
     plan: FloorPlan
     wall_height_m: float = 2.5
     post_height_m: float = 0.75  # door fiducials: 0.25 m above the default camera, so their elevation gives depth
     min_wall_length_m: float = 0.3
     blocks: tuple[LineString, ...] = ()
+    landmarks: object = None
     doors: tuple[DoorLandmark, ...] = field(init=False)
     walls: tuple[WallLandmark, ...] = field(init=False)
 
     def __post_init__(self):
+        if self.landmarks is not None:
+            doorways = [(d.id, d.doorway) for d in self.landmarks.doorways]
+        else:
+            doorways = [(f"door:{d.name}", d) for d in self.plan.doorways]
         self.doors = tuple(
             DoorLandmark(
-                id=f"door:{d.name}",
+                id=lid,
                 doorway=d,
                 posts=np.array([[*d.post_a, self.post_height_m], [*d.post_b, self.post_height_m]], dtype=float),
             )
-            for d in self.plan.doorways
+            for lid, d in doorways
         )
         walls = []
-        for ring in _rings(self.plan.free_space):
-            for a, b in zip(ring[:-1], ring[1:]):
-                if np.linalg.norm(b - a) >= self.min_wall_length_m:
-                    walls.append(WallLandmark(id=f"wall:W{len(walls) + 1}", start=a.copy(), end=b.copy()))
+        if self.landmarks is not None:
+            walls = [WallLandmark(id=w.id, start=np.asarray(w.start, float), end=np.asarray(w.end, float))
+                     for w in self.landmarks.walls]
+        else:
+            for ring in _rings(self.plan.free_space):
+                for a, b in zip(ring[:-1], ring[1:]):
+                    if np.linalg.norm(b - a) >= self.min_wall_length_m:
+                        walls.append(WallLandmark(id=f"wall:W{len(walls) + 1}", start=a.copy(), end=b.copy()))
         self.walls = tuple(walls)
         # wall/floor lines as arrays (3-D, z = 0) for per-frame culling and projection
         self.wall_starts = np.array([[*w.start, 0.0] for w in walls]).reshape(-1, 3)
@@ -101,7 +116,16 @@ class World:
 
     def with_blocks(self, blocks: Iterable[LineString]) -> "World":
         """The same world with panels across openings (e.g. a blocked door)."""
-        return World(self.plan, self.wall_height_m, self.post_height_m, self.min_wall_length_m, tuple(blocks))
+        return World(self.plan, self.wall_height_m, self.post_height_m, self.min_wall_length_m, tuple(blocks),
+                     self.landmarks)
+
+    def block_door(self, door_id: str) -> "World":
+        """The same world with a panel across the opening of ``door_id`` (each face of a thick wall)."""
+        lm = self.landmarks
+        door = self.landmark(door_id)
+        faces = next((d.faces for d in lm.doorways if d.id == door_id), ()) if lm is not None else ()
+        faces = faces or ((door.doorway.post_a, door.doorway.post_b),)
+        return self.with_blocks([*self.blocks, *(LineString(f) for f in faces)])
 
     def landmark(self, landmark_id: str):
         for lm in (*self.doors, *self.walls):
