@@ -47,7 +47,7 @@ from vgnav.language.syntax import Call, Definition, Landmark, Name, Number, Para
 from vgnav.strategies.base import Status
 
 __all__ = ["Context", "Process", "SequenceNode", "ParallelNode", "ActuatorConflict", "TaskError", "instantiate",
-           "check_actuators", "run_until_done"]
+           "check_actuators", "run_until_done", "tick_process"]
 
 
 class TaskError(VgnavError):
@@ -120,7 +120,8 @@ class _Node(Process):
         return [leaf for p in self.parts for leaf in p.leaves()]
 
 
-def _tick(p: Process, ctx: Context) -> Status:
+def tick_process(p: Process, ctx: Context) -> Status:
+    """Tick ``p`` once (a leaf as the writer of its commands) and record its status."""
     if isinstance(p, _Node):
         s = p.tick(ctx)
     else:
@@ -146,7 +147,7 @@ class SequenceNode(_Node):
     def tick(self, ctx):
         while True:
             part = self.parts[self.index]
-            s = _tick(part, ctx)
+            s = tick_process(part, ctx)
             if s is Status.FAILED:
                 self.reason = part.reason
                 return s
@@ -185,7 +186,7 @@ class ParallelNode(_Node):
         for k, p in enumerate(self.parts):
             if k in self.done:
                 continue
-            s = _tick(p, ctx)
+            s = tick_process(p, ctx)
             if s is Status.FAILED:
                 self.reason = p.reason
                 for j, q in enumerate(self.parts):
@@ -287,8 +288,10 @@ def instantiate(expr, registry: Mapping[str, Factory], definitions: Iterable[Def
             raise TaskError(f"unknown process {e.process!r} in {to_text(e)}")
         if e.binds:
             raise TaskError(f"{e.process} is a primitive process; only a defined one binds outputs ({to_text(e)})")
-        try:
-            proc = registry[e.process](*[value(a) for a in e.args])
+        factory = registry[e.process]
+        try:  # a factory marked ``wants_env`` also gets the names in scope (Search(s) finds its door_i there)
+            proc = factory(*[value(a) for a in e.args], **({"env": dict(env)} if getattr(factory, "wants_env", False)
+                                                           else {}))
         except TypeError as err:
             raise TaskError(f"{to_text(e)}: {err}") from None
         proc.name = to_text(Call(e.process, tuple(Name(str(value(a))) if not isinstance(a, Number) else a
@@ -307,7 +310,7 @@ def run_until_done(root: Process, ctx: Context, step: Callable[[Context], bool],
     root.start(ctx)
     for _ in range(max_ticks):
         ctx.commands = {}
-        s = _tick(root, ctx)
+        s = tick_process(root, ctx)
         if s is not Status.RUNNING:
             return s
         if not step(ctx):

@@ -1,0 +1,93 @@
+"""Search || ServoC in the simulator: the landmark found by identity from any heading, then held in view."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vgnav.floorplan import load_floor_plan
+from vgnav.floorplan.landmarks import extract_landmarks
+from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
+from vgnav.language.runtime import instantiate
+from vgnav.processes import LookingParams, Search, ServoC, Track, features_of
+from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
+from vgnav.sim.process_loop import run_process
+from vgnav.sim.robot import RobotState, SimulatedRobot
+from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.world import World
+
+
+@pytest.fixture(scope="module")
+def office(robot):
+    plan = load_floor_plan("default")
+    return World(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=extract_landmarks(plan))
+
+
+def registry(robot, params):
+    def search(s, env):
+        return Search(env["door_i"], s, params)
+    search.wants_env = True
+    return {"Search": search, "ServoC": lambda: ServoC(params), "Track": lambda sd, s: Track(sd, s, params)}
+
+
+def run_init_servo(world, robot, start, params, max_time_s=60.0):
+    root = instantiate(parse_expression("InitServo(door:D1)(s)"), registry(robot, params),
+                       parse_definitions(PAPER_DEFINITIONS))
+    sim = SimulatedRobot(robot, RobotState(*start), tilt_rad=robot.tilt_rad("door_servoing"))
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    run = run_process(world, sim, sensor, root, max_time_s=max_time_s)
+    return run, sim, sensor
+
+
+@pytest.mark.parametrize("heading_deg", [90.0, 0.0, -90.0, 180.0])
+def test_search_finds_the_door_from_any_heading_and_servo_c_centres_it(office, robot, heading_deg):
+    params = LookingParams.for_robot(robot)
+    run, sim, sensor = run_init_servo(office, robot, (3.5, 2.5, math.radians(heading_deg)), params)
+    assert run.status == "succeeded", run.reason
+    feats = run.ctx.values["InitServo.s"] if "InitServo.s" in run.ctx.values else run.ctx.values["s"]
+    assert feats.landmark == "door:D1"
+    assert run.contacts == 0 and np.allclose(run.trajectory[:, 1:3], [3.5, 2.5])  # the base only turned
+
+
+def test_with_a_narrow_pan_the_base_turns_for_the_rest(office, robot):
+    params = LookingParams.for_robot(robot)
+    narrow = LookingParams(params.hfov_rad, math.radians(-30), math.radians(30), params.pan_rate_max_rad_s)
+    # pan limits of the simulated head too
+    import dataclasses
+    r = dataclasses.replace(robot, pan=dataclasses.replace(robot.pan, min_rad=math.radians(-30), max_rad=math.radians(30)))
+    run, sim, _ = run_init_servo(office, r, (3.5, 2.5, math.radians(-90)), narrow)
+    assert run.status == "succeeded", run.reason
+    assert abs(math.remainder(run.trajectory[-1, 3] - run.trajectory[0, 3], math.tau)) > math.radians(60)
+
+
+def test_search_gives_up_when_the_door_cannot_be_seen(office, robot):
+    params = LookingParams.for_robot(robot, timeout_s=8.0)
+    blocked = office.block_door("door:D1")
+    # from the corridor's far end, behind the pillar-free wall: D1's posts are out of sight from inside R3
+    run, _, _ = run_init_servo(blocked, robot, (17.0, 2.5, 0.0), params, max_time_s=30.0)
+    assert run.status == "failed" and run.reason == "features_lost"
+    assert 8.0 <= run.time_s <= 9.0
+
+
+def test_servo_c_holds_the_door_while_the_base_turns(office, robot):
+    """ServoC with the features Track refreshes: the base turns on the spot, the door stays centred."""
+    from vgnav.language.runtime import Context, ParallelNode, Process
+    from vgnav.strategies.base import Status
+
+    params = LookingParams.for_robot(robot)
+
+    class Spin(Process):
+        actuators = frozenset({"base"})
+
+        def tick(self, ctx):
+            ctx.command("base", (0.0, 0.4))
+            return Status.SUCCEEDED if ctx.t_s > 4.0 else Status.RUNNING
+    root = ParallelNode([Track("door:D1", "s", params), Spin(), ServoC(params)])
+    sim = SimulatedRobot(robot, RobotState(3.5, 2.5, math.radians(90)), tilt_rad=robot.tilt_rad("door_servoing"))
+    sensor = GeometricSensor(office, robot.camera.intrinsics, robot.camera.max_range_m)
+    centres = []
+    run = run_process(office, sim, sensor, root, max_time_s=10.0,
+                      on_tick=lambda ctx: centres.append(getattr(features_of(ctx.measurement, "door:D1"), "centre_x", None)))
+    assert run.status == "succeeded", run.reason
+    assert all(c is not None for c in centres) and max(abs(c) for c in centres[30:]) < 0.05
+    assert abs(math.remainder(run.trajectory[-1, 3] - run.trajectory[0, 3], math.tau)) > 1.0  # it did turn
