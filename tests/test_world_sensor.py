@@ -193,3 +193,19 @@ def test_world_from_landmarks_reports_the_place_graphs_ids_and_blocks_a_door():
     blocked = world.block_door("door:D1")
     assert not blocked.line_of_sight(a, [b])[0]
     assert blocked.clearance_m(*d1.midpoint, 0.2) < 0 < world.clearance_m(*d1.midpoint, 0.2)
+
+
+def test_the_camera_sees_the_face_of_a_thick_wall_on_its_side():
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.floorplan.landmarks import extract_landmarks
+
+    plan = load_floor_plan("default")
+    world = World(plan, landmarks=extract_landmarks(plan))
+    d1 = world.landmark("door:D1")
+    assert d1.faces is not None and d1.thickness_m == pytest.approx(0.15, abs=0.02)
+    n, m = d1.doorway.normal, d1.doorway.midpoint
+    for side in (1.0, -1.0):
+        posts = d1.posts_facing(m + 2.0 * side * n)
+        face_mid = posts[:, :2].mean(axis=0)
+        assert (face_mid - m) @ (side * n) >= -1e-9  # the face on the viewer's side
+        assert (posts[1, :2] - posts[0, :2]) @ d1.doorway.direction > 0  # oriented like the doorway

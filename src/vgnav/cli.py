@@ -11,6 +11,7 @@ import argparse
 import json
 import logging
 import math
+import os
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -666,6 +667,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("vgnav: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (vgnav ... | head): not an error of ours
+        try:
+            sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - so that Python's exit flush does not fail again
+        except OSError:
+            pass
+        return 0
     except Exception as err:  # never a traceback to a user
         log.info("internal error", exc_info=True)  # the traceback, with --verbose
         print(f"vgnav: internal error: {type(err).__name__}: {' '.join(str(err).split())} "

@@ -137,10 +137,11 @@ class GeometricSensor:
         eye = wTc[:3, 3]
         points = []
         for door in self.world.doors:
-            P = transform_points(cTw, door.posts)
+            posts = door.posts_facing(eye[:2])
+            P = transform_points(cTw, posts)
             proj = project_points(P, self.intrinsics)
-            in_range = np.linalg.norm(door.posts - eye, axis=1) <= self.max_range_m
-            seen = self.world.line_of_sight(eye[:2], door.posts[:, :2])
+            in_range = np.linalg.norm(posts - eye, axis=1) <= self.max_range_m
+            seen = self.world.line_of_sight(eye[:2], posts[:, :2])
             for i in np.flatnonzero(proj.in_image & in_range & seen):
                 points.append(PointObservation(door.id, int(i), proj.uv[i].copy(), proj.xy[i].copy()))
         lines = []

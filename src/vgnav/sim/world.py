@@ -29,11 +29,33 @@ __all__ = ["DoorLandmark", "WallLandmark", "World"]
 
 @dataclass(frozen=True)
 class DoorLandmark:
-    """A doorway as two 3-D points (posts A and B, world frame, m)."""
+    """A doorway as two 3-D points (posts A and B, world frame, m).
+
+    A doorway through a thick wall has a face on each side: ``faces`` (F, 2, 3), each oriented like the
+    doorway; the camera sees the posts of the face on its own side (:meth:`posts_facing`).
+    """
 
     id: str
     doorway: Doorway
     posts: np.ndarray  # (2, 3)
+    faces: np.ndarray | None = None
+
+    def posts_facing(self, eye_xy) -> np.ndarray:
+        """The posts of the face on the side of ``eye_xy`` (the only face of a thin wall)."""
+        if self.faces is None or len(self.faces) < 2:
+            return self.posts
+        n = self.doorway.normal
+        side = 1.0 if (np.asarray(eye_xy, float) - self.doorway.midpoint) @ n >= 0 else -1.0
+        mids = self.faces[:, :, :2].mean(axis=1)
+        return self.faces[int(np.argmax((mids - self.doorway.midpoint) @ (side * n)))]
+
+    @property
+    def thickness_m(self) -> float:
+        """The distance between the outermost faces along the doorway's normal (0 for one face)."""
+        if self.faces is None or len(self.faces) < 2:
+            return 0.0
+        along = (self.faces[:, :, :2].mean(axis=1) - self.doorway.midpoint) @ self.doorway.normal
+        return float(along.max() - along.min())
 
 
 @dataclass(frozen=True)
@@ -81,17 +103,21 @@ class World:
     walls: tuple[WallLandmark, ...] = field(init=False)
 
     def __post_init__(self):
+        h = self.post_height_m
+
+        def oriented(d, f):
+            a, b = np.asarray(f[0], float), np.asarray(f[1], float)
+            if (b - a) @ d.direction < 0:
+                a, b = b, a
+            return np.array([[*a, h], [*b, h]])
         if self.landmarks is not None:
-            doorways = [(d.id, d.doorway) for d in self.landmarks.doorways]
+            doors = [(x.id, x.doorway, np.array([oriented(x.doorway, f) for f in x.faces]) if len(x.faces) > 1 else None)
+                     for x in self.landmarks.doorways]
         else:
-            doorways = [(f"door:{d.name}", d) for d in self.plan.doorways]
+            doors = [(f"door:{d.name}", d, None) for d in self.plan.doorways]
         self.doors = tuple(
-            DoorLandmark(
-                id=lid,
-                doorway=d,
-                posts=np.array([[*d.post_a, self.post_height_m], [*d.post_b, self.post_height_m]], dtype=float),
-            )
-            for lid, d in doorways
+            DoorLandmark(id=lid, doorway=d, posts=np.array([[*d.post_a, h], [*d.post_b, h]], dtype=float), faces=faces)
+            for lid, d, faces in doors
         )
         walls = []
         if self.landmarks is not None:
