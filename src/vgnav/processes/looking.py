@@ -170,13 +170,19 @@ class ServoC(Process):
 class Track(Process):
     terminates = False
 
-    def __init__(self, landmark: str, output: str, params: LookingParams):
+    def __init__(self, landmark: str | None, output: str, params: LookingParams):
+        """``landmark`` None: the one whose features ``output`` holds when Track starts (``Track(s_d, s)``)."""
         super().__init__()
         self.landmark, self.output, self.params = landmark, output, params
         self.last_seen = None
 
     def start(self, ctx: Context):
         self.last_seen = ctx.t_s
+        if self.landmark is None:
+            found = ctx.values.get(self.output)
+            if not isinstance(found, Features):
+                raise ValueError(f"Track: nothing found under {self.output!r} to track")
+            self.landmark = found.landmark
 
     def tick(self, ctx: Context) -> Status:
         found = features_of(ctx.measurement, self.landmark, self.params.min_line_px)

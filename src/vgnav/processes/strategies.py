@@ -1,0 +1,175 @@
+"""The servoing processes: ``ServoM`` and ``Pass`` for a doorway, ``FollowWall`` and ``Stop`` for a wall.
+
+They run the strategies of :mod:`vgnav.strategies` in pieces that the
+task language composes (MODEL.md 7):
+
+- ``RelPosition(door, side) : Pass(door)`` expands to
+  ``(Search(s) || ServoC) : (Track(side, s) || ServoM || ServoC) : Pass(door)``.
+  ServoM runs door servoing's approach and commands the base only (ServoC
+  keeps the posts centred); it succeeds at the setpoint on the door's
+  axis. Pass takes over the same door servoing (its door estimate in the
+  odometry frame) to align and drive through, commanding base and pan, and
+  succeeds ``pass_m`` past the far face.
+- ``FollowWall(wall, side) : Stop(end)``: FollowWall runs wall following
+  (base and pan) until it sees the wall's end ahead; Stop finishes on
+  odometry, ``stop_before_m`` before the end.
+
+The strategy a door's (or wall's) processes share lives on ``ctx.values``
+under ``("door", id)`` / ``("wall", id)``, so that the pieces continue one
+another. Each is ticked once per control period.
+"""
+
+from __future__ import annotations
+
+from vgnav.language.runtime import Context, Process
+from vgnav.processes.looking import Features
+from vgnav.strategies.base import Reason, Status
+from vgnav.strategies.door_servoing import DoorServoing, DoorServoingParams
+from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
+
+__all__ = ["ServoM", "Pass", "FollowWall", "Stop", "door_session", "wall_session"]
+
+
+def door_session(ctx: Context, door_id: str, make) -> DoorServoing:
+    key = ("door", door_id)
+    if key not in ctx.values:
+        ctx.values[key] = make()
+    return ctx.values[key]
+
+
+def wall_session(ctx: Context, wall_id: str, make) -> WallFollowing:
+    key = ("wall", wall_id)
+    if key not in ctx.values:
+        ctx.values[key] = make()
+    return ctx.values[key]
+
+
+class _StrategyPiece(Process):
+    def _step(self, ctx: Context, strategy):
+        step = strategy.update(ctx.measurement, ctx.proprio)
+        c = step.command
+        if "base" in self.actuators:
+            ctx.command("base", (c.v_m_s, c.w_rad_s))
+        if "pan" in self.actuators:
+            ctx.command("pan", c.pan_rate_rad_s)
+        return step
+
+
+class ServoM(_StrategyPiece):
+    """Door servoing's approach: the base to the setpoint on the door's axis (the door: what ``s`` found)."""
+
+    actuators = frozenset({"base"})
+
+    def __init__(self, features: str, make_door):
+        super().__init__()
+        self.features, self.make_door = features, make_door  # make_door(door_id) -> DoorServoing
+
+    def start(self, ctx):
+        found = ctx.values.get(self.features)
+        if not isinstance(found, Features) or not found.landmark.startswith("door:"):
+            raise ValueError(f"ServoM: no doorway found under {self.features!r}")
+        self.door = found.landmark
+        self.strategy = door_session(ctx, self.door, lambda: self.make_door(self.door))
+
+    def tick(self, ctx):
+        step = self._step(ctx, self.strategy)
+        if step.status is Status.FAILED:
+            return self.fail(step.reason)
+        return Status.SUCCEEDED if self.strategy.phase in ("align", "pass") else Status.RUNNING
+
+
+class Pass(_StrategyPiece):
+    """Align with the door's axis and drive through it (the same door servoing as ServoM's)."""
+
+    actuators = frozenset({"base", "pan"})
+
+    def __init__(self, door: str, make_door):
+        super().__init__()
+        self.door, self.make_door = door, make_door
+
+    def start(self, ctx):
+        self.strategy = door_session(ctx, self.door, lambda: self.make_door(self.door))
+        if self.strategy.phase not in ("align", "pass"):
+            self.strategy.phase = "align"  # Pass without RelPosition: align on what it last estimated
+
+    def tick(self, ctx):
+        step = self._step(ctx, self.strategy)
+        if step.status is Status.FAILED:
+            return self.fail(step.reason)
+        if step.status is Status.SUCCEEDED:
+            ctx.values.pop(("door", self.door), None)
+            return Status.SUCCEEDED
+        return Status.RUNNING
+
+
+class FollowWall(_StrategyPiece):
+    """Wall following on ``side`` until the wall's end is seen ahead."""
+
+    actuators = frozenset({"base", "pan"})
+
+    def __init__(self, wall: str, side: str, make_wall):
+        super().__init__()
+        self.wall, self.side, self.make_wall = wall, side, make_wall  # make_wall(wall_id, side) -> WallFollowing
+
+    def start(self, ctx):
+        ctx.values.pop(("wall", self.wall), None)
+        self.strategy = wall_session(ctx, self.wall, lambda: self.make_wall(self.wall, self.side))
+
+    def tick(self, ctx):
+        step = self._step(ctx, self.strategy)
+        if step.status is Status.FAILED:
+            return self.fail(step.reason)
+        if step.status is Status.SUCCEEDED or self.strategy.phase == "finishing":
+            return Status.SUCCEEDED
+        return Status.RUNNING
+
+
+class Stop(_StrategyPiece):
+    """Finish the wall following that FollowWall started: on odometry to the stop point, then stand still."""
+
+    actuators = frozenset({"base", "pan"})
+
+    def __init__(self, where: str, wall: str | None = None):
+        super().__init__()
+        self.where, self.wall = where, wall
+
+    def start(self, ctx):
+        keys = [k for k in ctx.values if isinstance(k, tuple) and k[0] == "wall" and (self.wall is None or k[1] == self.wall)]
+        if not keys:
+            raise ValueError(f"Stop({self.where}): no wall following to finish")
+        self.key = keys[-1]
+        self.strategy = ctx.values[self.key]
+        self.done = False
+
+    def tick(self, ctx):
+        if self.done:
+            return Status.SUCCEEDED
+        step = self._step(ctx, self.strategy)
+        if step.status is Status.FAILED:
+            return self.fail(step.reason)
+        if step.status is Status.SUCCEEDED:
+            ctx.values.pop(self.key, None)
+            return Status.SUCCEEDED
+        return Status.RUNNING
+
+
+def door_servoing_factory(robot, world, pass_m: float = 0.5):
+    """``make_door(door_id)``: door servoing for the world's doorway (its width and post height: the landmark
+    model), passing ``pass_m`` beyond the far face of a thick wall."""
+    def make(door_id: str) -> DoorServoing:
+        d = world.landmark(door_id)
+        posts = d.posts
+        width = float(((posts[1, :2] - posts[0, :2]) ** 2).sum() ** 0.5)
+        params = DoorServoingParams(pass_m=pass_m + d.thickness_m)
+        return DoorServoing(door_id, width, float(posts[0, 2]), robot, params)
+    return make
+
+
+def wall_following_factory(robot, distance_m: float = 1.5, stop_before_m: float = 1.0):
+    def make(wall_id: str, side: str) -> WallFollowing:
+        return WallFollowing(wall_id, robot, WallFollowingParams(distance_m=distance_m, side=side,
+                                                                 stop_before_m=stop_before_m))
+    return make
+
+
+__all__ += ["door_servoing_factory", "wall_following_factory", "Reason"]
