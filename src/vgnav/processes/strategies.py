@@ -21,8 +21,10 @@ another. Each is ticked once per control period.
 
 from __future__ import annotations
 
+import math
+
 from vgnav.language.runtime import Context, Process
-from vgnav.processes.looking import Features
+from vgnav.processes.looking import Features, features_of
 from vgnav.strategies.base import Reason, Status
 from vgnav.strategies.door_servoing import DoorServoing, DoorServoingParams
 from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
@@ -56,13 +58,19 @@ class _StrategyPiece(Process):
 
 
 class ServoM(_StrategyPiece):
-    """Door servoing's approach: the base to the setpoint on the door's axis (the door: what ``s`` found)."""
+    """Door servoing's approach: the base to the setpoint on the door's axis (the door: what ``s`` found).
+
+    Search may leave the door far to the side (the pan turned, the base did not); then the base first
+    turns on the spot towards it (``face_rad`` of bearing at most; ServoC keeps the posts centred), so
+    that the approach starts with the door ahead, as door servoing expects.
+    """
 
     actuators = frozenset({"base"})
 
-    def __init__(self, features: str, make_door):
+    def __init__(self, features: str, make_door, face_rad: float = math.radians(30.0), turn_gain_per_s: float = 1.5):
         super().__init__()
         self.features, self.make_door = features, make_door  # make_door(door_id) -> DoorServoing
+        self.face_rad, self.k = face_rad, turn_gain_per_s
 
     def start(self, ctx):
         found = ctx.values.get(self.features)
@@ -70,8 +78,16 @@ class ServoM(_StrategyPiece):
             raise ValueError(f"ServoM: no doorway found under {self.features!r}")
         self.door = found.landmark
         self.strategy = door_session(ctx, self.door, lambda: self.make_door(self.door))
+        self.facing = False
 
     def tick(self, ctx):
+        if not self.facing:
+            seen = features_of(ctx.measurement, self.door)
+            bearing = ctx.proprio.pan_rad - math.atan(seen.centre_x) if seen is not None else ctx.proprio.pan_rad
+            if abs(bearing) > self.face_rad:
+                ctx.command("base", (0.0, max(-1.0, min(1.0, self.k * bearing))))
+                return Status.RUNNING
+            self.facing = True
         step = self._step(ctx, self.strategy)
         if step.status is Status.FAILED:
             return self.fail(step.reason)

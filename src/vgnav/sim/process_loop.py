@@ -56,9 +56,10 @@ def run_process(world, robot, sensor, root, max_time_s: float = 120.0, safety_ma
         if clear < 0 and not touching:
             contacts += 1
         touching = clear < 0
-        if clear < safety_margin_m:
+        if clear < safety_margin_m:  # the safety monitor: an emergency stop
             if started:
                 root.stop(ctx)
+            s.v_m_s = s.w_rad_s = s.pan_rate_rad_s = 0.0
             status, reason = Status.FAILED.value, Reason.TOO_CLOSE
             break
         ctx.t_s = s.t_s

@@ -1,0 +1,310 @@
+"""Executing a plan: each edge's task expression run in the simulator, with replanning (MODEL.md 6-7).
+
+:func:`navigate` plans on the place graph from the start to the goal and
+runs the plan's strategies one after another on one simulated robot,
+handing over where each ends (the next strategy's Search finds its
+landmark by identity; nobody initialises anything). When a strategy fails
+(a blocked door, features lost for good, the safety monitor's
+``too_close``) its edge is marked (taken out of the graph), and the robot
+replans from where it is, by dead reckoning from the start: the place
+graph's places are regions of the floor. It gives up only when no plan is
+left (reason ``no_plan``, with the last failure).
+
+Goals: a landmark id is met when its strategy completes (the plan's last
+step), a place id on arriving inside it, a pose ``X,Y[,THETA_DEG]`` on
+arriving within ``position_tolerance_m`` (and ``heading_tolerance_deg``
+when a heading is given). The last stretch to a pose runs on odometry from
+the last landmark fix (the end of the last strategy) for at most
+``max_odometry_m``; farther is a failure, reason ``no_fix``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import networkx as nx
+import numpy as np
+from shapely.geometry import Point
+
+from vgnav.errors import VgnavError
+from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
+from vgnav.language.runtime import Context, Process, TaskError, instantiate
+from vgnav.places.graph import parse_goal, plan_route
+from vgnav.processes.registry import standard_registry
+from vgnav.sim.process_loop import run_process
+from vgnav.sim.robot import RobotState, SimulatedRobot
+from vgnav.strategies.base import Status
+
+__all__ = ["NavigationParams", "NavigationResult", "GoTo", "navigate"]
+
+
+@dataclass(frozen=True)
+class NavigationParams:
+    max_odometry_m: float = 2.0
+    position_tolerance_m: float = 0.10
+    heading_tolerance_deg: float = 5.0
+    edge_time_s: float = 240.0       # one strategy's time budget (simulated)
+    safety_margin_m: float = 0.05
+    max_replans: int = 10
+
+
+@dataclass
+class NavigationResult:
+    status: str
+    reason: str | None
+    plan: list[str]
+    executed: list[dict]
+    replans: int
+    path_length_m: float
+    collisions: int
+    final_position_error_m: float | None
+    odometry_m: float
+    time_s: float
+    trajectory: np.ndarray
+    approach: str | None = None  # how the last stretch to a pose goal was made: "odometry" (or None)
+    plans: list[list[str]] = field(default_factory=list)  # every plan made, the first one first
+
+    def to_dict(self) -> dict:
+        return {
+            "status": self.status, "reason": self.reason, "plan": self.plan, "executed": self.executed,
+            "replans": self.replans, "path_length_m": self.path_length_m, "collisions": self.collisions,
+            "final_position_error_m": self.final_position_error_m, "odometry_m": self.odometry_m,
+            "time_s": self.time_s, "approach": self.approach, "plans": self.plans,
+            "trajectory": [[r[0], r[1], r[2], math.degrees(r[3]), math.degrees(r[4])] for r in self.trajectory.tolist()],
+        }
+
+
+def door_fix(robot_cfg, world, door_id: str):
+    """A pose fix from a doorway's posts (MODEL.md: its features fix the pose): ``fix(ctx) -> ((x, y), theta)``
+    in the world frame, or None when the posts are not both in this frame.
+
+    The posts' floor positions in the base frame (bearings, and depth from their elevation) against their
+    known world positions give the base's pose by the 2-D rigid transform that maps one pair onto the other.
+    """
+    from vgnav.processes.strategies import door_servoing_factory
+
+    door = world.landmark(door_id)
+    strategy = door_servoing_factory(robot_cfg, world)(door_id)
+
+    def fix(ctx):
+        m = ctx.measurement
+        a, b = (m.point(door_id, 0), m.point(door_id, 1)) if m is not None else (None, None)
+        if a is None or b is None:
+            return None
+        posts_b = strategy.posts_in_base(a.xy, b.xy, ctx.proprio.pan_rad)
+        if posts_b is None:
+            return None
+        a_b, b_b = np.asarray(posts_b[0]), np.asarray(posts_b[1])
+        n, mid = door.doorway.normal, door.doorway.midpoint
+        faces = door.faces if door.faces is not None else door.posts[None]
+        for face in faces:  # the camera sees the face on its own side: keep the face that agrees with that
+            A_w, B_w = face[0, :2], face[1, :2]
+            th = math.atan2(*(B_w - A_w)[::-1]) - math.atan2(*(b_b - a_b)[::-1])
+            R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+            t = A_w - R @ a_b
+            if len(faces) == 1 or np.allclose(door.posts_facing(t)[:, :2], face[:, :2]):
+                return t, th
+        return None
+    return fix
+
+
+class GoTo(Process):
+    """The last stretch to a pose: turn towards it, drive, then turn to the heading (if any).
+
+    The robot's pose comes from ``fix(ctx)`` whenever that gives one (a landmark's features fixing it),
+    and in between from odometry since the last fix (the first fix: ``origin``, the robot's known pose when
+    GoTo starts, itself the end of the last strategy). Odometry is allowed to run for ``max_m`` from the
+    last fix; beyond that the run fails ``no_fix``. The pan looks at ``look_at`` (a world point: the
+    fixing landmark) when given, else straight ahead.
+    """
+
+    actuators = frozenset({"base", "pan"})
+
+    def __init__(self, origin, goal_xy, goal_theta_rad=None, max_m: float = 2.0, tolerance_m: float = 0.03,
+                 heading_tolerance_rad: float = math.radians(1.0), speed_m_s: float = 0.3, turn_gain_per_s: float = 1.5,
+                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi)):
+        super().__init__("GoTo")
+        self.origin, self.goal = origin, np.asarray(goal_xy, float)
+        self.theta, self.max_m, self.tol, self.htol = goal_theta_rad, max_m, tolerance_m, heading_tolerance_rad
+        self.speed, self.k = speed_m_s, turn_gain_per_s
+        self.fix, self.look_at, self.pan_limits = fix, look_at, pan_limits
+        self.fixes = 0
+        self.odometry_m = 0.0  # the longest run on odometry between fixes
+
+    def _odom_pose(self, p):
+        return np.array([p.odom_x_m, p.odom_y_m]), p.odom_theta_rad
+
+    def pose(self, ctx):
+        """World pose: the last fix composed with the odometry since."""
+        (fx, fy, ft), (ox, oy, ot) = self.anchor
+        p = ctx.proprio
+        dx, dy = p.odom_x_m - ox, p.odom_y_m - oy
+        c, s = math.cos(ft - ot), math.sin(ft - ot)
+        return np.array([fx + c * dx - s * dy, fy + s * dx + c * dy]), ft + (p.odom_theta_rad - ot)
+
+    def start(self, ctx):
+        p = ctx.proprio
+        x0, y0, t0 = self.origin
+        c, s = math.cos(t0), math.sin(t0)
+        here = (x0 + c * p.odom_x_m - s * p.odom_y_m, y0 + s * p.odom_x_m + c * p.odom_y_m, t0 + p.odom_theta_rad)
+        self.anchor = (here, (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
+        self.travel_at_fix = p.travel_m
+        self.arrived = False
+
+    def tick(self, ctx):
+        p = ctx.proprio
+        got = self.fix(ctx) if self.fix is not None else None
+        if got is not None:
+            (fx, fy), ft = got
+            self.anchor = ((float(fx), float(fy), float(ft)), (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
+            self.travel_at_fix = p.travel_m
+            self.fixes += 1
+        xy, th = self.pose(ctx)
+        d = self.goal - xy
+        dist = float(np.linalg.norm(d))
+        since = p.travel_m - self.travel_at_fix
+        self.odometry_m = max(self.odometry_m, since)
+        if since > self.max_m or (self.fix is None and since + dist > self.max_m + self.tol):
+            ctx.command("base", (0.0, 0.0))
+            ctx.command("pan", 0.0)
+            return self.fail("no_fix")
+        if self.look_at is not None:
+            v = np.asarray(self.look_at, float) - xy
+            target = math.remainder(math.atan2(v[1], v[0]) - th, math.tau)
+            target = min(max(target, self.pan_limits[0]), self.pan_limits[1])
+        else:
+            target = 0.0
+        ctx.command("pan", float(np.clip(2.0 * (target - p.pan_rad) - p.w_rad_s, -1.5, 1.5)))
+        if not self.arrived and dist > self.tol:
+            err = math.remainder(math.atan2(d[1], d[0]) - th, math.tau)
+            v = min(self.speed, 0.8 * dist) * max(0.0, math.cos(err)) if abs(err) < math.radians(30) else 0.0
+            ctx.command("base", (v, float(np.clip(self.k * err, -1.0, 1.0))))
+            return Status.RUNNING
+        self.arrived = True
+        if self.theta is not None:
+            err = math.remainder(self.theta - th, math.tau)
+            if abs(err) > self.htol or abs(p.w_rad_s) > 0.02:
+                ctx.command("base", (0.0, float(np.clip(self.k * err, -1.0, 1.0))))
+                return Status.RUNNING
+        ctx.command("base", (0.0, 0.0))
+        return Status.SUCCEEDED if abs(p.v_m_s) < 1e-3 and abs(p.w_rad_s) < 1e-2 else Status.RUNNING
+
+
+def _fixing_door(world, goal_xy, range_m: float):
+    """The nearest doorway whose posts (on the goal's side) are in sight and range of the goal, or None."""
+    best = None
+    for d in world.doors:
+        posts = d.posts_facing(goal_xy)[:, :2]
+        dist = float(np.linalg.norm(posts - goal_xy, axis=1).max())
+        if dist <= range_m and world.line_of_sight(goal_xy, posts).all() and (best is None or dist < best[0]):
+            best = (dist, d)
+    return best[1] if best else None
+
+
+def _tilt(robot_cfg, text: str) -> float:
+    return robot_cfg.tilt_rad("wall_following" if text.startswith("FollowWall") else "door_servoing")
+
+
+def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, params: NavigationParams | None = None,
+             progress=None) -> NavigationResult:
+    """Plan from ``start = (x, y, theta_rad)`` to ``goal_text`` on ``G`` and run it in ``world`` with ``sensor``.
+
+    An unreachable goal at the start is a :class:`~vgnav.errors.VgnavError` (before anything runs).
+    ``progress(message)`` is called as strategies start and end.
+    """
+    params = params or NavigationParams()
+    say = progress or (lambda message: None)
+    goal = parse_goal(goal_text)
+    goal_theta = None
+    if goal[0] == "pose" and len(goal_text.split(",")) == 3:
+        goal_theta = math.radians(float(goal_text.split(",")[2]))
+    H = G.copy()
+    _, steps = plan_route(H, start[:2], goal_text)
+    plans = [[s["text"] for s in steps]]
+    definitions = parse_definitions(PAPER_DEFINITIONS)
+    registry = standard_registry(robot_cfg, world)
+    robot = SimulatedRobot(robot_cfg, RobotState(*start))
+    rows = [[robot.state.t_s, robot.state.x_m, robot.state.y_m, robot.state.theta_rad, robot.state.pan_rad]]
+    executed, replans, contacts = [], 0, 0
+    status, reason, approach = "succeeded", None, None
+    odometry_m = 0.0
+
+    def here():
+        p = robot.proprioception()
+        x0, y0, t0 = start
+        c, s = math.cos(t0), math.sin(t0)
+        return (x0 + c * p.odom_x_m - s * p.odom_y_m, y0 + s * p.odom_x_m + c * p.odom_y_m)
+
+    def run(root: Process, text: str, tilt: float):
+        nonlocal contacts
+        robot.tilt_rad = tilt
+        t0 = robot.state.t_s
+        say(f"t={t0:6.1f} s  {text}")
+        r = run_process(world, robot, sensor, root, max_time_s=params.edge_time_s,
+                        safety_margin_m=params.safety_margin_m, ctx=Context())
+        rows.extend(r.trajectory[1:].tolist())
+        contacts += r.contacts
+        entry = {"text": text, "status": r.status, "reason": r.reason, "duration_s": robot.state.t_s - t0}
+        executed.append(entry)
+        say(f"t={robot.state.t_s:6.1f} s    {r.status}{' (' + r.reason + ')' if r.reason else ''}")
+        return r
+
+    k = 0
+    while k < len(steps):
+        step = steps[k]
+        try:
+            root = instantiate(parse_expression(step["text"]), registry, definitions)
+        except (TaskError, VgnavError) as err:
+            raise VgnavError(f"edge {step['from']} -> {step['to']}: {err}") from None
+        r = run(root, step["text"], _tilt(robot_cfg, step["text"]))
+        if r.status == "succeeded":
+            k += 1
+            continue
+        # mark the edge, replan from where the robot is
+        H.remove_edges_from([(u, v) for u, v, d in H.edges(data=True)
+                             if u == step["from"] and d.get("text") == step["text"]])
+        replans += 1
+        failure = f"{step['text']} failed ({r.reason})"
+        if replans > params.max_replans:
+            status, reason = "failed", f"too many replans; last: {failure}"
+            break
+        try:
+            _, steps = plan_route(H, here(), goal_text)
+        except VgnavError as err:
+            status, reason = "failed", f"no_plan: {failure}; {err}"
+            steps = []
+            break
+        plans.append([s["text"] for s in steps])
+        say(f"replan {replans}: {len(steps)} strategies")
+        k = 0
+    final_error = None
+    if status == "succeeded" and goal[0] == "pose":
+        gxy = np.asarray(goal[1], float)
+        door = _fixing_door(world, gxy, robot_cfg.camera.max_range_m)
+        fix = door_fix(robot_cfg, world, door.id) if door is not None else None
+        go = GoTo(start, gxy, goal_theta, params.max_odometry_m, tolerance_m=0.5 * params.position_tolerance_m,
+                  fix=fix, look_at=door.doorway.midpoint if door is not None else None,
+                  pan_limits=(robot_cfg.pan.min_rad, robot_cfg.pan.max_rad))
+        label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta is None else f', {math.degrees(goal_theta):g}'})"
+        r = run(go, label + (f" fixed on {door.id}" if door is not None else " on odometry"),
+                robot_cfg.tilt_rad("door_servoing"))
+        odometry_m = go.odometry_m
+        approach = f"landmark {door.id}, odometry {go.odometry_m:.2f} m between fixes" if go.fixes else "odometry"
+        s = robot.state
+        final_error = float(np.hypot(s.x_m - gxy[0], s.y_m - gxy[1]))
+        if r.status != "succeeded":
+            status, reason = "failed", r.reason
+        elif final_error > params.position_tolerance_m or (
+                goal_theta is not None and abs(math.degrees(math.remainder(s.theta_rad - goal_theta, math.tau)))
+                > params.heading_tolerance_deg):
+            status, reason = "failed", "not_converging"
+    elif status == "succeeded" and goal[0] == "node" and goal[1] in G.nodes:
+        poly = G.nodes[goal[1]]["polygon"]
+        final_error = float(poly.distance(Point(robot.state.x_m, robot.state.y_m)))
+        if final_error > 0:
+            status, reason = "failed", "not_in_goal_place"
+    traj = np.array(rows)
+    path = float(np.sum(np.hypot(np.diff(traj[:, 1]), np.diff(traj[:, 2])))) if len(traj) > 1 else 0.0
+    return NavigationResult(status, reason, plans[0], executed, replans, path, contacts, final_error, odometry_m,
+                            float(traj[-1, 0] - traj[0, 0]), traj, approach, plans)
