@@ -535,6 +535,127 @@ def cmd_graph(args) -> int:
     return 0
 
 
+DEMO_START = "3.5,2.5,0"      # room R1 of the default map, facing along the room
+DEMO_GOAL = "15,2.5,90"       # room R3: through D1, along the corridor, through D3
+
+
+def _navigation(args, map_arg: str, start_text: str, goal_text: str):
+    """Plan and run; returns (result, model-or-graph, world, start, goal_xy, robot config)."""
+    import numpy as np
+
+    from vgnav.floorplan.landmarks import extract_landmarks
+    from vgnav.floorplan.loaders import load_floor_plan
+    from vgnav.navigation import NavigationParams, navigate
+    from vgnav.places.graph import parse_goal
+    from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
+    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.sim.world import World
+
+    x, y, th = _floats(start_text, 3, "--start")
+    goal = parse_goal(goal_text)
+    if getattr(args, "noise_px", 0.0) < 0:
+        raise ArgumentError("must be at least 0", "--noise-px")
+    if getattr(args, "max_odometry_m", 2.0) <= 0:
+        raise ArgumentError("must be positive", "--max-odometry-m")
+    cfg = _load_robot(args)
+    if getattr(args, "graph", None):
+        G = _load_graph(args.graph)
+        plan = load_floor_plan(map_arg)
+        landmarks = extract_landmarks(plan)
+    else:
+        model = _place_model(args)
+        G, plan, landmarks = model.graph, model.plan, model.landmarks
+    world = World(plan, post_height_m=cfg.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=landmarks)
+    known = {d.id for d in world.doors}
+    for door in getattr(args, "block", None) or []:
+        if door not in known:
+            raise ArgumentError(f"no doorway {door!r} in the map (it has {', '.join(sorted(known)) or 'none'})",
+                                "--block")
+        world = world.block_door(door)
+    sensor = GeometricSensor(world, cfg.camera.intrinsics, cfg.camera.max_range_m,
+                             SensorNoise(pixel_sigma_px=getattr(args, "noise_px", 0.0)),
+                             np.random.default_rng(getattr(args, "seed", 0)))
+    params = NavigationParams(max_odometry_m=getattr(args, "max_odometry_m", 2.0))
+    progress = (lambda message: print(f"vgnav: {message}", file=sys.stderr)) if not getattr(args, "quiet", False) else None
+    result = navigate(G, world, cfg, (x, y, math.radians(th)), goal_text, sensor, params, progress=progress)
+    goal_xy = goal[1] if goal[0] == "pose" else None
+    return result, G, world, (x, y, math.radians(th)), goal_xy, cfg
+
+
+def _write_run_outputs(result, G, world, start, goal_xy, cfg, plot=None, gif=None, trajectory=None):
+    from vgnav.io import atomic_output
+
+    hfov = cfg.camera.intrinsics.hfov_rad
+    if plot is not None:
+        from vgnav.viz.nav_plots import plot_navigation
+
+        with atomic_output(plot, "--plot") as tmp:
+            plot_navigation(G, world, result, start, goal_xy, tmp, hfov)
+    if gif is not None:
+        from vgnav.viz.nav_plots import animate_navigation
+
+        with atomic_output(gif, "--gif") as tmp:
+            animate_navigation(world, result, tmp, hfov, cfg.base.radius_m)
+    if trajectory is not None:
+        with atomic_output(trajectory, "--trajectory") as tmp:
+            rows = ["t_s,x_m,y_m,theta_deg,pan_deg"] + [",".join(f"{v:.6g}" for v in row)
+                                                        for row in _trajectory_rows(result.trajectory)]
+            tmp.write_text("\n".join(rows) + "\n")
+
+
+def _summary_lines(result) -> list[str]:
+    lines = [f"{result.status}{' (' + result.reason + ')' if result.reason else ''}: "
+             f"{result.path_length_m:.2f} m in {result.time_s:.1f} s (simulated), {result.replans} replans, "
+             f"{result.collisions} contacts"]
+    for e in result.executed:
+        lines.append(f"  {e['status']:9s} {e['duration_s']:6.1f} s  {e['text']}"
+                     + (f"  ({e['reason']})" if e["reason"] else ""))
+    if result.final_position_error_m is not None:
+        lines.append(f"  final position error {result.final_position_error_m:.3f} m; last stretch: {result.approach}")
+    return lines
+
+
+def cmd_run(args) -> int:
+    plot, gif = _plot_path(args.plot), _plot_path(args.gif, "--gif") if args.gif else None
+    if gif is not None and gif.suffix.lower() != ".gif":
+        raise ArgumentError("must end in .gif", "--gif")
+    traj = Path(args.trajectory) if args.trajectory else None
+    if traj is not None and traj.suffix.lower() != ".csv":
+        raise ArgumentError("must end in .csv", "--trajectory")
+    result, G, world, start, goal_xy, cfg = _navigation(args, args.map, args.start, args.goal)
+    _write_run_outputs(result, G, world, start, goal_xy, cfg, plot, gif, traj)
+    if args.json:
+        _print_json(_json_safe(result.to_dict()))
+    else:
+        print("\n".join(_summary_lines(result)))
+    return 0 if result.status == "succeeded" else 1
+
+
+def cmd_demo(args) -> int:
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    args.map, args.graph, args.block, args.noise_px = "default", None, [], 0.0
+    args.fov_deg, args.min_visual_angle_deg, args.max_visual_angle_deg, args.range_m = None, 10.0, 60.0, 10.0
+    args.max_odometry_m = 2.0
+    print(f"vgnav demo: the default office, from {DEMO_START} (room R1) to {DEMO_GOAL} (room R3)")
+    result, G, world, start, goal_xy, cfg = _navigation(args, "default", DEMO_START, DEMO_GOAL)
+    from vgnav.io import atomic_output
+    from vgnav.viz.place_plots import plot_place_graph
+
+    _write_run_outputs(result, G, world, start, goal_xy, cfg, out / "run.png", out / "run.gif", out / "trajectory.csv")
+    with atomic_output(out / "place_graph.png") as tmp:
+        plot_place_graph(G, tmp, world.plan)
+    with atomic_output(out / "run.json") as tmp:
+        tmp.write_text(json.dumps(_json_safe(result.to_dict()), indent=1))
+    print("plan:")
+    for t in result.plan:
+        print(f"  {t}")
+    print("\n".join(_summary_lines(result)))
+    print(f"pictures: {out / 'run.png'}, {out / 'run.gif'}, {out / 'place_graph.png'}; "
+          f"data: {out / 'run.json'}, {out / 'trajectory.csv'}")
+    return 0 if result.status == "succeeded" else 1
+
+
 def _add_place_flags(p, robot_file):
     p.add_argument("map", metavar="MAP", help="floor plan file, or 'default'")
     p.add_argument("--fov-deg", type=float, help="horizontal field of view (default: the robot's)")
@@ -648,6 +769,35 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--save", metavar="FILE", help="write the graph: GraphML when FILE ends in .graphml, node-link JSON otherwise")
     p.add_argument("--json", action="store_true", help="print the nodes and strategy edges as JSON")
     p.set_defaults(func=cmd_graph)
+
+    p = sub.add_parser("run", parents=[robot_file], help="plan and run a navigation in simulation",
+                       description="Plan on the place graph and run the plan's strategies with the simulated sensor "
+                                   "in the loop, replanning when a strategy fails. Exit 0 when the goal is reached, "
+                                   "1 when not.")
+    _add_place_flags(p, robot_file)
+    p.add_argument("--start", required=True, metavar="X,Y,THETA_DEG")
+    p.add_argument("--goal", required=True, help="a landmark id, a place id, or X,Y / X,Y,THETA_DEG")
+    p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
+    p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    p.add_argument("--block", nargs="+", metavar="DOOR_ID", default=[],
+                   help="put a panel across these doorways at run time (the plan does not know)")
+    p.add_argument("--max-odometry-m", type=float, default=2.0, metavar="M",
+                   help="the longest stretch run on odometry without a landmark fix (default 2 m)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help="draw floor, places, plan and executed path")
+    p.add_argument("--gif", metavar="FILE", help="animate the run with the camera's view cone")
+    p.add_argument("--trajectory", metavar="FILE.csv", help="write t, x, y, theta, pan per frame")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(func=cmd_run)
+
+    p = sub.add_parser("demo", parents=[robot_file], help="the default job: a run across the default office",
+                       description=f"Plan and run from {DEMO_START} to {DEMO_GOAL} on the default map (two doorways "
+                                   "and a wall following), print a summary and write pictures and data.")
+    p.add_argument("--out", default="vgnav-demo", metavar="DIR", help="where to write (default ./vgnav-demo)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(func=cmd_demo)
     return parser
 
 
