@@ -27,12 +27,23 @@ def test_quickstart_vgnav_call_is_valid(capsys, tmp_path, monkeypatch):
     first = blocks("sh")[0].splitlines()[0]
     argv = shlex.split(first.split("vgnav ", 1)[1].split("&&")[0])
     monkeypatch.chdir(tmp_path)
-    assert main(argv) == 0
+    assert main(argv + ["--quiet"]) == 0
     assert "succeeded" in capsys.readouterr().out
+    for name in ("run.png", "run.gif", "place_graph.png", "run.json", "trajectory.csv"):
+        assert (tmp_path / "vgnav-demo" / name).stat().st_size > 0, name
 
 
-def test_python_example_runs(capsys):
+def test_python_navigation_example_runs(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     code = blocks("python")[0]
+    exec(compile(code, "README.md", "exec"), {})
+    out = capsys.readouterr().out
+    assert out.startswith("succeeded ['RelPosition(door:D1, back) : Pass(door:D1)']")
+    assert (tmp_path / "run.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_python_servo_example_runs(capsys):
+    code = blocks("python")[1]
     exec(compile(code, "README.md", "exec"), {})
     status, steps, ratio = capsys.readouterr().out.split()
     assert status == "succeeded" and float(ratio) <= 1e-6

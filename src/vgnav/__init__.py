@@ -15,6 +15,7 @@ from vgnav.errors import (
 )
 from vgnav.floorplan import Doorway, FloorPlan, load_floor_plan
 from vgnav.places import visibility_polygon
+from vgnav.places.build import build_place_model
 from vgnav.platform import camera_screw, inputs_from_image_law, inputs_from_screw, platform_jacobian
 from vgnav.robot import RobotConfig
 from vgnav.servo import AdaptiveGain, ConstantGain, ServoTask, check_rank
@@ -40,6 +41,7 @@ __all__ = [
     "FloorPlan",
     "load_floor_plan",
     "visibility_polygon",
+    "build_place_model",
     "RobotConfig",
     "CameraIntrinsics",
     "PointFeature",

@@ -190,6 +190,26 @@ def _is_door(poly: Polygon, a, b, w: float, params: ExtractionParams) -> bool:
     return len(areas) >= 2 and areas[-2] >= params.min_part_m2
 
 
+def _other_face(outline: Polygon, door: Doorway, params: ExtractionParams) -> list:
+    """The face across the wall from a given doorway's posts: outline vertices reached from both posts by the
+    same step along the doorway's normal (the wall's thickness, at most ``merge_m``), within 3 cm."""
+    verts = np.vstack([np.asarray(r.coords)[:-1] for r in [outline.exterior, *outline.interiors]])
+    a, b, n = np.asarray(door.post_a, float), np.asarray(door.post_b, float), door.normal
+    for sign in (1.0, -1.0):
+        best = None
+        for va in verts:
+            t = (va - a) @ (sign * n)
+            if not 0.02 < t <= params.merge_m or np.linalg.norm(va - a - t * sign * n) > 0.03:
+                continue
+            near_b = [vb for vb in verts if np.linalg.norm(vb - (b + t * sign * n)) <= 0.03]
+            if near_b and (best is None or t < best[0]):
+                best = (t, va, near_b[0])
+        if best is not None:
+            _, va, vb = best
+            return [((float(va[0]), float(va[1])), (float(vb[0]), float(vb[1])))]
+    return []
+
+
 def _uncross(faces):
     """Two cuts across one opening that cross each other are its diagonals (the simplification bevelled the
     wall ends): re-pair their ends into the two faces, which do not cross."""
@@ -256,6 +276,8 @@ def extract_landmarks(plan: FloorPlan, params: ExtractionParams | None = None) -
                 if min(np.linalg.norm(m - d.midpoint) for m in mids) < params.merge_m + 0.05:
                     faces += [f for f, m in zip(g, mids) if np.linalg.norm(m - d.midpoint) > 0.02]
                     break
+            if len(faces) == 1:  # no opening detected there (one that does not split free space, say)
+                faces += _other_face(outline, d, params)
             doorways.append(ExtractedDoorway(f"door:{d.name}", d, tuple(faces), given=True))
     else:
         for k, faces in enumerate(as_faces, 1):

@@ -36,7 +36,7 @@ from vgnav.sim.process_loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.strategies.base import Status
 
-__all__ = ["NavigationParams", "NavigationResult", "GoTo", "navigate"]
+__all__ = ["NavigationParams", "NavigationResult", "GoTo", "BackOff", "door_fix", "navigate"]
 
 
 @dataclass(frozen=True)
@@ -191,6 +191,33 @@ class GoTo(Process):
         return Status.SUCCEEDED if abs(p.v_m_s) < 1e-3 and abs(p.w_rad_s) < 1e-2 else Status.RUNNING
 
 
+class BackOff(Process):
+    """After the safety monitor stopped the robot: move straight away from the obstacle (backwards or forwards,
+    whichever opens the clearance) until the clearance is ``clear_m``, for at most ``max_m``."""
+
+    actuators = frozenset({"base", "pan"})
+
+    def __init__(self, clear_m: float = 0.15, max_m: float = 0.6, speed_m_s: float = 0.1):
+        super().__init__("BackOff")
+        self.clear_m, self.max_m, self.speed = clear_m, max_m, speed_m_s
+
+    def start(self, ctx):
+        self.t0 = ctx.proprio.travel_m
+        ahead = ctx.values.get("clearance_ahead_m", 0.0) > ctx.values.get("clearance_m", 0.0)
+        self.v = self.speed if ahead else -self.speed
+
+    def tick(self, ctx):
+        ctx.command("pan", 0.0)
+        if ctx.values.get("clearance_m", 0.0) >= self.clear_m:
+            ctx.command("base", (0.0, 0.0))
+            return Status.SUCCEEDED if abs(ctx.proprio.v_m_s) < 1e-3 else Status.RUNNING
+        if ctx.proprio.travel_m - self.t0 > self.max_m:
+            ctx.command("base", (0.0, 0.0))
+            return self.fail("stuck")
+        ctx.command("base", (self.v, 0.0))
+        return Status.RUNNING
+
+
 def _fixing_door(world, goal_xy, range_m: float):
     """The nearest doorway whose posts (on the goal's side) are in sight and range of the goal, or None."""
     best = None
@@ -236,13 +263,13 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         c, s = math.cos(t0), math.sin(t0)
         return (x0 + c * p.odom_x_m - s * p.odom_y_m, y0 + s * p.odom_x_m + c * p.odom_y_m)
 
-    def run(root: Process, text: str, tilt: float):
+    def run(root: Process, text: str, tilt: float, margin: float | None = None):
         nonlocal contacts
         robot.tilt_rad = tilt
         t0 = robot.state.t_s
         say(f"t={t0:6.1f} s  {text}")
         r = run_process(world, robot, sensor, root, max_time_s=params.edge_time_s,
-                        safety_margin_m=params.safety_margin_m, ctx=Context())
+                        safety_margin_m=params.safety_margin_m if margin is None else margin, ctx=Context())
         rows.extend(r.trajectory[1:].tolist())
         contacts += r.contacts
         entry = {"text": text, "status": r.status, "reason": r.reason, "duration_s": robot.state.t_s - t0}
@@ -266,6 +293,11 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
                              if u == step["from"] and d.get("text") == step["text"]])
         replans += 1
         failure = f"{step['text']} failed ({r.reason})"
+        if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
+            back = run(BackOff(clear_m=params.safety_margin_m + 0.1), "BackOff", robot.tilt_rad, margin=-1.0)
+            if back.status != "succeeded":
+                status, reason = "failed", f"{failure}; could not back off ({back.reason})"
+                break
         if replans > params.max_replans:
             status, reason = "failed", f"too many replans; last: {failure}"
             break
