@@ -1,0 +1,148 @@
+"""End-to-end navigation: plans run by the strategies in the simulator, replanning, the safety monitor, vgnav run."""
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from vgnav.cli import main
+from vgnav.floorplan import load_floor_plan
+from vgnav.language.runtime import Context
+from vgnav.navigation import GoTo, navigate
+from vgnav.places.build import build_place_model
+from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
+from vgnav.sim.process_loop import run_process
+from vgnav.sim.robot import RobotState, SimulatedRobot
+from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.world import World
+
+TWO_DOORS = Path(__file__).parent / "data" / "maps" / "two_doors.yaml"
+
+
+@pytest.fixture(scope="module")
+def two_doors(robot):
+    plan = load_floor_plan(TWO_DOORS)
+    return plan, build_place_model(plan, robot)
+
+
+def world_for(robot, plan, model, blocked=()):
+    world = World(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=model.landmarks)
+    for d in blocked:
+        world = world.block_door(d)
+    return world
+
+
+def go(robot, plan, model, start, goal, blocked=()):
+    world = world_for(robot, plan, model, blocked)
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    return navigate(model.graph, world, robot, start, goal, sensor)
+
+
+def test_a_blocked_doorway_is_learnt_by_the_monitor_and_the_robot_goes_round(robot, two_doors):
+    plan, model = two_doors
+    start = (2.0, 2.0, 0.0)
+    first = go(robot, plan, model, start, "8,2,0")
+    door = next(e["text"] for e in first.executed if e["text"].startswith("RelPosition"))
+    used = door.split("(")[1].split(",")[0]  # the doorway the plan takes first
+    other = "door:D2" if used == "door:D1" else "door:D1"
+    assert first.status == "succeeded" and first.replans == 0
+    blocked = go(robot, plan, model, start, "8,2,0", blocked=[used])
+    assert blocked.status == "succeeded", blocked.reason
+    assert blocked.replans >= 1 and blocked.collisions == 0
+    failed = [e for e in blocked.executed if e["status"] == "failed"]
+    assert failed and failed[0]["reason"] == "too_close" and used in failed[0]["text"]
+    assert any(other in e["text"] and e["status"] == "succeeded" for e in blocked.executed)
+    assert blocked.final_position_error_m <= 0.10
+    # the robot's disc never touched a wall or the panel
+    world = world_for(robot, plan, model, [used])
+    clear = [world.clearance_m(x, y, robot.base.radius_m) for _, x, y, _, _ in blocked.trajectory]
+    assert min(clear) > 0
+
+
+def test_no_way_left_is_a_clear_failure(robot, two_doors):
+    plan, model = two_doors
+    r = go(robot, plan, model, (2.0, 2.0, 0.0), "8,2", blocked=["door:D1", "door:D2"])
+    assert r.status == "failed" and r.reason.startswith("no_plan:") and "unreachable" in r.reason
+    assert r.collisions == 0 and r.replans >= 2
+
+
+def test_goals_of_each_kind(robot, two_doors):
+    plan, model = two_doors
+    # a landmark: the doorway passed
+    r = go(robot, plan, model, (2.0, 1.2, 0.0), "door:D1")
+    assert r.status == "succeeded" and r.executed[-1]["text"].endswith("Pass(door:D1)")
+    assert r.trajectory[-1, 1] > 5.15  # beyond the far face
+    # a pose with a heading: within 10 cm and 5 deg
+    r = go(robot, plan, model, (2.0, 1.2, 0.0), "7.5,3,-90")
+    assert r.status == "succeeded", r.reason
+    assert r.final_position_error_m <= 0.10
+    assert abs(math.degrees(math.remainder(r.trajectory[-1, 3] + math.pi / 2, math.tau))) <= 5.0
+    assert r.approach.startswith("landmark door:") and r.odometry_m <= 2.0
+
+
+def test_odometry_alone_is_limited(robot):
+    """GoTo with no landmark fix: a stretch longer than max_m fails no_fix at once; a short one arrives."""
+    from shapely.geometry import box
+
+    from vgnav import FloorPlan
+
+    world = World(FloorPlan(box(-5, -5, 5, 5)))
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    for goal, ok in (((3.0, 0.0), False), ((1.5, 0.5), True)):
+        sim = SimulatedRobot(robot, RobotState(0.0, 0.0, 0.0))
+        run = run_process(world, sim, sensor, GoTo((0.0, 0.0, 0.0), goal, None, max_m=2.0), max_time_s=30.0)
+        assert (run.status == "succeeded") is ok and (ok or run.reason == "no_fix")
+        if ok:
+            assert math.dist(run.trajectory[-1, 1:3], goal) < 0.05
+
+
+def test_the_safety_monitor_stops_before_contact(robot):
+    from shapely.geometry import box
+
+    from vgnav import FloorPlan
+    from vgnav.language.runtime import Process
+    from vgnav.strategies.base import Status
+
+    class Ram(Process):
+        actuators = frozenset({"base"})
+
+        def tick(self, ctx):
+            ctx.command("base", (0.4, 0.0))
+            return Status.RUNNING
+    world = World(FloorPlan(box(0, 0, 4, 4)))
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    sim = SimulatedRobot(robot, RobotState(1.0, 2.0, 0.0))
+    run = run_process(world, sim, sensor, Ram(), safety_margin_m=0.05)
+    assert run.status == "failed" and run.reason == "too_close" and run.contacts == 0
+    assert 0.0 < world.clearance_m(sim.state.x_m, sim.state.y_m, robot.base.radius_m) < 0.05 + 0.4 / 30 + 1e-9
+
+
+def test_vgnav_run_json_plot_and_trajectory(tmp_path, capsys):
+    out = tmp_path / "t.csv"
+    code = main(["run", str(TWO_DOORS), "--start", "2,1.2,0", "--goal", "door:D1", "--json", "-q",
+                 "--trajectory", str(out), "--plot", str(tmp_path / "run.png"), "--noise-px", "1", "--seed", "3"])
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0 and data["status"] == "succeeded"
+    for key in ("status", "reason", "plan", "executed", "replans", "path_length_m", "collisions",
+                "final_position_error_m", "odometry_m", "time_s", "trajectory"):
+        assert key in data
+    assert all(set(e) >= {"text", "status", "duration_s"} for e in data["executed"])
+    assert data["plan"] and all(len(row) == 5 for row in data["trajectory"])
+    rows = list(csv.reader(out.open()))
+    assert rows[0] == ["t_s", "x_m", "y_m", "theta_deg", "pan_deg"] and len(rows) == len(data["trajectory"]) + 1
+    assert (tmp_path / "run.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--block", "door:D9"], "--block: no doorway 'door:D9'"),
+    (["--gif", "x.png"], "--gif: must end in .gif"),
+    (["--trajectory", "x.txt"], "--trajectory: must end in .csv"),
+    (["--noise-px", "-1"], "--noise-px: must be at least 0"),
+])
+def test_run_errors(capsys, argv, message):
+    assert main(["run", str(TWO_DOORS), "--start", "2,2,0", "--goal", "8,2", "-q", *argv]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and message in err
