@@ -263,13 +263,14 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         c, s = math.cos(t0), math.sin(t0)
         return (x0 + c * p.odom_x_m - s * p.odom_y_m, y0 + s * p.odom_x_m + c * p.odom_y_m)
 
-    def run(root: Process, text: str, tilt: float, margin: float | None = None):
+    def run(root: Process, text: str, tilt: float, margin: float | None = None, attend=None):
         nonlocal contacts
         robot.tilt_rad = tilt
         t0 = robot.state.t_s
         say(f"t={t0:6.1f} s  {text}")
         r = run_process(world, robot, sensor, root, max_time_s=params.edge_time_s,
-                        safety_margin_m=params.safety_margin_m if margin is None else margin, ctx=Context())
+                        safety_margin_m=params.safety_margin_m if margin is None else margin,
+                        ctx=Context(values={"attend": attend} if attend is not None else {}))
         rows.extend(r.trajectory[1:].tolist())
         contacts += r.contacts
         entry = {"text": text, "status": r.status, "reason": r.reason, "duration_s": robot.state.t_s - t0}
@@ -284,7 +285,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
             root = instantiate(parse_expression(step["text"]), registry, definitions)
         except (TaskError, VgnavError) as err:
             raise VgnavError(f"edge {step['from']} -> {step['to']}: {err}") from None
-        r = run(root, step["text"], _tilt(robot_cfg, step["text"]))
+        r = run(root, step["text"], _tilt(robot_cfg, step["text"]), attend=frozenset({step["landmark"]}))
         if r.status == "succeeded":
             k += 1
             continue
@@ -294,7 +295,8 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         replans += 1
         failure = f"{step['text']} failed ({r.reason})"
         if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
-            back = run(BackOff(clear_m=params.safety_margin_m + 0.1), "BackOff", robot.tilt_rad, margin=-1.0)
+            back = run(BackOff(clear_m=params.safety_margin_m + 0.1), "BackOff", robot.tilt_rad, margin=-1.0,
+                       attend=frozenset())
             if back.status != "succeeded":
                 status, reason = "failed", f"{failure}; could not back off ({back.reason})"
                 break
@@ -320,7 +322,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
                   pan_limits=(robot_cfg.pan.min_rad, robot_cfg.pan.max_rad))
         label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta is None else f', {math.degrees(goal_theta):g}'})"
         r = run(go, label + (f" fixed on {door.id}" if door is not None else " on odometry"),
-                robot_cfg.tilt_rad("door_servoing"))
+                robot_cfg.tilt_rad("door_servoing"), attend=frozenset({door.id}) if door is not None else frozenset())
         odometry_m = go.odometry_m
         approach = f"landmark {door.id}, odometry {go.odometry_m:.2f} m between fixes" if go.fixes else "odometry"
         s = robot.state

@@ -18,5 +18,5 @@ class Blackout:
     sensor: Sensor
     t_off_s: float
 
-    def measure(self, t_s: float, wTc: np.ndarray) -> Measurement | None:
-        return self.sensor.measure(t_s, wTc) if t_s < self.t_off_s else None
+    def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
+        return self.sensor.measure(t_s, wTc, attend) if t_s < self.t_off_s else None

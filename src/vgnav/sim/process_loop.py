@@ -66,7 +66,9 @@ def run_process(world, robot, sensor, root, max_time_s: float = 120.0, safety_ma
         ctx.values["clearance_m"] = clear  # the safety monitor's proximity reading, for recovery behaviours
         ctx.values["clearance_ahead_m"] = world.clearance_m(s.x_m + 0.05 * np.cos(s.theta_rad),
                                                             s.y_m + 0.05 * np.sin(s.theta_rad), radius)
-        ctx.measurement = sensor.measure(s.t_s, robot.camera_pose())
+        attend = ctx.values.get("attend")  # the landmarks the task looks at (its region of interest)
+        ctx.measurement = sensor.measure(s.t_s, robot.camera_pose(), attend) if attend is not None else \
+            sensor.measure(s.t_s, robot.camera_pose())
         ctx.proprio = robot.proprioception()
         ctx.commands = {}
         if not started:

@@ -98,9 +98,13 @@ class SensorNoise:
 
 
 class Sensor(Protocol):
-    """One frame from a camera pose; ``None`` when the frame is dropped (or not yet delivered)."""
+    """One frame from a camera pose; ``None`` when the frame is dropped (or not yet delivered).
 
-    def measure(self, t_s: float, wTc: np.ndarray) -> Measurement | None: ...
+    ``attend`` (a set of landmark ids, or None for all) is the region of interest of the running task:
+    a sensor may leave out the other landmarks (the simulated one does, to save time).
+    """
+
+    def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None: ...
 
 
 @dataclass
@@ -119,8 +123,8 @@ class GeometricSensor:
     occlusion_step_m: float = 0.05
     _queue: deque = field(default_factory=deque, init=False, repr=False)
 
-    def measure(self, t_s: float, wTc: np.ndarray) -> Measurement | None:
-        m = self._noisy(self.true_measurement(t_s, wTc))
+    def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
+        m = self._noisy(self.true_measurement(t_s, wTc, attend))
         self._queue.append(m)
         if len(self._queue) <= self.noise.latency_frames:
             return None
@@ -131,12 +135,14 @@ class GeometricSensor:
 
     # --- the noiseless projection --------------------------------------------------------
 
-    def true_measurement(self, t_s: float, wTc: np.ndarray) -> Measurement:
-        """Every visible feature without noise or faults."""
+    def true_measurement(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement:
+        """Every visible feature (of the landmarks in ``attend``, when given) without noise or faults."""
         cTw = se3_inverse(wTc)
         eye = wTc[:3, 3]
         points = []
         for door in self.world.doors:
+            if attend is not None and door.id not in attend:
+                continue
             posts = door.posts_facing(eye[:2])
             P = transform_points(cTw, posts)
             proj = project_points(P, self.intrinsics)
@@ -147,6 +153,8 @@ class GeometricSensor:
         lines = []
         walls = self.world.walls
         near = self._walls_in_range(eye)
+        if attend is not None and near.size:
+            near = near[[walls[k].id in attend for k in near]]
         if near.size:
             starts, ends = self.world.wall_starts[near], self.world.wall_ends[near]
             seg = project_segments(transform_points(cTw, starts), transform_points(cTw, ends), self.intrinsics)
