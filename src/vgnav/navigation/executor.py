@@ -30,7 +30,7 @@ from shapely.geometry import Point
 from vgnav.errors import VgnavError
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import Context, Process, TaskError, instantiate
-from vgnav.places.graph import parse_goal, plan_route
+from vgnav.places.graph import goal_edges, parse_goal, plan_route
 from vgnav.processes.registry import standard_registry
 from vgnav.sim.process_loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
@@ -64,6 +64,7 @@ class NavigationResult:
     trajectory: np.ndarray
     approach: str | None = None  # how the last stretch to a pose goal was made: "odometry" (or None)
     plans: list[list[str]] = field(default_factory=list)  # every plan made, the first one first
+    plan_starts: list[tuple[float, float]] = field(default_factory=list)  # where each plan was made from
 
     def to_dict(self) -> dict:
         return {
@@ -71,6 +72,7 @@ class NavigationResult:
             "replans": self.replans, "path_length_m": self.path_length_m, "collisions": self.collisions,
             "final_position_error_m": self.final_position_error_m, "odometry_m": self.odometry_m,
             "time_s": self.time_s, "approach": self.approach, "plans": self.plans,
+            "plan_starts": [list(p) for p in self.plan_starts],
             "trajectory": [[r[0], r[1], r[2], math.degrees(r[3]), math.degrees(r[4])] for r in self.trajectory.tolist()],
         }
 
@@ -249,6 +251,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     H = G.copy()
     _, steps = plan_route(H, start[:2], goal_text)
     plans = [[s["text"] for s in steps]]
+    plan_starts = [(float(start[0]), float(start[1]))]
     definitions = parse_definitions(PAPER_DEFINITIONS)
     registry = standard_registry(robot_cfg, world)
     robot = SimulatedRobot(robot_cfg, RobotState(*start))
@@ -303,6 +306,9 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         if replans > params.max_replans:
             status, reason = "failed", f"too many replans; last: {failure}"
             break
+        if goal[0] == "node" and goal[1] not in H.nodes and not goal_edges(H, goal[1]):
+            status, reason = "failed", f"no_plan: {failure}; no strategy left that completes {goal[1]}"
+            break
         try:
             _, steps = plan_route(H, here(), goal_text)
         except VgnavError as err:
@@ -310,6 +316,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
             steps = []
             break
         plans.append([s["text"] for s in steps])
+        plan_starts.append(tuple(float(v) for v in here()))
         say(f"replan {replans}: {len(steps)} strategies")
         k = 0
     final_error = None
@@ -341,4 +348,4 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     traj = np.array(rows)
     path = float(np.sum(np.hypot(np.diff(traj[:, 1]), np.diff(traj[:, 2])))) if len(traj) > 1 else 0.0
     return NavigationResult(status, reason, plans[0], executed, replans, path, contacts, final_error, odometry_m,
-                            float(traj[-1, 0] - traj[0, 0]), traj, approach, plans)
+                            float(traj[-1, 0] - traj[0, 0]), traj, approach, plans, plan_starts)

@@ -41,7 +41,8 @@ def plot_navigation(G, world, result, start, goal_xy, path, hfov_rad: float, tit
     tr = result.trajectory
     for k, texts in enumerate(result.plans):
         ends = _plan_ends(G, texts)
-        pts = np.vstack([[start[0], start[1]], ends]) if len(ends) else np.array([[start[0], start[1]]])
+        origin = result.plan_starts[k] if k < len(result.plan_starts) else start[:2]
+        pts = np.vstack([origin, ends]) if len(ends) else np.array([origin])
         ax.plot(pts[:, 0], pts[:, 1], "--", color="tab:purple" if k == 0 else "tab:red", lw=1.2,
                 label="plan: strategy end poses" if k == 0 else f"replan {k}")
         ax.plot(ends[:, 0], ends[:, 1], "s", color="tab:purple" if k == 0 else "tab:red", ms=5)
