@@ -170,3 +170,13 @@ def test_landmark_goals_need_the_strategy_done(office_graph):
         assert set(d["visible"]) | set(d["approachable"]) == set(d["landmarks"])
         if d["kind"] == "place":
             assert d["visible"] == [d["landmark"]]
+
+
+def test_corridor_walls_are_followed_down_the_middle(office_graph):
+    from vgnav.places.graph import following_distance
+
+    plan, G, _ = office_graph
+    # the corridor is 1.9 m wide: half of it, not the 1.5 m a room's wall gets
+    assert following_distance(plan.free_space, (3.9, 5.05), (10.0, 5.05)) == pytest.approx(0.95, abs=0.01)
+    room = following_distance(plan.free_space, (6.85, 0.15), (6.85, 4.85))
+    assert room == pytest.approx(1.5)

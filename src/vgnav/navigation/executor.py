@@ -114,8 +114,9 @@ def door_fix(robot_cfg, world, door_id: str):
 class GoTo(Process):
     """The last stretch to a pose: turn towards it, drive, then turn to the heading (if any).
 
-    The robot's pose comes from ``fix(ctx)`` whenever that gives one (a landmark's features fixing it),
-    and in between from odometry since the last fix (the first fix: ``origin``, the robot's known pose when
+    The robot's pose comes from ``fix(ctx)`` whenever that gives one (a landmark's features fixing it;
+    each fix is blended into the estimate with ``fix_gain``, a low-pass against pixel noise), and in
+    between from odometry since the last fix (the first fix: ``origin``, the robot's known pose when
     GoTo starts, itself the end of the last strategy). Odometry is allowed to run for ``max_m`` from the
     last fix; beyond that the run fails ``no_fix``. The pan looks at ``look_at`` (a world point: the
     fixing landmark) when given, else straight ahead.
@@ -125,8 +126,9 @@ class GoTo(Process):
 
     def __init__(self, origin, goal_xy, goal_theta_rad=None, max_m: float = 2.0, tolerance_m: float = 0.03,
                  heading_tolerance_rad: float = math.radians(1.0), speed_m_s: float = 0.3, turn_gain_per_s: float = 1.5,
-                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi)):
+                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi), fix_gain: float = 0.1):
         super().__init__("GoTo")
+        self.fix_gain = fix_gain
         self.origin, self.goal = origin, np.asarray(goal_xy, float)
         self.theta, self.max_m, self.tol, self.htol = goal_theta_rad, max_m, tolerance_m, heading_tolerance_rad
         self.speed, self.k = speed_m_s, turn_gain_per_s
@@ -157,9 +159,13 @@ class GoTo(Process):
     def tick(self, ctx):
         p = ctx.proprio
         got = self.fix(ctx) if self.fix is not None else None
-        if got is not None:
+        if got is not None:  # blend the fix into the estimate (a low-pass against pixel noise)
             (fx, fy), ft = got
-            self.anchor = ((float(fx), float(fy), float(ft)), (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
+            xy, th = self.pose(ctx)
+            a = self.fix_gain
+            est = xy + a * (np.array([fx, fy]) - xy)
+            th = th + a * math.remainder(ft - th, math.tau)
+            self.anchor = ((float(est[0]), float(est[1]), float(th)), (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
             self.travel_at_fix = p.travel_m
             self.fixes += 1
         xy, th = self.pose(ctx)

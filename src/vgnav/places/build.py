@@ -60,7 +60,7 @@ def build_place_model(plan: FloorPlan, robot, fov_deg: float | None = None, min_
         places += split_place(w.id, "wall", w.id, wall_place_region(plan, w.start, w.end, wp, room))
     gateways = find_gateways(places)
     gp = GraphParams(stop_before_m=1.0, door_setpoint_angle_rad=dp.alpha_max_rad - math.radians(10.0))
-    graph = build_place_graph(places, gateways, lm.doorways, lm.walls, gp, lm.corners)
+    graph = build_place_graph(places, gateways, lm.doorways, lm.walls, gp, lm.corners, plan.free_space)
     shrunk = plan.free_space.buffer(-radius)
     return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
                       float(uncovered(shrunk, places).area), radius, dp, wp, cut)

@@ -25,7 +25,7 @@ from shapely.geometry import Point
 from vgnav.places.horopter import setpoint_distance
 
 __all__ = ["GraphParams", "build_place_graph", "places_at", "shortest_plan", "parse_goal", "goal_nodes", "goal_edges", "plan_route",
-           "place_samples", "door_path_length", "wall_path_length"]
+           "place_samples", "door_path_length", "wall_path_length", "following_distance"]
 
 
 @dataclass(frozen=True)
@@ -66,17 +66,38 @@ def door_path_length(p: np.ndarray, setpoint: np.ndarray, end: np.ndarray) -> np
     return np.linalg.norm(p - setpoint, axis=-1) + float(np.linalg.norm(end - setpoint))
 
 
+def following_distance(free_space, start, end, desired_m: float = 1.5, samples: int = 5) -> float:
+    """Wall following's desired distance for the wall ``start``-``end`` (free space on its left): the
+    desired one, or half the free width across the wall where that is narrower (a corridor), so that the
+    robot keeps to the middle rather than brushing the opposite wall. The width is the shortest of
+    ``samples`` rays cast along the inward normal from points spread over the wall's middle 60 %."""
+    a, b = np.asarray(start, float), np.asarray(end, float)
+    d = (b - a) / np.linalg.norm(b - a)
+    n = np.array([-d[1], d[0]])
+    reach = 2.0 * desired_m + 1.0
+    widths = []
+    for t in np.linspace(0.2, 0.8, samples):
+        o = a + t * (b - a) + 0.01 * n
+        ray = shapely.geometry.LineString([o, o + reach * n])
+        cut = ray.intersection(free_space.boundary)
+        hits = [Point(q) for q in shapely.get_coordinates(cut)] if not cut.is_empty else []
+        widths.append(min((Point(o).distance(h) for h in hits), default=reach) + 0.01)
+    return float(min(desired_m, 0.5 * min(widths)))
+
+
 def wall_path_length(p: np.ndarray, end: np.ndarray) -> np.ndarray:
     """Wall following's path from positions p (N, 2) to its stop point (the converging path is near straight)."""
     return np.linalg.norm(p - end, axis=-1)
 
 
 def build_place_graph(places, gateways, doorways, walls, params: GraphParams | None = None,
-                      corners=()) -> nx.DiGraph:
+                      corners=(), free_space=None) -> nx.DiGraph:
     """``places``/``gateways`` from :mod:`vgnav.places.cover`; ``doorways`` ExtractedDoorway items (or
     Doorways); ``walls`` :class:`~vgnav.floorplan.landmarks.Wall` items (free space on their left);
     ``corners`` :class:`~vgnav.floorplan.landmarks.Corner` items (a wall-following edge that runs to a
-    corner reaches it: ``corner`` on the edge, ``Stop(corner:C<i>)`` in its text).
+    corner reaches it: ``corner`` on the edge, ``Stop(corner:C<i>)`` in its text). With ``free_space``
+    a wall is followed at :func:`following_distance` (half a narrow corridor's width), else at
+    ``params.wall_distance_m``; wall edges carry it as ``distance_m``.
 
     Each edge's ``cost`` is its expected path length (m) over start positions spread evenly over the
     place it leaves. A place node's ``anchor`` is a point beside its landmark (for drawing). Each node carries ``visible`` (the landmarks whose places hold it), ``approachable``
@@ -121,18 +142,21 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             d = (b - a) / np.linalg.norm(b - a)
             n = np.array([-d[1], d[0]])  # into free space
             G.nodes[p.id]["anchor"] = [float(v) for v in 0.5 * (a + b) + 0.5 * n]
+            dist = (following_distance(free_space, a, b, params.wall_distance_m) if free_space is not None
+                    else params.wall_distance_m)
             ends = []
             for tip, direction, side, which in ((b, d, "right", "end"), (a, -d, "left", "start")):
-                end = tip - params.stop_before_m * direction + params.wall_distance_m * n
+                end = tip - params.stop_before_m * direction + dist * n
                 corner = corner_at.get((p.landmark, which), "")
                 text = f"FollowWall({p.landmark}, {side}) : Stop({corner or which})"
                 ends.append((end, text, float(wall_path_length(samples, end).mean()), "wall", corner))
         else:
             continue
         for end, text, cost, strategy, corner in ends:
+            extra = {"distance_m": dist} if strategy == "wall" else {}
             for target in _targets(G, end, p.id):
                 G.add_edge(p.id, target, strategy=strategy, landmark=p.landmark, text=text, cost=cost,
-                           end=[float(end[0]), float(end[1])], corner=corner)
+                           end=[float(end[0]), float(end[1])], corner=corner, **extra)
     _landmark_sets(G)
     return G
 

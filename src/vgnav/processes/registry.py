@@ -15,7 +15,7 @@ def standard_registry(robot, world, looking: LookingParams | None = None, wall_d
     ``Pass(door)``, ``FollowWall(wall, side)``, ``Stop(where)`` for this robot in this world."""
     lp = looking or LookingParams.for_robot(robot)
     make_door = door_servoing_factory(robot, world, pass_m)
-    make_wall = wall_following_factory(robot, wall_distance_m, stop_before_m)
+    make_wall = wall_following_factory(robot, wall_distance_m, stop_before_m, world)
 
     def search(s, env):
         landmark = env.get("door_i")

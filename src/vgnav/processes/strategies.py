@@ -181,10 +181,17 @@ def door_servoing_factory(robot, world, pass_m: float = 0.5):
     return make
 
 
-def wall_following_factory(robot, distance_m: float = 1.5, stop_before_m: float = 1.0):
+def wall_following_factory(robot, distance_m: float = 1.5, stop_before_m: float = 1.0, world=None):
+    """``make_wall(wall_id, side)``; with ``world`` each wall is followed at its
+    :func:`~vgnav.places.graph.following_distance` (as the place graph's edges assume)."""
+    from vgnav.places.graph import following_distance
+
     def make(wall_id: str, side: str) -> WallFollowing:
-        return WallFollowing(wall_id, robot, WallFollowingParams(distance_m=distance_m, side=side,
-                                                                 stop_before_m=stop_before_m))
+        d = distance_m
+        if world is not None:
+            w = world.landmark(wall_id)
+            d = following_distance(world.plan.free_space, w.start, w.end, distance_m)
+        return WallFollowing(wall_id, robot, WallFollowingParams(distance_m=d, side=side, stop_before_m=stop_before_m))
     return make
 
 
