@@ -146,3 +146,24 @@ def test_run_errors(capsys, argv, message):
     assert main(["run", str(TWO_DOORS), "--start", "2,2,0", "--goal", "8,2", "-q", *argv]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and message in err
+
+
+def test_two_wall_lines_fix_the_pose(robot):
+    """A corner's two wall lines in view give the robot's pose exactly (noiseless); one line gives none."""
+    from vgnav.floorplan.landmarks import extract_landmarks
+    from vgnav.navigation.executor import _fixing_walls, walls_fix
+
+    plan = load_floor_plan("default")
+    world = World(plan, post_height_m=0.75, landmarks=extract_landmarks(plan))
+    walls = _fixing_walls(world, np.array([2.0, 1.5]), 10.0)
+    fix = walls_fix(robot, world, walls)
+    for pose, fixed in (((3.0, 2.0, math.radians(-135)), True), ((4.0, 3.0, math.radians(-100)), False)):
+        sim = SimulatedRobot(robot, RobotState(*pose), tilt_rad=robot.tilt_rad("door_servoing"))
+        sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+        ctx = Context()
+        ctx.proprio = sim.proprioception()
+        ctx.measurement = sensor.measure(0.0, sim.camera_pose(), frozenset(walls))
+        got = fix(ctx, (np.array(pose[:2]) + 0.1, pose[2] + 0.05))  # a rough estimate resolves the half turn
+        assert (got is not None) is fixed
+        if fixed:
+            assert np.allclose(got[0], pose[:2], atol=1e-6) and math.remainder(got[1] - pose[2], math.tau) == pytest.approx(0, abs=1e-6)

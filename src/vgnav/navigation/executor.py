@@ -89,7 +89,7 @@ def door_fix(robot_cfg, world, door_id: str):
     door = world.landmark(door_id)
     strategy = door_servoing_factory(robot_cfg, world)(door_id)
 
-    def fix(ctx):
+    def fix(ctx, estimate=None):
         m = ctx.measurement
         a, b = (m.point(door_id, 0), m.point(door_id, 1)) if m is not None else (None, None)
         if a is None or b is None:
@@ -109,6 +109,65 @@ def door_fix(robot_cfg, world, door_id: str):
                 return t, th
         return None
     return fix
+
+
+def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30.0)):
+    """A pose fix from two or more wall/floor lines in view (MODEL.md: a corner's two wall lines fix the pose).
+
+    Each line's visible ends, back-projected onto the floor, give its direction and offset in the base
+    frame; against the wall's known world line that fixes the heading (up to a half turn, resolved by the
+    current estimate) and the position across the wall. Lines whose directions differ by at least
+    ``min_angle_rad`` fix the position by least squares; fewer give no fix.
+    """
+    from vgnav.platform.floor import floor_points_from_image
+
+    walls = {w: world.landmark(w) for w in wall_ids}
+    tilt = robot_cfg.tilt_rad("door_servoing")
+    offset = robot_cfg.camera.offset_m
+
+    def fix(ctx, estimate=None):
+        m = ctx.measurement
+        if m is None or estimate is None:
+            return None
+        _, th_est = estimate
+        seen = []
+        for wid, w in walls.items():
+            line = m.line(wid)
+            if line is None:
+                continue
+            q = floor_points_from_image(line.ends_xy, ctx.proprio.pan_rad, tilt, offset)
+            if not np.all(np.isfinite(q)) or np.linalg.norm(q[1] - q[0]) < 0.5:
+                continue
+            phi_b = math.atan2(*(q[1] - q[0])[::-1])
+            phi_w = math.atan2(*(w.end - w.start)[::-1])
+            th = phi_w - phi_b
+            th = min((th, th + math.pi), key=lambda t: abs(math.remainder(t - th_est, math.tau)))
+            seen.append((w, q, th))
+        if len(seen) < 2:
+            return None
+        dirs = [w.direction for w, _, _ in seen]
+        if max(abs(float(np.cross(u, v))) for u in dirs for v in dirs) < math.sin(min_angle_rad):
+            return None
+        th = th_est + float(np.mean([math.remainder(t - th_est, math.tau) for _, _, t in seen]))
+        R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+        A = np.array([w.normal for w, _, _ in seen])
+        rhs = np.array([w.normal @ w.start - w.normal @ (R @ q[0]) for w, q, _ in seen])
+        t, *_ = np.linalg.lstsq(A, rhs, rcond=None)
+        return t, th
+    return fix
+
+
+def first_fix(*fixes):
+    """The first of ``fixes`` that gives a fix this frame."""
+    fixes = [f for f in fixes if f is not None]
+
+    def fix(ctx, estimate=None):
+        for f in fixes:
+            got = f(ctx, estimate)
+            if got is not None:
+                return got
+        return None
+    return fix if fixes else None
 
 
 class GoTo(Process):
@@ -158,7 +217,7 @@ class GoTo(Process):
 
     def tick(self, ctx):
         p = ctx.proprio
-        got = self.fix(ctx) if self.fix is not None else None
+        got = self.fix(ctx, self.pose(ctx)) if self.fix is not None else None
         if got is not None:  # blend the fix into the estimate (a low-pass against pixel noise)
             (fx, fy), ft = got
             xy, th = self.pose(ctx)
@@ -235,6 +294,17 @@ def _fixing_door(world, goal_xy, range_m: float):
         if dist <= range_m and world.line_of_sight(goal_xy, posts).all() and (best is None or dist < best[0]):
             best = (dist, d)
     return best[1] if best else None
+
+
+def _fixing_walls(world, goal_xy, range_m: float) -> list[str]:
+    """The walls of at least 1 m within range of the goal that face it unoccluded at their middle."""
+    out = []
+    for w in world.walls:
+        mid = 0.5 * (w.start + w.end) + 0.02 * w.normal
+        if w.length_m >= 1.0 and (goal_xy - mid) @ w.normal > 0 and np.linalg.norm(goal_xy - mid) <= range_m \
+                and world.line_of_sight(goal_xy, [mid]).all():
+            out.append(w.id)
+    return out
 
 
 def _tilt(robot_cfg, text: str) -> float:
@@ -329,15 +399,20 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     if status == "succeeded" and goal[0] == "pose":
         gxy = np.asarray(goal[1], float)
         door = _fixing_door(world, gxy, robot_cfg.camera.max_range_m)
-        fix = door_fix(robot_cfg, world, door.id) if door is not None else None
+        walls = _fixing_walls(world, gxy, robot_cfg.camera.max_range_m)
+        fix = first_fix(door_fix(robot_cfg, world, door.id) if door is not None else None,
+                        walls_fix(robot_cfg, world, walls) if len(walls) >= 2 else None)
         go = GoTo(start, gxy, goal_theta, params.max_odometry_m, tolerance_m=0.5 * params.position_tolerance_m,
                   fix=fix, look_at=door.doorway.midpoint if door is not None else None,
                   pan_limits=(robot_cfg.pan.min_rad, robot_cfg.pan.max_rad))
         label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta is None else f', {math.degrees(goal_theta):g}'})"
-        r = run(go, label + (f" fixed on {door.id}" if door is not None else " on odometry"),
-                robot_cfg.tilt_rad("door_servoing"), attend=frozenset({door.id}) if door is not None else frozenset())
+        fixed_on = ([door.id] if door is not None else []) + (["walls"] if len(walls) >= 2 else [])
+        attend = frozenset(([door.id] if door is not None else []) + list(walls))
+        r = run(go, label + (f" fixed on {' and '.join(fixed_on)}" if fixed_on else " on odometry"),
+                robot_cfg.tilt_rad("door_servoing"), attend=attend)
         odometry_m = go.odometry_m
-        approach = f"landmark {door.id}, odometry {go.odometry_m:.2f} m between fixes" if go.fixes else "odometry"
+        approach = (f"landmarks ({' and '.join(fixed_on)}), odometry {go.odometry_m:.2f} m between fixes" if go.fixes
+                    else "odometry")
         s = robot.state
         final_error = float(np.hypot(s.x_m - gxy[0], s.y_m - gxy[1]))
         if r.status != "succeeded":
