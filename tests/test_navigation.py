@@ -80,7 +80,7 @@ def test_goals_of_each_kind(robot, two_doors):
     assert r.status == "succeeded", r.reason
     assert r.final_position_error_m <= 0.10
     assert abs(math.degrees(math.remainder(r.trajectory[-1, 3] + math.pi / 2, math.tau))) <= 5.0
-    assert r.approach.startswith("landmark door:") and r.odometry_m <= 2.0
+    assert r.approach.startswith("landmarks (door:") and r.odometry_m <= 2.0
 
 
 def test_odometry_alone_is_limited(robot):

@@ -146,7 +146,7 @@ def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30
         if len(seen) < 2:
             return None
         dirs = [w.direction for w, _, _ in seen]
-        if max(abs(float(np.cross(u, v))) for u in dirs for v in dirs) < math.sin(min_angle_rad):
+        if max(abs(float(u[0] * v[1] - u[1] * v[0])) for u in dirs for v in dirs) < math.sin(min_angle_rad):
             return None
         th = th_est + float(np.mean([math.remainder(t - th_est, math.tau) for _, _, t in seen]))
         R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
