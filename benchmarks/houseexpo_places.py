@@ -9,7 +9,6 @@ with a diagnosis, and the worst place agreement (disagreeing area as % of the pl
 
 from __future__ import annotations
 
-import math
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor

@@ -71,7 +71,7 @@ def test_search_gives_up_when_the_door_cannot_be_seen(office, robot):
 
 def test_servo_c_holds_the_door_while_the_base_turns(office, robot):
     """ServoC with the features Track refreshes: the base turns on the spot, the door stays centred."""
-    from vgnav.language.runtime import Context, ParallelNode, Process
+    from vgnav.language.runtime import ParallelNode, Process
     from vgnav.strategies.base import Status
 
     params = LookingParams.for_robot(robot)

@@ -98,7 +98,6 @@ def door_fix(robot_cfg, world, door_id: str):
         if posts_b is None:
             return None
         a_b, b_b = np.asarray(posts_b[0]), np.asarray(posts_b[1])
-        n, mid = door.doorway.normal, door.doorway.midpoint
         faces = door.faces if door.faces is not None else door.posts[None]
         for face in faces:  # the camera sees the face on its own side: keep the face that agrees with that
             A_w, B_w = face[0, :2], face[1, :2]
@@ -236,8 +235,9 @@ class GoTo(Process):
             ctx.command("base", (0.0, 0.0))
             ctx.command("pan", 0.0)
             return self.fail("no_fix")
-        if self.look_at is not None:
-            v = np.asarray(self.look_at, float) - xy
+        if self.look_at is not None:  # a point, or several: the nearest
+            pts = np.atleast_2d(np.asarray(self.look_at, float))
+            v = pts[int(np.argmin(np.linalg.norm(pts - xy, axis=1)))] - xy
             target = math.remainder(math.atan2(v[1], v[0]) - th, math.tau)
             target = min(max(target, self.pan_limits[0]), self.pan_limits[1])
         else:
@@ -283,17 +283,6 @@ class BackOff(Process):
             return self.fail("stuck")
         ctx.command("base", (self.v, 0.0))
         return Status.RUNNING
-
-
-def _fixing_door(world, goal_xy, range_m: float):
-    """The nearest doorway whose posts (on the goal's side) are in sight and range of the goal, or None."""
-    best = None
-    for d in world.doors:
-        posts = d.posts_facing(goal_xy)[:, :2]
-        dist = float(np.linalg.norm(posts - goal_xy, axis=1).max())
-        if dist <= range_m and world.line_of_sight(goal_xy, posts).all() and (best is None or dist < best[0]):
-            best = (dist, d)
-    return best[1] if best else None
 
 
 def _fixing_walls(world, goal_xy, range_m: float) -> list[str]:
@@ -398,16 +387,17 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     final_error = None
     if status == "succeeded" and goal[0] == "pose":
         gxy = np.asarray(goal[1], float)
-        door = _fixing_door(world, gxy, robot_cfg.camera.max_range_m)
+        # fixes: any doorway's posts in view (the nearest one is looked at), or two wall lines around the goal
+        doors = list(world.doors)
         walls = _fixing_walls(world, gxy, robot_cfg.camera.max_range_m)
-        fix = first_fix(door_fix(robot_cfg, world, door.id) if door is not None else None,
+        fix = first_fix(*(door_fix(robot_cfg, world, d.id) for d in doors),
                         walls_fix(robot_cfg, world, walls) if len(walls) >= 2 else None)
         go = GoTo(start, gxy, goal_theta, params.max_odometry_m, tolerance_m=0.5 * params.position_tolerance_m,
-                  fix=fix, look_at=door.doorway.midpoint if door is not None else None,
+                  fix=fix, look_at=[d.doorway.midpoint for d in doors] or None,
                   pan_limits=(robot_cfg.pan.min_rad, robot_cfg.pan.max_rad))
         label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta is None else f', {math.degrees(goal_theta):g}'})"
-        fixed_on = ([door.id] if door is not None else []) + (["walls"] if len(walls) >= 2 else [])
-        attend = frozenset(([door.id] if door is not None else []) + list(walls))
+        fixed_on = (["doorways"] if doors else []) + (["walls"] if len(walls) >= 2 else [])
+        attend = frozenset([d.id for d in doors] + list(walls))
         r = run(go, label + (f" fixed on {' and '.join(fixed_on)}" if fixed_on else " on odometry"),
                 robot_cfg.tilt_rad("door_servoing"), attend=attend)
         odometry_m = go.odometry_m
