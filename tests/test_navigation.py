@@ -80,7 +80,7 @@ def test_goals_of_each_kind(robot, two_doors):
     assert r.status == "succeeded", r.reason
     assert r.final_position_error_m <= 0.10
     assert abs(math.degrees(math.remainder(r.trajectory[-1, 3] + math.pi / 2, math.tau))) <= 5.0
-    assert r.approach.startswith("landmarks (door:") and r.odometry_m <= 2.0
+    assert r.approach.startswith("landmarks (doorways") and r.odometry_m <= 2.0
 
 
 def test_odometry_alone_is_limited(robot):
@@ -167,3 +167,4 @@ def test_two_wall_lines_fix_the_pose(robot):
         assert (got is not None) is fixed
         if fixed:
             assert np.allclose(got[0], pose[:2], atol=1e-6) and math.remainder(got[1] - pose[2], math.tau) == pytest.approx(0, abs=1e-6)
+            assert 0 < got[2] <= 1  # its weight

@@ -78,11 +78,13 @@ class NavigationResult:
 
 
 def door_fix(robot_cfg, world, door_id: str):
-    """A pose fix from a doorway's posts (MODEL.md: its features fix the pose): ``fix(ctx) -> ((x, y), theta)``
+    """A pose fix from a doorway's posts (MODEL.md: its features fix the pose): ``fix(ctx) -> ((x, y), theta, weight)``
     in the world frame, or None when the posts are not both in this frame.
 
     The posts' floor positions in the base frame (bearings, and depth from their elevation) against their
     known world positions give the base's pose by the 2-D rigid transform that maps one pair onto the other.
+    The fix's weight falls with the square of the posts' distance beyond ``FIX_NEAR_M`` (depth from
+    elevation degrades with distance).
     """
     from vgnav.processes.strategies import door_servoing_factory
 
@@ -105,9 +107,13 @@ def door_fix(robot_cfg, world, door_id: str):
             R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
             t = A_w - R @ a_b
             if len(faces) == 1 or np.allclose(door.posts_facing(t)[:, :2], face[:, :2]):
-                return t, th
+                reach = 0.5 * float(np.linalg.norm(a_b) + np.linalg.norm(b_b))
+                return t, th, min(1.0, (FIX_NEAR_M / reach) ** 2)
         return None
     return fix
+
+
+FIX_NEAR_M = 2.0  # a fix from landmarks farther than this counts for less: (FIX_NEAR_M / distance)^2
 
 
 def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30.0)):
@@ -152,7 +158,8 @@ def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30
         A = np.array([w.normal for w, _, _ in seen])
         rhs = np.array([w.normal @ w.start - w.normal @ (R @ q[0]) for w, q, _ in seen])
         t, *_ = np.linalg.lstsq(A, rhs, rcond=None)
-        return t, th
+        reach = float(np.mean([np.linalg.norm(q, axis=1).mean() for _, q, _ in seen]))
+        return t, th, min(1.0, (FIX_NEAR_M / reach) ** 2)
     return fix
 
 
@@ -218,9 +225,9 @@ class GoTo(Process):
         p = ctx.proprio
         got = self.fix(ctx, self.pose(ctx)) if self.fix is not None else None
         if got is not None:  # blend the fix into the estimate (a low-pass against pixel noise)
-            (fx, fy), ft = got
+            (fx, fy), ft, weight = got
             xy, th = self.pose(ctx)
-            a = self.fix_gain
+            a = self.fix_gain * weight
             est = xy + a * (np.array([fx, fy]) - xy)
             th = th + a * math.remainder(ft - th, math.tau)
             self.anchor = ((float(est[0]), float(est[1]), float(th)), (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
