@@ -113,6 +113,35 @@ def door_fix(robot_cfg, world, door_id: str):
     return fix
 
 
+def free_path(room, a, b) -> list[np.ndarray]:
+    """Waypoints from ``a`` to ``b`` (``b`` last) inside ``room`` (free space shrunk by the robot's radius and
+    a margin): straight when the segment fits, else the shortest path over the room's vertices
+    (a visibility graph, networkx Dijkstra). Just ``[b]`` when no path is found."""
+    from shapely.geometry import LineString
+
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if room.is_empty or room.covers(LineString([a, b])):
+        return [b]
+    poly = room.simplify(0.02)
+    if not (poly.covers(Point(*a)) and poly.covers(Point(*b))):
+        return [b]
+    parts = getattr(poly, "geoms", [poly])
+    verts = [np.asarray(c) for g in parts for r in [g.exterior, *g.interiors] for c in list(r.coords)[:-1]]
+    nodes = [a, b] + verts
+    H = nx.Graph()
+    inside = poly.buffer(1e-6)
+    for i in range(len(nodes)):
+        for j in range(i + 1, len(nodes)):
+            seg = LineString([nodes[i], nodes[j]])
+            if inside.covers(seg):
+                H.add_edge(i, j, weight=float(np.linalg.norm(nodes[i] - nodes[j])))
+    try:
+        path = nx.dijkstra_path(H, 0, 1)
+    except (nx.NetworkXNoPath, nx.NodeNotFound):
+        return [b]
+    return [nodes[k] for k in path[1:]]
+
+
 FIX_NEAR_M = 2.0  # a fix from landmarks farther than this counts for less: (FIX_NEAR_M / distance)^2
 
 
@@ -177,7 +206,8 @@ def first_fix(*fixes):
 
 
 class GoTo(Process):
-    """The last stretch to a pose: turn towards it, drive, then turn to the heading (if any).
+    """The last stretch to a pose: turn towards it (through the waypoints ``via``, if any), drive, then turn
+    to the heading (if any).
 
     The robot's pose comes from ``fix(ctx)`` whenever that gives one (a landmark's features fixing it;
     each fix is blended into the estimate with ``fix_gain``, a low-pass against pixel noise), and in
@@ -191,9 +221,10 @@ class GoTo(Process):
 
     def __init__(self, origin, goal_xy, goal_theta_rad=None, max_m: float = 2.0, tolerance_m: float = 0.03,
                  heading_tolerance_rad: float = math.radians(1.0), speed_m_s: float = 0.3, turn_gain_per_s: float = 1.5,
-                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi), fix_gain: float = 0.1):
+                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi), fix_gain: float = 0.1, via=()):
         super().__init__("GoTo")
         self.fix_gain = fix_gain
+        self.via = [np.asarray(v, float) for v in via]  # waypoints before the goal
         self.origin, self.goal = origin, np.asarray(goal_xy, float)
         self.theta, self.max_m, self.tol, self.htol = goal_theta_rad, max_m, tolerance_m, heading_tolerance_rad
         self.speed, self.k = speed_m_s, turn_gain_per_s
@@ -234,7 +265,10 @@ class GoTo(Process):
             self.travel_at_fix = p.travel_m
             self.fixes += 1
         xy, th = self.pose(ctx)
-        d = self.goal - xy
+        while self.via and np.linalg.norm(self.via[0] - xy) < 0.15:
+            self.via.pop(0)
+        target = self.via[0] if self.via else self.goal
+        d = target - xy
         dist = float(np.linalg.norm(d))
         since = p.travel_m - self.travel_at_fix
         self.odometry_m = max(self.odometry_m, since)
@@ -250,9 +284,10 @@ class GoTo(Process):
         else:
             target = 0.0
         ctx.command("pan", float(np.clip(2.0 * (target - p.pan_rad) - p.w_rad_s, -1.5, 1.5)))
-        if not self.arrived and dist > self.tol:
+        if not self.arrived and (self.via or dist > self.tol):
             err = math.remainder(math.atan2(d[1], d[0]) - th, math.tau)
-            v = min(self.speed, 0.8 * dist) * max(0.0, math.cos(err)) if abs(err) < math.radians(30) else 0.0
+            slow = 0.8 * dist if not self.via else self.speed
+            v = min(self.speed, slow) * max(0.0, math.cos(err)) if abs(err) < math.radians(30) else 0.0
             ctx.command("base", (v, float(np.clip(self.k * err, -1.0, 1.0))))
             return Status.RUNNING
         self.arrived = True
@@ -399,9 +434,11 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         walls = _fixing_walls(world, gxy, robot_cfg.camera.max_range_m)
         fix = first_fix(*(door_fix(robot_cfg, world, d.id) for d in doors),
                         walls_fix(robot_cfg, world, walls) if len(walls) >= 2 else None)
+        room = world.plan.free_space.buffer(-(robot_cfg.base.radius_m + params.safety_margin_m + 0.1))
+        via = free_path(room, here(), gxy)[:-1]  # round obstacles in the way, through the map's free space
         go = GoTo(start, gxy, goal_theta, params.max_odometry_m, tolerance_m=0.5 * params.position_tolerance_m,
                   fix=fix, look_at=[d.doorway.midpoint for d in doors] or None,
-                  pan_limits=(robot_cfg.pan.min_rad, robot_cfg.pan.max_rad))
+                  pan_limits=(robot_cfg.pan.min_rad, robot_cfg.pan.max_rad), via=via)
         label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta is None else f', {math.degrees(goal_theta):g}'})"
         fixed_on = (["doorways"] if doors else []) + (["walls"] if len(walls) >= 2 else [])
         attend = frozenset([d.id for d in doors] + list(walls))
