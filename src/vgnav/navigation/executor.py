@@ -115,8 +115,9 @@ def door_fix(robot_cfg, world, door_id: str):
 
 def free_path(room, a, b) -> list[np.ndarray]:
     """Waypoints from ``a`` to ``b`` (``b`` last) inside ``room`` (free space shrunk by the robot's radius and
-    a margin): straight when the segment fits, else the shortest path over the room's vertices
-    (a visibility graph, networkx Dijkstra). Just ``[b]`` when no path is found."""
+    a margin): straight when the segment fits, else the shortest path over the vertices of the room
+    simplified by 2 cm (a visibility graph, networkx Dijkstra; legs may cut that 2 cm into the margin).
+    Just ``[b]`` when no path is found."""
     from shapely.geometry import LineString
 
     a, b = np.asarray(a, float), np.asarray(b, float)
