@@ -211,7 +211,8 @@ class GoTo(Process):
     to the heading (if any).
 
     The robot's pose comes from ``fix(ctx)`` whenever that gives one (a landmark's features fixing it;
-    each fix is blended into the estimate with ``fix_gain``, a low-pass against pixel noise), and in
+    each fix is blended into the estimate with ``fix_gain`` times its weight, a low-pass against pixel
+    noise; only one from landmarks within twice ``FIX_NEAR_M`` ends an odometry stretch), and in
     between from odometry since the last fix (the first fix: ``origin``, the robot's known pose when
     GoTo starts, itself the end of the last strategy). Odometry is allowed to run for ``max_m`` from the
     last fix; beyond that the run fails ``no_fix``. The pan looks at ``look_at`` (a world point: the
@@ -222,7 +223,7 @@ class GoTo(Process):
 
     def __init__(self, origin, goal_xy, goal_theta_rad=None, max_m: float = 2.0, tolerance_m: float = 0.03,
                  heading_tolerance_rad: float = math.radians(1.0), speed_m_s: float = 0.3, turn_gain_per_s: float = 1.5,
-                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi), fix_gain: float = 0.1, via=()):
+                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi), fix_gain: float = 0.03, via=()):
         super().__init__("GoTo")
         self.fix_gain = fix_gain
         self.via = [np.asarray(v, float) for v in via]  # waypoints before the goal
@@ -263,8 +264,9 @@ class GoTo(Process):
             est = xy + a * (np.array([fx, fy]) - xy)
             th = th + a * math.remainder(ft - th, math.tau)
             self.anchor = ((float(est[0]), float(est[1]), float(th)), (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
-            self.travel_at_fix = p.travel_m
-            self.fixes += 1
+            if weight >= 0.25:  # a landmark within twice FIX_NEAR_M: a fix that ends the odometry stretch
+                self.travel_at_fix = p.travel_m
+                self.fixes += 1
         xy, th = self.pose(ctx)
         while self.via and np.linalg.norm(self.via[0] - xy) < 0.15:
             self.via.pop(0)
