@@ -143,7 +143,9 @@ def free_path(room, a, b) -> list[np.ndarray]:
     return [nodes[k] for k in path[1:]]
 
 
-FIX_NEAR_M = 2.0  # a fix from landmarks farther than this counts for less: (FIX_NEAR_M / distance)^2
+FIX_NEAR_M = 2.0
+FIX_FAR_M = 5.0  # fixes from landmarks farther than this are not used
+FIX_MIN_WEIGHT = (FIX_NEAR_M / FIX_FAR_M) ** 2  # a fix from landmarks farther than this counts for less: (FIX_NEAR_M / distance)^2
 
 
 def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30.0)):
@@ -212,8 +214,8 @@ class GoTo(Process):
 
     The robot's pose comes from ``fix(ctx)`` whenever that gives one (a landmark's features fixing it;
     each fix is blended into the estimate with ``fix_gain`` times its weight, a low-pass against pixel
-    noise; only one from landmarks within twice ``FIX_NEAR_M`` ends an odometry stretch), and in
-    between from odometry since the last fix (the first fix: ``origin``, the robot's known pose when
+    noise; fixes from landmarks beyond ``FIX_FAR_M`` are not used), and in between from odometry
+    since the last fix (the first fix: ``origin``, the robot's known pose when
     GoTo starts, itself the end of the last strategy). Odometry is allowed to run for ``max_m`` from the
     last fix; beyond that the run fails ``no_fix``. The pan looks at ``look_at`` (a world point: the
     fixing landmark) when given, else straight ahead.
@@ -257,6 +259,8 @@ class GoTo(Process):
     def tick(self, ctx):
         p = ctx.proprio
         got = self.fix(ctx, self.pose(ctx)) if self.fix is not None else None
+        if got is not None and got[2] < FIX_MIN_WEIGHT:
+            got = None  # landmarks beyond FIX_FAR_M: depth from elevation is too biased there
         if got is not None:  # blend the fix into the estimate (a low-pass against pixel noise)
             (fx, fy), ft, weight = got
             xy, th = self.pose(ctx)
@@ -264,9 +268,8 @@ class GoTo(Process):
             est = xy + a * (np.array([fx, fy]) - xy)
             th = th + a * math.remainder(ft - th, math.tau)
             self.anchor = ((float(est[0]), float(est[1]), float(th)), (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
-            if weight >= 0.25:  # a landmark within twice FIX_NEAR_M: a fix that ends the odometry stretch
-                self.travel_at_fix = p.travel_m
-                self.fixes += 1
+            self.travel_at_fix = p.travel_m
+            self.fixes += 1
         xy, th = self.pose(ctx)
         while self.via and np.linalg.norm(self.via[0] - xy) < 0.15:
             self.via.pop(0)
@@ -279,9 +282,11 @@ class GoTo(Process):
             ctx.command("base", (0.0, 0.0))
             ctx.command("pan", 0.0)
             return self.fail("no_fix")
-        if self.look_at is not None:  # a point, or several: the nearest
+        if self.look_at is not None:  # a point, or several: the one nearest the goal among those in reach
             pts = np.atleast_2d(np.asarray(self.look_at, float))
-            v = pts[int(np.argmin(np.linalg.norm(pts - xy, axis=1)))] - xy
+            near = np.linalg.norm(pts - xy, axis=1) <= FIX_FAR_M
+            pool = pts[near] if near.any() else pts
+            v = pool[int(np.argmin(np.linalg.norm(pool - self.goal, axis=1)))] - xy
             target = math.remainder(math.atan2(v[1], v[0]) - th, math.tau)
             target = min(max(target, self.pan_limits[0]), self.pan_limits[1])
         else:
@@ -439,8 +444,11 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
                         walls_fix(robot_cfg, world, walls) if len(walls) >= 2 else None)
         room = world.plan.free_space.buffer(-(robot_cfg.base.radius_m + params.safety_margin_m + 0.1))
         via = free_path(room, here(), gxy)[:-1]  # round obstacles in the way, through the map's free space
+        # look at the nearest doorway, or at the nearest corner whose two walls fix the pose
+        corners = [c.point for c in getattr(world.landmarks, "corners", ()) if set(c.walls) <= set(walls)]
+        look = [d.doorway.midpoint for d in doors] + [np.asarray(c, float) for c in corners]
         go = GoTo(start, gxy, goal_theta, params.max_odometry_m, tolerance_m=0.5 * params.position_tolerance_m,
-                  fix=fix, look_at=[d.doorway.midpoint for d in doors] or None,
+                  fix=fix, look_at=look or None,
                   pan_limits=(robot_cfg.pan.min_rad, robot_cfg.pan.max_rad), via=via)
         label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta is None else f', {math.degrees(goal_theta):g}'})"
         fixed_on = (["doorways"] if doors else []) + (["walls"] if len(walls) >= 2 else [])
