@@ -180,3 +180,17 @@ def test_corridor_walls_are_followed_down_the_middle(office_graph):
     assert following_distance(plan.free_space, (3.9, 5.05), (10.0, 5.05)) == pytest.approx(0.95, abs=0.01)
     room = following_distance(plan.free_space, (6.85, 0.15), (6.85, 4.85))
     assert room == pytest.approx(1.5)
+
+
+def test_wall_edges_are_not_offered_from_past_their_stop_point(office_graph):
+    from vgnav.places.graph import MIN_RUN_M, without_edges_behind
+
+    _, G, _ = office_graph
+    walls = [(u, v, e) for u, v, e in G.edges(data=True) if e.get("strategy") == "wall"]
+    assert walls and all(np.linalg.norm(e["along"]) == pytest.approx(1.0) for _, _, e in walls)
+    u, v, e = walls[0]
+    end, along = np.asarray(e["end"]), np.asarray(e["along"])
+    behind = end - 0.5 * MIN_RUN_M * along  # too close before the stop point
+    ahead = end - 3.0 * along
+    assert not without_edges_behind(G, [u], behind).has_edge(u, v)
+    assert without_edges_behind(G, [u], ahead).has_edge(u, v)

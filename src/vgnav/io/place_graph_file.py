@@ -25,7 +25,7 @@ __all__ = ["save_place_graph", "load_place_graph", "FORMAT_VERSION"]
 
 FORMAT_VERSION = 1
 _LISTS = ("places", "visible", "approachable", "landmarks")
-_POINTS = ("end", "anchor")
+_POINTS = ("end", "anchor", "along")
 
 
 def _is_graphml(path: Path) -> bool:
@@ -43,7 +43,7 @@ def save_place_graph(G: nx.DiGraph, path: str | Path, argument: str | None = Non
                              else Point(*v).wkt if k in _POINTS else v) for k, v in d.items() if v is not None}
                 H.add_node(n, **attrs)
             for u, v, d in G.edges(data=True):
-                attrs = {k: ("" if val is None else Point(*val).wkt if k == "end" else val) for k, val in d.items()}
+                attrs = {k: ("" if val is None else Point(*val).wkt if k in _POINTS else val) for k, val in d.items()}
                 H.add_edge(u, v, **attrs)
             nx.write_graphml(H, tmp)
         else:
@@ -69,10 +69,11 @@ def load_place_graph(path: str | Path) -> nx.DiGraph:
                 attrs = dict(d)
                 for k in ("strategy", "landmark"):
                     attrs[k] = attrs.get(k) or None
-                if attrs.get("end"):
-                    attrs["end"] = list(wkt.loads(attrs["end"]).coords[0])
-                else:
-                    attrs.pop("end", None)
+                for k in ("end", "along"):
+                    if attrs.get(k):
+                        attrs[k] = list(wkt.loads(attrs[k]).coords[0])
+                    else:
+                        attrs.pop(k, None)
                 attrs["cost"] = float(attrs["cost"])
                 G.add_edge(u, v, **attrs)
         else:

@@ -25,7 +25,8 @@ from shapely.geometry import Point
 from vgnav.places.horopter import setpoint_distance
 
 __all__ = ["GraphParams", "build_place_graph", "places_at", "shortest_plan", "parse_goal", "goal_nodes", "goal_edges", "plan_route",
-           "place_samples", "door_path_length", "wall_path_length", "following_distance"]
+           "place_samples", "door_path_length", "wall_path_length", "following_distance",
+           "without_edges_behind"]
 
 
 @dataclass(frozen=True)
@@ -135,7 +136,7 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             cost = float(door_path_length(samples, setpoint, end).mean())
             text = f"RelPosition({p.landmark}, {side_name}) : Pass({p.landmark})"
             G.nodes[p.id]["anchor"] = [float(v) for v in near_mid - 0.6 * through]
-            ends = [(end, text, cost, "door", "")]
+            ends = [(end, text, cost, "door", "", None)]
         elif p.kind == "wall":
             w = wall_by_id[p.landmark]
             a, b = np.asarray(w.start, float), np.asarray(w.end, float)
@@ -149,11 +150,13 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
                 end = tip - params.stop_before_m * direction + dist * n
                 corner = corner_at.get((p.landmark, which), "")
                 text = f"FollowWall({p.landmark}, {side}) : Stop({corner or which})"
-                ends.append((end, text, float(wall_path_length(samples, end).mean()), "wall", corner))
+                ends.append((end, text, float(wall_path_length(samples, end).mean()), "wall", corner, direction))
         else:
             continue
-        for end, text, cost, strategy, corner in ends:
-            extra = {"distance_m": dist} if strategy == "wall" else {}
+        for end, text, cost, strategy, corner, along in ends:
+            extra = {}
+            if strategy == "wall":  # the desired distance and the travel direction
+                extra = {"distance_m": dist, "along": [float(along[0]), float(along[1])]}
             for target in _targets(G, end, p.id):
                 G.add_edge(p.id, target, strategy=strategy, landmark=p.landmark, text=text, cost=cost,
                            end=[float(end[0]), float(end[1])], corner=corner, **extra)
@@ -246,6 +249,22 @@ def goal_edges(G: nx.DiGraph, landmark: str) -> list[tuple[str, str, dict]]:
 
 
 _SINK = "<goal>"
+MIN_RUN_M = 1.0  # a wall-following edge is offered from a start at least this far before its stop point
+
+
+def without_edges_behind(G: nx.DiGraph, sources, xy) -> nx.DiGraph:
+    """``G`` less the wall-following edges leaving ``sources`` whose stop point lies behind ``xy`` (or less
+    than ``MIN_RUN_M`` ahead of it) along the wall: from there the strategy would stop at once or have
+    passed its stop point. Edges saved without their direction (``along``) are kept."""
+    p = np.asarray(xy, float)
+    drop = [(u, v) for u in sources for _, v, e in G.out_edges(u, data=True)
+            if e.get("strategy") == "wall" and e.get("along") is not None
+            and (np.asarray(e["end"]) - p) @ np.asarray(e["along"]) < MIN_RUN_M]
+    if not drop:
+        return G
+    H = G.copy()
+    H.remove_edges_from(drop)
+    return H
 
 
 def plan_route(G: nx.DiGraph, start_xy, goal_text: str):
@@ -259,6 +278,7 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str):
     sources = places_at(G, start_xy)
     if not sources:
         raise ArgumentError(f"no place holds the start ({start_xy[0]:g}, {start_xy[1]:g})", "--start")
+    G = without_edges_behind(G, sources, start_xy)
     goal = parse_goal(goal_text)
     is_place = goal[0] == "pose" or (goal[1] in G.nodes and G.nodes[goal[1]]["kind"] == "place")
     targets = goal_nodes(G, goal)
