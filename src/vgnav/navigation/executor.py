@@ -284,7 +284,7 @@ class GoTo(Process):
             return self.fail("no_fix")
         if self.look_at is not None:  # a point, or several: the one nearest the goal among those in reach
             pts = np.atleast_2d(np.asarray(self.look_at, float))
-            near = np.linalg.norm(pts - xy, axis=1) <= FIX_FAR_M
+            near = np.linalg.norm(pts - xy, axis=1) <= 0.8 * FIX_FAR_M  # well within reach: its fixes count
             pool = pts[near] if near.any() else pts
             v = pool[int(np.argmin(np.linalg.norm(pool - self.goal, axis=1)))] - xy
             target = math.remainder(math.atan2(v[1], v[0]) - th, math.tau)
