@@ -9,6 +9,7 @@ import numpy as np
 from vgnav.sim.robot import SimulatedRobot
 from vgnav.sim.sensor import Sensor
 from vgnav.sim.world import World
+from vgnav.sim.contacts import ContactLog
 from vgnav.strategies.base import Reason, Status
 
 __all__ = ["Episode", "run_episode"]
@@ -45,16 +46,12 @@ def run_episode(world: World, robot: SimulatedRobot, sensor: Sensor, strategy, m
     radius = robot.config.base.radius_m
     rows, commands, infos, measurements = [], [], [], []
     status, reason = Status.FAILED.value, Reason.TIMEOUT
-    min_clear, contacts, touching = float("inf"), 0, False
+    log = ContactLog()
     n_max = int(round(max_time_s / dt))
     for _ in range(n_max + 1):
         s = robot.state
         rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
-        clear = world.clearance_m(s.x_m, s.y_m, radius)
-        min_clear = min(min_clear, clear)
-        if clear < 0 and not touching:
-            contacts += 1
-        touching = clear < 0
+        log.record(world.clearance_m(s.x_m, s.y_m, radius))
         m = sensor.measure(s.t_s, robot.camera_pose())
         measurements.append(m)
         step = strategy.update(m, robot.proprioception())
@@ -75,7 +72,7 @@ def run_episode(world: World, robot: SimulatedRobot, sensor: Sensor, strategy, m
         commands=np.array(commands).reshape(-1, 3),
         infos=infos,
         measurements=measurements,
-        min_clearance_m=min_clear,
-        contacts=contacts,
+        min_clearance_m=log.min_clearance_m,
+        contacts=log.contacts,
         travel_m=robot.travel_m,
     )

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vgnav.language.runtime import Context, tick_process
+from vgnav.sim.contacts import ContactLog
 from vgnav.strategies.base import Command, Reason, Status
 
 __all__ = ["ProcessRun", "run_process"]
@@ -45,17 +46,13 @@ def run_process(world, robot, sensor, root, max_time_s: float = 120.0, safety_ma
     ctx = ctx or Context()
     ctx.values["dt_s"] = dt
     rows = []
-    min_clear, contacts, touching = float("inf"), 0, False
+    log = ContactLog()
     status, reason = Status.FAILED.value, Reason.TIMEOUT
     started = False
     for _ in range(int(round(max_time_s / dt)) + 1):
         s = robot.state
         rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
-        clear = world.clearance_m(s.x_m, s.y_m, radius)
-        min_clear = min(min_clear, clear)
-        if clear < 0 and not touching:
-            contacts += 1
-        touching = clear < 0
+        clear = log.record(world.clearance_m(s.x_m, s.y_m, radius))
         if clear < safety_margin_m:  # the safety monitor: an emergency stop
             if started:
                 root.stop(ctx)
@@ -86,4 +83,4 @@ def run_process(world, robot, sensor, root, max_time_s: float = 120.0, safety_ma
         root.stop(ctx)
         s = robot.state
         rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
-    return ProcessRun(status, reason, np.array(rows), ctx, min_clear, contacts)
+    return ProcessRun(status, reason, np.array(rows), ctx, log.min_clearance_m, log.contacts)
