@@ -77,6 +77,14 @@ class NavigationResult:
         }
 
 
+def dead_reckoned(origin, proprio) -> tuple[float, float, float]:
+    """The world pose ``(x, y, theta)`` from the pose at the start of the run and the odometry since."""
+    x0, y0, t0 = origin
+    c, s = math.cos(t0), math.sin(t0)
+    return (x0 + c * proprio.odom_x_m - s * proprio.odom_y_m, y0 + s * proprio.odom_x_m + c * proprio.odom_y_m,
+            t0 + proprio.odom_theta_rad)
+
+
 def door_fix(robot_cfg, world, door_id: str):
     """A pose fix from a doorway's posts (MODEL.md: its features fix the pose): ``fix(ctx) -> ((x, y), theta, weight)``
     in the world frame, or None when the posts are not both in this frame.
@@ -236,9 +244,6 @@ class GoTo(Process):
         self.fixes = 0
         self.odometry_m = 0.0  # the longest run on odometry between fixes
 
-    def _odom_pose(self, p):
-        return np.array([p.odom_x_m, p.odom_y_m]), p.odom_theta_rad
-
     def pose(self, ctx):
         """World pose: the last fix composed with the odometry since."""
         (fx, fy, ft), (ox, oy, ot) = self.anchor
@@ -249,10 +254,7 @@ class GoTo(Process):
 
     def start(self, ctx):
         p = ctx.proprio
-        x0, y0, t0 = self.origin
-        c, s = math.cos(t0), math.sin(t0)
-        here = (x0 + c * p.odom_x_m - s * p.odom_y_m, y0 + s * p.odom_x_m + c * p.odom_y_m, t0 + p.odom_theta_rad)
-        self.anchor = (here, (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
+        self.anchor = (dead_reckoned(self.origin, p), (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
         self.travel_at_fix = p.travel_m
         self.arrived = False
 
@@ -376,10 +378,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     odometry_m = 0.0
 
     def here():
-        p = robot.proprioception()
-        x0, y0, t0 = start
-        c, s = math.cos(t0), math.sin(t0)
-        return (x0 + c * p.odom_x_m - s * p.odom_y_m, y0 + s * p.odom_x_m + c * p.odom_y_m)
+        return dead_reckoned(start, robot.proprioception())[:2]
 
     def run(root: Process, text: str, tilt: float, margin: float | None = None, attend=None):
         nonlocal contacts
