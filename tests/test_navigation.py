@@ -173,14 +173,19 @@ def test_two_wall_lines_fix_the_pose(robot):
 def test_the_last_stretch_goes_round_an_obstacle():
     from shapely.geometry import LineString, box
 
-    from vgnav.navigation.executor import free_path
+    from vgnav.geometry.roadmap import VisibilityRoadmap
 
     room = box(0, 0, 6, 4).difference(box(2.5, 1, 3.5, 3)).buffer(-0.35)
-    assert len(free_path(room, (1, 2), (1, 3.2))) == 1  # in plain sight: straight
-    path = free_path(room, (1, 2), (5, 2))
+    roadmap = VisibilityRoadmap(room)
+    assert len(roadmap.path((1, 2), (1, 3.2))) == 1  # in plain sight: straight
+    path = roadmap.path((1, 2), (5, 2))
     pts = [np.array([1.0, 2.0]), *path]
     assert np.allclose(path[-1], (5, 2)) and len(path) >= 3
     # within the room up to the 2 cm the polygon is simplified by (the margin in the room absorbs it)
     assert all(room.buffer(0.021).covers(LineString([p, q])) for p, q in zip(pts, pts[1:]))
     length = sum(np.linalg.norm(q - p) for p, q in zip(pts, pts[1:]))
     assert 4.0 < length < 4.0 + 2 * 1.4  # round the 2 m tall block, not the room's far corners
+    assert roadmap.lengths_to((5, 2), [(1, 2)])[0] == pytest.approx(length, abs=1e-6)
+    assert roadmap.lengths_to((5, 2), [(1, 3.2)])[0] < length + 1.2
+    walled = VisibilityRoadmap(box(0, 0, 2, 2).union(box(3, 0, 5, 2)))  # two rooms, no way between
+    assert np.isinf(walled.lengths_to((4, 1), [(1, 1)])[0]) and np.isfinite(walled.lengths_to((4, 1), [(4.5, 1)])[0])

@@ -78,20 +78,21 @@ def test_plan_from_one_room_to_another(office_graph):
 
 
 def test_goals_of_every_kind(office_graph):
-    from vgnav.places.graph import plan_route
+    from vgnav.places.planning import plan_route
 
     _, G, _ = office_graph
     for goal in ("door:D3", "door:D3:front", "15,2.5", "15,2.5,90"):
         cost, steps = plan_route(G, (3.5, 2.5), goal)
         assert steps and steps[0]["from"].startswith(("door:", "wall:")) and cost > 0
-    assert plan_route(G, (3.5, 2.5), "3.6,2.4") == (0.0, [])  # already there
+    cost, steps = plan_route(G, (3.5, 2.5), "3.6,2.4")  # already there: only the last stretch
+    assert steps == [] and cost == pytest.approx(np.hypot(0.1, 0.1))
 
 
 @pytest.mark.parametrize("goal, message", [("nowhere", "expected a landmark id"), ("door:D9", "no landmark or place"),
                                            ("50,50", "no place holds the goal")])
 def test_bad_goals(office_graph, goal, message):
     from vgnav import VgnavError
-    from vgnav.places.graph import plan_route
+    from vgnav.places.planning import plan_route
 
     _, G, _ = office_graph
     with pytest.raises(VgnavError, match=message):
@@ -100,7 +101,7 @@ def test_bad_goals(office_graph, goal, message):
 
 def test_unreachable_goal_names_the_parts(office_graph):
     from vgnav import VgnavError
-    from vgnav.places.graph import plan_route
+    from vgnav.places.planning import plan_route
 
     _, G, _ = office_graph
     H = G.copy()
@@ -132,7 +133,8 @@ def test_edge_cost_is_the_mean_path_length_over_the_place(office_graph):
 
 def test_corners_are_approached_by_their_walls(office_graph):
     from vgnav.floorplan.landmarks import extract_landmarks
-    from vgnav.places.graph import goal_edges, plan_route
+    from vgnav.places.graph import goal_edges
+    from vgnav.places.planning import plan_route
 
     plan, G, _ = office_graph
     corners = extract_landmarks(plan).corners
@@ -157,7 +159,7 @@ def test_corners_are_approached_by_their_walls(office_graph):
 
 
 def test_landmark_goals_need_the_strategy_done(office_graph):
-    from vgnav.places.graph import plan_route
+    from vgnav.places.planning import plan_route
 
     _, G, _ = office_graph
     start = (3.5, 2.5)
@@ -183,14 +185,51 @@ def test_corridor_walls_are_followed_down_the_middle(office_graph):
 
 
 def test_wall_edges_are_not_offered_from_past_their_stop_point(office_graph):
-    from vgnav.places.graph import MIN_RUN_M, without_edges_behind
+    from vgnav.places.graph import MIN_RUN_M
+    from vgnav.places.planning import strategy_cost
 
     _, G, _ = office_graph
     walls = [(u, v, e) for u, v, e in G.edges(data=True) if e.get("strategy") == "wall"]
     assert walls and all(np.linalg.norm(e["along"]) == pytest.approx(1.0) for _, _, e in walls)
     u, v, e = walls[0]
     end, along = np.asarray(e["end"]), np.asarray(e["along"])
-    behind = end - 0.5 * MIN_RUN_M * along  # too close before the stop point
-    ahead = end - 3.0 * along
-    assert not without_edges_behind(G, [u], behind).has_edge(u, v)
-    assert without_edges_behind(G, [u], ahead).has_edge(u, v)
+    assert strategy_cost(e, end - 0.5 * MIN_RUN_M * along) is None  # too close before the stop point
+    assert strategy_cost(e, end + 0.5 * along) is None  # past it
+    assert strategy_cost(e, end - 3.0 * along) == pytest.approx(3.0)
+
+
+def test_costs_run_from_the_hand_over_pose(office_graph):
+    """A plan's step costs its path from where the step before it ended, and they add up to the plan's cost."""
+    from vgnav.places.planning import plan_route, strategy_cost
+
+    _, G, _ = office_graph
+    cost, steps = plan_route(G, (3.5, 2.5), "door:D3")
+    assert len(steps) >= 2
+    p = np.array([3.5, 2.5])
+    total = 0.0
+    for s in steps:
+        e = next(d for u, _, d in G.out_edges(s["from"], data=True) if d["text"] == s["text"])
+        assert s["cost_m"] == pytest.approx(strategy_cost(e, p))
+        total += s["cost_m"]
+        p = np.asarray(e["end"])
+    assert cost == pytest.approx(total)
+    door = next(d for _, _, d in G.edges(data=True) if d.get("strategy") == "door")
+    sp, end = np.asarray(door["setpoint"]), np.asarray(door["end"])
+    assert strategy_cost(door, sp + [0.0, 1.0]) == pytest.approx(1.0 + np.linalg.norm(end - sp))
+
+
+def test_pose_goals_prefer_strategies_that_end_near_the_goal(office_graph):
+    """Ten metres down the corridor: rather than one long last stretch the plan follows walls towards the goal
+    so that the last stretch is short (each metre past the odometry limit weighs LAST_STRETCH_WEIGHT)."""
+    from vgnav.geometry.roadmap import VisibilityRoadmap
+    from vgnav.places.planning import place_region, plan_route
+
+    _, G, _ = office_graph
+    start, goal = (16.9, 5.6), (6.4, 5.6)
+    cost, steps = plan_route(G, start, f"{goal[0]},{goal[1]}")
+    assert steps, "the goal is in a place the start is in, yet the plan does not drive 10 m on fixes"
+    last_end = np.asarray(next(d for u, _, d in G.out_edges(steps[-1]["from"], data=True)
+                               if d["text"] == steps[-1]["text"])["end"])
+    d = VisibilityRoadmap(place_region(G)).lengths_to(goal, [last_end])[0]
+    assert d <= 2.0 + 1e-6
+    assert cost == pytest.approx(sum(s["cost_m"] for s in steps) + d)

@@ -483,7 +483,7 @@ def _load_graph(path: str):
 
 
 def cmd_plan(args) -> int:
-    from vgnav.places.graph import plan_route
+    from vgnav.places.planning import plan_route
 
     x, y, _ = _floats(args.start, 3, "--start")
     G = _load_graph(args.graph) if args.graph else _place_model(args).graph

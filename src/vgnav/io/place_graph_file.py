@@ -3,7 +3,7 @@
 Node-link JSON keeps every attribute as it is, polygons as WKT strings,
 under ``{"vgnav_place_graph": 1, ...}``. GraphML has only scalar
 attributes, so there polygons are WKT, points (an edge's end pose, a
-place's anchor) are WKT ``POINT``s, lists of ids (a gateway's ``places``, a node's ``visible``,
+door edge's setpoint, a place's anchor) are WKT ``POINT``s, lists of ids (a gateway's ``places``, a node's ``visible``,
 ``approachable`` and ``landmarks``) are JSON text (``["door:D1", "wall:W3"]``),
 and a missing value (a gateway's hand-over edge has no strategy) is the
 empty string. Both load back to the same graph.
@@ -25,7 +25,7 @@ __all__ = ["save_place_graph", "load_place_graph", "FORMAT_VERSION"]
 
 FORMAT_VERSION = 1
 _LISTS = ("places", "visible", "approachable", "landmarks")
-_POINTS = ("end", "anchor", "along")
+_POINTS = ("end", "anchor", "along", "setpoint")
 
 
 def _is_graphml(path: Path) -> bool:
@@ -69,7 +69,7 @@ def load_place_graph(path: str | Path) -> nx.DiGraph:
                 attrs = dict(d)
                 for k in ("strategy", "landmark"):
                     attrs[k] = attrs.get(k) or None
-                for k in ("end", "along"):
+                for k in ("end", "along", "setpoint"):
                     if attrs.get(k):
                         attrs[k] = list(wkt.loads(attrs[k]).coords[0])
                     else:

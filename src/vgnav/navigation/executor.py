@@ -28,9 +28,11 @@ import numpy as np
 from shapely.geometry import Point
 
 from vgnav.errors import VgnavError
+from vgnav.geometry.roadmap import VisibilityRoadmap
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import Context, Process, TaskError, instantiate
-from vgnav.places.graph import goal_edges, parse_goal, plan_route
+from vgnav.places.graph import goal_edges, parse_goal
+from vgnav.places.planning import plan_route
 from vgnav.processes.registry import standard_registry
 from vgnav.sim.process_loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
@@ -121,36 +123,6 @@ def door_fix(robot_cfg, world, door_id: str):
     return fix
 
 
-def free_path(room, a, b) -> list[np.ndarray]:
-    """Waypoints from ``a`` to ``b`` (``b`` last) inside ``room`` (free space shrunk by the robot's radius and
-    a margin): straight when the segment fits, else the shortest path over the vertices of the room
-    simplified by 2 cm (a visibility graph, networkx Dijkstra; legs may cut that 2 cm into the margin).
-    Just ``[b]`` when no path is found."""
-    from shapely.geometry import LineString
-
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    if room.is_empty or room.covers(LineString([a, b])):
-        return [b]
-    poly = room.simplify(0.02)
-    if not (poly.covers(Point(*a)) and poly.covers(Point(*b))):
-        return [b]
-    parts = getattr(poly, "geoms", [poly])
-    verts = [np.asarray(c) for g in parts for r in [g.exterior, *g.interiors] for c in list(r.coords)[:-1]]
-    nodes = [a, b] + verts
-    H = nx.Graph()
-    inside = poly.buffer(1e-6)
-    for i in range(len(nodes)):
-        for j in range(i + 1, len(nodes)):
-            seg = LineString([nodes[i], nodes[j]])
-            if inside.covers(seg):
-                H.add_edge(i, j, weight=float(np.linalg.norm(nodes[i] - nodes[j])))
-    try:
-        path = nx.dijkstra_path(H, 0, 1)
-    except (nx.NetworkXNoPath, nx.NodeNotFound):
-        return [b]
-    return [nodes[k] for k in path[1:]]
-
-
 FIX_NEAR_M = 2.0
 FIX_FAR_M = 5.0  # fixes from landmarks farther than this are not used
 FIX_MIN_WEIGHT = (FIX_NEAR_M / FIX_FAR_M) ** 2  # a fix from landmarks farther than this counts for less: (FIX_NEAR_M / distance)^2
@@ -203,16 +175,14 @@ def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30
     return fix
 
 
-def first_fix(*fixes):
-    """The first of ``fixes`` that gives a fix this frame."""
+def best_fix(*fixes):
+    """Of ``fixes``, the one that fixes the pose with the highest weight this frame (the nearest landmark):
+    ``fix(ctx, estimate) -> ((x, y), theta, weight)`` or None."""
     fixes = [f for f in fixes if f is not None]
 
     def fix(ctx, estimate=None):
-        for f in fixes:
-            got = f(ctx, estimate)
-            if got is not None:
-                return got
-        return None
+        got = [g for g in (f(ctx, estimate) for f in fixes) if g is not None]
+        return max(got, key=lambda g: g[2]) if got else None
     return fix if fixes else None
 
 
@@ -366,7 +336,9 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     if goal[0] == "pose" and len(goal_text.split(",")) == 3:
         goal_theta = math.radians(float(goal_text.split(",")[2]))
     H = G.copy()
-    _, steps = plan_route(H, start[:2], goal_text)
+    # the region the last stretch drives in: free space shrunk by the robot's radius, the margin and 0.1 m
+    roadmap = VisibilityRoadmap(world.plan.free_space.buffer(-(robot_cfg.base.radius_m + params.safety_margin_m + 0.1)))
+    _, steps = plan_route(H, start[:2], goal_text, roadmap, params.max_odometry_m)
     plans = [[s["text"] for s in steps]]
     plan_starts = [(float(start[0]), float(start[1]))]
     definitions = parse_definitions(PAPER_DEFINITIONS)
@@ -424,7 +396,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
             status, reason = "failed", f"no_plan: {failure}; no strategy left that completes {goal[1]}"
             break
         try:
-            _, steps = plan_route(H, here(), goal_text)
+            _, steps = plan_route(H, here(), goal_text, roadmap, params.max_odometry_m)
         except VgnavError as err:
             status, reason = "failed", f"no_plan: {failure}; {err}"
             steps = []
@@ -439,10 +411,9 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         # fixes: any doorway's posts in view (the nearest one is looked at), or two wall lines around the goal
         doors = list(world.doors)
         walls = _fixing_walls(world, gxy, robot_cfg.camera.max_range_m)
-        fix = first_fix(*(door_fix(robot_cfg, world, d.id) for d in doors),
+        fix = best_fix(*(door_fix(robot_cfg, world, d.id) for d in doors),
                         walls_fix(robot_cfg, world, walls) if len(walls) >= 2 else None)
-        room = world.plan.free_space.buffer(-(robot_cfg.base.radius_m + params.safety_margin_m + 0.1))
-        via = free_path(room, here(), gxy)[:-1]  # round obstacles in the way, through the map's free space
+        via = roadmap.path(here(), gxy)[:-1]  # round obstacles in the way, through the map's free space
         # look at the nearest doorway, or at the nearest corner whose two walls fix the pose
         corners = [c.point for c in getattr(world.landmarks, "corners", ()) if set(c.walls) <= set(walls)]
         look = [d.doorway.midpoint for d in doors] + [np.asarray(c, float) for c in corners]

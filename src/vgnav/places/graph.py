@@ -1,4 +1,4 @@
-"""The place graph (MODEL.md 6) and planning on it by Dijkstra.
+"""The place graph (MODEL.md 6); planning on it is :mod:`vgnav.places.planning`.
 
 Nodes are places (``kind="place"``) and gateways (``kind="gateway"``,
 the overlaps of places). A strategy edge leaves a place and ends where the
@@ -9,7 +9,9 @@ wall's end it runs to. The edge goes to every gateway that holds that end
 pose, or, outside gateways, to the place that does; a gateway hands over
 to each of its places at no cost. Edge attributes: ``strategy``
 (``door`` / ``wall``), ``landmark``, ``text`` (the task language,
-MODEL.md 7), ``cost`` (expected path length, m) and ``end`` (the end pose).
+MODEL.md 7), ``cost`` (expected path length, m), ``end`` (the end pose), and
+``along`` (a wall edge's travel direction) or ``setpoint`` (a door edge's
+point on the axis that servoing makes for first).
 """
 
 from __future__ import annotations
@@ -24,9 +26,8 @@ from shapely.geometry import Point
 
 from vgnav.places.horopter import setpoint_distance
 
-__all__ = ["GraphParams", "build_place_graph", "places_at", "shortest_plan", "parse_goal", "goal_nodes", "goal_edges", "plan_route",
-           "place_samples", "door_path_length", "wall_path_length", "following_distance",
-           "without_edges_behind"]
+__all__ = ["GraphParams", "build_place_graph", "places_at", "shortest_plan", "parse_goal", "goal_nodes", "goal_edges", "MIN_RUN_M",
+           "place_samples", "door_path_length", "wall_path_length", "following_distance"]
 
 
 @dataclass(frozen=True)
@@ -136,7 +137,7 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             cost = float(door_path_length(samples, setpoint, end).mean())
             text = f"RelPosition({p.landmark}, {side_name}) : Pass({p.landmark})"
             G.nodes[p.id]["anchor"] = [float(v) for v in near_mid - 0.6 * through]
-            ends = [(end, text, cost, "door", "", None)]
+            ends = [(end, text, cost, "door", "", setpoint)]
         elif p.kind == "wall":
             w = wall_by_id[p.landmark]
             a, b = np.asarray(w.start, float), np.asarray(w.end, float)
@@ -153,10 +154,11 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
                 ends.append((end, text, float(wall_path_length(samples, end).mean()), "wall", corner, direction))
         else:
             continue
-        for end, text, cost, strategy, corner, along in ends:
-            extra = {}
+        for end, text, cost, strategy, corner, aux in ends:  # aux: a wall's travel direction, a door's setpoint
             if strategy == "wall":  # the desired distance and the travel direction
-                extra = {"distance_m": dist, "along": [float(along[0]), float(along[1])]}
+                extra = {"distance_m": dist, "along": [float(aux[0]), float(aux[1])]}
+            else:  # the door's setpoint on its axis (the path goes there first)
+                extra = {"setpoint": [float(aux[0]), float(aux[1])]}
             for target in _targets(G, end, p.id):
                 G.add_edge(p.id, target, strategy=strategy, landmark=p.landmark, text=text, cost=cost,
                            end=[float(end[0]), float(end[1])], corner=corner, **extra)
@@ -248,64 +250,4 @@ def goal_edges(G: nx.DiGraph, landmark: str) -> list[tuple[str, str, dict]]:
             if e["strategy"] and (e["landmark"] == landmark or e.get("corner") == landmark)]
 
 
-_SINK = "<goal>"
 MIN_RUN_M = 1.0  # a wall-following edge is offered from a start at least this far before its stop point
-
-
-def without_edges_behind(G: nx.DiGraph, sources, xy) -> nx.DiGraph:
-    """``G`` less the wall-following edges leaving ``sources`` whose stop point lies behind ``xy`` (or less
-    than ``MIN_RUN_M`` ahead of it) along the wall: from there the strategy would stop at once or have
-    passed its stop point. Edges saved without their direction (``along``) are kept."""
-    p = np.asarray(xy, float)
-    drop = [(u, v) for u in sources for _, v, e in G.out_edges(u, data=True)
-            if e.get("strategy") == "wall" and e.get("along") is not None
-            and (np.asarray(e["end"]) - p) @ np.asarray(e["along"]) < MIN_RUN_M]
-    if not drop:
-        return G
-    H = G.copy()
-    H.remove_edges_from(drop)
-    return H
-
-
-def plan_route(G: nx.DiGraph, start_xy, goal_text: str):
-    """From a start position to a goal: ``(cost_m, steps)``, each step the strategy edge's data with
-    ``from``/``to``. A place or pose goal is met on arriving in a goal place (no steps when the start
-    already is in one); a landmark goal by completing one of its strategies (:func:`goal_edges`), so the
-    last step is that strategy. An unreachable goal is a :class:`~vgnav.errors.VgnavError` naming the
-    disconnected parts."""
-    from vgnav.errors import ArgumentError, VgnavError
-
-    sources = places_at(G, start_xy)
-    if not sources:
-        raise ArgumentError(f"no place holds the start ({start_xy[0]:g}, {start_xy[1]:g})", "--start")
-    G = without_edges_behind(G, sources, start_xy)
-    goal = parse_goal(goal_text)
-    is_place = goal[0] == "pose" or (goal[1] in G.nodes and G.nodes[goal[1]]["kind"] == "place")
-    targets = goal_nodes(G, goal)
-    if is_place:
-        if set(sources) & set(targets):
-            return 0.0, []
-        H, sinks = G, targets
-    else:  # a virtual sink after each edge that completes the landmark
-        H = G.copy()
-        for u, v, e in goal_edges(G, goal[1]):
-            if not H.has_edge(u, _SINK) or e["cost"] < H.edges[u, _SINK]["cost"]:
-                H.add_edge(u, _SINK, **e, via=v)
-        sinks = [_SINK]
-    try:
-        cost, path = shortest_plan(H, sources, sinks)
-    except nx.NetworkXNoPath:
-        reach = set().union(*(nx.descendants(G, s) | {s} for s in sources))
-
-        def name(nodes):
-            shown = sorted(n for n in nodes if G.nodes[n]["kind"] == "place")
-            return ", ".join(shown[:4]) + (f" and {len(shown) - 4} more" if len(shown) > 4 else "")
-        raise VgnavError(f"goal {goal_text} is unreachable: the start reaches only {name(reach)}; "
-                         f"the goal lies in {name(targets)}") from None
-    steps = []
-    for u, v in zip(path, path[1:]):
-        d = H.edges[u, v]
-        if d["strategy"]:
-            steps.append({"strategy": d["strategy"], "landmark": d["landmark"], "from": u,
-                          "to": d.get("via", v), "text": d["text"], "cost_m": d["cost"]})
-    return cost, steps

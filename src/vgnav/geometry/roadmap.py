@@ -1,0 +1,111 @@
+"""Shortest paths inside a polygonal region: the visibility graph of its vertices (a roadmap).
+
+The region is where the robot's centre may go (free space shrunk by the
+robot's radius and a margin). The shortest path between two points of a
+polygon runs straight where the segment fits, otherwise through the
+polygon's vertices: Dijkstra on the graph of vertex pairs in sight of each
+other (networkx) gives it. The graph is built once per region; queries
+add their two ends. Points outside the region are first moved to its
+nearest point (that move counts in the length).
+"""
+
+from __future__ import annotations
+
+import networkx as nx
+import numpy as np
+import shapely
+from shapely.geometry import Point
+
+__all__ = ["VisibilityRoadmap"]
+
+
+class VisibilityRoadmap:
+    """Shortest paths in ``region`` (a shapely Polygon or MultiPolygon), its outline simplified by
+    ``tolerance_m`` (legs may cut that much into the region's margin)."""
+
+    def __init__(self, region, tolerance_m: float = 0.02):
+        self.region = region
+        poly = region.simplify(tolerance_m) if not region.is_empty else region
+        self._poly = poly
+        self._inside = poly.buffer(1e-6) if not poly.is_empty else None
+        if self._inside is not None:
+            shapely.prepare(self._inside)
+        parts = getattr(poly, "geoms", [poly]) if not poly.is_empty else []
+        verts = [np.asarray(c, float) for g in parts for r in [g.exterior, *g.interiors] for c in list(r.coords)[:-1]]
+        self.vertices = np.array(verts).reshape(-1, 2)
+        self.graph = nx.Graph()
+        n = len(self.vertices)
+        self.graph.add_nodes_from(range(n))
+        if n:
+            i, j = np.triu_indices(n, 1)
+            ok = self._in_sight(self.vertices[i], self.vertices[j])
+            for a, b in zip(i[ok], j[ok]):
+                self.graph.add_edge(int(a), int(b), weight=float(np.linalg.norm(self.vertices[a] - self.vertices[b])))
+
+    def _in_sight(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether each segment a[k]-b[k] lies in the region (vectorized)."""
+        if self._inside is None or len(a) == 0:
+            return np.zeros(len(a), bool)
+        segs = shapely.linestrings(np.stack([a, b], axis=1))
+        return np.asarray(shapely.covers(self._inside, segs), bool)
+
+    def snap(self, p) -> tuple[np.ndarray, float]:
+        """``p`` moved to the region's nearest point when outside it, and how far it moved (m)."""
+        p = np.asarray(p, float)
+        if self._inside is None or self._poly.covers(Point(*p)):
+            return p, 0.0
+        q = np.asarray(shapely.shortest_line(self._poly, Point(*p)).coords[0])
+        return q, float(np.linalg.norm(q - p))
+
+    def _from(self, goal: np.ndarray) -> dict[int, float]:
+        """Path lengths from ``goal`` (inside the region) to every vertex that a path reaches."""
+        n = len(self.vertices)
+        seen = np.flatnonzero(self._in_sight(np.repeat(goal[None], n, 0), self.vertices)) if n else []
+        H = self.graph.copy()
+        for k in seen:
+            H.add_edge("goal", int(k), weight=float(np.linalg.norm(self.vertices[k] - goal)))
+        if "goal" not in H:
+            return {}
+        dist = nx.single_source_dijkstra_path_length(H, "goal", weight="weight")
+        dist.pop("goal", None)
+        return dist
+
+    def lengths_to(self, goal, points) -> np.ndarray:
+        """Shortest path length (m) from each of ``points`` (N, 2) to ``goal`` in the region; inf where none."""
+        pts = np.atleast_2d(np.asarray(points, float))
+        g, g_moved = self.snap(goal)
+        out = np.full(len(pts), np.inf)
+        if self._inside is None:
+            return out
+        dist = self._from(g)
+        idx = np.array(sorted(dist), int)
+        via = np.array([dist[k] for k in idx])
+        for m, p in enumerate(pts):
+            q, moved = self.snap(p)
+            if self._in_sight(q[None], g[None])[0]:
+                out[m] = float(np.linalg.norm(q - g)) + moved + g_moved
+                continue
+            if len(idx):
+                ok = self._in_sight(np.repeat(q[None], len(idx), 0), self.vertices[idx])
+                if ok.any():
+                    out[m] = float(np.min(np.linalg.norm(self.vertices[idx[ok]] - q, axis=1) + via[ok])) + moved + g_moved
+        return out
+
+    def path(self, a, b) -> list[np.ndarray]:
+        """Waypoints from ``a`` to ``b`` (``b`` last): straight when the segment fits, else through the
+        region's vertices. Just ``[b]`` when the region has no path between them."""
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        qa, _ = self.snap(a)
+        qb, _ = self.snap(b)
+        if self._inside is None or self._in_sight(qa[None], qb[None])[0]:
+            return [b]
+        n = len(self.vertices)
+        H = self.graph.copy()
+        for name, q in (("a", qa), ("b", qb)):
+            for k in np.flatnonzero(self._in_sight(np.repeat(q[None], n, 0), self.vertices)):
+                H.add_edge(name, int(k), weight=float(np.linalg.norm(self.vertices[k] - q)))
+        try:
+            nodes = nx.dijkstra_path(H, "a", "b", weight="weight")
+        except (nx.NetworkXNoPath, nx.NodeNotFound):
+            return [b]
+        return [self.vertices[k] for k in nodes[1:-1]] + [b]
