@@ -125,6 +125,9 @@ def door_fix(robot_cfg, world, door_id: str):
 
 FIX_NEAR_M = 2.0
 FIX_FAR_M = 5.0  # fixes from landmarks farther than this are not used
+LOOK_M = FIX_FAR_M  # the last stretch looks at landmarks within reach of a fix
+LOOK_MIN_M = 1.0  # and not so near that their features fill the image
+LOOK_RETRY_M = 0.5  # a landmark looked at that gave no fix for this much travel is given up for another
 FIX_MIN_WEIGHT = (FIX_NEAR_M / FIX_FAR_M) ** 2  # a fix from landmarks farther than this counts for less: (FIX_NEAR_M / distance)^2
 
 
@@ -132,9 +135,10 @@ def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30
     """A pose fix from two or more wall/floor lines in view (MODEL.md: a corner's two wall lines fix the pose).
 
     Each line's visible ends, back-projected onto the floor, give its direction and offset in the base
-    frame; against the wall's known world line that fixes the heading (up to a half turn, resolved by the
-    current estimate) and the position across the wall. Lines whose directions differ by at least
-    ``min_angle_rad`` fix the position by least squares; fewer give no fix.
+    frame (the offset from the nearer end, within ``FIX_FAR_M``); against the wall's known world line that
+    fixes the heading (up to a half turn, resolved by the current estimate) and the position across the
+    wall. Lines whose directions differ by at least ``min_angle_rad`` fix the position by least squares;
+    fewer give no fix. The weight falls with the nearer ends' mean distance beyond ``FIX_NEAR_M``.
     """
     from vgnav.platform.floor import floor_points_from_image
 
@@ -155,6 +159,10 @@ def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30
             q = floor_points_from_image(line.ends_xy, ctx.proprio.pan_rad, tilt, offset)
             if not np.all(np.isfinite(q)) or np.linalg.norm(q[1] - q[0]) < 0.5:
                 continue
+            if np.linalg.norm(q[1]) < np.linalg.norm(q[0]):
+                q = q[::-1]  # the nearer end first: its depth is the better
+            if np.linalg.norm(q[0]) > FIX_FAR_M:
+                continue
             phi_b = math.atan2(*(q[1] - q[0])[::-1])
             phi_w = math.atan2(*(w.end - w.start)[::-1])
             th = phi_w - phi_b
@@ -170,7 +178,7 @@ def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30
         A = np.array([w.normal for w, _, _ in seen])
         rhs = np.array([w.normal @ w.start - w.normal @ (R @ q[0]) for w, q, _ in seen])
         t, *_ = np.linalg.lstsq(A, rhs, rcond=None)
-        reach = float(np.mean([np.linalg.norm(q, axis=1).mean() for _, q, _ in seen]))
+        reach = float(np.mean([np.linalg.norm(q[0]) for _, q, _ in seen]))
         return t, th, min(1.0, (FIX_NEAR_M / reach) ** 2)
     return fix
 
@@ -195,24 +203,55 @@ class GoTo(Process):
     noise; fixes from landmarks beyond ``FIX_FAR_M`` are not used), and in between from odometry
     since the last fix (the first fix: ``origin``, the robot's known pose when
     GoTo starts, itself the end of the last strategy). Odometry is allowed to run for ``max_m`` from the
-    last fix; beyond that the run fails ``no_fix``. The pan looks at ``look_at`` (a world point: the
-    fixing landmark) when given, else straight ahead.
+    last fix; beyond that the run fails ``no_fix``. The pan looks at one of ``look_at`` (world points of
+    the fixing landmarks: doorways' middles, corners) when given (see :meth:`_look_target`; ``in_sight(xy,
+    points) -> mask`` tells from the map which are in sight), else straight ahead.
     """
 
     actuators = frozenset({"base", "pan"})
 
     def __init__(self, origin, goal_xy, goal_theta_rad=None, max_m: float = 2.0, tolerance_m: float = 0.03,
                  heading_tolerance_rad: float = math.radians(1.0), speed_m_s: float = 0.3, turn_gain_per_s: float = 1.5,
-                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi), fix_gain: float = 0.03, via=()):
+                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi), fix_gain: float = 0.03, via=(),
+                 in_sight=None, look_normals=None, hfov_rad: float = math.radians(60.0)):
         super().__init__("GoTo")
         self.fix_gain = fix_gain
         self.via = [np.asarray(v, float) for v in via]  # waypoints before the goal
         self.origin, self.goal = origin, np.asarray(goal_xy, float)
         self.theta, self.max_m, self.tol, self.htol = goal_theta_rad, max_m, tolerance_m, heading_tolerance_rad
         self.speed, self.k = speed_m_s, turn_gain_per_s
-        self.fix, self.look_at, self.pan_limits = fix, look_at, pan_limits
+        self.fix, self.pan_limits, self.in_sight, self.hfov = fix, pan_limits, in_sight, hfov_rad
+        self._look_pts = None if look_at is None else np.atleast_2d(np.asarray(look_at, float))
+        self._look_normals = list(look_normals) if look_normals is not None else [()] * len(self._look_pts if look_at is not None else ())
+        self._looking, self._look_since_m = None, 0.0
         self.fixes = 0
         self.odometry_m = 0.0  # the longest run on odometry between fixes
+
+    def _look_target(self, xy, th, travel_m):
+        """The landmark point the pan looks at: kept while it is fit (within ``LOOK_M`` and no nearer than
+        ``LOOK_MIN_M``, in sight by the map, within the pan's reach) and has fixed the pose in the last
+        ``LOOK_RETRY_M`` of travel; else the fit one nearest the robot; when none is fit, the one nearest the
+        goal."""
+        if self._look_pts is None:
+            return None
+        pts = self._look_pts
+        dist = np.linalg.norm(pts - xy, axis=1)
+        bearing = np.remainder(np.arctan2(pts[:, 1] - xy[1], pts[:, 0] - xy[0]) - th + math.pi, math.tau) - math.pi
+        fit = (dist <= LOOK_M) & (dist >= LOOK_MIN_M) & (bearing >= self.pan_limits[0]) & (bearing <= self.pan_limits[1])
+        for i, normals in enumerate(self._look_normals):  # a corner: in front of both its walls
+            if fit[i] and any((xy - pts[i]) @ n <= 0 for n in normals):
+                fit[i] = False
+        if self.in_sight is not None and fit.any():
+            idx = np.flatnonzero(fit)
+            fit[idx] = self.in_sight(xy, pts[idx])
+        k = self._looking
+        stale = travel_m - max(self.travel_at_fix, self._look_since_m) > LOOK_RETRY_M
+        if k is None or not fit[k] or stale:
+            choice = [i for i in np.flatnonzero(fit) if not (stale and i == k)] or list(np.flatnonzero(fit))
+            k = min(choice, key=lambda i: dist[i]) if choice else int(np.argmin(np.linalg.norm(pts - self.goal, axis=1)))
+            if k != self._looking:
+                self._looking, self._look_since_m = int(k), travel_m
+        return pts[self._looking]
 
     def pose(self, ctx):
         """World pose: the last fix composed with the odometry since."""
@@ -254,20 +293,20 @@ class GoTo(Process):
             ctx.command("base", (0.0, 0.0))
             ctx.command("pan", 0.0)
             return self.fail("no_fix")
-        if self.look_at is not None:  # a point, or several: the one nearest the goal among those in reach
-            pts = np.atleast_2d(np.asarray(self.look_at, float))
-            near = np.linalg.norm(pts - xy, axis=1) <= 0.8 * FIX_FAR_M  # well within reach: its fixes count
-            pool = pts[near] if near.any() else pts
-            v = pool[int(np.argmin(np.linalg.norm(pool - self.goal, axis=1)))] - xy
-            target = math.remainder(math.atan2(v[1], v[0]) - th, math.tau)
-            target = min(max(target, self.pan_limits[0]), self.pan_limits[1])
+        look = self._look_target(xy, th, p.travel_m)
+        if look is not None:
+            v = look - xy
+            pan_target = math.remainder(math.atan2(v[1], v[0]) - th, math.tau)
+            pan_target = min(max(pan_target, self.pan_limits[0]), self.pan_limits[1])
         else:
-            target = 0.0
-        ctx.command("pan", float(np.clip(2.0 * (target - p.pan_rad) - p.w_rad_s, -1.5, 1.5)))
+            pan_target = 0.0
+        ctx.command("pan", float(np.clip(2.0 * (pan_target - p.pan_rad) - p.w_rad_s, -1.5, 1.5)))
         if not self.arrived and (self.via or dist > self.tol):
             err = math.remainder(math.atan2(d[1], d[0]) - th, math.tau)
             slow = 0.8 * dist if not self.via else self.speed
             v = min(self.speed, slow) * max(0.0, math.cos(err)) if abs(err) < math.radians(30) else 0.0
+            if look is not None and got is None and abs(pan_target - p.pan_rad) > 0.5 * self.hfov:
+                v = 0.0  # no fix and the landmark not yet in the image: wait for the pan rather than drive blind
             ctx.command("base", (v, float(np.clip(self.k * err, -1.0, 1.0))))
             return Status.RUNNING
         self.arrived = True
@@ -307,14 +346,43 @@ class BackOff(Process):
         return Status.RUNNING
 
 
-def _fixing_walls(world, goal_xy, range_m: float) -> list[str]:
-    """The walls of at least 1 m within range of the goal that face it unoccluded at their middle."""
+def map_sight(free_space):
+    """``in_sight(eye_xy, points) -> mask``: whether each point is seen from the eye by the floor plan alone
+    (the segment, its end pulled 2 cm towards the eye, stays in free space); what the robot knows, not
+    the world's run-time panels."""
+    import shapely
+
+    region = free_space.buffer(1e-6)
+    shapely.prepare(region)
+
+    def in_sight(eye_xy, points) -> np.ndarray:
+        eye = np.asarray(eye_xy, float)
+        pts = np.atleast_2d(np.asarray(points, float))
+        d = eye - pts
+        n = np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-12)
+        pulled = pts + d / n * np.minimum(0.02, 0.5 * n)
+        return np.asarray(shapely.covers(region, shapely.linestrings(np.stack([np.broadcast_to(eye, pts.shape), pulled], 1))))
+    return in_sight
+
+
+def _fixing_walls(world, path_xy, range_m: float, in_sight) -> list[str]:
+    """The walls of at least 1 m that some point of the path (every 0.5 m along it) faces within ``range_m``
+    and sees at the wall's middle or a quarter from either end."""
+    pts = [np.asarray(path_xy[0], float)]
+    for a, b in zip(path_xy, path_xy[1:]):
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        n = max(1, int(np.ceil(np.linalg.norm(b - a) / 0.5)))
+        pts.extend(a + (b - a) * t for t in np.linspace(0, 1, n + 1)[1:])
     out = []
     for w in world.walls:
-        mid = 0.5 * (w.start + w.end) + 0.02 * w.normal
-        if w.length_m >= 1.0 and (goal_xy - mid) @ w.normal > 0 and np.linalg.norm(goal_xy - mid) <= range_m \
-                and world.line_of_sight(goal_xy, [mid]).all():
-            out.append(w.id)
+        if w.length_m < 1.0:
+            continue
+        marks = np.array([w.start + (w.end - w.start) * t + 0.02 * w.normal for t in (0.25, 0.5, 0.75)])
+        for p in pts:
+            near = ((p - marks) @ w.normal > 0) & (np.linalg.norm(marks - p, axis=1) <= range_m)
+            if near.any() and in_sight(p, marks[near]).any():
+                out.append(w.id)
+                break
     return out
 
 
@@ -408,17 +476,20 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     final_error = None
     if status == "succeeded" and goal[0] == "pose":
         gxy = np.asarray(goal[1], float)
-        # fixes: any doorway's posts in view (the nearest one is looked at), or two wall lines around the goal
-        doors = list(world.doors)
-        walls = _fixing_walls(world, gxy, robot_cfg.camera.max_range_m)
-        fix = best_fix(*(door_fix(robot_cfg, world, d.id) for d in doors),
-                        walls_fix(robot_cfg, world, walls) if len(walls) >= 2 else None)
+        # fixes: any doorway's posts in view, or two wall lines that the way to the goal passes in sight of;
+        # the pan looks at the nearest doorway or corner (of two such walls) fit to fix the pose
+        in_sight = map_sight(world.plan.free_space)
         via = roadmap.path(here(), gxy)[:-1]  # round obstacles in the way, through the map's free space
-        # look at the nearest doorway, or at the nearest corner whose two walls fix the pose
-        corners = [c.point for c in getattr(world.landmarks, "corners", ()) if set(c.walls) <= set(walls)]
-        look = [d.doorway.midpoint for d in doors] + [np.asarray(c, float) for c in corners]
+        doors = list(world.doors)
+        walls = _fixing_walls(world, [here(), *via, gxy], FIX_FAR_M, in_sight)
+        fix = best_fix(*(door_fix(robot_cfg, world, d.id) for d in doors),
+                       walls_fix(robot_cfg, world, walls) if len(walls) >= 2 else None)
+        corners = [c for c in getattr(world.landmarks, "corners", ()) if set(c.walls) <= set(walls)]
+        look = [d.doorway.midpoint for d in doors] + [np.asarray(c.point, float) for c in corners]
+        normals = [()] * len(doors) + [tuple(world.landmark(w).normal for w in c.walls) for c in corners]
         go = GoTo(start, gxy, goal_theta, params.max_odometry_m, tolerance_m=0.5 * params.position_tolerance_m,
-                  fix=fix, look_at=look or None,
+                  fix=fix, look_at=look or None, in_sight=in_sight, look_normals=normals,
+                  hfov_rad=2 * math.atan(0.5 * robot_cfg.camera.intrinsics.width_px / robot_cfg.camera.intrinsics.fx_px),
                   pan_limits=(robot_cfg.pan.min_rad, robot_cfg.pan.max_rad), via=via)
         label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta is None else f', {math.degrees(goal_theta):g}'})"
         fixed_on = (["doorways"] if doors else []) + (["walls"] if len(walls) >= 2 else [])
