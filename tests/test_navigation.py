@@ -151,11 +151,11 @@ def test_run_errors(capsys, argv, message):
 def test_two_wall_lines_fix_the_pose(robot):
     """A corner's two wall lines in view give the robot's pose exactly (noiseless); one line gives none."""
     from vgnav.floorplan.landmarks import extract_landmarks
-    from vgnav.navigation.executor import _fixing_walls, walls_fix
+    from vgnav.navigation.executor import _fixing_walls, map_sight, walls_fix
 
     plan = load_floor_plan("default")
     world = World(plan, post_height_m=0.75, landmarks=extract_landmarks(plan))
-    walls = _fixing_walls(world, np.array([2.0, 1.5]), 10.0)
+    walls = _fixing_walls(world, [np.array([2.0, 1.5])], 10.0, map_sight(plan.free_space))
     fix = walls_fix(robot, world, walls)
     for pose, fixed in (((3.0, 2.0, math.radians(-135)), True), ((4.0, 3.0, math.radians(-100)), False)):
         sim = SimulatedRobot(robot, RobotState(*pose), tilt_rad=robot.tilt_rad("door_servoing"))

@@ -75,6 +75,7 @@ class WallFollowingParams:
     lost_after_s: float = 0.5        # line unseen this long: search
     filter_time_s: float = 0.5       # time constant of the odometry-frame wall estimate
     not_converging_after_m: float = 20.0
+    approach_rad: float = math.radians(50.0)  # far from the line, head for it at most this steeply
     min_image_length_px: float = 120.0  # a shorter visible line steers on the odometry-frame estimate
     error_filter_s: float = 0.1          # time constant of the low-pass on the image error (pixel noise)
 
@@ -124,6 +125,7 @@ class WallFollowing:
         self.k_s = np.array([self.k_y, self.k_psi]) @ np.linalg.inv(M)  # (k_rho, k_theta)
         self.phase = "following"
         self._last_seen_t = -math.inf
+        self._seen_since_t = math.inf  # since when the line has been in view without a search
         self._search = PanSearch(robot.pan, p.search_rate_rad_s, direction=-1.0 if p.side == "right" else 1.0)
         self._line_odom = None  # filtered (alpha, c) of the wall line in the odometry frame
         self._end_s = None
@@ -232,17 +234,24 @@ class WallFollowing:
         if self.phase == "finishing":
             return self._finish(proprio, line, cap=cap)
 
+        searching = proprio.t_s - self._last_seen_t >= p.lost_after_s
+        if line is not None and searching and np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]) < p.min_image_length_px:
+            line = None  # a sliver at the image's edge is not enough to find the wall by: search on
         if line is None:
-            if proprio.t_s - self._last_seen_t < p.lost_after_s:
-                # a brief loss: keep turning as commanded; keep driving only if aligned with the wall
+            if not searching:
+                # a brief loss: keep turning as commanded; keep driving only if aligned with the wall and
+                # following it for a while already (not on a first glimpse)
                 last = self._last_command
-                v = last.v_m_s if abs(self._last_psi_e) < math.pi / 4 else 0.0
+                settled = self._last_seen_t - self._seen_since_t >= p.lost_after_s
+                v = last.v_m_s if abs(self._last_psi_e) < math.pi / 4 and settled else 0.0
                 return StrategyStep(Command(v, last.w_rad_s, last.pan_rate_rad_s), info={"phase": "coasting"})
             return self._search.step(proprio, {})
         pose = self.relative_pose(line, cap.pan_rad)
         if pose is None:  # only the horizon of the line is in view: keep searching
             return self._search.step(proprio, {})
         self._search.reset()
+        if searching:
+            self._seen_since_t = proprio.t_s
         self._last_seen_t = proprio.t_s
         y_e, psi_e, floor_ends = pose
         raw_error = self.image_error(line.rho, line.theta, cap.pan_rad)
@@ -254,8 +263,9 @@ class WallFollowing:
         error = self._error_f
         image_length_px = float(np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]))
         reliable = image_length_px >= p.min_image_length_px or self._line_odom is None
-        if abs(psi_e) > math.pi / 4:
-            # far from aligned the image error no longer tells the way to turn: steer on the pose estimate
+        if abs(psi_e) > math.pi / 4 or abs(self.k_y * y_e / self.k_psi) > p.approach_rad:
+            # far from aligned the image error no longer tells the way to turn, and far from the line the
+            # linear law would face the wall: steer on the pose estimate, heading for the line
             w, steer = self._odometry_turn_rate(y_e, psi_e), "pose"
         elif reliable:
             w, steer = self.turn_rate(error), "image"
@@ -266,10 +276,16 @@ class WallFollowing:
         w = min(max(w, -limit), limit)
         if reliable:
             self._update_line_odom(y_e, psi_e, cap, dt)
-        v = self.speed(psi_e)
+        # slow down while the heading is far from what the law asks (far from the line: the approach heading)
+        if steer == "pose":  # 0 at 45 deg from the approach heading, full speed on it
+            v = p.speed_m_s * max(0.0, 1.0 - abs(wrap_angle(psi_e - self._approach_heading(y_e))) / (math.pi / 4))
+        else:
+            v = self.speed(psi_e)
         # look along the wall: pan -> -psi_e, with the base's turn (as it will be applied) fed forward
         _, w_applied = applied_base_rates(v, w, proprio, self.robot.base, dt)
-        pan_rate = self._pan_rate(-psi_e, proprio.pan_rad, feedforward=-w_applied)
+        # (far off the line, look 45 deg towards the wall instead: along it the wall would be out of view)
+        look = -psi_e if steer != "pose" else -psi_e - self._side_sign * math.pi / 4
+        pan_rate = self._pan_rate(look, proprio.pan_rad, feedforward=-w_applied)
         self._last_psi_e = psi_e
         info = {"phase": "following", "y_e": y_e, "psi_e": psi_e, "e_rho": float(error[0]),
                 "e_theta": float(error[1]), "image_length_px": image_length_px, "steer": steer}
@@ -339,6 +355,13 @@ class WallFollowing:
         w = self._odometry_turn_rate(y_e, psi_e) if v > 0 else 0.0
         return StrategyStep(Command(v, w, self._pan_rate(0.0, proprio.pan_rad)), info=info)
 
+    def _approach_heading(self, y_e: float) -> float:
+        """``psi_ref = -sat(k_y y_e / k_psi, approach_rad)``: the heading error the lateral law asks for."""
+        a = self.params.approach_rad
+        return -min(max(self.k_y * y_e / self.k_psi, -a), a)
+
     def _odometry_turn_rate(self, y_e: float, psi_e: float) -> float:
-        """``w = -k_y y_e - k_psi psi_e`` (``k_y`` signed by the side): the law the image gains reproduce near the goal."""
-        return -self.k_y * y_e - self.k_psi * psi_e
+        """``w = -k_psi (psi_e - psi_ref)``: near the line ``-k_y y_e - k_psi psi_e`` (``k_y`` signed by the side),
+        the law the image gains reproduce near the goal; farther off, the lateral term saturates so the robot
+        heads for the line at ``approach_rad`` instead of turning to face the wall."""
+        return -self.k_psi * wrap_angle(psi_e - self._approach_heading(y_e))
