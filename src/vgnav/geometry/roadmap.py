@@ -38,12 +38,14 @@ class VisibilityRoadmap:
         self.graph.add_nodes_from(range(n))
         if n:
             i, j = np.triu_indices(n, 1)
-            ok = self._in_sight(self.vertices[i], self.vertices[j])
+            ok = self.in_sight(self.vertices[i], self.vertices[j])
             for a, b in zip(i[ok], j[ok]):
                 self.graph.add_edge(int(a), int(b), weight=float(np.linalg.norm(self.vertices[a] - self.vertices[b])))
 
-    def _in_sight(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Whether each segment a[k]-b[k] lies in the region (vectorized)."""
+    def in_sight(self, a, b) -> np.ndarray:
+        """Whether each segment a[k]-b[k] ((N, 2) arrays, or single points) lies in the region (vectorized)."""
+        a, b = np.atleast_2d(np.asarray(a, float)), np.atleast_2d(np.asarray(b, float))
+        a, b = np.broadcast_arrays(a, b)
         if self._inside is None or len(a) == 0:
             return np.zeros(len(a), bool)
         segs = shapely.linestrings(np.stack([a, b], axis=1))
@@ -60,7 +62,7 @@ class VisibilityRoadmap:
     def _from(self, goal: np.ndarray) -> dict[int, float]:
         """Path lengths from ``goal`` (inside the region) to every vertex that a path reaches."""
         n = len(self.vertices)
-        seen = np.flatnonzero(self._in_sight(np.repeat(goal[None], n, 0), self.vertices)) if n else []
+        seen = np.flatnonzero(self.in_sight(np.repeat(goal[None], n, 0), self.vertices)) if n else []
         H = self.graph.copy()
         for k in seen:
             H.add_edge("goal", int(k), weight=float(np.linalg.norm(self.vertices[k] - goal)))
@@ -82,11 +84,11 @@ class VisibilityRoadmap:
         via = np.array([dist[k] for k in idx])
         for m, p in enumerate(pts):
             q, moved = self.snap(p)
-            if self._in_sight(q[None], g[None])[0]:
+            if self.in_sight(q[None], g[None])[0]:
                 out[m] = float(np.linalg.norm(q - g)) + moved + g_moved
                 continue
             if len(idx):
-                ok = self._in_sight(np.repeat(q[None], len(idx), 0), self.vertices[idx])
+                ok = self.in_sight(np.repeat(q[None], len(idx), 0), self.vertices[idx])
                 if ok.any():
                     out[m] = float(np.min(np.linalg.norm(self.vertices[idx[ok]] - q, axis=1) + via[ok])) + moved + g_moved
         return out
@@ -97,12 +99,12 @@ class VisibilityRoadmap:
         a, b = np.asarray(a, float), np.asarray(b, float)
         qa, _ = self.snap(a)
         qb, _ = self.snap(b)
-        if self._inside is None or self._in_sight(qa[None], qb[None])[0]:
+        if self._inside is None or self.in_sight(qa[None], qb[None])[0]:
             return [b]
         n = len(self.vertices)
         H = self.graph.copy()
         for name, q in (("a", qa), ("b", qb)):
-            for k in np.flatnonzero(self._in_sight(np.repeat(q[None], n, 0), self.vertices)):
+            for k in np.flatnonzero(self.in_sight(np.repeat(q[None], n, 0), self.vertices)):
                 H.add_edge(name, int(k), weight=float(np.linalg.norm(self.vertices[k] - q)))
         try:
             nodes = nx.dijkstra_path(H, "a", "b", weight="weight")

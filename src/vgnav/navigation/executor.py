@@ -5,10 +5,13 @@ runs the plan's strategies one after another on one simulated robot,
 handing over where each ends (the next strategy's Search finds its
 landmark by identity; nobody initialises anything). When a strategy fails
 (a blocked door, features lost for good, the safety monitor's
-``too_close``) its edge is marked (taken out of the graph), and the robot
-replans from where it is, by dead reckoning from the start: the place
-graph's places are regions of the floor. It gives up only when no plan is
-left (reason ``no_plan``, with the last failure).
+``too_close``) its edge is marked: dearer by ``failed_penalty_m`` after a
+first failure (a noisy glimpse, a bad hand-over pose: another way is
+preferred, but it stays for when there is none), taken out of the graph
+after ``tries_per_edge`` failures; and the robot replans from where it
+is, by dead reckoning from the start: the place graph's places are
+regions of the floor. It gives up only when no plan is left (reason
+``no_plan``, with the last failure).
 
 Goals: a landmark id is met when its strategy completes (the plan's last
 step), a place id on arriving inside it, a pose ``X,Y[,THETA_DEG]`` on
@@ -49,6 +52,8 @@ class NavigationParams:
     edge_time_s: float = 240.0       # one strategy's time budget (simulated)
     safety_margin_m: float = 0.05
     max_replans: int = 10
+    tries_per_edge: int = 2          # a strategy that failed this often is taken out of the graph
+    failed_penalty_m: float = 10.0   # before that, each failure makes it dearer by this much
 
 
 @dataclass
@@ -414,6 +419,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     robot = SimulatedRobot(robot_cfg, RobotState(*start))
     rows = [[robot.state.t_s, robot.state.x_m, robot.state.y_m, robot.state.theta_rad, robot.state.pan_rad]]
     executed, replans, contacts = [], 0, 0
+    failures = {}  # (place, strategy text) -> how often it failed
     status, reason, approach = "succeeded", None, None
     odometry_m = 0.0
 
@@ -446,13 +452,19 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         if r.status == "succeeded":
             k += 1
             continue
-        # mark the edge, replan from where the robot is
-        H.remove_edges_from([(u, v) for u, v, d in H.edges(data=True)
-                             if u == step["from"] and d.get("text") == step["text"]])
+        # mark the edge (dearer after its first failure, gone after its last try), replan from where the robot is
+        key = (step["from"], step["text"])
+        failures[key] = failures.get(key, 0) + 1
+        marked = [(u, v) for u, v, d in H.edges(data=True) if u == step["from"] and d.get("text") == step["text"]]
+        if failures[key] >= params.tries_per_edge:
+            H.remove_edges_from(marked)
+        else:
+            for u, v in marked:
+                H.edges[u, v]["penalty_m"] = params.failed_penalty_m * failures[key]
         replans += 1
         failure = f"{step['text']} failed ({r.reason})"
         if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
-            back = run(BackOff(clear_m=params.safety_margin_m + 0.1), "BackOff", robot.tilt_rad, margin=-1.0,
+            back = run(BackOff(clear_m=params.safety_margin_m + 0.25, max_m=1.0), "BackOff", robot.tilt_rad, margin=-1.0,
                        attend=frozenset())
             if back.status != "succeeded":
                 status, reason = "failed", f"{failure}; could not back off ({back.reason})"

@@ -9,7 +9,7 @@ holds it (the places of the gateway the last strategy ended in), each
 costed by its path length *from that position*:
 
     door servoing:  |p - setpoint| + |end - setpoint|   (to the axis, then through)
-    wall following: |p - end|                            (the converging path is near straight)
+    wall following: |p - entry| + |entry - end|          (to its line at 50 deg, then along it)
 
 and a wall-following strategy is offered only from a position at least
 ``MIN_RUN_M`` before its stop point along the wall (from further on it
@@ -29,6 +29,11 @@ Goals:
   each metre beyond: the last stretch runs on landmark fixes and odometry,
   not a strategy, so a plan whose strategies end near the goal is
   preferred to a long drive on fixes.
+
+The servoing laws drive straight towards their first target and do not go
+round obstacles: a strategy whose straight first leg leaves the roadmap's
+region (cut by a table, a wall's corner) costs ``OBSTRUCTED_M`` more, so a
+plan hands over where the way is clear when it can.
 """
 
 from __future__ import annotations
@@ -42,9 +47,11 @@ import shapely
 
 from vgnav.places.graph import MIN_RUN_M, goal_edges, goal_nodes, parse_goal, places_at
 
-__all__ = ["LAST_STRETCH_WEIGHT", "plan_route", "place_region", "strategy_cost"]
+__all__ = ["LAST_STRETCH_WEIGHT", "OBSTRUCTED_M", "plan_route", "place_region", "strategy_cost"]
 
 LAST_STRETCH_WEIGHT = 2.0  # each metre of the last stretch beyond the odometry limit counts this much
+WALL_APPROACH_RAD = np.radians(50.0)  # wall following heads for its line at most this steeply
+OBSTRUCTED_M = 10.0  # what a strategy costs more when obstacles cut across its straight first leg
 
 
 def place_region(G: nx.DiGraph):
@@ -52,19 +59,44 @@ def place_region(G: nx.DiGraph):
     return shapely.union_all([d["polygon"] for _, d in G.nodes(data=True) if d["kind"] == "place"])
 
 
-def strategy_cost(edge: dict, p) -> float | None:
+def wall_entry(p, end, along, approach_rad: float = WALL_APPROACH_RAD) -> np.ndarray:
+    """Where wall following from ``p`` meets its desired line (through the stop point ``end``, direction
+    ``along``): heading for the line at ``approach_rad``, it arrives ``offset / tan(approach_rad)`` ahead of
+    the foot of ``p`` on it (past the stop point when that is nearer: the strategy then overshoots it)."""
+    p, end, along = np.asarray(p, float), np.asarray(end, float), np.asarray(along, float)
+    foot = end - ((end - p) @ along) * along
+    return foot + float(np.linalg.norm(foot - p)) / np.tan(approach_rad) * along
+
+
+def strategy_cost(edge: dict, p, clear=None) -> float | None:
     """Path length (m) of a strategy edge run from position ``p``; None where it is not offered from there
-    (a wall followed from less than ``MIN_RUN_M`` before its stop point)."""
+    (a wall followed from less than ``MIN_RUN_M`` before its stop point).
+
+    With ``clear(a, b) -> bool`` (whether the straight way from a to b is free of obstacles for the robot),
+    a strategy whose first leg (to a door's setpoint, to a wall's stop point) the map's obstacles cut
+    across (for a wall: the way to its line and along it, :func:`wall_entry`) costs ``OBSTRUCTED_M``
+    more: the servoing laws drive straight and do not go round things.
+    A failed strategy's ``penalty_m`` (set by the executor) is added too."""
     p = np.asarray(p, float)
     end = np.asarray(edge["end"], float)
+    extra = float(edge.get("penalty_m", 0.0))
     if edge["strategy"] == "wall":
-        if edge.get("along") is not None and (end - p) @ np.asarray(edge["along"], float) < MIN_RUN_M:
+        if edge.get("along") is None:
+            return float(np.linalg.norm(end - p)) + extra
+        along = np.asarray(edge["along"], float)
+        if (end - p) @ along < MIN_RUN_M:
             return None
-        return float(np.linalg.norm(end - p))
+        entry = wall_entry(p, end, along)
+        rest = float((end - entry) @ along)  # along the line to the stop point (< 0: overshot)
+        if clear is not None and not (clear(p, entry) and (rest <= 0 or clear(entry, end))):
+            extra += OBSTRUCTED_M
+        return float(np.linalg.norm(entry - p)) + abs(rest) + extra
     if edge.get("setpoint") is not None:
         sp = np.asarray(edge["setpoint"], float)
-        return float(np.linalg.norm(p - sp) + np.linalg.norm(end - sp))
-    return float(edge["cost"])
+        if clear is not None and not clear(p, sp):
+            extra += OBSTRUCTED_M
+        return float(np.linalg.norm(p - sp) + np.linalg.norm(end - sp)) + extra
+    return float(edge["cost"]) + extra
 
 
 def _strategies(G: nx.DiGraph):
@@ -109,12 +141,17 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     if goal[0] == "node" and not (goal[1] in G.nodes and G.nodes[goal[1]]["kind"] == "place"):
         completes = {(u, e["text"]) for u, _, e in goal_edges(G, goal[1])}
 
+    if roadmap is None:
+        from vgnav.geometry.roadmap import VisibilityRoadmap
+
+        roadmap = VisibilityRoadmap(place_region(G))
+
+    def clear(a, b) -> bool:
+        qa, qb = roadmap.snap(a)[0], roadmap.snap(b)[0]
+        return bool(roadmap.in_sight(qa, qb)[0])
+
     last = {}  # pose goal: the last stretch's cost from each position that may end the plan
     if goal[0] == "pose":
-        if roadmap is None:
-            from vgnav.geometry.roadmap import VisibilityRoadmap
-
-            roadmap = VisibilityRoadmap(place_region(G))
         gxy = np.asarray(goal[1], float)
         ends = {"start": start} if sources & targets else {}
         ends.update({k: np.asarray(s["edge"]["end"], float) for k, s in strategies.items() if s["places"] & targets})
@@ -161,7 +198,7 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         for place in places_of(key):
             reached.add(place)
             for nxt in by_place.get(place, ()):
-                step = strategy_cost(strategies[nxt]["edge"], p)
+                step = strategy_cost(strategies[nxt]["edge"], p, clear)
                 if step is None or nxt in done:
                     continue
                 c = d + step
@@ -186,6 +223,6 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         s = strategies[key]
         e = s["edge"]
         steps.append({"strategy": e["strategy"], "landmark": e["landmark"], "from": s["from"], "to": s["to"],
-                      "text": e["text"], "cost_m": strategy_cost(e, p)})
+                      "text": e["text"], "cost_m": strategy_cost(e, p, clear)})
         p = position(key)
     return float(dist[SINK]), steps
