@@ -76,6 +76,7 @@ class WallFollowingParams:
     filter_time_s: float = 0.5       # time constant of the odometry-frame wall estimate
     not_converging_after_m: float = 20.0
     approach_rad: float = math.radians(50.0)  # far from the line, head for it at most this steeply
+    converged_m: float = 0.25        # nearer the line than this, the pan looks along the way
     min_image_length_px: float = 120.0  # a shorter visible line steers on the odometry-frame estimate
     error_filter_s: float = 0.1          # time constant of the low-pass on the image error (pixel noise)
 
@@ -114,6 +115,8 @@ class WallFollowing:
         self.params = params or WallFollowingParams()
         p = self.params
         self.tilt_rad = robot.tilt_rad("wall_following")
+        K = robot.camera.intrinsics
+        self._hfov_rad = 2.0 * math.atan(0.5 * K.width_px / K.fx_px)
         self.offset_m = robot.camera.offset_m
         self.s_d = np.array(desired_wall_line(robot, p))
         # gains: w = -[k_y, k_psi] M^-1 (s - s_d), M = d s / d (y_e, psi_e) at the goal
@@ -285,6 +288,14 @@ class WallFollowing:
         _, w_applied = applied_base_rates(v, w, proprio, self.robot.base, dt)
         # (far off the line, look 45 deg towards the wall instead: along it the wall would be out of view)
         look = -psi_e if steer != "pose" else -psi_e - self._side_sign * math.pi / 4
+        # and, while still off the line, never so far off its visible part that it slides out of the image
+        # (near a wall's end, looking along the way, the little wall left is out of view)
+        if abs(y_e) > p.converged_m:
+            mid = floor_ends.mean(axis=0)
+            keep = 0.5 * self._hfov_rad - math.radians(10.0)
+            seen_at = math.atan2(mid[1], mid[0])
+            off = wrap_angle(look - seen_at)
+            look = seen_at + (off if abs(off) <= keep else math.copysign(keep, off))
         pan_rate = self._pan_rate(look, proprio.pan_rad, feedforward=-w_applied)
         self._last_psi_e = psi_e
         info = {"phase": "following", "y_e": y_e, "psi_e": psi_e, "e_rho": float(error[0]),
