@@ -233,3 +233,23 @@ def test_pose_goals_prefer_strategies_that_end_near_the_goal(office_graph):
     d = VisibilityRoadmap(place_region(G)).lengths_to(goal, [last_end])[0]
     assert d <= 2.0 + 1e-6
     assert cost == pytest.approx(sum(s["cost_m"] for s in steps) + d)
+
+
+def test_obstructed_first_legs_cost_more_and_wall_entry():
+    from vgnav.places.planning import OBSTRUCTED_M, strategy_cost, wall_entry
+
+    # a wall followed along +x, its stop point at (10, 1.5): from (2, 4) the robot meets the line
+    # 2.5 / tan(50 deg) ahead of its foot
+    entry = wall_entry((2.0, 4.0), (10.0, 1.5), (1.0, 0.0))
+    assert entry == pytest.approx([2.0 + 2.5 / np.tan(np.radians(50.0)), 1.5])
+    wall = {"strategy": "wall", "end": [10.0, 1.5], "along": [1.0, 0.0], "cost": 0.0}
+    free = strategy_cost(wall, (2.0, 4.0), clear=lambda a, b: True)
+    assert free == pytest.approx(np.hypot(*(entry - [2.0, 4.0])) + (10.0 - entry[0]))
+    assert strategy_cost(wall, (2.0, 4.0), clear=lambda a, b: False) == pytest.approx(free + OBSTRUCTED_M)
+    # too near the stop point already the strategy is not offered at all; a failed one carries its penalty
+    assert strategy_cost(wall, (9.5, 1.5)) is None
+    assert strategy_cost({**wall, "penalty_m": 10.0}, (2.0, 1.5)) == pytest.approx(8.0 + 10.0)
+    door = {"strategy": "door", "end": [0.0, -0.5], "setpoint": [0.0, 1.0], "cost": 0.0}
+    blocked = lambda a, b: not (a[0] > 1.0 and b[0] < 1.0)  # an obstacle along x = 1
+    assert strategy_cost(door, (0.5, 2.0), blocked) == pytest.approx(np.hypot(0.5, 1.0) + 1.5)
+    assert strategy_cost(door, (2.0, 2.0), blocked) == pytest.approx(np.hypot(2.0, 1.0) + 1.5 + OBSTRUCTED_M)

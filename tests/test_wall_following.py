@@ -129,3 +129,21 @@ def test_latency_and_dropped_frames(scenario, robot):
     assert ep.status == "succeeded", ep.reason
     assert m["max_lateral_error_after_m"] < 0.02 and m["max_heading_error_after_deg"] < 1.0
     assert abs(m["stop_error_m"]) < 0.1 and ep.contacts == 0
+
+
+@pytest.mark.parametrize("heading_deg", [0.0, 150.0, -150.0])
+def test_from_far_off_the_line_it_heads_for_it_at_most_50_deg(robot, heading_deg):
+    """2.5 m farther from the wall than desired, even facing away: the lateral law saturates, so the robot
+    turns to head for the line no steeper than the approach angle (plus the turn's transient), rather
+    than facing the wall, and it converges and stops as usual."""
+    sc = wall_scenario(length_m=16.0)
+    ep, m = run(sc, robot, heading_deg, 2.5, noise_px=1.0, seed=7)
+    assert ep.status == "succeeded", ep.reason
+    assert m["converged_after_m"] is not None and m["max_lateral_error_after_m"] < 0.03
+    assert abs(m["stop_error_m"]) < 0.1 and ep.contacts == 0
+    # the heading (from the travel direction, +x) while it drives at a third of its speed or more: the speed
+    # falls to 0 at 45 deg from the approach heading (-50 deg), so it never drives facing the wall (-90)
+    moving = ep.commands[1:, 0] >= 0.1
+    heading = np.degrees(np.remainder(ep.trajectory[1:len(ep.commands)][moving, 3] + np.pi, 2 * np.pi) - np.pi)
+    assert heading.min() > -85.0 and heading.max() < 30.0  # (its pose estimate is a few degrees off with noise)
+    assert np.percentile(heading, 5) < -40.0  # and it did head for the line, not creep along
