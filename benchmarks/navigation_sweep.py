@@ -84,6 +84,17 @@ def main():
         print(f"path length median {np.median([r['path'] for r in done]):.1f} m (max {max(r['path'] for r in done):.1f}); "
               f"simulated time median {np.median([r['sim'] for r in done]):.0f} s; wall clock per run median "
               f"{np.median([r['wall'] for r in done]):.1f} s")
+        causes = {}
+        for r in done:
+            for text, reason in r["failed_steps"]:
+                if text == "BackOff":
+                    continue
+                kind = "door servoing" if text.startswith("RelPosition") else "wall following" if text.startswith(
+                    "FollowWall") else text.split("(")[0]
+                causes[(kind, reason)] = causes.get((kind, reason), 0) + 1
+        if causes:
+            print("failed strategies (then replanned): " + ", ".join(
+                f"{kind} {reason} {n}" for (kind, reason), n in sorted(causes.items(), key=lambda kv: -kv[1])))
     for r in results:
         if r["status"] != "succeeded":
             print(f"  FAILED room {r['pair'][0]} -> {r['pair'][1]} trial ({r['start_index']}, {r['goal_index']}) "

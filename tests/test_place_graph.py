@@ -253,3 +253,15 @@ def test_obstructed_first_legs_cost_more_and_wall_entry():
     blocked = lambda a, b: not (a[0] > 1.0 and b[0] < 1.0)  # an obstacle along x = 1
     assert strategy_cost(door, (0.5, 2.0), blocked) == pytest.approx(np.hypot(0.5, 1.0) + 1.5)
     assert strategy_cost(door, (2.0, 2.0), blocked) == pytest.approx(np.hypot(2.0, 1.0) + 1.5 + OBSTRUCTED_M)
+
+
+def test_a_wall_is_not_followed_from_far_before_it_begins():
+    """Seen end-on from far back, a wall's line is a sliver at the horizon: not offered from there."""
+    from vgnav.places.planning import WALL_LEAD_M, strategy_cost
+
+    # a 6 m wall from x = 4 to x = 10 followed along +x, stopping 1 m before its end: (9, 1.5)
+    wall = {"strategy": "wall", "end": [9.0, 1.5], "along": [1.0, 0.0], "cost": 0.0, "length_m": 6.0,
+            "stop_before_m": 1.0}
+    assert strategy_cost(wall, (4.0 - WALL_LEAD_M + 0.1, 1.5)) is not None
+    assert strategy_cost(wall, (4.0 - WALL_LEAD_M - 0.1, 1.5)) is None
+    assert strategy_cost({k: v for k, v in wall.items() if k != "length_m"}, (-5.0, 1.5)) is not None

@@ -73,8 +73,9 @@ def trial_poses(setup: TrialSetup, i: int, j: int, s: int, g: int, clearance_m: 
 def run_trial(setup: TrialSetup, i: int, j: int, s: int, g: int, noise_px: float, clearance_m: float = 0.5) -> dict:
     """Trial ``(s, g)`` from room ``i`` to room ``j`` with ``noise_px`` of pixel noise (the sensor's generator
     seeded ``(i, j, s, g, 1)``): ``{pair, start_index, goal_index, noise, start, goal, status, reason,
-    contacts, replans, error, path, sim, steps, wall}`` (``error`` the final position error, m; ``sim``
-    simulated and ``wall`` wall-clock seconds)."""
+    contacts, replans, error, path, sim, steps, wall, failed_steps}`` (``error`` the final position error,
+    m; ``sim`` simulated and ``wall`` wall-clock seconds; ``failed_steps`` each failed strategy's text and
+    reason)."""
     from vgnav.navigation import navigate
     from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
     from vgnav.sim.sensor import GeometricSensor, SensorNoise
@@ -90,4 +91,5 @@ def run_trial(setup: TrialSetup, i: int, j: int, s: int, g: int, noise_px: float
                  f"{goal[0]:.3f},{goal[1]:.3f},{goal[2]:.1f}", sensor)
     return dict(pair=(i, j), start_index=s, goal_index=g, noise=noise_px, start=start, goal=goal, status=r.status,
                 reason=r.reason, contacts=r.collisions, replans=r.replans, error=r.final_position_error_m,
-                path=r.path_length_m, sim=r.time_s, steps=len(r.executed), wall=time.perf_counter() - t)
+                path=r.path_length_m, sim=r.time_s, steps=len(r.executed), wall=time.perf_counter() - t,
+                failed_steps=[[e["text"], e["reason"]] for e in r.executed if e["status"] != "succeeded"])

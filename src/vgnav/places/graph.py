@@ -10,8 +10,9 @@ pose, or, outside gateways, to the place that does; a gateway hands over
 to each of its places at no cost. Edge attributes: ``strategy``
 (``door`` / ``wall``), ``landmark``, ``text`` (the task language,
 MODEL.md 7), ``cost`` (expected path length, m), ``end`` (the end pose), and
-``along`` (a wall edge's travel direction) or ``setpoint`` (a door edge's
-point on the axis that servoing makes for first).
+``along``, ``length_m`` and ``stop_before_m`` (a wall edge's travel
+direction, its wall's length and how far before its end it stops) or ``setpoint`` (a door edge's point on the axis that servoing
+makes for first).
 """
 
 from __future__ import annotations
@@ -156,7 +157,8 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             continue
         for end, text, cost, strategy, corner, aux in ends:  # aux: a wall's travel direction, a door's setpoint
             if strategy == "wall":  # the desired distance and the travel direction
-                extra = {"distance_m": dist, "along": [float(aux[0]), float(aux[1])]}
+                extra = {"distance_m": dist, "along": [float(aux[0]), float(aux[1])],
+                         "length_m": float(np.linalg.norm(b - a)), "stop_before_m": params.stop_before_m}
             else:  # the door's setpoint on its axis (the path goes there first)
                 extra = {"setpoint": [float(aux[0]), float(aux[1])]}
             for target in _targets(G, end, p.id):

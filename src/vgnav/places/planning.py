@@ -13,7 +13,9 @@ costed by its path length *from that position*:
 
 and a wall-following strategy is offered only from a position at least
 ``MIN_RUN_M`` before its stop point along the wall (from further on it
-would stop at once or have passed it). The edges' own ``cost`` (the mean
+would stop at once or have passed it) and at most ``WALL_LEAD_M`` before
+the wall begins (from further back its line, seen end-on, is a sliver at
+the horizon that the strategy cannot lock on to). The edges' own ``cost`` (the mean
 over the place) is used only for edges without a setpoint (graphs saved
 before it was kept).
 
@@ -45,18 +47,24 @@ import networkx as nx
 import numpy as np
 import shapely
 
-from vgnav.places.graph import MIN_RUN_M, goal_edges, goal_nodes, parse_goal, places_at
+from vgnav.places.graph import MIN_RUN_M, GraphParams, goal_edges, goal_nodes, parse_goal, places_at
 
 __all__ = ["LAST_STRETCH_WEIGHT", "OBSTRUCTED_M", "plan_route", "place_region", "strategy_cost"]
 
 LAST_STRETCH_WEIGHT = 2.0  # each metre of the last stretch beyond the odometry limit counts this much
 WALL_APPROACH_RAD = np.radians(50.0)  # wall following heads for its line at most this steeply
+WALL_LEAD_M = 2.0  # a wall is followed from at most this far before it begins (along the travel direction)
 OBSTRUCTED_M = 10.0  # what a strategy costs more when obstacles cut across its straight first leg
 
 
 def place_region(G: nx.DiGraph):
     """The union of the place graph's places: where the robot's centre may be (free space shrunk by its radius)."""
     return shapely.union_all([d["polygon"] for _, d in G.nodes(data=True) if d["kind"] == "place"])
+
+
+def stop_before_m(edge: dict) -> float:
+    """How far before the wall's end a wall edge stops (``GraphParams.stop_before_m`` unless the edge says)."""
+    return float(edge.get("stop_before_m", GraphParams.stop_before_m))
 
 
 def wall_entry(p, end, along, approach_rad: float = WALL_APPROACH_RAD) -> np.ndarray:
@@ -84,8 +92,11 @@ def strategy_cost(edge: dict, p, clear=None) -> float | None:
         if edge.get("along") is None:
             return float(np.linalg.norm(end - p)) + extra
         along = np.asarray(edge["along"], float)
-        if (end - p) @ along < MIN_RUN_M:
+        ahead = (end - p) @ along  # the stop point, this far ahead along the wall
+        if ahead < MIN_RUN_M:
             return None
+        if edge.get("length_m") is not None and ahead - (float(edge["length_m"]) - stop_before_m(edge)) > WALL_LEAD_M:
+            return None  # the wall begins too far ahead: its line is a sliver on the horizon from here
         entry = wall_entry(p, end, along)
         rest = float((end - entry) @ along)  # along the line to the stop point (< 0: overshot)
         if clear is not None and not (clear(p, entry) and (rest <= 0 or clear(entry, end))):
