@@ -210,7 +210,9 @@ class GoTo(Process):
     GoTo starts, itself the end of the last strategy). Odometry is allowed to run for ``max_m`` from the
     last fix; beyond that the run fails ``no_fix``. The pan looks at one of ``look_at`` (world points of
     the fixing landmarks: doorways' middles, corners) when given (see :meth:`_look_target`; ``in_sight(xy,
-    points) -> mask`` tells from the map which are in sight), else straight ahead.
+    points) -> mask`` tells from the map which are in sight), else straight ahead. While no fix comes and
+    that landmark is not yet in the image (the pan more than half of ``hfov_rad`` from it), the base waits
+    for the pan rather than drive on odometry.
     """
 
     actuators = frozenset({"base", "pan"})
