@@ -59,13 +59,18 @@ class VisibilityRoadmap:
         q = np.asarray(shapely.shortest_line(self._poly, Point(*p)).coords[0])
         return q, float(np.linalg.norm(q - p))
 
+    def _joined(self, **ends) -> nx.Graph:
+        """The roadmap with each named point (inside the region) joined to the vertices in its sight."""
+        H = self.graph.copy()
+        for name, q in ends.items():
+            if len(self.vertices):
+                for k in np.flatnonzero(self.in_sight(q, self.vertices)):
+                    H.add_edge(name, int(k), weight=float(np.linalg.norm(self.vertices[k] - q)))
+        return H
+
     def _from(self, goal: np.ndarray) -> dict[int, float]:
         """Path lengths from ``goal`` (inside the region) to every vertex that a path reaches."""
-        n = len(self.vertices)
-        seen = np.flatnonzero(self.in_sight(np.repeat(goal[None], n, 0), self.vertices)) if n else []
-        H = self.graph.copy()
-        for k in seen:
-            H.add_edge("goal", int(k), weight=float(np.linalg.norm(self.vertices[k] - goal)))
+        H = self._joined(goal=goal)
         if "goal" not in H:
             return {}
         dist = nx.single_source_dijkstra_path_length(H, "goal", weight="weight")
@@ -84,11 +89,11 @@ class VisibilityRoadmap:
         via = np.array([dist[k] for k in idx])
         for m, p in enumerate(pts):
             q, moved = self.snap(p)
-            if self.in_sight(q[None], g[None])[0]:
+            if self.in_sight(q, g)[0]:
                 out[m] = float(np.linalg.norm(q - g)) + moved + g_moved
                 continue
             if len(idx):
-                ok = self.in_sight(np.repeat(q[None], len(idx), 0), self.vertices[idx])
+                ok = self.in_sight(q, self.vertices[idx])
                 if ok.any():
                     out[m] = float(np.min(np.linalg.norm(self.vertices[idx[ok]] - q, axis=1) + via[ok])) + moved + g_moved
         return out
@@ -99,13 +104,9 @@ class VisibilityRoadmap:
         a, b = np.asarray(a, float), np.asarray(b, float)
         qa, _ = self.snap(a)
         qb, _ = self.snap(b)
-        if self._inside is None or self.in_sight(qa[None], qb[None])[0]:
+        if self._inside is None or self.in_sight(qa, qb)[0]:
             return [b]
-        n = len(self.vertices)
-        H = self.graph.copy()
-        for name, q in (("a", qa), ("b", qb)):
-            for k in np.flatnonzero(self.in_sight(np.repeat(q[None], n, 0), self.vertices)):
-                H.add_edge(name, int(k), weight=float(np.linalg.norm(self.vertices[k] - q)))
+        H = self._joined(a=qa, b=qb)
         try:
             nodes = nx.dijkstra_path(H, "a", "b", weight="weight")
         except (nx.NetworkXNoPath, nx.NodeNotFound):
