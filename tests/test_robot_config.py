@@ -131,4 +131,21 @@ def test_packaged_default_file_is_valid_yaml():
     from importlib import resources
 
     data = yaml.safe_load(resources.files("vgnav.data").joinpath("robot_default.yaml").read_text())
-    assert set(data) == {"base", "camera", "pan", "tilt"}
+    assert set(data) == {"base", "camera", "pan", "tilt", "strategies"}
+
+
+def test_strategies_section_read_and_checked(tmp_path):
+    f = tmp_path / "r.yaml"
+    f.write_text("strategies:\n  wall_distance_m: 1.2\n  approach_deg: 40\n")
+    s = load_robot_config(f).strategies
+    assert s.wall_distance_m == 1.2 and s.approach_rad == pytest.approx(math.radians(40))
+    assert s.stop_before_m == default_robot_config().strategies.stop_before_m  # the rest from the default
+    f.write_text("strategies:\n  approach_deg: 95\n")
+    with pytest.raises(ConfigError, match="approach"):
+        load_robot_config(f)
+    f.write_text("strategies:\n  min_line_fraction: 1.5\n")
+    with pytest.raises(ConfigError, match="min_line_fraction"):
+        load_robot_config(f)
+    f.write_text("strategies:\n  wall_distance: 1.2\n")
+    with pytest.raises(ConfigError, match="unknown key"):
+        load_robot_config(f)

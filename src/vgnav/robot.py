@@ -12,7 +12,7 @@ package's ``data/robot_default.yaml`` (see :mod:`vgnav.io.robot_file`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any, Mapping
 
 from vgnav.errors import ConfigError
@@ -23,6 +23,7 @@ __all__ = [
     "CameraConfig",
     "PanConfig",
     "TiltConfig",
+    "StrategyConfig",
     "RobotConfig",
     "STRATEGIES",
     "robot_config_from_mapping",
@@ -83,6 +84,50 @@ class TiltConfig:
 
 
 @dataclass(frozen=True)
+class StrategyConfig:
+    """What the strategies do, read alike by the places, the planner, the strategies and the processes.
+
+    One source of truth (the robot file's ``strategies:`` section): a place
+    promises what its strategy can do only when both read the same numbers.
+
+    Wall following (paper 2.2): the robot keeps ``wall_distance_m`` from the
+    wall at ``wall_speed_m_s``; far off its line it heads for it at most
+    ``approach_rad`` steeply; it converges at ``convergence_rate_per_m``
+    (the spatial rate a of the critically damped response
+    ``y_e ~ (1 + a s) e^(-a s)``); a visible line shorter than
+    ``end_length_m`` on the floor means the end is near, and it stops
+    ``stop_before_m`` before it. A wall-following strategy is offered from at
+    least ``min_run_m`` before its stop point and at most ``wall_lead_m``
+    before the wall begins. A line shorter in the image than
+    ``min_line_fraction`` of the image width is too short to find or steer on.
+
+    Door servoing (paper 2.3): the setpoint lies where the visual angle of
+    the posts is ``door_setpoint_margin_rad`` below the largest usable one
+    (``max_visual_angle_rad``, capped by what fits the image); door places
+    span ``min_visual_angle_rad`` to that largest angle; the pass ends
+    ``pass_m`` beyond the far face.
+    """
+
+    wall_distance_m: float
+    wall_speed_m_s: float
+    stop_before_m: float
+    approach_rad: float
+    convergence_rate_per_m: float
+    end_length_m: float
+    min_run_m: float
+    wall_lead_m: float
+    min_line_fraction: float
+    door_setpoint_margin_rad: float
+    min_visual_angle_rad: float
+    max_visual_angle_rad: float
+    pass_m: float
+
+    def min_line_px(self, intrinsics: CameraIntrinsics) -> float:
+        """The shortest usable image line, in pixels of ``intrinsics``' width."""
+        return self.min_line_fraction * intrinsics.width_px
+
+
+@dataclass(frozen=True)
 class RobotConfig:
     """The whole robot. ``source`` names where it came from (a file, or ``"default"``)."""
 
@@ -90,6 +135,7 @@ class RobotConfig:
     camera: CameraConfig
     pan: PanConfig
     tilt: TiltConfig
+    strategies: StrategyConfig
     source: str = "default"
 
     def tilt_rad(self, strategy: str) -> float:
@@ -111,6 +157,8 @@ _UNITS = {
     "ang_accel": {"_rad_s2": 1.0, "_deg_s2": math.pi / 180.0},
     "px": {"_px": 1.0},
     "hz": {"_hz": 1.0},
+    "per_m": {"_per_m": 1.0},
+    "fraction": {"_fraction": 1.0},
     "vec3_m": {"_m": 1.0},
 }
 _SCHEMA: dict[str, list[tuple[str, str]]] = {
@@ -135,6 +183,29 @@ _SCHEMA: dict[str, list[tuple[str, str]]] = {
     ],
     "pan": [("min", "angle"), ("max", "angle"), ("max_rate", "rate")],
     "tilt": [(f"{s}", "angle") for s in STRATEGIES],
+    "strategies": [
+        ("wall_distance", "m"),
+        ("wall_speed", "m_s"),
+        ("stop_before", "m"),
+        ("approach", "angle"),
+        ("convergence_rate", "per_m"),
+        ("end_length", "m"),
+        ("min_run", "m"),
+        ("wall_lead", "m"),
+        ("min_line", "fraction"),
+        ("door_setpoint_margin", "angle"),
+        ("min_visual_angle", "angle"),
+        ("max_visual_angle", "angle"),
+        ("pass", "m"),
+    ],
+}
+# file stem -> StrategyConfig field (the file key is the stem plus its unit suffix; the field is SI)
+_STRATEGY_FIELDS = {
+    "wall_distance": "wall_distance_m", "wall_speed": "wall_speed_m_s", "stop_before": "stop_before_m",
+    "approach": "approach_rad", "convergence_rate": "convergence_rate_per_m", "end_length": "end_length_m",
+    "min_run": "min_run_m", "wall_lead": "wall_lead_m", "min_line": "min_line_fraction",
+    "door_setpoint_margin": "door_setpoint_margin_rad", "min_visual_angle": "min_visual_angle_rad",
+    "max_visual_angle": "max_visual_angle_rad", "pass": "pass_m",
 }
 
 
@@ -243,7 +314,7 @@ def robot_config_from_mapping(
             raise ConfigError(f"{name}: missing {', '.join(missing)}", source)
         resolved[name] = section
 
-    b, c, p, t = (resolved[k] for k in ("base", "camera", "pan", "tilt"))
+    b, c, p, t, st = (resolved[k] for k in ("base", "camera", "pan", "tilt", "strategies"))
     _positive(b, "base", ("radius", "max_speed", "max_accel", "max_turn_rate", "max_turn_accel"), source)
     _positive(c, "camera", ("frame_rate", "max_range"), source)
     _positive(p, "pan", ("max_rate",), source)
@@ -279,13 +350,51 @@ def robot_config_from_mapping(
                 f"tilt.{stem}: must be between -90 and 90 deg, got {math.degrees(t[stem]):g} deg", source
             )
 
+    strategies = _strategy_config(st, source)
     return RobotConfig(
         base=BaseConfig(b["radius"], b["max_speed"], b["max_accel"], b["max_turn_rate"], b["max_turn_accel"]),
         camera=CameraConfig(intr, c["frame_rate"], c["offset"], c["max_range"]),
         pan=PanConfig(p["min"], p["max"], p["max_rate"]),
         tilt=TiltConfig(t["wall_following"], t["door_servoing"]),
+        strategies=strategies,
         source=source or "default",
     )
+
+
+def _strategy_config(section: Mapping[str, float], source: str | None) -> StrategyConfig:
+    """The ``strategies:`` section (SI values by stem), checked: lengths and rates positive, angles in range."""
+    _positive(section, "strategies", ("wall_distance", "wall_speed", "convergence_rate", "end_length", "min_run",
+                                      "wall_lead", "min_line", "pass"), source)
+    for stem in ("stop_before", "door_setpoint_margin"):
+        if not section[stem] >= 0:
+            raise ConfigError(f"strategies.{stem}: must not be negative, got {section[stem]!r}", source)
+    if not 0 < section["approach"] < math.pi / 2:
+        raise ConfigError(f"strategies.approach: must be between 0 and 90 deg, got {math.degrees(section['approach']):g} deg",
+                          source)
+    if not section["min_line"] <= 1:
+        raise ConfigError(f"strategies.min_line_fraction: must be at most 1 (the image width), got {section['min_line']:g}",
+                          source)
+    if not 0 < section["min_visual_angle"] < section["max_visual_angle"] < math.pi:
+        raise ConfigError("strategies: need 0 < min_visual_angle < max_visual_angle < 180 deg", source)
+    if not section["door_setpoint_margin"] < section["max_visual_angle"] - section["min_visual_angle"]:
+        raise ConfigError("strategies.door_setpoint_margin: must be less than max_visual_angle - min_visual_angle", source)
+    return StrategyConfig(**{_STRATEGY_FIELDS[stem]: value for stem, value in section.items()})
+
+
+_ANGLE_STEMS = {"approach", "door_setpoint_margin", "min_visual_angle", "max_visual_angle"}
+
+
+def _strategies_to_mapping(cfg: StrategyConfig) -> dict[str, float]:
+    """The ``strategies:`` section in file form (angles in degrees)."""
+    units = {kind: next(iter(_UNITS[kind])) for kind in _UNITS}
+    out = {}
+    for stem, kind in _SCHEMA["strategies"]:
+        value = getattr(cfg, _STRATEGY_FIELDS[stem])
+        if stem in _ANGLE_STEMS:
+            out[f"{stem}_deg"] = math.degrees(value)
+        else:
+            out[stem + units[kind]] = value
+    return out
 
 
 def robot_config_to_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
@@ -313,4 +422,5 @@ def robot_config_to_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
         },
         "pan": {"min_deg": deg(cfg.pan.min_rad), "max_deg": deg(cfg.pan.max_rad), "max_rate_rad_s": cfg.pan.max_rate_rad_s},
         "tilt": {f"{s}_deg": deg(cfg.tilt_rad(s)) for s in STRATEGIES},
+        "strategies": _strategies_to_mapping(cfg.strategies),
     }

@@ -23,3 +23,17 @@ pan:                          # turntable about the vertical through the optical
 tilt:                         # camera pitched down, held during each strategy
   wall_following_deg: 20
   door_servoing_deg: 0
+strategies:                   # what the strategies do: read alike by places, planner, strategies, processes
+  wall_distance_m: 1.5        # wall following's desired distance (half a narrower corridor's width)
+  wall_speed_m_s: 0.3         # wall following's set forward speed
+  stop_before_m: 1.0          # wall following stops this far before the wall's end
+  approach_deg: 50            # far off the line, wall following heads for it at most this steeply
+  convergence_rate_per_m: 1.5 # a: critically damped lateral response y_e ~ (1 + a s) exp(-a s), s travelled
+  end_length_m: 0.5           # a visible wall line shorter than this (on the floor): its end is near
+  min_run_m: 1.0              # a wall is followed from at least this far before its stop point
+  wall_lead_m: 2.0            # ... and from at most this far before the wall begins
+  min_line_fraction: 0.1875   # an image line shorter than this share of the image width is unusable (120 px of 640)
+  door_setpoint_margin_deg: 10  # door setpoint: visual angle this much below the largest usable
+  min_visual_angle_deg: 10    # door places: the posts seen under at least this angle (the far horopter)
+  max_visual_angle_deg: 60    # ... and at most this (capped by what fits the image at the door tilt)
+  pass_m: 0.5                 # door servoing's pass ends this far beyond the far face

@@ -1,6 +1,7 @@
-"""Rigid-body geometry on plain numpy arrays: angles, rotations, SE(3)."""
+"""Rigid-body geometry on plain numpy arrays: angles, SE(2) motions of the floor, SE(3)."""
 
 from vgnav.geometry.angles import wrap_angle
+from vgnav.geometry.se2 import rot2, se2_apply, se2_apply_inverse, se2_compose, se2_relative
 from vgnav.geometry.se3 import (
     rot_x,
     rot_y,
@@ -13,6 +14,11 @@ from vgnav.geometry.se3 import (
 
 __all__ = [
     "wrap_angle",
+    "rot2",
+    "se2_apply",
+    "se2_apply_inverse",
+    "se2_compose",
+    "se2_relative",
     "rot_x",
     "rot_y",
     "rot_z",

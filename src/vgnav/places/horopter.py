@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-__all__ = ["visual_angle", "largest_visual_angle", "setpoint_distance", "horopter"]
+__all__ = ["door_visual_angles", "visual_angle", "largest_visual_angle", "setpoint_distance", "horopter"]
 
 
 def visual_angle(p, a, b) -> float:
@@ -37,3 +37,14 @@ def horopter(a, b, visual_angle_rad: float, side_normal) -> tuple[np.ndarray, fl
     w = float(np.linalg.norm(b - a))
     n = np.asarray(side_normal, float) / np.linalg.norm(side_normal)
     return 0.5 * (a + b) + n * (0.5 * w / math.tan(visual_angle_rad)), 0.5 * w / math.sin(visual_angle_rad)
+
+
+def door_visual_angles(robot) -> tuple[float, float]:
+    """``(alpha_max, alpha_setpoint)`` for door servoing with ``robot``: the largest usable visual angle (the
+    strategy configuration's ``max_visual_angle_rad``, capped by what fits the image at the door-servoing
+    tilt, :func:`largest_visual_angle`) and the setpoint's, ``door_setpoint_margin_rad`` below it. The door
+    places, the place graph's setpoints and door servoing all take them from here."""
+    cfg = robot.strategies
+    alpha_max = min(cfg.max_visual_angle_rad, largest_visual_angle(robot.camera.intrinsics.hfov_rad,
+                                                                     robot.tilt_rad("door_servoing")))
+    return alpha_max, alpha_max - cfg.door_setpoint_margin_rad
