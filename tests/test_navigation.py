@@ -189,3 +189,28 @@ def test_the_last_stretch_goes_round_an_obstacle():
     assert roadmap.lengths_to((5, 2), [(1, 3.2)])[0] < length + 1.2
     walled = VisibilityRoadmap(box(0, 0, 2, 2).union(box(3, 0, 5, 2)))  # two rooms, no way between
     assert np.isinf(walled.lengths_to((4, 1), [(1, 1)])[0]) and np.isfinite(walled.lengths_to((4, 1), [(4.5, 1)])[0])
+
+
+def test_a_doorways_posts_fix_the_pose_exactly(robot, two_doors):
+    """Noiseless, door_fix gives the true pose from either side of a thick wall's doorway (the face in view);
+    with the posts out of the image, none."""
+    from vgnav.navigation.executor import door_fix
+
+    plan, model = two_doors
+    world = world_for(robot, plan, model)
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    fix = door_fix(robot, world, "door:D1")
+    cases = (((3.0, 1.0, math.radians(10)), 0.0, True), ((7.5, 1.5, math.radians(170)), 0.3, True),
+             ((3.5, 1.25, math.radians(90)), -1.5, True),  # the pan turned towards it
+             ((3.5, 1.25, math.radians(90)), 0.0, False))  # 90 deg off the optical axis: out of the image
+    for pose, pan, fixed in cases:
+        sim = SimulatedRobot(robot, RobotState(*pose, pan_rad=pan), tilt_rad=robot.tilt_rad("door_servoing"))
+        ctx = Context()
+        ctx.proprio = sim.proprioception()
+        ctx.measurement = sensor.measure(0.0, sim.camera_pose(), frozenset({"door:D1"}))
+        got = fix(ctx)
+        assert (got is not None) is fixed, pose
+        if fixed:
+            assert np.allclose(got[0], pose[:2], atol=1e-9)
+            assert math.remainder(got[1] - pose[2], math.tau) == pytest.approx(0, abs=1e-9)
+            assert 0 < got[2] <= 1

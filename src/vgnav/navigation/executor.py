@@ -32,10 +32,12 @@ from shapely.geometry import Point
 
 from vgnav.errors import VgnavError
 from vgnav.geometry.roadmap import VisibilityRoadmap
+from vgnav.geometry.se2 import rot2, se2_apply, se2_compose
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import Context, Process, TaskError, instantiate
 from vgnav.places.graph import goal_edges, parse_goal
 from vgnav.places.planning import plan_route
+from vgnav.platform.perception import elevated_points_in_base, pose_from_point_pair
 from vgnav.processes.registry import standard_registry
 from vgnav.sim.process_loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
@@ -86,41 +88,37 @@ class NavigationResult:
 
 def dead_reckoned(origin, proprio) -> tuple[float, float, float]:
     """The world pose ``(x, y, theta)`` from the pose at the start of the run and the odometry since."""
-    x0, y0, t0 = origin
-    c, s = math.cos(t0), math.sin(t0)
-    return (x0 + c * proprio.odom_x_m - s * proprio.odom_y_m, y0 + s * proprio.odom_x_m + c * proprio.odom_y_m,
-            t0 + proprio.odom_theta_rad)
+    return se2_compose(origin, (proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad))
 
 
-def door_fix(robot_cfg, world, door_id: str):
+def door_fix(robot_cfg, world, door_id: str, tilt_rad: float | None = None):
     """A pose fix from a doorway's posts (MODEL.md: its features fix the pose): ``fix(ctx) -> ((x, y), theta, weight)``
     in the world frame, or None when the posts are not both in this frame.
 
     The posts' floor positions in the base frame (bearings, and depth from their elevation) against their
     known world positions give the base's pose by the 2-D rigid transform that maps one pair onto the other.
     The fix's weight falls with the square of the posts' distance beyond ``FIX_NEAR_M`` (depth from
-    elevation degrades with distance).
+    elevation degrades with distance). ``tilt_rad``: the camera's tilt while the fix is used (default: door
+    servoing's, the tilt the last stretch runs with).
     """
-    from vgnav.processes.strategies import door_servoing_factory
-
     door = world.landmark(door_id)
-    strategy = door_servoing_factory(robot_cfg, world)(door_id)
+    dh = float(door.posts[0, 2]) - float(robot_cfg.camera.offset_m[2])  # the posts' height above the camera
+    tilt = robot_cfg.tilt_rad("door_servoing") if tilt_rad is None else tilt_rad
+    offset = robot_cfg.camera.offset_m
 
     def fix(ctx, estimate=None):
         m = ctx.measurement
         a, b = (m.point(door_id, 0), m.point(door_id, 1)) if m is not None else (None, None)
         if a is None or b is None:
             return None
-        posts_b = strategy.posts_in_base(a.xy, b.xy, ctx.proprio.pan_rad)
-        if posts_b is None:
+        got = elevated_points_in_base(np.array([a.xy, b.xy], float), dh, ctx.proprio.pan_rad, tilt, offset)
+        if got is None:
             return None
-        a_b, b_b = np.asarray(posts_b[0]), np.asarray(posts_b[1])
+        a_b, b_b = got[0]
         faces = door.faces if door.faces is not None else door.posts[None]
         for face in faces:  # the camera sees the face on its own side: keep the face that agrees with that
-            A_w, B_w = face[0, :2], face[1, :2]
-            th = math.atan2(*(B_w - A_w)[::-1]) - math.atan2(*(b_b - a_b)[::-1])
-            R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
-            t = A_w - R @ a_b
+            x, y, th = pose_from_point_pair(a_b, b_b, face[0, :2], face[1, :2])
+            t = np.array([x, y])
             if len(faces) == 1 or np.allclose(door.posts_facing(t)[:, :2], face[:, :2]):
                 reach = 0.5 * float(np.linalg.norm(a_b) + np.linalg.norm(b_b))
                 return t, th, min(1.0, (FIX_NEAR_M / reach) ** 2)
@@ -136,7 +134,7 @@ LOOK_RETRY_M = 0.5  # a landmark looked at that gave no fix for this much travel
 FIX_MIN_WEIGHT = (FIX_NEAR_M / FIX_FAR_M) ** 2  # a fix from landmarks farther than this counts for less: (FIX_NEAR_M / distance)^2
 
 
-def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30.0)):
+def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30.0), tilt_rad: float | None = None):
     """A pose fix from two or more wall/floor lines in view (MODEL.md: a corner's two wall lines fix the pose).
 
     Each line's visible ends, back-projected onto the floor, give its direction and offset in the base
@@ -144,11 +142,12 @@ def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30
     fixes the heading (up to a half turn, resolved by the current estimate) and the position across the
     wall. Lines whose directions differ by at least ``min_angle_rad`` fix the position by least squares;
     fewer give no fix. The weight falls with the nearer ends' mean distance beyond ``FIX_NEAR_M``.
+    ``tilt_rad`` as for :func:`door_fix`.
     """
     from vgnav.platform.floor import floor_points_from_image
 
     walls = {w: world.landmark(w) for w in wall_ids}
-    tilt = robot_cfg.tilt_rad("door_servoing")
+    tilt = robot_cfg.tilt_rad("door_servoing") if tilt_rad is None else tilt_rad
     offset = robot_cfg.camera.offset_m
 
     def fix(ctx, estimate=None):
@@ -179,7 +178,7 @@ def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30
         if max(abs(float(u[0] * v[1] - u[1] * v[0])) for u in dirs for v in dirs) < math.sin(min_angle_rad):
             return None
         th = th_est + float(np.mean([math.remainder(t - th_est, math.tau) for _, _, t in seen]))
-        R = np.array([[math.cos(th), -math.sin(th)], [math.sin(th), math.cos(th)]])
+        R = rot2(th)
         A = np.array([w.normal for w, _, _ in seen])
         rhs = np.array([w.normal @ w.start - w.normal @ (R @ q[0]) for w, q, _ in seen])
         t, *_ = np.linalg.lstsq(A, rhs, rcond=None)
@@ -264,9 +263,8 @@ class GoTo(Process):
         """World pose: the last fix composed with the odometry since."""
         (fx, fy, ft), (ox, oy, ot) = self.anchor
         p = ctx.proprio
-        dx, dy = p.odom_x_m - ox, p.odom_y_m - oy
-        c, s = math.cos(ft - ot), math.sin(ft - ot)
-        return np.array([fx + c * dx - s * dy, fy + s * dx + c * dy]), ft + (p.odom_theta_rad - ot)
+        # the displacement since the fix, turned from the odometry frame into the world's
+        return se2_apply((fx, fy, ft - ot), (p.odom_x_m - ox, p.odom_y_m - oy)), ft + (p.odom_theta_rad - ot)
 
     def start(self, ctx):
         p = ctx.proprio

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from vgnav.geometry.se2 import rot2
+
 __all__ = ["base_R_camera", "world_T_base", "world_T_camera"]
 
 
@@ -34,9 +36,8 @@ def base_R_camera(pan_rad: float, tilt_rad: float) -> np.ndarray:
 
 def world_T_base(x_m: float, y_m: float, theta_rad: float) -> np.ndarray:
     """``wTb`` of a base at ``(x, y)`` with heading ``theta`` on the floor (z = 0)."""
-    c, s = np.cos(theta_rad), np.sin(theta_rad)
     T = np.eye(4)
-    T[:2, :2] = [[c, -s], [s, c]]
+    T[:2, :2] = rot2(theta_rad)
     T[:2, 3] = [x_m, y_m]
     return T
 

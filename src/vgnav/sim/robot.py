@@ -9,11 +9,11 @@ applied) is its :class:`~vgnav.strategies.base.Proprioception`.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from vgnav.geometry.se2 import se2_apply_inverse
 from vgnav.platform import unicycle_step, world_T_camera
 from vgnav.robot import RobotConfig
 from vgnav.strategies.base import Command, Proprioception
@@ -57,14 +57,12 @@ class SimulatedRobot:
     def proprioception(self) -> Proprioception:
         """Odometry (pose relative to the start, exact for now), pan encoder, applied speeds."""
         s = self.state
-        x0, y0, th0 = self._start
-        c, si = math.cos(th0), math.sin(th0)
-        dx, dy = s.x_m - x0, s.y_m - y0
+        odom_x, odom_y = se2_apply_inverse(self._start, (s.x_m, s.y_m))  # the heading is not wrapped
         return Proprioception(
             t_s=s.t_s,
-            odom_x_m=c * dx + si * dy,
-            odom_y_m=-si * dx + c * dy,
-            odom_theta_rad=s.theta_rad - th0,
+            odom_x_m=float(odom_x),
+            odom_y_m=float(odom_y),
+            odom_theta_rad=s.theta_rad - self._start[2],
             pan_rad=s.pan_rad,
             v_m_s=s.v_m_s,
             w_rad_s=s.w_rad_s,
