@@ -93,10 +93,35 @@ def test_odometry_alone_is_limited(robot):
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
     for goal, ok in (((3.0, 0.0), False), ((1.5, 0.5), True)):
         sim = SimulatedRobot(robot, RobotState(0.0, 0.0, 0.0))
-        run = run_process(world, sim, sensor, GoTo((0.0, 0.0, 0.0), goal, None, max_m=2.0), max_time_s=30.0)
+        run = run_process(world, sim, sensor, GoTo(robot, (0.0, 0.0, 0.0), goal, None, max_m=2.0), max_time_s=30.0)
         assert (run.status == "succeeded") is ok and (ok or run.reason == "no_fix")
         if ok:
             assert math.dist(run.trajectory[-1, 1:3], goal) < 0.05
+
+
+def test_the_last_stretch_keeps_to_the_robots_limits(robot):
+    """GoTo's pan, turn and speed commands stay within the robot configuration's limits (a slower robot
+    than the default gets slower commands), and it still arrives."""
+    from dataclasses import replace
+
+    from shapely.geometry import box
+
+    from vgnav import FloorPlan
+
+    world = World(FloorPlan(box(-5, -5, 5, 5)))
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    slow = replace(robot, pan=replace(robot.pan, max_rate_rad_s=1.0),
+                   base=replace(robot.base, max_speed_m_s=0.2, max_turn_rate_rad_s=0.6))
+    for cfg in (robot, slow):
+        commands = []
+        sim = SimulatedRobot(cfg, RobotState(0.0, 0.0, 0.0))
+        go = GoTo(cfg, (0.0, 0.0, 0.0), (1.5, 0.5), math.pi, max_m=2.0, look_at=[(0.0, 3.0)])  # the pan swings left
+        run = run_process(world, sim, sensor, go, max_time_s=60.0,
+                          on_tick=lambda ctx: commands.append([*ctx.commands.get("base", (0.0, 0.0)), ctx.commands.get("pan", 0.0)]))
+        assert run.status == "succeeded", run.reason
+        v, w, pan = np.abs(np.array(commands)).max(axis=0)
+        assert pan == pytest.approx(cfg.pan.max_rate_rad_s) and w == pytest.approx(cfg.base.max_turn_rate_rad_s)
+        assert v <= min(0.3, cfg.base.max_speed_m_s) + 1e-12
 
 
 def test_the_safety_monitor_stops_before_contact(robot):

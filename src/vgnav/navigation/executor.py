@@ -210,23 +210,29 @@ class GoTo(Process):
     last fix; beyond that the run fails ``no_fix``. The pan looks at one of ``look_at`` (world points of
     the fixing landmarks: doorways' middles, corners) when given (see :meth:`_look_target`; ``in_sight(xy,
     points) -> mask`` tells from the map which are in sight), else straight ahead. While no fix comes and
-    that landmark is not yet in the image (the pan more than half of ``hfov_rad`` from it), the base waits
-    for the pan rather than drive on odometry.
+    that landmark is not yet in the image (the pan more than half of the camera's field of view from it),
+    the base waits for the pan rather than drive on odometry.
+
+    Every limit is the robot's (``robot``, a :class:`~vgnav.robot.RobotConfig`): the forward speed
+    (``speed_m_s``, at most ``base.max_speed_m_s``), the turn rate (``base.max_turn_rate_rad_s``), the pan's
+    range and rate (``pan``) and the field of view (``camera.intrinsics.hfov_rad``).
     """
 
     actuators = frozenset({"base", "pan"})
 
-    def __init__(self, origin, goal_xy, goal_theta_rad=None, max_m: float = 2.0, tolerance_m: float = 0.03,
+    def __init__(self, robot, origin, goal_xy, goal_theta_rad=None, max_m: float = 2.0, tolerance_m: float = 0.03,
                  heading_tolerance_rad: float = math.radians(1.0), speed_m_s: float = 0.3, turn_gain_per_s: float = 1.5,
-                 fix=None, look_at=None, pan_limits=(-math.pi, math.pi), fix_gain: float = 0.03, via=(),
-                 in_sight=None, look_normals=None, hfov_rad: float = math.radians(60.0)):
+                 fix=None, look_at=None, fix_gain: float = 0.03, via=(), in_sight=None, look_normals=None,
+                 pan_gain_per_s: float = 2.0):
         super().__init__("GoTo")
         self.fix_gain = fix_gain
         self.via = [np.asarray(v, float) for v in via]  # waypoints before the goal
         self.origin, self.goal = origin, np.asarray(goal_xy, float)
         self.theta, self.max_m, self.tol, self.htol = goal_theta_rad, max_m, tolerance_m, heading_tolerance_rad
-        self.speed, self.k = speed_m_s, turn_gain_per_s
-        self.fix, self.pan_limits, self.in_sight, self.hfov = fix, pan_limits, in_sight, hfov_rad
+        self.speed, self.k, self.pan_k = min(speed_m_s, robot.base.max_speed_m_s), turn_gain_per_s, pan_gain_per_s
+        self.max_w, self.max_pan_rate = robot.base.max_turn_rate_rad_s, robot.pan.max_rate_rad_s
+        self.pan_limits, self.hfov = (robot.pan.min_rad, robot.pan.max_rad), robot.camera.intrinsics.hfov_rad
+        self.fix, self.in_sight = fix, in_sight
         self._look_pts = None if look_at is None else np.atleast_2d(np.asarray(look_at, float))
         self._look_normals = list(look_normals) if look_normals is not None else [()] * len(self._look_pts if look_at is not None else ())
         self._looking, self._look_since_m = None, 0.0
@@ -305,20 +311,21 @@ class GoTo(Process):
             pan_target = min(max(pan_target, self.pan_limits[0]), self.pan_limits[1])
         else:
             pan_target = 0.0
-        ctx.command("pan", float(np.clip(2.0 * (pan_target - p.pan_rad) - p.w_rad_s, -1.5, 1.5)))
+        ctx.command("pan", float(np.clip(self.pan_k * (pan_target - p.pan_rad) - p.w_rad_s, -self.max_pan_rate,
+                                         self.max_pan_rate)))
         if not self.arrived and (self.via or dist > self.tol):
             err = math.remainder(math.atan2(d[1], d[0]) - th, math.tau)
             slow = 0.8 * dist if not self.via else self.speed
             v = min(self.speed, slow) * max(0.0, math.cos(err)) if abs(err) < math.radians(30) else 0.0
             if look is not None and got is None and abs(pan_target - p.pan_rad) > 0.5 * self.hfov:
                 v = 0.0  # no fix and the landmark not yet in the image: wait for the pan rather than drive blind
-            ctx.command("base", (v, float(np.clip(self.k * err, -1.0, 1.0))))
+            ctx.command("base", (v, float(np.clip(self.k * err, -self.max_w, self.max_w))))
             return Status.RUNNING
         self.arrived = True
         if self.theta is not None:
             err = math.remainder(self.theta - th, math.tau)
             if abs(err) > self.htol or abs(p.w_rad_s) > 0.02:
-                ctx.command("base", (0.0, float(np.clip(self.k * err, -1.0, 1.0))))
+                ctx.command("base", (0.0, float(np.clip(self.k * err, -self.max_w, self.max_w))))
                 return Status.RUNNING
         ctx.command("base", (0.0, 0.0))
         return Status.SUCCEEDED if abs(p.v_m_s) < 1e-3 and abs(p.w_rad_s) < 1e-2 else Status.RUNNING
@@ -499,10 +506,8 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         corners = [c for c in getattr(world.landmarks, "corners", ()) if set(c.walls) <= set(walls)]
         look = [d.doorway.midpoint for d in doors] + [np.asarray(c.point, float) for c in corners]
         normals = [()] * len(doors) + [tuple(world.landmark(w).normal for w in c.walls) for c in corners]
-        go = GoTo(start, gxy, goal_theta, params.max_odometry_m, tolerance_m=0.5 * params.position_tolerance_m,
-                  fix=fix, look_at=look or None, in_sight=in_sight, look_normals=normals,
-                  hfov_rad=2 * math.atan(0.5 * robot_cfg.camera.intrinsics.width_px / robot_cfg.camera.intrinsics.fx_px),
-                  pan_limits=(robot_cfg.pan.min_rad, robot_cfg.pan.max_rad), via=via)
+        go = GoTo(robot_cfg, start, gxy, goal_theta, params.max_odometry_m, tolerance_m=0.5 * params.position_tolerance_m,
+                  fix=fix, look_at=look or None, in_sight=in_sight, look_normals=normals, via=via)
         label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta is None else f', {math.degrees(goal_theta):g}'})"
         fixed_on = (["doorways"] if doors else []) + (["walls"] if len(walls) >= 2 else [])
         attend = frozenset([d.id for d in doors] + list(walls))
