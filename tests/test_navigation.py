@@ -239,3 +239,38 @@ def test_a_doorways_posts_fix_the_pose_exactly(robot, two_doors):
             assert np.allclose(got[0], pose[:2], atol=1e-9)
             assert math.remainder(got[1] - pose[2], math.tau) == pytest.approx(0, abs=1e-9)
             assert 0 < got[2] <= 1
+
+
+def test_the_planner_learns_from_failed_edges(robot, two_doors):
+    """A failed edge is dearer (the next plan takes the other doorway), gone after its second failure; with
+    both doorways gone no plan is left; past max_replans replanning ends; the caller's graph is untouched."""
+    from vgnav.geometry.roadmap import VisibilityRoadmap
+    from vgnav.navigation.executor import NavigationParams, Planner
+
+    plan, model = two_doors
+    roadmap = VisibilityRoadmap(plan.free_space.buffer(-0.35))
+    planner = Planner(model.graph, roadmap, "8,2", NavigationParams())
+    first = planner.plan((2.0, 2.0))[0]
+    used = first["landmark"]
+    planner.mark_failed(first)
+    marked = [d for u, v, d in planner.graph.edges(data=True) if u == first["from"] and d.get("text") == first["text"]]
+    assert marked and all(d["penalty_m"] == 10.0 for d in marked)
+    assert all("penalty_m" not in d for _, _, d in model.graph.edges(data=True))
+    steps, why = planner.replan((2.0, 2.0), "x failed")
+    assert why is None and steps[0]["landmark"] != used  # round by the other doorway
+    other = steps[0]
+    planner.mark_failed(other)
+    planner.mark_failed(other)  # its second failure: gone
+    assert not any(u == other["from"] and d.get("text") == other["text"] for u, _, d in planner.graph.edges(data=True))
+    steps, why = planner.replan((2.0, 2.0), "x failed")
+    assert why is None and steps[0]["text"] == first["text"]  # the dearer way is all that is left
+    planner.mark_failed(steps[0])
+    steps, why = planner.replan((2.0, 2.0), "y failed")
+    assert steps == [] and why.startswith("no_plan: y failed; ")
+    assert planner.replans == 4 and len(planner.plans) == len(planner.plan_starts) == 3
+    strict = Planner(model.graph, roadmap, "8,2", NavigationParams(max_replans=1))
+    step = strict.plan((2.0, 2.0))[0]
+    strict.mark_failed(step)
+    assert strict.replan((2.0, 2.0), "a failed")[1] is None
+    strict.mark_failed(step)
+    assert strict.replan((2.0, 2.0), "b failed") == ([], "too many replans; last: b failed")

@@ -19,6 +19,12 @@ arriving within ``position_tolerance_m`` (and ``heading_tolerance_deg``
 when a heading is given). The last stretch to a pose runs on odometry from
 the last landmark fix (the end of the last strategy) for at most
 ``max_odometry_m``; farther is a failure, reason ``no_fix``.
+
+The pieces: :class:`Planner` (plans, and the marks failures leave on its
+copy of the graph), :class:`Runs` (processes run one after another on one
+robot, and their record), :class:`EdgeRunner` (one plan step, marking a
+failure and backing off after ``too_close``), :func:`last_stretch` (GoTo
+to a pose goal); :func:`navigate` composes them.
 """
 
 from __future__ import annotations
@@ -43,7 +49,8 @@ from vgnav.sim.process_loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.strategies.base import Status
 
-__all__ = ["NavigationParams", "NavigationResult", "GoTo", "BackOff", "door_fix", "navigate"]
+__all__ = ["NavigationParams", "NavigationResult", "GoTo", "BackOff", "door_fix", "walls_fix", "Planner", "Runs",
+           "EdgeOutcome", "EdgeRunner", "StretchOutcome", "last_stretch", "navigate"]
 
 
 @dataclass(frozen=True)
@@ -402,10 +409,186 @@ def _tilt(robot_cfg, text: str) -> float:
     return robot_cfg.tilt_rad("wall_following" if text.startswith("FollowWall") else "door_servoing")
 
 
+class Planner:
+    """Plans to one goal on a working copy of the place graph, and what the failures taught.
+
+    A failed edge is dearer by ``failed_penalty_m`` per failure, and taken out of the graph after
+    ``tries_per_edge`` failures (:meth:`mark_failed`); each failure is a replan (:meth:`replan`), at most
+    ``max_replans``. ``plans`` and ``plan_starts``: every plan made and where from, the first one first.
+    """
+
+    def __init__(self, G: nx.DiGraph, roadmap, goal_text: str, params: NavigationParams):
+        self.graph = G.copy()
+        self.roadmap, self.goal_text, self.params = roadmap, goal_text, params
+        self.goal = parse_goal(goal_text)
+        self.failures: dict[tuple[str, str], int] = {}  # (place, strategy text) -> how often it failed
+        self.replans = 0
+        self.plans: list[list[str]] = []
+        self.plan_starts: list[tuple[float, float]] = []
+
+    def plan(self, xy) -> list[dict]:
+        """The steps of a shortest plan from ``xy``; a :class:`~vgnav.errors.VgnavError` when there is none."""
+        _, steps = plan_route(self.graph, xy, self.goal_text, self.roadmap, self.params.max_odometry_m)
+        self.plans.append([s["text"] for s in steps])
+        self.plan_starts.append((float(xy[0]), float(xy[1])))
+        return steps
+
+    def mark_failed(self, step: dict) -> None:
+        """``step``'s edge failed: dearer after its first failure, gone after its last try; one replan more."""
+        key = (step["from"], step["text"])
+        self.failures[key] = self.failures.get(key, 0) + 1
+        marked = [(u, v) for u, v, d in self.graph.edges(data=True) if u == step["from"] and d.get("text") == step["text"]]
+        if self.failures[key] >= self.params.tries_per_edge:
+            self.graph.remove_edges_from(marked)
+        else:
+            for u, v in marked:
+                self.graph.edges[u, v]["penalty_m"] = self.params.failed_penalty_m * self.failures[key]
+        self.replans += 1
+
+    def replan(self, xy, failure: str) -> tuple[list[dict], str | None]:
+        """After ``failure`` (its edge marked): the new plan's steps from ``xy`` and None, or no steps and why
+        navigation ends (too many replans, or ``no_plan``)."""
+        if self.replans > self.params.max_replans:
+            return [], f"too many replans; last: {failure}"
+        kind, node = self.goal[0], self.goal[1]
+        if kind == "node" and node not in self.graph.nodes and not goal_edges(self.graph, node):
+            return [], f"no_plan: {failure}; no strategy left that completes {node}"
+        try:
+            return self.plan(xy), None
+        except VgnavError as err:
+            return [], f"no_plan: {failure}; {err}"
+
+
+class Runs:
+    """Processes run one after another on one simulated robot from ``start``, and the record of them all:
+    the trajectory's ``rows`` ``[t, x, y, theta, pan]``, the ``executed`` entries, the ``contacts``."""
+
+    def __init__(self, world, robot_cfg, start, sensor, params: NavigationParams, say):
+        self.world, self.sensor, self.params, self.say = world, sensor, params, say
+        self.start = start
+        self.robot = SimulatedRobot(robot_cfg, RobotState(*start))
+        s = self.robot.state
+        self.rows = [[s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad]]
+        self.executed: list[dict] = []
+        self.contacts = 0
+
+    def here(self):
+        """Where the robot is by dead reckoning from the start: ``(x, y)``."""
+        return dead_reckoned(self.start, self.robot.proprioception())[:2]
+
+    def run(self, root: Process, text: str, tilt: float, margin: float | None = None, attend=None):
+        """Run ``root`` (labelled ``text``) at camera tilt ``tilt`` with the safety monitor's ``margin`` (default the
+        params'), the sensor attending to ``attend``; record it and return its :class:`ProcessRun`."""
+        robot, params = self.robot, self.params
+        robot.tilt_rad = tilt
+        t0 = robot.state.t_s
+        self.say(f"t={t0:6.1f} s  {text}")
+        r = run_process(self.world, robot, self.sensor, root, max_time_s=params.edge_time_s,
+                        safety_margin_m=params.safety_margin_m if margin is None else margin,
+                        ctx=Context(values={"attend": attend} if attend is not None else {}))
+        self.rows.extend(r.trajectory[1:].tolist())
+        self.contacts += r.contacts
+        self.executed.append({"text": text, "status": r.status, "reason": r.reason, "duration_s": robot.state.t_s - t0})
+        self.say(f"t={robot.state.t_s:6.1f} s    {r.status}{' (' + r.reason + ')' if r.reason else ''}")
+        return r
+
+
+@dataclass(frozen=True)
+class EdgeOutcome:
+    """How one edge's run ended: ``failure`` (``"TEXT failed (REASON)"``) None when its strategy succeeded;
+    ``stop``: why navigation cannot go on from there (the back-off after ``too_close`` failed), else None."""
+
+    failure: str | None = None
+    stop: str | None = None
+
+
+class EdgeRunner:
+    """Runs one plan step (an edge's task expression) with its strategy's tilt, attending to its landmark.
+
+    A failure marks the edge in ``planner``; after the safety monitor's ``too_close`` the robot first backs
+    off (:class:`BackOff`, the monitor watching for contact only meanwhile).
+    """
+
+    def __init__(self, runs: Runs, planner: Planner, robot_cfg, world, params: NavigationParams):
+        self.runs, self.planner, self.robot_cfg, self.params = runs, planner, robot_cfg, params
+        self.registry = standard_registry(robot_cfg, world)
+        self.definitions = parse_definitions(PAPER_DEFINITIONS)
+
+    def __call__(self, step: dict) -> EdgeOutcome:
+        try:
+            root = instantiate(parse_expression(step["text"]), self.registry, self.definitions)
+        except (TaskError, VgnavError) as err:
+            raise VgnavError(f"edge {step['from']} -> {step['to']}: {err}") from None
+        r = self.runs.run(root, step["text"], _tilt(self.robot_cfg, step["text"]), attend=frozenset({step["landmark"]}))
+        if r.status == "succeeded":
+            return EdgeOutcome()
+        self.planner.mark_failed(step)
+        failure = f"{step['text']} failed ({r.reason})"
+        if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
+            back = self.runs.run(BackOff(clear_m=self.params.safety_margin_m + 0.25, max_m=1.0), "BackOff",
+                                 self.runs.robot.tilt_rad, margin=-1.0, attend=frozenset())
+            if back.status != "succeeded":
+                return EdgeOutcome(failure, f"could not back off ({back.reason})")
+        return EdgeOutcome(failure)
+
+
+@dataclass(frozen=True)
+class StretchOutcome:
+    """How the last stretch to a pose ended (the fields of :class:`NavigationResult` it sets)."""
+
+    status: str
+    reason: str | None
+    final_position_error_m: float
+    odometry_m: float
+    approach: str
+
+
+def last_stretch(runs: Runs, world, robot_cfg, roadmap, goal_xy, goal_theta_rad, params: NavigationParams) -> StretchOutcome:
+    """Run :class:`GoTo` from where the robot is to ``goal_xy`` (and the heading ``goal_theta_rad``, if not None),
+    round obstacles by ``roadmap``, and check it arrived within the params' tolerances.
+
+    Fixes: any doorway's posts in view, or two wall lines that the way to the goal passes in sight of; the pan
+    looks at the nearest doorway or corner (of two such walls) fit to fix the pose.
+    """
+    gxy = np.asarray(goal_xy, float)
+    tilt = robot_cfg.tilt_rad("door_servoing")  # the fixes read the camera at the tilt GoTo runs with
+    in_sight = map_sight(world.plan.free_space)
+    here = runs.here()
+    via = roadmap.path(here, gxy)[:-1]  # round obstacles in the way, through the map's free space
+    doors = list(world.doors)
+    walls = _fixing_walls(world, [here, *via, gxy], FIX_FAR_M, in_sight)
+    fix = best_fix(*(door_fix(robot_cfg, world, d.id, tilt_rad=tilt) for d in doors),
+                   walls_fix(robot_cfg, world, walls, tilt_rad=tilt) if len(walls) >= 2 else None)
+    corners = [c for c in getattr(world.landmarks, "corners", ()) if set(c.walls) <= set(walls)]
+    look = [d.doorway.midpoint for d in doors] + [np.asarray(c.point, float) for c in corners]
+    normals = [()] * len(doors) + [tuple(world.landmark(w).normal for w in c.walls) for c in corners]
+    go = GoTo(robot_cfg, runs.start, gxy, goal_theta_rad, params.max_odometry_m,
+              tolerance_m=0.5 * params.position_tolerance_m, fix=fix, look_at=look or None, in_sight=in_sight,
+              look_normals=normals, via=via)
+    label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta_rad is None else f', {math.degrees(goal_theta_rad):g}'})"
+    fixed_on = (["doorways"] if doors else []) + (["walls"] if len(walls) >= 2 else [])
+    attend = frozenset([d.id for d in doors] + list(walls))
+    r = runs.run(go, label + (f" fixed on {' and '.join(fixed_on)}" if fixed_on else " on odometry"), tilt, attend=attend)
+    approach = (f"landmarks ({' and '.join(fixed_on)}), odometry {go.odometry_m:.2f} m between fixes" if go.fixes
+                else "odometry")
+    s = runs.robot.state
+    error = float(np.hypot(s.x_m - gxy[0], s.y_m - gxy[1]))
+    status, reason = "succeeded", None
+    if r.status != "succeeded":
+        status, reason = "failed", r.reason
+    elif error > params.position_tolerance_m or (
+            goal_theta_rad is not None and abs(math.degrees(math.remainder(s.theta_rad - goal_theta_rad, math.tau)))
+            > params.heading_tolerance_deg):
+        status, reason = "failed", "not_converging"
+    return StretchOutcome(status, reason, error, go.odometry_m, approach)
+
+
 def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, params: NavigationParams | None = None,
              progress=None) -> NavigationResult:
     """Plan from ``start = (x, y, theta_rad)`` to ``goal_text`` on ``G`` and run it in ``world`` with ``sensor``.
 
+    The plan's edges run one after another (:class:`EdgeRunner`); a failed one is marked and the robot replans
+    from where it is (:class:`Planner`); a pose goal ends with the last stretch (:func:`last_stretch`).
     An unreachable goal at the start is a :class:`~vgnav.errors.VgnavError` (before anything runs).
     ``progress(message)`` is called as strategies start and end.
     """
@@ -415,121 +598,38 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     goal_theta = None
     if goal[0] == "pose" and len(goal_text.split(",")) == 3:
         goal_theta = math.radians(float(goal_text.split(",")[2]))
-    H = G.copy()
     # the region the last stretch drives in: free space shrunk by the robot's radius, the margin and 0.1 m
     roadmap = VisibilityRoadmap(world.plan.free_space.buffer(-(robot_cfg.base.radius_m + params.safety_margin_m + 0.1)))
-    _, steps = plan_route(H, start[:2], goal_text, roadmap, params.max_odometry_m)
-    plans = [[s["text"] for s in steps]]
-    plan_starts = [(float(start[0]), float(start[1]))]
-    definitions = parse_definitions(PAPER_DEFINITIONS)
-    registry = standard_registry(robot_cfg, world)
-    robot = SimulatedRobot(robot_cfg, RobotState(*start))
-    rows = [[robot.state.t_s, robot.state.x_m, robot.state.y_m, robot.state.theta_rad, robot.state.pan_rad]]
-    executed, replans, contacts = [], 0, 0
-    failures = {}  # (place, strategy text) -> how often it failed
-    status, reason, approach = "succeeded", None, None
-    odometry_m = 0.0
-
-    def here():
-        return dead_reckoned(start, robot.proprioception())[:2]
-
-    def run(root: Process, text: str, tilt: float, margin: float | None = None, attend=None):
-        nonlocal contacts
-        robot.tilt_rad = tilt
-        t0 = robot.state.t_s
-        say(f"t={t0:6.1f} s  {text}")
-        r = run_process(world, robot, sensor, root, max_time_s=params.edge_time_s,
-                        safety_margin_m=params.safety_margin_m if margin is None else margin,
-                        ctx=Context(values={"attend": attend} if attend is not None else {}))
-        rows.extend(r.trajectory[1:].tolist())
-        contacts += r.contacts
-        entry = {"text": text, "status": r.status, "reason": r.reason, "duration_s": robot.state.t_s - t0}
-        executed.append(entry)
-        say(f"t={robot.state.t_s:6.1f} s    {r.status}{' (' + r.reason + ')' if r.reason else ''}")
-        return r
-
+    planner = Planner(G, roadmap, goal_text, params)
+    steps = planner.plan(start[:2])
+    runs = Runs(world, robot_cfg, start, sensor, params, say)
+    run_edge = EdgeRunner(runs, planner, robot_cfg, world, params)
+    status, reason, approach, final_error, odometry_m = "succeeded", None, None, None, 0.0
     k = 0
     while k < len(steps):
-        step = steps[k]
-        try:
-            root = instantiate(parse_expression(step["text"]), registry, definitions)
-        except (TaskError, VgnavError) as err:
-            raise VgnavError(f"edge {step['from']} -> {step['to']}: {err}") from None
-        r = run(root, step["text"], _tilt(robot_cfg, step["text"]), attend=frozenset({step["landmark"]}))
-        if r.status == "succeeded":
+        out = run_edge(steps[k])
+        if out.failure is None:
             k += 1
             continue
-        # mark the edge (dearer after its first failure, gone after its last try), replan from where the robot is
-        key = (step["from"], step["text"])
-        failures[key] = failures.get(key, 0) + 1
-        marked = [(u, v) for u, v, d in H.edges(data=True) if u == step["from"] and d.get("text") == step["text"]]
-        if failures[key] >= params.tries_per_edge:
-            H.remove_edges_from(marked)
-        else:
-            for u, v in marked:
-                H.edges[u, v]["penalty_m"] = params.failed_penalty_m * failures[key]
-        replans += 1
-        failure = f"{step['text']} failed ({r.reason})"
-        if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
-            back = run(BackOff(clear_m=params.safety_margin_m + 0.25, max_m=1.0), "BackOff", robot.tilt_rad, margin=-1.0,
-                       attend=frozenset())
-            if back.status != "succeeded":
-                status, reason = "failed", f"{failure}; could not back off ({back.reason})"
-                break
-        if replans > params.max_replans:
-            status, reason = "failed", f"too many replans; last: {failure}"
+        if out.stop is not None:
+            status, reason = "failed", f"{out.failure}; {out.stop}"
             break
-        if goal[0] == "node" and goal[1] not in H.nodes and not goal_edges(H, goal[1]):
-            status, reason = "failed", f"no_plan: {failure}; no strategy left that completes {goal[1]}"
+        steps, why = planner.replan(runs.here(), out.failure)
+        if why is not None:
+            status, reason = "failed", why
             break
-        try:
-            _, steps = plan_route(H, here(), goal_text, roadmap, params.max_odometry_m)
-        except VgnavError as err:
-            status, reason = "failed", f"no_plan: {failure}; {err}"
-            steps = []
-            break
-        plans.append([s["text"] for s in steps])
-        plan_starts.append(tuple(float(v) for v in here()))
-        say(f"replan {replans}: {len(steps)} strategies")
+        say(f"replan {planner.replans}: {len(steps)} strategies")
         k = 0
-    final_error = None
     if status == "succeeded" and goal[0] == "pose":
-        gxy = np.asarray(goal[1], float)
-        # fixes: any doorway's posts in view, or two wall lines that the way to the goal passes in sight of;
-        # the pan looks at the nearest doorway or corner (of two such walls) fit to fix the pose
-        in_sight = map_sight(world.plan.free_space)
-        via = roadmap.path(here(), gxy)[:-1]  # round obstacles in the way, through the map's free space
-        doors = list(world.doors)
-        walls = _fixing_walls(world, [here(), *via, gxy], FIX_FAR_M, in_sight)
-        fix = best_fix(*(door_fix(robot_cfg, world, d.id) for d in doors),
-                       walls_fix(robot_cfg, world, walls) if len(walls) >= 2 else None)
-        corners = [c for c in getattr(world.landmarks, "corners", ()) if set(c.walls) <= set(walls)]
-        look = [d.doorway.midpoint for d in doors] + [np.asarray(c.point, float) for c in corners]
-        normals = [()] * len(doors) + [tuple(world.landmark(w).normal for w in c.walls) for c in corners]
-        go = GoTo(robot_cfg, start, gxy, goal_theta, params.max_odometry_m, tolerance_m=0.5 * params.position_tolerance_m,
-                  fix=fix, look_at=look or None, in_sight=in_sight, look_normals=normals, via=via)
-        label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta is None else f', {math.degrees(goal_theta):g}'})"
-        fixed_on = (["doorways"] if doors else []) + (["walls"] if len(walls) >= 2 else [])
-        attend = frozenset([d.id for d in doors] + list(walls))
-        r = run(go, label + (f" fixed on {' and '.join(fixed_on)}" if fixed_on else " on odometry"),
-                robot_cfg.tilt_rad("door_servoing"), attend=attend)
-        odometry_m = go.odometry_m
-        approach = (f"landmarks ({' and '.join(fixed_on)}), odometry {go.odometry_m:.2f} m between fixes" if go.fixes
-                    else "odometry")
-        s = robot.state
-        final_error = float(np.hypot(s.x_m - gxy[0], s.y_m - gxy[1]))
-        if r.status != "succeeded":
-            status, reason = "failed", r.reason
-        elif final_error > params.position_tolerance_m or (
-                goal_theta is not None and abs(math.degrees(math.remainder(s.theta_rad - goal_theta, math.tau)))
-                > params.heading_tolerance_deg):
-            status, reason = "failed", "not_converging"
+        last = last_stretch(runs, world, robot_cfg, roadmap, goal[1], goal_theta, params)
+        status, reason, final_error = last.status, last.reason, last.final_position_error_m
+        odometry_m, approach = last.odometry_m, last.approach
     elif status == "succeeded" and goal[0] == "node" and goal[1] in G.nodes:
-        poly = G.nodes[goal[1]]["polygon"]
-        final_error = float(poly.distance(Point(robot.state.x_m, robot.state.y_m)))
+        final_error = float(G.nodes[goal[1]]["polygon"].distance(Point(runs.robot.state.x_m, runs.robot.state.y_m)))
         if final_error > 0:
             status, reason = "failed", "not_in_goal_place"
-    traj = np.array(rows)
+    traj = np.array(runs.rows)
     path = float(np.sum(np.hypot(np.diff(traj[:, 1]), np.diff(traj[:, 2])))) if len(traj) > 1 else 0.0
-    return NavigationResult(status, reason, plans[0], executed, replans, path, contacts, final_error, odometry_m,
-                            float(traj[-1, 0] - traj[0, 0]), traj, approach, plans, plan_starts)
+    return NavigationResult(status, reason, planner.plans[0], runs.executed, planner.replans, path, runs.contacts,
+                            final_error, odometry_m, float(traj[-1, 0] - traj[0, 0]), traj, approach, planner.plans,
+                            planner.plan_starts)
