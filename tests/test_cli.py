@@ -38,6 +38,20 @@ def test_robot_prints_the_configuration(capsys):
     assert data["base"]["radius_m"] == 0.2 and data["camera"]["width_px"] == 640
 
 
+def test_robot_prints_the_strategies_section(capsys, tmp_path):
+    f = tmp_path / "r.yaml"
+    f.write_text("strategies:\n  stop_before_m: 2.0\n  approach_deg: 40\n")
+    code, out, _ = run_cli(capsys, "robot", "--robot", str(f), "--json")
+    assert code == 0
+    st = json.loads(out)["strategies"]
+    assert st["stop_before_m"] == 2.0 and st["approach_deg"] == pytest.approx(40.0)
+    assert st["wall_distance_m"] == 1.5 and st["pass_m"] == 0.5  # the rest from the packaged default
+    assert {"wall_lead_m", "min_run_m", "min_line_fraction", "door_setpoint_margin_deg", "min_visual_angle_deg",
+            "max_visual_angle_deg"} <= set(st)
+    code, out, _ = run_cli(capsys, "robot", "--robot", str(f))
+    assert code == 0 and "\nstrategies:\n" in out and "  stop_before_m: 2.0\n" in out
+
+
 @pytest.mark.parametrize(
     "argv, names",
     [

@@ -98,3 +98,61 @@ def test_a_file_that_is_not_a_place_graph(tmp_path, capsys):
     assert main(["plan", "default", "--start", "3.5,2.5,0", "--goal", "door:D3", "--graph", str(bad)]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and "bad.graphml: cannot read the place graph" in err
+
+
+TWO_DOORS = str(__import__("pathlib").Path(__file__).parent / "data" / "maps" / "two_doors.yaml")
+
+
+def _strategy_edges(path):
+    from vgnav.io.place_graph_file import load_place_graph
+
+    G = load_place_graph(path)
+    return {(u, d["text"]): d for u, _, d in G.edges(data=True) if d.get("strategy")}
+
+
+def test_place_flags_and_the_robot_files_strategies_set_the_graph(tmp_path, capsys):
+    """One strategy configuration: the robot file's ``strategies`` section (and the place flags over it) is what
+    the place graph's edges record and what the planner reads."""
+    import numpy as np
+
+    from vgnav.places.horopter import setpoint_distance
+
+    robot = tmp_path / "r.yaml"
+    robot.write_text("strategies:\n  stop_before_m: 2.0\n  wall_distance_m: 1.0\n")
+    for name, extra in (("default", []), ("narrow", ["--max-visual-angle-deg", "40"]), ("file", ["--robot", str(robot)])):
+        assert main(["places", TWO_DOORS, "--save", str(tmp_path / f"{name}.json"), *extra]) == 0
+    capsys.readouterr()
+    default, narrow, file = (_strategy_edges(tmp_path / f"{n}.json") for n in ("default", "narrow", "file"))
+    # --max-visual-angle-deg 40: the door setpoint is where the posts are seen under 40 - 10 deg, not 60 - 10
+    doors = [k for k, d in default.items() if d["strategy"] == "door"]
+    assert doors and set(doors) <= set(narrow)
+    further = setpoint_distance(0.9, np.radians(30.0)) - setpoint_distance(0.9, np.radians(50.0))
+    for k in doors:
+        assert np.linalg.norm(np.subtract(narrow[k]["setpoint"], default[k]["setpoint"])) == pytest.approx(further)
+    # the robot file: wall following 1 m from the wall, stopping 2 m before its end
+    walls = [k for k, d in default.items() if d["strategy"] == "wall" and k in file]
+    assert walls
+    for k in walls:
+        a, b = default[k], file[k]
+        assert (a["distance_m"], a["stop_before_m"], b["distance_m"], b["stop_before_m"]) == (1.5, 1.0, 1.0, 2.0)
+        along, moved = np.asarray(a["along"]), np.subtract(b["end"], a["end"])
+        assert moved @ along == pytest.approx(-1.0)  # 1 m further from the wall's end
+        assert np.linalg.norm(moved - (moved @ along) * along) == pytest.approx(0.5)  # 0.5 m nearer the wall
+    # and the plans cost what the strategies then do: each wall following stops 2 m, not 1 m, before the end
+    plans = {}
+    for name, extra in (("default", []), ("file", ["--robot", str(robot)])):
+        assert main(["plan", TWO_DOORS, "--start", "1,1,0", "--goal", "corner:C8", "--json", *extra]) == 0
+        plans[name] = json.loads(capsys.readouterr().out)
+    assert [s["text"] for s in plans["default"]["steps"]] == [s["text"] for s in plans["file"]["steps"]]
+    assert plans["file"]["cost_m"] < plans["default"]["cost_m"] - 0.5
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--max-visual-angle-deg", "9"], "must be above the robot's min_visual_angle"),
+    (["--min-visual-angle-deg", "45", "--max-visual-angle-deg", "50"], "no room for the door setpoint"),
+    (["--fov-deg", "200"], "must be between 1 and 179"),
+])
+def test_place_flag_errors(capsys, argv, message):
+    assert main(["places", TWO_DOORS, *argv]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and message in err

@@ -49,9 +49,9 @@ def test_uncovered_and_greedy_cover():
     assert chosen == ["wall:W1", "wall:W2"]  # W3 and D1 add nothing once those two are in
 
 
-def test_default_map_door_places():
+def test_default_map_door_places(robot):
     plan = load_floor_plan("default")
-    places = door_places(plan, DoorPlaceParams())
+    places = door_places(plan, DoorPlaceParams.for_robot(robot))
     ids = {p.id for p in places}
     assert {f"door:D{k}:{s}" for k in range(1, 6) for s in ("front", "back")} <= ids
     gws = find_gateways(places)

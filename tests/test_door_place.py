@@ -1,5 +1,6 @@
 """Doorway places against a direct point-wise test of their definition."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -36,11 +37,11 @@ def office():
 
 @pytest.mark.parametrize("name", ["D1", "D2", "D3", "D4", "D5"])
 @pytest.mark.parametrize("side", [1.0, -1.0])
-def test_place_agrees_with_the_pointwise_definition(office, name, side):
+def test_place_agrees_with_the_pointwise_definition(office, robot, name, side):
     """2000 samples in the bounding box of the place united with the range discs clipped to free space,
     leaving out a 1 cm band around the place's boundary: disagreement at most 1 % of the place's area."""
     door = office.doorway(name)
-    params = DoorPlaceParams()
+    params = DoorPlaceParams.for_robot(robot)
     region = door_place_region(office, door, side, params)
     assert not region.is_empty
     window = region.union(Point(door.midpoint).buffer(params.range_m).intersection(office.free_space))
@@ -57,16 +58,17 @@ def test_place_agrees_with_the_pointwise_definition(office, name, side):
     assert bad / n * box_area <= 0.01 * region.area
 
 
-def test_place_shrinks_with_the_robot_and_the_range(office):
+def test_place_shrinks_with_the_robot_and_the_range(office, robot):
     door = office.doorway("D2")
-    big = door_place_region(office, door, 1.0, DoorPlaceParams(robot_radius_m=0.1))
-    small = door_place_region(office, door, 1.0, DoorPlaceParams(robot_radius_m=0.3))
-    near = door_place_region(office, door, 1.0, DoorPlaceParams(range_m=2.0))
+    params = DoorPlaceParams.for_robot(robot)
+    big = door_place_region(office, door, 1.0, dataclasses.replace(params, robot_radius_m=0.1))
+    small = door_place_region(office, door, 1.0, dataclasses.replace(params, robot_radius_m=0.3))
+    near = door_place_region(office, door, 1.0, dataclasses.replace(params, range_m=2.0))
     assert small.area < big.area and small.difference(big).area < 1e-9
     assert near.area < big.area
 
 
-def test_each_side_uses_the_posts_of_its_own_face(office):
+def test_each_side_uses_the_posts_of_its_own_face(office, robot):
     """On the bare outline the doorways are found with both faces of the 0.15 m wall; the room side's place
     is built on the room face's corners, the corridor side's on the corridor face's."""
     from vgnav.floorplan import FloorPlan
@@ -78,7 +80,40 @@ def test_each_side_uses_the_posts_of_its_own_face(office):
     d2 = next(d for d in found if abs(d.doorway.midpoint[0] - 10.45) < 0.1)
     ys = sorted({round(face_for_side(d2, s).post_a[1], 3) for s in (1.0, -1.0)})
     assert ys == [4.9, 5.05]
-    places = {p.id: p for p in door_places(bare, DoorPlaceParams(), found)}
+    places = {p.id: p for p in door_places(bare, DoorPlaceParams.for_robot(robot), found)}
     room_side = [p for pid, p in places.items() if pid.startswith(d2.id) and p.polygon.centroid.y < 4.9]
     corridor_side = [p for pid, p in places.items() if pid.startswith(d2.id) and p.polygon.centroid.y > 5.05]
     assert room_side and corridor_side
+
+
+def test_door_place_params_come_from_the_robot(robot):
+    """The visual angles are the strategy configuration's (the largest capped by what fits the image)."""
+    from vgnav.places.horopter import door_visual_angles, largest_visual_angle
+
+    p = DoorPlaceParams.for_robot(robot)
+    assert p.alpha_min_rad == robot.strategies.min_visual_angle_rad
+    assert p.alpha_max_rad == door_visual_angles(robot)[0] <= robot.strategies.max_visual_angle_rad
+    assert (p.robot_radius_m, p.range_m) == (robot.base.radius_m, robot.camera.max_range_m)
+    tilted = dataclasses.replace(robot, tilt=dataclasses.replace(robot.tilt, door_servoing_rad=math.radians(30)))
+    fits = largest_visual_angle(robot.camera.intrinsics.hfov_rad, math.radians(30))
+    assert DoorPlaceParams.for_robot(tilted).alpha_max_rad == pytest.approx(fits) and fits < math.radians(60)
+
+
+def test_overrides_replace_the_robots_values_for_one_command(robot):
+    from vgnav.errors import ConfigError
+    from vgnav.places.build import with_overrides
+    from vgnav.vision.camera import CameraIntrinsics
+
+    wide = with_overrides(robot, hfov_rad=math.radians(90.0), max_visual_angle_rad=math.radians(80.0), range_m=5.0)
+    K, K0 = wide.camera.intrinsics, robot.camera.intrinsics
+    assert K.hfov_rad == pytest.approx(math.radians(90.0)) and K.fx_px == pytest.approx(320.0)
+    assert (K.cx_px, K.cy_px, K.fy_px / K.fx_px) == (K0.cx_px, K0.cy_px, pytest.approx(K0.fy_px / K0.fx_px))
+    p = DoorPlaceParams.for_robot(wide)
+    assert (p.alpha_max_rad, p.range_m) == (pytest.approx(math.radians(80.0)), 5.0)
+    assert wide.strategies.stop_before_m == robot.strategies.stop_before_m and with_overrides(robot) == robot
+    # an off-centre principal point keeps its place; the field of view is still the one asked for
+    off = dataclasses.replace(robot, camera=dataclasses.replace(robot.camera, intrinsics=CameraIntrinsics(640, 480, 500, 510, 300, 250)))
+    K = with_overrides(off, hfov_rad=math.radians(70.0)).camera.intrinsics
+    assert K.hfov_rad == pytest.approx(math.radians(70.0)) and (K.cx_px, K.fy_px / K.fx_px) == (300, pytest.approx(510 / 500))
+    with pytest.raises(ConfigError, match="door_setpoint_margin"):
+        with_overrides(robot, min_visual_angle_rad=math.radians(55.0))

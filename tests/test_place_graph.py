@@ -1,60 +1,96 @@
-"""The place graph on the default map, and Dijkstra against brute force."""
+"""The place graph on the default map; planning on it against brute force; the robot file's strategies
+section in the graph and the planner."""
 
-import itertools
+import dataclasses
+import math
 
 import networkx as nx
 import numpy as np
 import pytest
+from shapely.geometry import box
 
 from vgnav.floorplan import load_floor_plan
 from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.floorplan.rooms import room_of, rooms
+from vgnav.io import default_robot_config
 from vgnav.places.cover import find_gateways, split_place
 from vgnav.places.door_place import DoorPlaceParams, door_places
-from vgnav.places.graph import build_place_graph, places_at, shortest_plan
+from vgnav.places.graph import GraphParams, build_place_graph, places_at
 from vgnav.places.wall_place import WallPlaceParams, wall_place_region
 
-
-def brute_force(G, sources, targets):
-    best = (float("inf"), None)
-    for s, t in itertools.product(sources, targets):
-        if s == t:
-            best = min(best, (0.0, [s]))
-            continue
-        for path in nx.all_simple_paths(G, s, t):
-            c = sum(G.edges[u, v]["cost"] for u, v in zip(path, path[1:]))
-            best = min(best, (c, path))
-    return best
+STRATEGIES = default_robot_config().strategies
 
 
-@pytest.mark.parametrize("seed", range(8))
-def test_dijkstra_agrees_with_brute_force(seed):
+def _grid_place_graph(seed):
+    """Six unit-square places tiling a 3 x 2 m rectangle (convex: every straight way is clear) and random door
+    strategies between them, each from a setpoint in its place to an end in another."""
     rng = np.random.default_rng(seed)
-    G = nx.gnp_random_graph(8, 0.35, seed=seed, directed=True)
-    for u, v in G.edges:
-        G.edges[u, v]["cost"] = float(rng.uniform(0.1, 5.0))
-    sources, targets = {0, 1}, {6, 7}
-    expected = brute_force(G, sources, targets)
-    if expected[1] is None:
-        with pytest.raises(nx.NetworkXNoPath):
-            shortest_plan(G, sources, targets)
-        return
-    cost, path = shortest_plan(G, sources, targets)
-    assert cost == pytest.approx(expected[0])
-    assert sum(G.edges[u, v]["cost"] for u, v in zip(path, path[1:])) == pytest.approx(cost)
+    G = nx.DiGraph()
+    cells = {f"door:P{i}:front": (i % 3, i // 3) for i in range(6)}
+    for n, (x, y) in cells.items():
+        G.add_node(n, kind="place", place_kind="door", landmark=n.rsplit(":", 1)[0], polygon=box(x, y, x + 1, y + 1))
+    inner = lambda n: np.asarray(cells[n], float) + rng.uniform(0.1, 0.9, 2)  # noqa: E731
+    pairs = [(u, v) for u in cells for v in cells if u != v]
+    for k, i in enumerate(rng.permutation(len(pairs))[:14]):
+        u, v = pairs[i]
+        G.add_edge(u, v, strategy="door", landmark=f"door:X{k}", text=f"T{k}", cost=0.0,
+                   end=inner(v).tolist(), setpoint=inner(u).tolist(), corner="")
+    return G
+
+
+def _brute_force(G, start, done):
+    """The cheapest sequence of strategies from ``start`` (each at most once) after which ``done(edge)``; each
+    strategy offered from the places that hold where the last one ended, costed from there."""
+    from vgnav.places.planning import strategy_cost
+
+    edges = [(u, d) for u, _, d in G.edges(data=True)]
+    best = [math.inf]
+
+    def go(p, here, used, cost):
+        for i, (u, e) in enumerate(edges):
+            if i in used or u not in here or cost >= best[0]:
+                continue
+            c = cost + strategy_cost(e, p)
+            if done(e):
+                best[0] = min(best[0], c)
+            else:
+                go(np.asarray(e["end"]), set(places_at(G, e["end"])), used | {i}, c)
+    go(np.asarray(start, float), set(places_at(G, start)), frozenset(), 0.0)
+    return best[0]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_planning_agrees_with_brute_force(seed):
+    """networkx's Dijkstra on the hand-over graph finds the cheapest sequence of strategies."""
+    from vgnav import VgnavError
+    from vgnav.places.planning import plan_route
+
+    G = _grid_place_graph(seed)
+    start = (0.5, 0.5)
+    for goal, done in (("door:P5:front", lambda e: e["end"][0] >= 2 and e["end"][1] >= 1),  # arrive in the far corner's place
+                       ("door:X3", lambda e: e["landmark"] == "door:X3")):       # complete one strategy
+        expected = _brute_force(G, start, done)
+        if math.isinf(expected):
+            with pytest.raises(VgnavError, match="unreachable"):
+                plan_route(G, start, goal)
+            continue
+        cost, steps = plan_route(G, start, goal)
+        assert cost == pytest.approx(expected)
+        assert sum(s["cost_m"] for s in steps) == pytest.approx(cost)
 
 
 @pytest.fixture(scope="module")
 def office_graph():
     plan = load_floor_plan("default")
     lm = extract_landmarks(plan)
-    places = door_places(plan, DoorPlaceParams())
+    robot = default_robot_config()
+    places = door_places(plan, DoorPlaceParams.for_robot(robot))
     cut = rooms(plan.free_space, lm.doorways)
     for w in lm.walls:
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
         places += split_place(w.id, "wall", w.id, wall_place_region(plan, w.start, w.end, WallPlaceParams(), room))
     gws = find_gateways(places)
-    return plan, build_place_graph(places, gws, lm.doorways, lm.walls, corners=lm.corners), places
+    return plan, build_place_graph(places, gws, lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners), places
 
 
 def test_every_strategy_edge_ends_in_the_node_it_leads_to(office_graph):
@@ -68,10 +104,12 @@ def test_every_strategy_edge_ends_in_the_node_it_leads_to(office_graph):
 
 
 def test_plan_from_one_room_to_another(office_graph):
+    from vgnav.places.planning import plan_route
+
     plan, G, _ = office_graph
     start, goal = (3.5, 2.5), (15.0, 2.5)  # room R1 to room R3
-    cost, path = shortest_plan(G, places_at(G, start), places_at(G, goal))
-    texts = [G.edges[u, v]["text"] for u, v in zip(path, path[1:]) if G.edges[u, v]["strategy"]]
+    cost, steps = plan_route(G, start, "15,2.5")
+    texts = [s["text"] for s in steps]
     assert any("door:D1" in t for t in texts) and any("door:D3" in t for t in texts)
     # R1 (3.5, 2.5) to R3 (15, 2.5) is 11.5 m as the crow flies; the plan goes out of R1, along the corridor, into R3
     assert 11.5 < cost < 40.0
@@ -146,7 +184,7 @@ def test_corners_are_approached_by_their_walls(office_graph):
         assert {e["landmark"] for _, _, e in edges} <= set(c.walls)
         for _, _, e in edges:
             assert e["strategy"] == "wall" and f"Stop({c.id})" in e["text"]
-            assert np.linalg.norm(np.asarray(e["end"]) - c.point) < 1.0 + 1.5 + 1e-6  # stop before, at the distance
+            assert np.linalg.norm(np.asarray(e["end"]) - c.point) < e["stop_before_m"] + e["distance_m"] + 1e-6
         reached += bool(edges)
     assert reached >= 0.8 * len(corners)
     # a corner as a goal: the plan's last step follows one of its walls to it
@@ -179,21 +217,23 @@ def test_corridor_walls_are_followed_down_the_middle(office_graph):
 
     plan, G, _ = office_graph
     # the corridor is 1.9 m wide: half of it, not the 1.5 m a room's wall gets
-    assert following_distance(plan.free_space, (3.9, 5.05), (10.0, 5.05)) == pytest.approx(0.95, abs=0.01)
-    room = following_distance(plan.free_space, (6.85, 0.15), (6.85, 4.85))
-    assert room == pytest.approx(1.5)
+    desired = STRATEGIES.wall_distance_m
+    assert desired == 1.5
+    assert following_distance(plan.free_space, (3.9, 5.05), (10.0, 5.05), desired) == pytest.approx(0.95, abs=0.01)
+    room = following_distance(plan.free_space, (6.85, 0.15), (6.85, 4.85), desired)
+    assert room == pytest.approx(desired)
 
 
 def test_wall_edges_are_not_offered_from_past_their_stop_point(office_graph):
-    from vgnav.places.graph import MIN_RUN_M
     from vgnav.places.planning import strategy_cost
 
     _, G, _ = office_graph
     walls = [(u, v, e) for u, v, e in G.edges(data=True) if e.get("strategy") == "wall"]
     assert walls and all(np.linalg.norm(e["along"]) == pytest.approx(1.0) for _, _, e in walls)
+    assert all(e["min_run_m"] == STRATEGIES.min_run_m for _, _, e in walls)
     u, v, e = walls[0]
     end, along = np.asarray(e["end"]), np.asarray(e["along"])
-    assert strategy_cost(e, end - 0.5 * MIN_RUN_M * along) is None  # too close before the stop point
+    assert strategy_cost(e, end - 0.5 * e["min_run_m"] * along) is None  # too close before the stop point
     assert strategy_cost(e, end + 0.5 * along) is None  # past it
     assert strategy_cost(e, end - 3.0 * along) == pytest.approx(3.0)
 
@@ -239,9 +279,11 @@ def test_obstructed_first_legs_cost_more_and_wall_entry():
     from vgnav.places.planning import OBSTRUCTED_M, strategy_cost, wall_entry
 
     # a wall followed along +x, its stop point at (10, 1.5): from (2, 4) the robot meets the line
-    # 2.5 / tan(50 deg) ahead of its foot
-    entry = wall_entry((2.0, 4.0), (10.0, 1.5), (1.0, 0.0))
-    assert entry == pytest.approx([2.0 + 2.5 / np.tan(np.radians(50.0)), 1.5])
+    # 2.5 / tan(approach) ahead of its foot (50 deg: the robot file's strategies.approach)
+    approach = STRATEGIES.approach_rad
+    assert approach == pytest.approx(np.radians(50.0))
+    entry = wall_entry((2.0, 4.0), (10.0, 1.5), (1.0, 0.0), approach)
+    assert entry == pytest.approx([2.0 + 2.5 / np.tan(approach), 1.5])
     wall = {"strategy": "wall", "end": [10.0, 1.5], "along": [1.0, 0.0], "cost": 0.0}
     free = strategy_cost(wall, (2.0, 4.0), clear=lambda a, b: True)
     assert free == pytest.approx(np.hypot(*(entry - [2.0, 4.0])) + (10.0 - entry[0]))
@@ -257,11 +299,42 @@ def test_obstructed_first_legs_cost_more_and_wall_entry():
 
 def test_a_wall_is_not_followed_from_far_before_it_begins():
     """Seen end-on from far back, a wall's line is a sliver at the horizon: not offered from there."""
-    from vgnav.places.planning import WALL_LEAD_M, strategy_cost
+    from vgnav.places.planning import strategy_cost
 
     # a 6 m wall from x = 4 to x = 10 followed along +x, stopping 1 m before its end: (9, 1.5)
     wall = {"strategy": "wall", "end": [9.0, 1.5], "along": [1.0, 0.0], "cost": 0.0, "length_m": 6.0,
             "stop_before_m": 1.0}
-    assert strategy_cost(wall, (4.0 - WALL_LEAD_M + 0.1, 1.5)) is not None
-    assert strategy_cost(wall, (4.0 - WALL_LEAD_M - 0.1, 1.5)) is None
+    lead = STRATEGIES.wall_lead_m  # the edge does not say: the default robot's
+    assert strategy_cost(wall, (4.0 - lead + 0.1, 1.5)) is not None
+    assert strategy_cost(wall, (4.0 - lead - 0.1, 1.5)) is None
     assert strategy_cost({k: v for k, v in wall.items() if k != "length_m"}, (-5.0, 1.5)) is not None
+    # the edge's own value first, else the strategies given
+    assert strategy_cost({**wall, "wall_lead_m": lead + 1.0}, (4.0 - lead - 0.1, 1.5)) is not None
+    longer = dataclasses.replace(STRATEGIES, wall_lead_m=lead + 1.0)
+    assert strategy_cost(wall, (4.0 - lead - 0.1, 1.5), strategies=longer) is not None
+
+
+def test_the_robot_files_strategies_go_on_the_edges_the_planner_reads(office_graph, tmp_path):
+    from vgnav.io import load_robot_config
+    from vgnav.places.planning import strategy_cost
+
+    plan, G, places = office_graph
+    f = tmp_path / "r.yaml"
+    f.write_text("strategies:\n  min_run_m: 3.0\n  approach_deg: 30\n  wall_lead_m: 1.0\n  pass_m: 0.8\n")
+    robot = load_robot_config(f)
+    lm = extract_landmarks(plan)
+    H = build_place_graph(places, find_gateways(places), lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners)
+    old = {(u, d["text"]): d for u, _, d in G.edges(data=True) if d.get("strategy")}
+    new = {(u, d["text"]): d for u, _, d in H.edges(data=True) if d.get("strategy")}
+    walls = [k for k, d in new.items() if d["strategy"] == "wall"]
+    assert walls and all((new[k]["min_run_m"], new[k]["wall_lead_m"]) == (3.0, 1.0) for k in walls)
+    assert all(new[k]["approach_rad"] == pytest.approx(np.radians(30.0)) for k in walls)
+    e = new[walls[0]]
+    end, along = np.asarray(e["end"]), np.asarray(e["along"])
+    assert strategy_cost(old[walls[0]], end - 2.0 * along) == pytest.approx(2.0)
+    assert strategy_cost(e, end - 2.0 * along) is None  # less than min_run_m before the stop point
+    # door servoing passes 0.8 m, not 0.5 m, beyond the far face
+    for k, d in new.items():
+        if d["strategy"] == "door":
+            moved = np.linalg.norm(np.subtract(d["end"], old[k]["end"]))
+            assert moved == pytest.approx(0.3)

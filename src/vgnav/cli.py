@@ -232,6 +232,10 @@ def cmd_servo_wall(args) -> int:
 
     plot = _plot_path(args.plot)
     cfg = _load_robot(args)
+    if args.distance is None:
+        args.distance = cfg.strategies.wall_distance_m
+    if args.stop_before is None:
+        args.stop_before = cfg.strategies.stop_before_m
     if not 0.3 <= args.distance <= 4.0:
         raise ArgumentError(f"must be between 0.3 and 4 m, got {args.distance:g}", "--distance")
     if args.distance <= cfg.base.radius_m + 0.05:
@@ -326,7 +330,7 @@ def cmd_servo_wall(args) -> int:
 def cmd_servo_door(args) -> int:
     from vgnav.sim.experiments import door_servoing_run, door_world
     from vgnav.sim.scenarios import in_door_place, sample_door_starts
-    from vgnav.places.horopter import largest_visual_angle
+    from vgnav.places.horopter import door_visual_angles
 
     plot = _plot_path(args.plot)
     cfg = _load_robot(args)
@@ -352,8 +356,9 @@ def cmd_servo_door(args) -> int:
             raise ArgumentError("the doorway's place is empty for this robot (range, field of view): "
                                 "no start could be drawn; give --start", "--robot" if args.robot else "--width")
         start = drawn[0]
-    alpha_max = largest_visual_angle(cfg.camera.intrinsics.hfov_rad, cfg.tilt_rad("door_servoing"))
-    in_place = in_door_place(scenario, start[0], start[1], math.radians(10), alpha_max, cfg.camera.max_range_m)
+    alpha_max, _ = door_visual_angles(cfg)
+    in_place = in_door_place(scenario, start[0], start[1], cfg.strategies.min_visual_angle_rad, alpha_max,
+                             cfg.camera.max_range_m)
     with np.errstate(all="ignore"):
         run = door_servoing_run(cfg, start, args.width, noise_px=args.noise_px, seed=args.seed)
     ep, strategy, m, setpoint = run.episode, run.strategy, run.metrics, run.setpoint
@@ -414,21 +419,43 @@ def _geojson_coords(geom):
     return mapping(geom)["coordinates"] if not geom.is_empty else []
 
 
-def _place_model(args):
-    from vgnav.floorplan import load_floor_plan
-    from vgnav.places.build import build_place_model
+def _place_robot(args):
+    """The robot of a command that builds places: the robot file, with what the place flags give in its
+    stead (``--fov-deg``: the camera's field of view; ``--range-m``: its range; ``--min/max-visual-angle-deg``:
+    the strategy configuration's door-place angles), one configuration for the whole command."""
+    from vgnav.places.build import with_overrides
 
     for flag, value, lo, hi in (("--fov-deg", args.fov_deg, 1, 179), ("--min-visual-angle-deg", args.min_visual_angle_deg, 0.5, 170),
                                 ("--max-visual-angle-deg", args.max_visual_angle_deg, 1, 179), ("--range-m", args.range_m, 0.5, 100)):
         if value is not None and not lo <= value <= hi:
             raise ArgumentError(f"must be between {lo:g} and {hi:g}, got {value:g}", flag)
-    if args.min_visual_angle_deg >= args.max_visual_angle_deg:
-        raise ArgumentError("must be below --max-visual-angle-deg", "--min-visual-angle-deg")
-    plan = load_floor_plan(args.map)
     cfg = _load_robot(args)
+    st = cfg.strategies
+    lo = args.min_visual_angle_deg if args.min_visual_angle_deg is not None else math.degrees(st.min_visual_angle_rad)
+    hi = args.max_visual_angle_deg if args.max_visual_angle_deg is not None else math.degrees(st.max_visual_angle_rad)
+    if lo >= hi:
+        if args.min_visual_angle_deg is not None:
+            raise ArgumentError(f"must be below --max-visual-angle-deg ({hi:g} deg)", "--min-visual-angle-deg")
+        raise ArgumentError(f"must be above the robot's min_visual_angle ({lo:g} deg)", "--max-visual-angle-deg")
+    margin = math.degrees(st.door_setpoint_margin_rad)
+    if hi - lo <= margin:
+        raise ArgumentError(f"the visual angles {lo:g} to {hi:g} deg leave no room for the door setpoint's "
+                            f"{margin:g} deg margin (strategies.door_setpoint_margin)",
+                            "--max-visual-angle-deg" if args.max_visual_angle_deg is not None else "--min-visual-angle-deg")
+    rad = lambda v: None if v is None else math.radians(v)  # noqa: E731
+    return with_overrides(cfg, hfov_rad=rad(args.fov_deg), min_visual_angle_rad=rad(args.min_visual_angle_deg),
+                          max_visual_angle_rad=rad(args.max_visual_angle_deg), range_m=args.range_m)
+
+
+def _place_model(args, cfg=None):
+    """The place model of ``args.map`` for ``cfg`` (default: :func:`_place_robot`)."""
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.places.build import build_place_model
+
+    cfg = cfg if cfg is not None else _place_robot(args)
+    plan = load_floor_plan(args.map)
     log.info("building places for %s", plan.name)
-    return build_place_model(plan, cfg, args.fov_deg, args.min_visual_angle_deg, args.max_visual_angle_deg,
-                             args.range_m)
+    return build_place_model(plan, cfg)
 
 
 def cmd_places(args) -> int:
@@ -486,8 +513,9 @@ def cmd_plan(args) -> int:
     from vgnav.places.planning import plan_route
 
     x, y, _ = _floats(args.start, 3, "--start")
-    G = _load_graph(args.graph) if args.graph else _place_model(args).graph
-    cost, steps = plan_route(G, (x, y), args.goal)
+    cfg = _place_robot(args)
+    G = _load_graph(args.graph) if args.graph else _place_model(args, cfg).graph
+    cost, steps = plan_route(G, (x, y), args.goal, strategies=cfg.strategies)
     if args.json:
         _print_json({"steps": steps, "cost_m": cost})
     else:
@@ -557,13 +585,13 @@ def _navigation(args, map_arg: str, start_text: str, goal_text: str):
         raise ArgumentError("must be at least 0", "--noise-px")
     if getattr(args, "max_odometry_m", 2.0) <= 0:
         raise ArgumentError("must be positive", "--max-odometry-m")
-    cfg = _load_robot(args)
+    cfg = _place_robot(args)
     if getattr(args, "graph", None):
         G = _load_graph(args.graph)
         plan = load_floor_plan(map_arg)
         landmarks = extract_landmarks(plan)
     else:
-        model = _place_model(args)
+        model = _place_model(args, cfg)
         G, plan, landmarks = model.graph, model.plan, model.landmarks
     world = World(plan, post_height_m=cfg.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=landmarks)
     known = {d.id for d in world.doors}
@@ -635,7 +663,7 @@ def cmd_demo(args) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     args.map, args.graph, args.block, args.noise_px = "default", None, [], 0.0
-    args.fov_deg, args.min_visual_angle_deg, args.max_visual_angle_deg, args.range_m = None, 10.0, 60.0, 10.0
+    args.fov_deg, args.min_visual_angle_deg, args.max_visual_angle_deg, args.range_m = None, None, None, None
     args.max_odometry_m = 2.0
     print(f"vgnav demo: the default office, from {DEMO_START} (room R1) to {DEMO_GOAL} (room R3)")
     result, G, world, start, goal_xy, cfg = _navigation(args, "default", DEMO_START, DEMO_GOAL)
@@ -658,10 +686,13 @@ def cmd_demo(args) -> int:
 
 def _add_place_flags(p, robot_file):
     p.add_argument("map", metavar="MAP", help="floor plan file, or 'default'")
-    p.add_argument("--fov-deg", type=float, help="horizontal field of view (default: the robot's)")
-    p.add_argument("--min-visual-angle-deg", type=float, default=10.0)
-    p.add_argument("--max-visual-angle-deg", type=float, default=60.0)
-    p.add_argument("--range-m", type=float, default=10.0)
+    p.add_argument("--fov-deg", type=float, metavar="DEG",
+                   help="the camera's horizontal field of view (default: the robot file's camera)")
+    p.add_argument("--min-visual-angle-deg", type=float, metavar="DEG",
+                   help="door places: the posts seen under at least this angle (default: the robot file's strategies)")
+    p.add_argument("--max-visual-angle-deg", type=float, metavar="DEG",
+                   help="door places: ... and at most this (default: the robot file's strategies)")
+    p.add_argument("--range-m", type=float, metavar="M", help="the camera's range (default: the robot file's camera)")
 
 
 def _choose_servo_task(args) -> int:
@@ -719,8 +750,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--heading", type=float, metavar="DEG", help="start heading relative to the wall (deg)")
     p.add_argument("--offset", type=float, metavar="M", help="start offset from the desired line (m)")
-    p.add_argument("--distance", type=float, default=1.5, metavar="M", help="desired distance (default 1.5 m)")
-    p.add_argument("--stop-before", type=float, default=1.0, metavar="M", help="stop this far before the end (default 1 m)")
+    p.add_argument("--distance", type=float, metavar="M",
+                   help="desired distance (default: the robot file's strategies.wall_distance_m)")
+    p.add_argument("--stop-before", type=float, metavar="M",
+                   help="stop this far before the end (default: the robot file's strategies.stop_before_m)")
     p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
     p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
     p.add_argument("--figure4", action="store_true", help="the four runs of the paper's Fig. 4 on one page (with --plot)")

@@ -3,20 +3,21 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from vgnav.errors import ConfigError
 from vgnav.floorplan.landmarks import Landmarks, extract_landmarks
 from vgnav.floorplan.model import FloorPlan
 from vgnav.floorplan.rooms import room_of, rooms
 from vgnav.places.cover import Gateway, Place, find_gateways, split_place, uncovered
 from vgnav.places.door_place import DoorPlaceParams, door_places
 from vgnav.places.graph import GraphParams, build_place_graph
-from vgnav.places.horopter import largest_visual_angle
-from vgnav.places.wall_place import WallPlaceParams, camera_near_distance, wall_place_region
+from vgnav.places.wall_place import WallPlaceParams, wall_place_region
+from vgnav.vision.camera import CameraIntrinsics
 
-__all__ = ["PlaceModel", "build_place_model", "place_params"]
+__all__ = ["PlaceModel", "build_place_model", "place_params", "with_overrides"]
 
 
 @dataclass
@@ -34,23 +35,60 @@ class PlaceModel:
     rooms: list | None = None  # free space cut at the doorways (wall places stay in their wall's room)
 
 
-def place_params(robot, fov_deg: float | None = None, min_visual_angle_deg: float = 10.0,
-                 max_visual_angle_deg: float = 60.0, range_m: float = 10.0) -> tuple[DoorPlaceParams, WallPlaceParams]:
-    """The door and wall place parameters for a robot: its radius, the visual angles (the largest capped by
-    what fits the image at the door-servoing tilt), the range, the camera's nearest floor distance."""
-    hfov = math.radians(fov_deg) if fov_deg is not None else robot.camera.intrinsics.hfov_rad
-    fits = largest_visual_angle(hfov, robot.tilt_rad("door_servoing"))
-    radius = robot.base.radius_m
-    dp = DoorPlaceParams(robot_radius_m=radius, alpha_min_rad=math.radians(min_visual_angle_deg),
-                         alpha_max_rad=min(math.radians(max_visual_angle_deg), fits), range_m=range_m)
-    wp = WallPlaceParams(robot_radius_m=radius, range_m=range_m, near_m=camera_near_distance(robot))
-    return dp, wp
+def place_params(robot) -> tuple[DoorPlaceParams, WallPlaceParams]:
+    """The door and wall place parameters for a robot: its radius and range, the visual angles of its
+    strategy configuration (the largest capped by what fits the image at the door-servoing tilt,
+    :func:`~vgnav.places.horopter.door_visual_angles`), the camera's nearest floor distance."""
+    return DoorPlaceParams.for_robot(robot), WallPlaceParams.for_robot(robot)
 
 
-def build_place_model(plan: FloorPlan, robot, fov_deg: float | None = None, min_visual_angle_deg: float = 10.0,
-                      max_visual_angle_deg: float = 60.0, range_m: float = 10.0) -> PlaceModel:
-    """Landmarks, door and wall places, gateways, the place graph and the uncovered area."""
-    dp, wp = place_params(robot, fov_deg, min_visual_angle_deg, max_visual_angle_deg, range_m)
+def with_overrides(robot, hfov_rad: float | None = None, min_visual_angle_rad: float | None = None,
+                   max_visual_angle_rad: float | None = None, range_m: float | None = None):
+    """``robot`` with some values replaced (those not None), so that one configuration serves a command
+    throughout: the camera's horizontal field of view ``hfov_rad`` (its focal lengths scaled, pixel aspect
+    and principal point kept), its ``max_range_m``, and the strategy configuration's visual angles of the
+    door places. Raises :class:`~vgnav.errors.ConfigError` where the visual angles no longer hold
+    ``0 < min < max < 180 deg`` with room for the door setpoint's margin below the largest."""
+    camera, strategies = robot.camera, robot.strategies
+    if hfov_rad is not None:
+        camera = replace(camera, intrinsics=_with_hfov(camera.intrinsics, hfov_rad))
+    if range_m is not None:
+        if not range_m > 0:
+            raise ConfigError(f"camera.max_range_m: must be positive, got {range_m!r}", robot.source)
+        camera = replace(camera, max_range_m=float(range_m))
+    angles = {k: float(v) for k, v in (("min_visual_angle_rad", min_visual_angle_rad),
+                                       ("max_visual_angle_rad", max_visual_angle_rad)) if v is not None}
+    if angles:
+        strategies = replace(strategies, **angles)
+        lo, hi = strategies.min_visual_angle_rad, strategies.max_visual_angle_rad
+        if not 0 < lo < hi < math.pi:
+            raise ConfigError("strategies: need 0 < min_visual_angle < max_visual_angle < 180 deg", robot.source)
+        if not strategies.door_setpoint_margin_rad < hi - lo:
+            raise ConfigError(f"strategies.door_setpoint_margin ({math.degrees(strategies.door_setpoint_margin_rad):g} deg)"
+                              " must be less than max_visual_angle - min_visual_angle", robot.source)
+    return replace(robot, camera=camera, strategies=strategies)
+
+
+def _with_hfov(K: CameraIntrinsics, hfov_rad: float) -> CameraIntrinsics:
+    """``K`` with ``fx, fy`` scaled by one factor ``k`` so that ``atan(cx/(k fx)) + atan((w - cx)/(k fx))
+    = hfov_rad`` (bisection on ``log k``; the field of view falls as ``k`` grows)."""
+    if not 0.0 < hfov_rad < math.pi:
+        raise ConfigError(f"camera.hfov: must be between 0 and 180 deg, got {math.degrees(hfov_rad):g} deg")
+    lo, hi = -30.0, 30.0
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        k = math.exp(mid)
+        wide = math.atan(K.cx_px / (k * K.fx_px)) + math.atan((K.width_px - K.cx_px) / (k * K.fx_px))
+        lo, hi = (mid, hi) if wide > hfov_rad else (lo, mid)
+    k = math.exp(0.5 * (lo + hi))
+    return replace(K, fx_px=k * K.fx_px, fy_px=k * K.fy_px)
+
+
+def build_place_model(plan: FloorPlan, robot) -> PlaceModel:
+    """Landmarks, door and wall places, gateways, the place graph and the uncovered area, for ``robot``
+    (its radius, camera and strategy configuration: :func:`place_params`, :meth:`GraphParams.for_robot`;
+    :func:`with_overrides` changes some of them for one command)."""
+    dp, wp = place_params(robot)
     radius = dp.robot_radius_m
     lm = extract_landmarks(plan)
     places = door_places(plan, dp, lm.doorways)
@@ -59,8 +97,8 @@ def build_place_model(plan: FloorPlan, robot, fov_deg: float | None = None, min_
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
         places += split_place(w.id, "wall", w.id, wall_place_region(plan, w.start, w.end, wp, room))
     gateways = find_gateways(places)
-    gp = GraphParams(stop_before_m=1.0, door_setpoint_angle_rad=dp.alpha_max_rad - math.radians(10.0))
-    graph = build_place_graph(places, gateways, lm.doorways, lm.walls, gp, lm.corners, plan.free_space)
+    graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners,
+                              plan.free_space)
     shrunk = plan.free_space.buffer(-radius)
     return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
                       float(uncovered(shrunk, places).area), radius, dp, wp, cut)

@@ -27,7 +27,7 @@ import numpy as np
 from shapely.geometry import LineString, Point, Polygon
 
 from vgnav.floorplan.model import Doorway, FloorPlan
-from vgnav.places.horopter import horopter, visual_angle
+from vgnav.places.horopter import door_visual_angles, horopter, visual_angle
 from vgnav.places.visibility import visibility_polygon
 
 __all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", "face_for_side", "door_places"]
@@ -35,13 +35,21 @@ __all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", 
 
 @dataclass(frozen=True)
 class DoorPlaceParams:
-    """Angles in radians, lengths in metres."""
+    """Angles in radians, lengths in metres; :meth:`for_robot` takes them from a robot configuration."""
 
-    robot_radius_m: float = 0.2
-    alpha_min_rad: float = math.radians(10.0)
-    alpha_max_rad: float = math.radians(60.0)
-    range_m: float = 10.0
+    robot_radius_m: float
+    alpha_min_rad: float
+    alpha_max_rad: float
+    range_m: float
     post_inset_m: float = 0.01
+
+    @classmethod
+    def for_robot(cls, robot) -> "DoorPlaceParams":
+        """``robot``'s radius and range; the visual angles from its strategy configuration,
+        ``strategies.min_visual_angle_rad`` to :func:`~vgnav.places.horopter.door_visual_angles`' largest
+        (``strategies.max_visual_angle_rad`` capped by what fits the image at the door-servoing tilt)."""
+        return cls(robot_radius_m=robot.base.radius_m, alpha_min_rad=robot.strategies.min_visual_angle_rad,
+                   alpha_max_rad=door_visual_angles(robot)[0], range_m=robot.camera.max_range_m)
 
 
 def post_eye(plan: FloorPlan, door: Doorway, side: float, which: int, inset_m: float = 0.01) -> np.ndarray:

@@ -3,16 +3,20 @@
 Nodes are places (``kind="place"``) and gateways (``kind="gateway"``,
 the overlaps of places). A strategy edge leaves a place and ends where the
 strategy leaves the robot: door servoing through a door from one side
-ends 0.5 m past the far face on the door's axis; wall following ends at
+ends ``pass_m`` past the far face on the door's axis; wall following ends at
 the stop point at the desired distance, ``stop_before_m`` short of the
 wall's end it runs to. The edge goes to every gateway that holds that end
 pose, or, outside gateways, to the place that does; a gateway hands over
 to each of its places at no cost. Edge attributes: ``strategy``
 (``door`` / ``wall``), ``landmark``, ``text`` (the task language,
 MODEL.md 7), ``cost`` (expected path length, m), ``end`` (the end pose), and
-``along``, ``length_m`` and ``stop_before_m`` (a wall edge's travel
-direction, its wall's length and how far before its end it stops) or ``setpoint`` (a door edge's point on the axis that servoing
-makes for first).
+``distance_m``, ``along``, ``length_m``, ``stop_before_m``, ``min_run_m``,
+``wall_lead_m`` and ``approach_rad`` (a wall edge's desired distance, travel
+direction, its wall's length, how far before its end it stops, and where
+from and how steeply it is taken up: what the planner needs) or
+``setpoint`` (a door edge's point on the axis that servoing makes for
+first). The numbers come from the robot's strategy configuration
+(:class:`GraphParams`, :meth:`GraphParams.for_robot`).
 """
 
 from __future__ import annotations
@@ -25,19 +29,43 @@ import numpy as np
 import shapely
 from shapely.geometry import Point
 
-from vgnav.places.horopter import setpoint_distance
+from vgnav.places.horopter import door_visual_angles, setpoint_distance
 
-__all__ = ["GraphParams", "build_place_graph", "places_at", "shortest_plan", "parse_goal", "goal_nodes", "goal_edges", "MIN_RUN_M",
+__all__ = ["GraphParams", "build_place_graph", "places_at", "parse_goal", "goal_nodes", "goal_edges",
            "place_samples", "door_path_length", "wall_path_length", "following_distance"]
 
 
 @dataclass(frozen=True)
 class GraphParams:
-    pass_m: float = 0.5           # door servoing ends this far past the far face
-    wall_distance_m: float = 1.5  # wall following's desired distance
-    stop_before_m: float = 1.0
-    door_setpoint_angle_rad: float = math.radians(50.0)  # the door's setpoint: seen under this angle
-    cost_samples: int = 400       # points of a place averaged over for an edge's expected path length
+    """What the strategies do, as the place graph's edges record it (SI units); built from the robot's
+    :class:`~vgnav.robot.StrategyConfig` by :meth:`for_robot`, so that the edges promise what the
+    strategies run with.
+
+    ``pass_m``: door servoing ends this far past the far face; ``door_setpoint_angle_rad``: its setpoint
+    on the axis is where the posts are seen under this angle (:func:`~vgnav.places.horopter.door_visual_angles`);
+    ``wall_distance_m``: wall following's desired distance; ``stop_before_m``: it stops this far before the
+    wall's end; ``min_run_m`` / ``wall_lead_m``: it is offered from at least this far before its stop point
+    and at most this far before the wall begins; ``approach_rad``: it heads for its line at most this
+    steeply (the last three go on the wall edges for the planner). ``cost_samples``: points of a place
+    averaged over for an edge's expected path length.
+    """
+
+    pass_m: float
+    wall_distance_m: float
+    stop_before_m: float
+    door_setpoint_angle_rad: float
+    min_run_m: float
+    wall_lead_m: float
+    approach_rad: float
+    cost_samples: int = 400
+
+    @classmethod
+    def for_robot(cls, robot, cost_samples: int = 400) -> "GraphParams":
+        """The parameters of ``robot``'s strategies (its ``strategies`` section and door servoing's setpoint angle)."""
+        cfg = robot.strategies
+        return cls(pass_m=cfg.pass_m, wall_distance_m=cfg.wall_distance_m, stop_before_m=cfg.stop_before_m,
+                   door_setpoint_angle_rad=door_visual_angles(robot)[1], min_run_m=cfg.min_run_m,
+                   wall_lead_m=cfg.wall_lead_m, approach_rad=cfg.approach_rad, cost_samples=cost_samples)
 
 
 def places_at(G: nx.DiGraph, xy) -> list[str]:
@@ -69,9 +97,9 @@ def door_path_length(p: np.ndarray, setpoint: np.ndarray, end: np.ndarray) -> np
     return np.linalg.norm(p - setpoint, axis=-1) + float(np.linalg.norm(end - setpoint))
 
 
-def following_distance(free_space, start, end, desired_m: float = 1.5, samples: int = 5) -> float:
+def following_distance(free_space, start, end, desired_m: float, samples: int = 5) -> float:
     """Wall following's desired distance for the wall ``start``-``end`` (free space on its left): the
-    desired one, or half the free width across the wall where that is narrower (a corridor), so that the
+    desired one ``desired_m`` (the robot's ``strategies.wall_distance_m``), or half the free width across the wall where that is narrower (a corridor), so that the
     robot keeps to the middle rather than brushing the opposite wall. The width is the shortest of
     ``samples`` rays cast along the inward normal from points spread over the wall's middle 60 %."""
     a, b = np.asarray(start, float), np.asarray(end, float)
@@ -100,13 +128,17 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
     ``corners`` :class:`~vgnav.floorplan.landmarks.Corner` items (a wall-following edge that runs to a
     corner reaches it: ``corner`` on the edge, ``Stop(corner:C<i>)`` in its text). With ``free_space``
     a wall is followed at :func:`following_distance` (half a narrow corridor's width), else at
-    ``params.wall_distance_m``; wall edges carry it as ``distance_m``.
+    ``params.wall_distance_m``; wall edges carry it as ``distance_m``. ``params`` default to those of the
+    packaged default robot (:meth:`GraphParams.for_robot`).
 
     Each edge's ``cost`` is its expected path length (m) over start positions spread evenly over the
     place it leaves. A place node's ``anchor`` is a point beside its landmark (for drawing). Each node carries ``visible`` (the landmarks whose places hold it), ``approachable``
     (the doors and corners a strategy from it reaches) and ``landmarks`` (both).
     """
-    params = params or GraphParams()
+    if params is None:
+        from vgnav.io.robot_file import default_robot_config
+
+        params = GraphParams.for_robot(default_robot_config())
     G = nx.DiGraph()
     for p in places:
         G.add_node(p.id, kind="place", place_kind=p.kind, landmark=p.landmark, polygon=p.polygon)
@@ -158,7 +190,9 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
         for end, text, cost, strategy, corner, aux in ends:  # aux: a wall's travel direction, a door's setpoint
             if strategy == "wall":  # the desired distance and the travel direction
                 extra = {"distance_m": dist, "along": [float(aux[0]), float(aux[1])],
-                         "length_m": float(np.linalg.norm(b - a)), "stop_before_m": params.stop_before_m}
+                         "length_m": float(np.linalg.norm(b - a)), "stop_before_m": params.stop_before_m,
+                         "min_run_m": params.min_run_m, "wall_lead_m": params.wall_lead_m,
+                         "approach_rad": params.approach_rad}
             else:  # the door's setpoint on its axis (the path goes there first)
                 extra = {"setpoint": [float(aux[0]), float(aux[1])]}
             for target in _targets(G, end, p.id):
@@ -182,24 +216,6 @@ def _landmark_sets(G: nx.DiGraph) -> None:
         d["visible"] = visible
         d["approachable"] = sorted(reach)
         d["landmarks"] = sorted(set(visible) | reach)
-
-
-def shortest_plan(G: nx.DiGraph, sources, targets) -> tuple[float, list[str]]:
-    """Dijkstra from any of ``sources`` to any of ``targets`` on ``cost``: ``(cost, node path)``.
-
-    Raises ``networkx.NetworkXNoPath`` when no target is reachable.
-    """
-    targets = set(targets)
-    if not targets:
-        raise nx.NetworkXNoPath("no goal node")
-    dist, paths = nx.multi_source_dijkstra(G, set(sources), weight="cost")
-    reached = [t for t in targets if t in dist]
-    if not reached:
-        raise nx.NetworkXNoPath("goal not reachable")
-    best = min(reached, key=lambda t: (dist[t], t))
-    return float(dist[best]), paths[best]
-
-
 
 
 def parse_goal(text: str):
@@ -251,5 +267,3 @@ def goal_edges(G: nx.DiGraph, landmark: str) -> list[tuple[str, str, dict]]:
     return [(u, v, e) for u, v, e in G.edges(data=True)
             if e["strategy"] and (e["landmark"] == landmark or e.get("corner") == landmark)]
 
-
-MIN_RUN_M = 1.0  # a wall-following edge is offered from a start at least this far before its stop point

@@ -3,19 +3,26 @@
 A strategy edge of the place graph leaves a place and ends in a known pose
 (its ``end``). The robot's position during a plan is therefore always
 known up to the strategies' accuracy: the start, then the end pose of the
-last strategy run. Planning searches over these positions (Dijkstra):
-from a position, the strategies offered are those of every place that
-holds it (the places of the gateway the last strategy ended in), each
-costed by its path length *from that position*:
+last strategy run. Planning searches over these positions: they are the
+nodes of a hand-over graph (the start, the end pose of each strategy, and
+the goal), and networkx's Dijkstra runs on it with a weight function. From
+a position, the strategies offered are those of every place that holds it
+(the places of the gateway the last strategy ended in), each costed by its
+path length *from that position*:
 
     door servoing:  |p - setpoint| + |end - setpoint|   (to the axis, then through)
-    wall following: |p - entry| + |entry - end|          (to its line at 50 deg, then along it)
+    wall following: |p - entry| + |entry - end|          (to its line at ``approach_rad``, then along it)
 
 and a wall-following strategy is offered only from a position at least
-``MIN_RUN_M`` before its stop point along the wall (from further on it
-would stop at once or have passed it) and at most ``WALL_LEAD_M`` before
+``min_run_m`` before its stop point along the wall (from further on it
+would stop at once or have passed it) and at most ``wall_lead_m`` before
 the wall begins (from further back its line, seen end-on, is a sliver at
-the horizon that the strategy cannot lock on to). The edges' own ``cost`` (the mean
+the horizon that the strategy cannot lock on to). These come from the
+robot's strategy configuration (:class:`~vgnav.robot.StrategyConfig`): the
+place graph's wall edges carry them (with ``stop_before_m``) as it was
+built for the robot; an edge without them (a graph saved before they were
+kept, a hand-made edge) takes the ``strategies`` given, else the packaged
+default robot's. The edges' own ``cost`` (the mean
 over the place) is used only for edges without a setpoint (graphs saved
 before it was kept).
 
@@ -40,21 +47,20 @@ plan hands over where the way is clear when it can.
 
 from __future__ import annotations
 
-import heapq
-import itertools
+from functools import lru_cache
 
 import networkx as nx
 import numpy as np
 import shapely
 
-from vgnav.places.graph import MIN_RUN_M, GraphParams, goal_edges, goal_nodes, parse_goal, places_at
+from vgnav.places.graph import goal_edges, goal_nodes, parse_goal, places_at
 
-__all__ = ["LAST_STRETCH_WEIGHT", "OBSTRUCTED_M", "plan_route", "place_region", "strategy_cost"]
+__all__ = ["LAST_STRETCH_WEIGHT", "OBSTRUCTED_M", "GOAL", "handover_graph", "plan_route", "place_region", "strategy_cost",
+           "wall_entry", "wall_value"]
 
 LAST_STRETCH_WEIGHT = 2.0  # each metre of the last stretch beyond the odometry limit counts this much
-WALL_APPROACH_RAD = np.radians(50.0)  # wall following heads for its line at most this steeply
-WALL_LEAD_M = 2.0  # a wall is followed from at most this far before it begins (along the travel direction)
 OBSTRUCTED_M = 10.0  # what a strategy costs more when obstacles cut across its straight first leg
+GOAL = "<goal>"  # the hand-over graph's goal node
 
 
 def place_region(G: nx.DiGraph):
@@ -62,12 +68,22 @@ def place_region(G: nx.DiGraph):
     return shapely.union_all([d["polygon"] for _, d in G.nodes(data=True) if d["kind"] == "place"])
 
 
-def stop_before_m(edge: dict) -> float:
-    """How far before the wall's end a wall edge stops (``GraphParams.stop_before_m`` unless the edge says)."""
-    return float(edge.get("stop_before_m", GraphParams.stop_before_m))
+@lru_cache(maxsize=1)
+def _default_strategies():
+    from vgnav.io.robot_file import default_robot_config
+
+    return default_robot_config().strategies
 
 
-def wall_entry(p, end, along, approach_rad: float = WALL_APPROACH_RAD) -> np.ndarray:
+def wall_value(edge: dict, name: str, strategies=None) -> float:
+    """A wall edge's ``name`` (``stop_before_m``, ``min_run_m``, ``wall_lead_m``, ``approach_rad``: the
+    :class:`~vgnav.robot.StrategyConfig` field it was built with), else ``strategies``' (default: the
+    packaged default robot's)."""
+    value = edge.get(name)
+    return float(value) if value is not None else float(getattr(strategies or _default_strategies(), name))
+
+
+def wall_entry(p, end, along, approach_rad: float) -> np.ndarray:
     """Where wall following from ``p`` meets its desired line (through the stop point ``end``, direction
     ``along``): heading for the line at ``approach_rad``, it arrives ``offset / tan(approach_rad)`` ahead of
     the foot of ``p`` on it (past the stop point when that is nearer: the strategy then overshoots it)."""
@@ -76,9 +92,10 @@ def wall_entry(p, end, along, approach_rad: float = WALL_APPROACH_RAD) -> np.nda
     return foot + float(np.linalg.norm(foot - p)) / np.tan(approach_rad) * along
 
 
-def strategy_cost(edge: dict, p, clear=None) -> float | None:
+def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float | None:
     """Path length (m) of a strategy edge run from position ``p``; None where it is not offered from there
-    (a wall followed from less than ``MIN_RUN_M`` before its stop point).
+    (a wall followed from less than ``min_run_m`` before its stop point or more than ``wall_lead_m`` before
+    the wall begins: the edge's values, else those of ``strategies``, :func:`wall_value`).
 
     With ``clear(a, b) -> bool`` (whether the straight way from a to b is free of obstacles for the robot),
     a strategy whose first leg (to a door's setpoint, to a wall's stop point) the map's obstacles cut
@@ -93,11 +110,13 @@ def strategy_cost(edge: dict, p, clear=None) -> float | None:
             return float(np.linalg.norm(end - p)) + extra
         along = np.asarray(edge["along"], float)
         ahead = (end - p) @ along  # the stop point, this far ahead along the wall
-        if ahead < MIN_RUN_M:
+        if ahead < wall_value(edge, "min_run_m", strategies):
             return None
-        if edge.get("length_m") is not None and ahead - (float(edge["length_m"]) - stop_before_m(edge)) > WALL_LEAD_M:
-            return None  # the wall begins too far ahead: its line is a sliver on the horizon from here
-        entry = wall_entry(p, end, along)
+        if edge.get("length_m") is not None:  # the wall begins this far ahead
+            begins = ahead - (float(edge["length_m"]) - wall_value(edge, "stop_before_m", strategies))
+            if begins > wall_value(edge, "wall_lead_m", strategies):
+                return None  # too far: its line is a sliver on the horizon from here
+        entry = wall_entry(p, end, along, wall_value(edge, "approach_rad", strategies))
         rest = float((end - entry) @ along)  # along the line to the stop point (< 0: overshot)
         if clear is not None and not (clear(p, entry) and (rest <= 0 or clear(entry, end))):
             extra += OBSTRUCTED_M
@@ -110,31 +129,20 @@ def strategy_cost(edge: dict, p, clear=None) -> float | None:
     return float(edge["cost"]) + extra
 
 
-def _strategies(G: nx.DiGraph):
-    """Each strategy once, keyed ``(place, text)``: its edge data, the first node it leads to, and the places
-    its end pose lies in (the places of the gateways it leads to, or the place itself)."""
-    out, by_place = {}, {}
-    for u, v, e in G.edges(data=True):
-        if not e.get("strategy"):
-            continue
-        key = (u, e["text"])
-        if key not in out:
-            out[key] = {"edge": e, "from": u, "to": v, "places": set()}
-            by_place.setdefault(u, []).append(key)
-        d = G.nodes[v]
-        out[key]["places"] |= set(d["places"]) if d["kind"] == "gateway" else {v}
-    return out, by_place
-
-
 def _last_stretch_cost(d_m: float, max_odometry_m: float) -> float:
     return d_m if d_m <= max_odometry_m else max_odometry_m + LAST_STRETCH_WEIGHT * (d_m - max_odometry_m)
 
 
-def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odometry_m: float = 2.0):
+def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odometry_m: float = 2.0,
+               strategies=None):
     """From a start position to a goal: ``(cost_m, steps)``, each step ``{strategy, landmark, from, to,
     text, cost_m}`` (``cost_m`` from the position the step starts at). For a pose goal the cost includes
     the last stretch's (see the module's text); ``roadmap`` (a :class:`~vgnav.geometry.roadmap.VisibilityRoadmap`
     of the region the robot may drive in) measures it, by default over the union of the places.
+    ``strategies`` (a :class:`~vgnav.robot.StrategyConfig`) fills what a wall edge does not carry itself.
+
+    The search is networkx's Dijkstra on the hand-over graph (:func:`handover_graph`), weighted by
+    :func:`strategy_cost` from each position.
 
     An unreachable goal is a :class:`~vgnav.errors.VgnavError` naming what the start reaches and where the
     goal lies; a goal or start in no place an :class:`~vgnav.errors.ArgumentError`.
@@ -147,10 +155,11 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         raise ArgumentError(f"no place holds the start ({start[0]:g}, {start[1]:g})", "--start")
     goal = parse_goal(goal_text)
     targets = set(goal_nodes(G, goal))
-    strategies, by_place = _strategies(G)
     completes = set()
     if goal[0] == "node" and not (goal[1] in G.nodes and G.nodes[goal[1]]["kind"] == "place"):
         completes = {(u, e["text"]) for u, _, e in goal_edges(G, goal[1])}
+    elif goal[0] == "node" and sources & targets:
+        return 0.0, []
 
     if roadmap is None:
         from vgnav.geometry.roadmap import VisibilityRoadmap
@@ -161,79 +170,72 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         qa, qb = roadmap.snap(a)[0], roadmap.snap(b)[0]
         return bool(roadmap.in_sight(qa, qb)[0])
 
-    last = {}  # pose goal: the last stretch's cost from each position that may end the plan
-    if goal[0] == "pose":
+    H = handover_graph(G, start, sources)
+    ends = {k: d for k, d in H.nodes(data=True) if k != "start"}
+    if goal[0] == "pose":  # the last stretch's cost from each position that may end the plan
         gxy = np.asarray(goal[1], float)
-        ends = {"start": start} if sources & targets else {}
-        ends.update({k: np.asarray(s["edge"]["end"], float) for k, s in strategies.items() if s["places"] & targets})
-        if ends:
-            keys = list(ends)
-            lengths = roadmap.lengths_to(gxy, np.array([ends[k] for k in keys]))
-            last = {k: _last_stretch_cost(float(d), max_odometry_m) for k, d in zip(keys, lengths) if np.isfinite(d)}
-    elif not completes and sources & targets:
-        return 0.0, []
+        last = [k for k, d in H.nodes(data=True) if d["places"] & targets]
+        if last:
+            lengths = roadmap.lengths_to(gxy, np.array([H.nodes[k]["position"] for k in last]))
+            for k, d in zip(last, lengths):
+                if np.isfinite(d):
+                    H.add_edge(k, GOAL, cost=_last_stretch_cost(float(d), max_odometry_m))
+    else:  # a landmark goal on completing one of its strategies, a place goal on arriving in it
+        for k, d in ends.items():
+            if (k in completes) if completes else bool(d["places"] & targets):
+                H.add_edge(k, GOAL, cost=0.0)
+    H.add_node(GOAL)
 
-    def position(key):
-        return start if key == "start" else np.asarray(strategies[key]["edge"]["end"], float)
+    def weight(u, v, e):
+        """The hand-over graph's weight function: a strategy's cost from ``u``'s position (None: not offered)."""
+        if v == GOAL:
+            return e["cost"]
+        return strategy_cost(H.nodes[v]["edge"], H.nodes[u]["position"], clear, strategies)
 
-    def places_of(key):
-        return sources if key == "start" else strategies[key]["places"]
-
-    def is_goal(key):
-        if key == "start":
-            return False
-        return key in completes if completes else bool(strategies[key]["places"] & targets)
-
-    SINK = "<goal>"
-    dist, came = {"start": 0.0}, {}
-    tie = itertools.count()
-    heap = [(0.0, next(tie), "start")]
-    done, reached = set(), set(sources)
-    while heap:
-        d, _, key = heapq.heappop(heap)
-        if key in done:
-            continue
-        done.add(key)
-        if key == SINK:
-            break
-        if goal[0] == "node" and is_goal(key):  # a landmark or place goal: reached on completing this step
-            came[SINK] = key
-            dist[SINK] = d
-            break
-        if key in last:  # a pose goal: the last stretch from here
-            c = d + last[key]
-            if c < dist.get(SINK, np.inf):
-                dist[SINK], came[SINK] = c, key
-                heapq.heappush(heap, (c, next(tie), SINK))
-        p = position(key)
-        for place in places_of(key):
-            reached.add(place)
-            for nxt in by_place.get(place, ()):
-                step = strategy_cost(strategies[nxt]["edge"], p, clear)
-                if step is None or nxt in done:
-                    continue
-                c = d + step
-                if c < dist.get(nxt, np.inf):
-                    dist[nxt], came[nxt] = c, key
-                    heapq.heappush(heap, (c, next(tie), nxt))
-    if SINK not in came:
-        reached |= set().union(*(strategies[k]["places"] for k in done if k in strategies))
+    try:
+        cost, path = nx.single_source_dijkstra(H, "start", GOAL, weight=weight)
+    except nx.NetworkXNoPath:
+        done = nx.single_source_dijkstra_path_length(H, "start", weight=weight)
+        reached = set(sources).union(*(H.nodes[k]["places"] for k in done if k != GOAL))
 
         def name(nodes):
             shown = sorted(n for n in nodes if G.nodes[n]["kind"] == "place")
             return ", ".join(shown[:4]) + (f" and {len(shown) - 4} more" if len(shown) > 4 else "")
         raise VgnavError(f"goal {goal_text} is unreachable: the start reaches only {name(reached)}; "
-                         f"the goal lies in {name(targets)}")
-    chain, key = [], came[SINK]
-    while key != "start":
-        chain.append(key)
-        key = came[key]
-    chain.reverse()
-    steps, p = [], start
-    for key in chain:
-        s = strategies[key]
-        e = s["edge"]
-        steps.append({"strategy": e["strategy"], "landmark": e["landmark"], "from": s["from"], "to": s["to"],
-                      "text": e["text"], "cost_m": strategy_cost(e, p, clear)})
-        p = position(key)
-    return float(dist[SINK]), steps
+                         f"the goal lies in {name(targets)}") from None
+    steps = []
+    for u, v in zip(path[:-2], path[1:-1]):
+        d = H.nodes[v]
+        e = d["edge"]
+        steps.append({"strategy": e["strategy"], "landmark": e["landmark"], "from": d["from"], "to": d["to"],
+                      "text": e["text"], "cost_m": weight(u, v, None)})
+    return float(cost), steps
+
+
+def handover_graph(G: nx.DiGraph, start_xy, sources) -> nx.DiGraph:
+    """The positions a plan on the place graph ``G`` can be at, and the strategies between them.
+
+    Nodes: ``"start"`` (at ``start_xy``, in the places ``sources``) and each strategy once, keyed ``(place, text)``: the
+    position where it leaves the robot (its ``end``). Node attributes: ``position``, ``places`` (those that
+    hold it: the places of the gateways its edge leads to, or the place itself); a strategy's also
+    ``edge`` (its edge data), ``from`` (its place) and ``to`` (the first node its edge leads to). An edge
+    ``a -> b`` wherever strategy ``b`` leaves one of ``a``'s places; what it costs from ``a``'s position is
+    the weight function's business (:func:`strategy_cost`), so that it is computed only as the search reaches it.
+    """
+    H = nx.DiGraph()
+    H.add_node("start", position=np.asarray(start_xy, float), places=set(sources))
+    by_place = {}
+    for u, v, e in G.edges(data=True):
+        if not e.get("strategy"):
+            continue
+        key = (u, e["text"])
+        if key not in H:
+            H.add_node(key, edge=e, position=np.asarray(e["end"], float), places=set(), **{"from": u, "to": v})
+            by_place.setdefault(u, []).append(key)
+        d = G.nodes[v]
+        H.nodes[key]["places"] |= set(d["places"]) if d["kind"] == "gateway" else {v}
+    for a, d in list(H.nodes(data=True)):
+        for place in sorted(d["places"]):
+            for b in by_place.get(place, ()):
+                H.add_edge(a, b)
+    return H

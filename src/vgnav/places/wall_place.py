@@ -40,12 +40,20 @@ __all__ = ["WallPlaceParams", "camera_near_distance", "wall_place_region", "in_w
 
 @dataclass(frozen=True)
 class WallPlaceParams:
+    """Lengths in metres; :meth:`for_robot` takes the radius, range and near distance from a robot."""
+
     robot_radius_m: float = 0.2
     min_length_m: float = 1.0
     range_m: float = 10.0
     near_m: float = 0.53
     step_m: float = 0.1
     inset_m: float = 0.04
+
+    @classmethod
+    def for_robot(cls, robot) -> "WallPlaceParams":
+        """``robot``'s radius, range and :func:`camera_near_distance`; the rest as given here."""
+        return cls(robot_radius_m=robot.base.radius_m, range_m=robot.camera.max_range_m,
+                   near_m=camera_near_distance(robot))
 
 
 def camera_near_distance(robot) -> float:
