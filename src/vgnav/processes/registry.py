@@ -9,13 +9,13 @@ from vgnav.processes.strategies import (FollowWall, Pass, ServoM, Stop, door_ser
 __all__ = ["standard_registry"]
 
 
-def standard_registry(robot, world, looking: LookingParams | None = None, wall_distance_m: float = 1.5,
-                      stop_before_m: float = 1.0, pass_m: float = 0.5) -> dict:
+def standard_registry(robot, world, looking: LookingParams | None = None) -> dict:
     """``Search(s)`` (the landmark: the enclosing ``door_i``), ``ServoC``, ``Track(s_d, s)``, ``ServoM``,
-    ``Pass(door)``, ``FollowWall(wall, side)``, ``Stop(where)`` for this robot in this world."""
+    ``Pass(door)``, ``FollowWall(wall, side)``, ``Stop(where)`` for this robot in this world. The wall
+    distance, stop-before and pass lengths are the robot's (``robot.strategies``), as the place graph's."""
     lp = looking or LookingParams.for_robot(robot)
-    make_door = door_servoing_factory(robot, world, pass_m)
-    make_wall = wall_following_factory(robot, wall_distance_m, stop_before_m, world)
+    make_door = door_servoing_factory(robot, world)
+    make_wall = wall_following_factory(robot, world)
 
     def search(s, env):
         landmark = env.get("door_i")

@@ -169,9 +169,12 @@ class Stop(_StrategyPiece):
         return Status.RUNNING
 
 
-def door_servoing_factory(robot, world, pass_m: float = 0.5):
+def door_servoing_factory(robot, world):
     """``make_door(door_id)``: door servoing for the world's doorway (its width and post height: the landmark
-    model), passing ``pass_m`` beyond the far face of a thick wall."""
+    model), passing ``robot.strategies.pass_m`` beyond the far face of a thick wall (as the place graph's
+    door edges assume)."""
+    pass_m = robot.strategies.pass_m
+
     def make(door_id: str) -> DoorServoing:
         d = world.landmark(door_id)
         posts = d.posts
@@ -181,10 +184,13 @@ def door_servoing_factory(robot, world, pass_m: float = 0.5):
     return make
 
 
-def wall_following_factory(robot, distance_m: float = 1.5, stop_before_m: float = 1.0, world=None):
-    """``make_wall(wall_id, side)``; with ``world`` each wall is followed at its
+def wall_following_factory(robot, world=None):
+    """``make_wall(wall_id, side)``: wall following at ``robot.strategies.wall_distance_m``, stopping
+    ``robot.strategies.stop_before_m`` before the end; with ``world`` each wall is followed at its
     :func:`~vgnav.places.graph.following_distance` (as the place graph's edges assume)."""
     from vgnav.places.graph import following_distance
+
+    distance_m, stop_before_m = robot.strategies.wall_distance_m, robot.strategies.stop_before_m
 
     def make(wall_id: str, side: str) -> WallFollowing:
         d = distance_m
