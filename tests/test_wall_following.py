@@ -75,15 +75,15 @@ def test_desired_line_is_the_projection_from_the_desired_pose(robot):
     """s_d is computed, not typed: it moves with the distance and the tilt."""
     from vgnav.strategies import WallFollowingParams
 
-    near = desired_wall_line(robot, WallFollowingParams(distance_m=1.0))
-    far = desired_wall_line(robot, WallFollowingParams(distance_m=2.0))
+    near = desired_wall_line(robot, WallFollowingParams.for_robot(robot, distance_m=1.0))
+    far = desired_wall_line(robot, WallFollowingParams.for_robot(robot, distance_m=2.0))
     assert near != far
     # the line passes through the image of the wall point straight abeam... projected by hand:
     from vgnav.platform.frames import base_R_camera
 
     tilt = robot.tilt_rad("wall_following")
     P = base_R_camera(0.0, tilt).T @ (np.array([4.0, -1.5, 0.0]) - robot.camera.offset_m)
-    rho, theta = desired_wall_line(robot, WallFollowingParams(distance_m=1.5))
+    rho, theta = desired_wall_line(robot, WallFollowingParams.for_robot(robot, distance_m=1.5))
     x, y = P[:2] / P[2]
     assert x * math.cos(theta) + y * math.sin(theta) == pytest.approx(rho, abs=1e-12)
 
@@ -147,3 +147,61 @@ def test_from_far_off_the_line_it_heads_for_it_at_most_50_deg(robot, heading_deg
     heading = np.degrees(np.remainder(ep.trajectory[1:len(ep.commands)][moving, 3] + np.pi, 2 * np.pi) - np.pi)
     assert heading.min() > -85.0 and heading.max() < 30.0  # (its pose estimate is a few degrees off with noise)
     assert np.percentile(heading, 5) < -40.0  # and it did head for the line, not creep along
+
+
+def _line_from_pose(st, y_e, psi_e):
+    """The virtual-camera line (rho, theta) of the wall seen from lateral / heading errors (y_e, psi_e)."""
+    from vgnav.platform.floor import image_line_of_floor_line
+    from vgnav.strategies.wall_following import wall_line_in_base
+    from vgnav.vision.lines import nearest_line_representation
+
+    a, b = wall_line_in_base(y_e, psi_e, st.params.distance_m, st.params.side)
+    return np.array(nearest_line_representation(*image_line_of_floor_line(a, b, 0.0, st.tilt_rad, st.offset_m), *st.s_d))
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_error_jacobian_is_the_finite_difference_of_the_projection(robot, side):
+    """M = L(s_d) [T_lat, J_w] (analytic, from the line's interaction matrix) against central differences."""
+    from vgnav.strategies import WallFollowingParams
+
+    st = WallFollowing("w", robot, WallFollowingParams.for_robot(robot, side=side))
+    h = 1e-6
+    M_fd = np.column_stack([(_line_from_pose(st, h, 0) - _line_from_pose(st, -h, 0)) / (2 * h),
+                            (_line_from_pose(st, 0, h) - _line_from_pose(st, 0, -h)) / (2 * h)])
+    np.testing.assert_allclose(st.error_jacobian(), M_fd, atol=1e-7)
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_task_law_is_the_designed_feedback_near_the_goal(robot, side):
+    """w(y_e, psi_e) from the task function, differentiated at the goal: -k_y and -k_psi, the critically damped
+    design (k_y = sigma a^2 v, k_psi = 2 a v); the law is 0 at the goal."""
+    from vgnav.strategies import WallFollowingParams
+
+    st = WallFollowing("w", robot, WallFollowingParams.for_robot(robot, side=side))
+    a, v = st.params.spatial_rate_per_m, st.params.speed_m_s
+    sigma = 1.0 if side == "right" else -1.0
+
+    def w(y, psi):
+        return float(st.image_law(_line_from_pose(st, y, psi), v).u[0])
+
+    h = 1e-4
+    assert abs(w(0, 0)) < 1e-12
+    assert (w(h, 0) - w(-h, 0)) / (2 * h) == pytest.approx(-sigma * a**2 * v, rel=1e-5)
+    assert (w(0, h) - w(0, -h)) / (2 * h) == pytest.approx(-2 * a * v, rel=1e-5)
+    # a gentler rate a gives a gentler law: the design follows the configuration
+    slow = WallFollowing("w", robot, WallFollowingParams.for_robot(robot, side=side, spatial_rate_per_m=a / 2))
+    assert (float(slow.image_law(_line_from_pose(slow, h, 0), v).u[0]) - float(slow.image_law(_line_from_pose(slow, -h, 0), v).u[0])) / (2 * h) == pytest.approx(-sigma * a**2 * v / 4, rel=1e-5)
+
+
+def test_positivity_holds_on_every_image_law_tick_of_the_figure4_runs(robot):
+    """C L(s) J_w > 0 (L at the current line) on every tick driven by the image law, along the four Fig. 4 runs;
+    each run drives most of its way on the image law and reports its metres per mode."""
+    from vgnav.cli import FIGURE4_STARTS
+
+    for h, o in FIGURE4_STARTS:
+        r = wall_following_run(robot, h, o)
+        image = [i for i in r.episode.infos if i.get("mode") == "image"]
+        assert len(image) > 300
+        assert all(i["positive"] and i["CLJ"] > 0 for i in image)
+        modes = r.metrics["mode_distance_m"]
+        assert modes["image"] > 5.5 and sum(modes.values()) == pytest.approx(r.metrics["travel_m"], rel=1e-9)

@@ -15,12 +15,20 @@ from vgnav.platform.frames import base_R_camera
 from vgnav.vision.lines import line_through_image_points
 
 __all__ = [
+    "floor_plane_in_camera",
     "floor_points_from_image",
     "floor_line_from_image_line",
     "image_of_floor_points",
     "image_line_of_floor_line",
     "virtual_pan_rotation",
 ]
+
+
+def floor_plane_in_camera(tilt_rad: float, offset_m, pan_rad: float = 0.0) -> tuple[float, float, float, float]:
+    """The floor ``z = 0`` as the plane ``A X + B Y + C Z + D = 0`` of the camera: ``(A, B, C) = cRb e_z``,
+    ``D = dz`` (a floor point ``X_b = P + bRc X_c`` has ``e_z . X_b = 0``)."""
+    n = base_R_camera(pan_rad, tilt_rad).T @ np.array([0.0, 0.0, 1.0])
+    return float(n[0]), float(n[1]), float(n[2]), float(np.asarray(offset_m, float)[2])
 
 
 def floor_points_from_image(xy, pan_rad: float, tilt_rad: float, offset_m) -> np.ndarray:

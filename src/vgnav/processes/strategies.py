@@ -197,7 +197,8 @@ def wall_following_factory(robot, world=None):
         if world is not None:
             w = world.landmark(wall_id)
             d = following_distance(world.plan.free_space, w.start, w.end, distance_m)
-        return WallFollowing(wall_id, robot, WallFollowingParams(distance_m=d, side=side, stop_before_m=stop_before_m))
+        return WallFollowing(wall_id, robot, WallFollowingParams.for_robot(robot, distance_m=d, side=side,
+                                                                             stop_before_m=stop_before_m))
     return make
 
 

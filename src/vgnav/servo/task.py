@@ -1,4 +1,4 @@
-"""The servo task: task-function control ``T = -lambda pinv(L) (s - s_d)`` (MODEL.md 3).
+"""The servo task: task-function control ``e = C (s - s_d)``, ``u = -lambda (C L J)^+ e`` (MODEL.md 3, paper eq. 2).
 
 A :class:`ServoTask` holds the desired features ``s_d``, a gain and the
 choice of interaction matrix (as ViSP's ``vpServo``): at the desired value
@@ -11,10 +11,22 @@ The controlled inputs ``u`` reach the camera screw through a Jacobian
 components (a free-flying camera), or (columns of) the mobile platform's
 Jacobian, so that the law gives platform inputs directly. Inputs held at
 known values (wall following's forward speed) enter as a feed-forward
-screw ``T_ff``, and per-value gains ``W = diag(weights)`` shape the
-desired error decay ``de/dt = -lambda W e``:
+screw ``T_ff``.
 
-``u = pinv(L J) (-lambda W e - L T_ff)``.
+The task function (Samson, Le Borgne and Espiau; Espiau, Chaumette and
+Rives 1992) is ``e = C (s - s_d)`` with a combination matrix ``C``
+(m x k, one row per controlled input), so that ``de/dt = C L (J u + T_ff)``
+and asking ``de/dt = -lambda e`` gives
+
+``u = -(C L J)^-1 (lambda e + C L T_ff)``.
+
+Without a given ``C`` it is ViSP's choice ``C = (L J)^+`` at the chosen
+interaction value, and per-value gains ``W = diag(weights)`` shape the
+decay: ``u = (L J)^+ (-lambda W (s - s_d) - L T_ff)``. Either way the law
+converges while the positivity condition holds: ``C L(s) J`` (``L`` at the
+current features, whatever the law used) has eigenvalues with positive real
+parts. Every :class:`ServoCommand` carries that matrix and the verdict, so
+a caller sees the condition checked on every tick instead of assuming it.
 """
 
 from __future__ import annotations
@@ -52,9 +64,13 @@ class ServoCommand:
 
     ``u``: the command for the controlled inputs (the camera screw
     components selected, or the platform inputs); ``error``: ``s - s_d``
-    (angles wrapped); ``L``: the matrix inverted (``L J``); ``gain``: the
-    lambda used; ``rank``: its rank report (``rank.ok`` is false when it is
-    ill-conditioned: the command is then unreliable along some directions).
+    (angles wrapped); ``task_error``: ``e = C (s - s_d)``; ``L``: the
+    matrix inverted (``L J``, or ``C L J`` with a given ``C``); ``gain``:
+    the lambda used; ``rank``: its rank report (``rank.ok`` is false when
+    it is ill-conditioned: the command is then unreliable along some
+    directions); ``CLJ``: ``C L(s) J`` at the current features, whose
+    eigenvalues must have positive real parts for the law to converge
+    (``positive``).
     """
 
     u: np.ndarray
@@ -62,6 +78,13 @@ class ServoCommand:
     L: np.ndarray
     gain: float
     rank: RankReport
+    task_error: np.ndarray | None = None
+    CLJ: np.ndarray | None = None
+
+    @property
+    def positive(self) -> bool:
+        """The positivity condition ``C L(s) J > 0``: every eigenvalue's real part is positive."""
+        return self.CLJ is not None and bool(np.all(np.linalg.eigvals(np.atleast_2d(self.CLJ)).real > 0))
 
     @property
     def error_norm(self) -> float:
@@ -116,7 +139,10 @@ class ServoTask:
         Names of the m inputs, for messages (with ``jacobian``).
     weights:
         Per-value gains ``W`` (length k, default ones): value i of the
-        error is asked to decay at ``lambda W_i``.
+        error is asked to decay at ``lambda W_i`` (not with ``combination``).
+    combination:
+        The combination matrix ``C`` (m x k) of the task function
+        ``e = C (s - s_d)``; default ``(L J)^+`` at the interaction choice.
 
     Raises :class:`~vgnav.errors.UnderconstrainedTaskError` when ``L(s_d) J``
     lacks full column rank: the features cannot constrain the inputs.
@@ -132,6 +158,7 @@ class ServoTask:
         input_names: Sequence[str] | None = None,
         weights=None,
         condition_limit: float = 1e6,
+        combination=None,
     ):
         self._desired = tuple(desired)
         if not self._desired:
@@ -163,6 +190,15 @@ class ServoTask:
             raise VgnavError(f"weights must be {k} positive numbers, got {weights!r}")
         W.setflags(write=False)
         self._weights = W
+        self._C = None
+        if combination is not None:
+            C = np.array(combination, dtype=float)
+            if C.shape != (J.shape[1], k):
+                raise VgnavError(f"combination must be {J.shape[1]} x {k} (inputs x feature values), got {C.shape}")
+            if weights is not None:
+                raise VgnavError("weights shape ViSP's default combination; with a given combination matrix choose C instead")
+            C.setflags(write=False)
+            self._C = C
         self._desired_rank = require_full_rank(
             self._L_desired @ self._jacobian, self._input_names, condition_limit=self._condition_limit
         )
@@ -179,6 +215,7 @@ class ServoTask:
     s_d = property(lambda self: self._s_d, doc="Stacked desired values, read-only.")
     L_desired = property(lambda self: self._L_desired, doc="L(s_d) (k x 6), read-only.")
     desired_rank = property(lambda self: self._desired_rank, doc="Rank report of L(s_d) J.")
+    combination = property(lambda self: self._C, doc="The given combination matrix C (m x k), or None for (L J)^+.")
 
     def error(self, current: Sequence[Feature]) -> np.ndarray:
         """``e = s - s_d``, feature by feature (line angles wrapped, representation matched)."""
@@ -190,25 +227,40 @@ class ServoTask:
         return self._matrix(current) @ self._J(jacobian)
 
     def command(self, current: Sequence[Feature], jacobian=None, feedforward_screw=None) -> ServoCommand:
-        """``u = pinv(L J) (-lambda(|e|_inf) W e - L T_ff)``.
+        """The task-function law for the current features.
 
+        With a given ``C``: ``u = -(C L J)^-1 (lambda(|e|_inf) e + C L T_ff)``,
+        ``e = C (s - s_d)``; by default ``u = (L J)^+ (-lambda W (s - s_d) - L T_ff)``.
         ``feedforward_screw`` is the camera screw ``T_ff`` caused by inputs
-        held outside the task (default none). Raises
-        :class:`~vgnav.errors.UnderconstrainedTaskError` when ``L J`` has
-        lost rank (a singular configuration).
+        held outside the task (default none). The command carries
+        ``C L(s) J`` for the positivity check. Raises
+        :class:`~vgnav.errors.UnderconstrainedTaskError` when ``L J`` (or
+        ``C L J``) has lost rank (a singular configuration).
         """
-        e = self.error(current)
+        err = self.error(current)
         L = self._matrix(current)
-        LJ = L @ self._J(jacobian)
-        report = check_rank(LJ, condition_limit=self._condition_limit)
+        J = self._J(jacobian)
+        LJ = L @ J
+        L_now = L if self._interaction is InteractionChoice.CURRENT else self._current_matrix(current)
+        ff = np.zeros(len(err)) if feedforward_screw is None else L @ np.asarray(feedforward_screw, dtype=float)
+        if self._C is None:
+            report = check_rank(LJ, condition_limit=self._condition_limit)
+            if not report.full_rank:
+                raise UnderconstrainedTaskError(report.describe(self._input_names))
+            C = np.linalg.pinv(LJ)
+            e = C @ err
+            lam = float(self._gain(float(np.max(np.abs(err)))))
+            u = C @ (-lam * self._weights * err - ff)
+            return ServoCommand(u=u, error=err, L=LJ, gain=lam, rank=report, task_error=e, CLJ=C @ L_now @ J)
+        C = self._C
+        e = C @ err
+        CLJ_used = C @ LJ
+        report = check_rank(CLJ_used, condition_limit=self._condition_limit)
         if not report.full_rank:
             raise UnderconstrainedTaskError(report.describe(self._input_names))
         lam = float(self._gain(float(np.max(np.abs(e)))))
-        e_dot = -lam * self._weights * e
-        if feedforward_screw is not None:
-            e_dot = e_dot - L @ np.asarray(feedforward_screw, dtype=float)
-        u = np.linalg.pinv(LJ) @ e_dot
-        return ServoCommand(u=u, error=e, L=LJ, gain=lam, rank=report)
+        u = np.linalg.solve(CLJ_used, -lam * e - C @ ff)
+        return ServoCommand(u=u, error=err, L=CLJ_used, gain=lam, rank=report, task_error=e, CLJ=C @ L_now @ J)
 
     def is_locally_stable(self, current: Sequence[Feature], jacobian=None) -> bool:
         """The convergence condition ``C L > 0``: every eigenvalue of ``pinv(L_used J) L(s) J W`` has a positive real part."""
@@ -224,6 +276,10 @@ class ServoTask:
         if J.shape != self._jacobian.shape:
             raise VgnavError(f"jacobian must have shape {self._jacobian.shape}, got {J.shape}")
         return J
+
+    def _current_matrix(self, current: Sequence[Feature]) -> np.ndarray:
+        """L(s) (k x 6) at the current features."""
+        return _stack([c.aligned_to(d) for c, d in zip(current, self._desired)])[1]
 
     def _matrix(self, current: Sequence[Feature]) -> np.ndarray:
         """L (k x 6) for the interaction choice."""

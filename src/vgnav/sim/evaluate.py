@@ -9,13 +9,24 @@ import numpy as np
 from vgnav.geometry.angles import wrap_angle
 from vgnav.sim.episode import Episode
 
-__all__ = ["travel_along", "wall_following_metrics", "door_servoing_metrics"]
+__all__ = ["travel_along", "mode_distance", "wall_following_metrics", "door_servoing_metrics"]
 
 
 def travel_along(trajectory: np.ndarray) -> np.ndarray:
     """Cumulative path length (m) at each row of a ``[t, x, y, theta, pan]`` trajectory."""
     steps = np.hypot(np.diff(trajectory[:, 1]), np.diff(trajectory[:, 2]))
     return np.concatenate([[0.0], np.cumsum(steps)])
+
+
+def mode_distance(ep: Episode) -> dict[str, float]:
+    """Metres driven in each of the strategy's modes (the ``mode`` of each tick's info; the motion from a
+    tick to the next counts for that tick's mode)."""
+    steps = np.hypot(np.diff(ep.trajectory[:, 1]), np.diff(ep.trajectory[:, 2]))
+    out: dict[str, float] = {}
+    for info, d in zip(ep.infos, steps):
+        mode = info.get("mode", "other")
+        out[mode] = out.get(mode, 0.0) + float(d)
+    return out
 
 
 def wall_following_metrics(ep: Episode, scenario, settle_m: float = 6.0, lateral_tol_m: float = 0.02,
@@ -47,6 +58,7 @@ def wall_following_metrics(ep: Episode, scenario, settle_m: float = 6.0, lateral
         "stop_x_m": float(tr[-1, 1]),
         "stop_error_m": float(tr[-1, 1] - (scenario.wall_end_x_m() - stop_before_m)),
         "travel_m": float(s[-1]),
+        "mode_distance_m": mode_distance(ep),
     }
 
 
@@ -69,4 +81,5 @@ def door_servoing_metrics(ep: Episode, scenario, setpoint_xy, pass_x_m: float = 
         "max_visual_angle_deg": float(np.degrees(max(angles))) if angles else None,
         "final_x_m": float(tr[-1, 1]),
         "final_y_m": float(tr[-1, 2]),
+        "mode_distance_m": mode_distance(ep),
     }

@@ -52,13 +52,16 @@ def _sensor(world, robot: RobotConfig, noise_px: float, seed, fault=None):
     return fault(sensor) if fault is not None else sensor
 
 
-def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, distance_m: float = 1.5,
-                       stop_before_m: float = 1.0, noise_px: float = 0.0, seed=0, fault=None,
+def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, distance_m: float | None = None,
+                       stop_before_m: float | None = None, noise_px: float = 0.0, seed=0, fault=None,
                        max_time_s: float = 180.0, scenario: WallScenario | None = None) -> WallRun:
-    """Wall following from ``(offset, heading)`` on the Fig. 4 wall; ``fault`` wraps the sensor (e.g. a blackout)."""
+    """Wall following from ``(offset, heading)`` on the Fig. 4 wall; ``fault`` wraps the sensor (e.g. a blackout).
+    The distance and stop-before default to the robot's strategy configuration."""
+    distance_m = robot.strategies.wall_distance_m if distance_m is None else distance_m
+    stop_before_m = robot.strategies.stop_before_m if stop_before_m is None else stop_before_m
     sc = scenario or wall_scenario(distance_m=distance_m, post_height_m=robot.camera.height_m)
     x, y, th = sc.start_pose(offset_m, heading_deg)
-    params = WallFollowingParams(distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side)
+    params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side)
     strategy = WallFollowing(sc.wall_id, robot, params)
     ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)), _sensor(sc.world, robot, noise_px, seed, fault),
                      strategy, max_time_s=max_time_s)

@@ -5,24 +5,56 @@ mapped to a *virtual camera at pan 0* (a pure rotation about the optical
 centre, exact and depth-free: :func:`~vgnav.platform.floor.virtual_pan_rotation`),
 so the pan head may look wherever it needs to. The desired ``s_d`` is the
 projection of the wall line from the desired relative pose (aligned, at
-``distance_m``, pan 0).
+``distance_m``, pan 0). The line lies on the floor, the plane
+``(A, B, C, D) = (cRb e_z, dz)`` of the virtual camera, which gives its
+interaction matrix ``L(s)`` (:func:`~vgnav.vision.features.line_interaction_matrix`).
 
-Control:
+The image law is a task function (:class:`~vgnav.servo.ServoTask`) on
+``(rho, theta)`` over the turn rate ``w``, with the forward speed ``v``
+held at its set value and fed forward (aligned with the wall, ``v`` does
+not move the line: ``L J`` is singular in ``v``, so ``v`` cannot be
+servoed). How ``C`` is chosen: near the goal the line depends on the
+lateral and heading errors ``(y_e, psi_e)`` through
+``M = d s / d(y_e, psi_e) = L(s_d) [T_lat, J_w]`` (``T_lat`` the camera
+screw of a unit sideways step away from the wall, ``J_w`` the platform
+Jacobian's ``w`` column), and the robot moves as ``dy_e/dt = sigma v sin(psi_e)``,
+``dpsi_e/dt = w`` (``sigma = +1`` for a wall on the right, ``-1`` on the
+left). The designed response is the linear feedback
+``w = -sigma a^2 v y_e - 2 a v psi_e``, critically damped in distance
+travelled: ``y_e'' + 2 a y_e' + a^2 y_e = 0``, ``y_e ~ (1 + a s) e^(-a s)``
+(``a`` = ``convergence_rate_per_m``). With ``L`` at the desired value
+(``C L(s_d) J_w = 1``, ``L(s_d) J_v = 0``) the task law
+``w = -(C L J_w)^-1 (lambda e + C L J_v v)`` is exactly that feedback for
 
-- ``w = -k_rho (rho - rho_d) - k_theta wrap(theta - theta_d)``. Aligned
-  with the wall the line's interaction with ``v`` vanishes (forward motion
-  does not move it), so only ``w`` is servoed; the theta term is what
-  makes it converge. The gains come from the desired-pose Jacobian
-  ``M = d(rho, theta) / d(y_e, psi_e)`` so that near the goal
-  ``w = -k_y y_e - k_psi psi_e`` with ``k_psi = 2 a v``, ``k_y = a^2 v``:
-  critically damped in distance travelled, ``y_e ~ (1 + a s) e^(-a s)``.
-- ``v`` is the set speed while the heading error is under 45 deg, falls
-  linearly to 0 at 90 deg and stays 0 beyond (turn in place, never back).
-  The heading and lateral errors ``psi_e, y_e`` are estimated by
-  back-projecting the line onto the floor (the landmark model: the floor
-  plane, the camera's height, tilt and pan).
-- The pan turns the camera towards the wall's direction (``pan -> -psi_e``,
-  so 0 once aligned) and sweeps while the line is not in view.
+``C = [sigma a / 2, 1] M^-1``  (``e ~ sigma (a/2) y_e + psi_e``),  ``lambda = 2 a v``.
+
+(``L`` at the current line would make ``de/dt = -lambda e`` hold exactly,
+but ``C L(s) J_w`` then crosses zero 20-30 deg off the wall's direction:
+the desired value keeps the positivity condition over the whole image mode.)
+The positivity condition ``C L(s) J_w > 0``, at the current line, is
+checked and reported (``CLJ``, ``positive``) on every tick of the image law.
+
+Modes (each tick's ``mode`` in the step's info; the run's metres per mode
+are ``mode_distance_m`` in the JSON of ``vgnav servo wall``):
+
+- ``image``: the image law above, while the heading error is under
+  45 deg and the lateral law is not saturated.
+- ``pose``: far from aligned the image error no longer tells the way to
+  turn, and far off the line the linear law would face the wall: steer on
+  the pose ``(y_e, psi_e)`` back-projected from the line onto the floor,
+  heading for the line at most ``approach_rad`` steeply
+  (``w = -k_psi (psi_e - psi_ref)``, ``psi_ref = -sat(k_y y_e / k_psi, approach_rad)``).
+- ``odometry``: a line shorter in the image than ``min_line_fraction`` of
+  its width is too short to steer on: hold the wall estimated in the
+  odometry frame; and the finish, on odometry to ``stop_before_m`` before
+  the end.
+- ``search`` / ``coasting``: the line out of view (sweep the pan / keep the
+  last command through a brief loss).
+
+``v`` is the set speed while the heading error is under 45 deg, falls
+linearly to 0 at 90 deg and stays 0 beyond (turn in place, never back).
+The pan turns the camera towards the wall's direction (``pan -> -psi_e``,
+so 0 once aligned) and sweeps while the line is not in view.
 
 The end: when the visible line ahead is shorter than ``end_length_m`` on
 the floor (its far end is the wall's end), the robot finishes on
@@ -38,13 +70,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.geometry.angles import wrap_angle
+from vgnav.geometry.se2 import rot2, se2_apply
 from vgnav.platform.floor import (
     floor_line_from_image_line,
+    floor_plane_in_camera,
     floor_points_from_image,
     image_line_of_floor_line,
     virtual_pan_rotation,
 )
+from vgnav.platform.frames import base_R_camera
+from vgnav.platform.kinematics import platform_jacobian
 from vgnav.robot import RobotConfig
+from vgnav.servo import ConstantGain, ServoTask
 from vgnav.strategies.base import (
     Command,
     Proprioception,
@@ -55,6 +92,7 @@ from vgnav.strategies.base import (
     applied_base_rates,
 )
 from vgnav.strategies.search import PanSearch
+from vgnav.vision.features import LineFeature
 from vgnav.vision.lines import nearest_line_representation, rotate_line
 
 __all__ = ["WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired_wall_line"]
@@ -62,27 +100,40 @@ __all__ = ["WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired
 
 @dataclass(frozen=True)
 class WallFollowingParams:
-    """Tuning of wall following (SI units)."""
+    """Tuning of wall following (SI units). What the place graph and the planner must agree on (distance,
+    speed, stop-before, approach angle, convergence rate, end length, shortest usable line) comes from the
+    robot's :class:`~vgnav.robot.StrategyConfig` (:meth:`for_robot`); the rest is the strategy's own."""
 
-    distance_m: float = 1.5          # desired distance from the wall
-    speed_m_s: float = 0.3           # set forward speed
+    distance_m: float                # desired distance from the wall
+    speed_m_s: float                 # set forward speed
+    stop_before_m: float             # stop this far before the wall's end
+    spatial_rate_per_m: float        # a: convergence rate per metre travelled
+    approach_rad: float              # far from the line, head for it at most this steeply
+    end_length_m: float              # visible line shorter than this: the end is near
+    min_image_length_px: float       # a shorter visible line steers on the odometry-frame estimate
     side: str = "right"              # which side the wall is on
-    spatial_rate_per_m: float = 1.5  # a: convergence rate per metre travelled
-    stop_before_m: float = 1.0       # stop this far before the wall's end
-    end_length_m: float = 0.5        # visible line shorter than this: the end is near
     pan_gain_per_s: float = 3.0
     search_rate_rad_s: float = 1.0
     lost_after_s: float = 0.5        # line unseen this long: search
     filter_time_s: float = 0.5       # time constant of the odometry-frame wall estimate
     not_converging_after_m: float = 20.0
-    approach_rad: float = math.radians(50.0)  # far from the line, head for it at most this steeply
     converged_m: float = 0.25        # nearer the line than this, the pan looks along the way
-    min_image_length_px: float = 120.0  # a shorter visible line steers on the odometry-frame estimate
-    error_filter_s: float = 0.1          # time constant of the low-pass on the image error (pixel noise)
+    error_filter_s: float = 0.1          # time constant of the low-pass on the image line (pixel noise)
+    image_heading_limit_rad: float = math.radians(60.0)  # the image law is tried below this heading error
 
     def __post_init__(self):
         if self.side not in ("right", "left"):
             raise ValueError("side must be 'right' or 'left'")
+
+    @classmethod
+    def for_robot(cls, robot: RobotConfig, **overrides) -> "WallFollowingParams":
+        """The robot's strategy configuration, with ``overrides`` (e.g. ``side``, a corridor's ``distance_m``)."""
+        c = robot.strategies
+        values = dict(distance_m=c.wall_distance_m, speed_m_s=c.wall_speed_m_s, stop_before_m=c.stop_before_m,
+                      spatial_rate_per_m=c.convergence_rate_per_m, approach_rad=c.approach_rad,
+                      end_length_m=c.end_length_m, min_image_length_px=c.min_line_px(robot.camera.intrinsics))
+        values.update(overrides)
+        return cls(**values)
 
 
 def wall_line_in_base(lateral_error_m: float, heading_error_rad: float, distance_m: float, side: str):
@@ -94,9 +145,8 @@ def wall_line_in_base(lateral_error_m: float, heading_error_rad: float, distance
     """
     sgn = -1.0 if side == "right" else 1.0
     y = sgn * (distance_m + lateral_error_m)
-    c, s = math.cos(-heading_error_rad), math.sin(-heading_error_rad)
     pts = np.array([[0.0, y], [5.0, y]])
-    return pts @ np.array([[c, s], [-s, c]])  # rotate by -psi_e
+    return pts @ rot2(-heading_error_rad).T  # rotate by -psi_e
 
 
 def desired_wall_line(robot: RobotConfig, params: WallFollowingParams):
@@ -112,20 +162,25 @@ class WallFollowing:
     def __init__(self, wall_id: str, robot: RobotConfig, params: WallFollowingParams | None = None):
         self.wall_id = wall_id
         self.robot = robot
-        self.params = params or WallFollowingParams()
+        self.params = params or WallFollowingParams.for_robot(robot)
         p = self.params
         self.tilt_rad = robot.tilt_rad("wall_following")
-        K = robot.camera.intrinsics
-        self._hfov_rad = 2.0 * math.atan(0.5 * K.width_px / K.fx_px)
+        self._hfov_rad = robot.camera.intrinsics.hfov_rad
         self.offset_m = robot.camera.offset_m
         self.s_d = np.array(desired_wall_line(robot, p))
-        # gains: w = -[k_y, k_psi] M^-1 (s - s_d), M = d s / d (y_e, psi_e) at the goal
-        M = self._feature_jacobian()
+        # the virtual pan-0 camera is fixed to the base: its screw is J [v, w] (pan rate 0), the line on the floor
+        self.floor_plane = floor_plane_in_camera(self.tilt_rad, self.offset_m)
+        self.J_vw = platform_jacobian(0.0, self.tilt_rad, self.offset_m)[:, :2]
         # away from a right wall is to the left of the path (turn right to return), from a left one to the right
         self._side_sign = 1.0 if p.side == "right" else -1.0
-        self.k_y = self._side_sign * p.spatial_rate_per_m**2 * p.speed_m_s
-        self.k_psi = 2.0 * p.spatial_rate_per_m * p.speed_m_s
-        self.k_s = np.array([self.k_y, self.k_psi]) @ np.linalg.inv(M)  # (k_rho, k_theta)
+        a, v = p.spatial_rate_per_m, p.speed_m_s
+        self.k_y = self._side_sign * a**2 * v
+        self.k_psi = 2.0 * a * v
+        # the task: e = C (s - s_d), C = [sigma a / 2, 1] M^-1, lambda = 2 a v, L at s_d (module docstring)
+        desired = LineFeature(float(self.s_d[0]), float(self.s_d[1]), self.floor_plane)
+        self.C = np.array([[0.5 * self._side_sign * a, 1.0]]) @ np.linalg.inv(self.error_jacobian())
+        self.task = ServoTask([desired], gain=ConstantGain(2.0 * a * v), interaction="desired",
+                              jacobian=self.J_vw[:, [1]], input_names=("w",), combination=self.C)
         self.phase = "following"
         self._last_seen_t = -math.inf
         self._seen_since_t = math.inf  # since when the line has been in view without a search
@@ -134,22 +189,27 @@ class WallFollowing:
         self._end_s = None
         self._start_travel = None
         self._last_command = Command()
-        self._error_f = None
+        self._s_f = None  # the low-passed virtual-camera line (rho, theta)
         self._history = ProprioceptionHistory()
         self._last_psi_e = math.pi
 
     # --- geometry from one measurement ---------------------------------------------------
 
-    def _feature_jacobian(self, h: float = 1e-6) -> np.ndarray:
-        def s_of(y_e, psi_e):
-            a, b = wall_line_in_base(y_e, psi_e, self.params.distance_m, self.params.side)
-            rho, theta = image_line_of_floor_line(a, b, 0.0, self.tilt_rad, self.offset_m)
-            return np.array(nearest_line_representation(rho, theta, *self.s_d))
+    def error_jacobian(self) -> np.ndarray:
+        """``M = d s / d(y_e, psi_e)`` at the goal: ``L(s_d) [T_lat, J_w]``.
 
-        M = np.empty((2, 2))
-        M[:, 0] = (s_of(h, 0.0) - s_of(-h, 0.0)) / (2 * h)
-        M[:, 1] = (s_of(0.0, h) - s_of(0.0, -h)) / (2 * h)
-        return M
+        ``T_lat`` is the virtual camera's screw for a unit step of the base
+        away from the wall (to its left for a right wall, ``+y``; to its
+        right for a left one), ``J_w`` the screw of a unit turn about the
+        base's origin (the platform Jacobian at pan 0).
+        """
+        away_b = np.array([0.0, self._side_sign, 0.0])
+        T_lat = np.concatenate([base_R_camera(0.0, self.tilt_rad).T @ away_b, np.zeros(3)])
+        return self.task_matrix_at_goal() @ np.column_stack([T_lat, self.J_vw[:, 1]])
+
+    def task_matrix_at_goal(self) -> np.ndarray:
+        """``L(s_d)`` (2 x 6), the desired line's interaction matrix on the floor plane."""
+        return LineFeature(float(self.s_d[0]), float(self.s_d[1]), self.floor_plane).interaction_matrix()
 
     def relative_pose(self, line, pan_rad: float):
         """``(y_e, psi_e, floor_ends)`` of the robot relative to the wall, from one line observation.
@@ -177,15 +237,22 @@ class WallFollowing:
 
     # --- the control law ------------------------------------------------------------------
 
+    def virtual_line(self, rho: float, theta: float, pan_rad: float) -> np.ndarray:
+        """The line ``(rho, theta)`` seen at ``pan_rad`` as the virtual pan-0 camera sees it, in the representation
+        nearest ``s_d``."""
+        rho0, theta0 = rotate_line(rho, theta, virtual_pan_rotation(pan_rad, self.tilt_rad))
+        return np.array(nearest_line_representation(rho0, theta0, *self.s_d))
+
     def image_error(self, rho: float, theta: float, pan_rad: float) -> np.ndarray:
         """``s - s_d`` in the virtual pan-0 camera (theta wrapped, representation matched)."""
-        rho0, theta0 = rotate_line(rho, theta, virtual_pan_rotation(pan_rad, self.tilt_rad))
-        rho0, theta0 = nearest_line_representation(rho0, theta0, *self.s_d)
-        return np.array([rho0 - self.s_d[0], wrap_angle(theta0 - self.s_d[1])])
+        s0 = self.virtual_line(rho, theta, pan_rad)
+        return np.array([s0[0] - self.s_d[0], wrap_angle(s0[1] - self.s_d[1])])
 
-    def turn_rate(self, error: np.ndarray) -> float:
-        """``w = -k_rho e_rho - k_theta e_theta``."""
-        return float(-(self.k_s @ error))
+    def image_law(self, s, v_m_s: float):
+        """The task-function command for the virtual-camera line ``s = (rho, theta)`` at forward speed
+        ``v_m_s`` (fed forward): a :class:`~vgnav.servo.ServoCommand` whose ``u[0]`` is ``w``."""
+        feature = LineFeature(float(s[0]), float(s[1]), self.floor_plane)
+        return self.task.command([feature], feedforward_screw=self.J_vw[:, 0] * v_m_s)
 
     def speed(self, heading_error_rad: float) -> float:
         """Set speed below 45 deg of heading error, linearly to 0 at 90 deg, 0 beyond."""
@@ -247,43 +314,48 @@ class WallFollowing:
                 last = self._last_command
                 settled = self._last_seen_t - self._seen_since_t >= p.lost_after_s
                 v = last.v_m_s if abs(self._last_psi_e) < math.pi / 4 and settled else 0.0
-                return StrategyStep(Command(v, last.w_rad_s, last.pan_rate_rad_s), info={"phase": "coasting"})
-            return self._search.step(proprio, {})
+                return StrategyStep(Command(v, last.w_rad_s, last.pan_rate_rad_s),
+                                    info={"phase": "coasting", "mode": "coasting"})
+            return self._search.step(proprio, {"mode": "search"})
         pose = self.relative_pose(line, cap.pan_rad)
         if pose is None:  # only the horizon of the line is in view: keep searching
-            return self._search.step(proprio, {})
+            return self._search.step(proprio, {"mode": "search"})
         self._search.reset()
         if searching:
             self._seen_since_t = proprio.t_s
         self._last_seen_t = proprio.t_s
         y_e, psi_e, floor_ends = pose
-        raw_error = self.image_error(line.rho, line.theta, cap.pan_rad)
-        if self._error_f is None or abs(psi_e) > math.pi / 4:
-            self._error_f = raw_error
+        s_now = self.virtual_line(line.rho, line.theta, cap.pan_rad)
+        if self._s_f is None or abs(psi_e) > math.pi / 4:
+            self._s_f = s_now
         else:
             k = min(1.0, dt / p.error_filter_s)
-            self._error_f = self._error_f + k * (raw_error - self._error_f)
-        error = self._error_f
+            s_ref = self._s_f
+            self._s_f = s_ref + k * np.array([s_now[0] - s_ref[0], wrap_angle(s_now[1] - s_ref[1])])
         image_length_px = float(np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]))
         reliable = image_length_px >= p.min_image_length_px or self._line_odom is None
-        if abs(psi_e) > math.pi / 4 or abs(self.k_y * y_e / self.k_psi) > p.approach_rad:
-            # far from aligned the image error no longer tells the way to turn, and far from the line the
-            # linear law would face the wall: steer on the pose estimate, heading for the line
+        saturated = abs(self.k_y * y_e / self.k_psi) > p.approach_rad
+        servo = None
+        if reliable and not saturated and abs(psi_e) < p.image_heading_limit_rad:
+            v = self.speed(psi_e)
+            servo = self.image_law(self._s_f, v)
+        if servo is not None and servo.positive:
+            w, steer = float(servo.u[0]), "image"
+        elif reliable or saturated:
+            # far from aligned the image law loses its positivity (the image error no longer tells the way to
+            # turn), and far from the line the linear law would face the wall: steer on the pose estimate,
+            # heading for the line
             w, steer = self._odometry_turn_rate(y_e, psi_e), "pose"
-        elif reliable:
-            w, steer = self.turn_rate(error), "image"
+            # slow down while the heading is far from the approach heading: 0 at 45 deg from it, full speed on it
+            v = p.speed_m_s * max(0.0, 1.0 - abs(wrap_angle(psi_e - self._approach_heading(y_e))) / (math.pi / 4))
         else:  # too short a line to steer on: hold the wall estimated in the odometry frame
             y_o, psi_o, _, _ = self._errors_from_odometry(proprio)
             w, steer = self._odometry_turn_rate(y_o, psi_o), "odometry"
+            v = self.speed(psi_e)
         limit = self.robot.base.max_turn_rate_rad_s
         w = min(max(w, -limit), limit)
         if reliable:
             self._update_line_odom(y_e, psi_e, cap, dt)
-        # slow down while the heading is far from what the law asks (far from the line: the approach heading)
-        if steer == "pose":  # 0 at 45 deg from the approach heading, full speed on it
-            v = p.speed_m_s * max(0.0, 1.0 - abs(wrap_angle(psi_e - self._approach_heading(y_e))) / (math.pi / 4))
-        else:
-            v = self.speed(psi_e)
         # look along the wall: pan -> -psi_e, with the base's turn (as it will be applied) fed forward
         _, w_applied = applied_base_rates(v, w, proprio, self.robot.base, dt)
         # (far off the line, look 45 deg towards the wall instead: along it the wall would be out of view)
@@ -298,8 +370,11 @@ class WallFollowing:
             look = seen_at + (off if abs(off) <= keep else math.copysign(keep, off))
         pan_rate = self._pan_rate(look, proprio.pan_rad, feedforward=-w_applied)
         self._last_psi_e = psi_e
-        info = {"phase": "following", "y_e": y_e, "psi_e": psi_e, "e_rho": float(error[0]),
-                "e_theta": float(error[1]), "image_length_px": image_length_px, "steer": steer}
+        error = self._s_f - self.s_d
+        info = {"phase": "following", "mode": steer, "y_e": y_e, "psi_e": psi_e, "e_rho": float(error[0]),
+                "e_theta": float(wrap_angle(error[1])), "image_length_px": image_length_px, "steer": steer}
+        if servo is not None:
+            info.update(task_error=float(servo.task_error[0]), CLJ=float(servo.CLJ[0, 0]), positive=servo.positive)
 
         visible_m = float(np.linalg.norm(floor_ends[1] - floor_ends[0]))
         far_ahead = floor_ends[1][0] > 0
@@ -339,14 +414,13 @@ class WallFollowing:
     def _along(self, point_b, proprio: Proprioception) -> float:
         """Coordinate along the odometry-frame wall direction of a base-frame point."""
         alpha = self._line_odom[0]
-        c, s = math.cos(proprio.odom_theta_rad), math.sin(proprio.odom_theta_rad)
-        q = np.array([proprio.odom_x_m + c * point_b[0] - s * point_b[1], proprio.odom_y_m + s * point_b[0] + c * point_b[1]])
+        q = se2_apply((proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad), point_b)
         return float(q @ np.array([math.cos(alpha), math.sin(alpha)]))
 
     def _finish(self, proprio: Proprioception, line, info=None, cap=None) -> StrategyStep:
         """Drive on odometry along the estimated wall line to ``stop_before_m`` before its end, then stop."""
         p = self.params
-        info = dict(info or {}, phase="finishing")
+        info = dict(info or {}, phase="finishing", mode="odometry")
         cap = cap or proprio
         if line is not None:
             pose = self.relative_pose(line, cap.pan_rad)
