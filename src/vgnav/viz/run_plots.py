@@ -139,7 +139,10 @@ def plot_wall_run(ep, scenario, robot, strategy, metrics, path, title=None):
     plt.close(fig)
 
 
-def _wall_map(ax, ep, scenario, robot, color="tab:blue", label=None, cones=12, stop_before_m=1.0):
+def _wall_map(ax, ep, scenario, robot, color="tab:blue", label=None, cones=12, stop_before_m=None):
+    """The floor, the desired line, the stop point (``stop_before_m`` before the end; default the robot's) and the path."""
+    if stop_before_m is None:
+        stop_before_m = robot.strategies.stop_before_m
     tr = ep.trajectory
     d = scenario.distance_m
     y_lo, y_hi = (-d - 0.8, 2.2) if scenario.side == "right" else (-2.2, d + 0.8)
@@ -154,8 +157,9 @@ def _wall_map(ax, ep, scenario, robot, color="tab:blue", label=None, cones=12, s
     _draw_robot(ax, *tr[-1, 1:4], robot.base.radius_m, color)
 
 
-def plot_wall_runs(runs, scenario, robot, path, title=None, stop_before_m=1.0):
-    """Several runs on one page (the paper's Fig. 4): ``runs`` is a list of (label, episode)."""
+def plot_wall_runs(runs, scenario, robot, path, title=None, stop_before_m=None):
+    """Several runs on one page (the paper's Fig. 4): ``runs`` is a list of (label, episode); the stop point
+    ``stop_before_m`` before the end (default: the robot's ``strategies.stop_before_m``)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(14, 5.5))
     colors = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown"]
@@ -183,7 +187,8 @@ def plot_door_run(ep, scenario, robot, strategy, setpoint, path, title=None):
     y_lo, y_hi = min(-1.5, tr[:, 2].min() - 0.5), max(1.5, tr[:, 2].max() + 0.5)
     draw_floor(ax_map, scenario.world, bounds=(x_lo, y_lo, 1.2, y_hi))
     w = scenario.width_m
-    for alpha, style in ((math.radians(10.0), ":"), (strategy.alpha_max, "--"), (strategy.alpha_setpoint, "-.")):
+    alpha_min = robot.strategies.min_visual_angle_rad
+    for alpha, style in ((alpha_min, ":"), (strategy.alpha_max, "--"), (strategy.alpha_setpoint, "-.")):
         c = -0.5 * w / math.tan(alpha)
         r = 0.5 * w / math.sin(alpha)
         t = np.linspace(0, 2 * math.pi, 200)
@@ -195,7 +200,8 @@ def plot_door_run(ep, scenario, robot, strategy, setpoint, path, title=None):
     ax_map.plot(*setpoint, "x", color="tab:red", ms=10, mew=2)
     _draw_robot(ax_map, *tr[0, 1:4], robot.base.radius_m, "0.4")
     _draw_robot(ax_map, *tr[-1, 1:4], robot.base.radius_m, "tab:blue")
-    ax_map.set_title("path; horopters 10 deg (dotted), setpoint angle (dash-dot), largest fitting (dashed)")
+    ax_map.set_title(f"path; horopters {math.degrees(alpha_min):g} deg (dotted), setpoint angle (dash-dot), "
+                     "largest usable (dashed)")
     K = robot.camera.intrinsics
     ax_img.add_patch(plt.Rectangle((0, 0), K.width_px, K.height_px, fill=False, color="0.3"))
     for j, color in ((0, "tab:orange"), (1, "tab:green")):
