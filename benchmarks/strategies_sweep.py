@@ -71,7 +71,7 @@ def main():
                       f"{min(x['clearance'] for x in r):.3f} m")
                 for x in r:
                     if not x["ok"]:
-                        print("   FAILED", x["case"], x["status"], x["reason"])
+                        print("   FAILED", x["case"], x["status"].value, x["reason"])
         robot = default_robot_config()
         cases = []
         for width in (0.7, 0.9, 1.2):
@@ -90,7 +90,7 @@ def main():
                       f"median time {np.median([x['time_s'] for x in r]):.1f} s")
                 for x in r:
                     if not x["ok"]:
-                        print("   FAILED", x["case"], x["status"], x["reason"])
+                        print("   FAILED", x["case"], x["status"].value, x["reason"])
     print(f"({time.perf_counter() - t0:.0f} s)")
 
 

@@ -64,8 +64,11 @@ def test_a_blocked_doorway_is_learnt_by_the_monitor_and_the_robot_goes_round(rob
 
 def test_no_way_left_is_a_clear_failure(robot, two_doors):
     plan, model = two_doors
+    from vgnav.strategies.base import Status
+
     r = go(robot, plan, model, (2.0, 2.0, 0.0), "8,2", blocked=["door:D1", "door:D2"])
     assert r.status == "failed" and r.reason.startswith("no_plan:") and "unreachable" in r.reason
+    assert r.status is Status.FAILED and all(isinstance(e["status"], Status) for e in r.executed)  # one Status type
     assert r.collisions == 0 and r.replans >= 2
 
 

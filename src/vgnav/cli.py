@@ -200,7 +200,7 @@ def cmd_servo_ibvs(args) -> int:
         _print_json(summary)
     else:
         s = summary
-        line = f"4-point IBVS ({s['interaction']} L): {s['status']}"
+        line = f"4-point IBVS ({s['interaction']} L): {s['status'].value}"
         if s["reason"]:
             line += f" ({s['reason']})"
         print(line + f" after {s['steps']} steps ({s['time_s']:.2f} s simulated)")
@@ -259,7 +259,7 @@ def cmd_servo_wall(args) -> int:
                 r = wall_following_run(cfg, h, o, stop_before_m=args.stop_before, noise_px=args.noise_px,
                                        seed=args.seed, scenario=scenario)
             ep, m = r.episode, r.metrics
-            runs.append((f"heading {h:g} deg, offset {o:+g} m: {ep.status}", ep))
+            runs.append((f"heading {h:g} deg, offset {o:+g} m: {ep.status.value}", ep))
             summaries.append({"heading_deg": h, "offset_m": o, "status": ep.status, "reason": ep.reason, **m})
         with atomic_output(plot, "--plot") as tmp:
             plot_wall_runs(runs, scenario, cfg, tmp, title="wall following from the paper's Fig. 4 headings",
@@ -269,7 +269,7 @@ def cmd_servo_wall(args) -> int:
         else:
             for s in summaries:
                 conv = "never" if s["converged_after_m"] is None else f"after {s['converged_after_m']:.2f} m"
-                print(f"heading {s['heading_deg']:g} deg, offset {s['offset_m']:+g} m: {s['status']}, "
+                print(f"heading {s['heading_deg']:g} deg, offset {s['offset_m']:+g} m: {s['status'].value}, "
                       f"within 2 cm / 1 deg {conv}, stopped at x = {s['stop_x_m']:.3f} m")
             print(f"  picture: {plot}")
         return 0 if all(s["status"] == "succeeded" for s in summaries) else 1
@@ -308,14 +308,14 @@ def cmd_servo_wall(args) -> int:
         from vgnav.viz.run_plots import plot_wall_run
 
         title = (f"wall following: heading {args.heading:g} deg, offset {args.offset:+g} m, "
-                 f"noise {args.noise_px:g} px: {ep.status}" + (f" ({ep.reason})" if ep.reason else ""))
+                 f"noise {args.noise_px:g} px: {ep.status.value}" + (f" ({ep.reason})" if ep.reason else ""))
         with atomic_output(plot, "--plot") as tmp:
             plot_wall_run(ep, scenario, cfg, strategy, m, tmp, title=title)
     if args.json:
         _print_json(summary)
     else:
         s = summary
-        print(f"wall following: {s['status']}" + (f" ({s['reason']})" if s["reason"] else "")
+        print(f"wall following: {s['status'].value}" + (f" ({s['reason']})" if s["reason"] else "")
               + f" after {s['steps']} steps ({s['time_s']:.1f} s simulated, {s['travel_m']:.2f} m travelled)")
         conv = "never" if s["converged_after_m"] is None else f"after {s['converged_after_m']:.2f} m"
         print(f"  within 2 cm / 1 deg {conv}; after {s['settle_m']:g} m: max lateral error "
@@ -386,7 +386,7 @@ def cmd_servo_door(args) -> int:
         from vgnav.viz.run_plots import plot_door_run
 
         title = (f"door servoing: {args.width:g} m door, start ({start[0]:.2f}, {start[1]:.2f}, "
-                 f"{math.degrees(start[2]):.0f} deg), noise {args.noise_px:g} px: {ep.status}"
+                 f"{math.degrees(start[2]):.0f} deg), noise {args.noise_px:g} px: {ep.status.value}"
                  + (f" ({ep.reason})" if ep.reason else ""))
         with atomic_output(plot, "--plot") as tmp:
             plot_door_run(ep, scenario, cfg, strategy, setpoint, tmp, title=title)
@@ -394,7 +394,7 @@ def cmd_servo_door(args) -> int:
         _print_json(summary)
     else:
         s = summary
-        print(f"door servoing: {s['status']}" + (f" ({s['reason']})" if s["reason"] else "")
+        print(f"door servoing: {s['status'].value}" + (f" ({s['reason']})" if s["reason"] else "")
               + f" after {s['steps']} steps ({s['time_s']:.1f} s simulated)")
         err = s["final_position_error_m"]
         print(f"  setpoint ({setpoint[0]:.3f}, 0) reached within "
@@ -632,11 +632,11 @@ def _write_run_outputs(result, G, world, start, goal_xy, cfg, plot=None, gif=Non
 
 
 def _summary_lines(result) -> list[str]:
-    lines = [f"{result.status}{' (' + result.reason + ')' if result.reason else ''}: "
+    lines = [f"{result.status.value}{' (' + result.reason + ')' if result.reason else ''}: "
              f"{result.path_length_m:.2f} m in {result.time_s:.1f} s (simulated), {result.replans} replans, "
              f"{result.collisions} contacts"]
     for e in result.executed:
-        lines.append(f"  {e['status']:9s} {e['duration_s']:6.1f} s  {e['text']}"
+        lines.append(f"  {e['status'].value:9s} {e['duration_s']:6.1f} s  {e['text']}"
                      + (f"  ({e['reason']})" if e["reason"] else ""))
     if result.final_position_error_m is not None:
         lines.append(f"  final position error {result.final_position_error_m:.3f} m; last stretch: {result.approach}")

@@ -67,7 +67,7 @@ class NavigationParams:
 
 @dataclass
 class NavigationResult:
-    status: str
+    status: Status
     reason: str | None
     plan: list[str]
     executed: list[dict]
@@ -489,7 +489,7 @@ class Runs:
         self.rows.extend(r.trajectory[1:].tolist())
         self.contacts += r.contacts
         self.executed.append({"text": text, "status": r.status, "reason": r.reason, "duration_s": robot.state.t_s - t0})
-        self.say(f"t={robot.state.t_s:6.1f} s    {r.status}{' (' + r.reason + ')' if r.reason else ''}")
+        self.say(f"t={robot.state.t_s:6.1f} s    {r.status.value}{' (' + r.reason + ')' if r.reason else ''}")
         return r
 
 
@@ -520,14 +520,14 @@ class EdgeRunner:
         except (TaskError, VgnavError) as err:
             raise VgnavError(f"edge {step['from']} -> {step['to']}: {err}") from None
         r = self.runs.run(root, step["text"], _tilt(self.robot_cfg, step["text"]), attend=frozenset({step["landmark"]}))
-        if r.status == "succeeded":
+        if r.status == Status.SUCCEEDED:
             return EdgeOutcome()
         self.planner.mark_failed(step)
         failure = f"{step['text']} failed ({r.reason})"
         if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
             back = self.runs.run(BackOff(clear_m=self.params.safety_margin_m + 0.25, max_m=1.0), "BackOff",
                                  self.runs.robot.tilt_rad, margin=-1.0, attend=frozenset())
-            if back.status != "succeeded":
+            if back.status != Status.SUCCEEDED:
                 return EdgeOutcome(failure, f"could not back off ({back.reason})")
         return EdgeOutcome(failure)
 
@@ -536,7 +536,7 @@ class EdgeRunner:
 class StretchOutcome:
     """How the last stretch to a pose ended (the fields of :class:`NavigationResult` it sets)."""
 
-    status: str
+    status: Status
     reason: str | None
     final_position_error_m: float
     odometry_m: float
@@ -573,13 +573,13 @@ def last_stretch(runs: Runs, world, robot_cfg, roadmap, goal_xy, goal_theta_rad,
                 else "odometry")
     s = runs.robot.state
     error = float(np.hypot(s.x_m - gxy[0], s.y_m - gxy[1]))
-    status, reason = "succeeded", None
-    if r.status != "succeeded":
-        status, reason = "failed", r.reason
+    status, reason = Status.SUCCEEDED, None
+    if r.status != Status.SUCCEEDED:
+        status, reason = Status.FAILED, r.reason
     elif error > params.position_tolerance_m or (
             goal_theta_rad is not None and abs(math.degrees(math.remainder(s.theta_rad - goal_theta_rad, math.tau)))
             > params.heading_tolerance_deg):
-        status, reason = "failed", "not_converging"
+        status, reason = Status.FAILED, "not_converging"
     return StretchOutcome(status, reason, error, go.odometry_m, approach)
 
 
@@ -604,7 +604,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     steps = planner.plan(start[:2])
     runs = Runs(world, robot_cfg, start, sensor, params, say)
     run_edge = EdgeRunner(runs, planner, robot_cfg, world, params)
-    status, reason, approach, final_error, odometry_m = "succeeded", None, None, None, 0.0
+    status, reason, approach, final_error, odometry_m = Status.SUCCEEDED, None, None, None, 0.0
     k = 0
     while k < len(steps):
         out = run_edge(steps[k])
@@ -612,22 +612,22 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
             k += 1
             continue
         if out.stop is not None:
-            status, reason = "failed", f"{out.failure}; {out.stop}"
+            status, reason = Status.FAILED, f"{out.failure}; {out.stop}"
             break
         steps, why = planner.replan(runs.here(), out.failure)
         if why is not None:
-            status, reason = "failed", why
+            status, reason = Status.FAILED, why
             break
         say(f"replan {planner.replans}: {len(steps)} strategies")
         k = 0
-    if status == "succeeded" and goal[0] == "pose":
+    if status == Status.SUCCEEDED and goal[0] == "pose":
         last = last_stretch(runs, world, robot_cfg, roadmap, goal[1], goal_theta, params)
         status, reason, final_error = last.status, last.reason, last.final_position_error_m
         odometry_m, approach = last.odometry_m, last.approach
-    elif status == "succeeded" and goal[0] == "node" and goal[1] in G.nodes:
+    elif status == Status.SUCCEEDED and goal[0] == "node" and goal[1] in G.nodes:
         final_error = float(G.nodes[goal[1]]["polygon"].distance(Point(runs.robot.state.x_m, runs.robot.state.y_m)))
         if final_error > 0:
-            status, reason = "failed", "not_in_goal_place"
+            status, reason = Status.FAILED, "not_in_goal_place"
     traj = np.array(runs.rows)
     path = float(np.sum(np.hypot(np.diff(traj[:, 1]), np.diff(traj[:, 2])))) if len(traj) > 1 else 0.0
     return NavigationResult(status, reason, planner.plans[0], runs.executed, planner.replans, path, runs.contacts,

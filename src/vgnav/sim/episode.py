@@ -19,7 +19,7 @@ __all__ = ["Episode", "run_episode"]
 class Episode:
     """The record of a run: ``trajectory`` rows ``[t, x, y, theta, pan]``, per-tick infos and measurements."""
 
-    status: str
+    status: Status
     reason: str | None
     dt_s: float
     trajectory: np.ndarray
@@ -45,7 +45,7 @@ def run_episode(world: World, robot: SimulatedRobot, sensor: Sensor, strategy, m
     robot.tilt_rad = strategy.tilt_rad
     radius = robot.config.base.radius_m
     rows, commands, infos, measurements = [], [], [], []
-    status, reason = Status.FAILED.value, Reason.TIMEOUT
+    status, reason = Status.FAILED, Reason.TIMEOUT
     log = ContactLog()
     n_max = int(round(max_time_s / dt))
     for _ in range(n_max + 1):
@@ -57,7 +57,7 @@ def run_episode(world: World, robot: SimulatedRobot, sensor: Sensor, strategy, m
         step = strategy.update(m, robot.proprioception())
         infos.append(step.info)
         if step.status is not Status.RUNNING:
-            status, reason = step.status.value, step.reason
+            status, reason = step.status, step.reason
             break
         commands.append([step.command.v_m_s, step.command.w_rad_s, step.command.pan_rate_rad_s])
         robot.apply(step.command, dt)

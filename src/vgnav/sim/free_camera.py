@@ -20,6 +20,7 @@ import numpy as np
 from vgnav.errors import UnderconstrainedTaskError
 from vgnav.geometry.se3 import rot_x, rot_y, rot_z, se3_exp, se3_inverse, transform_points
 from vgnav.servo.task import ServoTask
+from vgnav.strategies.base import Status
 from vgnav.vision.camera import CameraIntrinsics, project_points
 from vgnav.vision.features import PointFeature
 
@@ -134,7 +135,7 @@ class FreeCameraRun:
     ``poses`` (K+1, 4, 4): ``wTc``; ``gains`` (K,).
     """
 
-    status: str
+    status: Status
     reason: str | None
     dt_s: float
     error_norms: np.ndarray
@@ -155,7 +156,7 @@ class FreeCameraRun:
 
     @property
     def succeeded(self) -> bool:
-        return self.status == "succeeded"
+        return self.status == Status.SUCCEEDED
 
     def error_ratios(self) -> np.ndarray:
         """Per-step ratios ``|e_{k+1}| / |e_k|``."""
@@ -175,7 +176,7 @@ def run_free_camera_ibvs(
     """Servo the camera from ``wTc_start`` with ``task`` until it converges or fails."""
     wTc = np.array(wTc_start, dtype=float)
     errors, images, screws, poses, gains = [], [], [], [wTc.copy()], []
-    status, reason = "failed", "timeout"
+    status, reason = Status.FAILED, "timeout"
     best, best_step = math.inf, 0
     min_margin = math.inf
     for k in range(max_steps + 1):
@@ -185,24 +186,24 @@ def run_free_camera_ibvs(
         if not np.all(proj.in_image):
             in_front = bool(np.all(proj.in_front))
             errors.append(float(np.linalg.norm(task.error(feats))) if in_front else math.nan)
-            status, reason = "failed", "features_lost"
+            status, reason = Status.FAILED, "features_lost"
             break
         e_norm = float(np.linalg.norm(task.error(feats)))
         errors.append(e_norm)
         if e_norm <= tol_ratio * errors[0]:
-            status, reason = "succeeded", None
+            status, reason = Status.SUCCEEDED, None
             break
         if e_norm < 0.99 * best:
             best, best_step = e_norm, k
         elif (k - best_step) * dt_s > patience_s:
-            status, reason = "failed", "not_converging"
+            status, reason = Status.FAILED, "not_converging"
             break
         if k == max_steps:
             break
         try:
             cmd = task.command(feats)
         except UnderconstrainedTaskError:
-            status, reason = "failed", "singular"
+            status, reason = Status.FAILED, "singular"
             break
         screws.append(cmd.u)
         gains.append(cmd.gain)

@@ -25,7 +25,7 @@ __all__ = ["ProcessRun", "run_process"]
 
 @dataclass
 class ProcessRun:
-    status: str
+    status: Status
     reason: str | None
     trajectory: np.ndarray  # rows [t, x, y, theta, pan]
     ctx: Context
@@ -47,7 +47,7 @@ def run_process(world, robot, sensor, root, max_time_s: float = 120.0, safety_ma
     ctx.values["dt_s"] = dt
     rows = []
     log = ContactLog()
-    status, reason = Status.FAILED.value, Reason.TIMEOUT
+    status, reason = Status.FAILED, Reason.TIMEOUT
     started = False
     for _ in range(int(round(max_time_s / dt)) + 1):
         s = robot.state
@@ -57,7 +57,7 @@ def run_process(world, robot, sensor, root, max_time_s: float = 120.0, safety_ma
             if started:
                 root.stop(ctx)
             s.v_m_s = s.w_rad_s = s.pan_rate_rad_s = 0.0
-            status, reason = Status.FAILED.value, Reason.TOO_CLOSE
+            status, reason = Status.FAILED, Reason.TOO_CLOSE
             break
         ctx.t_s = s.t_s
         ctx.values["clearance_m"] = clear  # the safety monitor's proximity reading, for recovery behaviours
@@ -75,7 +75,7 @@ def run_process(world, robot, sensor, root, max_time_s: float = 120.0, safety_ma
         if on_tick is not None:
             on_tick(ctx)
         if result is not Status.RUNNING:
-            status, reason = result.value, root.reason if result is Status.FAILED else None
+            status, reason = result, root.reason if result is Status.FAILED else None
             break
         v, w = ctx.commands.get("base", (0.0, 0.0))
         robot.apply(Command(float(v), float(w), float(ctx.commands.get("pan", 0.0))), dt)

@@ -54,7 +54,7 @@ def plot_navigation(G, world, result, start, goal_xy, path, hfov_rad: float, tit
     if goal_xy is not None:
         ax.plot(*goal_xy, "*", color="tab:red", ms=14, label="goal")
     ax.legend(loc="upper right", fontsize=8)
-    ax.set_title(title or f"{result.status}{' (' + result.reason + ')' if result.reason else ''}: "
+    ax.set_title(title or f"{result.status.value}{' (' + result.reason + ')' if result.reason else ''}: "
                           f"{len(result.executed)} strategies, {result.path_length_m:.1f} m, {result.time_s:.0f} s, "
                           f"{result.replans} replans, {result.collisions} contacts")
     fig.tight_layout()

@@ -36,7 +36,7 @@ def plot_free_camera_run(run, intrinsics: CameraIntrinsics, path, title: str | N
     ax_err.set_xlabel("time (s)")
     ax_err.set_ylabel("|s - s_d|")
     ax_err.grid(True, which="both", alpha=0.3)
-    ax_err.set_title(f"{run.status}" + (f" ({run.reason})" if run.reason else "") + f", {run.steps} steps")
+    ax_err.set_title(f"{run.status.value}" + (f" ({run.reason})" if run.reason else "") + f", {run.steps} steps")
 
     ts = np.arange(len(run.screws)) * run.dt_s
     names = ["vx (m/s)", "vy (m/s)", "vz (m/s)", "wx (rad/s)", "wy (rad/s)", "wz (rad/s)"]
