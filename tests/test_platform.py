@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from vgnav import camera_screw, inputs_from_image_law, inputs_from_screw, platform_jacobian
+from vgnav import camera_screw, inputs_from_screw, platform_jacobian
 from vgnav.platform import base_R_camera, unicycle_step, world_T_camera
 from vgnav.geometry.se3 import se3_inverse
 
@@ -85,17 +85,23 @@ def test_inverse_of_an_unreachable_screw_is_its_projection():
     np.testing.assert_allclose(u, [0.3, 0, 0], atol=1e-12)
 
 
-def test_image_law_with_fixed_speed(rng):
-    """Wall following's shape: v held, w and the pan rate from the image law."""
+def test_servo_task_on_platform_inputs_with_fixed_speed(rng):
+    """Wall following's shape through the task function: v held and fed forward, w and the pan rate servoed;
+    the law realises the desired feature velocity -lambda (s - s_d) exactly when it is reachable."""
+    from vgnav.servo import ConstantGain, ServoTask
+    from vgnav.vision.features import PointFeature
+
     tilt, offset = 0.35, (0.15, 0.0, 0.5)  # camera ahead of the base axis: w and pan rate separable
     J = platform_jacobian(0.2, tilt, offset)
-    L = rng.normal(size=(4, 6))
+    desired = [PointFeature(0.1, -0.2, 2.0), PointFeature(-0.3, 0.1, 3.0)]
+    lam = 0.7
+    task = ServoTask(desired, gain=ConstantGain(lam), interaction="desired", jacobian=J[:, 1:],
+                     input_names=("w", "pan_rate"))
     u_true = np.array([0.3, -0.4, 0.25])
-    s_dot = L @ J @ u_true
-    u = inputs_from_image_law(L, s_dot, J, free=("w", "pan_rate"), fixed={"v": 0.3})
-    np.testing.assert_allclose(u, u_true, atol=1e-10)
-    u_all = inputs_from_image_law(L, s_dot, J)
-    np.testing.assert_allclose(u_all, u_true, atol=1e-10)
+    e = -(task.L_desired @ J @ u_true) / lam  # so that -lambda e is the feature velocity u_true causes
+    current = [PointFeature(d.x + e[2 * i], d.y + e[2 * i + 1], d.Z) for i, d in enumerate(desired)]
+    cmd = task.command(current, feedforward_screw=J[:, 0] * u_true[0])
+    np.testing.assert_allclose(cmd.u, u_true[1:], atol=1e-10)
 
 
 def test_unicycle_exact_arcs():
@@ -115,14 +121,20 @@ def test_unicycle_exact_arcs():
 
 
 def test_camera_on_the_base_axis_sees_only_the_total_turn_rate(rng):
-    """With dx = dy = 0, w and the pan rate move the camera alike: only w + w_c is constrained."""
+    """With dx = dy = 0, w and the pan rate move the camera alike: only w + w_c is constrained, and a task over
+    both is refused as underconstrained; over the pan rate alone, with w fed forward, it is unique again."""
+    from vgnav.errors import UnderconstrainedTaskError
+    from vgnav.servo import ConstantGain, ServoTask
+    from vgnav.vision.features import PointFeature
+
     J = platform_jacobian(0.2, 0.35, (0.0, 0.0, 0.5))
     np.testing.assert_allclose(J[:, 1], J[:, 2])
-    L = rng.normal(size=(4, 6))
-    s_dot = L @ J @ np.array([0.3, -0.4, 0.25])
-    u = inputs_from_image_law(L, s_dot, J, free=("w", "pan_rate"), fixed={"v": 0.3})
-    assert u[1] + u[2] == pytest.approx(-0.15)
-    assert u[1] == pytest.approx(u[2])  # the least-norm split
-    # fixing the base turn rate makes the pan rate unique again
-    u = inputs_from_image_law(L, s_dot, J, free=("pan_rate",), fixed={"v": 0.3, "w": -0.4})
-    np.testing.assert_allclose(u, [0.3, -0.4, 0.25], atol=1e-10)
+    desired = [PointFeature(0.1, -0.2, 2.0), PointFeature(-0.3, 0.1, 3.0)]
+    with pytest.raises(UnderconstrainedTaskError):
+        ServoTask(desired, jacobian=J[:, 1:], input_names=("w", "pan_rate"))
+    task = ServoTask(desired, gain=ConstantGain(1.0), jacobian=J[:, [2]], input_names=("pan_rate",))
+    u_true = np.array([0.3, -0.4, 0.25])
+    e = -(task.L_desired @ J @ u_true)
+    current = [PointFeature(d.x + e[2 * i], d.y + e[2 * i + 1], d.Z) for i, d in enumerate(desired)]
+    cmd = task.command(current, feedforward_screw=J[:, :2] @ u_true[:2])
+    np.testing.assert_allclose(cmd.u, [0.25], atol=1e-10)

@@ -9,7 +9,7 @@ from vgnav.floorplan import load_floor_plan
 from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import instantiate
-from vgnav.processes import LookingParams, Search, ServoC, Track, features_of
+from vgnav.processes import LandmarkGeometry, LookingParams, Search, ServoC, Track, features_of
 from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
 from vgnav.sim.process_loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
@@ -23,11 +23,15 @@ def office(robot):
     return World(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=extract_landmarks(plan))
 
 
+def geometry(robot):
+    return LandmarkGeometry(robot, lambda door: robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M)
+
+
 def registry(robot, params):
     def search(s, env):
         return Search(env["door_i"], s, params)
     search.wants_env = True
-    return {"Search": search, "ServoC": lambda: ServoC(params), "Track": lambda sd, s: Track(sd, s, params)}
+    return {"Search": search, "ServoC": lambda: ServoC(params, geometry(robot)), "Track": lambda sd, s: Track(sd, s, params)}
 
 
 def run_init_servo(world, robot, start, params, max_time_s=60.0):
@@ -51,9 +55,9 @@ def test_search_finds_the_door_from_any_heading_and_servo_c_centres_it(office, r
 
 def test_with_a_narrow_pan_the_base_turns_for_the_rest(office, robot):
     params = LookingParams.for_robot(robot)
-    narrow = LookingParams(params.hfov_rad, math.radians(-30), math.radians(30), params.pan_rate_max_rad_s)
-    # pan limits of the simulated head too
     import dataclasses
+    narrow = dataclasses.replace(params, pan_min_rad=math.radians(-30), pan_max_rad=math.radians(30))
+    # pan limits of the simulated head too
     r = dataclasses.replace(robot, pan=dataclasses.replace(robot.pan, min_rad=math.radians(-30), max_rad=math.radians(30)))
     run, sim, _ = run_init_servo(office, r, (3.5, 2.5, math.radians(-90)), narrow)
     assert run.status == "succeeded", run.reason
@@ -82,7 +86,7 @@ def test_servo_c_holds_the_door_while_the_base_turns(office, robot):
         def tick(self, ctx):
             ctx.command("base", (0.0, 0.4))
             return Status.SUCCEEDED if ctx.t_s > 4.0 else Status.RUNNING
-    root = ParallelNode([Track("door:D1", "s", params), Spin(), ServoC(params)])
+    root = ParallelNode([Track("door:D1", "s", params), Spin(), ServoC(params, geometry(robot))])
     sim = SimulatedRobot(robot, RobotState(3.5, 2.5, math.radians(90)), tilt_rad=robot.tilt_rad("door_servoing"))
     sensor = GeometricSensor(office, robot.camera.intrinsics, robot.camera.max_range_m)
     centres = []
@@ -91,3 +95,44 @@ def test_servo_c_holds_the_door_while_the_base_turns(office, robot):
     assert run.status == "succeeded", run.reason
     assert all(c is not None for c in centres) and max(abs(c) for c in centres[30:]) < 0.05
     assert abs(math.remainder(run.trajectory[-1, 3] - run.trajectory[0, 3], math.tau)) > 1.0  # it did turn
+
+
+def test_servo_c_is_door_servoings_pan_law(robot):
+    """On 200 random states (post images, pan, the base's rates and its command this tick) ServoC commands the
+    same pan rate as door servoing's approach, to 1e-12: one law (eq. 7 through the task function)."""
+    from vgnav.language.runtime import Context
+    from vgnav.strategies.base import Proprioception
+    from vgnav.strategies.door_servoing import DoorServoing
+
+    params = LookingParams.for_robot(robot)
+    post_h = robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M
+    door = DoorServoing("door:D1", 0.9, post_h, robot)
+    servo_c = ServoC(params, geometry(robot))
+    rng = np.random.default_rng(7)
+    worst, moving = 0.0, 0
+    for _ in range(200):
+        # posts 1-6 m ahead within the view, 0.25 m above the camera; any pan; base rates within the limits
+        Z = rng.uniform(1.0, 6.0, 2)
+        x = rng.uniform(-0.5, 0.5, 2)
+        y = -DOOR_POST_ABOVE_CAMERA_M / Z
+        xy = np.column_stack([x, y])
+        pan = rng.uniform(-1.5, 1.5)
+        prop = Proprioception(0.0, 0.0, 0.0, 0.0, pan, rng.uniform(-0.3, 0.3), rng.uniform(-0.8, 0.8), 0.0)
+        v_cmd, w_cmd = rng.uniform(-0.4, 0.4), rng.uniform(-1.0, 1.0)
+        from vgnav.strategies.base import applied_base_rates
+
+        v, w = applied_base_rates(v_cmd, w_cmd, prop, robot.base, robot.camera.frame_period_s)
+        door_rate = door._pan_rate(xy[0], xy[1], door._depths(xy[0], xy[1]), pan, v, w)
+
+        class Obs:
+            def __init__(self, p):
+                self.xy = p
+        from vgnav.processes.looking import Features
+
+        ctx = Context(t_s=0.0, proprio=prop, values={"s": Features("door:D1", 0.0, float(x.mean()), (Obs(xy[0]), Obs(xy[1])))})
+        ctx.commands["base"] = (v_cmd, w_cmd)
+        ctx.writer = servo_c
+        servo_c.tick(ctx)
+        worst = max(worst, abs(ctx.commands["pan"] - door_rate))
+        moving += abs(door_rate) > 1e-3
+    assert worst < 1e-12 and moving > 150

@@ -180,3 +180,29 @@ def test_ill_conditioned_task_is_logged(caplog):
     with caplog.at_level("WARNING", logger="vgnav"):
         ServoTask(feats)
     assert "ill-conditioned" in caplog.text
+
+
+def test_combination_matrix_task_function():
+    """e = C (s - s_d) with a given C: de/dt = -lambda e on the linearised plant, and the positivity of
+    C L(s) J (C L^ J)^-1 reported; a law whose L^ disagrees in sign with the plant's L(s) is reported non-positive."""
+    from vgnav.servo import ConstantGain, ServoTask
+    from vgnav.vision.features import PointFeature
+
+    desired = [PointFeature(0.1, -0.2, 2.0), PointFeature(-0.3, 0.1, 3.0)]
+    J = np.eye(6)[:, [0, 1]]  # vx, vy only: 2 inputs, 4 feature values
+    L = np.vstack([f.interaction_matrix() for f in desired]) @ J
+    C = np.linalg.pinv(L) * np.array([[2.0], [0.5]])  # a combination of our own (rows scaled)
+    task = ServoTask(desired, gain=ConstantGain(0.8), interaction="desired", jacobian=J, combination=C)
+    current = [PointFeature(0.12, -0.19, 2.0), PointFeature(-0.28, 0.11, 3.0)]
+    cmd = task.command(current)
+    e = C @ cmd.error
+    np.testing.assert_allclose(cmd.task_error, e)
+    np.testing.assert_allclose(C @ L @ cmd.u, -0.8 * e, atol=1e-12)  # the task decays at lambda
+    assert cmd.positive
+    # a rotation about the optical axis servoing a point half a turn away: L(s) J is the opposite of L(s_d) J,
+    # so the desired-L law turns the wrong way, and positivity says so
+    spin = ServoTask([PointFeature(0.1, 0.05, 2.0)], interaction="desired", dof=["wz"], combination=[[0.0, 1.0]])
+    assert not spin.command([PointFeature(-0.1, -0.05, 2.0)]).positive
+    assert spin.command([PointFeature(0.09, 0.06, 2.0)]).positive
+    with pytest.raises(Exception, match="combination must be 2 x 4"):
+        ServoTask(desired, jacobian=J, combination=np.ones((3, 4)))

@@ -16,7 +16,7 @@ from vgnav.errors import (
 from vgnav.floorplan import Doorway, FloorPlan, load_floor_plan
 from vgnav.places import visibility_polygon
 from vgnav.places.build import build_place_model
-from vgnav.platform import camera_screw, inputs_from_image_law, inputs_from_screw, platform_jacobian
+from vgnav.platform import camera_screw, inputs_from_screw, platform_jacobian
 from vgnav.robot import RobotConfig
 from vgnav.servo import AdaptiveGain, ConstantGain, ServoTask, check_rank
 from vgnav.vision import (
@@ -57,6 +57,5 @@ __all__ = [
     "camera_screw",
     "platform_jacobian",
     "inputs_from_screw",
-    "inputs_from_image_law",
     "__version__",
 ]

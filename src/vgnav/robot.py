@@ -106,6 +106,10 @@ class StrategyConfig:
     (``max_visual_angle_rad``, capped by what fits the image); door places
     span ``min_visual_angle_rad`` to that largest angle; the pass ends
     ``pass_m`` beyond the far face.
+
+    The pan (ServoC, paper 2.3 eq. 7) centres a landmark's features with the
+    task-function gain ``centring_gain_per_s``, in ``vgnav servo door`` and
+    under ``vgnav run`` alike.
     """
 
     wall_distance_m: float
@@ -121,6 +125,7 @@ class StrategyConfig:
     min_visual_angle_rad: float
     max_visual_angle_rad: float
     pass_m: float
+    centring_gain_per_s: float
 
     def min_line_px(self, intrinsics: CameraIntrinsics) -> float:
         """The shortest usable image line, in pixels of ``intrinsics``' width."""
@@ -158,6 +163,7 @@ _UNITS = {
     "px": {"_px": 1.0},
     "hz": {"_hz": 1.0},
     "per_m": {"_per_m": 1.0},
+    "per_s": {"_per_s": 1.0},
     "fraction": {"_fraction": 1.0},
     "vec3_m": {"_m": 1.0},
 }
@@ -197,6 +203,7 @@ _SCHEMA: dict[str, list[tuple[str, str]]] = {
         ("min_visual_angle", "angle"),
         ("max_visual_angle", "angle"),
         ("pass", "m"),
+        ("centring_gain", "per_s"),
     ],
 }
 # file stem -> StrategyConfig field (the file key is the stem plus its unit suffix; the field is SI)
@@ -205,7 +212,7 @@ _STRATEGY_FIELDS = {
     "approach": "approach_rad", "convergence_rate": "convergence_rate_per_m", "end_length": "end_length_m",
     "min_run": "min_run_m", "wall_lead": "wall_lead_m", "min_line": "min_line_fraction",
     "door_setpoint_margin": "door_setpoint_margin_rad", "min_visual_angle": "min_visual_angle_rad",
-    "max_visual_angle": "max_visual_angle_rad", "pass": "pass_m",
+    "max_visual_angle": "max_visual_angle_rad", "pass": "pass_m", "centring_gain": "centring_gain_per_s",
 }
 
 
@@ -364,7 +371,7 @@ def robot_config_from_mapping(
 def _strategy_config(section: Mapping[str, float], source: str | None) -> StrategyConfig:
     """The ``strategies:`` section (SI values by stem), checked: lengths and rates positive, angles in range."""
     _positive(section, "strategies", ("wall_distance", "wall_speed", "convergence_rate", "end_length", "min_run",
-                                      "wall_lead", "min_line", "pass"), source)
+                                      "wall_lead", "min_line", "pass", "centring_gain"), source)
     for stem in ("stop_before", "door_setpoint_margin"):
         if not section[stem] >= 0:
             raise ConfigError(f"strategies.{stem}: must not be negative, got {section[stem]!r}", source)
@@ -391,7 +398,7 @@ def _strategies_to_mapping(cfg: StrategyConfig) -> dict[str, float]:
     for stem, kind in _SCHEMA["strategies"]:
         value = getattr(cfg, _STRATEGY_FIELDS[stem])
         if stem in _ANGLE_STEMS:
-            out[f"{stem}_deg"] = math.degrees(value)
+            out[f"{stem}_deg"] = round(math.degrees(value), 9)  # 60, not 59.99999999999999
         else:
             out[stem + units[kind]] = value
     return out

@@ -37,3 +37,4 @@ strategies:                   # what the strategies do: read alike by places, pl
   min_visual_angle_deg: 10    # door places: the posts seen under at least this angle (the far horopter)
   max_visual_angle_deg: 60    # ... and at most this (capped by what fits the image at the door tilt)
   pass_m: 0.5                 # door servoing's pass ends this far beyond the far face
+  centring_gain_per_s: 3.0    # the pan's task-function gain centring a landmark's features (ServoC, eq. 7)

@@ -4,7 +4,6 @@ from vgnav.platform.frames import base_R_camera, world_T_base, world_T_camera
 from vgnav.platform.kinematics import (
     PLATFORM_INPUTS,
     camera_screw,
-    inputs_from_image_law,
     inputs_from_screw,
     platform_jacobian,
 )
@@ -29,7 +28,6 @@ __all__ = [
     "world_T_camera",
     "PLATFORM_INPUTS",
     "camera_screw",
-    "inputs_from_image_law",
     "inputs_from_screw",
     "platform_jacobian",
     "unicycle_step",

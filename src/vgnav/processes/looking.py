@@ -13,9 +13,14 @@ They run in :mod:`vgnav.language.runtime` and share values on ``ctx.values``:
   ``timeout_s``.
 - ``ServoC`` (actuator: the pan; it never ends by itself) drives the pan
   towards the set-point Search proposes; once the features are found it
-  keeps them centred: pan rate ``-k atan(x)`` for the features' centre at
-  normalized image abscissa x, plus the base's applied turn rate fed
-  back (``-w``) so the view holds while the base turns.
+  keeps them centred with door servoing's own pan law: the task function
+  on their image midpoint over the pan rate, eq. 7, with the base's
+  command of this tick (as the base will apply it) fed forward
+  (:func:`~vgnav.strategies.centring.centring_pan_rate`; depths from the
+  landmark model, :class:`LandmarkGeometry`). The parts of a parallel
+  composition tick in written order, so in ``Search(s) || ServoC`` and
+  ``Track || ServoM || ServoC`` the base's command is known when ServoC
+  ticks.
 - ``Track(landmark, s)`` (no actuator; it never ends by itself) refreshes
   ``s`` from each frame and fails with ``features_lost`` when the features
   have been out of view for ``lost_after_s``.
@@ -27,13 +32,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
 from vgnav.language.runtime import Context, Process
-from vgnav.strategies.base import Reason, Status
+from vgnav.platform.perception import elevated_point_depths
+from vgnav.strategies.base import Reason, Status, applied_base_rates
+from vgnav.strategies.centring import centring_pan_rate
 
-__all__ = ["Features", "LookingParams", "features_of", "Search", "ServoC", "Track"]
+__all__ = ["Features", "LandmarkGeometry", "LookingParams", "features_of", "Search", "ServoC", "Track"]
 
 
 @dataclass(frozen=True)
@@ -42,17 +50,44 @@ class LookingParams:
     pan_min_rad: float
     pan_max_rad: float
     pan_rate_max_rad_s: float
+    min_line_px: float  # a shorter wall line is not found (the robot's strategies.min_line_fraction of the width)
     base_turn_rate_rad_s: float = 0.5
     pan_gain_per_s: float = 2.0
     setpoint_tolerance_rad: float = math.radians(2.0)
     timeout_s: float = 40.0
     lost_after_s: float = 1.0
-    min_line_px: float = 120.0
 
     @classmethod
     def for_robot(cls, robot, **kw) -> "LookingParams":
+        values = dict(min_line_px=robot.strategies.min_line_px(robot.camera.intrinsics))
+        values.update(kw)
         return cls(hfov_rad=robot.camera.intrinsics.hfov_rad, pan_min_rad=robot.pan.min_rad,
-                   pan_max_rad=robot.pan.max_rad, pan_rate_max_rad_s=robot.pan.max_rate_rad_s, **kw)
+                   pan_max_rad=robot.pan.max_rad, pan_rate_max_rad_s=robot.pan.max_rate_rad_s, **values)
+
+
+@dataclass(frozen=True)
+class LandmarkGeometry:
+    """What ServoC needs to servo on a landmark's features: the robot (camera pose on the base, tilts, pan, the
+    centring gain) and the landmark model's post height of a doorway (``post_height_m(door_id)``, metres above
+    the floor). A door's points are its posts (depth from their elevation, at the door-servoing tilt); a
+    wall's, its line's visible ends on the floor (at the wall-following tilt)."""
+
+    robot: object
+    post_height_m: Callable[[str], float]
+
+    def points(self, feats: "Features"):
+        """``(xy (N, 2), depths (N,), tilt)`` of the features' points; None where a depth is unknown."""
+        cam_z = self.robot.camera.offset_m[2]
+        if feats.landmark.startswith("door:"):
+            xy = np.array([o.xy for o in feats.observations], float)
+            tilt = self.robot.tilt_rad("door_servoing")
+            dh = self.post_height_m(feats.landmark) - cam_z
+        else:
+            xy = np.asarray(feats.observations[0].ends_xy, float)
+            tilt = self.robot.tilt_rad("wall_following")
+            dh = -cam_z
+        Z = elevated_point_depths(xy, dh, tilt)
+        return (xy, Z, tilt) if np.all(np.isfinite(Z)) else None
 
 
 @dataclass(frozen=True)
@@ -65,8 +100,9 @@ class Features:
     observations: tuple
 
 
-def features_of(measurement, landmark: str, min_line_px: float = 120.0) -> Features | None:
-    """The landmark's features in ``measurement`` (a door needs both posts, a wall a long enough line)."""
+def features_of(measurement, landmark: str, min_line_px: float | None = None) -> Features | None:
+    """The landmark's features in ``measurement`` (a door needs both posts, a wall a line of at least
+    ``min_line_px``, which a wall landmark must be given)."""
     if measurement is None:
         return None
     if landmark.startswith("door:"):
@@ -74,6 +110,8 @@ def features_of(measurement, landmark: str, min_line_px: float = 120.0) -> Featu
         if a is None or b is None:
             return None
         return Features(landmark, measurement.t_s, 0.5 * float(a.xy[0] + b.xy[0]), (a, b))
+    if min_line_px is None:
+        raise ValueError(f"features_of({landmark!r}): a wall's line needs its shortest usable length (min_line_px)")
     line = measurement.line(landmark)
     if line is None or np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]) < min_line_px:
         return None
@@ -144,26 +182,32 @@ class ServoC(Process):
     actuators = frozenset({"pan"})
     terminates = False
 
-    def __init__(self, params: LookingParams, target: str | None = None):
+    def __init__(self, params: LookingParams, geometry: LandmarkGeometry, target: str | None = None):
         super().__init__()
-        self.params, self.target = params, target
+        self.params, self.geometry, self.target = params, geometry, target
 
     def tick(self, ctx: Context) -> Status:
         p = self.params
         w = ctx.proprio.w_rad_s if ctx.proprio is not None else 0.0
         pan = ctx.proprio.pan_rad if ctx.proprio is not None else 0.0
         setpoint = ctx.values.get("pan_setpoint")
-        feats = None
-        if setpoint is None:  # the features found (by Search, or refreshed by Track): centre them
-            feats = next((v for v in ctx.values.values() if isinstance(v, Features)
-                          and (self.target is None or v.landmark == self.target)), None)
-        if setpoint is not None:
-            rate = p.pan_gain_per_s * (setpoint - pan) - w
-        elif feats is not None:
-            rate = -p.pan_gain_per_s * math.atan(feats.centre_x) - w
-        else:
-            rate = -w
-        ctx.command("pan", _clip(rate, p.pan_rate_max_rad_s))
+        if setpoint is not None:  # Search proposes where to look: go there, holding against the base's turn
+            ctx.command("pan", _clip(p.pan_gain_per_s * (setpoint - pan) - w, p.pan_rate_max_rad_s))
+            return Status.RUNNING
+        # the features found (by Search, or refreshed by Track): centre them
+        feats = next((v for v in ctx.values.values() if isinstance(v, Features)
+                      and (self.target is None or v.landmark == self.target)), None)
+        points = self.geometry.points(feats) if feats is not None and ctx.proprio is not None else None
+        if points is None:
+            ctx.command("pan", _clip(-w, p.pan_rate_max_rad_s))  # nothing to centre: hold the view's direction
+            return Status.RUNNING
+        robot = self.geometry.robot
+        v_cmd, w_cmd = ctx.commands.get("base", (0.0, 0.0))  # the base's command of this tick (ticked before us)
+        v, w = applied_base_rates(v_cmd, w_cmd, ctx.proprio, robot.base, robot.camera.frame_period_s)
+        xy, Z, tilt = points
+        rate, self.last_command = centring_pan_rate(xy, Z, pan, tilt, robot.camera.offset_m, v, w,
+                                                    robot.strategies.centring_gain_per_s, p.pan_rate_max_rad_s)
+        ctx.command("pan", rate)
         return Status.RUNNING
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from vgnav.processes.looking import LookingParams, Search, ServoC, Track
+from vgnav.processes.looking import LandmarkGeometry, LookingParams, Search, ServoC, Track
 from vgnav.processes.strategies import (FollowWall, Pass, ServoM, Stop, door_servoing_factory,
                                         wall_following_factory)
 
@@ -14,6 +14,7 @@ def standard_registry(robot, world, looking: LookingParams | None = None) -> dic
     ``Pass(door)``, ``FollowWall(wall, side)``, ``Stop(where)`` for this robot in this world. The wall
     distance, stop-before and pass lengths are the robot's (``robot.strategies``), as the place graph's."""
     lp = looking or LookingParams.for_robot(robot)
+    geometry = LandmarkGeometry(robot, lambda door_id: float(world.landmark(door_id).posts[0, 2]))
     make_door = door_servoing_factory(robot, world)
     make_wall = wall_following_factory(robot, world)
 
@@ -30,7 +31,7 @@ def standard_registry(robot, world, looking: LookingParams | None = None) -> dic
 
     return {
         "Search": search,
-        "ServoC": lambda: ServoC(lp),
+        "ServoC": lambda: ServoC(lp, geometry),
         "Track": lambda s_d, s: Track(None, s, lp),
         "ServoM": servo_m,
         "Pass": lambda door: Pass(door, make_door),

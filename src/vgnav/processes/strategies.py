@@ -179,7 +179,7 @@ def door_servoing_factory(robot, world):
         d = world.landmark(door_id)
         posts = d.posts
         width = float(((posts[1, :2] - posts[0, :2]) ** 2).sum() ** 0.5)
-        params = DoorServoingParams(pass_m=pass_m + d.thickness_m)
+        params = DoorServoingParams.for_robot(robot, pass_m=pass_m + d.thickness_m)
         return DoorServoing(door_id, width, float(posts[0, 2]), robot, params)
     return make
 

@@ -68,9 +68,11 @@ class ServoCommand:
     matrix inverted (``L J``, or ``C L J`` with a given ``C``); ``gain``:
     the lambda used; ``rank``: its rank report (``rank.ok`` is false when
     it is ill-conditioned: the command is then unreliable along some
-    directions); ``CLJ``: ``C L(s) J`` at the current features, whose
-    eigenvalues must have positive real parts for the law to converge
-    (``positive``).
+    directions); ``CLJ``: ``C L(s) J`` at the current features. The law
+    makes ``de/dt = -lambda C L(s) J (C L^ J)^-1 e`` (``L^`` the matrix
+    the law used), so it converges while that product's eigenvalues have
+    positive real parts (``positive``); with ``L^ = L(s_d)`` and
+    ``C L(s_d) J = I`` this is ``C L(s) J > 0`` itself.
     """
 
     u: np.ndarray
@@ -80,11 +82,14 @@ class ServoCommand:
     rank: RankReport
     task_error: np.ndarray | None = None
     CLJ: np.ndarray | None = None
+    CLJ_used: np.ndarray | None = None  # C L^ J, the matrix the law inverted (square)
 
     @property
     def positive(self) -> bool:
-        """The positivity condition ``C L(s) J > 0``: every eigenvalue's real part is positive."""
-        return self.CLJ is not None and bool(np.all(np.linalg.eigvals(np.atleast_2d(self.CLJ)).real > 0))
+        """The positivity condition: every eigenvalue of ``C L(s) J (C L^ J)^-1`` has a positive real part."""
+        if self.CLJ is None or self.CLJ_used is None:
+            return False
+        return bool(np.all(np.linalg.eigvals(np.atleast_2d(self.CLJ) @ np.linalg.pinv(self.CLJ_used)).real > 0))
 
     @property
     def error_norm(self) -> float:
@@ -251,7 +256,8 @@ class ServoTask:
             e = C @ err
             lam = float(self._gain(float(np.max(np.abs(err)))))
             u = C @ (-lam * self._weights * err - ff)
-            return ServoCommand(u=u, error=err, L=LJ, gain=lam, rank=report, task_error=e, CLJ=C @ L_now @ J)
+            return ServoCommand(u=u, error=err, L=LJ, gain=lam, rank=report, task_error=e, CLJ=C @ L_now @ J,
+                                CLJ_used=C @ LJ)
         C = self._C
         e = C @ err
         CLJ_used = C @ LJ
@@ -260,7 +266,8 @@ class ServoTask:
             raise UnderconstrainedTaskError(report.describe(self._input_names))
         lam = float(self._gain(float(np.max(np.abs(e)))))
         u = np.linalg.solve(CLJ_used, -lam * e - C @ ff)
-        return ServoCommand(u=u, error=err, L=CLJ_used, gain=lam, rank=report, task_error=e, CLJ=C @ L_now @ J)
+        return ServoCommand(u=u, error=err, L=CLJ_used, gain=lam, rank=report, task_error=e, CLJ=C @ L_now @ J,
+                            CLJ_used=CLJ_used)
 
     def is_locally_stable(self, current: Sequence[Feature], jacobian=None) -> bool:
         """The convergence condition ``C L > 0``: every eigenvalue of ``pinv(L_used J) L(s) J W`` has a positive real part."""

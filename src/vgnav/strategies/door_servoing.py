@@ -5,10 +5,9 @@ known height above the camera, the landmark model together with the
 doorway's width). Pan and base are decoupled:
 
 - ServoC, the pan, keeps the image midpoint ``x_m = (x_A + x_B) / 2``
-  centred: ``d x_m / dt = L_m J [v, w, w_c]`` with ``L_m`` the mean of the
-  two points' x rows (depths from the measurement), solved for the pan
-  rate ``w_c`` with the base's ``(v, w)`` fed forward
-  (:func:`~vgnav.platform.inputs_from_image_law`);
+  centred: the task function on ``x_m`` over the pan rate, eq. 7, with the
+  base's ``(v, w)`` fed forward (:func:`~vgnav.strategies.centring.centring_pan_rate`,
+  the one pan law of ``vgnav servo door`` and of ServoC under ``vgnav run``);
 - ServoM, the base, follows a holonomic velocity ``V = k (P - p)``
   towards the setpoint ``P`` on the door's axis, projected on the heading
   (``v = V . h``, reversing allowed) while the base turns towards its line
@@ -18,12 +17,21 @@ doorway's width). Pan and base are decoupled:
   one, so the posts stay in view.
 
 Depth: a post ``dh`` above the optical centre images at
-``y = -dh / Z`` (tilt 0), so ``Z = -dh / y``; its bearing gives the rest.
+``y = -dh / Z`` (tilt 0), so ``Z = -dh / y``; its bearing gives the rest
+(:func:`~vgnav.platform.perception.elevated_points_in_base`).
 The door's pose is low-passed in the odometry frame (it does not move),
 which also carries the pass through the door once the posts leave the
 view. Phases: search (sweep the pan until both posts are seen), approach,
 align (turn to the door's axis), pass, done once the centre is
 ``pass_m`` beyond the near face.
+
+Modes (each tick's ``mode``; the run's metres per mode are
+``mode_distance_m`` in the JSON of ``vgnav servo door``): ``image`` while
+both posts are in view (the pan on the image law, the base on the posts'
+pose: door servoing's base law is position-based, as the paper's), and
+``odometry`` where the image law cannot work: the posts out of view (a
+relook at the estimated door, the pass once they leave the image), driven
+on the odometry-frame door estimate; ``search`` while sweeping for them.
 """
 
 from __future__ import annotations
@@ -34,9 +42,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.geometry.angles import wrap_angle
-from vgnav.places.horopter import largest_visual_angle, setpoint_distance, visual_angle
-from vgnav.platform.frames import base_R_camera
-from vgnav.platform.kinematics import inputs_from_image_law, platform_jacobian
+from vgnav.geometry.se2 import se2_apply, se2_apply_inverse
+from vgnav.places.horopter import door_visual_angles, largest_visual_angle, setpoint_distance, visual_angle
+from vgnav.platform.perception import elevated_point_depths, elevated_points_in_base
 from vgnav.robot import RobotConfig
 from vgnav.strategies.base import (
     Command,
@@ -47,25 +55,26 @@ from vgnav.strategies.base import (
     StrategyStep,
     applied_base_rates,
 )
+from vgnav.strategies.centring import centring_pan_rate
 from vgnav.strategies.search import PanSearch
-from vgnav.vision.features import point_interaction_matrix
 
 __all__ = ["DoorServoingParams", "DoorServoing", "largest_visual_angle", "setpoint_distance", "visual_angle"]
 
 
 @dataclass(frozen=True)
 class DoorServoingParams:
-    """Tuning of door servoing (SI units)."""
+    """Tuning of door servoing (SI units). The pass distance and the pan's centring gain come from the robot's
+    :class:`~vgnav.robot.StrategyConfig` (:meth:`for_robot`), as do the visual angles (the setpoint's margin
+    below the largest usable angle: :func:`~vgnav.places.horopter.door_visual_angles`)."""
 
-    setpoint_margin_rad: float = math.radians(10.0)  # setpoint angle: this much below the largest that fits
+    pass_m: float                        # done once the centre is this far past the near face
+    pan_gain_per_s: float                # the pan's task-function gain (ServoC)
     guard_margin_rad: float = math.radians(3.0)      # push away when the angle comes this close to the largest
     approach_gain_per_s: float = 0.6
     turn_gain_per_s: float = 1.5
-    pan_gain_per_s: float = 3.0
     pass_speed_m_s: float = 0.25
     position_tolerance_m: float = 0.03   # the approach ends this close to the (estimated) setpoint
     align_tolerance_rad: float = math.radians(1.5)
-    pass_m: float = 0.5                  # done once the centre is this far past the near face
     filter_time_s: float = 0.3           # time constant of the odometry-frame door estimate
     search_rate_rad_s: float = 1.0
     post_distance_margin: float = 1.3     # keep posts this many times their vertical-view limit away
@@ -73,6 +82,13 @@ class DoorServoingParams:
     relook_s: float = 3.0                # posts lost: look where the door estimate says for this long, then sweep
     approach_timeout_s: float = 90.0
     pass_timeout_s: float = 30.0         # align and pass must be done within this
+
+    @classmethod
+    def for_robot(cls, robot: RobotConfig, **overrides) -> "DoorServoingParams":
+        """The robot's strategy configuration, with ``overrides`` (e.g. a thick wall's longer ``pass_m``)."""
+        values = dict(pass_m=robot.strategies.pass_m, pan_gain_per_s=robot.strategies.centring_gain_per_s)
+        values.update(overrides)
+        return cls(**values)
 
 
 class DoorServoing:
@@ -83,12 +99,11 @@ class DoorServoing:
         self.door_id = door_id
         self.width_m = width_m
         self.robot = robot
-        self.params = params or DoorServoingParams()
+        self.params = params or DoorServoingParams.for_robot(robot)
         self.tilt_rad = robot.tilt_rad("door_servoing")
         self.offset_m = np.asarray(robot.camera.offset_m, float)
         self.dh_m = post_height_m - self.offset_m[2]
-        self.alpha_max = largest_visual_angle(robot.camera.intrinsics.hfov_rad, self.tilt_rad)
-        self.alpha_setpoint = self.alpha_max - self.params.setpoint_margin_rad
+        self.alpha_max, self.alpha_setpoint = door_visual_angles(robot)
         # a post dh above the camera leaves the image's top edge closer than dh / tan(vfov_top)
         K = robot.camera.intrinsics
         top = math.atan(K.cy_px / K.fy_px) - self.tilt_rad if self.dh_m > 0 else math.atan((K.height_px - K.cy_px) / K.fy_px) + self.tilt_rad
@@ -103,6 +118,7 @@ class DoorServoing:
         self._align_started_t = None
         self._history = ProprioceptionHistory()
         self.reached = None  # odometry pose when the setpoint was reached
+        self.last_centring = None  # the last ServoCommand of the pan's task (eq. 7)
 
     def desired_post_images(self) -> np.ndarray:
         """``s_d``: the posts' normalized images (2, 2) from the desired pose (at the setpoint, facing the door, pan 0)."""
@@ -118,27 +134,16 @@ class DoorServoing:
     # --- measurement -> door in the base frame ----------------------------------------------
 
     def posts_in_base(self, xy_a, xy_b, pan_rad: float):
-        """Base-frame floor positions of posts A and B from their normalized images (depth from the elevation)."""
-        R = base_R_camera(pan_rad, self.tilt_rad)
-        up = base_R_camera(0.0, self.tilt_rad).T @ np.array([0.0, 0.0, 1.0])  # the vertical, camera frame
-        out = []
-        for x, y in (xy_a, xy_b):
-            height_rate = float(up @ np.array([x, y, 1.0]))  # rise of the ray per unit depth
-            if self.dh_m == 0 or height_rate * self.dh_m <= 0:
-                return None  # at camera height, or on the wrong side of the horizon: no depth
-            Z = self.dh_m / height_rate
-            P_b = self.offset_m + R @ (np.array([x, y, 1.0]) * Z)
-            out.append(P_b[:2])
-        return out
+        """Base-frame floor positions of posts A and B from their normalized images (depth from the elevation);
+        None when either has no depth (:func:`~vgnav.platform.perception.elevated_points_in_base`)."""
+        found = elevated_points_in_base([xy_a, xy_b], self.dh_m, pan_rad, self.tilt_rad, self.offset_m)
+        return None if found is None else list(found[0])
 
     def _to_odom(self, p_b, proprio: Proprioception):
-        c, s = math.cos(proprio.odom_theta_rad), math.sin(proprio.odom_theta_rad)
-        return np.array([proprio.odom_x_m + c * p_b[0] - s * p_b[1], proprio.odom_y_m + s * p_b[0] + c * p_b[1]])
+        return se2_apply((proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad), p_b)
 
     def _to_base(self, p_o, proprio: Proprioception):
-        c, s = math.cos(proprio.odom_theta_rad), math.sin(proprio.odom_theta_rad)
-        d = np.asarray(p_o) - [proprio.odom_x_m, proprio.odom_y_m]
-        return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+        return se2_apply_inverse((proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad), p_o)
 
     def _update_door(self, a_b, b_b, proprio: Proprioception):
         a_o, b_o = self._to_odom(a_b, proprio), self._to_odom(b_b, proprio)
@@ -162,13 +167,10 @@ class DoorServoing:
     # --- the laws ---------------------------------------------------------------------------
 
     def _pan_rate(self, xy_a, xy_b, depths, pan_rad, v, w) -> float:
-        """ServoC: the pan rate that centres the image midpoint, with the base's motion fed forward."""
-        L = 0.5 * (point_interaction_matrix(*xy_a, depths[0])[0] + point_interaction_matrix(*xy_b, depths[1])[0])
-        x_m = 0.5 * (xy_a[0] + xy_b[0])
-        J = platform_jacobian(pan_rad, self.tilt_rad, self.offset_m)
-        u = inputs_from_image_law(L[None, :], [-self.params.pan_gain_per_s * x_m], J, free=("pan_rate",),
-                                  fixed={"v": v, "w": w})
-        return float(np.clip(u[2], -self.robot.pan.max_rate_rad_s, self.robot.pan.max_rate_rad_s))
+        """ServoC: the pan rate that centres the image midpoint, with the base's motion fed forward (eq. 7)."""
+        rate, self.last_centring = centring_pan_rate([xy_a, xy_b], depths, pan_rad, self.tilt_rad, self.offset_m, v, w,
+                                                     self.params.pan_gain_per_s, self.robot.pan.max_rate_rad_s)
+        return rate
 
     def _post_guard(self, a, b) -> np.ndarray:
         """Push away from a post closer than its vertical-view limit (with a margin), so it stays in the image."""
@@ -229,8 +231,8 @@ class DoorServoing:
                                      -self.robot.pan.max_rate_rad_s, self.robot.pan.max_rate_rad_s))
                 # a post too close to be in view: back off from it while looking
                 v, w = self._base_towards(self._post_guard(a, b))
-                return StrategyStep(Command(v, w, rate), info={**info, "lost": True})
-            return self._search.step(proprio, info)
+                return StrategyStep(Command(v, w, rate), info={**info, "lost": True, "mode": "odometry"})
+            return self._search.step(proprio, {**info, "mode": "search"})
         self._search.reset()
         if self.phase == "search":
             self.phase = "approach"
@@ -247,7 +249,7 @@ class DoorServoing:
         depths = self._depths(obs_a.xy, obs_b.xy)
         pan_rate = self._pan_rate(obs_a.xy, obs_b.xy, depths, proprio.pan_rad, v, w)
         info.update(distance_to_setpoint_m=float(np.linalg.norm(target)), visual_angle_deg=math.degrees(alpha),
-                    x_m=float(0.5 * (obs_a.xy[0] + obs_b.xy[0])))
+                    x_m=float(0.5 * (obs_a.xy[0] + obs_b.xy[0])), **self._centring_info())
         if np.linalg.norm(target) < p.position_tolerance_m:
             self.phase = "align"
             self.reached = (proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad)
@@ -257,10 +259,14 @@ class DoorServoing:
             return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
         return StrategyStep(Command(v, w, pan_rate), info=info)
 
+    def _centring_info(self) -> dict:
+        """The last pan command's mode and positivity (``L_m J_c > 0``, eq. 7) for the step's info."""
+        c = self.last_centring
+        return {"mode": "image", "CLJ": float(c.CLJ[0, 0]), "positive": c.positive}
+
     def _depths(self, xy_a, xy_b):
-        """Camera-frame depths of the posts (``Z = dh / (up . [x, y, 1])``)."""
-        up = base_R_camera(0.0, self.tilt_rad).T @ np.array([0.0, 0.0, 1.0])
-        return [self.dh_m / float(up @ np.array([x, y, 1.0])) for x, y in (xy_a, xy_b)]
+        """Camera-frame depths of the posts (``Z = dh / (u . [x, y, 1])``, :func:`~vgnav.platform.perception.elevated_point_depths`)."""
+        return elevated_point_depths([xy_a, xy_b], self.dh_m, self.tilt_rad)
 
     def _align_and_pass(self, proprio, both, obs_a, obs_b, posts, info) -> StrategyStep:
         """Turn to the door's axis, then drive through it on the odometry-frame door estimate."""
@@ -277,7 +283,10 @@ class DoorServoing:
             """Centre the posts while they are seen (the base's applied motion fed forward), else back to 0."""
             v, w = applied_base_rates(v, w, proprio, self.robot.base, dt)
             if both and posts is not None:
-                return self._pan_rate(obs_a.xy, obs_b.xy, self._depths(obs_a.xy, obs_b.xy), proprio.pan_rad, v, w)
+                rate = self._pan_rate(obs_a.xy, obs_b.xy, self._depths(obs_a.xy, obs_b.xy), proprio.pan_rad, v, w)
+                info.update(self._centring_info())
+                return rate
+            info["mode"] = "odometry"
             return float(np.clip(-p.pan_gain_per_s * proprio.pan_rad - w, -self.robot.pan.max_rate_rad_s,
                                  self.robot.pan.max_rate_rad_s))
 

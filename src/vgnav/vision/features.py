@@ -29,6 +29,7 @@ __all__ = [
     "Feature",
     "PointFeature",
     "LineFeature",
+    "MeanAbscissaFeature",
 ]
 
 
@@ -154,3 +155,28 @@ class LineFeature:
         """``[rho - rho_d, wrap(theta - theta_d)]`` in the representation nearest ``desired``."""
         a = self.aligned_to(desired)
         return np.array([a.rho - desired.rho, wrap_angle(a.theta - desired.theta)])
+
+
+@dataclass(frozen=True)
+class MeanAbscissaFeature:
+    """The mean abscissa ``x_m = (1/N) sum x_i`` of image points (paper 2.3: the doorway's image midpoint).
+
+    Its interaction matrix is the mean of the points' ``L_x`` rows (1 x 6),
+    which needs their depths.
+    """
+
+    points: tuple[PointFeature, ...]
+
+    @property
+    def s(self) -> np.ndarray:
+        return np.array([np.mean([p.x for p in self.points])])
+
+    def interaction_matrix(self) -> np.ndarray:
+        L = point_interaction_matrix([p.x for p in self.points], [p.y for p in self.points], [p.Z for p in self.points])
+        return L[:, 0, :].mean(axis=0, keepdims=True)
+
+    def error(self, desired: "MeanAbscissaFeature") -> np.ndarray:
+        return self.s - desired.s
+
+    def aligned_to(self, desired: "MeanAbscissaFeature") -> "MeanAbscissaFeature":
+        return self

@@ -1,0 +1,52 @@
+"""ServoC's law: the pan keeps a landmark's image midpoint centred (paper 2.3, eq. 7; MODEL.md 5).
+
+The feature is the mean abscissa ``x_m`` of the landmark's image points
+(a doorway's two posts), desired ``x_m = 0``. It is a task function
+(:class:`~vgnav.servo.ServoTask`) over the pan rate ``w_c`` alone, with
+the base's ``(v, w)`` held at what it applies and fed forward:
+
+``d x_m / dt = L_m J [v, w, w_c]``,  ``L_m = (L_x,A + L_x,B) / 2``,
+
+whose pan column is eq. 7, ``L_m J_c = (1 + (x_A^2 + x_B^2)/2) cos(phi) - y_m sin(phi)``.
+With ``C = 1``:
+
+``w_c = -(L_m J_c)^-1 (lambda x_m + L_m J_vw [v, w])``,
+
+clipped to the pan's rate limit. ``L`` is taken at the current points
+(their depths from the landmark model: :mod:`vgnav.platform.perception`),
+and the positivity condition ``L_m J_c > 0`` comes with every command.
+Door servoing (``vgnav servo door``) and the task language's ServoC
+(``vgnav run``) both call :func:`centring_pan_rate`: one pan law.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vgnav.platform.kinematics import platform_jacobian
+from vgnav.servo import ConstantGain, ServoCommand, ServoTask
+from vgnav.vision.features import MeanAbscissaFeature, PointFeature
+
+__all__ = ["centring_command", "centring_pan_rate"]
+
+
+def centring_command(xy, depths_m, pan_rad: float, tilt_rad: float, offset_m, v_m_s: float, w_rad_s: float,
+                     gain_per_s: float) -> ServoCommand:
+    """The task-function command (``u = [w_c]``) centring the mean abscissa of the normalized image points
+    ``xy`` (N, 2) at camera-frame depths ``depths_m`` (N,), with the base's ``(v, w)`` fed forward."""
+    xy = np.atleast_2d(np.asarray(xy, float))
+    Z = np.asarray(depths_m, float).reshape(-1)
+    current = MeanAbscissaFeature(tuple(PointFeature(float(x), float(y), float(z)) for (x, y), z in zip(xy, Z)))
+    x_m = float(current.s[0])
+    desired = MeanAbscissaFeature(tuple(PointFeature(float(x) - x_m, float(y), float(z)) for (x, y), z in zip(xy, Z)))
+    J = platform_jacobian(pan_rad, tilt_rad, offset_m)
+    task = ServoTask([desired], gain=ConstantGain(gain_per_s), interaction="current", jacobian=J[:, [2]],
+                     input_names=("pan_rate",), combination=[[1.0]])
+    return task.command([current], feedforward_screw=J[:, :2] @ np.array([v_m_s, w_rad_s], float))
+
+
+def centring_pan_rate(xy, depths_m, pan_rad: float, tilt_rad: float, offset_m, v_m_s: float, w_rad_s: float,
+                      gain_per_s: float, max_rate_rad_s: float) -> tuple[float, ServoCommand]:
+    """ServoC's pan rate (clipped to ``+-max_rate_rad_s``) and the command it comes from."""
+    cmd = centring_command(xy, depths_m, pan_rad, tilt_rad, offset_m, v_m_s, w_rad_s, gain_per_s)
+    return float(np.clip(cmd.u[0], -max_rate_rad_s, max_rate_rad_s)), cmd
