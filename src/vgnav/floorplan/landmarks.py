@@ -27,7 +27,7 @@ from shapely.ops import split
 
 from vgnav.floorplan.model import Doorway, FloorPlan
 
-__all__ = ["ExtractionParams", "Wall", "Corner", "ExtractedDoorway", "Landmarks", "simplify_outline",
+__all__ = ["ExtractionParams", "Wall", "Corner", "ExtractedDoorway", "Landmarks", "simplify_outline", "wall_chain",
            "extract_landmarks"]
 
 
@@ -284,3 +284,52 @@ def extract_landmarks(plan: FloorPlan, params: ExtractionParams | None = None) -
             (a, b) = faces[0]
             doorways.append(ExtractedDoorway(f"door:D{k}", Doorway(f"D{k}", a, b), faces))
     return Landmarks(walls, corners, doorways, outline)
+
+
+def wall_chain(landmarks: Landmarks, wall_id: str, side: str, corner_id: str, post_tol_m: float = 0.05,
+               line_tol_m: float = 0.05, max_turn_deg: float = 5.0) -> tuple[str, ...] | None:
+    """The walls that wall following on ``side`` of ``wall_id`` passes, in order, up to the one that runs into
+    ``corner_id``; None when the corner is not on the wall's line.
+
+    Free space is on a wall's left, so with the wall on the right the robot travels from its start to its end
+    (a corner of ``(W, W')`` lies at W's end), on the left from its end to its start. The line goes on across
+    a doorway: the wall ends at one post of a doorway's face and the next wall, in line (direction within
+    ``max_turn_deg``, off the line by at most ``line_tol_m``), begins at the other post.
+    """
+    walls = {w.id: w for w in landmarks.walls}
+    if wall_id not in walls:
+        return None
+    forward = side == "right"
+
+    def ends(w):  # where the robot meets the wall, where it leaves it (travel order)
+        a, b = np.asarray(w.start, float), np.asarray(w.end, float)
+        return (a, b) if forward else (b, a)
+
+    def at_corner(w):
+        c = next((c for c in landmarks.corners if c.id == corner_id), None)
+        if c is None:
+            return False
+        return w.id == (c.walls[0] if forward else c.walls[1]) and np.allclose(ends(w)[1], c.point, atol=post_tol_m)
+
+    posts = [tuple(np.asarray(p, float) for p in face) for d in landmarks.doorways
+             for face in (d.faces or ((d.doorway.post_a, d.doorway.post_b),))]
+    chain, w = [wall_id], walls[wall_id]
+    while not at_corner(w):
+        _, leave = ends(w)
+        a0, a1 = ends(w)
+        u = (a1 - a0) / np.linalg.norm(a1 - a0)
+        across = [q for p, q in ((p, q) for f in posts for p, q in (f, f[::-1])) if np.linalg.norm(p - leave) <= post_tol_m]
+        nxt = None
+        for q in across:
+            for cand in walls.values():
+                b0, b1 = ends(cand)
+                v = (b1 - b0) / np.linalg.norm(b1 - b0)
+                off = abs(float(u[0] * (b0 - a1)[1] - u[1] * (b0 - a1)[0]))  # distance off the line
+                if (cand.id not in chain and np.linalg.norm(b0 - q) <= post_tol_m and off <= line_tol_m
+                        and float(u @ v) >= np.cos(np.radians(max_turn_deg))):
+                    nxt = cand
+        if nxt is None:
+            return None
+        chain.append(nxt.id)
+        w = nxt
+    return tuple(chain)

@@ -21,9 +21,13 @@ They run in :mod:`vgnav.language.runtime` and share values on ``ctx.values``:
   composition tick in written order, so in ``Search(s) || ServoC`` and
   ``Track || ServoM || ServoC`` the base's command is known when ServoC
   ticks.
-- ``Track(landmark, s)`` (no actuator; it never ends by itself) refreshes
+- ``Track(s_d, s)`` (no actuator; it never ends by itself) refreshes
   ``s`` from each frame and fails with ``features_lost`` when the features
-  have been out of view for ``lost_after_s``.
+  have been out of view for ``lost_after_s``; it holds the desired
+  features ``s_d`` the servoing works towards (:class:`Setpoint`: a
+  doorway's side, ``front`` or ``back``, for that side's setpoint; or a
+  distance in metres on the door's axis) under ``("s_d", s)``, where
+  ServoM reads them.
 
 The pan, base turn and timing come from the robot's configuration.
 """
@@ -41,7 +45,7 @@ from vgnav.platform.perception import elevated_point_depths
 from vgnav.strategies.base import Reason, Status, applied_base_rates
 from vgnav.strategies.centring import centring_pan_rate
 
-__all__ = ["Features", "LandmarkGeometry", "LookingParams", "features_of", "Search", "ServoC", "Track"]
+__all__ = ["Features", "LandmarkGeometry", "LookingParams", "Setpoint", "features_of", "Search", "ServoC", "Track"]
 
 
 @dataclass(frozen=True)
@@ -211,17 +215,39 @@ class ServoC(Process):
         return Status.RUNNING
 
 
+@dataclass(frozen=True)
+class Setpoint:
+    """The desired features ``s_d`` of door servoing, as the task language writes them: ``front`` / ``back``
+    (the setpoint of that side of the doorway: the robot must start there), or a positive number (the
+    setpoint that many metres from the doorway on its axis, on the side the robot is on)."""
+
+    side: str | None = None
+    distance_m: float | None = None
+
+    @classmethod
+    def parse(cls, s_d) -> "Setpoint":
+        """From a task-language argument; raises TypeError (a task error) for anything else."""
+        if s_d in ("front", "back"):
+            return cls(side=s_d)
+        if isinstance(s_d, (int, float)) and not isinstance(s_d, bool) and math.isfinite(s_d) and s_d > 0:
+            return cls(distance_m=float(s_d))
+        raise TypeError(f"s_d must be front, back or a distance in metres, got {s_d!r}")
+
+
 class Track(Process):
     terminates = False
 
-    def __init__(self, landmark: str | None, output: str, params: LookingParams):
-        """``landmark`` None: the one whose features ``output`` holds when Track starts (``Track(s_d, s)``)."""
+    def __init__(self, landmark: str | None, output: str, params: LookingParams, desired: Setpoint | None = None):
+        """``landmark`` None: the one whose features ``output`` holds when Track starts (``Track(s_d, s)``);
+        ``desired``: the ``s_d`` it holds for the servoing (under ``("s_d", output)``)."""
         super().__init__()
-        self.landmark, self.output, self.params = landmark, output, params
+        self.landmark, self.output, self.params, self.desired = landmark, output, params, desired
         self.last_seen = None
 
     def start(self, ctx: Context):
         self.last_seen = ctx.t_s
+        if self.desired is not None:
+            ctx.values[("s_d", self.output)] = self.desired
         if self.landmark is None:
             found = ctx.values.get(self.output)
             if not isinstance(found, Features):

@@ -58,7 +58,8 @@ class _StrategyPiece(Process):
 
 
 class ServoM(_StrategyPiece):
-    """Door servoing's approach: the base to the setpoint on the door's axis (the door: what ``s`` found).
+    """Door servoing's approach: the base to the setpoint on the door's axis (the door: what ``s`` found; the
+    setpoint: the ``s_d`` that Track holds, a side's setpoint or one at a given distance).
 
     Search may leave the door far to the side (the pan turned, the base did not); then the base first
     turns on the spot towards it (``face_rad`` of bearing at most; ServoC keeps the posts centred), so
@@ -78,6 +79,9 @@ class ServoM(_StrategyPiece):
             raise ValueError(f"ServoM: no doorway found under {self.features!r}")
         self.door = found.landmark
         self.strategy = door_session(ctx, self.door, lambda: self.make_door(self.door))
+        desired = ctx.values.get(("s_d", self.features))  # what Track(s_d, s) holds: a side, or a distance
+        if desired is not None:
+            self.strategy.set_desired(side=desired.side, distance_m=desired.distance_m)
         self.facing = False
 
     def tick(self, ctx):
@@ -141,13 +145,21 @@ class FollowWall(_StrategyPiece):
 
 
 class Stop(_StrategyPiece):
-    """Finish the wall following that FollowWall started: on odometry to the stop point, then stand still."""
+    """Finish the wall following that FollowWall started: on odometry to the stop point, then stand still.
+
+    ``Stop(end)`` stops ``stop_before_m`` before the end of the followed wall's visible line (where FollowWall
+    saw it end, a doorway gap included). ``Stop(corner:C)`` follows on past doorway gaps, along the walls in
+    line, to the wall that runs into corner C, and stops ``stop_before_m`` before the corner; ``chain_of(wall,
+    side, corner)`` gives those walls (:func:`~vgnav.floorplan.landmarks.wall_chain`), and a corner not on the
+    wall's line fails (``corner_not_on_wall``; :func:`~vgnav.processes.registry.check_task` refuses it before
+    anything runs).
+    """
 
     actuators = frozenset({"base", "pan"})
 
-    def __init__(self, where: str, wall: str | None = None):
+    def __init__(self, where: str, wall: str | None = None, chain_of=None):
         super().__init__()
-        self.where, self.wall = where, wall
+        self.where, self.wall, self.chain_of = where, wall, chain_of
 
     def start(self, ctx):
         keys = [k for k in ctx.values if isinstance(k, tuple) and k[0] == "wall" and (self.wall is None or k[1] == self.wall)]
@@ -156,10 +168,20 @@ class Stop(_StrategyPiece):
         self.key = keys[-1]
         self.strategy = ctx.values[self.key]
         self.done = False
+        self.refused = False
+        if self.where.startswith("corner:"):
+            chain = (self.chain_of(self.strategy.wall_id, self.strategy.params.side, self.where)
+                     if self.chain_of is not None else None)
+            if chain is None:
+                self.refused = True
+            else:
+                self.strategy.continue_along(chain[1:], ctx.proprio)
 
     def tick(self, ctx):
         if self.done:
             return Status.SUCCEEDED
+        if self.refused:
+            return self.fail(Reason.CORNER_NOT_ON_WALL)
         step = self._step(ctx, self.strategy)
         if step.status is Status.FAILED:
             return self.fail(step.reason)

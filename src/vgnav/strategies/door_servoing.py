@@ -117,8 +117,20 @@ class DoorServoing:
         self._approach_started_t = None
         self._align_started_t = None
         self._history = ProprioceptionHistory()
+        self.required_side = None  # "front" / "back": the side the robot must servo on (RelPosition's s_d)
         self.reached = None  # odometry pose when the setpoint was reached
         self.last_centring = None  # the last ServoCommand of the pan's task (eq. 7)
+
+    def set_desired(self, side: str | None = None, distance_m: float | None = None) -> None:
+        """The task's ``s_d``: servo on ``side`` (``front``: the side the doorway's normal points to, A to B
+        turned +90 deg; ``back``: the other), failing ``wrong_side`` if the robot is not there; and/or to the
+        setpoint ``distance_m`` from the doorway on its axis (default: where the visual angle is the
+        configuration's margin below the largest usable one)."""
+        if side not in (None, "front", "back"):
+            raise ValueError(f"side must be front or back, got {side!r}")
+        self.required_side = side
+        if distance_m is not None:
+            self.setpoint_distance_m = float(distance_m)
 
     def desired_post_images(self) -> np.ndarray:
         """``s_d``: the posts' normalized images (2, 2) from the desired pose (at the setpoint, facing the door, pan 0)."""
@@ -238,6 +250,11 @@ class DoorServoing:
             self.phase = "approach"
             self._approach_started_t = proprio.t_s
         a, b, m, n = self.door_frame(proprio)
+        if self.required_side is not None and (self._front_sign > 0) != (self.required_side == "front"):
+            return StrategyStep(Command(), Status.FAILED, Reason.WRONG_SIDE, {**info, "side": self.required_side})
+        if setpoint_distance(self.width_m, self.alpha_max - p.guard_margin_rad) > self.setpoint_distance_m:
+            # nearer than this, the posts leave the image before the setpoint is reached
+            return StrategyStep(Command(), Status.FAILED, Reason.SETPOINT_OUT_OF_VIEW, info)
         target = m + n * self.setpoint_distance_m
         V = p.approach_gain_per_s * target
         alpha = visual_angle(np.zeros(2), a, b)

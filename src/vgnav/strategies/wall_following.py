@@ -120,6 +120,7 @@ class WallFollowingParams:
     converged_m: float = 0.25        # nearer the line than this, the pan looks along the way
     error_filter_s: float = 0.1          # time constant of the low-pass on the image line (pixel noise)
     image_heading_limit_rad: float = math.radians(60.0)  # the image law is tried below this heading error
+    bridge_max_m: float = 3.0            # across a doorway gap to the next wall in line: give up after this far
 
     def __post_init__(self):
         if self.side not in ("right", "left"):
@@ -192,6 +193,8 @@ class WallFollowing:
         self._s_f = None  # the low-passed virtual-camera line (rho, theta)
         self._history = ProprioceptionHistory()
         self._last_psi_e = math.pi
+        self._pending: list[str] = []  # walls in line beyond this one (across doorway gaps) to follow on to
+        self._bridge_from_m = None      # travel where the last gap was entered (the next wall not yet seen)
 
     # --- geometry from one measurement ---------------------------------------------------
 
@@ -303,6 +306,12 @@ class WallFollowing:
 
         if self.phase == "finishing":
             return self._finish(proprio, line, cap=cap)
+        if self._bridge_from_m is not None:
+            if line is not None and np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]) >= p.min_image_length_px:
+                self._bridge_from_m = None  # the next wall in line is in view: follow it
+                self._last_seen_t = self._seen_since_t = proprio.t_s
+            else:
+                return self._bridge(proprio)
 
         searching = proprio.t_s - self._last_seen_t >= p.lost_after_s
         if line is not None and searching and np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]) < p.min_image_length_px:
@@ -380,6 +389,11 @@ class WallFollowing:
         far_ahead = floor_ends[1][0] > 0
         if (visible_m < p.end_length_m and abs(psi_e) < math.radians(10) and far_ahead
                 and self._is_true_end(line, floor_ends, cap.pan_rad)):
+            if self._pending:  # a doorway gap: the line goes on with the next wall
+                info["wall_end_passed"] = self.wall_id
+                self._next_wall(proprio)
+                self._last_command = Command(v, w, pan_rate)
+                return StrategyStep(self._last_command, info=info)
             self._end_s = self._along(floor_ends[1], cap)
             remaining = self._end_s - p.stop_before_m - self._along(np.zeros(2), proprio)
             if remaining < -0.05:  # the end came into view too late to stop where asked
@@ -394,6 +408,33 @@ class WallFollowing:
         self._last_command = Command(v, w, pan_rate)
         if pan_rate != 0:
             self._search.direction = math.copysign(1.0, pan_rate)
+        return StrategyStep(self._last_command, info=info)
+
+    def continue_along(self, walls, proprio: Proprioception) -> None:
+        """Follow on past the end just seen, along ``walls`` (the walls in line beyond it, across doorway gaps,
+        :func:`~vgnav.floorplan.landmarks.wall_chain`), to the last one's end (``Stop(corner:C)``)."""
+        self._pending = list(walls)
+        if self._pending:
+            self.phase = "following"
+            self._end_s = None
+            self._next_wall(proprio)
+
+    def _next_wall(self, proprio: Proprioception) -> None:
+        self.wall_id = self._pending.pop(0)
+        self._bridge_from_m = proprio.travel_m
+
+    def _bridge(self, proprio: Proprioception) -> StrategyStep:
+        """Across a doorway gap: hold the wall line estimated in the odometry frame until the next wall is seen."""
+        p = self.params
+        y_o, psi_o, _, _ = self._errors_from_odometry(proprio)
+        info = {"phase": "following", "mode": "odometry", "bridging": True, "y_e": y_o, "psi_e": psi_o}
+        if proprio.travel_m - self._bridge_from_m > p.bridge_max_m:
+            return StrategyStep(Command(), Status.FAILED, Reason.FEATURES_LOST, info)
+        limit = self.robot.base.max_turn_rate_rad_s
+        w = min(max(self._odometry_turn_rate(y_o, psi_o), -limit), limit)
+        v = self.speed(psi_o)
+        _, w_applied = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
+        self._last_command = Command(v, w, self._pan_rate(-psi_o, proprio.pan_rad, feedforward=-w_applied))
         return StrategyStep(self._last_command, info=info)
 
     def _is_true_end(self, line, floor_ends, pan_rad: float) -> bool:
