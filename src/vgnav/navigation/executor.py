@@ -44,7 +44,7 @@ from vgnav.language.runtime import Context, Process, TaskError, instantiate
 from vgnav.places.graph import goal_edges, parse_goal
 from vgnav.places.planning import plan_route
 from vgnav.platform.perception import elevated_points_in_base, pose_from_point_pair
-from vgnav.processes.registry import standard_registry
+from vgnav.processes.registry import check_task, standard_registry
 from vgnav.sim.process_loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.strategies.base import Status
@@ -415,9 +415,12 @@ class Planner:
     A failed edge is dearer by ``failed_penalty_m`` per failure, and taken out of the graph after
     ``tries_per_edge`` failures (:meth:`mark_failed`); each failure is a replan (:meth:`replan`), at most
     ``max_replans``. ``plans`` and ``plan_starts``: every plan made and where from, the first one first.
+    With ``landmarks`` every plan's steps are checked against them when the plan is made
+    (:func:`~vgnav.processes.registry.check_task`: a ``Stop(corner:C)`` whose corner is not on the wall's line).
     """
 
-    def __init__(self, G: nx.DiGraph, roadmap, goal_text: str, params: NavigationParams):
+    def __init__(self, G: nx.DiGraph, roadmap, goal_text: str, params: NavigationParams, landmarks=None):
+        self.landmarks = landmarks
         self.graph = G.copy()
         self.roadmap, self.goal_text, self.params = roadmap, goal_text, params
         self.goal = parse_goal(goal_text)
@@ -429,6 +432,9 @@ class Planner:
     def plan(self, xy) -> list[dict]:
         """The steps of a shortest plan from ``xy``; a :class:`~vgnav.errors.VgnavError` when there is none."""
         _, steps = plan_route(self.graph, xy, self.goal_text, self.roadmap, self.params.max_odometry_m)
+        if self.landmarks is not None:
+            for s in steps:
+                check_task(parse_expression(s["text"]), self.landmarks)
         self.plans.append([s["text"] for s in steps])
         self.plan_starts.append((float(xy[0]), float(xy[1])))
         return steps
@@ -600,7 +606,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         goal_theta = math.radians(float(goal_text.split(",")[2]))
     # the region the last stretch drives in: free space shrunk by the robot's radius, the margin and 0.1 m
     roadmap = VisibilityRoadmap(world.plan.free_space.buffer(-(robot_cfg.base.radius_m + params.safety_margin_m + 0.1)))
-    planner = Planner(G, roadmap, goal_text, params)
+    planner = Planner(G, roadmap, goal_text, params, landmarks=world.landmarks)
     steps = planner.plan(start[:2])
     runs = Runs(world, robot_cfg, start, sensor, params, say)
     run_edge = EdgeRunner(runs, planner, robot_cfg, world, params)
