@@ -75,3 +75,19 @@ def test_servo_door_seeded_start_is_reproducible(capsys):
 def test_servo_errors(capsys, argv, message):
     code, out, err = run_cli(capsys, *argv)
     assert code == 2 and out == "" and err.count("\n") == 1 and message in err
+
+
+def test_servo_json_gives_the_metres_driven_in_each_mode(capsys):
+    """mode_distance_m: where the image law drove and where the pose or odometry had to; they add up to the path."""
+    import json
+
+    from vgnav.cli import main
+
+    assert main(["servo", "wall", "--heading", "-90", "--offset", "1", "--json"]) == 0
+    wall = json.loads(capsys.readouterr().out)
+    modes = wall["mode_distance_m"]
+    assert set(modes) >= {"image", "pose", "odometry"} and modes["image"] > 5.0 and modes["pose"] > 0.1
+    assert sum(modes.values()) == pytest.approx(wall["travel_m"], rel=1e-6)
+    assert main(["servo", "door", "--start=-3,0.8,10", "--json"]) == 0
+    door = json.loads(capsys.readouterr().out)
+    assert door["mode_distance_m"]["image"] > 1.0 and door["mode_distance_m"]["odometry"] > 0.5

@@ -226,6 +226,11 @@ def _trajectory_rows(trajectory) -> list[list[float]]:
 FIGURE4_STARTS = ((-30.0, 1.0), (-120.0, 0.5), (0.0, -1.0), (-90.0, 1.0))  # (heading deg, offset m)
 
 
+def _modes_text(modes: dict) -> str:
+    """``image 6.16, pose 0.11, odometry 3.09`` (metres driven in each mode of a strategy)."""
+    return ", ".join(f"{k} {v:.2f}" for k, v in modes.items())
+
+
 def cmd_servo_wall(args) -> int:
     from vgnav.sim.experiments import wall_following_run
     from vgnav.sim.scenarios import wall_scenario
@@ -301,6 +306,7 @@ def cmd_servo_wall(args) -> int:
         "min_clearance_m": ep.min_clearance_m,
         "contacts": ep.contacts,
         "travel_m": m["travel_m"],
+        "mode_distance_m": m["mode_distance_m"],
         "trajectory": _trajectory_rows(ep.trajectory),
     }
     if plot is not None:
@@ -322,6 +328,7 @@ def cmd_servo_wall(args) -> int:
               f"{(s['max_lateral_error_after_m'] or 0) * 100:.2f} cm, max heading error {s['max_heading_error_after_deg'] or 0:.3f} deg")
         print(f"  wall end detected: {s['wall_end_detected']}; stopped at x = {s['stop_x_m']:.3f} m "
               f"(target {s['stop_target_x_m']:.2f} m); closest approach to the wall {s['min_clearance_m']:.3f} m")
+        print(f"  metres per mode: {_modes_text(s['mode_distance_m'])}")
         if plot is not None:
             print(f"  picture: {plot}")
     return 0 if ep.status == "succeeded" else 1
@@ -379,6 +386,7 @@ def cmd_servo_door(args) -> int:
         "passed": m["passed"],
         "min_clearance_m": ep.min_clearance_m,
         "contacts": ep.contacts,
+        "mode_distance_m": m["mode_distance_m"],
         "trajectory": traj,
     }
     if plot is not None:
@@ -402,6 +410,7 @@ def cmd_servo_door(args) -> int:
               + f"; largest visual angle {s['max_visual_angle_deg'] or 0:.1f} deg "
               f"(fits up to {s['largest_fitting_visual_angle_deg']:.1f})")
         print(f"  passed: {s['passed']}; closest approach to the door frame {s['min_clearance_m']:.3f} m")
+        print(f"  metres per mode: {_modes_text(s['mode_distance_m'])}")
         if not in_place:
             print("  note: the start is outside the doorway's place")
         if plot is not None:

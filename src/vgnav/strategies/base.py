@@ -12,14 +12,16 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 from typing import Any, Protocol
 
 __all__ = ["Status", "Reason", "Command", "Proprioception", "ProprioceptionHistory", "StrategyStep", "Strategy",
            "applied_base_rates"]
 
 
-class Status(str, Enum):
+class Status(StrEnum):
+    """How a strategy, a process or a run stands; a ``str`` enum, so it prints and compares as its value."""
+
     RUNNING = "running"
     SUCCEEDED = "succeeded"
     FAILED = "failed"
