@@ -29,8 +29,8 @@ def mode_distance(ep: Episode) -> dict[str, float]:
     return out
 
 
-def wall_following_metrics(ep: Episode, scenario, settle_m: float = 6.0, lateral_tol_m: float = 0.02,
-                           heading_tol_deg: float = 1.0, stop_before_m: float = 1.0) -> dict:
+def wall_following_metrics(ep: Episode, scenario, stop_before_m: float, settle_m: float = 6.0,
+                           lateral_tol_m: float = 0.02, heading_tol_deg: float = 1.0) -> dict:
     """Lateral and heading errors against the desired line, before and after ``settle_m`` of travel.
 
     ``converged_after_m``: the travel after which both errors stay within

@@ -10,7 +10,7 @@ from shapely.geometry import Polygon, box
 
 from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.sim.world import World
-from vgnav.places.horopter import largest_visual_angle, visual_angle
+from vgnav.places.horopter import door_visual_angles, visual_angle
 
 __all__ = ["WallScenario", "wall_scenario", "DoorScenario", "door_scenario", "in_door_place", "sample_door_starts"]
 
@@ -100,17 +100,20 @@ def in_door_place(scenario: DoorScenario, x_m: float, y_m: float, min_angle_rad:
 
 
 def sample_door_starts(scenario: DoorScenario, robot, rng, n: int, min_distance_m: float = 1.3,
-                       min_angle_rad: float = math.radians(10.0), max_angle_rad: float | None = None,
+                       min_angle_rad: float | None = None, max_angle_rad: float | None = None,
                        max_draws: int = 200000):
     """Start poses ``(x, y, theta)`` drawn by rejection in the doorway's place.
 
     Position uniform over the near room, kept when :func:`in_door_place`
     holds, it is ``min_distance_m`` or more from the door's centre and the
     robot's disc is clear of the walls; heading within 90 deg of the
-    bearing to the door, pan 0.
+    bearing to the door, pan 0. The visual angles default to the door place's (the robot's strategy
+    configuration: :func:`~vgnav.places.horopter.door_visual_angles`).
     """
+    if min_angle_rad is None:
+        min_angle_rad = robot.strategies.min_visual_angle_rad
     if max_angle_rad is None:
-        max_angle_rad = largest_visual_angle(robot.camera.intrinsics.hfov_rad, robot.tilt_rad("door_servoing"))
+        max_angle_rad = door_visual_angles(robot)[0]
     out = []
     for _ in range(max_draws):
         if len(out) == n:
