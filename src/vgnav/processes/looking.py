@@ -3,16 +3,18 @@
 They run in :mod:`vgnav.language.runtime` and share values on ``ctx.values``:
 
 - ``Search(s)`` (actuator: the base) proposes pan set-points under
-  ``ctx.values["pan_setpoint"]`` that ServoC executes: from the current pan
-  to one limit and then to the other, in steps of ``0.8 * hfov``. When the
-  directions the pan can reach (its range widened by the field of view) do
-  not cover the full turn, the base turns by the missing angle after each
-  sweep. It succeeds as soon as the landmark's features are in the frame
-  (a door: both posts; a wall: its line, at least ``min_line_px`` long)
-  and writes them under ``s``; it fails with ``features_lost`` after
-  ``timeout_s``.
+  ``ctx.values["pan_setpoint"]`` that ServoC executes. Where to look is the
+  strategies' search, :class:`~vgnav.strategies.search.SearchPlan`: from
+  the current pan to one limit and then to the other, in steps of
+  ``search_step_fov * hfov`` (0.8); when the directions the pan can reach
+  (its range widened by the field of view) do not cover the full turn, the
+  base turns by the missing angle after each sweep. It succeeds as soon as
+  the landmark's features are in the frame (a door: both posts; a wall:
+  its line, at least ``min_line_px`` long) and writes them under ``s``; it
+  fails with ``features_lost`` after ``timeout_s``.
 - ``ServoC`` (actuator: the pan; it never ends by itself) drives the pan
-  towards the set-point Search proposes; once the features are found it
+  towards the set-point Search proposes (with the strategies' law,
+  :func:`~vgnav.strategies.search.pan_rate_towards`); once the features are found it
   keeps them centred with door servoing's own pan law: the task function
   on their image midpoint over the pan rate, eq. 7, with the base's
   command of this tick (as the base will apply it) fed forward
@@ -44,6 +46,7 @@ from vgnav.language.runtime import Context, Process
 from vgnav.platform.perception import elevated_point_depths
 from vgnav.strategies.base import Reason, Status, applied_base_rates
 from vgnav.strategies.centring import centring_pan_rate
+from vgnav.strategies.search import SearchParams, SearchPlan, pan_rate_towards
 
 __all__ = ["Features", "LandmarkGeometry", "LookingParams", "Setpoint", "features_of", "Search", "ServoC", "Track"]
 
@@ -60,6 +63,16 @@ class LookingParams:
     setpoint_tolerance_rad: float = math.radians(2.0)
     timeout_s: float = 40.0
     lost_after_s: float = 1.0
+    search_step_fov: float = 0.8  # Search's set-points this share of hfov apart
+
+    @property
+    def search(self) -> SearchParams:
+        """Search's :class:`~vgnav.strategies.search.SearchParams`: this pan range, field of view, set-point
+        step and tolerance, base turn rate and timeout; ServoC's pan gain and rate limit."""
+        return SearchParams(self.pan_min_rad, self.pan_max_rad, self.hfov_rad, step_fov=self.search_step_fov,
+                            timeout_s=self.timeout_s, base_turn_rate_rad_s=self.base_turn_rate_rad_s,
+                            setpoint_tolerance_rad=self.setpoint_tolerance_rad, pan_gain_per_s=self.pan_gain_per_s,
+                            pan_rate_rad_s=self.pan_rate_max_rad_s)
 
     @classmethod
     def for_robot(cls, robot, **kw) -> "LookingParams":
@@ -127,55 +140,37 @@ def _clip(x, lim):
 
 
 class Search(Process):
+    """``Search(s)`` (paper 3.1): the one search's plan (:class:`~vgnav.strategies.search.SearchPlan`, from
+    ``params.search``; first towards the pan's upper limit, the base turning left where it must) with its
+    set-point under ``ctx.values["pan_setpoint"]`` for ServoC, its base turn (rad/s) commanded here."""
+
     actuators = frozenset({"base"})
 
     def __init__(self, landmark: str, output: str, params: LookingParams):
         super().__init__()
         self.landmark, self.output, self.params = landmark, output, params
+        self.plan = SearchPlan(params.search, direction=1.0)
 
     def start(self, ctx: Context):
-        p = self.params
-        self.t0 = self.t_last = ctx.t_s
+        self.plan.reset()
         pan = ctx.proprio.pan_rad if ctx.proprio is not None else 0.0
-        step = 0.8 * p.hfov_rad
-        up = [float(v) for v in np.arange(pan, p.pan_max_rad, step)[1:]] + [p.pan_max_rad]
-        down = [float(v) for v in np.arange(p.pan_max_rad, p.pan_min_rad, -step)[1:]] + [p.pan_min_rad]
-        self.setpoints, self.k = up + down, 0
-        reach = (p.pan_max_rad - p.pan_min_rad) + p.hfov_rad
-        self.turn_rad = max(0.0, 2 * math.pi - reach)  # what the pan cannot see, turned by the base
-        self.turned_rad, self.turning = 0.0, False
-        ctx.values["pan_setpoint"] = self.setpoints[0]
+        ctx.values["pan_setpoint"] = self.plan.start(ctx.t_s, pan).pan_setpoint_rad
 
     def tick(self, ctx: Context) -> Status:
-        p = self.params
-        dt, self.t_last = ctx.t_s - self.t_last, ctx.t_s
-        found = features_of(ctx.measurement, self.landmark, p.min_line_px)
+        found = features_of(ctx.measurement, self.landmark, self.params.min_line_px)
         if found is not None:
             ctx.values[self.output] = found
             ctx.values.pop("pan_setpoint", None)
             ctx.command("base", (0.0, 0.0))
             return Status.SUCCEEDED
-        if ctx.t_s - self.t0 > p.timeout_s:
+        pan = ctx.proprio.pan_rad if ctx.proprio is not None else 0.0
+        w = ctx.proprio.w_rad_s if ctx.proprio is not None else 0.0
+        look = self.plan.look(ctx.t_s, pan, w)
+        if look is None:  # the plan's timeout
             ctx.command("base", (0.0, 0.0))
             return self.fail(Reason.FEATURES_LOST)
-        pan = ctx.proprio.pan_rad if ctx.proprio is not None else 0.0
-        w = 0.0
-        if self.turning:  # the base turns the rest of the way round, then the pan sweeps back
-            self.turned_rad += abs(ctx.proprio.w_rad_s if ctx.proprio is not None else 0.0) * dt
-            if self.turned_rad >= self.turn_rad:
-                self.turning, self.turned_rad = False, 0.0
-                self.setpoints, self.k = self.setpoints[::-1], 0
-            else:
-                w = p.base_turn_rate_rad_s
-        elif abs(pan - self.setpoints[self.k]) <= p.setpoint_tolerance_rad:
-            if self.k + 1 < len(self.setpoints):
-                self.k += 1
-            elif self.turn_rad > 0:
-                self.turning, w = True, p.base_turn_rate_rad_s
-            else:
-                self.setpoints, self.k = self.setpoints[::-1], min(1, len(self.setpoints) - 1)
-        ctx.values["pan_setpoint"] = self.setpoints[self.k]
-        ctx.command("base", (0.0, w))
+        ctx.values["pan_setpoint"] = look.pan_setpoint_rad
+        ctx.command("base", (0.0, look.base_w_rad_s))
         return Status.RUNNING
 
     def stop(self, ctx: Context):
@@ -196,7 +191,7 @@ class ServoC(Process):
         pan = ctx.proprio.pan_rad if ctx.proprio is not None else 0.0
         setpoint = ctx.values.get("pan_setpoint")
         if setpoint is not None:  # Search proposes where to look: go there, holding against the base's turn
-            ctx.command("pan", _clip(p.pan_gain_per_s * (setpoint - pan) - w, p.pan_rate_max_rad_s))
+            ctx.command("pan", pan_rate_towards(setpoint, pan, w, p.pan_gain_per_s, p.pan_rate_max_rad_s))
             return Status.RUNNING
         # the features found (by Search, or refreshed by Track): centre them
         feats = next((v for v in ctx.values.values() if isinstance(v, Features)

@@ -56,7 +56,7 @@ from vgnav.strategies.base import (
     applied_base_rates,
 )
 from vgnav.strategies.centring import centring_pan_rate
-from vgnav.strategies.search import PanSearch
+from vgnav.strategies.search import PanSearch, SearchParams
 
 __all__ = ["DoorServoingParams", "DoorServoing", "largest_visual_angle", "setpoint_distance", "visual_angle"]
 
@@ -113,7 +113,7 @@ class DoorServoing:
         self._door_odom = None  # filtered (A, B) in the odometry frame
         self._front_sign = None
         self._last_seen_t = -math.inf
-        self._search = PanSearch(robot.pan, self.params.search_rate_rad_s)
+        self._search = PanSearch(SearchParams.sweep(robot, self.params.search_rate_rad_s))
         self._approach_started_t = None
         self._align_started_t = None
         self._history = ProprioceptionHistory()

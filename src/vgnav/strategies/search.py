@@ -1,42 +1,198 @@
-"""Search (paper 3.1, ``InitServo := Search(s) || ServoC``): sweep the pan until the landmark is seen.
+"""Search (paper 3.1, ``InitServo(door_i) := Search(s) || ServoC``): where to look until the landmark is seen.
 
-The base stands still while the pan sweeps between its limits at a set
-rate; after a full sweep there and back without a sighting the search
-fails (``features_lost``), so a strategy never waits forever.
+One search for the strategies and for the task language. :class:`SearchPlan`
+(pure: no image, no actuator) says where to look next: pan set-points from
+the current pan to one limit (``direction``) and then to the other, a
+fraction ``step_fov`` of the horizontal field of view apart (``None``: the
+limits only, a sweep); when the directions the pan can reach (its range
+widened by the field of view) do not cover the full turn, the base turns
+by the missing angle after each sweep; after ``timeout_s`` it gives up
+(``features_lost``), so nothing waits forever. Whether the landmark is
+seen is its users' business; a sighting ends the search (``reset``).
+
+Its users drive the pan towards the set-point with one law,
+:func:`pan_rate_towards` (the set-point error times a gain, the base's
+turn subtracted so the view holds its direction, clipped to a rate):
+
+- :class:`PanSearch`, the strategies' (wall following and door servoing,
+  ``vgnav servo wall`` / ``servo door``, and within ``vgnav run``'s
+  ``FollowWall``): it commands pan and base itself;
+- :class:`vgnav.processes.looking.Search`, the task language's (``vgnav
+  run``'s ``InitServo``): it commands the base and proposes the set-point,
+  which ServoC executes.
+
+The strategies keep the sweep they had: :meth:`SearchParams.sweep`, the
+limits only at their search rate (1 rad/s), giving up after one sweep
+there and back; the task language looks in steps of ``0.8 * hfov`` for
+``timeout_s`` (40 s) at the robot's pan rate.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 
-from vgnav.robot import PanConfig
 from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep
 
-__all__ = ["PanSearch"]
+__all__ = ["Look", "PanSearch", "SearchParams", "SearchPlan", "pan_rate_towards"]
 
 
-@dataclass
+def pan_rate_towards(setpoint_rad: float, pan_rad: float, base_w_rad_s: float, gain_per_s: float,
+                     max_rate_rad_s: float) -> float:
+    """The pan's rate (rad/s) towards ``setpoint_rad``: ``gain * (setpoint - pan) - w`` (the base's turn rate
+    ``w`` subtracted, so the view's direction holds while the base turns), clipped to ``+-max_rate_rad_s``."""
+    rate = gain_per_s * (setpoint_rad - pan_rad) - base_w_rad_s
+    return max(-max_rate_rad_s, min(max_rate_rad_s, rate))
+
+
+@dataclass(frozen=True)
+class SearchParams:
+    """Where to look and for how long (radians, seconds): the pan's range ``[pan_min_rad, pan_max_rad]`` and
+    the camera's horizontal field of view ``hfov_rad``; set-points ``step_fov * hfov_rad`` apart (``None``: the
+    limits only, a sweep), reached within ``setpoint_tolerance_rad``; the base turns at ``base_turn_rate_rad_s``
+    for what the pan cannot see; give up after ``timeout_s``. ``pan_gain_per_s`` and ``pan_rate_rad_s`` are
+    :func:`pan_rate_towards`'s gain and clip for the user that drives the pan."""
+
+    pan_min_rad: float
+    pan_max_rad: float
+    hfov_rad: float
+    step_fov: float | None = 0.8
+    timeout_s: float = 40.0
+    base_turn_rate_rad_s: float = 0.5
+    setpoint_tolerance_rad: float = math.radians(2.0)
+    pan_gain_per_s: float = 2.0
+    pan_rate_rad_s: float = 2.0
+
+    def __post_init__(self):
+        if not self.pan_max_rad >= self.pan_min_rad:
+            raise ValueError("pan_max_rad must not be below pan_min_rad")
+        if self.step_fov is not None and not self.step_fov > 0:
+            raise ValueError("step_fov must be positive (or None: the limits only)")
+
+    @property
+    def base_turn_rad(self) -> float:
+        """What the pan cannot see (rad): the full turn less the pan's range widened by the field of view."""
+        return max(0.0, 2.0 * math.pi - ((self.pan_max_rad - self.pan_min_rad) + self.hfov_rad))
+
+    @classmethod
+    def sweep(cls, robot, rate_rad_s: float, **kw) -> "SearchParams":
+        """The strategies' search (paper 3.1: the pan head swept until the landmark is seen): straight from limit
+        to limit of ``robot.pan`` at ``rate_rad_s`` (rad/s), giving up after a sweep there and back (``2 * range
+        / rate``, s), the base's turn for what the pan cannot see (``base_turn_rad / base_turn_rate_rad_s``) and
+        1 s more. The pan's gain is one per frame period (1/s), its tolerance 1 mrad: full rate until a frame
+        from the limit, there in the next, then the other way; a sweep at a constant rate."""
+        values = dict(pan_min_rad=robot.pan.min_rad, pan_max_rad=robot.pan.max_rad,
+                      hfov_rad=robot.camera.intrinsics.hfov_rad, step_fov=None, setpoint_tolerance_rad=1e-3,
+                      pan_gain_per_s=1.0 / robot.camera.frame_period_s, pan_rate_rad_s=rate_rad_s)
+        values.update(kw)
+        p = cls(**values)
+        if "timeout_s" not in kw:
+            turn_s = p.base_turn_rad / p.base_turn_rate_rad_s if p.base_turn_rad > 0 else 0.0
+            p = dataclasses.replace(p, timeout_s=2.0 * (p.pan_max_rad - p.pan_min_rad) / rate_rad_s + turn_s + 1.0)
+        return p
+
+
+@dataclass(frozen=True)
+class Look:
+    """Where to look this tick: the pan's set-point (rad) and the base's turn rate (rad/s; 0: stand still)."""
+
+    pan_setpoint_rad: float
+    base_w_rad_s: float = 0.0
+
+
+class SearchPlan:
+    """Where to look next until the landmark is seen (:mod:`module docstring <vgnav.strategies.search>`);
+    ``direction`` (+1: towards ``pan_max_rad``, left; -1: right) is where it looks first, and the way the base
+    turns."""
+
+    def __init__(self, params: SearchParams, direction: float = 1.0):
+        self.params, self.direction = params, direction
+        self.reset()
+
+    def reset(self) -> None:
+        """The landmark was seen: the next look starts afresh (from the pan of then, with a new timeout)."""
+        self.started_t_s = None
+
+    @property
+    def started(self) -> bool:
+        return self.started_t_s is not None
+
+    def start(self, t_s: float, pan_rad: float) -> Look:
+        """Begin at time ``t_s`` (s) from ``pan_rad``: the set-points from there to the first limit, then to the
+        other."""
+        p = self.params
+        self.started_t_s = self._last_t_s = t_s
+        first, second = (p.pan_max_rad, p.pan_min_rad) if self.direction >= 0 else (p.pan_min_rad, p.pan_max_rad)
+        self.setpoints, self.k = self._towards(pan_rad, first) + self._towards(first, second), 0
+        self.turning, self.turned_rad = False, 0.0
+        return Look(self.setpoints[0])
+
+    def _towards(self, a: float, b: float) -> list[float]:
+        """The set-points after ``a`` on the way to ``b`` (``b`` the last), ``step_fov * hfov`` apart."""
+        p = self.params
+        if p.step_fov is None or a == b:
+            return [b]
+        step = math.copysign(p.step_fov * p.hfov_rad, b - a)
+        n = math.ceil(abs(b - a) / abs(step))  # a + i step for 0 < i < n lie strictly between a and b
+        return [a + i * step for i in range(1, n)] + [b]
+
+    def look(self, t_s: float, pan_rad: float, w_rad_s: float) -> Look | None:
+        """Where to look at time ``t_s`` (s), the pan at ``pan_rad`` and the base turning at ``w_rad_s`` (measured,
+        rad/s): the next set-point once the pan is within tolerance of this one; after the last, the base's turn
+        (if the pan cannot see all round) and the set-points back the other way. None: time is up, give up."""
+        p = self.params
+        if self.started_t_s is None:
+            self.start(t_s, pan_rad)
+        dt, self._last_t_s = t_s - self._last_t_s, t_s
+        if t_s - self.started_t_s > p.timeout_s:
+            return None
+        w = 0.0
+        turn_w = math.copysign(p.base_turn_rate_rad_s, self.direction)
+        if self.turning:  # the base turns the rest of the way round, then the pan sweeps back
+            self.turned_rad += abs(w_rad_s) * dt
+            if self.turned_rad >= p.base_turn_rad:
+                self.turning, self.turned_rad = False, 0.0
+                self.setpoints, self.k = self.setpoints[::-1], 0
+            else:
+                w = turn_w
+        elif abs(pan_rad - self.setpoints[self.k]) <= p.setpoint_tolerance_rad:
+            if self.k + 1 < len(self.setpoints):
+                self.k += 1
+            elif p.base_turn_rad > 0:
+                self.turning, w = True, turn_w
+            else:
+                self.setpoints, self.k = self.setpoints[::-1], min(1, len(self.setpoints) - 1)
+        return Look(self.setpoints[self.k], w)
+
+
 class PanSearch:
-    """A pan sweep; ``direction`` (+1 left, -1 right) is where it turns first."""
+    """The strategies' search (paper 3.1): the :class:`SearchPlan`'s set-point, the pan driven there by
+    :func:`pan_rate_towards` with the params' gain and rate, the base turning only where the plan says (else
+    still); fails ``features_lost`` when the plan gives up. ``direction`` (+1 left, -1 right) is where the
+    next search looks first."""
 
-    pan: PanConfig
-    rate_rad_s: float = 1.0
-    direction: float = 1.0
-    started_t_s: float | None = None
+    def __init__(self, params: SearchParams, direction: float = 1.0):
+        self.plan = SearchPlan(params, direction)
+
+    @property
+    def direction(self) -> float:
+        return self.plan.direction
+
+    @direction.setter
+    def direction(self, value: float) -> None:
+        self.plan.direction = value
 
     def reset(self) -> None:
         """The landmark was seen: the next search starts afresh."""
-        self.started_t_s = None
+        self.plan.reset()
 
     def step(self, proprio: Proprioception, info: dict) -> StrategyStep:
-        if self.started_t_s is None:
-            self.started_t_s = proprio.t_s
-        if proprio.pan_rad >= self.pan.max_rad - 1e-3:
-            self.direction = -1.0
-        elif proprio.pan_rad <= self.pan.min_rad + 1e-3:
-            self.direction = 1.0
-        sweep_s = 2.0 * (self.pan.max_rad - self.pan.min_rad) / self.rate_rad_s + 1.0
+        p = self.plan.params
+        look = self.plan.look(proprio.t_s, proprio.pan_rad, proprio.w_rad_s)
         info = {**info, "phase": "search"}
-        if proprio.t_s - self.started_t_s > sweep_s:
+        if look is None:
             return StrategyStep(Command(), Status.FAILED, Reason.FEATURES_LOST, info)
-        return StrategyStep(Command(0.0, 0.0, self.direction * self.rate_rad_s), info=info)
+        rate = pan_rate_towards(look.pan_setpoint_rad, proprio.pan_rad, proprio.w_rad_s, p.pan_gain_per_s,
+                                p.pan_rate_rad_s)
+        return StrategyStep(Command(0.0, look.base_w_rad_s, rate), info=info)

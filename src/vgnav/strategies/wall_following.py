@@ -91,7 +91,7 @@ from vgnav.strategies.base import (
     StrategyStep,
     applied_base_rates,
 )
-from vgnav.strategies.search import PanSearch
+from vgnav.strategies.search import PanSearch, SearchParams
 from vgnav.vision.features import LineFeature
 from vgnav.vision.lines import nearest_line_representation, rotate_line
 
@@ -185,7 +185,8 @@ class WallFollowing:
         self.phase = "following"
         self._last_seen_t = -math.inf
         self._seen_since_t = math.inf  # since when the line has been in view without a search
-        self._search = PanSearch(robot.pan, p.search_rate_rad_s, direction=-1.0 if p.side == "right" else 1.0)
+        self._search = PanSearch(SearchParams.sweep(robot, p.search_rate_rad_s),
+                                 direction=-1.0 if p.side == "right" else 1.0)
         self._line_odom = None  # filtered (alpha, c) of the wall line in the odometry frame
         self._end_s = None
         self._start_travel = None
