@@ -12,7 +12,7 @@ package's ``data/robot_default.yaml`` (see :mod:`vgnav.io.robot_file`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any, Mapping
 
 from vgnav.errors import ConfigError

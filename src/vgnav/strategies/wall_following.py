@@ -209,9 +209,9 @@ class WallFollowing:
         """
         away_b = np.array([0.0, self._side_sign, 0.0])
         T_lat = np.concatenate([base_R_camera(0.0, self.tilt_rad).T @ away_b, np.zeros(3)])
-        return self.task_matrix_at_goal() @ np.column_stack([T_lat, self.J_vw[:, 1]])
+        return self.desired_interaction_matrix() @ np.column_stack([T_lat, self.J_vw[:, 1]])
 
-    def task_matrix_at_goal(self) -> np.ndarray:
+    def desired_interaction_matrix(self) -> np.ndarray:
         """``L(s_d)`` (2 x 6), the desired line's interaction matrix on the floor plane."""
         return LineFeature(float(self.s_d[0]), float(self.s_d[1]), self.floor_plane).interaction_matrix()
 
@@ -246,11 +246,6 @@ class WallFollowing:
         nearest ``s_d``."""
         rho0, theta0 = rotate_line(rho, theta, virtual_pan_rotation(pan_rad, self.tilt_rad))
         return np.array(nearest_line_representation(rho0, theta0, *self.s_d))
-
-    def image_error(self, rho: float, theta: float, pan_rad: float) -> np.ndarray:
-        """``s - s_d`` in the virtual pan-0 camera (theta wrapped, representation matched)."""
-        s0 = self.virtual_line(rho, theta, pan_rad)
-        return np.array([s0[0] - self.s_d[0], wrap_angle(s0[1] - self.s_d[1])])
 
     def image_law(self, s, v_m_s: float):
         """The task-function command for the virtual-camera line ``s = (rho, theta)`` at forward speed
