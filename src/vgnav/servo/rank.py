@@ -70,7 +70,10 @@ def check_rank(L, rtol: float = 1e-8, condition_limit: float = 1e6) -> RankRepor
     """Rank, singular values, condition number and unconstrained directions of ``L`` (k x m)."""
     L = np.atleast_2d(np.asarray(L, dtype=float))
     k, m = L.shape
-    _, sv, Vt = np.linalg.svd(L, full_matrices=True)
+    if m == 1:  # one column: its one singular value is its norm, V = [1]
+        sv, Vt = np.array([float(np.sqrt(np.sum(L * L)))]), np.ones((1, 1))
+    else:
+        _, sv, Vt = np.linalg.svd(L, full_matrices=True)
     s_max = sv[0] if sv.size else 0.0
     rank = int(np.sum(sv > rtol * s_max)) if s_max > 0 else 0
     s_min = sv[m - 1] if sv.size >= m else 0.0

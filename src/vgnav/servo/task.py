@@ -83,13 +83,14 @@ class ServoCommand:
     task_error: np.ndarray | None = None
     CLJ: np.ndarray | None = None
     CLJ_used: np.ndarray | None = None  # C L^ J, the matrix the law inverted (square)
+    positive: bool = False  # the positivity condition, :func:`positivity`
 
-    @property
-    def positive(self) -> bool:
-        """The positivity condition: every eigenvalue of ``C L(s) J (C L^ J)^-1`` has a positive real part."""
-        if self.CLJ is None or self.CLJ_used is None:
-            return False
-        return bool(np.all(np.linalg.eigvals(np.atleast_2d(self.CLJ) @ np.linalg.pinv(self.CLJ_used)).real > 0))
+
+def positivity(CLJ: np.ndarray, CLJ_used: np.ndarray) -> bool:
+    """The positivity condition: every eigenvalue of ``C L(s) J (C L^ J)^-1`` has a positive real part."""
+    if CLJ.shape == (1, 1):  # one input: the two scalars agree in sign
+        return bool(CLJ[0, 0] * CLJ_used[0, 0] > 0)
+    return bool(np.all(np.linalg.eigvals(CLJ @ np.linalg.pinv(CLJ_used)).real > 0))
 
     @property
     def error_norm(self) -> float:
@@ -256,8 +257,9 @@ class ServoTask:
             e = C @ err
             lam = float(self._gain(float(np.max(np.abs(err)))))
             u = C @ (-lam * self._weights * err - ff)
-            return ServoCommand(u=u, error=err, L=LJ, gain=lam, rank=report, task_error=e, CLJ=C @ L_now @ J,
-                                CLJ_used=C @ LJ)
+            CLJ, CLJ_used = C @ L_now @ J, C @ LJ
+            return ServoCommand(u=u, error=err, L=LJ, gain=lam, rank=report, task_error=e, CLJ=CLJ,
+                                CLJ_used=CLJ_used, positive=positivity(CLJ, CLJ_used))
         C = self._C
         e = C @ err
         CLJ_used = C @ LJ
@@ -266,8 +268,9 @@ class ServoTask:
             raise UnderconstrainedTaskError(report.describe(self._input_names))
         lam = float(self._gain(float(np.max(np.abs(e)))))
         u = np.linalg.solve(CLJ_used, -lam * e - C @ ff)
-        return ServoCommand(u=u, error=err, L=CLJ_used, gain=lam, rank=report, task_error=e, CLJ=C @ L_now @ J,
-                            CLJ_used=CLJ_used)
+        CLJ = C @ L_now @ J
+        return ServoCommand(u=u, error=err, L=CLJ_used, gain=lam, rank=report, task_error=e, CLJ=CLJ,
+                            CLJ_used=CLJ_used, positive=positivity(CLJ, CLJ_used))
 
     def is_locally_stable(self, current: Sequence[Feature], jacobian=None) -> bool:
         """The convergence condition ``C L > 0``: every eigenvalue of ``pinv(L_used J) L(s) J W`` has a positive real part."""

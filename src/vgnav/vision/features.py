@@ -41,14 +41,22 @@ def point_interaction_matrix(x, y, Z) -> np.ndarray:
 
     Scalars give ``(2, 6)``; arrays of shape ``(N,)`` give ``(N, 2, 6)``.
     """
-    x, y, Z = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, Z)))
+    x, y, Z = (np.asarray(v, dtype=float) for v in (x, y, Z))
     if np.any(~(Z > 0)):
-        raise VgnavError(f"point depth Z must be positive, got {float(Z[~(Z > 0)].ravel()[0]):g}")
+        raise VgnavError(f"point depth Z must be positive, got {float(np.ravel(Z[~(Z > 0)])[0]):g}")
     iz = 1.0 / Z
-    zero = np.zeros_like(x)
-    Lx = np.stack([-iz, zero, x * iz, x * y, -(1.0 + x * x), y], axis=-1)
-    Ly = np.stack([zero, -iz, y * iz, 1.0 + y * y, -x * y, -x], axis=-1)
-    return np.stack([Lx, Ly], axis=-2)
+    L = np.zeros(np.broadcast_shapes(x.shape, y.shape, Z.shape) + (2, 6))
+    L[..., 0, 0] = -iz
+    L[..., 0, 2] = x * iz
+    L[..., 0, 3] = x * y
+    L[..., 0, 4] = -(1.0 + x * x)
+    L[..., 0, 5] = y
+    L[..., 1, 1] = -iz
+    L[..., 1, 2] = y * iz
+    L[..., 1, 3] = 1.0 + y * y
+    L[..., 1, 4] = -x * y
+    L[..., 1, 5] = -x
+    return L
 
 
 def line_interaction_matrix(rho, theta, plane) -> np.ndarray:
@@ -71,17 +79,25 @@ def line_interaction_matrix(rho, theta, plane) -> np.ndarray:
     theta = np.asarray(theta, dtype=float)
     plane = np.asarray(plane, dtype=float)
     A, B, C, D = (plane[..., i] for i in range(4))
-    rho, theta, A, B, C, D = np.broadcast_arrays(rho, theta, A, B, C, D)
     if np.any(np.abs(D) < 1e-12):
         raise VgnavError("line plane passes through the optical centre (D = 0): choose another plane through the line")
     c, s = np.cos(theta), np.sin(theta)
     lam_rho = (A * rho * c + B * rho * s + C) / D
     lam_theta = (A * s - B * c) / D
     q = 1.0 + rho * rho
-    zero = np.zeros_like(rho)
-    L_rho = np.stack([lam_rho * c, lam_rho * s, -lam_rho * rho, q * s, -q * c, zero], axis=-1)
-    L_theta = np.stack([lam_theta * c, lam_theta * s, -lam_theta * rho, -rho * c, -rho * s, -np.ones_like(rho)], axis=-1)
-    return np.stack([L_rho, L_theta], axis=-2)
+    L = np.zeros(np.broadcast_shapes(rho.shape, theta.shape, A.shape) + (2, 6))
+    L[..., 0, 0] = lam_rho * c
+    L[..., 0, 1] = lam_rho * s
+    L[..., 0, 2] = -lam_rho * rho
+    L[..., 0, 3] = q * s
+    L[..., 0, 4] = -q * c
+    L[..., 1, 0] = lam_theta * c
+    L[..., 1, 1] = lam_theta * s
+    L[..., 1, 2] = -lam_theta * rho
+    L[..., 1, 3] = -rho * c
+    L[..., 1, 4] = -rho * s
+    L[..., 1, 5] = -1.0
+    return L
 
 
 def stack_interaction_matrices(L) -> np.ndarray:
@@ -169,11 +185,11 @@ class MeanAbscissaFeature:
 
     @property
     def s(self) -> np.ndarray:
-        return np.array([np.mean([p.x for p in self.points])])
+        return np.array([sum(p.x for p in self.points) / len(self.points)])
 
     def interaction_matrix(self) -> np.ndarray:
         L = point_interaction_matrix([p.x for p in self.points], [p.y for p in self.points], [p.Z for p in self.points])
-        return L[:, 0, :].mean(axis=0, keepdims=True)
+        return L[:, 0, :].sum(axis=0, keepdims=True) / len(self.points)
 
     def error(self, desired: "MeanAbscissaFeature") -> np.ndarray:
         return self.s - desired.s
