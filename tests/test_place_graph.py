@@ -108,7 +108,7 @@ def test_plan_from_one_room_to_another(office_graph):
 
     plan, G, _ = office_graph
     start, goal = (3.5, 2.5), (15.0, 2.5)  # room R1 to room R3
-    cost, steps = plan_route(G, start, "15,2.5")
+    cost, steps = plan_route(G, start, f"{goal[0]:g},{goal[1]:g}")
     texts = [s["text"] for s in steps]
     assert any("door:D1" in t for t in texts) and any("door:D3" in t for t in texts)
     # R1 (3.5, 2.5) to R3 (15, 2.5) is 11.5 m as the crow flies; the plan goes out of R1, along the corridor, into R3
