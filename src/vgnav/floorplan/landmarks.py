@@ -43,6 +43,11 @@ class ExtractionParams:
     probe_m: float = 0.35
     widen_factor: float = 1.25
 
+    @classmethod
+    def for_robot(cls, robot, **overrides) -> "ExtractionParams":
+        """Doorways down to the robot's diameter + 0.2 m (narrower ones it cannot pass); the rest as given here."""
+        return cls(**{"min_door_m": 2.0 * robot.base.radius_m + 0.2, **overrides})
+
 
 @dataclass(frozen=True)
 class Wall:

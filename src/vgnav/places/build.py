@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from vgnav.errors import ConfigError
-from vgnav.floorplan.landmarks import Landmarks, extract_landmarks
+from vgnav.floorplan.landmarks import ExtractionParams, Landmarks, extract_landmarks
 from vgnav.floorplan.model import FloorPlan
 from vgnav.floorplan.rooms import room_of, rooms
 from vgnav.places.cover import Gateway, Place, find_gateways, split_place, uncovered
@@ -90,7 +90,7 @@ def build_place_model(plan: FloorPlan, robot) -> PlaceModel:
     :func:`with_overrides` changes some of them for one command)."""
     dp, wp = place_params(robot)
     radius = dp.robot_radius_m
-    lm = extract_landmarks(plan)
+    lm = extract_landmarks(plan, ExtractionParams.for_robot(robot))
     places = door_places(plan, dp, lm.doorways)
     cut = rooms(plan.free_space, lm.doorways)
     for w in lm.walls:
