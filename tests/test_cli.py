@@ -46,7 +46,7 @@ def test_robot_prints_the_strategies_section(capsys, tmp_path):
     st = json.loads(out)["strategies"]
     assert st["stop_before_m"] == 2.0 and st["approach_deg"] == pytest.approx(40.0)
     assert st["wall_distance_m"] == 1.5 and st["pass_m"] == 0.5  # the rest from the packaged default
-    assert {"wall_lead_m", "min_run_m", "min_line_fraction", "door_setpoint_margin_deg", "min_visual_angle_deg",
+    assert {"min_run_m", "min_line_fraction", "door_setpoint_margin_deg", "min_visual_angle_deg",
             "max_visual_angle_deg"} <= set(st)
     code, out, _ = run_cli(capsys, "robot", "--robot", str(f))
     assert code == 0 and "\nstrategies:\n" in out and "  stop_before_m: 2.0\n" in out

@@ -138,13 +138,20 @@ def test_place_flags_and_the_robot_files_strategies_set_the_graph(tmp_path, caps
         along, moved = np.asarray(a["along"]), np.subtract(b["end"], a["end"])
         assert moved @ along == pytest.approx(-1.0)  # 1 m further from the wall's end
         assert np.linalg.norm(moved - (moved @ along) * along) == pytest.approx(0.5)  # 0.5 m nearer the wall
-    # and the plans cost what the strategies then do: each wall following stops 2 m, not 1 m, before the end
+    # and the planner reads them: the plans (on places built for each) complete the corner, and the file's
+    # wall steps cost what following 1 m off and stopping 2 m before the end does
     plans = {}
     for name, extra in (("default", []), ("file", ["--robot", str(robot)])):
         assert main(["plan", TWO_DOORS, "--start", "1,1,0", "--goal", "corner:C8", "--json", *extra]) == 0
         plans[name] = json.loads(capsys.readouterr().out)
-    assert [s["text"] for s in plans["default"]["steps"]] == [s["text"] for s in plans["file"]["steps"]]
-    assert plans["file"]["cost_m"] < plans["default"]["cost_m"] - 0.5
+    for name, edges in (("default", default), ("file", file)):
+        steps = plans[name]["steps"]
+        assert steps and steps[-1]["text"].endswith("Stop(corner:C8)")
+        first = edges[(steps[0]["from"], steps[0]["text"])]
+        if first["strategy"] == "wall":
+            end, along = np.asarray(first["end"]), np.asarray(first["along"])
+            assert first["stop_before_m"] == (2.0 if name == "file" else 1.0)
+            assert steps[0]["cost_m"] >= float((end - np.array([1.0, 1.0])) @ along) - 1e-9
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -1,13 +1,12 @@
 """The place graph on the default map; planning on it against brute force; the robot file's strategies
 section in the graph and the planner."""
 
-import dataclasses
 import math
 
 import networkx as nx
 import numpy as np
 import pytest
-from shapely.geometry import box
+from shapely.geometry import Point, box
 
 from vgnav.floorplan import load_floor_plan
 from vgnav.floorplan.landmarks import extract_landmarks
@@ -16,7 +15,7 @@ from vgnav.io import default_robot_config
 from vgnav.places.cover import find_gateways, split_place
 from vgnav.places.door_place import DoorPlaceParams, door_places
 from vgnav.places.graph import GraphParams, build_place_graph, places_at
-from vgnav.places.wall_place import WallPlaceParams, wall_place_region
+from vgnav.places.wall_place import WALL_SIDES, WallPlaceParams, wall_band, wall_place_region
 
 STRATEGIES = default_robot_config().strategies
 
@@ -86,9 +85,13 @@ def office_graph():
     robot = default_robot_config()
     places = door_places(plan, DoorPlaceParams.for_robot(robot))
     cut = rooms(plan.free_space, lm.doorways)
+    wp = WallPlaceParams.for_robot(robot)
     for w in lm.walls:
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
-        places += split_place(w.id, "wall", w.id, wall_place_region(plan, w.start, w.end, WallPlaceParams(), room))
+        band = wall_band(plan, w.start, w.end, wp)
+        for side in WALL_SIDES:
+            places += split_place(f"{w.id}:{side}", "wall", w.id,
+                                  wall_place_region(plan, w.start, w.end, wp, room, side, band=band))
     gws = find_gateways(places)
     return plan, build_place_graph(places, gws, lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners), places
 
@@ -224,17 +227,24 @@ def test_corridor_walls_are_followed_down_the_middle(office_graph):
     assert room == pytest.approx(desired)
 
 
-def test_wall_edges_are_not_offered_from_past_their_stop_point(office_graph):
+def test_wall_places_offer_their_one_strategy_and_end_before_its_stop_point(office_graph):
+    """A wall's place per travel direction offers following it that way, and only from where it still has
+    min_run_m to go after joining its line: not from just before its stop point, nor past it."""
     from vgnav.places.planning import strategy_cost
 
     _, G, _ = office_graph
     walls = [(u, v, e) for u, v, e in G.edges(data=True) if e.get("strategy") == "wall"]
     assert walls and all(np.linalg.norm(e["along"]) == pytest.approx(1.0) for _, _, e in walls)
-    assert all(e["min_run_m"] == STRATEGIES.min_run_m for _, _, e in walls)
+    for u, _, e in walls:
+        assert e["text"].startswith(f"FollowWall({e['landmark']}, {u.split(':')[2].split('#')[0]})")
+        texts = {d["text"] for _, _, d in G.out_edges(u, data=True) if d.get("strategy")}
+        assert texts == {e["text"]}
+        end, along = np.asarray(e["end"]), np.asarray(e["along"])
+        polygon = G.nodes[u]["polygon"]
+        assert not polygon.covers(Point(*(end - 0.5 * STRATEGIES.min_run_m * along)))
+        assert not polygon.covers(Point(*(end + 0.5 * along)))
     u, v, e = walls[0]
     end, along = np.asarray(e["end"]), np.asarray(e["along"])
-    assert strategy_cost(e, end - 0.5 * e["min_run_m"] * along) is None  # too close before the stop point
-    assert strategy_cost(e, end + 0.5 * along) is None  # past it
     assert strategy_cost(e, end - 3.0 * along) == pytest.approx(3.0)
 
 
@@ -288,30 +298,12 @@ def test_obstructed_first_legs_cost_more_and_wall_entry():
     free = strategy_cost(wall, (2.0, 4.0), clear=lambda a, b: True)
     assert free == pytest.approx(np.hypot(*(entry - [2.0, 4.0])) + (10.0 - entry[0]))
     assert strategy_cost(wall, (2.0, 4.0), clear=lambda a, b: False) == pytest.approx(free + OBSTRUCTED_M)
-    # too near the stop point already the strategy is not offered at all; a failed one carries its penalty
-    assert strategy_cost(wall, (9.5, 1.5)) is None
+    # a failed one carries its penalty
     assert strategy_cost({**wall, "penalty_m": 10.0}, (2.0, 1.5)) == pytest.approx(8.0 + 10.0)
     door = {"strategy": "door", "end": [0.0, -0.5], "setpoint": [0.0, 1.0], "cost": 0.0}
     blocked = lambda a, b: not (a[0] > 1.0 and b[0] < 1.0)  # an obstacle along x = 1
     assert strategy_cost(door, (0.5, 2.0), blocked) == pytest.approx(np.hypot(0.5, 1.0) + 1.5)
     assert strategy_cost(door, (2.0, 2.0), blocked) == pytest.approx(np.hypot(2.0, 1.0) + 1.5 + OBSTRUCTED_M)
-
-
-def test_a_wall_is_not_followed_from_far_before_it_begins():
-    """Seen end-on from far back, a wall's line is a sliver at the horizon: not offered from there."""
-    from vgnav.places.planning import strategy_cost
-
-    # a 6 m wall from x = 4 to x = 10 followed along +x, stopping 1 m before its end: (9, 1.5)
-    wall = {"strategy": "wall", "end": [9.0, 1.5], "along": [1.0, 0.0], "cost": 0.0, "length_m": 6.0,
-            "stop_before_m": 1.0}
-    lead = STRATEGIES.wall_lead_m  # the edge does not say: the default robot's
-    assert strategy_cost(wall, (4.0 - lead + 0.1, 1.5)) is not None
-    assert strategy_cost(wall, (4.0 - lead - 0.1, 1.5)) is None
-    assert strategy_cost({k: v for k, v in wall.items() if k != "length_m"}, (-5.0, 1.5)) is not None
-    # the edge's own value first, else the strategies given
-    assert strategy_cost({**wall, "wall_lead_m": lead + 1.0}, (4.0 - lead - 0.1, 1.5)) is not None
-    longer = dataclasses.replace(STRATEGIES, wall_lead_m=lead + 1.0)
-    assert strategy_cost(wall, (4.0 - lead - 0.1, 1.5), strategies=longer) is not None
 
 
 def test_the_robot_files_strategies_go_on_the_edges_the_planner_reads(office_graph, tmp_path):
@@ -320,21 +312,27 @@ def test_the_robot_files_strategies_go_on_the_edges_the_planner_reads(office_gra
 
     plan, G, places = office_graph
     f = tmp_path / "r.yaml"
-    f.write_text("strategies:\n  min_run_m: 3.0\n  approach_deg: 30\n  wall_lead_m: 1.0\n  pass_m: 0.8\n")
+    f.write_text("strategies:\n  min_run_m: 3.0\n  approach_deg: 30\n  pass_m: 0.8\n")
     robot = load_robot_config(f)
     lm = extract_landmarks(plan)
     H = build_place_graph(places, find_gateways(places), lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners)
     old = {(u, d["text"]): d for u, _, d in G.edges(data=True) if d.get("strategy")}
     new = {(u, d["text"]): d for u, _, d in H.edges(data=True) if d.get("strategy")}
     walls = [k for k, d in new.items() if d["strategy"] == "wall"]
-    assert walls and all((new[k]["min_run_m"], new[k]["wall_lead_m"]) == (3.0, 1.0) for k in walls)
-    assert all(new[k]["approach_rad"] == pytest.approx(np.radians(30.0)) for k in walls)
-    e = new[walls[0]]
-    end, along = np.asarray(e["end"]), np.asarray(e["along"])
-    assert strategy_cost(old[walls[0]], end - 2.0 * along) == pytest.approx(2.0)
-    assert strategy_cost(e, end - 2.0 * along) is None  # less than min_run_m before the stop point
+    assert walls and all(new[k]["approach_rad"] == pytest.approx(np.radians(30.0)) for k in walls)
     # door servoing passes 0.8 m, not 0.5 m, beyond the far face
     for k, d in new.items():
         if d["strategy"] == "door":
             moved = np.linalg.norm(np.subtract(d["end"], old[k]["end"]))
             assert moved == pytest.approx(0.3)
+    # the wall places read the same file: taken up with 3 m to run, not 1 m (W6, the corridor's, on its line)
+    wall = next(w for w in lm.walls if w.id == "wall:W6")
+    e = next(d for (u, t), d in new.items() if u.startswith("wall:W6:right"))
+    end, along = np.asarray(e["end"]), np.asarray(e["along"])
+    default = wall_place_region(plan, wall.start, wall.end, WallPlaceParams.for_robot(default_robot_config()),
+                                side="right", distance_m=e["distance_m"])
+    longer = wall_place_region(plan, wall.start, wall.end, WallPlaceParams.for_robot(robot), side="right",
+                               distance_m=e["distance_m"])
+    assert WallPlaceParams.for_robot(robot).min_run_m == 3.0
+    assert default.covers(Point(*(end - 2.0 * along))) and not longer.covers(Point(*(end - 2.0 * along)))
+    assert longer.covers(Point(*(end - 3.5 * along)))

@@ -8,7 +8,7 @@ from shapely.geometry import Point, box
 
 from vgnav.floorplan import FloorPlan, load_floor_plan
 from vgnav.floorplan.landmarks import extract_landmarks
-from vgnav.places.wall_place import WallPlaceParams, camera_near_distance, in_wall_place, wall_place_region
+from vgnav.places.wall_place import WallPlaceParams, camera_near_distance, in_wall_place, wall_band, wall_place_region
 
 
 def test_near_distance_of_the_default_camera(robot):
@@ -18,15 +18,52 @@ def test_near_distance_of_the_default_camera(robot):
 
 def test_room_wall_place():
     plan = FloorPlan(box(0, 0, 6, 4), ())
-    region = wall_place_region(plan, (0.0, 0.0), (6.0, 0.0), WallPlaceParams(range_m=3.0))
-    assert region.covers(Point(3.0, 1.5)) and region.covers(Point(0.5, 2.5))
-    assert region.covers(Point(3.0, 0.3))  # close by, it looks along the wall, beyond the camera's nearest floor
-    assert not region.covers(Point(5.5, 3.8))  # the robot's disc would touch the walls
-    assert region.intersection(box(0, 0, 6, 0.2)).area == 0
-    # a short wall seen from close by: no 1 m piece lies beyond the nearest floor the camera sees
-    narrow = FloorPlan(box(0, 0, 1.2, 4), ())
-    short = wall_place_region(narrow, (0.0, 0.0), (1.2, 0.0), WallPlaceParams())
-    assert not short.covers(Point(0.6, 0.3)) and short.covers(Point(0.6, 2.0))
+    params = WallPlaceParams(range_m=3.0)
+    band = wall_band(plan, (0.0, 0.0), (6.0, 0.0), params)
+    assert band.covers(Point(3.0, 1.5)) and band.covers(Point(0.5, 2.5))
+    assert band.covers(Point(3.0, 0.3))  # close by, it looks along the wall, beyond the camera's nearest floor
+    assert not band.covers(Point(5.5, 3.8))  # the robot's disc would touch the walls
+    assert band.intersection(box(0, 0, 6, 0.2)).area == 0
+
+
+def test_the_band_ends_where_the_wall_is_a_sliver():
+    """A 1.2 m wall down a long narrow room: seen under 2 atan(0.6 / y) from (0.6, y), under the 12.4 deg
+    of the shortest usable image line beyond y = 5.5 m; nor closer than the camera's nearest floor."""
+    plan = FloorPlan(box(0, 0, 1.2, 8), ())
+    params = WallPlaceParams()
+    band = wall_band(plan, (0.0, 0.0), (1.2, 0.0), params)
+    limit = 0.6 / math.tan(params.min_angle_rad / 2)
+    assert limit == pytest.approx(5.52, abs=0.02)
+    assert band.covers(Point(0.6, 2.0)) and band.covers(Point(0.6, limit - 0.1))
+    assert not band.covers(Point(0.6, limit + 0.1)) and not band.covers(Point(0.6, 0.3))
+    for y in (0.3, 2.0, limit - 0.1, limit + 0.1):
+        assert band.covers(Point(0.6, y)) == in_wall_place(plan, (0.0, 0.0), (1.2, 0.0), params, (0.6, y))
+
+
+def test_each_travel_direction_has_room_to_run():
+    """A 6 m wall followed towards its end (right) stops at s = 5, 1.5 m off it: from the line it is taken up
+    at most min_run (1 m) before that, from 3 m off 1.5 cot(50 deg) = 1.26 m earlier still; the other way
+    (left) mirrored about the wall's middle."""
+    plan = FloorPlan(box(0, 0, 6, 4), ())
+    params = WallPlaceParams()
+    right = wall_place_region(plan, (0.0, 0.0), (6.0, 0.0), params, side="right")
+    left = wall_place_region(plan, (0.0, 0.0), (6.0, 0.0), params, side="left")
+    assert right.covers(Point(3.9, 1.5)) and not right.covers(Point(4.1, 1.5))
+    assert right.covers(Point(2.65, 3.0)) and not right.covers(Point(2.85, 3.0))
+    assert left.covers(Point(2.1, 1.5)) and not left.covers(Point(1.9, 1.5)) and left.covers(Point(4.5, 1.5))
+    for q in [(3.9, 1.5), (4.1, 1.5), (2.65, 3.0), (2.85, 3.0)]:
+        assert right.covers(Point(q)) == in_wall_place(plan, (0.0, 0.0), (6.0, 0.0), params, q, side="right")
+
+
+def test_a_wall_seen_end_on_from_far_back_is_a_sliver():
+    """A 6 m wall (x = 10 to 16) down a 4 m wide hall: from 3 m before it begins, 1.5 m off its line, the whole
+    wall is seen under 16.8 deg (a usable line), from 8 m before it under 4.4 deg (a sliver)."""
+    plan = FloorPlan(box(0, 0, 16, 4), ())
+    params = WallPlaceParams()
+    band = wall_band(plan, (10.0, 0.0), (16.0, 0.0), params)
+    assert band.covers(Point(7.0, 1.5)) and not band.covers(Point(2.0, 1.5))
+    for q in [(7.0, 1.5), (2.0, 1.5)]:
+        assert band.covers(Point(q)) == in_wall_place(plan, (10.0, 0.0), (16.0, 0.0), params, q)
 
 
 @pytest.fixture(scope="module")
@@ -35,12 +72,12 @@ def office():
     return plan, extract_landmarks(plan)
 
 
-@pytest.mark.parametrize("index", [0, 5])
-def test_wall_place_agrees_with_the_pointwise_definition(office, index):
+@pytest.mark.parametrize("index, side", [(0, "right"), (5, "left"), (5, "right")])
+def test_wall_place_agrees_with_the_pointwise_definition(office, index, side):
     plan, lm = office
     wall = lm.walls[index]
     params = WallPlaceParams()
-    region = wall_place_region(plan, wall.start, wall.end, params)
+    region = wall_place_region(plan, wall.start, wall.end, params, side=side)
     assert region.area > 1.0
     window = region.union(Point(wall.start).buffer(params.range_m).intersection(plan.free_space))
     x0, y0, x1, y1 = window.bounds
@@ -51,5 +88,5 @@ def test_wall_place_agrees_with_the_pointwise_definition(office, index):
         if region.boundary.distance(Point(q)) < 0.01:
             continue
         n += 1
-        bad += region.covers(Point(q)) != in_wall_place(plan, wall.start, wall.end, params, q)
+        bad += region.covers(Point(q)) != in_wall_place(plan, wall.start, wall.end, params, q, side=side)
     assert bad / n * (x1 - x0) * (y1 - y0) <= 0.01 * region.area

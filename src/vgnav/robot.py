@@ -96,10 +96,11 @@ class StrategyConfig:
     (the spatial rate a of the critically damped response
     ``y_e ~ (1 + a s) e^(-a s)``); a visible line shorter than
     ``end_length_m`` on the floor means the end is near, and it stops
-    ``stop_before_m`` before it. A wall-following strategy is offered from at
-    least ``min_run_m`` before its stop point and at most ``wall_lead_m``
-    before the wall begins. A line shorter in the image than
-    ``min_line_fraction`` of the image width is too short to find or steer on.
+    ``stop_before_m`` before it. A wall's places (its bands, Fig. 7) are
+    where the strategy takes it up and still runs ``min_run_m`` after
+    joining its line before the stop point. A line shorter in the image than
+    ``min_line_fraction`` of the image width is too short to find or steer on
+    (so a wall's place is where some piece of it is seen under at least that angle).
 
     Door servoing (paper 2.3): the setpoint lies where the visual angle of
     the posts is ``door_setpoint_margin_rad`` below the largest usable one
@@ -119,7 +120,6 @@ class StrategyConfig:
     convergence_rate_per_m: float
     end_length_m: float
     min_run_m: float
-    wall_lead_m: float
     min_line_fraction: float
     door_setpoint_margin_rad: float
     min_visual_angle_rad: float
@@ -197,7 +197,6 @@ _SCHEMA: dict[str, list[tuple[str, str]]] = {
         ("convergence_rate", "per_m"),
         ("end_length", "m"),
         ("min_run", "m"),
-        ("wall_lead", "m"),
         ("min_line", "fraction"),
         ("door_setpoint_margin", "angle"),
         ("min_visual_angle", "angle"),
@@ -210,7 +209,7 @@ _SCHEMA: dict[str, list[tuple[str, str]]] = {
 _STRATEGY_FIELDS = {
     "wall_distance": "wall_distance_m", "wall_speed": "wall_speed_m_s", "stop_before": "stop_before_m",
     "approach": "approach_rad", "convergence_rate": "convergence_rate_per_m", "end_length": "end_length_m",
-    "min_run": "min_run_m", "wall_lead": "wall_lead_m", "min_line": "min_line_fraction",
+    "min_run": "min_run_m", "min_line": "min_line_fraction",
     "door_setpoint_margin": "door_setpoint_margin_rad", "min_visual_angle": "min_visual_angle_rad",
     "max_visual_angle": "max_visual_angle_rad", "pass": "pass_m", "centring_gain": "centring_gain_per_s",
 }
@@ -371,7 +370,7 @@ def robot_config_from_mapping(
 def _strategy_config(section: Mapping[str, float], source: str | None) -> StrategyConfig:
     """The ``strategies:`` section (SI values by stem), checked: lengths and rates positive, angles in range."""
     _positive(section, "strategies", ("wall_distance", "wall_speed", "convergence_rate", "end_length", "min_run",
-                                      "wall_lead", "min_line", "pass", "centring_gain"), source)
+                                      "min_line", "pass", "centring_gain"), source)
     for stem in ("stop_before", "door_setpoint_margin"):
         if not section[stem] >= 0:
             raise ConfigError(f"strategies.{stem}: must not be negative, got {section[stem]!r}", source)

@@ -30,8 +30,7 @@ strategies:                   # what the strategies do: read alike by places, pl
   approach_deg: 50            # far off the line, wall following heads for it at most this steeply
   convergence_rate_per_m: 1.5 # a: critically damped lateral response y_e ~ (1 + a s) exp(-a s), s travelled
   end_length_m: 0.5           # a visible wall line shorter than this (on the floor): its end is near
-  min_run_m: 1.0              # a wall is followed from at least this far before its stop point
-  wall_lead_m: 2.0            # ... and from at most this far before the wall begins
+  min_run_m: 1.0              # a wall is taken up only with this much run left after joining its line
   min_line_fraction: 0.1875   # an image line shorter than this share of the image width is unusable (120 px of 640)
   door_setpoint_margin_deg: 10  # door setpoint: visual angle this much below the largest usable
   min_visual_angle_deg: 10    # door places: the posts seen under at least this angle (the far horopter)

@@ -14,7 +14,7 @@ from vgnav.floorplan.rooms import room_of, rooms
 from vgnav.places.cover import Gateway, Place, find_gateways, split_place, uncovered
 from vgnav.places.door_place import DoorPlaceParams, door_places
 from vgnav.places.graph import GraphParams, build_place_graph
-from vgnav.places.wall_place import WallPlaceParams, wall_place_region
+from vgnav.places.wall_place import WALL_SIDES, WallPlaceParams, following_distance, wall_band, wall_place_region
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = ["PlaceModel", "build_place_model", "place_params", "with_overrides"]
@@ -95,7 +95,11 @@ def build_place_model(plan: FloorPlan, robot) -> PlaceModel:
     cut = rooms(plan.free_space, lm.doorways)
     for w in lm.walls:
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
-        places += split_place(w.id, "wall", w.id, wall_place_region(plan, w.start, w.end, wp, room))
+        band = wall_band(plan, w.start, w.end, wp)
+        distance = following_distance(plan.free_space, w.start, w.end, wp.wall_distance_m)
+        for side in WALL_SIDES:
+            region = wall_place_region(plan, w.start, w.end, wp, room, side, distance, band)
+            places += split_place(f"{w.id}:{side}", "wall", w.id, region)
     gateways = find_gateways(places)
     graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners,
                               plan.free_space)

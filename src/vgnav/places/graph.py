@@ -5,15 +5,17 @@ the overlaps of places). A strategy edge leaves a place and ends where the
 strategy leaves the robot: door servoing through a door from one side
 ends ``pass_m`` past the far face on the door's axis; wall following ends at
 the stop point at the desired distance, ``stop_before_m`` short of the
-wall's end it runs to. The edge goes to every gateway that holds that end
+wall's end it runs to (a wall's two places, ``wall:W<i>:right`` and
+``wall:W<i>:left``, are those of following it towards its end and its
+start: each offers that one strategy). The edge goes to every gateway that holds that end
 pose, or, outside gateways, to the place that does; a gateway hands over
 to each of its places at no cost. Edge attributes: ``strategy``
 (``door`` / ``wall``), ``landmark``, ``text`` (the task language,
 MODEL.md 7), ``cost`` (expected path length, m), ``end`` (the end pose), and
-``distance_m``, ``along``, ``length_m``, ``stop_before_m``, ``min_run_m``,
-``wall_lead_m`` and ``approach_rad`` (a wall edge's desired distance, travel
-direction, its wall's length, how far before its end it stops, and where
-from and how steeply it is taken up: what the planner needs) or
+``distance_m``, ``along``, ``length_m``, ``stop_before_m`` and
+``approach_rad`` (a wall edge's desired distance, travel direction, its
+wall's length, how far before its end it stops, and how steeply it is
+taken up: what the planner needs) or
 ``setpoint`` (a door edge's point on the axis that servoing makes for
 first). The numbers come from the robot's strategy configuration
 (:class:`GraphParams`, :meth:`GraphParams.for_robot`).
@@ -30,6 +32,7 @@ import shapely
 from shapely.geometry import Point
 
 from vgnav.places.horopter import door_visual_angles, setpoint_distance
+from vgnav.places.wall_place import following_distance
 
 __all__ = ["GraphParams", "build_place_graph", "places_at", "parse_goal", "goal_nodes", "goal_edges",
            "place_samples", "door_path_length", "wall_path_length", "following_distance"]
@@ -44,9 +47,9 @@ class GraphParams:
     ``pass_m``: door servoing ends this far past the far face; ``door_setpoint_angle_rad``: its setpoint
     on the axis is where the posts are seen under this angle (:func:`~vgnav.places.horopter.door_visual_angles`);
     ``wall_distance_m``: wall following's desired distance; ``stop_before_m``: it stops this far before the
-    wall's end; ``min_run_m`` / ``wall_lead_m``: it is offered from at least this far before its stop point
-    and at most this far before the wall begins; ``approach_rad``: it heads for its line at most this
-    steeply (the last three go on the wall edges for the planner). ``cost_samples``: points of a place
+    wall's end; ``approach_rad``: it heads for its line at most this steeply (both go on the wall edges
+    for the planner; where a wall is offered from is its places' business,
+    :mod:`~vgnav.places.wall_place`). ``cost_samples``: points of a place
     averaged over for an edge's expected path length.
     """
 
@@ -54,8 +57,6 @@ class GraphParams:
     wall_distance_m: float
     stop_before_m: float
     door_setpoint_angle_rad: float
-    min_run_m: float
-    wall_lead_m: float
     approach_rad: float
     cost_samples: int = 400
 
@@ -64,8 +65,8 @@ class GraphParams:
         """The parameters of ``robot``'s strategies (its ``strategies`` section and door servoing's setpoint angle)."""
         cfg = robot.strategies
         return cls(pass_m=cfg.pass_m, wall_distance_m=cfg.wall_distance_m, stop_before_m=cfg.stop_before_m,
-                   door_setpoint_angle_rad=door_visual_angles(robot)[1], min_run_m=cfg.min_run_m,
-                   wall_lead_m=cfg.wall_lead_m, approach_rad=cfg.approach_rad, cost_samples=cost_samples)
+                   door_setpoint_angle_rad=door_visual_angles(robot)[1], approach_rad=cfg.approach_rad,
+                   cost_samples=cost_samples)
 
 
 def places_at(G: nx.DiGraph, xy) -> list[str]:
@@ -95,25 +96,6 @@ def place_samples(polygon, n: int) -> np.ndarray:
 def door_path_length(p: np.ndarray, setpoint: np.ndarray, end: np.ndarray) -> np.ndarray:
     """Door servoing's path from positions p (N, 2): to the setpoint on the axis, then along the axis to the end."""
     return np.linalg.norm(p - setpoint, axis=-1) + float(np.linalg.norm(end - setpoint))
-
-
-def following_distance(free_space, start, end, desired_m: float, samples: int = 5) -> float:
-    """Wall following's desired distance for the wall ``start``-``end`` (free space on its left): the
-    desired one ``desired_m`` (the robot's ``strategies.wall_distance_m``), or half the free width across the wall where that is narrower (a corridor), so that the
-    robot keeps to the middle rather than brushing the opposite wall. The width is the shortest of
-    ``samples`` rays cast along the inward normal from points spread over the wall's middle 60 %."""
-    a, b = np.asarray(start, float), np.asarray(end, float)
-    d = (b - a) / np.linalg.norm(b - a)
-    n = np.array([-d[1], d[0]])
-    reach = 2.0 * desired_m + 1.0
-    widths = []
-    for t in np.linspace(0.2, 0.8, samples):
-        o = a + t * (b - a) + 0.01 * n
-        ray = shapely.geometry.LineString([o, o + reach * n])
-        cut = ray.intersection(free_space.boundary)
-        hits = [Point(q) for q in shapely.get_coordinates(cut)] if not cut.is_empty else []
-        widths.append(min((Point(o).distance(h) for h in hits), default=reach) + 0.01)
-    return float(min(desired_m, 0.5 * min(widths)))
 
 
 def wall_path_length(p: np.ndarray, end: np.ndarray) -> np.ndarray:
@@ -179,19 +161,18 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             G.nodes[p.id]["anchor"] = [float(v) for v in 0.5 * (a + b) + 0.5 * n]
             dist = (following_distance(free_space, a, b, params.wall_distance_m) if free_space is not None
                     else params.wall_distance_m)
-            ends = []
-            for tip, direction, side, which in ((b, d, "right", "end"), (a, -d, "left", "start")):
-                end = tip - params.stop_before_m * direction + dist * n
-                corner = corner_at.get((p.landmark, which), "")
-                text = f"FollowWall({p.landmark}, {side}) : Stop({corner or which})"
-                ends.append((end, text, float(wall_path_length(samples, end).mean()), "wall", corner, direction))
+            side = p.id.split(":")[2].split("#")[0]
+            tip, direction, which = (b, d, "end") if side == "right" else (a, -d, "start")
+            end = tip - params.stop_before_m * direction + dist * n
+            corner = corner_at.get((p.landmark, which), "")
+            text = f"FollowWall({p.landmark}, {side}) : Stop({corner or which})"
+            ends = [(end, text, float(wall_path_length(samples, end).mean()), "wall", corner, direction)]
         else:
             continue
         for end, text, cost, strategy, corner, aux in ends:  # aux: a wall's travel direction, a door's setpoint
             if strategy == "wall":  # the desired distance and the travel direction
                 extra = {"distance_m": dist, "along": [float(aux[0]), float(aux[1])],
                          "length_m": float(np.linalg.norm(b - a)), "stop_before_m": params.stop_before_m,
-                         "min_run_m": params.min_run_m, "wall_lead_m": params.wall_lead_m,
                          "approach_rad": params.approach_rad}
             else:  # the door's setpoint on its axis (the path goes there first)
                 extra = {"setpoint": [float(aux[0]), float(aux[1])]}

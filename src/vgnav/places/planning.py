@@ -13,18 +13,14 @@ path length *from that position*:
     door servoing:  |p - setpoint| + |end - setpoint|   (to the axis, then through)
     wall following: |p - entry| + |entry - end|          (to its line at ``approach_rad``, then along it)
 
-and a wall-following strategy is offered only from a position at least
-``min_run_m`` before its stop point along the wall (from further on it
-would stop at once or have passed it) and at most ``wall_lead_m`` before
-the wall begins (from further back its line, seen end-on, is a sliver at
-the horizon that the strategy cannot lock on to). These come from the
-robot's strategy configuration (:class:`~vgnav.robot.StrategyConfig`): the
-place graph's wall edges carry them (with ``stop_before_m``) as it was
-built for the robot; an edge without them (a graph saved before they were
-kept, a hand-made edge) takes the ``strategies`` given, else the packaged
-default robot's. The edges' own ``cost`` (the mean
-over the place) is used only for edges without a setpoint (graphs saved
-before it was kept).
+where a strategy is offered from is its place's business: a wall's place
+is where following it that way locks on and has room to run
+(:mod:`~vgnav.places.wall_place`), a door's where servoing on it starts.
+The wall edges carry ``approach_rad`` as the graph was built for the
+robot (:class:`~vgnav.robot.StrategyConfig`); an edge without it (a
+hand-made edge) takes the ``strategies`` given, else the packaged default
+robot's. The edges' own ``cost`` (the mean over the place) is used only
+for edges without a setpoint or travel direction.
 
 Goals:
 
@@ -76,9 +72,8 @@ def _default_strategies():
 
 
 def wall_value(edge: dict, name: str, strategies=None) -> float:
-    """A wall edge's ``name`` (``stop_before_m``, ``min_run_m``, ``wall_lead_m``, ``approach_rad``: the
-    :class:`~vgnav.robot.StrategyConfig` field it was built with), else ``strategies``' (default: the
-    packaged default robot's)."""
+    """A wall edge's ``name`` (``stop_before_m``, ``approach_rad``: the :class:`~vgnav.robot.StrategyConfig`
+    field it was built with), else ``strategies``' (default: the packaged default robot's)."""
     value = edge.get(name)
     return float(value) if value is not None else float(getattr(strategies or _default_strategies(), name))
 
@@ -92,10 +87,8 @@ def wall_entry(p, end, along, approach_rad: float) -> np.ndarray:
     return foot + float(np.linalg.norm(foot - p)) / np.tan(approach_rad) * along
 
 
-def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float | None:
-    """Path length (m) of a strategy edge run from position ``p``; None where it is not offered from there
-    (a wall followed from less than ``min_run_m`` before its stop point or more than ``wall_lead_m`` before
-    the wall begins: the edge's values, else those of ``strategies``, :func:`wall_value`).
+def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float:
+    """Path length (m) of a strategy edge run from position ``p`` (one of its place's positions).
 
     With ``clear(a, b) -> bool`` (whether the straight way from a to b is free of obstacles for the robot),
     a strategy whose first leg (to a door's setpoint, to a wall's stop point) the map's obstacles cut
@@ -109,13 +102,6 @@ def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float | None:
         if edge.get("along") is None:
             return float(np.linalg.norm(end - p)) + extra
         along = np.asarray(edge["along"], float)
-        ahead = (end - p) @ along  # the stop point, this far ahead along the wall
-        if ahead < wall_value(edge, "min_run_m", strategies):
-            return None
-        if edge.get("length_m") is not None:  # the wall begins this far ahead
-            begins = ahead - (float(edge["length_m"]) - wall_value(edge, "stop_before_m", strategies))
-            if begins > wall_value(edge, "wall_lead_m", strategies):
-                return None  # too far: its line is a sliver on the horizon from here
         entry = wall_entry(p, end, along, wall_value(edge, "approach_rad", strategies))
         rest = float((end - entry) @ along)  # along the line to the stop point (< 0: overshot)
         if clear is not None and not (clear(p, entry) and (rest <= 0 or clear(entry, end))):

@@ -1,25 +1,51 @@
-"""The place of a wall (MODEL.md 6): where at least ``min_length_m`` of its wall/floor line is seen.
+"""The places of a wall (MODEL.md 6, paper Fig. 7): the bands along it from which wall following takes it up
+and has room to run.
 
-From a robot position p the tilted camera sees the floor from ``near_m``
-(the floor distance of the image's bottom edge, from the camera's height
-and tilt) out to ``range_m``; the base can turn, so any direction. The
-wall is visible from p when some piece of its floor line at least
-``min_length_m`` long lies wholly in that annulus and is unoccluded.
+**Lock-on.** Wall following takes up a wall when it sees enough of its
+wall/floor line to steer on: a *piece* ``[q_i, q_j]`` of the line that is
 
-Construction: the points that see a whole piece are the intersection of
-the visibility polygons of points along it (sampled every ``step_m`` or a
-little less, so that a piece is exactly ``min_length_m``), each
-``inset_m`` off the wall (4 cm: clear of the 1 cm staircases that
-HouseExpo's slanted walls leave within the 3 cm simplification, which
-would otherwise occlude grazing sight lines); intersected with the range
-discs of the piece's ends, less the piece's ``near_m`` buffer, united over
-pieces sliding along the wall by that step from both of its ends, and
-clipped to free space shrunk by the robot's radius. :func:`in_wall_place` is the point-wise test of the definition.
-The footprint's angular width is not a constraint here: with the base free
-to turn and a 60 deg field of view, a piece within range and beyond
-``near_m`` can be framed unless it is both short and very close (then it
-subtends more than the field of view); that refinement is left to the
-strategy's start-up search.
+- at least ``min_length_m`` long, and unoccluded (every sample point of it
+  in line of sight, each ``inset_m`` off the wall: clear of the 1 cm
+  staircases HouseExpo's slanted walls leave within the 3 cm
+  simplification);
+- within ``range_m`` (both ends) and wholly beyond ``near_m``, the floor
+  distance of the image's bottom edge at the wall-following tilt
+  (:func:`camera_near_distance`);
+- seen under at least ``min_angle_rad``, the angle of the shortest image
+  line the strategy takes up: ``2 atan(l_min / (2 f_x))``, ``l_min`` =
+  ``min_line_fraction`` of the image width (a line seen end-on or from far
+  off is a sliver it does not lock on to).
+
+By the inscribed angle theorem the points that see a piece of length ``l``
+under at least ``gamma`` fill a disc on the free side, centre the piece's
+midpoint ``+ n (l/2) cot(gamma)``, radius ``l / (2 sin gamma)`` (its
+horopter, as for a doorway's posts): so the lock-on region is a union of
+discs cut by visibility, a band along the wall that widens with the wall's
+length. Pieces slide along the wall sample by sample (``step_m`` or a little
+less), with lengths ``min_length_m * 2^(j/2)`` up to the wall's length and
+the whole wall.
+
+**Room to run.** A wall has two places, one per travel direction:
+``right`` (the wall on the robot's right: from its start to its end) and
+``left`` (back). Each is the part of the band from which following that
+way works: the stop point (``distance_m`` off the wall, ``stop_before_m``
+before the end it runs to) lies at least
+
+``min_run_m + |t - distance_m| cot(approach_rad)``
+
+ahead along the wall, ``t`` the robot's distance off the wall's line: the
+strategy heads for its line at most ``approach_rad`` steeply, joins it that
+far on, and then runs ``min_run_m``. Clipped to free space shrunk by the
+robot's radius (and to the wall's room, so that following never starts on
+the far side of a doorway). :func:`in_wall_place` is the point-wise test of
+this definition.
+
+**Computation.** Visibility polygons of the sample points on free space
+cut to a convex window round the wall (exact there: for a convex window
+``B`` holding the observer, ``V_F(q) n B = V_(F n B)(q)``), the seen region
+of a piece the intersection of its samples' polygons (built up from shorter
+pieces), each piece's region that intersected with its horopter disc and
+range discs less its near buffer, united over pieces.
 """
 
 from __future__ import annotations
@@ -30,30 +56,45 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 import shapely.ops
-from shapely.geometry import LineString, Point
+from shapely.geometry import LineString, Point, Polygon
 
 from vgnav.floorplan.model import FloorPlan
 from vgnav.places.visibility import visibility_polygon
 
-__all__ = ["WallPlaceParams", "camera_near_distance", "wall_place_region", "in_wall_place"]
+__all__ = ["WallPlaceParams", "WALL_SIDES", "camera_near_distance", "following_distance", "piece_lengths",
+           "wall_band", "direction_region", "wall_place_region", "in_wall_place"]
+
+WALL_SIDES = ("right", "left")  # right: travel from the wall's start to its end (wall on the right); left: back
 
 
 @dataclass(frozen=True)
 class WallPlaceParams:
-    """Lengths in metres; :meth:`for_robot` takes the radius, range and near distance from a robot."""
+    """Lengths in metres, angles in radians; :meth:`for_robot` takes them from a robot and its strategy
+    configuration (:class:`~vgnav.robot.StrategyConfig`), the numbers wall following runs with."""
 
     robot_radius_m: float = 0.2
     min_length_m: float = 1.0
+    min_angle_rad: float = math.radians(12.4)
     range_m: float = 10.0
     near_m: float = 0.53
-    step_m: float = 0.1
+    wall_distance_m: float = 1.5
+    stop_before_m: float = 1.0
+    min_run_m: float = 1.0
+    approach_rad: float = math.radians(50.0)
+    step_m: float = 0.2
     inset_m: float = 0.04
 
     @classmethod
     def for_robot(cls, robot) -> "WallPlaceParams":
-        """``robot``'s radius, range and :func:`camera_near_distance`; the rest as given here."""
+        """``robot``'s radius, range and :func:`camera_near_distance`; the shortest usable image line's angle
+        (``strategies.min_line_fraction`` of the width) and wall following's distance, stop-before, run and
+        approach angle from its strategy configuration."""
+        cfg, K = robot.strategies, robot.camera.intrinsics
         return cls(robot_radius_m=robot.base.radius_m, range_m=robot.camera.max_range_m,
-                   near_m=camera_near_distance(robot))
+                   near_m=camera_near_distance(robot),
+                   min_angle_rad=2.0 * math.atan(cfg.min_line_px(K) / (2.0 * K.fx_px)),
+                   wall_distance_m=cfg.wall_distance_m, stop_before_m=cfg.stop_before_m,
+                   min_run_m=cfg.min_run_m, approach_rad=cfg.approach_rad)
 
 
 def camera_near_distance(robot) -> float:
@@ -65,17 +106,61 @@ def camera_near_distance(robot) -> float:
     return robot.camera.height_m / math.tan(below)
 
 
+def following_distance(free_space, start, end, desired_m: float, samples: int = 5) -> float:
+    """Wall following's desired distance for the wall ``start``-``end`` (free space on its left): the
+    desired one ``desired_m`` (the robot's ``strategies.wall_distance_m``), or half the free width across
+    the wall where that is narrower (a corridor), so that the robot keeps to the middle rather than brushing
+    the opposite wall. The width is the shortest of ``samples`` rays cast along the inward normal from
+    points spread over the wall's middle 60 %."""
+    a, b = np.asarray(start, float), np.asarray(end, float)
+    d = (b - a) / np.linalg.norm(b - a)
+    n = np.array([-d[1], d[0]])
+    reach = 2.0 * desired_m + 1.0
+    widths = []
+    for t in np.linspace(0.2, 0.8, samples):
+        o = a + t * (b - a) + 0.01 * n
+        cut = LineString([o, o + reach * n]).intersection(free_space.boundary)
+        hits = shapely.get_coordinates(cut) if not cut.is_empty else np.empty((0, 2))
+        widths.append(min((float(np.linalg.norm(h - o)) for h in hits), default=reach) + 0.01)
+    return float(min(desired_m, 0.5 * min(widths)))
+
+
+def piece_lengths(length_m: float, params: WallPlaceParams) -> list[float]:
+    """The lengths of the pieces a wall's band is built from: ``min_length_m * 2^(j/2)`` below the wall's
+    length, and the whole wall; none for a wall shorter than ``min_length_m``."""
+    if length_m < params.min_length_m - 1e-9:
+        return []
+    out, j = [], 0
+    while params.min_length_m * 2 ** (j / 2) < length_m - 1e-9:
+        out.append(params.min_length_m * 2 ** (j / 2))
+        j += 1
+    return out + [length_m]
+
+
+def _frame(start, end):
+    a, b = np.asarray(start, float), np.asarray(end, float)
+    length = float(np.linalg.norm(b - a))
+    d = (b - a) / length
+    return a, b, d, length
+
+
+def _inward_normal(plan: FloorPlan, start, end) -> np.ndarray:
+    a, b, d, _ = _frame(start, end)
+    n = np.array([-d[1], d[0]])
+    mid = 0.5 * (a + b)
+    F = plan.free_space
+    # the side whose probe lies in (or nearest to) free space; the left one on a tie
+    return n if F.distance(Point(mid + 0.05 * n)) <= F.distance(Point(mid - 0.05 * n)) else -n
+
+
 def _points_at(plan: FloorPlan, start, end, s, inset, normal):
     """Points of the wall at arc lengths ``s`` (m from ``start``), each ``inset`` into free space.
 
-    The wall comes from the simplified outline, which may pass up to the
-    simplification tolerance outside the raw free space; a point that falls
-    outside goes to the nearest point of free space and ``inset`` further in
-    along the normal. ``inside`` is False where even that fails (then no
-    piece through it counts as seen).
+    The wall comes from the simplified outline, which may pass up to the simplification tolerance outside
+    the raw free space; a point that falls outside goes to the nearest point of free space and ``inset``
+    further in along the normal. ``inside`` is False where even that fails (no piece through it counts).
     """
-    a, b = np.asarray(start, float), np.asarray(end, float)
-    u = (b - a) / np.linalg.norm(b - a)
+    a, _, u, _ = _frame(start, end)
     normal = np.asarray(normal, float)
     pts = a + np.asarray(s, float)[:, None] * u + inset * normal
     F = plan.free_space
@@ -87,75 +172,177 @@ def _points_at(plan: FloorPlan, start, end, s, inset, normal):
     return pts, inside
 
 
-def _samples(plan: FloorPlan, start, end, step, inset, normal):
-    """Points along the wall every ``step`` or a little less, both ends included: ``(s, points, inside)``."""
-    length = math.dist(start, end)
-    s = np.linspace(0.0, length, max(1, int(math.ceil(length / step))) + 1)
-    return (s, *_points_at(plan, start, end, s, inset, normal))
+def _samples(length_m: float, step_m: float) -> np.ndarray:
+    """Arc lengths along the wall, evenly spaced at ``step_m`` or a little less, both ends included."""
+    return np.linspace(0.0, length_m, max(1, int(math.ceil(length_m / step_m - 1e-9))) + 1)
 
 
-def _inward_normal(plan: FloorPlan, start, end) -> np.ndarray:
-    a, b = np.asarray(start, float), np.asarray(end, float)
-    d = (b - a) / np.linalg.norm(b - a)
-    n = np.array([-d[1], d[0]])
-    mid = 0.5 * (a + b)
-    F = plan.free_space
-    # the side whose probe lies in (or nearest to) free space; the left one on a tie
-    return n if F.distance(Point(mid + 0.05 * n)) <= F.distance(Point(mid - 0.05 * n)) else -n
+def _reach(params: WallPlaceParams, length_m: float) -> tuple[float, float]:
+    """How far the band can reach out from the wall's line and beyond its ends: the whole wall's horopter
+    disc, ``(l/2) cot(gamma/2)`` out and ``l/(2 sin gamma) - l/2`` past an end, capped by the range."""
+    g = params.min_angle_rad
+    out = 0.5 * length_m / math.tan(0.5 * g)
+    past = 0.5 * length_m / math.sin(g) - 0.5 * length_m
+    return min(out, params.range_m), min(past, params.range_m)
 
 
-def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room=None):
-    """The region (possibly several parts) from which the wall ``start``-``end`` is visible.
+def _rect(a, d, n, s0, s1, t0, t1) -> Polygon:
+    """The rectangle ``s0 <= s <= s1, t0 <= t <= t1`` in the wall's frame (origin a, along d, out n)."""
+    return Polygon([a + s * d + t * n for s, t in ((s0, t0), (s1, t0), (s1, t1), (s0, t1))])
 
-    With ``room`` (the wall's room: free space cut at the doorways) the place stays in it, so following
-    the wall never starts on the far side of a doorway.
-    """
-    length = math.dist(start, end)
-    if length < params.min_length_m:
-        return shapely.geometry.Polygon()
-    normal = _inward_normal(plan, start, end)
-    # pieces exactly min_length_m long, sliding by step (min_length_m / k), from the start and from the end
-    k = max(1, int(math.ceil(params.min_length_m / params.step_m - 1e-9)))
-    step = params.min_length_m / k
-    starts = np.arange(0.0, length - params.min_length_m + 1e-9, step)
-    starts = np.unique(np.round(np.concatenate([starts, length - params.min_length_m - starts]), 9))
-    s = np.unique(np.round((starts[:, None] + step * np.arange(k + 1)).ravel(), 9))
-    pts, inside = _points_at(plan, start, end, s, params.inset_m, normal)
-    vis = {round(float(si), 9): visibility_polygon(plan.free_space, p) if ok else shapely.geometry.Polygon()
-           for si, p, ok in zip(s, pts, inside)}
-    where = {round(float(si), 9): p for si, p in zip(s, pts)}
+
+def _piece_starts(n_samples: int, spacing_m: float, lengths) -> list[tuple[int, int]]:
+    """The pieces ``(k, i)``: samples ``i .. i + k``, for each length (``k`` samples apart, the least that
+    spans it), sliding by half their length (a sample at least) and ending at the last sample too."""
+    out = []
+    for piece_m in lengths:
+        k = min(n_samples - 1, max(1, int(math.ceil(piece_m / spacing_m - 1e-9))))
+        starts = list(range(0, n_samples - k, max(1, k // 2)))
+        if starts[-1] != n_samples - 1 - k:
+            starts.append(n_samples - 1 - k)
+        out += [(k, i) for i in starts]
+    return out
+
+
+def _window_within_range(window: Polygon, pts: np.ndarray, range_m: float) -> bool:
+    """Whether every point of the window lies within ``range_m`` of every sample (no range disc needed)."""
+    corners = np.asarray(window.exterior.coords)
+    return bool(np.all(np.linalg.norm(corners[:, None, :] - pts[None, :, :], axis=2) <= range_m))
+
+
+def _horopter_disc(qa, qb, n, gamma: float, segments: int = 64) -> Polygon:
+    """Where the piece ``qa``-``qb`` is seen under at least ``gamma``: its horopter disc on the side ``n``."""
+    w = float(np.linalg.norm(qb - qa))
+    centre = 0.5 * (qa + qb) + n * (0.5 * w / math.tan(gamma))
+    return Point(centre).buffer(0.5 * w / math.sin(gamma), segments // 4)
+
+
+def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams):
+    """The lock-on region of the wall ``start``-``end`` (free space on its left), both travel directions:
+    where some piece of it is seen whole, within range, beyond the near distance and under at least
+    ``min_angle_rad`` (the module's text); clipped to free space shrunk by the robot's radius."""
+    a, b, d, length = _frame(start, end)
+    lengths = piece_lengths(length, params)
+    if not lengths:
+        return Polygon()
+    n = _inward_normal(plan, start, end)
+    out_m, past_m = _reach(params, length)
+    window = _rect(a, d, n, -past_m, length + past_m, -0.2, out_m)
+    local = plan.free_space.intersection(window)
+    parts = [g for g in getattr(local, "geoms", [local]) if g.geom_type == "Polygon" and not g.is_empty]
+    s = _samples(length, params.step_m)
+    pts, inside = _points_at(plan, start, end, s, params.inset_m, n)
+    vis = []
+    for p, ok in zip(pts, inside):
+        part = next((g for g in parts if g.covers(Point(p))), None) if ok else None
+        vis.append(visibility_polygon(part, p) if part is not None else None)
+    spacing = length / (len(s) - 1)
+    seen: dict[tuple[int, int], object] = {}
+
+    def seen_from(i: int, k: int):
+        """The region that sees samples i..i+k (None where one of them is not in free space)."""
+        if (i, k) in seen:
+            return seen[i, k]
+        if k <= 1:
+            group = vis[i:i + k + 1]
+            r = None if any(v is None for v in group) else shapely.intersection_all(group)
+        else:
+            h = k // 2
+            left, right = seen_from(i, h), seen_from(i + h, k - h)
+            r = None if left is None or right is None else left.intersection(right)
+        seen[i, k] = r
+        return r
+
     pieces = []
-    for s0 in starts:
-        keys = [round(float(v), 9) for v in s0 + step * np.arange(k + 1)]
-        region = shapely.intersection_all([vis[key] for key in keys])
-        a, b = where[keys[0]], where[keys[-1]]
-        region = region.intersection(Point(a).buffer(params.range_m, 64)).intersection(Point(b).buffer(params.range_m, 64))
-        region = region.difference(LineString([a, b]).buffer(params.near_m, 32))
-        if not region.is_empty:
-            pieces.append(region)
+    far = _window_within_range(window, pts, params.range_m)
+    for k, i in _piece_starts(len(s), spacing, lengths):
+            region = seen_from(i, k)
+            if region is None or region.is_empty:
+                continue
+            qa, qb = pts[i], pts[i + k]
+            region = region.intersection(_horopter_disc(qa, qb, n, params.min_angle_rad))
+            if region.is_empty:
+                continue
+            if not far:
+                region = region.intersection(Point(qa).buffer(params.range_m, 64)).intersection(
+                    Point(qb).buffer(params.range_m, 64))
+            region = region.difference(LineString([qa, qb]).buffer(params.near_m, 16))
+            if not region.is_empty:
+                pieces.append(region)
     if not pieces:
-        return shapely.geometry.Polygon()
-    region = shapely.union_all(pieces).intersection(plan.free_space.buffer(-params.robot_radius_m))
+        return Polygon()
+    return shapely.union_all(pieces).intersection(plan.free_space.buffer(-params.robot_radius_m))
+
+
+def direction_region(start, end, normal, side: str, params: WallPlaceParams, distance_m: float | None = None,
+                     reach_m: float = 100.0) -> Polygon:
+    """Where following the wall ``start``-``end`` on ``side`` has room to run (the module's text): in the
+    wall's frame (``s`` along it from ``start``, ``t`` off it along ``normal``), ``t >= 0`` and the stop point
+    at least ``min_run_m + |t - distance_m| cot(approach_rad)`` ahead. A convex polygon ``reach_m`` deep."""
+    a, _, d, length = _frame(start, end)
+    n = np.asarray(normal, float)
+    dist = params.wall_distance_m if distance_m is None else distance_m
+    c = 1.0 / math.tan(params.approach_rad)
+    last = length - params.stop_before_m - params.min_run_m  # on the line: the farthest start, travelling right
+    back = min(last - dist * c, last - (reach_m - dist) * c) - reach_m  # well behind, so the polygon stays convex
+    st = [(last - dist * c, 0.0), (last, dist), (last - (reach_m - dist) * c, reach_m), (back, reach_m), (back, 0.0)]
+    if side == "left":  # mirrored about the wall's middle
+        st = [(length - s_, t_) for s_, t_ in st]
+    return Polygon([a + s_ * d + t_ * n for s_, t_ in st])
+
+
+def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room=None, side: str = "right",
+                      distance_m: float | None = None, band=None):
+    """The place of the wall ``start``-``end`` for travel on ``side`` (``right``: towards its end): the band
+    (:func:`wall_band`, or ``band`` when already built) where following that way has room to run
+    (:func:`direction_region`, with the desired ``distance_m``); within ``room`` when given."""
+    if band is None:
+        band = wall_band(plan, start, end, params)
+    if band.is_empty:
+        return band
+    region = band.intersection(direction_region(start, end, _inward_normal(plan, start, end), side, params,
+                                                distance_m))
     return region.intersection(room) if room is not None else region
 
 
-def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, resolution_m: float = 0.01) -> bool:
-    """The definition at p: some piece of at least ``min_length_m`` wholly seen, within range, beyond ``near_m``."""
+def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side: str | None = None,
+                  distance_m: float | None = None, resolution_m: float = 0.01) -> bool:
+    """The definition at ``p``: the band's (some piece of one of :func:`piece_lengths` wholly seen, within
+    range, beyond ``near_m``, under at least ``min_angle_rad``) and, with ``side``, room to run that way."""
     p = np.asarray(p, float)
     F = plan.free_space
     if not F.covers(Point(p)) or F.boundary.distance(Point(p)) < params.robot_radius_m:
         return False
-    normal = _inward_normal(plan, start, end)
-    s, pts, inside = _samples(plan, start, end, resolution_m, params.inset_m, normal)
-    d = np.linalg.norm(pts - p, axis=1)
-    ok = inside & (d <= params.range_m) & (d >= params.near_m)
+    a, b, d, length = _frame(start, end)
+    n = _inward_normal(plan, start, end)
+    if side is not None:
+        dist = params.wall_distance_m if distance_m is None else distance_m
+        s_p, t_p = float((p - a) @ d), float((p - a) @ n)
+        ahead = (length - params.stop_before_m - s_p) if side == "right" else (s_p - params.stop_before_m)
+        if t_p < 0 or ahead < params.min_run_m + abs(t_p - dist) / math.tan(params.approach_rad) - 1e-9:
+            return False
+    s = _samples(length, resolution_m)
+    pts, inside = _points_at(plan, start, end, s, params.inset_m, n)
+    dist_to = np.linalg.norm(pts - p, axis=1)
+    ok = inside & (dist_to <= params.range_m)
     if ok.any():
         lines = shapely.linestrings(np.stack([np.broadcast_to(p, pts[ok].shape), pts[ok]], axis=1))
-        seen = shapely.covers(F, lines)
-        ok[np.flatnonzero(ok)] = seen
-    # the longest run of good samples
-    best = run = 0.0
-    for i in range(1, len(s)):
-        run = run + (s[i] - s[i - 1]) if ok[i] and ok[i - 1] else 0.0
-        best = max(best, run)
-    return best >= params.min_length_m - 1e-9
+        ok[np.flatnonzero(ok)] = shapely.covers(F, lines)
+    spacing = length / (len(s) - 1)
+    run = np.concatenate([[0], np.cumsum(ok)])
+    coarse = _samples(length, params.step_m)  # the pieces of the region's construction, at this resolution
+    scale = (len(s) - 1) / (len(coarse) - 1)
+    for piece_m in piece_lengths(length, params):
+        k0 = min(len(coarse) - 1, max(1, int(math.ceil(piece_m / (length / (len(coarse) - 1)) - 1e-9))))
+        i = np.unique([int(round(i0 * scale)) for kk, i0 in _piece_starts(len(coarse), length / (len(coarse) - 1),
+                                                                            [piece_m])])
+        k = int(round(k0 * scale))
+        i = i[run[i + k + 1] - run[i] == k + 1]  # samples i..i+k all seen
+        if not len(i):
+            continue
+        u, v = pts[i] - p, pts[i + k] - p
+        angle = np.abs(np.arctan2(u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0], np.einsum("ij,ij->i", u, v)))
+        near = shapely.distance(shapely.linestrings(np.stack([pts[i], pts[i + k]], axis=1)), Point(p))
+        if np.any((angle >= params.min_angle_rad - 1e-9) & (near >= params.near_m)):
+            return True
+    return False

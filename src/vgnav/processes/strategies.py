@@ -209,8 +209,8 @@ def door_servoing_factory(robot, world):
 def wall_following_factory(robot, world=None):
     """``make_wall(wall_id, side)``: wall following at ``robot.strategies.wall_distance_m``, stopping
     ``robot.strategies.stop_before_m`` before the end; with ``world`` each wall is followed at its
-    :func:`~vgnav.places.graph.following_distance` (as the place graph's edges assume)."""
-    from vgnav.places.graph import following_distance
+    :func:`~vgnav.places.wall_place.following_distance` (as the place graph's edges assume)."""
+    from vgnav.places.wall_place import following_distance
 
     distance_m, stop_before_m = robot.strategies.wall_distance_m, robot.strategies.stop_before_m
 
