@@ -93,9 +93,10 @@ def build_place_model(plan: FloorPlan, robot) -> PlaceModel:
     lm = extract_landmarks(plan, ExtractionParams.for_robot(robot))
     places = door_places(plan, dp, lm.doorways)
     cut = rooms(plan.free_space, lm.doorways)
+    shrunk = plan.free_space.buffer(-radius)
     for w in lm.walls:
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
-        band = wall_band(plan, w.start, w.end, wp)
+        band = wall_band(plan, w.start, w.end, wp, lm.outline, shrunk)
         distance = following_distance(plan.free_space, w.start, w.end, wp.wall_distance_m)
         for side in WALL_SIDES:
             region = wall_place_region(plan, w.start, w.end, wp, room, side, distance, band)
@@ -103,6 +104,5 @@ def build_place_model(plan: FloorPlan, robot) -> PlaceModel:
     gateways = find_gateways(places)
     graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners,
                               plan.free_space)
-    shrunk = plan.free_space.buffer(-radius)
     return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
                       float(uncovered(shrunk, places).area), radius, dp, wp, cut)

@@ -210,68 +210,97 @@ def _window_within_range(window: Polygon, pts: np.ndarray, range_m: float) -> bo
     return bool(np.all(np.linalg.norm(corners[:, None, :] - pts[None, :, :], axis=2) <= range_m))
 
 
-def _horopter_disc(qa, qb, n, gamma: float, segments: int = 64) -> Polygon:
-    """Where the piece ``qa``-``qb`` is seen under at least ``gamma``: its horopter disc on the side ``n``."""
+def _disc(centre, radius_m: float, sagitta_m: float = 0.005) -> Polygon:
+    """A disc as a polygon inscribed in its circle, within ``sagitta_m`` of it (``r (1 - cos(pi / 4q))``)."""
+    quad = max(4, int(math.ceil(math.pi / (4.0 * math.acos(max(-1.0, 1.0 - sagitta_m / radius_m))))))
+    return Point(centre).buffer(radius_m, quad)
+
+
+def _horopter_disc(qa, qb, n, gamma: float):
+    """Where the piece ``qa``-``qb`` is seen under at least ``gamma``: its horopter disc on the side ``n``
+    (:func:`_disc`), with its centre and radius."""
     w = float(np.linalg.norm(qb - qa))
     centre = 0.5 * (qa + qb) + n * (0.5 * w / math.tan(gamma))
-    return Point(centre).buffer(0.5 * w / math.sin(gamma), segments // 4)
+    radius = 0.5 * w / math.sin(gamma)
+    return _disc(centre, radius), centre, radius
 
 
-def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams):
+def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None, shrunk=None):
     """The lock-on region of the wall ``start``-``end`` (free space on its left), both travel directions:
     where some piece of it is seen whole, within range, beyond the near distance and under at least
-    ``min_angle_rad`` (the module's text); clipped to free space shrunk by the robot's radius."""
+    ``min_angle_rad`` (the module's text); clipped to free space shrunk by the robot's radius (``shrunk``,
+    when the caller has it already).
+
+    Sight lines are traced in ``outline`` (default: the plan's free space), the simplified outline the walls
+    were extracted from when given: HouseExpo's 1 cm staircases, gone there, would make every visibility
+    polygon jagged. A piece ``[q_a, q_b]`` is seen whole from p exactly when p sees both ends and no boundary
+    vertex lies inside the triangle ``p q_a q_b``; the p that have vertex v inside that triangle fill the cone
+    at v between the directions ``v - q_a`` and ``v - q_b``; and a triangle with p in the piece's horopter
+    disc lies in that disc. So the piece's region is ``V(q_a) n V(q_b) n disc`` less the cones of the
+    boundary vertices in the disc."""
     a, b, d, length = _frame(start, end)
     lengths = piece_lengths(length, params)
     if not lengths:
         return Polygon()
+    free = plan.free_space if outline is None else outline
     n = _inward_normal(plan, start, end)
     out_m, past_m = _reach(params, length)
     window = _rect(a, d, n, -past_m, length + past_m, -0.2, out_m)
-    local = plan.free_space.intersection(window)
+    local = free.intersection(window)
     parts = [g for g in getattr(local, "geoms", [local]) if g.geom_type == "Polygon" and not g.is_empty]
+    corners = shapely.get_coordinates(free.boundary)
+    corners = corners[shapely.contains_xy(window, corners[:, 0], corners[:, 1])]
     s = _samples(length, params.step_m)
     pts, inside = _points_at(plan, start, end, s, params.inset_m, n)
-    vis = []
-    for p, ok in zip(pts, inside):
-        part = next((g for g in parts if g.covers(Point(p))), None) if ok else None
-        vis.append(visibility_polygon(part, p) if part is not None else None)
-    spacing = length / (len(s) - 1)
-    seen: dict[tuple[int, int], object] = {}
+    run = np.concatenate([[0], np.cumsum(inside)])
+    vis: dict[int, object] = {}
 
-    def seen_from(i: int, k: int):
-        """The region that sees samples i..i+k (None where one of them is not in free space)."""
-        if (i, k) in seen:
-            return seen[i, k]
-        if k <= 1:
-            group = vis[i:i + k + 1]
-            r = None if any(v is None for v in group) else shapely.intersection_all(group)
-        else:
-            h = k // 2
-            left, right = seen_from(i, h), seen_from(i + h, k - h)
-            r = None if left is None or right is None else left.intersection(right)
-        seen[i, k] = r
-        return r
+    def seen_end(i: int):
+        if i not in vis:
+            part = next((g for g in parts if g.covers(Point(pts[i]))), None)
+            vis[i] = visibility_polygon(part, pts[i]) if part is not None else None
+        return vis[i]
 
     pieces = []
     far = _window_within_range(window, pts, params.range_m)
-    for k, i in _piece_starts(len(s), spacing, lengths):
-            region = seen_from(i, k)
-            if region is None or region.is_empty:
-                continue
-            qa, qb = pts[i], pts[i + k]
-            region = region.intersection(_horopter_disc(qa, qb, n, params.min_angle_rad))
-            if region.is_empty:
-                continue
-            if not far:
-                region = region.intersection(Point(qa).buffer(params.range_m, 64)).intersection(
-                    Point(qb).buffer(params.range_m, 64))
-            region = region.difference(LineString([qa, qb]).buffer(params.near_m, 16))
-            if not region.is_empty:
-                pieces.append(region)
+    for k, i in _piece_starts(len(s), length / (len(s) - 1), lengths):
+        if run[i + k + 1] - run[i] < k + 1:
+            continue  # part of the piece is not in free space
+        va, vb = seen_end(i), seen_end(i + k)
+        if va is None or vb is None:
+            continue
+        qa, qb = pts[i], pts[i + k]
+        disc, centre, radius = _horopter_disc(qa, qb, n, params.min_angle_rad)
+        region = shapely.intersection_all([va, vb, disc])
+        if region.is_empty:
+            continue
+        inner = corners[(np.hypot(*(corners - centre).T) < radius) & ((corners - qa) @ n > 1e-9)]
+        if len(inner):
+            region = region.difference(shapely.union_all(_cones(inner, qa, qb, 2.0 * radius)))
+        if not far:
+            region = region.intersection(_disc(qa, params.range_m)).intersection(_disc(qb, params.range_m))
+        region = region.difference(LineString([qa, qb]).buffer(params.near_m, 4))
+        if not region.is_empty:
+            pieces.append(region)
     if not pieces:
         return Polygon()
-    return shapely.union_all(pieces).intersection(plan.free_space.buffer(-params.robot_radius_m))
+    if shrunk is None:
+        shrunk = plan.free_space.buffer(-params.robot_radius_m)
+    return shapely.union_all(pieces).intersection(shrunk)
+
+
+def _cones(vertices: np.ndarray, qa, qb, reach_m: float) -> list[Polygon]:
+    """For each vertex v, the cone at v between the directions ``v - qa`` and ``v - qb`` (where v lies inside
+    the triangle ``p qa qb``), as a fan ``reach_m`` deep (four sub-angles, so the chords stay beyond it)."""
+    ua = vertices - qa
+    ub = vertices - qb
+    ta, tb = np.arctan2(ua[:, 1], ua[:, 0]), np.arctan2(ub[:, 1], ub[:, 0])
+    sweep = np.remainder(tb - ta + np.pi, 2 * np.pi) - np.pi
+    t = ta[:, None] + sweep[:, None] * np.linspace(0.0, 1.0, 5)[None, :]
+    r = reach_m / np.cos(np.abs(sweep) / 8.0)
+    fan = vertices[:, None, :] + r[:, None, None] * np.stack([np.cos(t), np.sin(t)], axis=2)
+    rings = np.concatenate([vertices[:, None, :], fan], axis=1)
+    return list(shapely.polygons(rings))
 
 
 def direction_region(start, end, normal, side: str, params: WallPlaceParams, distance_m: float | None = None,
