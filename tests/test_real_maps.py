@@ -12,8 +12,8 @@ import pytest
 from shapely.geometry import Point, box
 
 from vgnav.floorplan import load_floor_plan
-from vgnav.navigation.evaluation import (draw_pairs, error_record, failure_kind, map_name, pair_space, step_lengths,
-                                         summarize, summary_lines, table_lines)
+from vgnav.navigation.evaluation import (LAST_STRETCH, _step_strategies, draw_pairs, error_record, failure_kind, map_name,
+                                         pair_space, step_lengths, summarize, summary_lines, table_lines)
 
 MAPS = Path(__file__).parent / "data" / "maps"
 FIVE = ["616b8b90", "9ce9ab50", "1ee1491a", "604846b5", "51891573"]  # 40, 51, 53, 76, 91 vertices
@@ -96,6 +96,15 @@ def test_step_lengths_split_the_trajectory_at_each_steps_end():
     assert step_lengths(_Result(rows[:1], [])) == []
 
 
+def test_steps_are_told_apart_by_strategy():
+    strategies = {"FollowWall(wall:W1, left) : Stop(start)": "wall", "GoTo(1.50, 2.00)": "odometry"}
+    executed = [{"text": "FollowWall(wall:W1, left) : Stop(start)"}, {"text": "BackOff"},
+                {"text": "GoTo(1.50, 2.00) fixed on doorways and walls"}, {"text": "GoTo(1.5, 2.25) on odometry"}]
+    assert _step_strategies(executed, strategies, (1.5, 2.25)) == ["wall", None, "odometry", LAST_STRETCH]
+    assert _step_strategies(executed[:3], strategies, (1.5, 2.25)) == ["wall", None, "odometry"]
+    assert _step_strategies([{"text": "GoTo(1, 2)", "strategy": "odometry"}], {}, (1, 2)) == [LAST_STRETCH]
+
+
 def _record(**kw):
     r = dict(map="m", seed=0, index=0, noise=0.0, success=True, status="succeeded", reason=None, failed_steps=[],
              steps=[{"text": "FollowWall(wall:W1, left)", "status": "succeeded", "reason": None, "m": 3.0,
@@ -106,10 +115,12 @@ def _record(**kw):
 
 
 def test_failures_are_named_and_counted():
-    goto = {"text": "GoTo(1, 2) fixed on walls", "status": "failed", "reason": "no_fix", "m": 1.0, "strategy": None}
+    goto = {"text": "GoTo(1, 2) fixed on walls", "status": "failed", "reason": "no_fix", "m": 1.0,
+            "strategy": LAST_STRETCH}
     wall = {"text": "FollowWall(wall:W1, left)", "status": "failed", "reason": "features_lost", "m": 1.0,
             "strategy": "wall"}
-    odo = {"text": "Odometry(1, 2)", "status": "succeeded", "reason": None, "m": 1.0, "strategy": "odometry"}
+    odo = {"text": "GoTo(1.50, 2.00) on odometry", "status": "succeeded", "reason": None, "m": 1.0,
+           "strategy": "odometry"}
     records = [
         _record(),
         _record(index=1, noise=1.0, success=False, status="failed", reason="no_fix", steps=[odo, goto],

@@ -47,7 +47,7 @@ import shapely
 from shapely.geometry import Point
 
 __all__ = ["TrialSetup", "trial_setup", "draw_pose", "trial_poses", "run_trial",
-           "map_name", "PairSpace", "pair_space", "draw_pairs", "MapSetup", "map_setup", "step_lengths",
+           "LAST_STRETCH", "map_name", "PairSpace", "pair_space", "draw_pairs", "MapSetup", "map_setup", "step_lengths",
            "run_map_trial", "error_record", "failure_kind", "summarize", "per_map", "summary_lines", "table_lines"]
 
 
@@ -245,8 +245,24 @@ def step_lengths(result) -> list[float]:
     return np.bincount(k, weights=seg, minlength=len(ends)).tolist()
 
 
-def _is_last_stretch(text: str) -> bool:
-    return text.startswith("GoTo(")
+LAST_STRETCH = "last_stretch"  # a step's strategy in a trial's record when it is the last stretch to the goal
+
+
+def _task_text(executed_text: str) -> str:
+    """The task text an executed step ran: the executor's label less what it adds to a GoTo's (`` fixed on
+    walls``, `` on odometry``)."""
+    return executed_text.split(" fixed on ")[0].removesuffix(" on odometry")
+
+
+def _step_strategies(executed: list[dict], strategies: dict, goal_xy) -> list[str | None]:
+    """Each executed step's strategy: its own ``strategy`` when the executor records one, else its task
+    text's in the place graph (``strategies``: text -> strategy; ``odometry`` for a move on odometry);
+    ``LAST_STRETCH`` for the last step when it is the GoTo to the goal (it runs only after every strategy
+    succeeded); None for what is neither (``BackOff``)."""
+    out = [e.get("strategy") or strategies.get(_task_text(e["text"])) for e in executed]
+    if executed and _task_text(executed[-1]["text"]) == f"GoTo({goal_xy[0]:g}, {goal_xy[1]:g})":
+        out[-1] = LAST_STRETCH
+    return out
 
 
 def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
@@ -257,10 +273,11 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
     Returns a plain record: ``map, seed, index, noise, start (x, y, theta_deg), goal (x, y), success`` (the
     robot's true final position, ``final``, within ``SUCCESS_M`` of the goal: ``error`` m), ``status, reason,
     failure`` (:func:`failure_kind`; None on success), ``failed_steps`` (each failed step's text and reason),
-    ``steps`` (each executed step's text, strategy, status, reason and path length ``m``), ``contacts,
+    ``steps`` (each executed step's text, strategy (:func:`_step_strategies`), status, reason and path length
+    ``m``), ``contacts,
     replans, path`` (m driven), ``shortest`` (m, in the free space shrunk by the robot's radius), ``ratio``
     (path / shortest), ``odometry_m`` (driven on odometry-move steps: strategy ``odometry``),
-    ``odometry_share`` (of ``path``), ``last_stretch_m`` (driven by the last stretch, ``GoTo``), ``plan``
+    ``odometry_share`` (of ``path``), ``last_stretch_m`` (driven by the last stretch to the goal), ``plan``
     (the first plan's texts), ``sim`` (simulated s), ``wall`` (s). A plan that cannot be made at the start
     (the goal unreachable, no place holds the start or the goal) is a failed trial with that reason."""
     from vgnav.errors import VgnavError
@@ -294,9 +311,8 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
     final = (float(r.trajectory[-1, 1]), float(r.trajectory[-1, 2]))  # the true pose, not the robot's estimate
     error = float(np.hypot(final[0] - goal[0], final[1] - goal[1]))
     lengths = step_lengths(r)
-    steps = [dict(text=e["text"], strategy=e.get("strategy") or setup.strategies.get(e["text"]),
-                  status=str(getattr(e["status"], "value", e["status"])), reason=e["reason"], m=m)
-             for e, m in zip(r.executed, lengths)]
+    steps = [dict(text=e["text"], strategy=k, status=str(getattr(e["status"], "value", e["status"])), reason=e["reason"],
+                  m=m) for e, k, m in zip(r.executed, _step_strategies(r.executed, setup.strategies, goal), lengths)]
     odometry = float(sum(s["m"] for s in steps if s["strategy"] == "odometry"))
     path = float(r.path_length_m)
     record.update(success=error <= SUCCESS_M, final=final, error=error, status=str(getattr(r.status, "value", r.status)),
@@ -304,7 +320,7 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
                   steps=steps, contacts=int(r.collisions), replans=int(r.replans), path=path,
                   ratio=path / shortest if math.isfinite(shortest) and shortest > 0 else None, odometry_m=odometry,
                   odometry_share=odometry / path if path > 0 else 0.0,
-                  last_stretch_m=float(sum(s["m"] for s in steps if _is_last_stretch(s["text"]))),
+                  last_stretch_m=float(sum(s["m"] for s in steps if s["strategy"] == LAST_STRETCH)),
                   plan=list(r.plan), sim=float(r.time_s), wall=wall)
     record["failure"] = failure_kind(record)
     return record
@@ -339,7 +355,7 @@ def failure_kind(record: dict) -> str | None:
         return reason.split(":")[0] or "failed"
     if record.get("status") == "succeeded":
         return "off the goal"
-    if _is_last_stretch(record["steps"][-1]["text"]):  # it runs only when every strategy succeeded
+    if record["steps"][-1].get("strategy") == LAST_STRETCH:
         return f"last stretch {reason}"
     last = next((s for s in reversed(record["steps"]) if s["status"] != "succeeded" and s["text"] != "BackOff"), None)
     why = last["reason"] if last is not None else reason
@@ -406,7 +422,7 @@ def table_lines(records: list[dict], build_s: dict | None = None) -> list[str]:
         last = _median(r.get("last_stretch_m") for r in rs if r.get("success"))
         build = f"{build_s[name]:.0f}" if name in build_s else "-"
         lines.append(f"{name[:12]:<12} {s['succeeded']:>2}/{s['trials']:<2} {s['contacts']:>8} "
-                     f"{100 * s['odometry_share']:>6.1f} {ratio:>5} {last if last is None else round(last, 2)!s:>6} "
+                     f"{100 * s['odometry_share']:>6.1f} {ratio:>5} {'-' if last is None else f'{last:.2f}':>6} "
                      f"{build:>7} {s['wall_s']:>7.0f}")
     return lines
 
@@ -428,7 +444,8 @@ def summary_lines(records: list[dict]) -> list[str]:
         lines.append("failed strategies (replanned or not): " + ", ".join(f"{k} {v}" for k, v in s["failed_strategies"].items()))
     for r in records:
         if not r.get("success"):
-            lines.append(f"  FAILED {r['map']} seed {r['seed']} pair {r['index']} ({r.get('noise', 0):g} px) from "
-                         f"{r.get('start')} to {r.get('goal')}: {r.get('failure')}: {r.get('reason')}"
+            where = f" from {r['start']} to {r['goal']}" if r.get("start") is not None else ""
+            lines.append(f"  FAILED {r['map']} seed {r['seed']} pair {r['index']} ({r.get('noise', 0):g} px){where}: "
+                         f"{r.get('failure')}: {r.get('reason')}"
                          + (f" (final position {r['error']:.2f} m from the goal)" if r.get("error") is not None else ""))
     return lines
