@@ -163,3 +163,50 @@ def test_place_flag_errors(capsys, argv, message):
     assert main(["places", TWO_DOORS, *argv]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and message in err
+
+
+def test_places_json_door_faces_and_the_posts_of_each_place(capsys):
+    """A doorway lists both faces of its wall (the default office's walls are 0.15 m thick) besides its
+    ``posts``; each door place carries the posts of the face it is built on: the front place the face on the
+    front side, the back place the other."""
+    assert main(["places", "default", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    doors = {lm["id"]: lm for lm in data["landmarks"] if lm["kind"] == "door"}
+    assert len(doors) == 5 and data["too_narrow_doors"] == 0 and data["too_narrow"] == []
+    for d in doors.values():
+        faces = [sorted(f) for f in d["faces"]]
+        assert len(faces) == 2 and sorted(d["posts"]) in faces
+        (ax, ay), (bx, by) = d["posts"]
+        n = (ay - by, bx - ax)  # the doorway's normal (A to B turned +90 deg): towards its front side
+
+        def along(posts):  # how far the face's midpoint lies along n
+            (fx, fy), (gx, gy) = posts
+            return (0.5 * (fx + gx - ax - bx)) * n[0] + (0.5 * (fy + gy - ay - by)) * n[1]
+
+        on = {}
+        for p in data["places"]:
+            if p["kind"] == "door" and p["landmark"] == d["id"]:
+                assert sorted(p["posts"]) in faces, p["id"]
+                on.setdefault(p["id"].split("#")[0].rsplit(":", 1)[1], set()).add(along(p["posts"]))
+        assert set(on) == {"front", "back"}, d["id"]
+        (front,), (back,) = on["front"], on["back"]
+        assert front > back  # two faces: the front place on the front one
+    assert all("posts" not in p for p in data["places"] if p["kind"] != "door")
+
+
+def test_places_json_counts_the_doors_too_narrow(tmp_path, capsys):
+    """Three rooms in a row, a 0.9 m door between the first two, a 0.5 m one between the last two: with the
+    default robot (0.4 m across, doorways from 0.6 m) one doorway, one door left out and counted."""
+    ring = [(0, 0), (4, 0), (4, 1), (4.1, 1), (4.1, 0), (8, 0), (8, 1), (8.1, 1), (8.1, 0), (12, 0), (12, 3),
+            (8.1, 3), (8.1, 1.5), (8, 1.5), (8, 3), (4.1, 3), (4.1, 1.9), (4, 1.9), (4, 3), (0, 3)]
+    path = tmp_path / "three_rooms.yaml"
+    path.write_text("free_space:\n  exterior: [" + ", ".join(f"[{x}, {y}]" for x, y in ring) + "]\n")
+    assert main(["places", str(path), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    doors = [lm for lm in data["landmarks"] if lm["kind"] == "door"]
+    assert len(doors) == 1 and doors[0]["posts"] in doors[0]["faces"]
+    assert data["too_narrow_doors"] == 1
+    (narrow,) = data["too_narrow"]
+    assert narrow["width_m"] == pytest.approx(0.5)
+    assert sorted(round(a[0], 6) for a, _ in narrow["faces"]) == [8.0, 8.1]
+    assert not any(p["landmark"] == narrow["id"] for p in data["places"])

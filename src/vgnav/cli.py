@@ -472,20 +472,38 @@ def cmd_places(args) -> int:
     save = Path(args.save) if args.save else None
     if save is not None and not (save.parent if str(save.parent) else Path(".")).is_dir():
         raise ArgumentError(f"folder {str(save.parent)!r} does not exist", "--save")
+    from vgnav.places.door_place import face_for_side, side_of_place
+
     model = _place_model(args)
     lm = model.landmarks
+    doors = {d.id: d for d in lm.doorways}
+
+    def posts(a, b):
+        return [list(map(float, a)), list(map(float, b))]
+
+    def door_json(d):
+        return {"id": d.id, "kind": "door", "posts": posts(d.doorway.post_a, d.doorway.post_b),
+                "faces": [posts(a, b) for a, b in (d.faces or ((d.doorway.post_a, d.doorway.post_b),))]}
+
+    def place_json(p):
+        out = {"id": p.id, "kind": p.kind, "landmark": p.landmark}
+        if p.kind == "door" and p.landmark in doors:  # the face of the wall this side's place is built on
+            face = face_for_side(doors[p.landmark], side_of_place(p.id))
+            out["posts"] = posts(face.post_a, face.post_b)
+        return {**out, "area_m2": p.polygon.area, "polygon": _geojson_coords(p.polygon)}
+
     summary = {
         "map": model.plan.name,
         "free_area_m2": model.free_area_m2,
         "uncovered_area_m2": model.uncovered_area_m2,
         "robot_radius_m": model.robot_radius_m,
-        "landmarks": [{"id": d.id, "kind": "door", "posts": [list(d.doorway.post_a), list(d.doorway.post_b)]}
-                      for d in lm.doorways]
+        "landmarks": [door_json(d) for d in lm.doorways]
         + [{"id": w.id, "kind": "wall", "segment": [list(w.start), list(w.end)]} for w in lm.walls]
         + [{"id": c.id, "kind": "corner", "point": list(c.point), "walls": list(c.walls),
             "approachable_from": [p.id for p in model.places if p.landmark in c.walls]} for c in lm.corners],
-        "places": [{"id": p.id, "kind": p.kind, "landmark": p.landmark, "area_m2": p.polygon.area,
-                    "polygon": _geojson_coords(p.polygon)} for p in model.places],
+        "too_narrow_doors": len(lm.too_narrow),
+        "too_narrow": [{**door_json(d), "width_m": d.doorway.width_m} for d in lm.too_narrow],
+        "places": [place_json(p) for p in model.places],
         "gateways": [{"id": g.id, "places": list(g.places), "polygon": _geojson_coords(g.polygon)} for g in model.gateways],
     }
     if save is not None:

@@ -30,7 +30,8 @@ from vgnav.floorplan.model import Doorway, FloorPlan
 from vgnav.places.horopter import door_visual_angles, horopter, visual_angle
 from vgnav.places.visibility import visibility_polygon
 
-__all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", "face_for_side", "door_places"]
+__all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", "face_for_side", "door_places",
+           "side_of_place"]
 
 
 @dataclass(frozen=True)
@@ -122,6 +123,15 @@ def face_for_side(extracted, side: float) -> Doorway:
     if (np.asarray(b) - np.asarray(a)) @ door.direction < 0:
         a, b = b, a
     return Doorway(door.name, tuple(map(float, a)), tuple(map(float, b)))
+
+
+def side_of_place(place_id: str) -> float:
+    """The side a door place of :func:`door_places` lies on, from its id: ``door:NAME:front`` (or a further part
+    of it, ``...:front#2``) +1, ``door:NAME:back`` -1."""
+    label = place_id.split("#", 1)[0].rsplit(":", 1)[-1]
+    if label not in ("front", "back"):
+        raise ValueError(f"{place_id!r} is not a door place id (door:NAME:front or door:NAME:back)")
+    return 1.0 if label == "front" else -1.0
 
 
 def door_places(plan: FloorPlan, params: DoorPlaceParams, doorways=None):
