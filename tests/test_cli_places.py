@@ -88,7 +88,8 @@ def test_graph_json_lists_landmark_sets(capsys, saved):
     data = json.loads(capsys.readouterr().out)
     d1 = next(n for n in data["nodes"] if n["id"] == "door:D1:front")
     assert d1["visible"] == ["door:D1"] and "door:D1" in d1["approachable"]
-    assert all(e["strategy"] in ("door", "wall") and e["cost_m"] > 0 for e in data["edges"])
+    assert all(e["strategy"] in ("door", "wall", "odometry") and e["cost_m"] > 0 for e in data["edges"])
+    assert any(e["strategy"] == "odometry" and e["text"].startswith("GoTo(") for e in data["edges"])
     assert any("Stop(corner:C" in e["text"] for e in data["edges"])
 
 
@@ -147,10 +148,10 @@ def test_place_flags_and_the_robot_files_strategies_set_the_graph(tmp_path, caps
     for name, edges in (("default", default), ("file", file)):
         steps = plans[name]["steps"]
         assert steps and steps[-1]["text"].endswith("Stop(corner:C8)")
-        first = edges[(steps[0]["from"], steps[0]["text"])]
-        if first["strategy"] == "wall":
-            end, along = np.asarray(first["end"]), np.asarray(first["along"])
-            assert first["stop_before_m"] == (2.0 if name == "file" else 1.0)
+        walls = [edges[(s["from"], s["text"])] for s in steps if s["strategy"] == "wall"]
+        assert walls and all(e["stop_before_m"] == (2.0 if name == "file" else 1.0) for e in walls)
+        if steps[0]["strategy"] == "wall":  # from the start: at least the way along the wall to its stop point
+            end, along = np.asarray(walls[0]["end"]), np.asarray(walls[0]["along"])
             assert steps[0]["cost_m"] >= float((end - np.array([1.0, 1.0])) @ along) - 1e-9
 
 

@@ -252,13 +252,17 @@ def test_the_planner_learns_from_failed_edges(robot, two_doors):
 
     plan, model = two_doors
     roadmap = VisibilityRoadmap(plan.free_space.buffer(-0.35))
-    planner = Planner(model.graph, roadmap, "8,2", NavigationParams())
+    # strategies only (no odometry moves, which would go round through the doorways on odometry)
+    G = model.graph.copy()
+    G.remove_edges_from([(u, v) for u, v, d in G.edges(data=True) if d.get("strategy") == "odometry"])
+    no_moves = NavigationParams(max_odometry_m=0.0)
+    planner = Planner(G, roadmap, "8,2", no_moves)
     first = planner.plan((2.0, 2.0))[0]
     used = first["landmark"]
     planner.mark_failed(first)
     marked = [d for u, v, d in planner.graph.edges(data=True) if u == first["from"] and d.get("text") == first["text"]]
     assert marked and all(d["penalty_m"] == 10.0 for d in marked)
-    assert all("penalty_m" not in d for _, _, d in model.graph.edges(data=True))
+    assert all("penalty_m" not in d for _, _, d in G.edges(data=True))
     steps, why = planner.replan((2.0, 2.0), "x failed")
     assert why is None and steps[0]["landmark"] != used  # round by the other doorway
     other = steps[0]
@@ -271,7 +275,7 @@ def test_the_planner_learns_from_failed_edges(robot, two_doors):
     steps, why = planner.replan((2.0, 2.0), "y failed")
     assert steps == [] and why.startswith("no_plan: y failed; ")
     assert planner.replans == 4 and len(planner.plans) == len(planner.plan_starts) == 3
-    strict = Planner(model.graph, roadmap, "8,2", NavigationParams(max_replans=1))
+    strict = Planner(G, roadmap, "8,2", NavigationParams(max_replans=1, max_odometry_m=0.0))
     step = strict.plan((2.0, 2.0))[0]
     strict.mark_failed(step)
     assert strict.replan((2.0, 2.0), "a failed")[1] is None

@@ -69,11 +69,12 @@ def test_planning_agrees_with_brute_force(seed):
     for goal, done in (("door:P5:front", lambda e: e["end"][0] >= 2 and e["end"][1] >= 1),  # arrive in the far corner's place
                        ("door:X3", lambda e: e["landmark"] == "door:X3")):       # complete one strategy
         expected = _brute_force(G, start, done)
+        # (no odometry moves from the start: strategies only, as the brute force)
         if math.isinf(expected):
             with pytest.raises(VgnavError, match="unreachable"):
-                plan_route(G, start, goal)
+                plan_route(G, start, goal, max_odometry_m=0.0)
             continue
-        cost, steps = plan_route(G, start, goal)
+        cost, steps = plan_route(G, start, goal, max_odometry_m=0.0)
         assert cost == pytest.approx(expected)
         assert sum(s["cost_m"] for s in steps) == pytest.approx(cost)
 

@@ -45,9 +45,10 @@ def test_places_agree_with_their_definitions(home, params):
         for side in (1.0, -1.0):
             checks.append((f"{item.id}:{side:+.0f}", *door_definition(plan, item, side, dp)))
     walls = sorted(lm.walls, key=lambda w: -w.length_m)
-    for w in {walls[0].id: walls[0], **{walls[k].id: walls[k] for k in [int(rng.integers(len(walls)))]}}.values():
+    chosen = {walls[0].id: walls[0], **{walls[k].id: walls[k] for k in [int(rng.integers(len(walls)))]}}
+    for w, side in zip(chosen.values(), ("right", "left")):  # the longest wall one way, another the other
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
-        checks.append((w.id, *wall_definition(plan, w, wp, room)))
+        checks.append((f"{w.id}:{side}", *wall_definition(plan, w, wp, room, side=side)))
     assert any(not region.is_empty for _, region, _, _ in checks)
     for k, (pid, region, test, window) in enumerate(checks):
         a = disagreement(pid, region, test, window, samples=2000, band_m=0.01, seed=k)

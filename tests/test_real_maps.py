@@ -1,10 +1,14 @@
-"""The evaluation over real maps (issue 11, item 5): its start/goal pairs and its records.
+"""The evaluation over real maps (issue 11, item 5): its start/goal pairs, its records, and the fast subset.
 
-The pairs are checked on the five smallest homes of tests/data/maps by vertex count (copies of shared
-homes), the ones the fast subset of trials (two pairs each, seed 0) is to run on. The full run, 10 pairs
-on every shared map, is ``benchmarks/real_maps.py``.
+The fast subset: the first two pairs (seed 0; the second with 1 px of pixel noise) on the five smallest
+homes of tests/data/maps by vertex count (copies of shared homes); each must reach its goal (true final
+position within 0.10 m) without contact. The full run, 10 pairs on every shared map, is
+``benchmarks/real_maps.py``.
 """
 
+import multiprocessing
+import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +17,8 @@ from shapely.geometry import Point, box
 
 from vgnav.floorplan import load_floor_plan
 from vgnav.navigation.evaluation import (LAST_STRETCH, _step_strategies, draw_pairs, error_record, failure_kind, map_name,
-                                         pair_space, step_lengths, summarize, summary_lines, table_lines)
+                                         map_setup, pair_space, run_map_trial, step_lengths, summarize, summary_lines,
+                                         table_lines)
 
 MAPS = Path(__file__).parent / "data" / "maps"
 FIVE = ["616b8b90", "9ce9ab50", "1ee1491a", "604846b5", "51891573"]  # 40, 51, 53, 76, 91 vertices
@@ -143,3 +148,24 @@ def test_failures_are_named_and_counted():
     assert s["median_ratio"] == pytest.approx(1.2)
     text = "\n".join(summary_lines(records) + table_lines(records, {"m": 3.0}))
     assert text.count("FAILED") == 5 and "unreachable" in text and "TopologyException" in text
+
+
+def _five_trials(prefix):
+    setup = map_setup(home(prefix))
+    return [run_map_trial(setup, 0, k) for k in (0, 1)]
+
+
+def test_fast_subset_two_pairs_on_five_homes_all_reach_the_goal_without_contact():
+    workers = min(2, os.cpu_count() or 1)
+    if sys.platform.startswith("linux") and workers > 1:
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            results = [r for rs in pool.map(_five_trials, FIVE, chunksize=1) for r in rs]
+    else:
+        results = [r for prefix in FIVE for r in _five_trials(prefix)]
+    assert len(results) == 10 and [r["noise"] for r in results[:2]] == [0.0, 1.0]
+    failed = [line for line in summary_lines(results) if "FAILED" in line]
+    assert not failed, "\n".join(failed)
+    assert sum(r["contacts"] for r in results) == 0
+    for r in results:
+        assert r["error"] <= 0.10 and r["shortest"] is not None and r["ratio"] > 0.9
+        assert sum(s["m"] for s in r["steps"]) == pytest.approx(r["path"], rel=1e-9)

@@ -102,6 +102,10 @@ class StrategyConfig:
     ``min_line_fraction`` of the image width is too short to find or steer on
     (so a wall's place is where some piece of it is seen under at least that angle).
 
+    Odometry moves: where no strategy bridges a gap, the place graph offers a
+    straight move on odometry of at most ``odometry_move_m`` from a
+    strategy's end (a landmark fix) into another place.
+
     Door servoing (paper 2.3): the setpoint lies where the visual angle of
     the posts is ``door_setpoint_margin_rad`` below the largest usable one
     (``max_visual_angle_rad``, capped by what fits the image); door places
@@ -121,6 +125,7 @@ class StrategyConfig:
     end_length_m: float
     min_run_m: float
     min_line_fraction: float
+    odometry_move_m: float
     door_setpoint_margin_rad: float
     min_visual_angle_rad: float
     max_visual_angle_rad: float
@@ -198,6 +203,7 @@ _SCHEMA: dict[str, list[tuple[str, str]]] = {
         ("end_length", "m"),
         ("min_run", "m"),
         ("min_line", "fraction"),
+        ("odometry_move", "m"),
         ("door_setpoint_margin", "angle"),
         ("min_visual_angle", "angle"),
         ("max_visual_angle", "angle"),
@@ -209,7 +215,7 @@ _SCHEMA: dict[str, list[tuple[str, str]]] = {
 _STRATEGY_FIELDS = {
     "wall_distance": "wall_distance_m", "wall_speed": "wall_speed_m_s", "stop_before": "stop_before_m",
     "approach": "approach_rad", "convergence_rate": "convergence_rate_per_m", "end_length": "end_length_m",
-    "min_run": "min_run_m", "min_line": "min_line_fraction",
+    "min_run": "min_run_m", "min_line": "min_line_fraction", "odometry_move": "odometry_move_m",
     "door_setpoint_margin": "door_setpoint_margin_rad", "min_visual_angle": "min_visual_angle_rad",
     "max_visual_angle": "max_visual_angle_rad", "pass": "pass_m", "centring_gain": "centring_gain_per_s",
 }
@@ -370,7 +376,7 @@ def robot_config_from_mapping(
 def _strategy_config(section: Mapping[str, float], source: str | None) -> StrategyConfig:
     """The ``strategies:`` section (SI values by stem), checked: lengths and rates positive, angles in range."""
     _positive(section, "strategies", ("wall_distance", "wall_speed", "convergence_rate", "end_length", "min_run",
-                                      "min_line", "pass", "centring_gain"), source)
+                                      "min_line", "odometry_move", "pass", "centring_gain"), source)
     for stem in ("stop_before", "door_setpoint_margin"):
         if not section[stem] >= 0:
             raise ConfigError(f"strategies.{stem}: must not be negative, got {section[stem]!r}", source)

@@ -32,6 +32,7 @@ strategies:                   # what the strategies do: read alike by places, pl
   end_length_m: 0.5           # a visible wall line shorter than this (on the floor): its end is near
   min_run_m: 1.0              # a wall is taken up only with this much run left after joining its line
   min_line_fraction: 0.1875   # an image line shorter than this share of the image width is unusable (120 px of 640)
+  odometry_move_m: 2.0        # the place graph's longest move on odometry between landmark fixes
   door_setpoint_margin_deg: 10  # door setpoint: visual angle this much below the largest usable
   min_visual_angle_deg: 10    # door places: the posts seen under at least this angle (the far horopter)
   max_visual_angle_deg: 60    # ... and at most this (capped by what fits the image at the door tilt)

@@ -6,7 +6,8 @@ attributes, so there polygons are WKT, points (an edge's end pose, a
 door edge's setpoint, a place's anchor) are WKT ``POINT``s, lists of ids (a gateway's ``places``, a node's ``visible``,
 ``approachable`` and ``landmarks``) are JSON text (``["door:D1", "wall:W3"]``),
 and a missing value (a gateway's hand-over edge has no strategy) is the
-empty string. Both load back to the same graph.
+empty string. The graph's ``drive_region`` (free space shrunk by the
+robot's radius) is WKT in both. Both load back to the same graph.
 """
 
 from __future__ import annotations
@@ -25,7 +26,8 @@ __all__ = ["save_place_graph", "load_place_graph", "FORMAT_VERSION"]
 
 FORMAT_VERSION = 1
 _LISTS = ("places", "visible", "approachable", "landmarks")
-_POINTS = ("end", "anchor", "along", "setpoint")
+_POINTS = ("end", "anchor", "along", "setpoint", "from_position")
+_GEOMETRIES = ("drive_region",)  # the graph's own geometry: where the robot's centre may be
 
 
 def _is_graphml(path: Path) -> bool:
@@ -38,6 +40,9 @@ def save_place_graph(G: nx.DiGraph, path: str | Path, argument: str | None = Non
     with atomic_output(path, argument) as tmp:
         if _is_graphml(path):
             H = nx.DiGraph(vgnav_place_graph=FORMAT_VERSION)
+            for key in _GEOMETRIES:
+                if G.graph.get(key) is not None:
+                    H.graph[key] = G.graph[key].wkt
             for n, d in G.nodes(data=True):
                 attrs = {k: (v.wkt if k == "polygon" else json.dumps(list(v)) if k in _LISTS
                              else Point(*v).wkt if k in _POINTS else v) for k, v in d.items() if v is not None}
@@ -50,6 +55,7 @@ def save_place_graph(G: nx.DiGraph, path: str | Path, argument: str | None = Non
             data = nx.node_link_data(G, edges="edges")
             for node in data["nodes"]:
                 node["polygon"] = node["polygon"].wkt
+            data["graph"] = {k: (v.wkt if k in _GEOMETRIES and v is not None else v) for k, v in data["graph"].items()}
             tmp.write_text(json.dumps({"vgnav_place_graph": FORMAT_VERSION, **data}))
 
 
@@ -69,13 +75,16 @@ def load_place_graph(path: str | Path) -> nx.DiGraph:
                 attrs = dict(d)
                 for k in ("strategy", "landmark"):
                     attrs[k] = attrs.get(k) or None
-                for k in ("end", "along", "setpoint"):
+                for k in ("end", "along", "setpoint", "from_position"):
                     if attrs.get(k):
                         attrs[k] = list(wkt.loads(attrs[k]).coords[0])
                     else:
                         attrs.pop(k, None)
                 attrs["cost"] = float(attrs["cost"])
                 G.add_edge(u, v, **attrs)
+            for key in _GEOMETRIES:
+                if H.graph.get(key):
+                    G.graph[key] = wkt.loads(H.graph[key])
         else:
             data = json.loads(path.read_text(encoding="utf-8"))
             if not isinstance(data, dict) or data.get("vgnav_place_graph") != FORMAT_VERSION:
@@ -83,6 +92,9 @@ def load_place_graph(path: str | Path) -> nx.DiGraph:
             for node in data["nodes"]:
                 node["polygon"] = wkt.loads(node["polygon"])
             G = nx.node_link_graph(data, edges="edges")
+            for key in _GEOMETRIES:
+                if isinstance(G.graph.get(key), str):
+                    G.graph[key] = wkt.loads(G.graph[key])
         for n, d in G.nodes(data=True):
             if d.get("kind") not in ("place", "gateway") or "polygon" not in d:
                 raise ValueError(f"node {n!r} is neither a place nor a gateway with a polygon")

@@ -23,8 +23,9 @@ the last landmark fix (the end of the last strategy) for at most
 The pieces: :class:`Planner` (plans, and the marks failures leave on its
 copy of the graph), :class:`Runs` (processes run one after another on one
 robot, and their record), :class:`EdgeRunner` (one plan step, marking a
-failure and backing off after ``too_close``), :func:`last_stretch` (GoTo
-to a pose goal); :func:`navigate` composes them.
+failure and backing off after ``too_close``; an odometry move of the
+place graph runs as :func:`go_to`), :func:`last_stretch` (GoTo to a pose
+goal); :func:`navigate` composes them.
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.strategies.base import Status
 
 __all__ = ["NavigationParams", "NavigationResult", "GoTo", "BackOff", "door_fix", "walls_fix", "Planner", "Runs",
-           "EdgeOutcome", "EdgeRunner", "StretchOutcome", "last_stretch", "navigate"]
+           "EdgeOutcome", "EdgeRunner", "StretchOutcome", "go_to", "last_stretch", "navigate"]
 
 
 @dataclass(frozen=True)
@@ -414,7 +415,8 @@ class Planner:
 
     A failed edge is dearer by ``failed_penalty_m`` per failure, and taken out of the graph after
     ``tries_per_edge`` failures (:meth:`mark_failed`); each failure is a replan (:meth:`replan`), at most
-    ``max_replans``. ``plans`` and ``plan_starts``: every plan made and where from, the first one first.
+    ``max_replans``. ``plans`` and ``plan_starts``: every plan made and where from, the first one first;
+    ``blocked``: where the safety monitor stopped the robot (plans keep clear of them, :func:`plan_route`).
     With ``landmarks`` every plan's steps are checked against them when the plan is made
     (:func:`~vgnav.processes.registry.check_task`: a ``Stop(corner:C)`` whose corner is not on the wall's line).
     """
@@ -428,10 +430,12 @@ class Planner:
         self.replans = 0
         self.plans: list[list[str]] = []
         self.plan_starts: list[tuple[float, float]] = []
+        self.blocked: list[tuple[float, float]] = []  # where the safety monitor stopped the robot
 
     def plan(self, xy) -> list[dict]:
         """The steps of a shortest plan from ``xy``; a :class:`~vgnav.errors.VgnavError` when there is none."""
-        _, steps = plan_route(self.graph, xy, self.goal_text, self.roadmap, self.params.max_odometry_m)
+        _, steps = plan_route(self.graph, xy, self.goal_text, self.roadmap, self.params.max_odometry_m,
+                              blocked=self.blocked)
         if self.landmarks is not None:
             for s in steps:
                 check_task(parse_expression(s["text"]), self.landmarks)
@@ -515,12 +519,22 @@ class EdgeRunner:
     off (:class:`BackOff`, the monitor watching for contact only meanwhile).
     """
 
-    def __init__(self, runs: Runs, planner: Planner, robot_cfg, world, params: NavigationParams):
+    def __init__(self, runs: Runs, planner: Planner, robot_cfg, world, params: NavigationParams, roadmap=None):
         self.runs, self.planner, self.robot_cfg, self.params = runs, planner, robot_cfg, params
+        self.world, self.roadmap = world, roadmap
         self.registry = standard_registry(robot_cfg, world)
         self.definitions = parse_definitions(PAPER_DEFINITIONS)
 
     def __call__(self, step: dict) -> EdgeOutcome:
+        if step["strategy"] == "odometry":  # a move on odometry between landmark fixes (GoTo, as the last stretch)
+            r, _, _ = go_to(self.runs, self.world, self.robot_cfg, self.roadmap, step["end"], None, self.params,
+                            label=step["text"])
+            if r.status == Status.SUCCEEDED:
+                return EdgeOutcome()
+            self.planner.mark_failed(step)
+            if r.reason == "too_close":  # something the map lacks is in the way: plan round it from now on
+                self.planner.blocked.append(tuple(self.runs.here()))
+            return EdgeOutcome(f"{step['text']} failed ({r.reason})")
         try:
             root = instantiate(parse_expression(step["text"]), self.registry, self.definitions)
         except (TaskError, VgnavError) as err:
@@ -531,6 +545,7 @@ class EdgeRunner:
         self.planner.mark_failed(step)
         failure = f"{step['text']} failed ({r.reason})"
         if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
+            self.planner.blocked.append(tuple(self.runs.here()))
             back = self.runs.run(BackOff(clear_m=self.params.safety_margin_m + 0.25, max_m=1.0), "BackOff",
                                  self.runs.robot.tilt_rad, margin=-1.0, attend=frozenset())
             if back.status != Status.SUCCEEDED:
@@ -549,9 +564,9 @@ class StretchOutcome:
     approach: str
 
 
-def last_stretch(runs: Runs, world, robot_cfg, roadmap, goal_xy, goal_theta_rad, params: NavigationParams) -> StretchOutcome:
+def go_to(runs: Runs, world, robot_cfg, roadmap, goal_xy, goal_theta_rad, params: NavigationParams, label=None):
     """Run :class:`GoTo` from where the robot is to ``goal_xy`` (and the heading ``goal_theta_rad``, if not None),
-    round obstacles by ``roadmap``, and check it arrived within the params' tolerances.
+    round obstacles by ``roadmap``, on odometry and whatever landmark fixes come: ``(run, go, fixed_on)``.
 
     Fixes: any doorway's posts in view, or two wall lines that the way to the goal passes in sight of; the pan
     looks at the nearest doorway or corner (of two such walls) fit to fix the pose.
@@ -571,10 +586,17 @@ def last_stretch(runs: Runs, world, robot_cfg, roadmap, goal_xy, goal_theta_rad,
     go = GoTo(robot_cfg, runs.start, gxy, goal_theta_rad, params.max_odometry_m,
               tolerance_m=0.5 * params.position_tolerance_m, fix=fix, look_at=look or None, in_sight=in_sight,
               look_normals=normals, via=via)
-    label = f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta_rad is None else f', {math.degrees(goal_theta_rad):g}'})"
+    label = label or f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta_rad is None else f', {math.degrees(goal_theta_rad):g}'})"
     fixed_on = (["doorways"] if doors else []) + (["walls"] if len(walls) >= 2 else [])
     attend = frozenset([d.id for d in doors] + list(walls))
     r = runs.run(go, label + (f" fixed on {' and '.join(fixed_on)}" if fixed_on else " on odometry"), tilt, attend=attend)
+    return r, go, fixed_on
+
+
+def last_stretch(runs: Runs, world, robot_cfg, roadmap, goal_xy, goal_theta_rad, params: NavigationParams) -> StretchOutcome:
+    """The last stretch to a pose goal (:func:`go_to`), checked: arrived within the params' tolerances."""
+    gxy = np.asarray(goal_xy, float)
+    r, go, fixed_on = go_to(runs, world, robot_cfg, roadmap, gxy, goal_theta_rad, params)
     approach = (f"landmarks ({' and '.join(fixed_on)}), odometry {go.odometry_m:.2f} m between fixes" if go.fixes
                 else "odometry")
     s = runs.robot.state
@@ -609,7 +631,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     planner = Planner(G, roadmap, goal_text, params, landmarks=world.landmarks)
     steps = planner.plan(start[:2])
     runs = Runs(world, robot_cfg, start, sensor, params, say)
-    run_edge = EdgeRunner(runs, planner, robot_cfg, world, params)
+    run_edge = EdgeRunner(runs, planner, robot_cfg, world, params, roadmap)
     status, reason, approach, final_error, odometry_m = Status.SUCCEEDED, None, None, None, 0.0
     k = 0
     while k < len(steps):

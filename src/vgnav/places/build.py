@@ -84,25 +84,36 @@ def _with_hfov(K: CameraIntrinsics, hfov_rad: float) -> CameraIntrinsics:
     return replace(K, fx_px=k * K.fx_px, fy_px=k * K.fy_px)
 
 
-def build_place_model(plan: FloorPlan, robot) -> PlaceModel:
+def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     """Landmarks, door and wall places, gateways, the place graph and the uncovered area, for ``robot``
     (its radius, camera and strategy configuration: :func:`place_params`, :meth:`GraphParams.for_robot`;
-    :func:`with_overrides` changes some of them for one command)."""
+    :func:`with_overrides` changes some of them for one command).
+
+    ``progress(done, total, what)``, when given, is called as the work goes: after the landmarks, after
+    each doorway's and each wall's places, after the graph (``total`` known once the landmarks are)."""
+    report = progress or (lambda done, total, what: None)
     dp, wp = place_params(robot)
     radius = dp.robot_radius_m
     lm = extract_landmarks(plan, ExtractionParams.for_robot(robot))
-    places = door_places(plan, dp, lm.doorways)
+    total = 2 + len(lm.doorways) + len(lm.walls)
+    report(1, total, "landmarks")
+    places = []
+    for k, item in enumerate(lm.doorways, 1):
+        places += door_places(plan, dp, [item])
+        report(1 + k, total, item.id)
     cut = rooms(plan.free_space, lm.doorways)
     shrunk = plan.free_space.buffer(-radius)
-    for w in lm.walls:
+    for k, w in enumerate(lm.walls, 1):
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
         band = wall_band(plan, w.start, w.end, wp, lm.outline, shrunk)
         distance = following_distance(plan.free_space, w.start, w.end, wp.wall_distance_m)
         for side in WALL_SIDES:
             region = wall_place_region(plan, w.start, w.end, wp, room, side, distance, band)
             places += split_place(f"{w.id}:{side}", "wall", w.id, region)
+        report(1 + len(lm.doorways) + k, total, w.id)
     gateways = find_gateways(places)
     graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners,
                               plan.free_space)
+    report(total, total, "place graph")
     return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
                       float(uncovered(shrunk, places).area), radius, dp, wp, cut)

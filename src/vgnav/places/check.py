@@ -19,7 +19,7 @@ import shapely
 from shapely.geometry import LineString, Point
 
 from vgnav.places.door_place import door_place_region, face_for_side, in_door_place
-from vgnav.places.wall_place import in_wall_place, wall_place_region
+from vgnav.places.wall_place import WALL_SIDES, following_distance, in_wall_place, wall_place_region
 
 __all__ = ["Agreement", "disagreement", "door_definition", "wall_definition", "place_definitions"]
 
@@ -74,14 +74,16 @@ def door_definition(plan, item, side: float, params, region=None):
     return region, (lambda q: in_door_place(plan, door, side, params, q)), window
 
 
-def wall_definition(plan, wall, params, room=None, region=None):
-    """A wall's place as built (kept in ``room`` when given; unless ``region`` is given), its point-wise
-    definition and the window."""
-    region = wall_place_region(plan, wall.start, wall.end, params, room) if region is None else region
+def wall_definition(plan, wall, params, room=None, region=None, side: str = "right", distance_m=None):
+    """A wall's place for travel on ``side`` as built (kept in ``room`` when given; unless ``region`` is given),
+    its point-wise definition and the window; ``distance_m`` the following distance (default the params')."""
+    if region is None:
+        region = wall_place_region(plan, wall.start, wall.end, params, room, side, distance_m)
     window = region.union(LineString([wall.start, wall.end]).buffer(params.range_m).intersection(plan.free_space))
 
     def test(q):
-        return (room is None or room.covers(Point(q))) and in_wall_place(plan, wall.start, wall.end, params, q)
+        return (room is None or room.covers(Point(q))) and in_wall_place(plan, wall.start, wall.end, params, q,
+                                                                          side, distance_m)
     return region, test, window
 
 
@@ -101,4 +103,7 @@ def place_definitions(model) -> Iterator[tuple[str, object, Callable, object]]:
             yield pid, *door_definition(plan, item, side, model.door_params, reported(pid))
     for w in model.landmarks.walls:
         room = room_of(model.rooms, 0.5 * (np.asarray(w.start) + np.asarray(w.end))) if model.rooms else None
-        yield w.id, *wall_definition(plan, w, model.wall_params, room, reported(w.id))
+        distance = following_distance(plan.free_space, w.start, w.end, model.wall_params.wall_distance_m)
+        for side in WALL_SIDES:
+            pid = f"{w.id}:{side}"
+            yield pid, *wall_definition(plan, w, model.wall_params, room, reported(pid), side, distance)

@@ -32,6 +32,7 @@ import shapely
 from shapely.geometry import Point
 
 from vgnav.places.horopter import door_visual_angles, setpoint_distance
+from vgnav.places.odometry import add_odometry_moves
 from vgnav.places.wall_place import following_distance
 
 __all__ = ["GraphParams", "build_place_graph", "places_at", "parse_goal", "goal_nodes", "goal_edges",
@@ -58,6 +59,8 @@ class GraphParams:
     stop_before_m: float
     door_setpoint_angle_rad: float
     approach_rad: float
+    robot_radius_m: float = 0.2
+    odometry_move_m: float = 2.0
     cost_samples: int = 400
 
     @classmethod
@@ -66,7 +69,7 @@ class GraphParams:
         cfg = robot.strategies
         return cls(pass_m=cfg.pass_m, wall_distance_m=cfg.wall_distance_m, stop_before_m=cfg.stop_before_m,
                    door_setpoint_angle_rad=door_visual_angles(robot)[1], approach_rad=cfg.approach_rad,
-                   cost_samples=cost_samples)
+                   robot_radius_m=robot.base.radius_m, odometry_move_m=cfg.odometry_move_m, cost_samples=cost_samples)
 
 
 def places_at(G: nx.DiGraph, xy) -> list[str]:
@@ -110,7 +113,8 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
     ``corners`` :class:`~vgnav.floorplan.landmarks.Corner` items (a wall-following edge that runs to a
     corner reaches it: ``corner`` on the edge, ``Stop(corner:C<i>)`` in its text). With ``free_space``
     a wall is followed at :func:`following_distance` (half a narrow corridor's width), else at
-    ``params.wall_distance_m``; wall edges carry it as ``distance_m``. ``params`` default to those of the
+    ``params.wall_distance_m``; wall edges carry it as ``distance_m``; and odometry moves bridge what no
+    strategy does (:func:`~vgnav.places.odometry.add_odometry_moves`). ``params`` default to those of the
     packaged default robot (:meth:`GraphParams.for_robot`).
 
     Each edge's ``cost`` is its expected path length (m) over start positions spread evenly over the
@@ -179,6 +183,10 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             for target in _targets(G, end, p.id):
                 G.add_edge(p.id, target, strategy=strategy, landmark=p.landmark, text=text, cost=cost,
                            end=[float(end[0]), float(end[1])], corner=corner, **extra)
+    if free_space is not None:
+        G.graph["drive_region"] = free_space.buffer(-params.robot_radius_m)  # where the robot's centre may be
+        if params.odometry_move_m > 0:
+            add_odometry_moves(G, G.graph["drive_region"], params.odometry_move_m)
     _landmark_sets(G)
     return G
 

@@ -50,12 +50,14 @@ import numpy as np
 import shapely
 
 from vgnav.places.graph import goal_edges, goal_nodes, parse_goal, places_at
+from vgnav.places.odometry import ODOMETRY_WEIGHT, odometry_targets, odometry_text
 
-__all__ = ["LAST_STRETCH_WEIGHT", "OBSTRUCTED_M", "GOAL", "handover_graph", "plan_route", "place_region", "strategy_cost",
+__all__ = ["LAST_STRETCH_WEIGHT", "OBSTRUCTED_M", "BLOCKED_CLEARANCE_M", "GOAL", "handover_graph", "plan_route", "place_region", "strategy_cost",
            "wall_entry", "wall_value"]
 
 LAST_STRETCH_WEIGHT = 2.0  # each metre of the last stretch beyond the odometry limit counts this much
 OBSTRUCTED_M = 10.0  # what a strategy costs more when obstacles cut across its straight first leg
+BLOCKED_CLEARANCE_M = 0.6  # a straight way this near a point where the robot was stopped is not clear
 GOAL = "<goal>"  # the hand-over graph's goal node
 
 
@@ -87,8 +89,9 @@ def wall_entry(p, end, along, approach_rad: float) -> np.ndarray:
     return foot + float(np.linalg.norm(foot - p)) / np.tan(approach_rad) * along
 
 
-def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float:
-    """Path length (m) of a strategy edge run from position ``p`` (one of its place's positions).
+def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float | None:
+    """Path length (m) of a strategy edge run from position ``p`` (one of its place's positions); an odometry
+    move's ``ODOMETRY_WEIGHT`` times its length, None where it is longer than its ``max_m`` or not clear.
 
     With ``clear(a, b) -> bool`` (whether the straight way from a to b is free of obstacles for the robot),
     a strategy whose first leg (to a door's setpoint, to a wall's stop point) the map's obstacles cut
@@ -98,6 +101,11 @@ def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float:
     p = np.asarray(p, float)
     end = np.asarray(edge["end"], float)
     extra = float(edge.get("penalty_m", 0.0))
+    if edge["strategy"] == "odometry":  # a straight move on odometry, at most max_m, only where the way is clear
+        length = float(np.linalg.norm(end - p))
+        if length > float(edge.get("max_m", np.inf)) + 1e-9 or (clear is not None and not clear(p, end)):
+            return None
+        return ODOMETRY_WEIGHT * length + extra
     if edge["strategy"] == "wall":
         if edge.get("along") is None:
             return float(np.linalg.norm(end - p)) + extra
@@ -120,12 +128,17 @@ def _last_stretch_cost(d_m: float, max_odometry_m: float) -> float:
 
 
 def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odometry_m: float = 2.0,
-               strategies=None):
+               strategies=None, blocked=()):
     """From a start position to a goal: ``(cost_m, steps)``, each step ``{strategy, landmark, from, to,
     text, cost_m}`` (``cost_m`` from the position the step starts at). For a pose goal the cost includes
     the last stretch's (see the module's text); ``roadmap`` (a :class:`~vgnav.geometry.roadmap.VisibilityRoadmap`
-    of the region the robot may drive in) measures it, by default over the union of the places.
+    of the region the robot may drive in) measures it and tells whether a straight way is clear, by default
+    over the graph's ``drive_region`` (free space shrunk by the robot's radius, set when it was built from a
+    map) or else the union of the places.
     ``strategies`` (a :class:`~vgnav.robot.StrategyConfig`) fills what a wall edge does not carry itself.
+    ``blocked``: points where the safety monitor stopped the robot (an obstacle the map lacks): no straight
+    way within ``BLOCKED_CLEARANCE_M`` of them counts as clear (an odometry move there is not offered, a
+    strategy's first leg there costs ``OBSTRUCTED_M`` more).
 
     The search is networkx's Dijkstra on the hand-over graph (:func:`handover_graph`), weighted by
     :func:`strategy_cost` from each position.
@@ -137,10 +150,16 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
 
     start = np.asarray(start_xy, float)
     sources = set(places_at(G, start))
-    if not sources:
-        raise ArgumentError(f"no place holds the start ({start[0]:g}, {start[1]:g})", "--start")
     goal = parse_goal(goal_text)
-    targets = set(goal_nodes(G, goal))
+    if goal[0] == "pose" and not places_at(G, goal[1]):
+        # a goal in no place: the last stretch from a place within the odometry limit of it
+        here = shapely.Point(goal[1])
+        targets = {n for n, d in G.nodes(data=True) if d["kind"] == "place" and d["polygon"].distance(here) <= max_odometry_m}
+        if not targets:
+            raise ArgumentError(f"no place holds the goal ({goal[1][0]:g}, {goal[1][1]:g}) or lies within "
+                                f"{max_odometry_m:g} m of it", "--goal")
+    else:
+        targets = set(goal_nodes(G, goal))
     completes = set()
     if goal[0] == "node" and not (goal[1] in G.nodes and G.nodes[goal[1]]["kind"] == "place"):
         completes = {(u, e["text"]) for u, _, e in goal_edges(G, goal[1])}
@@ -150,13 +169,24 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     if roadmap is None:
         from vgnav.geometry.roadmap import VisibilityRoadmap
 
-        roadmap = VisibilityRoadmap(place_region(G))
+        roadmap = VisibilityRoadmap(G.graph.get("drive_region") or place_region(G))
+
+    marks = shapely.MultiPoint([tuple(map(float, q)) for q in blocked]) if len(blocked) else None
 
     def clear(a, b) -> bool:
+        """The straight way a-b is in the drive region and keeps ``BLOCKED_CLEARANCE_M`` from every mark."""
         qa, qb = roadmap.snap(a)[0], roadmap.snap(b)[0]
+        if marks is not None and shapely.LineString([a, b]).distance(marks) < BLOCKED_CLEARANCE_M:
+            return False
         return bool(roadmap.in_sight(qa, qb)[0])
 
-    H = handover_graph(G, start, sources)
+    # from the start (its pose is given: a fix) a move on odometry into the places it is not in
+    places = [(n, d["polygon"]) for n, d in G.nodes(data=True) if d["kind"] == "place"]
+    moves = odometry_targets(places, start, max_odometry_m, clear, exclude=sources)
+    if not sources and not moves:
+        raise ArgumentError(f"no place holds the start ({start[0]:g}, {start[1]:g}) or lies within "
+                            f"{max_odometry_m:g} m of it in the clear", "--start")
+    H = handover_graph(G, start, sources, moves, max_odometry_m)
     ends = {k: d for k, d in H.nodes(data=True) if k != "start"}
     if goal[0] == "pose":  # the last stretch's cost from each position that may end the plan
         gxy = np.asarray(goal[1], float)
@@ -194,11 +224,11 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         d = H.nodes[v]
         e = d["edge"]
         steps.append({"strategy": e["strategy"], "landmark": e["landmark"], "from": d["from"], "to": d["to"],
-                      "text": e["text"], "cost_m": weight(u, v, None)})
+                      "text": e["text"], "cost_m": weight(u, v, None), "end": [float(x) for x in e["end"]]})
     return float(cost), steps
 
 
-def handover_graph(G: nx.DiGraph, start_xy, sources) -> nx.DiGraph:
+def handover_graph(G: nx.DiGraph, start_xy, sources, start_moves=(), max_odometry_m: float = 2.0) -> nx.DiGraph:
     """The positions a plan on the place graph ``G`` can be at, and the strategies between them.
 
     Nodes: ``"start"`` (at ``start_xy``, in the places ``sources``) and each strategy once, keyed ``(place, text)``: the
@@ -207,9 +237,19 @@ def handover_graph(G: nx.DiGraph, start_xy, sources) -> nx.DiGraph:
     ``edge`` (its edge data), ``from`` (its place) and ``to`` (the first node its edge leads to). An edge
     ``a -> b`` wherever strategy ``b`` leaves one of ``a``'s places; what it costs from ``a``'s position is
     the weight function's business (:func:`strategy_cost`), so that it is computed only as the search reaches it.
+    ``start_moves`` (``(place, target, length_m)``, :func:`~vgnav.places.odometry.odometry_targets`): odometry
+    moves from the start into places it is not in, nodes ``("<start>", text)`` reached from the start only.
     """
     H = nx.DiGraph()
     H.add_node("start", position=np.asarray(start_xy, float), places=set(sources))
+    for place, target, _ in start_moves:
+        text = odometry_text(target)
+        edge = {"strategy": "odometry", "landmark": None, "text": text, "end": [float(target[0]), float(target[1])],
+                "max_m": max_odometry_m, "cost": 0.0}
+        key = ("<start>", text)
+        H.add_node(key, edge=edge, position=np.asarray(target, float), places=set(places_at(G, target)) | {place},
+                   **{"from": "<start>", "to": place})
+        H.add_edge("start", key)
     by_place = {}
     for u, v, e in G.edges(data=True):
         if not e.get("strategy"):

@@ -83,7 +83,7 @@ def plot_place_graph(G, path, plan=None, title=None):
     import networkx as nx
     from matplotlib.patches import FancyArrowPatch
 
-    colour = {"door": "tab:orange", "wall": "tab:blue"}
+    colour = {"door": "tab:orange", "wall": "tab:blue", "odometry": "0.45"}
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(18, 8), gridspec_kw={"width_ratios": [1.3, 1]})
     if plan is not None:
         for ring in [plan.free_space.exterior, *plan.free_space.interiors]:
@@ -96,6 +96,10 @@ def plot_place_graph(G, path, plan=None, title=None):
         if not d.get("strategy") or (u, d["text"]) in drawn:
             continue
         drawn.add((u, d["text"]))
+        if d["strategy"] == "odometry":  # a short straight move from the pose it leaves
+            ax.add_patch(FancyArrowPatch(d["from_position"], d["end"], arrowstyle="-|>", mutation_scale=6,
+                                         color=colour["odometry"], lw=0.6, ls=":", alpha=0.8, zorder=3))
+            continue
         ax.add_patch(FancyArrowPatch(anchor[u], d["end"], arrowstyle="-|>", mutation_scale=9,
                                      connectionstyle="arc3,rad=0.12", color=colour[d["strategy"]],
                                      lw=1.3 if d["strategy"] == "door" else 0.7, alpha=0.8, zorder=3))
@@ -104,6 +108,7 @@ def plot_place_graph(G, path, plan=None, title=None):
         ax.annotate(_short(n), anchor[n], xytext=(3, 3), textcoords="offset points", fontsize=7, zorder=5)
     ax.plot([], [], color="tab:orange", lw=1.3, label="RelPosition(door, side) : Pass(door)")
     ax.plot([], [], color="tab:blue", lw=0.7, label="FollowWall(wall, side) : Stop(corner or end)")
+    ax.plot([], [], color="0.45", lw=0.6, ls=":", label="GoTo(x, y): an odometry move between fixes")
     ax.legend(loc="upper right", fontsize=8)
     ax.set_aspect("equal")
     ax.set_title("strategies: from each place (at its landmark) to the pose they end in")
@@ -115,7 +120,7 @@ def plot_place_graph(G, path, plan=None, title=None):
         if not H.has_edge(u, q) or strategy == "door":
             H.add_edge(u, q, strategy=strategy)
     pos = nx.kamada_kawai_layout(H.to_undirected()) if H.number_of_edges() else nx.circular_layout(H)
-    for strategy, lw, alpha in (("wall", 0.4, 0.35), ("door", 1.6, 0.9)):
+    for strategy, lw, alpha in (("odometry", 0.3, 0.3), ("wall", 0.4, 0.35), ("door", 1.6, 0.9)):
         edges = [(u, q) for u, q, e in H.edges(data=True) if e["strategy"] == strategy]
         nx.draw_networkx_edges(H, pos, edgelist=edges, ax=bx, edge_color=colour[strategy], width=lw, alpha=alpha,
                                arrowsize=7, connectionstyle="arc3,rad=0.1", node_size=120)
