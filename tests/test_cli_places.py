@@ -211,3 +211,23 @@ def test_places_json_counts_the_doors_too_narrow(tmp_path, capsys):
     assert narrow["width_m"] == pytest.approx(0.5)
     assert sorted(round(a[0], 6) for a, _ in narrow["faces"]) == [8.0, 8.1]
     assert not any(p["landmark"] == narrow["id"] for p in data["places"])
+
+
+def test_the_build_reports_its_progress_and_the_cli_stays_quiet_off_a_terminal(capsys):
+    """build_place_model calls progress(done, total, what) as it goes, up to done == total; on stderr that is
+    not a terminal (here: captured) the CLI draws no bar."""
+    from pathlib import Path
+
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.io import default_robot_config
+    from vgnav.places.build import build_place_model
+
+    home = Path(__file__).parent / "data" / "maps" / "616b8b905c793034ca57032351589df0.json"
+    calls = []
+    model = build_place_model(load_floor_plan(home), default_robot_config(), lambda *a: calls.append(a))
+    total = 2 + len(model.landmarks.doorways) + len(model.landmarks.walls)
+    assert [c[0] for c in calls] == list(range(1, total + 1)) and {c[1] for c in calls} == {total}
+    assert calls[0][2] == "landmarks" and calls[-1][2] == "place graph"
+    assert main(["places", str(home)]) == 0
+    out, err = capsys.readouterr()
+    assert err == "" and "doorways" in out

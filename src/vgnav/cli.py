@@ -464,7 +464,16 @@ def _place_model(args, cfg=None):
     cfg = cfg if cfg is not None else _place_robot(args)
     plan = load_floor_plan(args.map)
     log.info("building places for %s", plan.name)
-    return build_place_model(plan, cfg)
+    if getattr(args, "quiet", False) or not sys.stderr.isatty():
+        return build_place_model(plan, cfg)
+    from tqdm import tqdm
+
+    with tqdm(desc=f"places of {plan.name}", unit="landmark", file=sys.stderr, leave=False) as bar:
+        def progress(done, total, what):
+            bar.total = total
+            bar.set_postfix_str(what, refresh=False)
+            bar.update(done - bar.n)
+        return build_place_model(plan, cfg, progress)
 
 
 def cmd_places(args) -> int:
@@ -809,6 +818,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="FILE")
     p.add_argument("--save", metavar="FILE", help="write the place graph: GraphML when FILE ends in .graphml, node-link JSON otherwise")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr while the places build")
     p.set_defaults(func=cmd_places)
 
     p = sub.add_parser("plan", parents=[robot_file], help="plan a route as a sequence of strategies",
@@ -818,6 +828,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--goal", required=True)
     p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
     p.add_argument("--json", action="store_true")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr while the places build")
     p.set_defaults(func=cmd_plan)
 
     p = sub.add_parser("graph", parents=[robot_file], help="the place graph: draw it (paper Fig. 10), export it",
@@ -828,6 +839,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", metavar="FILE", help="draw the place graph over the floor (.png, .pdf or .svg)")
     p.add_argument("--save", metavar="FILE", help="write the graph: GraphML when FILE ends in .graphml, node-link JSON otherwise")
     p.add_argument("--json", action="store_true", help="print the nodes and strategy edges as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr while the places build")
     p.set_defaults(func=cmd_graph)
 
     p = sub.add_parser("run", parents=[robot_file], help="plan and run a navigation in simulation",
