@@ -51,6 +51,7 @@ def test_moves_join_what_no_strategy_does():
     cost, steps = plan_route(G, (1.0, 1.0), "door:Z", hall, max_odometry_m=2.0)
     assert [s["text"] for s in steps] == ["T_A", "GoTo(3.15, 1.00)", "T_Z"]
     assert steps[1]["strategy"] == "odometry" and steps[1]["cost_m"] == pytest.approx(ODOMETRY_WEIGHT * 1.25)
+    assert steps[1]["length_m"] == pytest.approx(1.25)  # what it drives (the plan's odometry share counts it)
     walled = box(0, 0, 7, 2).difference(box(2.4, 0, 2.5, 2))
     H = _graph()
     add_odometry_moves(H, walled, 2.0)

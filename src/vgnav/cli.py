@@ -552,12 +552,16 @@ def cmd_plan(args) -> int:
     cfg = _place_robot(args)
     G = _load_graph(args.graph) if args.graph else _place_model(args, cfg).graph
     cost, steps = plan_route(G, (x, y), args.goal, strategies=cfg.strategies)
+    driven = sum(s["length_m"] for s in steps)
+    odometry = sum(s["length_m"] for s in steps if s["strategy"] == "odometry")
+    share = odometry / driven if driven > 0 else 0.0
     if args.json:
-        _print_json({"steps": steps, "cost_m": cost})
+        _print_json({"steps": steps, "cost_m": cost, "path_m": driven, "odometry_m": odometry, "odometry_share": share})
     else:
         for s in steps:
             print(s["text"])
-        print(f"# cost {cost:.2f} m, {len(steps)} strategies")
+        print(f"# cost {cost:.2f} m, {len(steps)} strategies, {driven:.2f} m"
+              + (f" ({odometry:.2f} m, {100 * share:.0f} %, on odometry moves)" if odometry else ""))
     return 0
 
 

@@ -130,7 +130,8 @@ def _last_stretch_cost(d_m: float, max_odometry_m: float) -> float:
 def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odometry_m: float = 2.0,
                strategies=None, blocked=()):
     """From a start position to a goal: ``(cost_m, steps)``, each step ``{strategy, landmark, from, to,
-    text, cost_m}`` (``cost_m`` from the position the step starts at). For a pose goal the cost includes
+    text, cost_m, length_m, end}`` (``cost_m`` from the position the step starts at, ``length_m`` the path
+    it drives, ``end`` where it leaves the robot). For a pose goal the cost includes
     the last stretch's (see the module's text); ``roadmap`` (a :class:`~vgnav.geometry.roadmap.VisibilityRoadmap`
     of the region the robot may drive in) measures it and tells whether a straight way is clear, by default
     over the graph's ``drive_region`` (free space shrunk by the robot's radius, set when it was built from a
@@ -223,8 +224,12 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     for u, v in zip(path[:-2], path[1:-1]):
         d = H.nodes[v]
         e = d["edge"]
+        here = H.nodes[u]["position"]
+        length = (float(np.linalg.norm(np.asarray(e["end"], float) - here)) if e["strategy"] == "odometry"
+                  else strategy_cost({**e, "penalty_m": 0.0}, here, None, strategies))
         steps.append({"strategy": e["strategy"], "landmark": e["landmark"], "from": d["from"], "to": d["to"],
-                      "text": e["text"], "cost_m": weight(u, v, None), "end": [float(x) for x in e["end"]]})
+                      "text": e["text"], "cost_m": weight(u, v, None), "length_m": length,
+                      "end": [float(x) for x in e["end"]]})
     return float(cost), steps
 
 
