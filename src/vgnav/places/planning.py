@@ -20,7 +20,11 @@ The wall edges carry ``approach_rad`` as the graph was built for the
 robot (:class:`~vgnav.robot.StrategyConfig`); an edge without it (a
 hand-made edge) takes the ``strategies`` given, else the packaged default
 robot's. The edges' own ``cost`` (the mean over the place) is used only
-for edges without a setpoint or travel direction.
+for edges without a setpoint or travel direction. An edge that carries a
+measured ``p_success`` (the fraction of its runs from sampled hand-over
+poses that succeeded, :mod:`vgnav.navigation.handover`) costs its length
+over ``p_success``, the expected cost of trying until it works; with
+``p_success`` 0 it is not offered.
 
 Goals:
 
@@ -90,37 +94,48 @@ def wall_entry(p, end, along, approach_rad: float) -> np.ndarray:
 
 
 def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float | None:
-    """Path length (m) of a strategy edge run from position ``p`` (one of its place's positions); an odometry
-    move's ``ODOMETRY_WEIGHT`` times its length, None where it is longer than its ``max_m`` or not clear.
+    """Expected cost (m) of a strategy edge run from position ``p`` (one of its place's positions): its path
+    length; an odometry move's ``ODOMETRY_WEIGHT`` times its length, None where it is longer than its
+    ``max_m`` or not clear.
 
     With ``clear(a, b) -> bool`` (whether the straight way from a to b is free of obstacles for the robot),
     a strategy whose first leg (to a door's setpoint, to a wall's stop point) the map's obstacles cut
     across (for a wall: the way to its line and along it, :func:`wall_entry`) costs ``OBSTRUCTED_M``
     more: the servoing laws drive straight and do not go round things.
-    A failed strategy's ``penalty_m`` (set by the executor) is added too."""
+
+    An edge that carries ``p_success`` (measured: the fraction of runs from sampled hand-over poses of its
+    place that succeeded, ``benchmarks/handover_success.py``) costs all of the above divided by
+    ``p_success``: each try costs about the same and succeeds with probability p, so the expected number of
+    tries is 1 / p; an edge with ``p_success`` 0 is not offered (None). A failed strategy's ``penalty_m``
+    (set by the executor) is added to the result, once."""
     p = np.asarray(p, float)
     end = np.asarray(edge["end"], float)
-    extra = float(edge.get("penalty_m", 0.0))
+    penalty = float(edge.get("penalty_m", 0.0))
+    p_success = edge.get("p_success")
+    if p_success is not None and not float(p_success) > 0.0:
+        return None
+    tries = 1.0 if p_success is None else 1.0 / min(1.0, float(p_success))
+    extra = 0.0
     if edge["strategy"] == "odometry":  # a straight move on odometry, at most max_m, only where the way is clear
         length = float(np.linalg.norm(end - p))
         if length > float(edge.get("max_m", np.inf)) + 1e-9 or (clear is not None and not clear(p, end)):
             return None
-        return ODOMETRY_WEIGHT * length + extra
+        return tries * ODOMETRY_WEIGHT * length + penalty
     if edge["strategy"] == "wall":
         if edge.get("along") is None:
-            return float(np.linalg.norm(end - p)) + extra
+            return tries * float(np.linalg.norm(end - p)) + penalty
         along = np.asarray(edge["along"], float)
         entry = wall_entry(p, end, along, wall_value(edge, "approach_rad", strategies))
         rest = float((end - entry) @ along)  # along the line to the stop point (< 0: overshot)
         if clear is not None and not (clear(p, entry) and (rest <= 0 or clear(entry, end))):
             extra += OBSTRUCTED_M
-        return float(np.linalg.norm(entry - p)) + abs(rest) + extra
+        return tries * (float(np.linalg.norm(entry - p)) + abs(rest) + extra) + penalty
     if edge.get("setpoint") is not None:
         sp = np.asarray(edge["setpoint"], float)
         if clear is not None and not clear(p, sp):
             extra += OBSTRUCTED_M
-        return float(np.linalg.norm(p - sp) + np.linalg.norm(end - sp)) + extra
-    return float(edge["cost"]) + extra
+        return tries * (float(np.linalg.norm(p - sp) + np.linalg.norm(end - sp)) + extra) + penalty
+    return tries * float(edge["cost"]) + penalty
 
 
 def _last_stretch_cost(d_m: float, max_odometry_m: float) -> float:
@@ -226,7 +241,7 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         e = d["edge"]
         here = H.nodes[u]["position"]
         length = (float(np.linalg.norm(np.asarray(e["end"], float) - here)) if e["strategy"] == "odometry"
-                  else strategy_cost({**e, "penalty_m": 0.0}, here, None, strategies))
+                  else strategy_cost({**e, "penalty_m": 0.0, "p_success": None}, here, None, strategies))
         steps.append({"strategy": e["strategy"], "landmark": e["landmark"], "from": d["from"], "to": d["to"],
                       "text": e["text"], "cost_m": weight(u, v, None), "length_m": length,
                       "end": [float(x) for x in e["end"]]})
