@@ -134,8 +134,10 @@ def test_an_edge_run_from_hand_over_poses_is_measured(smallest):
         assert r["pose"][:2] == pytest.approx(tuple(pose[:2]))
         assert r["end_error_m"] < 0.1 and r["in_target"]
         assert r["sim_s"] > 5.0  # it drove: a search, the approach and the pass
-        assert r["landmark_m"] == pytest.approx(np.linalg.norm(pose[:2] - setup.world.landmark("door:D2").doorway.midpoint))
+        mid = setup.world.landmark("door:D2").doorway.midpoint
+        assert r["landmark_m"] == pytest.approx(np.linalg.norm(pose[:2] - mid))
         assert r["clearance_m"] >= 0.05
+        assert 0.0 < r["post_m"] <= r["landmark_m"] + 0.5 * setup.world.landmark("door:D2").doorway.width_m + 1e-9
     assert run_edge(setup, e, poses[0], 0)["sim_s"] == records[0]["sim_s"]  # a pure function of (map, edge, pose)
     assert measured_p_success(records) == {(e.place, e.text): (1.0, 2)}
     G = setup.model.graph.copy()

@@ -1,4 +1,4 @@
-"""Hand-over success: how often a place graph's strategy edge works from the poses it is offered from (issue 11, item 3).
+"""Hand-over success: how often a strategy edge works from the poses it is offered from (issue 11, item 3).
 
 The planner offers a strategy edge from every position of its source
 place (where the previous strategy ended, or the start), with any
@@ -170,8 +170,11 @@ def pose_features(setup: HandoverSetup, edge: EdgeRunSet, pose) -> dict:
     """What a hand-over pose is like, for reading failures: ``landmark_m`` (to the doorway's midpoint, or the
     wall's nearest point), ``bearing_deg`` (of that point from the heading, in [-180, 180)), ``place_edge_m``
     (to the place's boundary), ``clearance_m`` (robot disc to the nearest wall: below the safety margin the
-    monitor stops the robot at once); for a wall also ``ahead_m`` (from the pose to the stop point along
-    the travel direction)."""
+    monitor stops the robot at once); for a door also ``post_m`` (to the nearer post of the face on the
+    robot's side) and ``post_elevation_deg`` (that post's angle above the optical axis at door servoing's
+    tilt: beyond ``half_vfov_deg``, half the vertical field of view, it is above the image) and
+    ``posts_in_sight`` (how many of the two posts the simulator's occlusion lets it see), for a wall
+    ``ahead_m`` (from the pose to the stop point along the travel direction)."""
     xy = np.asarray(pose[:2], float)
     q = _landmark_point(setup, edge, xy)
     bearing = math.degrees(math.remainder(math.atan2(q[1] - xy[1], q[0] - xy[0]) - float(pose[2]), math.tau))
@@ -179,6 +182,16 @@ def pose_features(setup: HandoverSetup, edge: EdgeRunSet, pose) -> dict:
     out = dict(landmark_m=float(np.linalg.norm(q - xy)), bearing_deg=bearing,
                place_edge_m=float(poly.boundary.distance(Point(xy))),
                clearance_m=float(setup.world.clearance_m(xy[0], xy[1], setup.robot.base.radius_m)))
+    if edge.strategy == "door":  # the nearer post of the face on the robot's side, and how high it is in the image
+        posts = setup.world.landmark(edge.landmark).posts_facing(xy)
+        d = np.linalg.norm(posts[:, :2] - xy, axis=1)
+        cam = setup.robot.camera
+        above = float(posts[int(np.argmin(d)), 2]) - float(cam.offset_m[2])
+        out["post_m"] = float(d.min())
+        out["post_elevation_deg"] = math.degrees(math.atan2(above, float(d.min()))
+                                                 + setup.robot.tilt_rad("door_servoing"))
+        out["half_vfov_deg"] = math.degrees(math.atan2(0.5 * cam.intrinsics.height_px, cam.intrinsics.fy_px))
+        out["posts_in_sight"] = int(np.sum(setup.world.line_of_sight(xy, posts[:, :2])))
     if edge.strategy == "wall":
         along = setup.model.graph.edges[edge.place, edge.step["to"]].get("along")
         if along is not None:
@@ -301,6 +314,10 @@ POSE_KINDS = (  # (label, predicate on a record): the kinds of hand-over pose th
     ("landmark < 1 m", lambda r: r["landmark_m"] < 1.0),
     ("landmark 1-3 m", lambda r: 1.0 <= r["landmark_m"] < 3.0),
     ("landmark >= 3 m", lambda r: r["landmark_m"] >= 3.0),
+    ("door: nearer post above the image", lambda r: "post_m" in r and r["post_elevation_deg"] > r["half_vfov_deg"]),
+    ("door: posts within the vertical FOV", lambda r: "post_m" in r and r["post_elevation_deg"] <= r["half_vfov_deg"]),
+    ("door: a post occluded at the start", lambda r: r.get("posts_in_sight", 2) < 2),
+    ("door: both posts in sight at the start", lambda r: r.get("posts_in_sight", 0) == 2),
     ("wall: stop point < 2 m ahead", lambda r: r.get("ahead_m") is not None and r["ahead_m"] < 2.0),
     ("wall: stop point >= 2 m ahead", lambda r: r.get("ahead_m") is not None and r["ahead_m"] >= 2.0),
 )
