@@ -113,6 +113,14 @@ class GeometricSensor:
 
     ``rng`` (a seeded ``numpy.random.Generator``) drives the noise and the
     dropped frames, so the same seed gives the same measurements.
+
+    A wall's visible part is found by sight lines to points ``wall_inset_m``
+    off its line into the room: the landmark walls are the floor plan's
+    outline simplified at 3 cm (:mod:`~vgnav.floorplan.landmarks`), which may
+    pass up to that far outside the plan's own free space (a slanted or
+    stepped wall), so points just off the line can lie inside the real wall
+    and every sight line to them would be cut. 4 cm is the inset the wall
+    places are built with (:class:`~vgnav.places.wall_place.WallPlaceParams`).
     """
 
     world: World
@@ -121,6 +129,7 @@ class GeometricSensor:
     noise: SensorNoise = field(default_factory=SensorNoise)
     rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
     occlusion_step_m: float = 0.05
+    wall_inset_m: float = 0.04
     _queue: deque = field(default_factory=deque, init=False, repr=False)
 
     def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
@@ -206,13 +215,13 @@ class GeometricSensor:
     def _longest_unoccluded(self, wall: WallLandmark, eye, t):
         """The longest run of [t0, t1] seen from the eye, its ends refined by bisection to 1 mm."""
         t0, t1 = t
-        off = 1e-4 * wall.normal  # just off the wall, in free space
+        off = self.wall_inset_m * wall.normal  # off the wall's line, in the room
         a, b = wall.start + t0 * wall.direction + off, wall.start + t1 * wall.direction + off
         if self.world.sees_whole_segment(eye[:2], a, b):
             return t0, t1
         n = max(2, int(math.ceil((t1 - t0) / self.occlusion_step_m)) + 1)
         ts = np.linspace(t0, t1, n)
-        pts = wall.start + ts[:, None] * wall.direction + 1e-4 * wall.normal  # just off the wall, in free space
+        pts = wall.start + ts[:, None] * wall.direction + off
         seen = self.world.line_of_sight(eye[:2], pts)
         if not seen.any():
             return None
@@ -229,7 +238,7 @@ class GeometricSensor:
                 if abs(outside_t - inside_t) < 1e-3:
                     break
                 mid = 0.5 * (inside_t + outside_t)
-                p = wall.start + mid * wall.direction + 1e-4 * wall.normal
+                p = wall.start + mid * wall.direction + off
                 if self.world.line_of_sight(eye[:2], p[None])[0]:
                     inside_t = mid
                 else:
