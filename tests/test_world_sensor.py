@@ -95,9 +95,11 @@ def test_partly_occluded_wall_reports_its_visible_part(robot):
     c, s = math.cos(math.radians(-60)), math.sin(math.radians(-60))
     ends_w = np.array([[2.0 + c * p[0] - s * p[1], s * p[0] + c * p[1]] for p in q])
     np.testing.assert_allclose(ends_w[:, 1], -5.0, atol=1e-6)
-    # the pillar's shadow on y = -5 seen from (2, 0) spans the rays through its extreme corners
+    # the pillar's shadow seen from (2, 0) spans the rays through its extreme corners, cast on the line the
+    # sensor's sight lines go to (wall_inset_m off the wall, into the room)
+    inset = GeometricSensor.wall_inset_m
     corners = np.asarray(pillar.exterior.coords)[:4]
-    hits = 2.0 + (corners[:, 0] - 2.0) * 5.0 / (-corners[:, 1])
+    hits = 2.0 + (corners[:, 0] - 2.0) * (5.0 - inset) / (-corners[:, 1])
     shadow = [hits.min(), hits.max()]
     assert 4.0 < shadow[0] < shadow[1] < 9.0  # in view and in range
     xs = sorted(ends_w[:, 0])
