@@ -8,7 +8,8 @@ or, where that is absent, their copies in ``tests/data/maps``) the place model i
 poses: positions uniform in the source place, heading uniform, seeded ``[crc32(map name), edge index]``,
 1 px of pixel noise on the odd-numbered poses (:func:`~vgnav.navigation.handover.run_edge`). A run succeeds
 when the strategy succeeds without contact. ``--max-edges K`` runs a seeded subset of K run sets per map
-(``default_rng(crc32(map name))``; the same edges, and the same poses, as in the full run).
+(``default_rng(crc32(map name))``; the same edges, and the same poses, as in the full run); ``--strategies``
+keeps only the edges of those strategies (of that subset).
 
 The run sets go to a process pool (``--workers``, default 2; the workers inherit the models by fork).
 Prints a line per run set as it finishes, then per map and overall: success rate by strategy and noise,
@@ -18,8 +19,8 @@ landmark). ``--save FILE`` writes each map's place graph (:func:`vgnav.io.place_
 with each measured edge's ``p_success`` and ``p_success_runs`` (with several maps, ``{map}`` in FILE is the
 map's name, else the name's first 8 characters go before the suffix); ``--json FILE`` keeps every run's record.
 
-Run: python benchmarks/handover_success.py [--maps 0a1b29db ...] [--poses 20] [--max-edges K] [--workers 2]
-[--save FILE] [--json FILE] [--worst 10]
+Run: python benchmarks/handover_success.py [--maps 0a1b29db ...] [--poses 20] [--max-edges K]
+[--strategies door wall] [--workers 2] [--save FILE] [--json FILE] [--worst 10]
 (``--maps``: a file, or the first characters of a shared home's name.)
 """
 
@@ -37,6 +38,8 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
+
+from vgnav.navigation.handover import MEASURED_STRATEGIES
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent / "shared" / "maps" / "houseexpo"
@@ -134,6 +137,8 @@ def main():
     ap.add_argument("--maps", nargs="+", default=list(DEFAULT_MAPS), help="homes (default: the three shared ones)")
     ap.add_argument("--poses", type=int, default=20, help="hand-over poses per edge (default 20)")
     ap.add_argument("--max-edges", type=int, help="a seeded subset of this many edges per map")
+    ap.add_argument("--strategies", nargs="+", choices=MEASURED_STRATEGIES, default=list(MEASURED_STRATEGIES),
+                    help="run only the edges of these strategies (default: door wall)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--save", metavar="FILE", help="write each map's place graph with the measured p_success")
     ap.add_argument("--json", metavar="FILE", help="write every run's record")
@@ -150,7 +155,7 @@ def main():
         setup = handover_setup(source)
         sets = edge_run_sets(setup.model.graph)
         _SETUPS[setup.name] = (setup, sets)
-        picked = chosen_edges(setup.name, len(sets), args.max_edges)
+        picked = [i for i in chosen_edges(setup.name, len(sets), args.max_edges) if sets[i].strategy in args.strategies]
         print(f"{setup.name}: {len(sets)} door/wall edges (place, text), running {len(picked)} x {args.poses} poses "
               f"(model {setup.build_s:.1f} s)", flush=True)
         jobs += [(rank, setup.name, i) for rank, i in enumerate(picked)]

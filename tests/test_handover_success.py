@@ -17,8 +17,8 @@ import pytest
 import shapely
 from shapely.geometry import box
 
-from vgnav.navigation.handover import (annotate_graph, edge_run_sets, handover_setup, measured_p_success, run_edge,
-                                       sample_poses, summarize_runs)
+from vgnav.navigation.handover import (annotate_graph, edge_run_sets, handover_setup, measured_p_success,
+                                       pose_features, run_edge, sample_poses, summarize_runs)
 from vgnav.places.planning import plan_route, strategy_cost
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -101,6 +101,19 @@ def test_run_sets_are_the_door_and_wall_strategies_of_each_place(smallest):
         ends = [d["end"] for u, _, d in G.out_edges(e.place, data=True) if d.get("text") == e.text]
         assert e.step["end"] in ends
         assert e.targets and all(t in G.nodes and G.nodes[t]["kind"] == "place" for t in e.targets)
+
+
+def test_a_wall_pose_is_described_against_its_travel_direction(smallest):
+    setup, sets = smallest
+    e = next(e for e in sets if e.strategy == "wall")
+    d = setup.model.graph.edges[e.place, e.step["to"]]
+    along = np.asarray(d["along"], float)
+    end = np.asarray(e.step["end"], float)
+    pose = [*(end - 2.0 * along + 0.1 * np.array([-along[1], along[0]])), math.atan2(-along[1], -along[0])]
+    f = pose_features(setup, e, pose)
+    assert f["ahead_m"] == pytest.approx(2.0)
+    assert abs(f["along_deg"]) == pytest.approx(180.0)  # facing against the travel direction
+    assert f["offset_m"] == pytest.approx(f["landmark_m"] - d["distance_m"])
 
 
 def test_poses_are_uniform_in_the_place_and_seeded_by_map_and_edge(smallest):

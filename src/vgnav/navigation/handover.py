@@ -174,7 +174,8 @@ def pose_features(setup: HandoverSetup, edge: EdgeRunSet, pose) -> dict:
     robot's side) and ``post_elevation_deg`` (that post's angle above the optical axis at door servoing's
     tilt: beyond ``half_vfov_deg``, half the vertical field of view, it is above the image) and
     ``posts_in_sight`` (how many of the two posts the simulator's occlusion lets it see), for a wall
-    ``ahead_m`` (from the pose to the stop point along the travel direction)."""
+    ``ahead_m`` (from the pose to the stop point along the travel direction), ``along_deg`` (the heading
+    from the travel direction) and ``offset_m`` (the distance to the wall less the desired one)."""
     xy = np.asarray(pose[:2], float)
     q = _landmark_point(setup, edge, xy)
     bearing = math.degrees(math.remainder(math.atan2(q[1] - xy[1], q[0] - xy[0]) - float(pose[2]), math.tau))
@@ -193,9 +194,13 @@ def pose_features(setup: HandoverSetup, edge: EdgeRunSet, pose) -> dict:
         out["half_vfov_deg"] = math.degrees(math.atan2(0.5 * cam.intrinsics.height_px, cam.intrinsics.fy_px))
         out["posts_in_sight"] = int(np.sum(setup.world.line_of_sight(xy, posts[:, :2])))
     if edge.strategy == "wall":
-        along = setup.model.graph.edges[edge.place, edge.step["to"]].get("along")
-        if along is not None:
-            out["ahead_m"] = float((np.asarray(edge.step["end"]) - xy) @ np.asarray(along, float))
+        d = setup.model.graph.edges[edge.place, edge.step["to"]]
+        if d.get("along") is not None:
+            along = np.asarray(d["along"], float)
+            out["ahead_m"] = float((np.asarray(edge.step["end"]) - xy) @ along)
+            out["along_deg"] = math.degrees(math.remainder(float(pose[2]) - math.atan2(along[1], along[0]), math.tau))
+        if d.get("distance_m") is not None:
+            out["offset_m"] = out["landmark_m"] - float(d["distance_m"])
     return out
 
 
@@ -318,6 +323,10 @@ POSE_KINDS = (  # (label, predicate on a record): the kinds of hand-over pose th
     ("door: posts within the vertical FOV", lambda r: "post_m" in r and r["post_elevation_deg"] <= r["half_vfov_deg"]),
     ("door: a post occluded at the start", lambda r: r.get("posts_in_sight", 2) < 2),
     ("door: both posts in sight at the start", lambda r: r.get("posts_in_sight", 0) == 2),
+    ("wall: heading within 90 deg of the travel direction", lambda r: abs(r.get("along_deg", 180.0)) <= 90.0),
+    ("wall: heading against the travel direction", lambda r: abs(r.get("along_deg", 0.0)) > 90.0),
+    ("wall: nearer than the desired distance", lambda r: r.get("offset_m", 0.0) < 0.0),
+    ("wall: farther than the desired distance", lambda r: r.get("offset_m", 0.0) > 0.0),
     ("wall: stop point < 2 m ahead", lambda r: r.get("ahead_m") is not None and r["ahead_m"] < 2.0),
     ("wall: stop point >= 2 m ahead", lambda r: r.get("ahead_m") is not None and r["ahead_m"] >= 2.0),
 )
