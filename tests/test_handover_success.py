@@ -153,6 +153,8 @@ def test_an_edge_run_from_hand_over_poses_is_measured(smallest):
         assert 0.0 < r["post_m"] <= r["landmark_m"] + 0.5 * setup.world.landmark("door:D2").doorway.width_m + 1e-9
     assert run_edge(setup, e, poses[0], 0)["sim_s"] == records[0]["sim_s"]  # a pure function of (map, edge, pose)
     assert measured_p_success(records) == {(e.place, e.text): (1.0, 2)}
+    with pytest.raises(ValueError):
+        measured_p_success([records[0], {**records[1], "map": "another"}])
     G = setup.model.graph.copy()
     n = annotate_graph(G, records)
     marked = [d for u, _, d in G.edges(data=True) if "p_success" in d]

@@ -247,7 +247,11 @@ def run_edge_set(setup: HandoverSetup, edge: EdgeRunSet, n: int) -> list[dict]:
 
 
 def measured_p_success(records: list[dict]) -> dict[tuple[str, str], tuple[float, int]]:
-    """Per ``(place, text)``: ``(p_success, runs)``, the fraction of its runs that succeeded."""
+    """Per ``(place, text)``: ``(p_success, runs)``, the fraction of its runs that succeeded. The records must
+    be of one map (place ids repeat across maps): else a ``ValueError``."""
+    maps = {r["map"] for r in records}
+    if len(maps) > 1:
+        raise ValueError(f"records of {len(maps)} maps: p_success is measured per map")
     got: dict[tuple[str, str], list[int]] = {}
     for r in records:
         c = got.setdefault((r["place"], r["text"]), [0, 0])
