@@ -362,10 +362,9 @@ def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side:
     coarse = _samples(length, params.step_m)  # the pieces of the region's construction, at this resolution
     scale = (len(s) - 1) / (len(coarse) - 1)
     for piece_m in piece_lengths(length, params):
-        k0 = min(len(coarse) - 1, max(1, int(math.ceil(piece_m / (length / (len(coarse) - 1)) - 1e-9))))
-        i = np.unique([int(round(i0 * scale)) for kk, i0 in _piece_starts(len(coarse), length / (len(coarse) - 1),
-                                                                            [piece_m])])
-        k = int(round(k0 * scale))
+        pieces = _piece_starts(len(coarse), length / (len(coarse) - 1), [piece_m])
+        i = np.unique([int(round(i0 * scale)) for _, i0 in pieces])
+        k = int(round(pieces[0][0] * scale))  # the piece's span, in samples at this resolution
         i = i[run[i + k + 1] - run[i] == k + 1]  # samples i..i+k all seen
         if not len(i):
             continue
