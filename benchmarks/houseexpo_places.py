@@ -75,7 +75,7 @@ def evaluate(path: Path, samples: int) -> dict:
     t = time.perf_counter()
     model = build_place_model(plan, robot)
     build_s = time.perf_counter() - t
-    shrunk = plan.free_space.buffer(-model.robot_radius_m)
+    shrunk = plan.free_space.buffer(-model.clearance_m)
     gaps = uncovered(shrunk, model.places)
     parts = sorted(getattr(gaps, "geoms", [gaps]), key=lambda g: -g.area)
     parts = [g for g in parts if g.geom_type == "Polygon" and g.area > 1e-4][:3]

@@ -61,8 +61,8 @@ def test_place_agrees_with_the_pointwise_definition(office, robot, name, side):
 def test_place_shrinks_with_the_robot_and_the_range(office, robot):
     door = office.doorway("D2")
     params = DoorPlaceParams.for_robot(robot)
-    big = door_place_region(office, door, 1.0, dataclasses.replace(params, robot_radius_m=0.1))
-    small = door_place_region(office, door, 1.0, dataclasses.replace(params, robot_radius_m=0.3))
+    big = door_place_region(office, door, 1.0, dataclasses.replace(params, clearance_m=0.1))
+    small = door_place_region(office, door, 1.0, dataclasses.replace(params, clearance_m=0.3))
     near = door_place_region(office, door, 1.0, dataclasses.replace(params, range_m=2.0))
     assert small.area < big.area and small.difference(big).area < 1e-9
     assert near.area < big.area
@@ -93,7 +93,7 @@ def test_door_place_params_come_from_the_robot(robot):
     p = DoorPlaceParams.for_robot(robot)
     assert p.alpha_min_rad == robot.strategies.min_visual_angle_rad
     assert p.alpha_max_rad == door_visual_angles(robot)[0] <= robot.strategies.max_visual_angle_rad
-    assert (p.robot_radius_m, p.range_m) == (robot.base.radius_m, robot.camera.max_range_m)
+    assert (p.clearance_m, p.range_m) == (robot.base.radius_m + robot.base.safety_margin_m, robot.camera.max_range_m)
     tilted = dataclasses.replace(robot, tilt=dataclasses.replace(robot.tilt, door_servoing_rad=math.radians(30)))
     fits = largest_visual_angle(robot.camera.intrinsics.hfov_rad, math.radians(30))
     assert DoorPlaceParams.for_robot(tilted).alpha_max_rad == pytest.approx(fits) and fits < math.radians(60)

@@ -162,18 +162,24 @@ def test_an_edge_run_from_hand_over_poses_is_measured(smallest):
     assert all(u == e.place and d["text"] == e.text for u, _, d in G.edges(data=True) if "p_success" in d)
 
 
-def test_a_pose_inside_the_safety_margin_is_a_measured_failure(smallest):
-    """A place reaches to the free space shrunk by the robot's radius, the safety monitor stops the robot
-    0.05 m before that: a hand-over pose closer than that fails at once, too_close."""
+def test_places_keep_the_safety_margin_and_a_pose_inside_it_is_a_measured_failure(smallest):
+    """Places reach only to the free space shrunk by the robot's clearance (radius + the safety monitor's
+    margin): no sampled hand-over pose lies inside the margin. A pose moved into it fails at once,
+    too_close."""
+    from shapely.geometry import Point
+    from shapely.ops import nearest_points
+
     setup, sets = smallest
+    radius, margin = setup.robot.base.radius_m, setup.robot.base.safety_margin_m
     for e in sets:
         poses = sample_poses(setup.model.graph.nodes[e.place]["polygon"], setup.name, e.index, 60)
-        tight = [p for p in poses if setup.world.clearance_m(p[0], p[1], setup.robot.base.radius_m) < 0.04]
-        if tight:
-            break
-    else:
-        pytest.fail("no place of the home reaches into the safety margin")
-    r = run_edge(setup, e, tight[0], 0)
+        assert min(setup.world.clearance_m(p[0], p[1], radius) for p in poses) >= margin - 1e-6, e.place
+    p = poses[0]
+    wall = np.asarray(nearest_points(setup.model.plan.free_space.exterior, Point(p[:2]))[0].coords[0])
+    away = (p[:2] - wall) / np.linalg.norm(p[:2] - wall)
+    tight = np.array([*(wall + (radius + 0.02) * away), p[2]])
+    assert 0.0 < setup.world.clearance_m(tight[0], tight[1], radius) < margin
+    r = run_edge(setup, e, tight, 0)
     assert not r["success"] and r["reason"] == "too_close" and r["sim_s"] == 0.0 and r["clearance_m"] < 0.05
     s = summarize_runs([r])
     assert s["success_rate"] == 0.0 and s["failures"] == [((e.strategy, "too_close"), 1)]

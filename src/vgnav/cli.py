@@ -506,6 +506,7 @@ def cmd_places(args) -> int:
         "free_area_m2": model.free_area_m2,
         "uncovered_area_m2": model.uncovered_area_m2,
         "robot_radius_m": model.robot_radius_m,
+        "clearance_m": model.clearance_m,
         "landmarks": [door_json(d) for d in lm.doorways]
         + [{"id": w.id, "kind": "wall", "segment": [list(w.start), list(w.end)]} for w in lm.walls]
         + [{"id": c.id, "kind": "corner", "point": list(c.point), "walls": list(c.walls),
@@ -528,11 +529,11 @@ def cmd_places(args) -> int:
     if args.json:
         _print_json(summary)
     else:
-        shrunk = model.plan.free_space.buffer(-model.robot_radius_m).area
+        shrunk = model.plan.free_space.buffer(-model.clearance_m).area
         print(f"{model.plan.name}: {len(lm.doorways)} doorways, {len(lm.walls)} walls, {len(lm.corners)} corners; "
               f"{len(model.places)} places, {len(model.gateways)} gateways")
         print(f"  free area {model.free_area_m2:.2f} m2; uncovered {model.uncovered_area_m2:.3f} m2 "
-              f"({100 * model.uncovered_area_m2 / max(shrunk, 1e-9):.2f} % of free space shrunk by the robot radius)")
+              f"({100 * model.uncovered_area_m2 / max(shrunk, 1e-9):.2f} % of free space shrunk by the robot's clearance, {model.clearance_m:g} m)")
         for path, what in ((plot, "picture"), (save, "place graph")):
             if path is not None:
                 print(f"  {what}: {path}")

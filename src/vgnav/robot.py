@@ -35,13 +35,20 @@ STRATEGIES = ("wall_following", "door_servoing")
 
 @dataclass(frozen=True)
 class BaseConfig:
-    """The unicycle base: disc radius and limits on ``v``, ``w`` and their rates."""
+    """The unicycle base: disc radius, limits on ``v``, ``w`` and their rates, and the safety margin (the
+    safety monitor stops the robot when its disc comes closer than ``safety_margin_m`` to a wall)."""
 
     radius_m: float
     max_speed_m_s: float
     max_accel_m_s2: float
     max_turn_rate_rad_s: float
     max_turn_accel_rad_s2: float
+    safety_margin_m: float = 0.05
+
+    @property
+    def clearance_m(self) -> float:
+        """The nearest a wall may be to the robot's centre while it drives: radius plus safety margin."""
+        return self.radius_m + self.safety_margin_m
 
 
 @dataclass(frozen=True)
@@ -179,6 +186,7 @@ _SCHEMA: dict[str, list[tuple[str, str]]] = {
         ("max_accel", "m_s2"),
         ("max_turn_rate", "rate"),
         ("max_turn_accel", "ang_accel"),
+        ("safety_margin", "m"),
     ],
     "camera": [
         ("width", "px"),
@@ -328,6 +336,8 @@ def robot_config_from_mapping(
 
     b, c, p, t, st = (resolved[k] for k in ("base", "camera", "pan", "tilt", "strategies"))
     _positive(b, "base", ("radius", "max_speed", "max_accel", "max_turn_rate", "max_turn_accel"), source)
+    if b["safety_margin"] < 0:
+        raise ConfigError(f"base.safety_margin_m: must not be negative, got {b['safety_margin']:g}", source)
     _positive(c, "camera", ("frame_rate", "max_range"), source)
     _positive(p, "pan", ("max_rate",), source)
     if not c["offset"][2] > 0:
@@ -364,7 +374,8 @@ def robot_config_from_mapping(
 
     strategies = _strategy_config(st, source)
     return RobotConfig(
-        base=BaseConfig(b["radius"], b["max_speed"], b["max_accel"], b["max_turn_rate"], b["max_turn_accel"]),
+        base=BaseConfig(b["radius"], b["max_speed"], b["max_accel"], b["max_turn_rate"], b["max_turn_accel"],
+                        b["safety_margin"]),
         camera=CameraConfig(intr, c["frame_rate"], c["offset"], c["max_range"]),
         pan=PanConfig(p["min"], p["max"], p["max_rate"]),
         tilt=TiltConfig(t["wall_following"], t["door_servoing"]),
@@ -420,6 +431,7 @@ def robot_config_to_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
             "max_accel_m_s2": cfg.base.max_accel_m_s2,
             "max_turn_rate_rad_s": cfg.base.max_turn_rate_rad_s,
             "max_turn_accel_rad_s2": cfg.base.max_turn_accel_rad_s2,
+            "safety_margin_m": cfg.base.safety_margin_m,
         },
         "camera": {
             "width_px": K.width_px,

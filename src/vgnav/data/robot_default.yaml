@@ -9,6 +9,7 @@ base:
   max_accel_m_s2: 0.5         # |dv/dt|
   max_turn_rate_rad_s: 1.0    # |w|
   max_turn_accel_rad_s2: 2.0  # |dw/dt|
+  safety_margin_m: 0.05       # the safety monitor stops the robot this near a wall (places keep this clear)
 camera:
   width_px: 640
   height_px: 480

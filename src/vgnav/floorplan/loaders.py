@@ -16,7 +16,7 @@ Formats
 - ROS map_server: the YAML (``image``, ``resolution``, ``origin``,
   ``negate``, ``occupied_thresh``, ``free_thresh``) and its PGM/PNG image;
   free cells become a polygon with holes (cells united, then simplified by
-  half a cell); the largest connected free region is kept.
+  ``GRID_SIMPLIFY_CELLS``); the largest connected free region is kept.
 """
 
 from __future__ import annotations
@@ -44,6 +44,13 @@ __all__ = ["DEFAULT_MAP", "load_floor_plan", "floor_plan_from_yaml_mapping", "fl
            "floor_plan_from_houseexpo", "floor_plan_from_map_server"]
 
 DEFAULT_MAP = "default_office.yaml"
+
+GRID_SIMPLIFY_CELLS = 1.5
+"""Douglas-Peucker tolerance of an occupancy grid's outline, in cells. A SLAM map draws a straight wall as
+a staircase one or two cells deep (rasterisation and scan noise); at half a cell the steps stay and each
+becomes a wall too short to follow (TurtleBot3 sandbox: 2 walls, 4 unconnected places); at 1.5 cells
+the hexagon's six sides are walls and the place graph is connected, and the outline stays within 1.5
+cells (7.5 cm at 0.05 m) of the cells' boundary."""
 
 
 def load_floor_plan(path: str | Path) -> FloorPlan:
@@ -255,7 +262,7 @@ def floor_plan_from_map_server(data: dict, yaml_path: Path, source: str) -> Floo
         log.info("%s: kept the largest of %d free regions (%.2f m2; dropped %.2f m2)", source, len(polys),
                  polys[0].area * res * res, sum(g.area for g in polys[1:]) * res * res)
     main = shapely.affinity.affine_transform(polys[0], [res, 0.0, 0.0, res, ox, oy])
-    main = main.simplify(0.5 * res, preserve_topology=True)
+    main = main.simplify(GRID_SIMPLIFY_CELLS * res, preserve_topology=True)
     if not main.is_valid:
         main = main.buffer(0)
     return FloorPlan(main, (), name=str(yaml_path.stem), source=source, boundary_tol_m=max(0.01, res))

@@ -96,8 +96,8 @@ def load_place_graph(path: str | Path) -> nx.DiGraph:
                 if isinstance(G.graph.get(key), str):
                     G.graph[key] = wkt.loads(G.graph[key])
         for n, d in G.nodes(data=True):
-            if d.get("kind") not in ("place", "gateway") or "polygon" not in d:
-                raise ValueError(f"node {n!r} is neither a place nor a gateway with a polygon")
+            if d.get("kind") not in ("place", "gateway", "fix") or "polygon" not in d:
+                raise ValueError(f"node {n!r} is neither a place, a gateway nor a fix with a polygon")
         return G
     except FileNotFoundError:
         raise MapError("no such file", str(path)) from None

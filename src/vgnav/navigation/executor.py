@@ -60,7 +60,6 @@ class NavigationParams:
     position_tolerance_m: float = 0.10
     heading_tolerance_deg: float = 5.0
     edge_time_s: float = 240.0       # one strategy's time budget (simulated)
-    safety_margin_m: float = 0.05
     max_replans: int = 10
     tries_per_edge: int = 2          # a strategy that failed this often is taken out of the graph
     failed_penalty_m: float = 10.0   # before that, each failure makes it dearer by this much
@@ -488,13 +487,14 @@ class Runs:
 
     def run(self, root: Process, text: str, tilt: float, margin: float | None = None, attend=None):
         """Run ``root`` (labelled ``text``) at camera tilt ``tilt`` with the safety monitor's ``margin`` (default the
-        params'), the sensor attending to ``attend``; record it and return its :class:`ProcessRun`."""
+        robot's ``base.safety_margin_m``), the sensor attending to ``attend``; record it and return its
+        :class:`ProcessRun`."""
         robot, params = self.robot, self.params
         robot.tilt_rad = tilt
         t0 = robot.state.t_s
         self.say(f"t={t0:6.1f} s  {text}")
         r = run_process(self.world, robot, self.sensor, root, max_time_s=params.edge_time_s,
-                        safety_margin_m=params.safety_margin_m if margin is None else margin,
+                        safety_margin_m=margin,
                         ctx=Context(values={"attend": attend} if attend is not None else {}))
         self.rows.extend(r.trajectory[1:].tolist())
         self.contacts += r.contacts
@@ -546,7 +546,7 @@ class EdgeRunner:
         failure = f"{step['text']} failed ({r.reason})"
         if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
             self.planner.blocked.append(tuple(self.runs.here()))
-            back = self.runs.run(BackOff(clear_m=self.params.safety_margin_m + 0.25, max_m=1.0), "BackOff",
+            back = self.runs.run(BackOff(clear_m=self.robot_cfg.base.safety_margin_m + 0.25, max_m=1.0), "BackOff",
                                  self.runs.robot.tilt_rad, margin=-1.0, attend=frozenset())
             if back.status != Status.SUCCEEDED:
                 return EdgeOutcome(failure, f"could not back off ({back.reason})")
@@ -627,7 +627,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     if goal[0] == "pose" and len(goal_text.split(",")) == 3:
         goal_theta = math.radians(float(goal_text.split(",")[2]))
     # the region the last stretch drives in: free space shrunk by the robot's radius, the margin and 0.1 m
-    roadmap = VisibilityRoadmap(world.plan.free_space.buffer(-(robot_cfg.base.radius_m + params.safety_margin_m + 0.1)))
+    roadmap = VisibilityRoadmap(world.plan.free_space.buffer(-(robot_cfg.base.clearance_m + 0.1)))
     planner = Planner(G, roadmap, goal_text, params, landmarks=world.landmarks)
     steps = planner.plan(start[:2])
     runs = Runs(world, robot_cfg, start, sensor, params, say)

@@ -61,6 +61,7 @@ __all__ = ["MEASURED_STRATEGIES", "RUN_NOISE_PX", "EdgeRunSet", "HandoverSetup",
 MEASURED_STRATEGIES = ("door", "wall")  # the servoing strategies measured (odometry moves are not)
 RUN_NOISE_PX = 1.0  # pixel noise of the odd-numbered poses (the even ones run without)
 MAX_DRAWS = 100_000  # rejection draws of one position before a place is declared empty
+FIX_TOLERANCE_M = 0.25  # an edge that ends at a fix (in no place) arrived when this near its end
 
 
 @dataclass(frozen=True)
@@ -153,7 +154,7 @@ def handover_setup(source, robot=None, model=None, name: str | None = None) -> H
     build_s = time.perf_counter() - t
     params = NavigationParams()
     world = World(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=model.landmarks)
-    roadmap = VisibilityRoadmap(plan.free_space.buffer(-(robot.base.radius_m + params.safety_margin_m + 0.1)))
+    roadmap = VisibilityRoadmap(plan.free_space.buffer(-(robot.base.clearance_m + 0.1)))
     return HandoverSetup(name or Path(str(source)).stem, robot, plan, model, world, roadmap, params, build_s)
 
 
@@ -232,7 +233,9 @@ def run_edge(setup: HandoverSetup, edge: EdgeRunSet, pose, k: int) -> dict:
     succeeded = outcome.failure is None
     reason = first["reason"] if not succeeded else ("contact" if runs.contacts else None)
     end = np.asarray(edge.step["end"], float)
-    in_target = any(G.nodes[p]["polygon"].distance(Point(final)) <= 0.01 for p in edge.targets if p in G.nodes)
+    # in a target place, or within FIX_TOLERANCE_M of a fix (a point)
+    in_target = any(G.nodes[p]["polygon"].distance(Point(final)) <= (FIX_TOLERANCE_M if G.nodes[p]["kind"] == "fix"
+                                                                     else 0.01) for p in edge.targets if p in G.nodes)
     return dict(map=setup.name, index=edge.index, place=edge.place, text=edge.text, strategy=edge.strategy, k=int(k),
                 noise=noise, pose=(start[0], start[1], math.degrees(start[2])), success=succeeded and not runs.contacts,
                 status=status, reason=reason, contacts=int(runs.contacts), sim_s=float(first["duration_s"]),

@@ -33,6 +33,7 @@ class PlaceModel:
     door_params: DoorPlaceParams | None = None
     wall_params: WallPlaceParams | None = None
     rooms: list | None = None  # free space cut at the doorways (wall places stay in their wall's room)
+    clearance_m: float | None = None  # radius + safety margin: places and the uncovered area keep this off walls
 
 
 def place_params(robot) -> tuple[DoorPlaceParams, WallPlaceParams]:
@@ -93,7 +94,7 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     each doorway's and each wall's places, after the graph (``total`` known once the landmarks are)."""
     report = progress or (lambda done, total, what: None)
     dp, wp = place_params(robot)
-    radius = dp.robot_radius_m
+    clearance = dp.clearance_m
     lm = extract_landmarks(plan, ExtractionParams.for_robot(robot))
     total = 2 + len(lm.doorways) + len(lm.walls)
     report(1, total, "landmarks")
@@ -102,7 +103,7 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
         places += door_places(plan, dp, [item])
         report(1 + k, total, item.id)
     cut = rooms(plan.free_space, lm.doorways)
-    shrunk = plan.free_space.buffer(-radius)
+    shrunk = plan.free_space.buffer(-clearance)
     for k, w in enumerate(lm.walls, 1):
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
         band = wall_band(plan, w.start, w.end, wp, lm.outline, shrunk)
@@ -116,4 +117,4 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
                               plan.free_space)
     report(total, total, "place graph")
     return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
-                      float(uncovered(shrunk, places).area), radius, dp, wp, cut)
+                      float(uncovered(shrunk, places).area), robot.base.radius_m, dp, wp, cut, clearance)

@@ -1,7 +1,7 @@
 """The place of a doorway, one per side (MODEL.md 6, paper section 3).
 
 The robot positions (disc centres, so free space shrunk by the robot's
-radius) from which door servoing can start on doorway AB from the side of
+clearance: its radius plus the safety monitor's margin) from which door servoing can start on doorway AB from the side of
 unit normal n:
 
 - both posts in line of sight: the intersection of the two posts'
@@ -38,7 +38,7 @@ __all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", 
 class DoorPlaceParams:
     """Angles in radians, lengths in metres; :meth:`for_robot` takes them from a robot configuration."""
 
-    robot_radius_m: float
+    clearance_m: float
     alpha_min_rad: float
     alpha_max_rad: float
     range_m: float
@@ -46,10 +46,10 @@ class DoorPlaceParams:
 
     @classmethod
     def for_robot(cls, robot) -> "DoorPlaceParams":
-        """``robot``'s radius and range; the visual angles from its strategy configuration,
+        """``robot``'s clearance (radius + safety margin) and range; the visual angles from its strategy configuration,
         ``strategies.min_visual_angle_rad`` to :func:`~vgnav.places.horopter.door_visual_angles`' largest
         (``strategies.max_visual_angle_rad`` capped by what fits the image at the door-servoing tilt)."""
-        return cls(robot_radius_m=robot.base.radius_m, alpha_min_rad=robot.strategies.min_visual_angle_rad,
+        return cls(clearance_m=robot.base.clearance_m, alpha_min_rad=robot.strategies.min_visual_angle_rad,
                    alpha_max_rad=door_visual_angles(robot)[0], range_m=robot.camera.max_range_m)
 
 
@@ -78,7 +78,7 @@ def _half_plane(door: Doorway, side: float, reach: float) -> Polygon:
 def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams):
     """The (possibly multi-part) region of the doorway's place on ``side`` (+1 front, -1 back)."""
     a, b = np.asarray(door.post_a, float), np.asarray(door.post_b, float)
-    shrunk = plan.free_space.buffer(-params.robot_radius_m)
+    shrunk = plan.free_space.buffer(-params.clearance_m)
     if shrunk.is_empty:
         return shrunk
     seen = visibility_polygon(plan.free_space, post_eye(plan, door, side, 0, params.post_inset_m)).intersection(
@@ -96,7 +96,7 @@ def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorP
 def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams, p) -> bool:
     """The definition tested directly at ``p``: shrunk free space, side, visual angle, range, line of sight."""
     p = np.asarray(p, float)
-    if plan.free_space.boundary.distance(Point(p)) < params.robot_radius_m or not plan.free_space.covers(Point(p)):
+    if plan.free_space.boundary.distance(Point(p)) < params.clearance_m or not plan.free_space.covers(Point(p)):
         return False
     a, b = np.asarray(door.post_a, float), np.asarray(door.post_b, float)
     if (p - door.midpoint) @ (side * door.normal) <= 0:

@@ -9,7 +9,11 @@ wall's end it runs to (a wall's two places, ``wall:W<i>:right`` and
 ``wall:W<i>:left``, are those of following it towards its end and its
 start: each offers that one strategy). The edge goes to every gateway that holds that end
 pose, or, outside gateways, to the place that does; a gateway hands over
-to each of its places at no cost. Edge attributes: ``strategy``
+to each of its places at no cost. A strategy that leaves the robot in no
+place ends in a fix node (``kind="fix"``, id ``fix:<place>``, its
+``polygon`` the end point): a pose the robot knows (the strategy's
+landmark fix) from which only odometry moves lead on
+(:mod:`vgnav.places.odometry`). Edge attributes: ``strategy``
 (``door`` / ``wall``), ``landmark``, ``text`` (the task language,
 MODEL.md 7), ``cost`` (expected path length, m), ``end`` (the end pose), and
 ``distance_m``, ``along``, ``length_m``, ``stop_before_m`` and
@@ -33,7 +37,7 @@ from shapely.geometry import Point
 
 from vgnav.places.horopter import door_visual_angles, setpoint_distance
 from vgnav.places.odometry import add_odometry_moves
-from vgnav.places.wall_place import following_distance
+from vgnav.places.wall_place import following_distance, following_stop_before
 
 __all__ = ["GraphParams", "build_place_graph", "places_at", "parse_goal", "goal_nodes", "goal_edges",
            "place_samples", "door_path_length", "wall_path_length", "following_distance"]
@@ -59,7 +63,7 @@ class GraphParams:
     stop_before_m: float
     door_setpoint_angle_rad: float
     approach_rad: float
-    robot_radius_m: float = 0.2
+    clearance_m: float = 0.25
     odometry_move_m: float = 2.0
     cost_samples: int = 400
 
@@ -69,7 +73,7 @@ class GraphParams:
         cfg = robot.strategies
         return cls(pass_m=cfg.pass_m, wall_distance_m=cfg.wall_distance_m, stop_before_m=cfg.stop_before_m,
                    door_setpoint_angle_rad=door_visual_angles(robot)[1], approach_rad=cfg.approach_rad,
-                   robot_radius_m=robot.base.radius_m, odometry_move_m=cfg.odometry_move_m, cost_samples=cost_samples)
+                   clearance_m=robot.base.clearance_m, odometry_move_m=cfg.odometry_move_m, cost_samples=cost_samples)
 
 
 def places_at(G: nx.DiGraph, xy) -> list[str]:
@@ -167,7 +171,12 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
                     else params.wall_distance_m)
             side = p.id.split(":")[2].split("#")[0]
             tip, direction, which = (b, d, "end") if side == "right" else (a, -d, "start")
-            end = tip - params.stop_before_m * direction + dist * n
+            stop = params.stop_before_m
+            if free_space is not None:  # a stop point clear of walls (a place is built only where there is one)
+                stop = following_stop_before(free_space, a, b, side, dist, params.stop_before_m, params.clearance_m)
+                if stop is None:
+                    continue
+            end = tip - stop * direction + dist * n
             corner = corner_at.get((p.landmark, which), "")
             text = f"FollowWall({p.landmark}, {side}) : Stop({corner or which})"
             ends = [(end, text, float(wall_path_length(samples, end).mean()), "wall", corner, direction)]
@@ -176,15 +185,20 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
         for end, text, cost, strategy, corner, aux in ends:  # aux: a wall's travel direction, a door's setpoint
             if strategy == "wall":  # the desired distance and the travel direction
                 extra = {"distance_m": dist, "along": [float(aux[0]), float(aux[1])],
-                         "length_m": float(np.linalg.norm(b - a)), "stop_before_m": params.stop_before_m,
+                         "length_m": float(np.linalg.norm(b - a)), "stop_before_m": stop,
                          "approach_rad": params.approach_rad}
             else:  # the door's setpoint on its axis (the path goes there first)
                 extra = {"setpoint": [float(aux[0]), float(aux[1])]}
-            for target in _targets(G, end, p.id):
+            targets = _targets(G, end, p.id)
+            if not targets:  # the strategy leaves the robot in no place: at a fix, odometry moves go on
+                targets = [f"fix:{p.id}"]
+                G.add_node(targets[0], kind="fix", polygon=Point(float(end[0]), float(end[1])), places=[])
+            for target in targets:
                 G.add_edge(p.id, target, strategy=strategy, landmark=p.landmark, text=text, cost=cost,
                            end=[float(end[0]), float(end[1])], corner=corner, **extra)
     if free_space is not None:
-        G.graph["drive_region"] = free_space.buffer(-params.robot_radius_m)  # where the robot's centre may be
+        # where the robot's centre may be: radius + safety margin off walls
+        G.graph["drive_region"] = free_space.buffer(-params.clearance_m)
         if params.odometry_move_m > 0:
             add_odometry_moves(G, G.graph["drive_region"], params.odometry_move_m)
     _landmark_sets(G)
@@ -193,7 +207,7 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
 
 def _landmark_sets(G: nx.DiGraph) -> None:
     for n, d in G.nodes(data=True):
-        own = [n] if d["kind"] == "place" else list(d["places"])
+        own = [n] if d["kind"] == "place" else list(d["places"])  # a fix has none
         visible = sorted({G.nodes[q]["landmark"] for q in own if q in G.nodes})
         reach = set()
         for q in own:

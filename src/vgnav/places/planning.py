@@ -31,8 +31,9 @@ Goals:
 * a landmark (``door:D1``, ``wall:W3``, ``corner:C5``) is met by completing
   one of its strategies (:func:`~vgnav.places.graph.goal_edges`);
 * a place id on arriving in it (the start already in it: no steps);
-* a pose ``X,Y[,THETA_DEG]`` by the last stretch from a position in a place
-  that holds the goal: its length ``d`` is the shortest path in the
+* a pose ``X,Y[,THETA_DEG]`` by the last stretch from where a strategy
+  leaves the robot in a place that holds the goal or within
+  ``max_odometry_m`` of it (a fix, whatever place it is in): its length ``d`` is the shortest path in the
   region the robot's centre may occupy (a :class:`VisibilityRoadmap`), and
   it costs ``d`` up to ``max_odometry_m`` and ``LAST_STRETCH_WEIGHT`` times
   each metre beyond: the last stretch runs on landmark fixes and odometry,
@@ -167,11 +168,13 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     start = np.asarray(start_xy, float)
     sources = set(places_at(G, start))
     goal = parse_goal(goal_text)
-    if goal[0] == "pose" and not places_at(G, goal[1]):
-        # a goal in no place: the last stretch from a place within the odometry limit of it
+    if goal[0] == "pose":
+        # the plan ends with the last stretch: from where a strategy leaves the robot in the goal's places, or
+        # from any such end within the odometry limit of the goal (a goal in no place has only those)
+        targets = set(places_at(G, goal[1]))
         here = shapely.Point(goal[1])
-        targets = {n for n, d in G.nodes(data=True) if d["kind"] == "place" and d["polygon"].distance(here) <= max_odometry_m}
-        if not targets:
+        if not targets and not any(d["kind"] in ("place", "fix") and d["polygon"].distance(here) <= max_odometry_m
+                                   for _, d in G.nodes(data=True)):
             raise ArgumentError(f"no place holds the goal ({goal[1][0]:g}, {goal[1][1]:g}) or lies within "
                                 f"{max_odometry_m:g} m of it", "--goal")
     else:
@@ -206,7 +209,8 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     ends = {k: d for k, d in H.nodes(data=True) if k != "start"}
     if goal[0] == "pose":  # the last stretch's cost from each position that may end the plan
         gxy = np.asarray(goal[1], float)
-        last = [k for k, d in H.nodes(data=True) if d["places"] & targets]
+        last = [k for k, d in H.nodes(data=True)
+                if d["places"] & targets or np.linalg.norm(d["position"] - gxy) <= max_odometry_m]
         if last:
             lengths = roadmap.lengths_to(gxy, np.array([H.nodes[k]["position"] for k in last]))
             for k, d in zip(last, lengths):
@@ -234,7 +238,7 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
             shown = sorted(n for n in nodes if G.nodes[n]["kind"] == "place")
             return ", ".join(shown[:4]) + (f" and {len(shown) - 4} more" if len(shown) > 4 else "")
         raise VgnavError(f"goal {goal_text} is unreachable: the start reaches only {name(reached)}; "
-                         f"the goal lies in {name(targets)}") from None
+                         f"the goal lies in {name(targets) or 'no place'}") from None
     steps = []
     for u, v in zip(path[:-2], path[1:-1]):
         d = H.nodes[v]

@@ -36,7 +36,7 @@ before the end it runs to) lies at least
 ahead along the wall, ``t`` the robot's distance off the wall's line: the
 strategy heads for its line at most ``approach_rad`` steeply, joins it that
 far on, and then runs ``min_run_m``. Clipped to free space shrunk by the
-robot's radius (and to the wall's room, so that following never starts on
+robot's clearance, radius + safety margin (and to the wall's room, so that following never starts on
 the far side of a doorway). :func:`in_wall_place` is the point-wise test of
 this definition.
 
@@ -62,7 +62,8 @@ from vgnav.floorplan.model import FloorPlan
 from vgnav.places.visibility import visibility_polygon
 
 __all__ = ["WallPlaceParams", "WALL_SIDES", "camera_near_distance", "following_distance", "piece_lengths",
-           "wall_band", "direction_region", "wall_place_region", "in_wall_place"]
+           "wall_band", "direction_region", "wall_place_region", "in_wall_place", "following_stop_before",
+           "wall_stop_before"]
 
 WALL_SIDES = ("right", "left")  # right: travel from the wall's start to its end (wall on the right); left: back
 
@@ -72,7 +73,7 @@ class WallPlaceParams:
     """Lengths in metres, angles in radians; :meth:`for_robot` takes them from a robot and its strategy
     configuration (:class:`~vgnav.robot.StrategyConfig`), the numbers wall following runs with."""
 
-    robot_radius_m: float = 0.2
+    clearance_m: float = 0.25
     min_length_m: float = 1.0
     min_angle_rad: float = math.radians(12.4)
     range_m: float = 10.0
@@ -86,11 +87,11 @@ class WallPlaceParams:
 
     @classmethod
     def for_robot(cls, robot) -> "WallPlaceParams":
-        """``robot``'s radius, range and :func:`camera_near_distance`; the shortest usable image line's angle
+        """``robot``'s clearance (radius + safety margin), range and :func:`camera_near_distance`; the shortest usable image line's angle
         (``strategies.min_line_fraction`` of the width) and wall following's distance, stop-before, run and
         approach angle from its strategy configuration."""
         cfg, K = robot.strategies, robot.camera.intrinsics
-        return cls(robot_radius_m=robot.base.radius_m, range_m=robot.camera.max_range_m,
+        return cls(clearance_m=robot.base.clearance_m, range_m=robot.camera.max_range_m,
                    near_m=camera_near_distance(robot),
                    min_angle_rad=2.0 * math.atan(cfg.min_line_px(K) / (2.0 * K.fx_px)),
                    wall_distance_m=cfg.wall_distance_m, stop_before_m=cfg.stop_before_m,
@@ -106,23 +107,82 @@ def camera_near_distance(robot) -> float:
     return robot.camera.height_m / math.tan(below)
 
 
-def following_distance(free_space, start, end, desired_m: float, samples: int = 5) -> float:
+def following_distance(free_space, start, end, desired_m: float, samples: int = 5, slack_m: float = 0.05,
+                       max_skew_deg: float = 20.0) -> float:
     """Wall following's desired distance for the wall ``start``-``end`` (free space on its left): the
     desired one ``desired_m`` (the robot's ``strategies.wall_distance_m``), or half the free width across
     the wall where that is narrower (a corridor), so that the robot keeps to the middle rather than brushing
     the opposite wall. The width is the shortest of ``samples`` rays cast along the inward normal from
-    points spread over the wall's middle 60 %."""
+    points spread over the wall's middle 60 %: the stretch of free space the ray crosses first, from
+    ``slack_m`` behind the line on (the landmark line is the outline simplified, and the real wall can lie
+    a centimetre or two inside it), to an opposite wall within ``max_skew_deg`` of parallel (a wall that
+    meets this one at an acute corner does not make a corridor)."""
     a, b = np.asarray(start, float), np.asarray(end, float)
+    edges = _boundary_edges(free_space)
     d = (b - a) / np.linalg.norm(b - a)
     n = np.array([-d[1], d[0]])
     reach = 2.0 * desired_m + 1.0
     widths = []
     for t in np.linspace(0.2, 0.8, samples):
-        o = a + t * (b - a) + 0.01 * n
-        cut = LineString([o, o + reach * n]).intersection(free_space.boundary)
-        hits = shapely.get_coordinates(cut) if not cut.is_empty else np.empty((0, 2))
-        widths.append(min((float(np.linalg.norm(h - o)) for h in hits), default=reach) + 0.01)
+        o = a + t * (b - a)
+        inside = LineString([o - slack_m * n, o + reach * n]).intersection(free_space)
+        spans = sorted(sorted(float((q - o) @ n) for q in shapely.get_coordinates(g))
+                       for g in getattr(inside, "geoms", [inside]) if not g.is_empty and g.length > 0)
+        first = next((s for s in spans if s[0] <= slack_m), None)  # the free stretch that begins at the wall
+        if first is None or first[-1] >= reach - 1e-9:
+            widths.append(reach)
+            continue
+        hit = o + first[-1] * n  # a corridor's opposite wall runs with this one, an acute corner's does not
+        k = int(np.argmin(_segment_distances(edges, hit)))
+        e = edges[k, 1] - edges[k, 0]
+        parallel = abs(e[0] * d[1] - e[1] * d[0]) <= math.sin(math.radians(max_skew_deg)) * np.linalg.norm(e)
+        widths.append(max(0.0, first[-1]) if parallel else reach)
     return float(min(desired_m, 0.5 * min(widths)))
+
+
+def following_stop_before(free_space, start, end, side: str, distance_m: float, stop_before_m: float,
+                          clearance_m: float, min_run_m: float = 0.0, step_m: float = 0.1) -> float | None:
+    """How far before the end it runs to (``side`` ``right``: the wall's end, ``left``: its start) wall
+    following stops: ``stop_before_m`` (the robot's ``strategies.stop_before_m``), or more, in ``step_m``
+    steps, where the stop point (``distance_m`` off the wall) would lie nearer than ``clearance_m`` to a
+    wall (a wall's end in an acute corner, or a passage that narrows). None when no stop point with at
+    least ``min_run_m`` of the wall behind it is clear: the wall cannot be followed that way."""
+    a, b = np.asarray(start, float), np.asarray(end, float)
+    length = float(np.linalg.norm(b - a))
+    d = (b - a) / length
+    n = np.array([-d[1], d[0]])
+    tip, back = (b, -d) if side == "right" else (a, d)
+    boundary = free_space.boundary
+    s = stop_before_m
+    while s <= length - min_run_m + 1e-9:
+        q = Point(*(tip + s * back + distance_m * n))
+        if free_space.covers(q) and boundary.distance(q) >= clearance_m:
+            return float(s)
+        s += step_m
+    return None
+
+
+def wall_stop_before(free_space, start, end, side: str, params: WallPlaceParams,
+                     distance_m: float | None = None) -> float | None:
+    """:func:`following_stop_before` with ``params``' stop-before, clearance and run (``distance_m`` default
+    the params' wall distance): what places, graph edges and the strategy stop at."""
+    return following_stop_before(free_space, start, end, side,
+                                 params.wall_distance_m if distance_m is None else distance_m,
+                                 params.stop_before_m, params.clearance_m, params.min_run_m)
+
+
+def _boundary_edges(polygon) -> np.ndarray:
+    """The boundary's segments, (M, 2, 2)."""
+    rings = [polygon.exterior, *polygon.interiors] if polygon.geom_type == "Polygon" else \
+        [r for g in polygon.geoms for r in (g.exterior, *g.interiors)]
+    return np.concatenate([np.stack([np.asarray(r.coords)[:-1], np.asarray(r.coords)[1:]], axis=1) for r in rings])
+
+
+def _segment_distances(edges: np.ndarray, p: np.ndarray) -> np.ndarray:
+    a, b = edges[:, 0], edges[:, 1]
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-18), 0.0, 1.0)
+    return np.linalg.norm(a + t[:, None] * ab - p, axis=1)
 
 
 def piece_lengths(length_m: float, params: WallPlaceParams) -> list[float]:
@@ -228,7 +288,7 @@ def _horopter_disc(qa, qb, n, gamma: float):
 def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None, shrunk=None):
     """The lock-on region of the wall ``start``-``end`` (free space on its left), both travel directions:
     where some piece of it is seen whole, within range, beyond the near distance and under at least
-    ``min_angle_rad`` (the module's text); clipped to free space shrunk by the robot's radius (``shrunk``,
+    ``min_angle_rad`` (the module's text); clipped to free space shrunk by the robot's clearance (``shrunk``,
     when the caller has it already).
 
     Sight lines are traced in ``outline`` (default: the plan's free space), the simplified outline the walls
@@ -285,7 +345,7 @@ def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None
     if not pieces:
         return Polygon()
     if shrunk is None:
-        shrunk = plan.free_space.buffer(-params.robot_radius_m)
+        shrunk = plan.free_space.buffer(-params.clearance_m)
     return shapely.union_all(pieces).intersection(shrunk)
 
 
@@ -304,15 +364,17 @@ def _cones(vertices: np.ndarray, qa, qb, reach_m: float) -> list[Polygon]:
 
 
 def direction_region(start, end, normal, side: str, params: WallPlaceParams, distance_m: float | None = None,
-                     reach_m: float = 100.0) -> Polygon:
+                     reach_m: float = 100.0, stop_before_m: float | None = None) -> Polygon:
     """Where following the wall ``start``-``end`` on ``side`` has room to run (the module's text): in the
     wall's frame (``s`` along it from ``start``, ``t`` off it along ``normal``), ``t >= 0`` and the stop point
-    at least ``min_run_m + |t - distance_m| cot(approach_rad)`` ahead. A convex polygon ``reach_m`` deep."""
+    (``stop_before_m`` before the end, default the params') at least ``min_run_m + |t - distance_m|
+    cot(approach_rad)`` ahead. A convex polygon ``reach_m`` deep."""
     a, _, d, length = _frame(start, end)
     n = np.asarray(normal, float)
     dist = params.wall_distance_m if distance_m is None else distance_m
+    stop = params.stop_before_m if stop_before_m is None else stop_before_m
     c = 1.0 / math.tan(params.approach_rad)
-    last = length - params.stop_before_m - params.min_run_m  # on the line: the farthest start, travelling right
+    last = length - stop - params.min_run_m  # on the line: the farthest start, travelling right
     back = min(last - dist * c, last - (reach_m - dist) * c) - reach_m  # well behind, so the polygon stays convex
     st = [(last - dist * c, 0.0), (last, dist), (last - (reach_m - dist) * c, reach_m), (back, reach_m), (back, 0.0)]
     if side == "left":  # mirrored about the wall's middle
@@ -324,13 +386,17 @@ def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room
                       distance_m: float | None = None, band=None):
     """The place of the wall ``start``-``end`` for travel on ``side`` (``right``: towards its end): the band
     (:func:`wall_band`, or ``band`` when already built) where following that way has room to run
-    (:func:`direction_region`, with the desired ``distance_m``); within ``room`` when given."""
+    (:func:`direction_region`, with the desired ``distance_m`` and the stop of :func:`wall_stop_before`;
+    empty where no stop point is clear); within ``room`` when given."""
     if band is None:
         band = wall_band(plan, start, end, params)
     if band.is_empty:
         return band
+    stop = wall_stop_before(plan.free_space, start, end, side, params, distance_m)
+    if stop is None:
+        return Polygon()
     region = band.intersection(direction_region(start, end, _inward_normal(plan, start, end), side, params,
-                                                distance_m))
+                                                distance_m, stop_before_m=stop))
     return region.intersection(room) if room is not None else region
 
 
@@ -340,14 +406,17 @@ def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side:
     range, beyond ``near_m``, under at least ``min_angle_rad``) and, with ``side``, room to run that way."""
     p = np.asarray(p, float)
     F = plan.free_space
-    if not F.covers(Point(p)) or F.boundary.distance(Point(p)) < params.robot_radius_m:
+    if not F.covers(Point(p)) or F.boundary.distance(Point(p)) < params.clearance_m:
         return False
     a, b, d, length = _frame(start, end)
     n = _inward_normal(plan, start, end)
     if side is not None:
         dist = params.wall_distance_m if distance_m is None else distance_m
+        stop = wall_stop_before(F, start, end, side, params, distance_m)
+        if stop is None:
+            return False
         s_p, t_p = float((p - a) @ d), float((p - a) @ n)
-        ahead = (length - params.stop_before_m - s_p) if side == "right" else (s_p - params.stop_before_m)
+        ahead = (length - stop - s_p) if side == "right" else (s_p - stop)
         if t_p < 0 or ahead < params.min_run_m + abs(t_p - dist) / math.tan(params.approach_rad) - 1e-9:
             return False
     s = _samples(length, resolution_m)

@@ -208,19 +208,22 @@ def door_servoing_factory(robot, world):
 
 def wall_following_factory(robot, world=None):
     """``make_wall(wall_id, side)``: wall following at ``robot.strategies.wall_distance_m``, stopping
-    ``robot.strategies.stop_before_m`` before the end; with ``world`` each wall is followed at its
-    :func:`~vgnav.places.wall_place.following_distance` (as the place graph's edges assume)."""
-    from vgnav.places.wall_place import following_distance
+    ``robot.strategies.stop_before_m`` before the end; with ``world`` (the map) each wall is followed at its
+    :func:`~vgnav.places.wall_place.following_distance` and stops at its
+    :func:`~vgnav.places.wall_place.following_stop_before` (as the place graph's edges assume)."""
+    from vgnav.places.wall_place import following_distance, following_stop_before
 
     distance_m, stop_before_m = robot.strategies.wall_distance_m, robot.strategies.stop_before_m
 
     def make(wall_id: str, side: str) -> WallFollowing:
-        d = distance_m
+        d, stop = distance_m, stop_before_m
         if world is not None:
             w = world.landmark(wall_id)
             d = following_distance(world.plan.free_space, w.start, w.end, distance_m)
+            stop = following_stop_before(world.plan.free_space, w.start, w.end, side, d, stop_before_m,
+                                         robot.base.clearance_m) or stop_before_m
         return WallFollowing(wall_id, robot, WallFollowingParams.for_robot(robot, distance_m=d, side=side,
-                                                                             stop_before_m=stop_before_m))
+                                                                             stop_before_m=stop))
     return make
 
 

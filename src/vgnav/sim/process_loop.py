@@ -38,11 +38,14 @@ class ProcessRun:
         return float(self.trajectory[-1, 0] - self.trajectory[0, 0]) if len(self.trajectory) > 1 else 0.0
 
 
-def run_process(world, robot, sensor, root, max_time_s: float = 120.0, safety_margin_m: float = 0.05,
+def run_process(world, robot, sensor, root, max_time_s: float = 120.0, safety_margin_m: float | None = None,
                 ctx: Context | None = None, on_tick=None) -> ProcessRun:
-    """Start ``root`` and tick it each frame until it ends, the monitor stops it, or ``max_time_s`` runs out."""
+    """Start ``root`` and tick it each frame until it ends, the monitor stops it, or ``max_time_s`` runs out.
+    ``safety_margin_m``: the monitor's margin (default the robot's ``base.safety_margin_m``)."""
     dt = robot.config.camera.frame_period_s
     radius = robot.config.base.radius_m
+    if safety_margin_m is None:
+        safety_margin_m = robot.config.base.safety_margin_m
     ctx = ctx or Context()
     ctx.values["dt_s"] = dt
     rows = []

@@ -31,7 +31,7 @@ def plot_places(model, path, title=None):
                 ax.plot(xy[:, 0], xy[:, 1], color="tab:red", lw=0.3, alpha=0.5)
     from vgnav.places.cover import uncovered
 
-    gaps = uncovered(model.plan.free_space.buffer(-model.robot_radius_m), model.places)
+    gaps = uncovered(model.plan.free_space.buffer(-model.clearance_m), model.places)
     for k, g in enumerate(getattr(gaps, "geoms", [gaps])):
         if g.geom_type == "Polygon" and not g.is_empty:
             xy = np.asarray(g.exterior.coords)
