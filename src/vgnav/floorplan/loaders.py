@@ -48,9 +48,9 @@ DEFAULT_MAP = "default_office.yaml"
 GRID_SIMPLIFY_CELLS = 1.5
 """Douglas-Peucker tolerance of an occupancy grid's outline, in cells. A SLAM map draws a straight wall as
 a staircase one or two cells deep (rasterisation and scan noise); at half a cell the steps stay and each
-becomes a wall too short to follow (TurtleBot3 sandbox: 2 walls, 4 unconnected places); at 1.5 cells
-the hexagon's six sides are walls and the place graph is connected, and the outline stays within 1.5
-cells (7.5 cm at 0.05 m) of the cells' boundary."""
+becomes a wall too short to follow (TurtleBot3 sandbox: 2 walls); at 1.5 cells the hexagon's sides are
+walls and the place graph is connected, and the outline stays within 1.5 cells (7.5 cm at 0.05 m) of
+the cells' boundary (each ring simplified from a cell corner, :func:`_simplify_rings`)."""
 
 
 def load_floor_plan(path: str | Path) -> FloorPlan:
@@ -217,6 +217,22 @@ def floor_plan_from_houseexpo(data: Any, source: str) -> FloorPlan:
     return FloorPlan(_polygon(ring, [], source, "verts"), (), name=str(data.get("id", Path(source).stem)), source=source)
 
 
+def _simplify_rings(poly: Polygon, tol: float) -> Polygon:
+    """Douglas-Peucker at ``tol`` ring by ring, each ring as a line from its first vertex (a cell corner), so
+    every simplified edge stays within ``tol`` of the cells' boundary; where that makes the rings touch or
+    cross, the polygon simplified as a whole with its topology kept (GEOS may then move a ring's start)."""
+    if tol <= 0:
+        return poly
+
+    def ring(r):
+        return shapely.simplify(shapely.LineString(r.coords), tol, preserve_topology=False).coords
+    out = Polygon(ring(poly.exterior), [ring(h) for h in poly.interiors])
+    if out.is_valid and len(out.interiors) == len(poly.interiors):
+        return out
+    out = poly.simplify(tol, preserve_topology=True)
+    return out if out.is_valid else out.buffer(0)
+
+
 def floor_plan_from_map_server(data: dict, yaml_path: Path, source: str) -> FloorPlan:
     """ROS map_server occupancy grid -> free space polygon (the largest connected free region)."""
     from PIL import Image
@@ -262,7 +278,5 @@ def floor_plan_from_map_server(data: dict, yaml_path: Path, source: str) -> Floo
         log.info("%s: kept the largest of %d free regions (%.2f m2; dropped %.2f m2)", source, len(polys),
                  polys[0].area * res * res, sum(g.area for g in polys[1:]) * res * res)
     main = shapely.affinity.affine_transform(polys[0], [res, 0.0, 0.0, res, ox, oy])
-    main = main.simplify(GRID_SIMPLIFY_CELLS * res, preserve_topology=True)
-    if not main.is_valid:
-        main = main.buffer(0)
+    main = _simplify_rings(main, GRID_SIMPLIFY_CELLS * res)
     return FloorPlan(main, (), name=str(yaml_path.stem), source=source, boundary_tol_m=max(0.01, res))

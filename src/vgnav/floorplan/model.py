@@ -20,7 +20,9 @@ from shapely.validation import explain_validity
 
 from vgnav.errors import MapError
 
-__all__ = ["Doorway", "FloorPlan"]
+__all__ = ["Doorway", "FloorPlan", "POST_HEIGHT_M"]
+
+POST_HEIGHT_M = 0.75  # a doorway's posts (its fiducials) are seen at this height: 0.25 m above the default camera
 
 
 @dataclass(frozen=True)

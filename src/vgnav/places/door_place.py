@@ -11,7 +11,10 @@ unit normal n:
   capped by what fits the image, ``2 atan(tan(hfov/2) cos(tilt))``): inside
   the ``alpha_min`` horopter circle and outside the ``alpha_max`` one, on
   that side (inscribed angle theorem);
-- both posts within ``range_m``;
+- both posts within ``range_m``, and neither nearer than ``near_m``: the
+  distance under which a post leaves the image's top edge
+  (:func:`~vgnav.places.horopter.min_post_distance`) plus
+  ``NEAR_MARGIN_M`` for the first frames' motion;
 - on that side of the doorway's line.
 
 Each connected part is one place. :func:`in_door_place` is the same
@@ -26,9 +29,12 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import LineString, Point, Polygon
 
-from vgnav.floorplan.model import Doorway, FloorPlan
-from vgnav.places.horopter import door_visual_angles, horopter, visual_angle
+from vgnav.floorplan.model import POST_HEIGHT_M, Doorway, FloorPlan
+from vgnav.places.horopter import door_visual_angles, horopter, min_post_distance, visual_angle
 from vgnav.places.visibility import visibility_polygon
+
+POST_INSET_M = 0.01  # a post is seen from (and sight lines end at) this far into free space on the viewer's side
+NEAR_MARGIN_M = 0.1  # door places keep this much farther from a post than where it leaves the image
 
 __all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", "face_for_side", "door_places",
            "side_of_place"]
@@ -42,18 +48,20 @@ class DoorPlaceParams:
     alpha_min_rad: float
     alpha_max_rad: float
     range_m: float
-    post_inset_m: float = 0.01
+    post_inset_m: float = POST_INSET_M
+    near_m: float = 0.0
 
     @classmethod
-    def for_robot(cls, robot) -> "DoorPlaceParams":
+    def for_robot(cls, robot, post_height_m: float = POST_HEIGHT_M) -> "DoorPlaceParams":
         """``robot``'s clearance (radius + safety margin) and range; the visual angles from its strategy configuration,
         ``strategies.min_visual_angle_rad`` to :func:`~vgnav.places.horopter.door_visual_angles`' largest
         (``strategies.max_visual_angle_rad`` capped by what fits the image at the door-servoing tilt)."""
         return cls(clearance_m=robot.base.clearance_m, alpha_min_rad=robot.strategies.min_visual_angle_rad,
-                   alpha_max_rad=door_visual_angles(robot)[0], range_m=robot.camera.max_range_m)
+                   alpha_max_rad=door_visual_angles(robot)[0], range_m=robot.camera.max_range_m,
+                   near_m=min_post_distance(robot, post_height_m) + NEAR_MARGIN_M)
 
 
-def post_eye(plan: FloorPlan, door: Doorway, side: float, which: int, inset_m: float = 0.01) -> np.ndarray:
+def post_eye(plan: FloorPlan, door: Doorway, side: float, which: int, inset_m: float = POST_INSET_M) -> np.ndarray:
     """Post A (0) or B (1) moved ``inset_m`` into free space on the ``side`` (+1: along the normal, -1: against)."""
     post = np.asarray(door.post_a if which == 0 else door.post_b, float)
     into = side * door.normal
@@ -90,11 +98,14 @@ def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorP
     reach = 2 * math.hypot(x1 - x0, y1 - y0)
     angle = _disc(c_min, r_min, 512).difference(_disc(c_max, r_max, 512)).intersection(_half_plane(door, side, reach))
     ranged = _disc(a, params.range_m).intersection(_disc(b, params.range_m))
+    if params.near_m > 0:
+        ranged = ranged.difference(_disc(a, params.near_m, 128).union(_disc(b, params.near_m, 128)))
     return shrunk.intersection(seen).intersection(angle).intersection(ranged)
 
 
 def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams, p) -> bool:
-    """The definition tested directly at ``p``: shrunk free space, side, visual angle, range, line of sight."""
+    """The definition tested directly at ``p``: shrunk free space, side, visual angle, range and near
+    distance, line of sight."""
     p = np.asarray(p, float)
     if plan.free_space.boundary.distance(Point(p)) < params.clearance_m or not plan.free_space.covers(Point(p)):
         return False
@@ -103,7 +114,8 @@ def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlace
         return False
     if not params.alpha_min_rad <= visual_angle(p, a, b) <= params.alpha_max_rad:
         return False
-    if np.linalg.norm(p - a) > params.range_m or np.linalg.norm(p - b) > params.range_m:
+    da, db = float(np.linalg.norm(p - a)), float(np.linalg.norm(p - b))
+    if max(da, db) > params.range_m or min(da, db) < params.near_m:
         return False
     return all(plan.free_space.covers(LineString([p, post_eye(plan, door, side, k, params.post_inset_m)]))
                for k in (0, 1))

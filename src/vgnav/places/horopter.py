@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-__all__ = ["door_visual_angles", "visual_angle", "largest_visual_angle", "setpoint_distance", "horopter"]
+__all__ = ["door_visual_angles", "visual_angle", "largest_visual_angle", "setpoint_distance", "horopter",
+           "min_post_distance"]
 
 
 def visual_angle(p, a, b) -> float:
@@ -48,3 +49,15 @@ def door_visual_angles(robot) -> tuple[float, float]:
     alpha_max = min(cfg.max_visual_angle_rad, largest_visual_angle(robot.camera.intrinsics.hfov_rad,
                                                                      robot.tilt_rad("door_servoing")))
     return alpha_max, alpha_max - cfg.door_setpoint_margin_rad
+
+
+def min_post_distance(robot, post_height_m: float) -> float:
+    """The horizontal distance (m) under which a post ``post_height_m`` high leaves the image at the
+    door-servoing tilt: ``|h - z_c| / tan(theta)``, ``z_c`` the camera's height and ``theta`` the angle from
+    the optical axis's elevation to the image's top edge (bottom edge for a post below the camera), minus the
+    tilt. Door servoing fails when nearer; door places leave that disc round each post out."""
+    K = robot.camera.intrinsics
+    tilt = robot.tilt_rad("door_servoing")
+    dh = post_height_m - float(robot.camera.offset_m[2])
+    edge = (math.atan(K.cy_px / K.fy_px) - tilt if dh > 0 else math.atan((K.height_px - K.cy_px) / K.fy_px) + tilt)
+    return abs(dh) / math.tan(edge) if edge > 0 else math.inf

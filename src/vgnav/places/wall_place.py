@@ -128,7 +128,8 @@ def following_distance(free_space, start, end, desired_m: float, samples: int = 
         inside = LineString([o - slack_m * n, o + reach * n]).intersection(free_space)
         spans = sorted(sorted(float((q - o) @ n) for q in shapely.get_coordinates(g))
                        for g in getattr(inside, "geoms", [inside]) if not g.is_empty and g.length > 0)
-        first = next((s for s in spans if s[0] <= slack_m), None)  # the free stretch that begins at the wall
+        # the free stretch that begins at the wall (not one behind a thin wall, which ends before the line)
+        first = next((s for s in spans if s[0] <= slack_m and s[-1] > slack_m), None)
         if first is None or first[-1] >= reach - 1e-9:
             widths.append(reach)
             continue

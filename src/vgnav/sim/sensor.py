@@ -156,7 +156,7 @@ class GeometricSensor:
             P = transform_points(cTw, posts)
             proj = project_points(P, self.intrinsics)
             in_range = np.linalg.norm(posts - eye, axis=1) <= self.max_range_m
-            seen = self.world.line_of_sight(eye[:2], posts[:, :2])
+            seen = self.world.line_of_sight(eye[:2], door.sight_points(eye[:2]))
             for i in np.flatnonzero(proj.in_image & in_range & seen):
                 points.append(PointObservation(door.id, int(i), proj.uv[i].copy(), proj.xy[i].copy()))
         lines = []

@@ -23,6 +23,7 @@ import shapely
 from shapely.geometry import LineString, Point
 
 from vgnav.floorplan import Doorway, FloorPlan
+from vgnav.floorplan.model import POST_HEIGHT_M
 
 __all__ = ["DoorLandmark", "WallLandmark", "World"]
 
@@ -39,6 +40,17 @@ class DoorLandmark:
     doorway: Doorway
     posts: np.ndarray  # (2, 3)
     faces: np.ndarray | None = None
+    sight: np.ndarray | None = None  # (2, 2, 2): per side (front, back) the points sight lines to the posts end at
+
+    def sight_points(self, eye_xy) -> np.ndarray:
+        """Where a sight line from ``eye_xy`` to each post of its face ends (2, 2): the post moved
+        ``post_inset_m`` into free space on the eye's side, as the door places test it
+        (:func:`~vgnav.places.door_place.post_eye`), so that a post on a traced jamb is seen from the
+        place it is promised from; the posts themselves without ``sight``."""
+        if self.sight is None:
+            return self.posts_facing(eye_xy)[:, :2]
+        front = (np.asarray(eye_xy, float) - self.doorway.midpoint) @ self.doorway.normal >= 0
+        return self.sight[0 if front else 1]
 
     def posts_facing(self, eye_xy) -> np.ndarray:
         """The posts of the face on the side of ``eye_xy`` (the only face of a thin wall)."""
@@ -95,7 +107,7 @@ class World:
 
     plan: FloorPlan
     wall_height_m: float = 2.5
-    post_height_m: float = 0.75  # door fiducials: 0.25 m above the default camera, so their elevation gives depth
+    post_height_m: float = POST_HEIGHT_M  # door fiducials: above the default camera, so their elevation gives depth
     min_wall_length_m: float = 0.3
     blocks: tuple[LineString, ...] = ()
     landmarks: object = None
@@ -115,9 +127,11 @@ class World:
                      for x in self.landmarks.doorways]
         else:
             doors = [(f"door:{d.name}", d, None) for d in self.plan.doorways]
+        items = (list(self.landmarks.doorways) if self.landmarks is not None else list(self.plan.doorways))
         self.doors = tuple(
-            DoorLandmark(id=lid, doorway=d, posts=np.array([[*d.post_a, h], [*d.post_b, h]], dtype=float), faces=faces)
-            for lid, d, faces in doors
+            DoorLandmark(id=lid, doorway=d, posts=np.array([[*d.post_a, h], [*d.post_b, h]], dtype=float), faces=faces,
+                         sight=_sight_points(self.plan, item))
+            for (lid, d, faces), item in zip(doors, items)
         )
         walls = []
         if self.landmarks is not None:
@@ -194,3 +208,16 @@ class World:
         d = self._obstacles.distance(p)
         inside = self.plan.free_space.covers(p)
         return (d if inside else -d) - radius_m
+
+
+def _sight_points(plan: FloorPlan, item) -> np.ndarray:
+    """(2, 2, 2): for the front and the back, the posts of that side's face moved into free space on that side
+    (:func:`~vgnav.places.door_place.post_eye`, its default inset: what the door places see)."""
+    from vgnav.places.door_place import face_for_side, post_eye
+
+    out = np.empty((2, 2, 2))
+    for k, side in enumerate((1.0, -1.0)):
+        face = face_for_side(item, side)
+        for which in (0, 1):
+            out[k, which] = post_eye(plan, face, side, which)
+    return out

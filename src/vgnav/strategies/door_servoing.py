@@ -43,7 +43,8 @@ import numpy as np
 
 from vgnav.geometry.angles import wrap_angle
 from vgnav.geometry.se2 import se2_apply, se2_apply_inverse
-from vgnav.places.horopter import door_visual_angles, largest_visual_angle, setpoint_distance, visual_angle
+from vgnav.places.horopter import (door_visual_angles, largest_visual_angle, min_post_distance, setpoint_distance,
+                                   visual_angle)
 from vgnav.platform.perception import elevated_point_depths, elevated_points_in_base
 from vgnav.robot import RobotConfig
 from vgnav.strategies.base import (
@@ -105,9 +106,7 @@ class DoorServoing:
         self.dh_m = post_height_m - self.offset_m[2]
         self.alpha_max, self.alpha_setpoint = door_visual_angles(robot)
         # a post dh above the camera leaves the image's top edge closer than dh / tan(vfov_top)
-        K = robot.camera.intrinsics
-        top = math.atan(K.cy_px / K.fy_px) - self.tilt_rad if self.dh_m > 0 else math.atan((K.height_px - K.cy_px) / K.fy_px) + self.tilt_rad
-        self.min_post_distance_m = abs(self.dh_m) / math.tan(top) if top > 0 else math.inf
+        self.min_post_distance_m = min_post_distance(robot, post_height_m)
         self.setpoint_distance_m = setpoint_distance(width_m, self.alpha_setpoint)
         self.phase = "search"
         self._door_odom = None  # filtered (A, B) in the odometry frame
