@@ -233,10 +233,10 @@ def test_the_sandbox_grid_gives_the_arena_walls(sandbox_model):
     assert sum(d["kind"] == "place" for _, d in sandbox_model.graph.nodes(data=True)) >= 6
 
 
-@pytest.mark.xfail(strict=True, reason="the hexagon's sides are about 2.2 m, under what wall following needs "
-                   "(stop_before 1 m + min_run 1 m + the approach): the two lower sides have no place, and the "
-                   "bottom wall's place lies more than the 2 m odometry limit from any other")
 def test_the_sandbox_place_graph_is_connected(sandbox_model):
+    """The hexagon's sides are short (about 2.2 m) and pillars stand 1.4 m off the bottom wall: its line is
+    followed nearer (the line followed keeps the clearance from them), so it has places, and the graph is
+    one part."""
     G = sandbox_model.graph
     place_nodes = {n for n, d in G.nodes(data=True) if d["kind"] == "place"}
     assert any(place_nodes <= c for c in nx.weakly_connected_components(G))

@@ -148,6 +148,29 @@ def test_the_safety_monitor_stops_before_contact(robot):
     assert 0.0 < world.clearance_m(sim.state.x_m, sim.state.y_m, robot.base.radius_m) < 0.05 + 0.4 / 30 + 1e-9
 
 
+@pytest.mark.parametrize("width, enough", [(0.7, False), (2.0, True)])
+def test_backoff_gets_clear_in_a_corridor_narrower_than_its_clearance(robot, width, enough):
+    """After a too_close stop, BackOff moves away from the wall: where the clearance it asks for (0.3 m) is
+    to be had it gets it; in a 0.7 m corridor (0.15 m each side of the robot at best) it stops, no longer
+    stuck, once the clearance is twice the safety margin and stops growing."""
+    from shapely.geometry import box
+
+    from vgnav import FloorPlan
+    from vgnav.navigation.executor import BackOff
+
+    world = World(FloorPlan(box(0, 0, 6, width)))
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    # 3 cm from the lower wall, heading 40 deg into it
+    sim = SimulatedRobot(robot, RobotState(3.0, robot.base.radius_m + 0.03, math.radians(-40.0)))
+    margin = robot.base.safety_margin_m
+    run = run_process(world, sim, sensor, BackOff(clear_m=margin + 0.25, max_m=1.0, min_clear_m=2 * margin),
+                      safety_margin_m=-1.0)
+    clear = world.clearance_m(sim.state.x_m, sim.state.y_m, robot.base.radius_m)
+    assert run.status == "succeeded", run.reason
+    assert run.contacts == 0 and clear >= 2 * margin
+    assert (clear >= margin + 0.25) == enough
+
+
 def test_vgnav_run_json_plot_and_trajectory(tmp_path, capsys):
     out = tmp_path / "t.csv"
     code = main(["run", str(TWO_DOORS), "--start", "2,1.2,0", "--goal", "door:D1", "--json", "-q",

@@ -340,22 +340,34 @@ class GoTo(Process):
 
 class BackOff(Process):
     """After the safety monitor stopped the robot: move straight away from the obstacle (backwards or forwards,
-    whichever opens the clearance) until the clearance is ``clear_m``, for at most ``max_m``."""
+    whichever opens the clearance) until the clearance is ``clear_m``, for at most ``max_m``. Where that
+    much is not to be had (a corridor narrower than the robot plus twice ``clear_m``), it stops once the
+    clearance is at least ``min_clear_m`` and has not grown over the last ``settle_m`` of travel."""
 
     actuators = frozenset({"base", "pan"})
 
-    def __init__(self, clear_m: float = 0.15, max_m: float = 0.6, speed_m_s: float = 0.1):
+    def __init__(self, clear_m: float = 0.15, max_m: float = 0.6, speed_m_s: float = 0.1,
+                 min_clear_m: float | None = None, settle_m: float = 0.05):
         super().__init__("BackOff")
         self.clear_m, self.max_m, self.speed = clear_m, max_m, speed_m_s
+        self.min_clear_m = clear_m if min_clear_m is None else min_clear_m
+        self.settle_m = settle_m
 
     def start(self, ctx):
         self.t0 = ctx.proprio.travel_m
         ahead = ctx.values.get("clearance_ahead_m", 0.0) > ctx.values.get("clearance_m", 0.0)
         self.v = self.speed if ahead else -self.speed
+        self.best, self.best_at = -math.inf, self.t0
+        self.stopping = False
 
     def tick(self, ctx):
         ctx.command("pan", 0.0)
-        if ctx.values.get("clearance_m", 0.0) >= self.clear_m:
+        clear = ctx.values.get("clearance_m", 0.0)
+        if clear > self.best + 1e-4:
+            self.best, self.best_at = clear, ctx.proprio.travel_m
+        settled = self.best >= self.min_clear_m and ctx.proprio.travel_m - self.best_at > self.settle_m
+        if self.stopping or clear >= self.clear_m or settled:
+            self.stopping = True
             ctx.command("base", (0.0, 0.0))
             return Status.SUCCEEDED if abs(ctx.proprio.v_m_s) < 1e-3 else Status.RUNNING
         if ctx.proprio.travel_m - self.t0 > self.max_m:
@@ -546,7 +558,8 @@ class EdgeRunner:
         failure = f"{step['text']} failed ({r.reason})"
         if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
             self.planner.blocked.append(tuple(self.runs.here()))
-            back = self.runs.run(BackOff(clear_m=self.robot_cfg.base.safety_margin_m + 0.25, max_m=1.0), "BackOff",
+            margin = self.robot_cfg.base.safety_margin_m
+            back = self.runs.run(BackOff(clear_m=margin + 0.25, max_m=1.0, min_clear_m=2.0 * margin), "BackOff",
                                  self.runs.robot.tilt_rad, margin=-1.0, attend=frozenset())
             if back.status != Status.SUCCEEDED:
                 return EdgeOutcome(failure, f"could not back off ({back.reason})")

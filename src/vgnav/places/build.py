@@ -107,7 +107,7 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     for k, w in enumerate(lm.walls, 1):
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
         band = wall_band(plan, w.start, w.end, wp, lm.outline, shrunk)
-        distance = following_distance(plan.free_space, w.start, w.end, wp.wall_distance_m)
+        distance = following_distance(plan.free_space, w.start, w.end, wp.wall_distance_m, clearance_m=wp.clearance_m)
         for side in WALL_SIDES:
             region = wall_place_region(plan, w.start, w.end, wp, room, side, distance, band)
             places += split_place(f"{w.id}:{side}", "wall", w.id, region)

@@ -60,7 +60,7 @@ from vgnav.places.odometry import ODOMETRY_WEIGHT, odometry_targets, odometry_te
 __all__ = ["LAST_STRETCH_WEIGHT", "OBSTRUCTED_M", "BLOCKED_CLEARANCE_M", "GOAL", "handover_graph", "plan_route", "place_region", "strategy_cost",
            "wall_entry", "wall_value"]
 
-LAST_STRETCH_WEIGHT = 2.0  # each metre of the last stretch beyond the odometry limit counts this much
+LAST_STRETCH_WEIGHT = 10.0  # each metre of the last stretch beyond the odometry limit counts this much (it needs fixes)
 OBSTRUCTED_M = 10.0  # what a strategy costs more when obstacles cut across its straight first leg
 BLOCKED_CLEARANCE_M = 0.6  # a straight way this near a point where the robot was stopped is not clear
 GOAL = "<goal>"  # the hand-over graph's goal node
@@ -139,6 +139,17 @@ def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float | None:
     return tries * float(edge["cost"]) + penalty
 
 
+def _odometry_since_fix(H: nx.DiGraph, key, start_xy) -> float:
+    """How far (m) the robot has gone on odometry since its last landmark fix when hand-over node ``key`` leaves
+    it: an odometry move's length (from its strategy end, or from the start), else 0 (a strategy's end is a fix)."""
+    d = H.nodes[key]
+    e = d.get("edge")
+    if e is None or e.get("strategy") != "odometry":
+        return 0.0
+    origin = e.get("from_position") if e.get("from_position") is not None else start_xy
+    return float(np.linalg.norm(np.asarray(e["end"], float) - np.asarray(origin, float)))
+
+
 def _last_stretch_cost(d_m: float, max_odometry_m: float) -> float:
     return d_m if d_m <= max_odometry_m else max_odometry_m + LAST_STRETCH_WEIGHT * (d_m - max_odometry_m)
 
@@ -214,6 +225,9 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         if last:
             lengths = roadmap.lengths_to(gxy, np.array([H.nodes[k]["position"] for k in last]))
             for k, d in zip(last, lengths):
+                unfixed = _odometry_since_fix(H, k, start)
+                if unfixed > 0.0 and unfixed + d > max_odometry_m:
+                    continue  # after a move on odometry the last stretch goes on without a fix: within the limit
                 if np.isfinite(d):
                     H.add_edge(k, GOAL, cost=_last_stretch_cost(float(d), max_odometry_m))
     else:  # a landmark goal on completing one of its strategies, a place goal on arriving in it

@@ -108,7 +108,7 @@ def camera_near_distance(robot) -> float:
 
 
 def following_distance(free_space, start, end, desired_m: float, samples: int = 5, slack_m: float = 0.05,
-                       max_skew_deg: float = 20.0) -> float:
+                       max_skew_deg: float = 20.0, clearance_m: float | None = None, step_m: float = 0.05) -> float:
     """Wall following's desired distance for the wall ``start``-``end`` (free space on its left): the
     desired one ``desired_m`` (the robot's ``strategies.wall_distance_m``), or half the free width across
     the wall where that is narrower (a corridor), so that the robot keeps to the middle rather than brushing
@@ -116,7 +116,11 @@ def following_distance(free_space, start, end, desired_m: float, samples: int = 
     points spread over the wall's middle 60 %: the stretch of free space the ray crosses first, from
     ``slack_m`` behind the line on (the landmark line is the outline simplified, and the real wall can lie
     a centimetre or two inside it), to an opposite wall within ``max_skew_deg`` of parallel (a wall that
-    meets this one at an acute corner does not make a corridor)."""
+    meets this one at an acute corner does not make a corridor). With ``clearance_m`` (the robot's radius
+    plus safety margin) the line followed, the wall's line offset by the distance, must keep that clear of
+    every obstacle along the wall (from ``clearance_m`` after its start to as much before its end: pillars,
+    a protruding corner): else the distance shrinks by ``step_m`` until it does (not below
+    ``clearance_m + step_m``)."""
     a, b = np.asarray(start, float), np.asarray(end, float)
     edges = _boundary_edges(free_space)
     d = (b - a) / np.linalg.norm(b - a)
@@ -138,7 +142,18 @@ def following_distance(free_space, start, end, desired_m: float, samples: int = 
         e = edges[k, 1] - edges[k, 0]
         parallel = abs(e[0] * d[1] - e[1] * d[0]) <= math.sin(math.radians(max_skew_deg)) * np.linalg.norm(e)
         widths.append(max(0.0, first[-1]) if parallel else reach)
-    return float(min(desired_m, 0.5 * min(widths)))
+    dist = float(min(desired_m, 0.5 * min(widths)))
+    if clearance_m is None:
+        return dist
+    length = float(np.linalg.norm(b - a))
+    s0 = min(0.5 * length, clearance_m + slack_m)
+    boundary = free_space.boundary
+    while dist > clearance_m + step_m + 1e-9:
+        path = LineString([a + s0 * d + dist * n, b - s0 * d + dist * n])
+        if free_space.covers(path) and boundary.distance(path) >= clearance_m - 1e-9:
+            break
+        dist -= step_m
+    return dist
 
 
 def following_stop_before(free_space, start, end, side: str, distance_m: float, stop_before_m: float,

@@ -219,7 +219,8 @@ def wall_following_factory(robot, world=None):
         d, stop = distance_m, stop_before_m
         if world is not None:
             w = world.landmark(wall_id)
-            d = following_distance(world.plan.free_space, w.start, w.end, distance_m)
+            d = following_distance(world.plan.free_space, w.start, w.end, distance_m,
+                                   clearance_m=robot.base.clearance_m)
             stop = following_stop_before(world.plan.free_space, w.start, w.end, side, d, stop_before_m,
                                          robot.base.clearance_m) or stop_before_m
         return WallFollowing(wall_id, robot, WallFollowingParams.for_robot(robot, distance_m=d, side=side,
