@@ -310,36 +310,28 @@ def test_no_plan_ends_with_an_odometry_move_and_a_stretch_beyond_the_limit(goal,
     G, rm = _hall_graph(), VisibilityRoadmap(HALL)
     start = (1.0, 1.0)
     _, steps = _plan(G, start, goal, rm)
-    last, stretch, _ = _unfixed_tail(start, goal, steps)
-    assert not (steps[-1]["strategy"] == "odometry" and last + stretch > MAX_ODO), steps
-    # the case matters: without the limit the cheapest plan is T_A, the move into C and a stretch from there
-    monkeypatch.setattr(planning, "_odometry_since_fix", lambda H, key, start_xy: 0.0)
+    _, _, run = _unfixed_tail(start, goal, steps)
+    assert steps[-1]["strategy"] != "odometry" and run <= MAX_ODO, steps
+    # the case matters: were moves not marked as such, the cheapest plan is T_A, the move into C and a
+    # stretch from there, beyond the limit
+    monkeypatch.setattr(planning, "_on_odometry", lambda H, key: False)
     _, unchecked = _plan(G, start, goal, rm)
     last, stretch, _ = _unfixed_tail(start, goal, unchecked)
     assert unchecked[-1]["strategy"] == "odometry" and last + stretch > MAX_ODO
 
 
-def test_a_short_odometry_move_and_a_short_stretch_are_still_allowed(monkeypatch):
-    """From a fix, a direct stretch is never longer than a move plus a stretch (and the move costs
-    ODOMETRY_WEIGHT per metre), so with the packaged weights such a plan never wins; with odometry
-    made cheap (0.5 per metre) it does, where the sum keeps within the limit only."""
+def test_the_last_stretch_leaves_from_a_fix_even_where_odometry_is_cheap(monkeypatch):
+    """From a fix a direct stretch is never longer than a move plus a stretch: the last stretch leaves from
+    a strategy's end or the start, never after a move, even with odometry made cheap (0.5 per metre)."""
     monkeypatch.setattr(planning, "ODOMETRY_WEIGHT", 0.5)
     G, rm = _hall_graph(), VisibilityRoadmap(HALL)
     start = (1.0, 1.0)
-    goal = (6.1, 1.0)  # in C: the move 1.35 m + the stretch 0.45 m = 1.8 m
-    _, steps = _plan(G, start, goal, rm)
-    last, stretch, run = _unfixed_tail(start, goal, steps)
-    assert [s["text"] for s in steps] == ["T_A", "GoTo(5.65, 1.00)"]
-    assert last == pytest.approx(1.35) and stretch == pytest.approx(0.45) and run < MAX_ODO
-    far = (7.5, 1.0)  # 1.35 + 1.85 m: the move is left out although it is still the cheapest way
-    _, steps = _plan(G, start, far, rm)
-    assert steps[-1]["strategy"] != "odometry", steps
+    for goal in ((6.1, 1.0), (7.5, 1.0)):
+        _, steps = _plan(G, start, goal, rm)
+        _, _, run = _unfixed_tail(start, goal, steps)
+        assert steps[-1]["strategy"] != "odometry" and run <= MAX_ODO, steps
 
 
-@pytest.mark.xfail(strict=True, reason="_odometry_since_fix measures an odometry move of the place graph from its "
-                   "edge's from_position (the strategy end it was built from, (4.3, 1) here: 1.35 m), not from where "
-                   "the plan leaves for it (the start (3.7, 1) in the same place B: 1.95 m); the plan is the move + "
-                   "a 0.45 m stretch = 2.4 m on odometry (the start's own move to the same target is left out)")
 def test_an_odometry_edge_taken_from_elsewhere_in_its_place_keeps_the_limit():
     G, rm = _hall_graph(), VisibilityRoadmap(HALL)
     start, goal = (3.7, 1.0), (6.1, 1.0)
@@ -348,9 +340,6 @@ def test_an_odometry_edge_taken_from_elsewhere_in_its_place_keeps_the_limit():
     assert not (steps[-1]["strategy"] == "odometry" and last + stretch > MAX_ODO), (steps, last, stretch)
 
 
-@pytest.mark.xfail(strict=True, reason="HouseExpo 9ce9ab50: the plan ends with the place graph's move "
-                   "GoTo(2.04, 3.45) (built from the wall end (2.54, 3.45): 0.5 m) taken from the start (2.74, 4.5): "
-                   "1.26 m, or after Pass(door:D2) from (2.54, 4.68): 1.32 m; + 1.34 m to the goal = 2.6 / 2.66 m")
 @pytest.mark.parametrize("start", [(2.74, 4.50), (4.57, 4.42)])
 def test_a_real_homes_plans_keep_the_last_stretch_after_a_move_within_the_limit(home, start):
     goal = (2.28, 2.14)
@@ -360,13 +349,10 @@ def test_a_real_homes_plans_keep_the_last_stretch_after_a_move_within_the_limit(
         [s["text"] for s in steps], last, stretch)
 
 
-@pytest.mark.xfail(strict=True, reason="odometry moves chain (a move's end is in its target place, whose own moves "
-                   "are offered from there) and _odometry_since_fix counts the last one only: HouseExpo 9ce9ab50 "
-                   "from (3.19, 4.83) to (1.67, 2.76) the plan is GoTo(2.63, 4.03) 0.98 m, GoTo(2.20, 3.47) 0.71 m "
-                   "and a 0.88 m stretch: 2.57 m without a fix (the last move + stretch, 1.59 m, passes)")
 def test_a_real_homes_plans_drive_no_more_than_the_limit_on_odometry_since_a_fix(home):
     start, goal = (3.19, 4.83), (1.67, 2.76)
     _, steps = plan_route(home.graph, start, f"{goal[0]},{goal[1]}", max_odometry_m=MAX_ODO)
     last, stretch, run = _unfixed_tail(start, goal, steps)
-    assert last + stretch <= MAX_ODO  # what the planner checks holds
+    assert last + stretch <= MAX_ODO
     assert run <= MAX_ODO, ([s["text"] for s in steps], run)
+    assert not any(a["strategy"] == b["strategy"] == "odometry" for a, b in zip(steps, steps[1:])), steps

@@ -139,15 +139,12 @@ def strategy_cost(edge: dict, p, clear=None, strategies=None) -> float | None:
     return tries * float(edge["cost"]) + penalty
 
 
-def _odometry_since_fix(H: nx.DiGraph, key, start_xy) -> float:
-    """How far (m) the robot has gone on odometry since its last landmark fix when hand-over node ``key`` leaves
-    it: an odometry move's length (from its strategy end, or from the start), else 0 (a strategy's end is a fix)."""
-    d = H.nodes[key]
-    e = d.get("edge")
-    if e is None or e.get("strategy") != "odometry":
-        return 0.0
-    origin = e.get("from_position") if e.get("from_position") is not None else start_xy
-    return float(np.linalg.norm(np.asarray(e["end"], float) - np.asarray(origin, float)))
+def _on_odometry(H: nx.DiGraph, key) -> bool:
+    """Whether hand-over node ``key`` leaves the robot after a move on odometry (no landmark fix since the
+    last strategy's end): then neither another move nor the last stretch may follow, so that no stretch on
+    odometry alone runs longer than the limit (a strategy's end, and the start, are fixes)."""
+    e = H.nodes[key].get("edge")
+    return e is not None and e.get("strategy") == "odometry"
 
 
 def _last_stretch_cost(d_m: float, max_odometry_m: float) -> float:
@@ -225,9 +222,8 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         if last:
             lengths = roadmap.lengths_to(gxy, np.array([H.nodes[k]["position"] for k in last]))
             for k, d in zip(last, lengths):
-                unfixed = _odometry_since_fix(H, k, start)
-                if unfixed > 0.0 and unfixed + d > max_odometry_m:
-                    continue  # after a move on odometry the last stretch goes on without a fix: within the limit
+                if _on_odometry(H, k):
+                    continue  # the last stretch leaves from a fix (a strategy's end, or the start), not after a move
                 if np.isfinite(d):
                     H.add_edge(k, GOAL, cost=_last_stretch_cost(float(d), max_odometry_m))
     else:  # a landmark goal on completing one of its strategies, a place goal on arriving in it
@@ -240,6 +236,8 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         """The hand-over graph's weight function: a strategy's cost from ``u``'s position (None: not offered)."""
         if v == GOAL:
             return e["cost"]
+        if _on_odometry(H, u) and _on_odometry(H, v):
+            return None  # two moves on odometry in a row: together they may run past the limit without a fix
         return strategy_cost(H.nodes[v]["edge"], H.nodes[u]["position"], clear, strategies)
 
     try:
