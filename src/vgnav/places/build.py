@@ -107,8 +107,9 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     for k, w in enumerate(lm.walls, 1):
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
         band = wall_band(plan, w.start, w.end, wp, lm.outline, shrunk)
-        distance = following_distance(plan.free_space, w.start, w.end, wp.wall_distance_m, clearance_m=wp.clearance_m)
         for side in WALL_SIDES:
+            distance = following_distance(plan.free_space, w.start, w.end, wp.wall_distance_m,
+                                          clearance_m=wp.clearance_m, stop_before_m=wp.stop_before_m, side=side)
             region = wall_place_region(plan, w.start, w.end, wp, room, side, distance, band)
             places += split_place(f"{w.id}:{side}", "wall", w.id, region)
         report(1 + len(lm.doorways) + k, total, w.id)

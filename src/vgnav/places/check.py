@@ -103,8 +103,9 @@ def place_definitions(model) -> Iterator[tuple[str, object, Callable, object]]:
             yield pid, *door_definition(plan, item, side, model.door_params, reported(pid))
     for w in model.landmarks.walls:
         room = room_of(model.rooms, 0.5 * (np.asarray(w.start) + np.asarray(w.end))) if model.rooms else None
-        distance = following_distance(plan.free_space, w.start, w.end, model.wall_params.wall_distance_m,
-                                      clearance_m=model.wall_params.clearance_m)
         for side in WALL_SIDES:
+            distance = following_distance(plan.free_space, w.start, w.end, model.wall_params.wall_distance_m,
+                                          clearance_m=model.wall_params.clearance_m,
+                                          stop_before_m=model.wall_params.stop_before_m, side=side)
             pid = f"{w.id}:{side}"
             yield pid, *wall_definition(plan, w, model.wall_params, room, reported(pid), side, distance)

@@ -167,10 +167,11 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             d = (b - a) / np.linalg.norm(b - a)
             n = np.array([-d[1], d[0]])  # into free space
             G.nodes[p.id]["anchor"] = [float(v) for v in 0.5 * (a + b) + 0.5 * n]
-            dist = (following_distance(free_space, a, b, params.wall_distance_m, clearance_m=params.clearance_m)
+            side = p.id.split(":")[2].split("#")[0]
+            dist = (following_distance(free_space, a, b, params.wall_distance_m, clearance_m=params.clearance_m,
+                                       stop_before_m=params.stop_before_m, side=side)
                     if free_space is not None
                     else params.wall_distance_m)
-            side = p.id.split(":")[2].split("#")[0]
             tip, direction, which = (b, d, "end") if side == "right" else (a, -d, "start")
             stop = params.stop_before_m
             if free_space is not None:  # a stop point clear of walls (a place is built only where there is one)

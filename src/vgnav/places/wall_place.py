@@ -108,7 +108,8 @@ def camera_near_distance(robot) -> float:
 
 
 def following_distance(free_space, start, end, desired_m: float, samples: int = 5, slack_m: float = 0.05,
-                       max_skew_deg: float = 20.0, clearance_m: float | None = None, step_m: float = 0.05) -> float:
+                       max_skew_deg: float = 20.0, clearance_m: float | None = None, step_m: float = 0.05,
+                       stop_before_m: float | None = None, side: str | None = None) -> float:
     """Wall following's desired distance for the wall ``start``-``end`` (free space on its left): the
     desired one ``desired_m`` (the robot's ``strategies.wall_distance_m``), or half the free width across
     the wall where that is narrower (a corridor), so that the robot keeps to the middle rather than brushing
@@ -118,9 +119,10 @@ def following_distance(free_space, start, end, desired_m: float, samples: int = 
     a centimetre or two inside it), to an opposite wall within ``max_skew_deg`` of parallel (a wall that
     meets this one at an acute corner does not make a corridor). With ``clearance_m`` (the robot's radius
     plus safety margin) the line followed, the wall's line offset by the distance, must keep that clear of
-    every obstacle along the wall (from ``clearance_m`` after its start to as much before its end: pillars,
-    a protruding corner): else the distance shrinks by ``step_m`` until it does (not below
-    ``clearance_m + step_m``)."""
+    every obstacle along the wall (pillars, a protruding corner) up to the stop point, ``stop_before_m``
+    before the end it runs to (``side`` ``right``: the wall's end, ``left``: its start; without ``side`` up
+    to both), and from ``clearance_m + slack_m`` after the other end: else the distance shrinks by
+    ``step_m`` until it does (not below ``clearance_m + step_m``)."""
     a, b = np.asarray(start, float), np.asarray(end, float)
     edges = _boundary_edges(free_space)
     d = (b - a) / np.linalg.norm(b - a)
@@ -146,10 +148,14 @@ def following_distance(free_space, start, end, desired_m: float, samples: int = 
     if clearance_m is None:
         return dist
     length = float(np.linalg.norm(b - a))
-    s0 = min(0.5 * length, clearance_m + slack_m)
+    far = clearance_m + slack_m
+    stop = far if stop_before_m is None else stop_before_m
+    s0, s1 = (far, length - stop) if side == "right" else (stop, length - far) if side == "left" else (stop, length - stop)
+    if s1 - s0 < 1e-6:
+        s0 = s1 = 0.5 * (s0 + s1)
     boundary = free_space.boundary
     while dist > clearance_m + step_m + 1e-9:
-        path = LineString([a + s0 * d + dist * n, b - s0 * d + dist * n])
+        path = LineString([a + s0 * d + dist * n, a + max(s1, s0 + 1e-6) * d + dist * n])
         if free_space.covers(path) and boundary.distance(path) >= clearance_m - 1e-9:
             break
         dist -= step_m

@@ -220,7 +220,7 @@ def wall_following_factory(robot, world=None):
         if world is not None:
             w = world.landmark(wall_id)
             d = following_distance(world.plan.free_space, w.start, w.end, distance_m,
-                                   clearance_m=robot.base.clearance_m)
+                                   clearance_m=robot.base.clearance_m, stop_before_m=stop_before_m, side=side)
             stop = following_stop_before(world.plan.free_space, w.start, w.end, side, d, stop_before_m,
                                          robot.base.clearance_m) or stop_before_m
         return WallFollowing(wall_id, robot, WallFollowingParams.for_robot(robot, distance_m=d, side=side,
