@@ -37,7 +37,7 @@ from shapely.geometry import Point
 
 from vgnav.places.horopter import door_visual_angles, setpoint_distance
 from vgnav.places.odometry import add_odometry_moves
-from vgnav.places.wall_place import following_distance, following_stop_before
+from vgnav.places.wall_place import following_distance, following_setpoints
 
 __all__ = ["GraphParams", "build_place_graph", "places_at", "parse_goal", "goal_nodes", "goal_edges",
            "place_samples", "door_path_length", "wall_path_length", "following_distance"]
@@ -168,16 +168,13 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
             n = np.array([-d[1], d[0]])  # into free space
             G.nodes[p.id]["anchor"] = [float(v) for v in 0.5 * (a + b) + 0.5 * n]
             side = p.id.split(":")[2].split("#")[0]
-            dist = (following_distance(free_space, a, b, params.wall_distance_m, clearance_m=params.clearance_m,
-                                       stop_before_m=params.stop_before_m, side=side)
-                    if free_space is not None
-                    else params.wall_distance_m)
-            tip, direction, which = (b, d, "end") if side == "right" else (a, -d, "start")
-            stop = params.stop_before_m
-            if free_space is not None:  # a stop point clear of walls (a place is built only where there is one)
-                stop = following_stop_before(free_space, a, b, side, dist, params.stop_before_m, params.clearance_m)
+            dist, stop = params.wall_distance_m, params.stop_before_m
+            if free_space is not None:  # a clear line and stop point (a place is built only where there is one)
+                dist, stop = following_setpoints(free_space, a, b, side, params.wall_distance_m,
+                                                 params.stop_before_m, params.clearance_m)
                 if stop is None:
                     continue
+            tip, direction, which = (b, d, "end") if side == "right" else (a, -d, "start")
             end = tip - stop * direction + dist * n
             corner = corner_at.get((p.landmark, which), "")
             text = f"FollowWall({p.landmark}, {side}) : Stop({corner or which})"

@@ -63,7 +63,7 @@ from vgnav.places.visibility import visibility_polygon
 
 __all__ = ["WallPlaceParams", "WALL_SIDES", "camera_near_distance", "following_distance", "piece_lengths",
            "wall_band", "direction_region", "wall_place_region", "in_wall_place", "following_stop_before",
-           "wall_stop_before"]
+           "following_setpoints", "wall_stop_before"]
 
 WALL_SIDES = ("right", "left")  # right: travel from the wall's start to its end (wall on the right); left: back
 
@@ -182,6 +182,16 @@ def following_stop_before(free_space, start, end, side: str, distance_m: float, 
             return float(s)
         s += step_m
     return None
+
+
+def following_setpoints(free_space, start, end, side: str, desired_m: float, stop_before_m: float,
+                        clearance_m: float) -> tuple[float, float | None]:
+    """``(distance_m, stop_before_m)`` wall following runs the wall ``start``-``end`` with on ``side``:
+    :func:`following_distance` (its line clear up to that side's stop) and :func:`following_stop_before` at
+    that distance (None: no clear stop point). What the place graph's edges and the strategy both use."""
+    distance = following_distance(free_space, start, end, desired_m, clearance_m=clearance_m,
+                                  stop_before_m=stop_before_m, side=side)
+    return distance, following_stop_before(free_space, start, end, side, distance, stop_before_m, clearance_m)
 
 
 def wall_stop_before(free_space, start, end, side: str, params: WallPlaceParams,

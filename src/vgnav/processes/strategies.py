@@ -209,9 +209,9 @@ def door_servoing_factory(robot, world):
 def wall_following_factory(robot, world=None):
     """``make_wall(wall_id, side)``: wall following at ``robot.strategies.wall_distance_m``, stopping
     ``robot.strategies.stop_before_m`` before the end; with ``world`` (the map) each wall is followed at its
-    :func:`~vgnav.places.wall_place.following_distance` and stops at its
-    :func:`~vgnav.places.wall_place.following_stop_before` (as the place graph's edges assume)."""
-    from vgnav.places.wall_place import following_distance, following_stop_before
+    :func:`~vgnav.places.wall_place.following_setpoints`: its distance and stop (as the place graph's edges
+    assume)."""
+    from vgnav.places.wall_place import following_setpoints
 
     distance_m, stop_before_m = robot.strategies.wall_distance_m, robot.strategies.stop_before_m
 
@@ -219,10 +219,9 @@ def wall_following_factory(robot, world=None):
         d, stop = distance_m, stop_before_m
         if world is not None:
             w = world.landmark(wall_id)
-            d = following_distance(world.plan.free_space, w.start, w.end, distance_m,
-                                   clearance_m=robot.base.clearance_m, stop_before_m=stop_before_m, side=side)
-            stop = following_stop_before(world.plan.free_space, w.start, w.end, side, d, stop_before_m,
-                                         robot.base.clearance_m) or stop_before_m
+            d, stop = following_setpoints(world.plan.free_space, w.start, w.end, side, distance_m, stop_before_m,
+                                          robot.base.clearance_m)
+            stop = stop_before_m if stop is None else stop
         return WallFollowing(wall_id, robot, WallFollowingParams.for_robot(robot, distance_m=d, side=side,
                                                                              stop_before_m=stop))
     return make

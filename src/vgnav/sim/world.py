@@ -123,15 +123,14 @@ class World:
                 a, b = b, a
             return np.array([[*a, h], [*b, h]])
         if self.landmarks is not None:
-            doors = [(x.id, x.doorway, np.array([oriented(x.doorway, f) for f in x.faces]) if len(x.faces) > 1 else None)
-                     for x in self.landmarks.doorways]
+            doors = [(x.id, x.doorway, np.array([oriented(x.doorway, f) for f in x.faces]) if len(x.faces) > 1 else None,
+                      x) for x in self.landmarks.doorways]
         else:
-            doors = [(f"door:{d.name}", d, None) for d in self.plan.doorways]
-        items = (list(self.landmarks.doorways) if self.landmarks is not None else list(self.plan.doorways))
+            doors = [(f"door:{d.name}", d, None, d) for d in self.plan.doorways]
         self.doors = tuple(
             DoorLandmark(id=lid, doorway=d, posts=np.array([[*d.post_a, h], [*d.post_b, h]], dtype=float), faces=faces,
                          sight=_sight_points(self.plan, item))
-            for (lid, d, faces), item in zip(doors, items)
+            for lid, d, faces, item in doors
         )
         walls = []
         if self.landmarks is not None:
