@@ -55,6 +55,28 @@ def test_each_travel_direction_has_room_to_run():
         assert right.covers(Point(q)) == in_wall_place(plan, (0.0, 0.0), (6.0, 0.0), params, q, side="right")
 
 
+def test_a_pillar_between_the_robot_and_the_line_leaves_the_place():
+    """A 10 m wall, a 0.4 m square pillar 2.5 m off it at s = 5 (kept clear by the clearance + approach
+    margin, 0.35 m: s 4.45-5.55, t 1.95-3.05). The way in from 4 m off heads for the line (1.5 m off) at
+    50 deg, reaching 1.6 m off (the line + margin) 2.0 m further on: from s = 3 it passes the pillar at t =
+    1.95, s = 4.72, and so from right above it: the place loses them. From s = 1 (it passes in front,
+    joining by s = 3.0), near the line and beyond the pillar the place holds; the other travel direction,
+    mirrored, loses a pose beyond the pillar instead."""
+    pillar = box(4.8, 2.3, 5.2, 2.7)
+    plan = FloorPlan(box(0, 0, 10, 6).difference(pillar), ())
+    params = WallPlaceParams()
+    right = wall_place_region(plan, (0.0, 0.0), (10.0, 0.0), params, side="right")
+    left = wall_place_region(plan, (0.0, 0.0), (10.0, 0.0), params, side="left")
+    blocked, held = [(3.0, 4.0), (4.6, 3.3)], [(1.0, 4.0), (0.5, 2.0), (2.0, 1.0), (6.0, 2.0)]
+    for q in blocked:
+        assert not right.covers(Point(q))
+    for q in held:
+        assert right.covers(Point(q))
+    assert not left.covers(Point(7.0, 4.0)) and left.covers(Point(8.0, 1.0))
+    for q in blocked + held:
+        assert right.covers(Point(q)) == in_wall_place(plan, (0.0, 0.0), (10.0, 0.0), params, q, side="right")
+
+
 def test_a_wall_seen_end_on_from_far_back_is_a_sliver():
     """A 6 m wall (x = 10 to 16) down a 4 m wide hall: from 3 m before it begins, 1.5 m off its line, the whole
     wall is seen under 16.8 deg (a usable line), from 8 m before it under 4.4 deg (a sliver)."""

@@ -99,18 +99,18 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     total = 2 + len(lm.doorways) + len(lm.walls)
     report(1, total, "landmarks")
     places = []
+    shrunk = plan.free_space.buffer(-clearance)
     for k, item in enumerate(lm.doorways, 1):
         places += door_places(plan, dp, [item])
         report(1 + k, total, item.id)
     cut = rooms(plan.free_space, lm.doorways)
-    shrunk = plan.free_space.buffer(-clearance)
     for k, w in enumerate(lm.walls, 1):
         room = room_of(cut, 0.5 * (np.asarray(w.start) + np.asarray(w.end)))
         band = wall_band(plan, w.start, w.end, wp, lm.outline, shrunk)
         for side in WALL_SIDES:
             distance = following_distance(plan.free_space, w.start, w.end, wp.wall_distance_m,
                                           clearance_m=wp.clearance_m, stop_before_m=wp.stop_before_m, side=side)
-            region = wall_place_region(plan, w.start, w.end, wp, room, side, distance, band)
+            region = wall_place_region(plan, w.start, w.end, wp, room, side, distance, band, shrunk)
             places += split_place(f"{w.id}:{side}", "wall", w.id, region)
         report(1 + len(lm.doorways) + k, total, w.id)
     gateways = find_gateways(places)

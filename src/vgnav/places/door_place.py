@@ -30,14 +30,14 @@ import numpy as np
 from shapely.geometry import LineString, Point, Polygon
 
 from vgnav.floorplan.model import POST_HEIGHT_M, Doorway, FloorPlan
-from vgnav.places.horopter import door_visual_angles, horopter, min_post_distance, visual_angle
+from vgnav.places.horopter import door_visual_angles, horopter, min_post_distance, setpoint_distance, visual_angle
 from vgnav.places.visibility import visibility_polygon
 
 POST_INSET_M = 0.01  # a post is seen from (and sight lines end at) this far into free space on the viewer's side
 NEAR_MARGIN_M = 0.1  # door places keep this much farther from a post than where it leaves the image
 
 __all__ = ["DoorPlaceParams", "post_eye", "door_place_region", "in_door_place", "face_for_side", "door_places",
-           "side_of_place"]
+           "side_of_place", "DoorPass", "door_pass"]
 
 
 @dataclass(frozen=True)
@@ -144,6 +144,33 @@ def side_of_place(place_id: str) -> float:
     if label not in ("front", "back"):
         raise ValueError(f"{place_id!r} is not a door place id (door:NAME:front or door:NAME:back)")
     return 1.0 if label == "front" else -1.0
+
+
+@dataclass(frozen=True)
+class DoorPass:
+    """Door servoing's way through a doorway from one side (MODEL.md 5): the ``setpoint`` on the axis in
+    front of the near face (where the posts are seen under the setpoint angle), the ``end`` ``pass_m``
+    beyond the far face, ``near_mid`` (the near face's middle) and ``through`` (the unit axis, towards the
+    far side). Points in metres, world frame."""
+
+    setpoint: np.ndarray
+    end: np.ndarray
+    near_mid: np.ndarray
+    through: np.ndarray
+
+
+def door_pass(extracted, side: float, setpoint_angle_rad: float, pass_m: float) -> DoorPass:
+    """The :class:`DoorPass` of ``extracted`` (an ExtractedDoorway, or a Doorway) from ``side`` (+1 front):
+    the setpoint ``(w/2) cot(alpha/2)`` before the near face (:func:`~vgnav.places.horopter.setpoint_distance`),
+    the end ``pass_m`` beyond the far face (the faces of a thick wall: nearest and farthest along the axis)."""
+    door = getattr(extracted, "doorway", extracted)
+    faces = getattr(extracted, "faces", ()) or ((door.post_a, door.post_b),)
+    through = -side * door.normal
+    mids = [0.5 * (np.asarray(f[0], float) + np.asarray(f[1], float)) for f in faces]
+    far_mid = max(mids, key=lambda m: (m - door.midpoint) @ through)
+    near_mid = min(mids, key=lambda m: (m - door.midpoint) @ through)
+    return DoorPass(near_mid - setpoint_distance(door.width_m, setpoint_angle_rad) * through,
+                    far_mid + pass_m * through, near_mid, through)
 
 
 def door_places(plan: FloorPlan, params: DoorPlaceParams, doorways=None):

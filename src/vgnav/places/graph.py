@@ -35,7 +35,8 @@ import numpy as np
 import shapely
 from shapely.geometry import Point
 
-from vgnav.places.horopter import door_visual_angles, setpoint_distance
+from vgnav.places.door_place import door_pass
+from vgnav.places.horopter import door_visual_angles
 from vgnav.places.odometry import add_odometry_moves
 from vgnav.places.wall_place import following_distance, following_setpoints
 
@@ -146,17 +147,9 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
         samples = place_samples(p.polygon, params.cost_samples)
         if p.kind == "door":
             item = doors[p.landmark]
-            door = getattr(item, "doorway", item)
             side_name = p.id.split(":")[2].split("#")[0]
-            side = 1.0 if side_name == "front" else -1.0
-            faces = getattr(item, "faces", ()) or ((door.post_a, door.post_b),)
-            # the far face is the one farthest along the way through (-side * normal), the near one the closest
-            through = -side * door.normal
-            mids = [0.5 * (np.asarray(f[0]) + np.asarray(f[1])) for f in faces]
-            far_mid = max(mids, key=lambda m: (m - door.midpoint) @ through)
-            near_mid = min(mids, key=lambda m: (m - door.midpoint) @ through)
-            end = far_mid + params.pass_m * through
-            setpoint = near_mid - setpoint_distance(door.width_m, params.door_setpoint_angle_rad) * through
+            way = door_pass(item, 1.0 if side_name == "front" else -1.0, params.door_setpoint_angle_rad, params.pass_m)
+            end, setpoint, near_mid, through = way.end, way.setpoint, way.near_mid, way.through
             cost = float(door_path_length(samples, setpoint, end).mean())
             text = f"RelPosition({p.landmark}, {side_name}) : Pass({p.landmark})"
             G.nodes[p.id]["anchor"] = [float(v) for v in near_mid - 0.6 * through]

@@ -57,13 +57,14 @@ import numpy as np
 import shapely
 import shapely.ops
 from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry.polygon import orient
 
 from vgnav.floorplan.model import FloorPlan
 from vgnav.places.visibility import visibility_polygon
 
 __all__ = ["WallPlaceParams", "WALL_SIDES", "camera_near_distance", "following_distance", "piece_lengths",
            "wall_band", "direction_region", "wall_place_region", "in_wall_place", "following_stop_before",
-           "following_setpoints", "wall_stop_before"]
+           "following_setpoints", "wall_stop_before", "approach_directions", "approach_blocked"]
 
 WALL_SIDES = ("right", "left")  # right: travel from the wall's start to its end (wall on the right); left: back
 
@@ -84,6 +85,7 @@ class WallPlaceParams:
     approach_rad: float = math.radians(50.0)
     step_m: float = 0.2
     inset_m: float = 0.04
+    approach_margin_m: float = 0.1  # the way to the line keeps this beyond the clearance (it bends where it joins)
 
     @classmethod
     def for_robot(cls, robot) -> "WallPlaceParams":
@@ -414,12 +416,84 @@ def direction_region(start, end, normal, side: str, params: WallPlaceParams, dis
     return Polygon([a + s_ * d + t_ * n for s_, t_ in st])
 
 
+def approach_directions(start, end, normal, side: str, angle_rad: float) -> tuple[np.ndarray, np.ndarray]:
+    """The ways wall following heads for its line at ``angle_rad`` off the travel direction (``side``:
+    right, from ``start`` to ``end``): ``(down, up)``, unit vectors from beyond the line (``t >
+    distance_m``) and from between it and the wall."""
+    _, _, d, _ = _frame(start, end)
+    d = d if side == "right" else -d
+    n = np.asarray(normal, float)
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    return c * d - s * n, c * d + s * n
+
+
+def approach_blocked(kept, start, end, normal, side: str, distance_m: float, approach_rad: float,
+                     depth_m: float, within=None, margin_m: float = 0.0) -> Polygon:
+    """Where the way to the line is not clear: the poses ``p`` (``t`` off the wall, up to ``depth_m``) whose
+    straight approach, heading for the line ``t = distance_m`` at ``approach_rad``
+    (:func:`approach_directions`), runs out of ``kept`` (the free space the approach must keep to) before it
+    comes within ``margin_m`` of the line (nearer the line, the line's own clearance is what counts): a
+    pillar or a protruding corner between the robot and the line.
+
+    From beyond the line the approach runs down (``t`` falls towards ``distance_m``), so it is blocked
+    exactly where it crosses a piece of ``kept``'s boundary that faces it (outward normal against the
+    approach: it runs out through it) at ``t >= distance_m + margin_m``: the blocked poses are those pieces
+    swept back against the approach direction, a parallelogram per boundary segment (and from between the
+    line and the wall, the facing segments at ``t <= distance_m - margin_m`` swept back against the way up).
+    ``within``: the region asked about (only segments within reach of its bounds are swept).
+
+    (The image law's critically damped approach from within a metre or so of the line comes in shallower
+    than ``approach_rad``; sweeping a wedge down to half that angle took so much of the places, near every
+    wall's far end, that fewer runs arrived: 178 of 210 on the shared maps against 186.)"""
+    a = np.asarray(start, float)
+    n = np.asarray(normal, float)
+    down, up = approach_directions(start, end, n, side, approach_rad)
+    back_m = depth_m / math.sin(approach_rad) + 1.0  # longer than any approach from within depth_m
+    edges = _boundary_edges(_oriented(kept))
+    if within is not None:  # only segments an approach from ``within`` can reach
+        x0, y0, x1, y1 = within.bounds
+        lo, hi = edges.min(axis=1), edges.max(axis=1)
+        edges = edges[(hi[:, 0] >= x0 - back_m) & (lo[:, 0] <= x1 + back_m) & (hi[:, 1] >= y0 - back_m)
+                      & (lo[:, 1] <= y1 + back_m)]
+    if not len(edges):
+        return Polygon()
+    step = edges[:, 1] - edges[:, 0]
+    outward = np.stack([step[:, 1], -step[:, 0]], axis=1)  # free space on each segment's left (oriented rings)
+    t = (edges - a) @ n - distance_m  # each end's height above the line
+    parts = []
+    for u, sign in ((down, 1.0), (up, -1.0)):  # beyond the line: segments above it; between: below
+        h = sign * t - margin_m
+        pick = ((h[:, 0] > 0) | (h[:, 1] > 0)) & (outward @ u > 0)
+        seg, hs = edges[pick], h[pick]
+        if not len(seg):
+            continue
+        # clip each segment to h >= 0
+        f = np.clip(hs[:, 0] / np.where(hs[:, 0] != hs[:, 1], hs[:, 0] - hs[:, 1], 1.0), 0.0, 1.0)
+        cut = seg[:, 0] + f[:, None] * (seg[:, 1] - seg[:, 0])
+        p0 = np.where((hs[:, 0] >= 0)[:, None], seg[:, 0], cut)
+        p1 = np.where((hs[:, 1] >= 0)[:, None], seg[:, 1], cut)
+        w = back_m * u
+        polys = shapely.polygons(np.stack([p0, p1, p1 - w, p0 - w, p0], axis=1))
+        parts.extend(polys[shapely.area(polys) > 1e-9].tolist())
+    return shapely.union_all(parts) if parts else Polygon()
+
+
+def _oriented(geom):
+    """``geom``'s polygons with their exteriors counter-clockwise and holes clockwise (free space on the
+    left of every boundary segment)."""
+    polys = [g for g in getattr(geom, "geoms", [geom]) if g.geom_type == "Polygon" and not g.is_empty]
+    return shapely.MultiPolygon([orient(g, 1.0) for g in polys])
+
+
 def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room=None, side: str = "right",
-                      distance_m: float | None = None, band=None):
+                      distance_m: float | None = None, band=None, shrunk=None):
     """The place of the wall ``start``-``end`` for travel on ``side`` (``right``: towards its end): the band
     (:func:`wall_band`, or ``band`` when already built) where following that way has room to run
     (:func:`direction_region`, with the desired ``distance_m`` and the stop of :func:`wall_stop_before`;
-    empty where no stop point is clear); within ``room`` when given."""
+    empty where no stop point is clear) and the way to the line is clear (less :func:`approach_blocked`
+    on ``shrunk``, free space shrunk by the clearance, computed when not given, shrunk further by
+    ``approach_margin_m``: the way bends off the straight approach where it joins the line); within
+    ``room`` when given."""
     if band is None:
         band = wall_band(plan, start, end, params)
     if band.is_empty:
@@ -427,15 +501,34 @@ def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room
     stop = wall_stop_before(plan.free_space, start, end, side, params, distance_m)
     if stop is None:
         return Polygon()
-    region = band.intersection(direction_region(start, end, _inward_normal(plan, start, end), side, params,
-                                                distance_m, stop_before_m=stop))
-    return region.intersection(room) if room is not None else region
+    normal = _inward_normal(plan, start, end)
+    region = band.intersection(direction_region(start, end, normal, side, params, distance_m, stop_before_m=stop))
+    if region.is_empty:
+        return region
+    if shrunk is None:
+        shrunk = plan.free_space.buffer(-params.clearance_m)
+    dist = params.wall_distance_m if distance_m is None else distance_m
+    kept = shrunk.buffer(-params.approach_margin_m) if params.approach_margin_m > 0 else shrunk
+    blocked = approach_blocked(kept, start, end, normal, side, dist, params.approach_rad, params.range_m, region,
+                               params.approach_margin_m)
+    if not blocked.is_empty:
+        region = _polygonal(region.difference(blocked))
+    return _polygonal(region.intersection(room)) if room is not None else region
+
+
+def _polygonal(geom):
+    """The polygons of ``geom`` (a difference or intersection can leave stray lines and points beside them)."""
+    if geom.geom_type in ("Polygon", "MultiPolygon"):
+        return geom
+    polys = [g for g in getattr(geom, "geoms", []) if g.geom_type in ("Polygon", "MultiPolygon") and not g.is_empty]
+    return shapely.union_all(polys) if polys else Polygon()
 
 
 def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side: str | None = None,
                   distance_m: float | None = None, resolution_m: float = 0.01) -> bool:
     """The definition at ``p``: the band's (some piece of one of :func:`piece_lengths` wholly seen, within
-    range, beyond ``near_m``, under at least ``min_angle_rad``) and, with ``side``, room to run that way."""
+    range, beyond ``near_m``, under at least ``min_angle_rad``) and, with ``side``, room to run that way
+    with the straight way to the line (:func:`approach_blocked`) clear by the clearance and ``approach_margin_m``."""
     p = np.asarray(p, float)
     F = plan.free_space
     if not F.covers(Point(p)) or F.boundary.distance(Point(p)) < params.clearance_m:
@@ -451,6 +544,15 @@ def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side:
         ahead = (length - stop - s_p) if side == "right" else (s_p - stop)
         if t_p < 0 or ahead < params.min_run_m + abs(t_p - dist) / math.tan(params.approach_rad) - 1e-9:
             return False
+        if abs(t_p - dist) > params.approach_margin_m:  # the way to the line runs into no obstacle (approach_blocked)
+            down, up = approach_directions(start, end, n, side, params.approach_rad)
+            run_m = (abs(t_p - dist) - params.approach_margin_m) / math.sin(params.approach_rad)
+            way = shapely.points(p + np.linspace(0.0, run_m, max(2, int(run_m / resolution_m) + 1))[:, None]
+                                 * (down if t_p > dist else up))
+            keep_m = params.clearance_m + params.approach_margin_m
+            kept = (shapely.distance(F.boundary, way) >= keep_m) & shapely.covers(F, way)
+            if np.any(kept[:-1] & ~kept[1:]):
+                return False
     s = _samples(length, resolution_m)
     pts, inside = _points_at(plan, start, end, s, params.inset_m, n)
     dist_to = np.linalg.norm(pts - p, axis=1)
