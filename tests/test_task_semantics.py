@@ -59,8 +59,14 @@ def test_track_tracks_the_setpoint_it_is_given(office, robot, distance_m):
     assert math.hypot(x - 3.45, (D1_BACK_FACE_Y - y) - distance_m) < 0.05
 
 
-def test_a_setpoint_too_near_for_the_posts_to_fit_the_image_fails(office, robot):
-    run = run_text(office, robot, "RelPosition(door:D1, 0.3)", R1_BELOW_D1)
+def test_a_near_setpoint_is_reached_on_the_door_estimate_a_nearer_one_fails(office, robot):
+    """0.3 m before D1 the posts no longer fit the image (a doorway off a narrow corridor): the approach ends
+    there on the door estimate once they leave the view, within 5 cm; under 0.1 m it is refused."""
+    near = run_text(office, robot, "RelPosition(door:D1, 0.3)", R1_BELOW_D1)
+    assert near.status == "succeeded", near.reason
+    x, y = near.trajectory[-1, 1:3]
+    assert math.hypot(x - 3.45, (D1_BACK_FACE_Y - y) - 0.3) < 0.05 and near.contacts == 0
+    run = run_text(office, robot, "RelPosition(door:D1, 0.05)", R1_BELOW_D1)
     assert run.status == "failed" and run.reason == "setpoint_out_of_view"
 
 

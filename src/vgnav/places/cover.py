@@ -17,7 +17,10 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.strtree import STRtree
 
-__all__ = ["Place", "Gateway", "split_place", "find_gateways", "uncovered", "greedy_landmark_cover"]
+__all__ = ["Place", "Gateway", "MIN_AREA_M2", "split_place", "find_gateways", "uncovered", "greedy_landmark_cover"]
+
+MIN_AREA_M2 = 0.01  # a place part or a gateway smaller than this (10 cm square) is none: the robot's position
+# is not known that well (a sliver of a place, 3 cm by 15 cm, was offered as a hand-over and never held)
 
 
 @dataclass(frozen=True)
@@ -39,14 +42,15 @@ class Gateway:
     polygon: Polygon
 
 
-def split_place(base_id: str, kind: str, landmark: str, region, min_area_m2: float = 1e-4) -> list[Place]:
-    """One :class:`Place` per connected part of ``region`` (the largest keeps ``base_id``, others get ``#2``...)."""
+def split_place(base_id: str, kind: str, landmark: str, region, min_area_m2: float = MIN_AREA_M2) -> list[Place]:
+    """One :class:`Place` per connected part of ``region`` of at least ``min_area_m2`` (the largest keeps
+    ``base_id``, others get ``#2``...)."""
     parts = [g for g in getattr(region, "geoms", [region]) if g.geom_type == "Polygon" and g.area >= min_area_m2]
     parts.sort(key=lambda g: g.area, reverse=True)
     return [Place(base_id if k == 0 else f"{base_id}#{k + 1}", kind, landmark, g) for k, g in enumerate(parts)]
 
 
-def find_gateways(places: list[Place], min_area_m2: float = 0.01) -> list[Gateway]:
+def find_gateways(places: list[Place], min_area_m2: float = MIN_AREA_M2) -> list[Gateway]:
     """Overlaps of at least ``min_area_m2`` between places of different landmarks (STRtree candidates)."""
     if not places:
         return []

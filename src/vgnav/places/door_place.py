@@ -149,28 +149,45 @@ def side_of_place(place_id: str) -> float:
 @dataclass(frozen=True)
 class DoorPass:
     """Door servoing's way through a doorway from one side (MODEL.md 5): the ``setpoint`` on the axis in
-    front of the near face (where the posts are seen under the setpoint angle), the ``end`` ``pass_m``
-    beyond the far face, ``near_mid`` (the near face's middle) and ``through`` (the unit axis, towards the
-    far side). Points in metres, world frame."""
+    front of the near face, ``setpoint_distance_m`` before it, the ``end`` ``pass_m`` beyond the far face,
+    ``near_mid`` (the near face's middle) and ``through`` (the unit axis, towards the far side). Points in
+    metres, world frame."""
 
     setpoint: np.ndarray
     end: np.ndarray
     near_mid: np.ndarray
     through: np.ndarray
+    setpoint_distance_m: float
 
 
-def door_pass(extracted, side: float, setpoint_angle_rad: float, pass_m: float) -> DoorPass:
+SETPOINT_STEP_M = 0.05  # door_pass moves a setpoint the map leaves no room for nearer in steps of this
+MIN_SETPOINT_M = 0.1    # ... down to this far before the near face
+
+
+def door_pass(extracted, side: float, setpoint_angle_rad: float, pass_m: float, drive_region=None) -> DoorPass | None:
     """The :class:`DoorPass` of ``extracted`` (an ExtractedDoorway, or a Doorway) from ``side`` (+1 front):
     the setpoint ``(w/2) cot(alpha/2)`` before the near face (:func:`~vgnav.places.horopter.setpoint_distance`),
-    the end ``pass_m`` beyond the far face (the faces of a thick wall: nearest and farthest along the axis)."""
+    the end ``pass_m`` beyond the far face (the faces of a thick wall: nearest and farthest along the axis).
+
+    With ``drive_region`` (free space shrunk by the robot's clearance), a setpoint from which the way
+    through (setpoint to end) is not in it, a doorway off a corridor narrower than the setpoint's distance
+    plus the clearance, moves nearer in ``SETPOINT_STEP_M`` steps until it is (door servoing then ends its
+    approach on its door estimate once the posts leave the view); None when none from ``MIN_SETPOINT_M``
+    on is."""
     door = getattr(extracted, "doorway", extracted)
     faces = getattr(extracted, "faces", ()) or ((door.post_a, door.post_b),)
     through = -side * door.normal
     mids = [0.5 * (np.asarray(f[0], float) + np.asarray(f[1], float)) for f in faces]
     far_mid = max(mids, key=lambda m: (m - door.midpoint) @ through)
     near_mid = min(mids, key=lambda m: (m - door.midpoint) @ through)
-    return DoorPass(near_mid - setpoint_distance(door.width_m, setpoint_angle_rad) * through,
-                    far_mid + pass_m * through, near_mid, through)
+    end = far_mid + pass_m * through
+    d = setpoint_distance(door.width_m, setpoint_angle_rad)
+    if drive_region is not None:
+        while d >= MIN_SETPOINT_M - 1e-9 and not drive_region.covers(LineString([near_mid - d * through, end])):
+            d -= SETPOINT_STEP_M
+        if d < MIN_SETPOINT_M - 1e-9:
+            return None
+    return DoorPass(near_mid - d * through, end, near_mid, through, float(d))
 
 
 def door_places(plan: FloorPlan, params: DoorPlaceParams, doorways=None):

@@ -131,6 +131,8 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
 
         params = GraphParams.for_robot(default_robot_config())
     G = nx.DiGraph()
+    # where the robot's centre may be: radius + safety margin off walls
+    drive_region = free_space.buffer(-params.clearance_m) if free_space is not None else None
     for p in places:
         G.add_node(p.id, kind="place", place_kind=p.kind, landmark=p.landmark, polygon=p.polygon)
     for g in gateways:
@@ -148,7 +150,10 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
         if p.kind == "door":
             item = doors[p.landmark]
             side_name = p.id.split(":")[2].split("#")[0]
-            way = door_pass(item, 1.0 if side_name == "front" else -1.0, params.door_setpoint_angle_rad, params.pass_m)
+            way = door_pass(item, 1.0 if side_name == "front" else -1.0, params.door_setpoint_angle_rad, params.pass_m,
+                            drive_region)
+            if way is None:
+                continue  # no setpoint from which the way through is clear
             end, setpoint, near_mid, through = way.end, way.setpoint, way.near_mid, way.through
             cost = float(door_path_length(samples, setpoint, end).mean())
             text = f"RelPosition({p.landmark}, {side_name}) : Pass({p.landmark})"
@@ -189,8 +194,7 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
                 G.add_edge(p.id, target, strategy=strategy, landmark=p.landmark, text=text, cost=cost,
                            end=[float(end[0]), float(end[1])], corner=corner, **extra)
     if free_space is not None:
-        # where the robot's centre may be: radius + safety margin off walls
-        G.graph["drive_region"] = free_space.buffer(-params.clearance_m)
+        G.graph["drive_region"] = drive_region
         if params.odometry_move_m > 0:
             add_odometry_moves(G, G.graph["drive_region"], params.odometry_move_m)
     _landmark_sets(G)

@@ -254,6 +254,6 @@ class Track(Process):
         if found is not None:
             ctx.values[self.output] = found
             self.last_seen = ctx.t_s
-        elif ctx.t_s - self.last_seen > self.params.lost_after_s:
-            return self.fail(Reason.FEATURES_LOST)
+        elif ctx.t_s - self.last_seen > self.params.lost_after_s and not ctx.values.get(("on_estimate", self.landmark)):
+            return self.fail(Reason.FEATURES_LOST)  # (unless the servo drives on its estimate meanwhile)
         return Status.RUNNING

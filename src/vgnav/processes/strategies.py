@@ -46,6 +46,9 @@ def wall_session(ctx: Context, wall_id: str, make) -> WallFollowing:
     return ctx.values[key]
 
 
+ON_ESTIMATE = "on_estimate"  # ctx.values[ON_ESTIMATE, landmark]: its servo drives on its estimate, not the features
+
+
 class _StrategyPiece(Process):
     def _step(self, ctx: Context, strategy):
         step = strategy.update(ctx.measurement, ctx.proprio)
@@ -60,6 +63,9 @@ class _StrategyPiece(Process):
 class ServoM(_StrategyPiece):
     """Door servoing's approach: the base to the setpoint on the door's axis (the door: what ``s`` found; the
     setpoint: the ``s_d`` that Track holds, a side's setpoint or one at a given distance).
+
+    While the approach to a near setpoint runs on the door estimate (the posts out of view), it says so
+    under ``ctx.values[ON_ESTIMATE, door]`` (Track does not fail on the features' loss then).
 
     Search may leave the door far to the side (the pan turned, the base did not); then the base first
     turns on the spot towards it (``face_rad`` of bearing at most; ServoC keeps the posts centred), so
@@ -93,6 +99,8 @@ class ServoM(_StrategyPiece):
                 return Status.RUNNING
             self.facing = True
         step = self._step(ctx, self.strategy)
+        # a near setpoint's approach goes on on the door estimate without the posts: Track is not to fail then
+        ctx.values[ON_ESTIMATE, self.door] = bool(step.info and step.info.get("near_setpoint"))
         if step.status is Status.FAILED:
             return self.fail(step.reason)
         return Status.SUCCEEDED if self.strategy.phase in ("align", "pass") else Status.RUNNING
@@ -193,16 +201,30 @@ class Stop(_StrategyPiece):
 
 def door_servoing_factory(robot, world):
     """``make_door(door_id)``: door servoing for the world's doorway (its width and post height: the landmark
-    model), passing ``robot.strategies.pass_m`` beyond the far face of a thick wall (as the place graph's
+    model), passing ``robot.strategies.pass_m`` beyond the far face of a thick wall, to the setpoint
+    :func:`~vgnav.places.door_place.door_pass` finds room for on each side in the map (as the place graph's
     door edges assume)."""
+    from vgnav.places.door_place import door_pass
+    from vgnav.places.horopter import door_visual_angles
+
     pass_m = robot.strategies.pass_m
+    angle = door_visual_angles(robot)[1]
+    extracted = {item.id: item for item in getattr(getattr(world, "landmarks", None), "doorways", ())}
+    drive = {}
 
     def make(door_id: str) -> DoorServoing:
         d = world.landmark(door_id)
         posts = d.posts
         width = float(((posts[1, :2] - posts[0, :2]) ** 2).sum() ** 0.5)
         params = DoorServoingParams.for_robot(robot, pass_m=pass_m + d.thickness_m)
-        return DoorServoing(door_id, width, float(posts[0, 2]), robot, params)
+        setpoint_for_side = None
+        if door_id in extracted:
+            def setpoint_for_side(side: str) -> float | None:
+                if "region" not in drive:  # free space shrunk by the clearance, once per world
+                    drive["region"] = world.plan.free_space.buffer(-robot.base.clearance_m)
+                way = door_pass(extracted[door_id], 1.0 if side == "front" else -1.0, angle, pass_m, drive["region"])
+                return None if way is None else way.setpoint_distance_m
+        return DoorServoing(door_id, width, float(posts[0, 2]), robot, params, setpoint_for_side)
     return make
 
 

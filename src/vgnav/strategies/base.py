@@ -36,7 +36,7 @@ class Reason:
     TOO_CLOSE = "too_close"
     STOP_POINT_PASSED = "stop_point_passed"  # the stop point was behind the robot when it came into view
     WRONG_SIDE = "wrong_side"  # RelPosition(door, side): the robot is on the door's other side
-    SETPOINT_OUT_OF_VIEW = "setpoint_out_of_view"  # Track(s_d): from that setpoint the posts do not fit the image
+    SETPOINT_OUT_OF_VIEW = "setpoint_out_of_view"  # Track(s_d): a setpoint nearer the door than door servoing's min_setpoint_m
     CORNER_NOT_ON_WALL = "corner_not_on_wall"  # Stop(corner:C) after following a wall whose line does not reach C
 
 

@@ -21,7 +21,13 @@ Depth: a post ``dh`` above the optical centre images at
 (:func:`~vgnav.platform.perception.elevated_points_in_base`).
 The door's pose is low-passed in the odometry frame (it does not move),
 which also carries the pass through the door once the posts leave the
-view. Phases: search (sweep the pan until both posts are seen), approach,
+view. A *near* setpoint, nearer than where both posts still fit the image
+(a doorway off a corridor narrower than the usual setpoint distance plus
+the robot's clearance: the place graph moves its setpoint nearer,
+:func:`~vgnav.places.door_place.door_pass`), is approached without the
+guards that keep the posts in view; once they leave it (seen at least
+``NEAR_ESTIMATE_FRAMES`` frames), the approach goes on to the setpoint on
+the odometry-frame door estimate. Phases: search (sweep the pan until both posts are seen), approach,
 align (turn to the door's axis), pass, done once the centre is
 ``pass_m`` beyond the near face.
 
@@ -61,6 +67,8 @@ from vgnav.strategies.search import PanSearch, SearchParams
 
 __all__ = ["DoorServoingParams", "DoorServoing", "largest_visual_angle", "setpoint_distance", "visual_angle"]
 
+NEAR_ESTIMATE_FRAMES = 10  # a near setpoint's approach goes on without the posts once seen this often (filter: 0.3 s)
+
 
 @dataclass(frozen=True)
 class DoorServoingParams:
@@ -82,6 +90,7 @@ class DoorServoingParams:
     post_guard_gain_per_s: float = 2.0
     relook_s: float = 3.0                # posts lost: look where the door estimate says for this long, then sweep
     approach_timeout_s: float = 90.0
+    min_setpoint_m: float = 0.1          # a near setpoint (posts out of view there) no nearer than this
     pass_timeout_s: float = 30.0         # align and pass must be done within this
 
     @classmethod
@@ -96,7 +105,7 @@ class DoorServoing:
     """Servo on ``door_id`` (posts A, B of ``width_m`` at ``post_height_m``), then pass through it."""
 
     def __init__(self, door_id: str, width_m: float, post_height_m: float, robot: RobotConfig,
-                 params: DoorServoingParams | None = None):
+                 params: DoorServoingParams | None = None, setpoint_for_side=None):
         self.door_id = door_id
         self.width_m = width_m
         self.robot = robot
@@ -119,15 +128,26 @@ class DoorServoing:
         self.required_side = None  # "front" / "back": the side the robot must servo on (RelPosition's s_d)
         self.reached = None  # odometry pose when the setpoint was reached
         self.last_centring = None  # the last ServoCommand of the pan's task (eq. 7)
+        self._setpoint_for_side = setpoint_for_side  # side -> setpoint distance (m) the map leaves room for
+        self._seen_frames = 0  # frames the door estimate has been updated from
+
+    @property
+    def near_setpoint(self) -> bool:
+        """Whether the setpoint is nearer than where both posts still fit the image (a doorway off a narrow
+        corridor): the approach then ends on the odometry-frame door estimate once the posts leave the view."""
+        return setpoint_distance(self.width_m, self.alpha_max - self.params.guard_margin_rad) > self.setpoint_distance_m
 
     def set_desired(self, side: str | None = None, distance_m: float | None = None) -> None:
         """The task's ``s_d``: servo on ``side`` (``front``: the side the doorway's normal points to, A to B
         turned +90 deg; ``back``: the other), failing ``wrong_side`` if the robot is not there; and/or to the
-        setpoint ``distance_m`` from the doorway on its axis (default: where the visual angle is the
-        configuration's margin below the largest usable one)."""
+        setpoint ``distance_m`` from the doorway on its axis (default: ``setpoint_for_side(side)`` when given,
+        the distance the map leaves room for; else where the visual angle is the configuration's margin below
+        the largest usable one)."""
         if side not in (None, "front", "back"):
             raise ValueError(f"side must be front or back, got {side!r}")
         self.required_side = side
+        if distance_m is None and side is not None and self._setpoint_for_side is not None:
+            distance_m = self._setpoint_for_side(side)
         if distance_m is not None:
             self.setpoint_distance_m = float(distance_m)
 
@@ -228,12 +248,15 @@ class DoorServoing:
         if posts is not None:
             self._update_door(*posts, cap)
             self._last_seen_t = proprio.t_s
+            self._seen_frames += 1
         info = {"phase": self.phase}
 
         if self.phase in ("align", "pass"):
             return self._align_and_pass(proprio, both, obs_a, obs_b, posts, info)
 
         if posts is None:
+            if (self.phase == "approach" and self.near_setpoint and self._seen_frames >= NEAR_ESTIMATE_FRAMES):
+                return self._approach_on_odometry(proprio, info)
             if self._door_odom is not None and proprio.t_s - self._last_seen_t < p.relook_s:
                 # Search proposes where to look: stop the base, point the pan at the estimated door
                 a, b, m, _ = self.door_frame(proprio)
@@ -251,15 +274,16 @@ class DoorServoing:
         a, b, m, n = self.door_frame(proprio)
         if self.required_side is not None and (self._front_sign > 0) != (self.required_side == "front"):
             return StrategyStep(Command(), Status.FAILED, Reason.WRONG_SIDE, {**info, "side": self.required_side})
-        if setpoint_distance(self.width_m, self.alpha_max - p.guard_margin_rad) > self.setpoint_distance_m:
-            # nearer than this, the posts leave the image before the setpoint is reached
+        near = self.near_setpoint
+        if near and self.setpoint_distance_m < p.min_setpoint_m:
             return StrategyStep(Command(), Status.FAILED, Reason.SETPOINT_OUT_OF_VIEW, info)
         target = m + n * self.setpoint_distance_m
         V = p.approach_gain_per_s * target
         alpha = visual_angle(np.zeros(2), a, b)
-        if alpha > self.alpha_max - p.guard_margin_rad:  # keep both posts in the image: back away from the door
-            V = V + 0.3 * (-m / np.linalg.norm(m))
-        V = V + self._post_guard(a, b)
+        if not near:  # keep both posts in the image on the way: back away from the door, and from a post
+            if alpha > self.alpha_max - p.guard_margin_rad:
+                V = V + 0.3 * (-m / np.linalg.norm(m))
+            V = V + self._post_guard(a, b)
         v, w = self._base_towards(V, math.atan2(m[1], m[0]), alpha)
         v, w = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
         depths = self._depths(obs_a.xy, obs_b.xy)
@@ -274,6 +298,27 @@ class DoorServoing:
         if proprio.t_s - self._approach_started_t > p.approach_timeout_s:
             return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
         return StrategyStep(Command(v, w, pan_rate), info=info)
+
+    def _approach_on_odometry(self, proprio: Proprioception, info: dict) -> StrategyStep:
+        """A near setpoint's approach once the posts have left the view: on to the setpoint on the
+        odometry-frame door estimate (the pan back to the door's middle), then align and pass as usual."""
+        p = self.params
+        a, b, m, n = self.door_frame(proprio)
+        target = m + n * self.setpoint_distance_m
+        v, w = self._base_towards(p.approach_gain_per_s * target)
+        v, w = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
+        look = self.robot.pan.clip(math.atan2(m[1], m[0]))
+        rate = float(np.clip(p.pan_gain_per_s * (look - proprio.pan_rad) - w, -self.robot.pan.max_rate_rad_s,
+                             self.robot.pan.max_rate_rad_s))
+        info.update(mode="odometry", near_setpoint=True, distance_to_setpoint_m=float(np.linalg.norm(target)))
+        if np.linalg.norm(target) < p.position_tolerance_m:
+            self.phase = "align"
+            self.reached = (proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad)
+            info["setpoint_reached"] = True
+            return StrategyStep(Command(0.0, 0.0, rate), info=info)
+        if proprio.t_s - self._approach_started_t > p.approach_timeout_s:
+            return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
+        return StrategyStep(Command(v, w, rate), info=info)
 
     def _centring_info(self) -> dict:
         """The last pan command's mode and positivity (``L_m J_c > 0``, eq. 7) for the step's info."""

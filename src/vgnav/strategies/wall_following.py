@@ -97,6 +97,9 @@ from vgnav.vision.lines import nearest_line_representation, rotate_line
 
 __all__ = ["WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired_wall_line"]
 
+ROOM_BUFFER_M = 0.05  # room_speed keeps this beyond the clearance: the stop takes v^2 / (2 a) = 0.04 m from 0.2 m/s
+MIN_TURN_RATE_RAD_S = 0.2  # room_speed counts a slower turn as this fast (a turn just begun)
+
 
 @dataclass(frozen=True)
 class WallFollowingParams:
@@ -258,6 +261,20 @@ class WallFollowing:
         a = abs(heading_error_rad)
         return self.params.speed_m_s * min(1.0, max(0.0, (math.pi / 2 - a) / (math.pi / 4)))
 
+    def room_speed(self, v_m_s: float, w_rad_s: float, y_e: float, psi_e: float) -> float:
+        """``v`` capped so that the robot, heading towards the wall, turns parallel to it before it comes within
+        its clearance (radius + safety margin) of it: turning at ``|w|`` from ``psi`` off the wall's direction,
+        it closes ``(v / |w|) (1 - cos psi)`` on the wall, so ``v <= room |w| / (1 - cos psi)``, ``room`` the
+        robot's distance from the wall (``distance_m + y_e``) less the clearance and ``ROOM_BUFFER_M``.
+        Re-evaluated every frame, the cap falls to 0 as the room does: in a narrow corridor, facing a wall,
+        the robot turns in place. Headings away from the wall are not capped."""
+        toward = -self._side_sign * psi_e  # > 0: heading towards the wall
+        if v_m_s <= 0.0 or toward <= 0.0:
+            return v_m_s
+        closing = (1.0 - math.cos(min(toward, math.pi / 2))) / max(abs(w_rad_s), MIN_TURN_RATE_RAD_S)
+        room = self.params.distance_m + y_e - self.robot.base.clearance_m - ROOM_BUFFER_M
+        return min(v_m_s, max(room, 0.0) / closing) if closing > 1e-12 else v_m_s
+
     def _pan_rate(self, target_rad: float, pan_rad: float, feedforward: float = 0.0) -> float:
         pan = self.robot.pan
         target = pan.clip(target_rad)
@@ -359,6 +376,7 @@ class WallFollowing:
             v = self.speed(psi_e)
         limit = self.robot.base.max_turn_rate_rad_s
         w = min(max(w, -limit), limit)
+        v = self.room_speed(v, w, *((y_e, psi_e) if steer != "odometry" else (y_o, psi_o)))
         if reliable:
             self._update_line_odom(y_e, psi_e, cap, dt)
         # look along the wall: pan -> -psi_e, with the base's turn (as it will be applied) fed forward
