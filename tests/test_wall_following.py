@@ -59,6 +59,28 @@ def test_stop_point_already_passed_is_a_failure(scenario, robot):
     assert r.episode.status == "failed" and r.episode.reason == "stop_point_passed"
 
 
+def test_a_stop_point_just_passed_is_backed_up_to(scenario, robot):
+    """Asked to stop 3.5 m before the end, the robot sees the end about 3 m ahead, already past the stop point:
+    it stops and backs up along the line to it (within 0.1 m), touching nothing."""
+    r = wall_following_run(robot, 0.0, 0.0, stop_before_m=3.5, scenario=scenario)
+    assert r.episode.status == "succeeded", r.episode.reason
+    assert abs(r.metrics["stop_error_m"]) < 0.1
+    assert r.episode.commands[:, 0].min() < 0.0 and r.episode.contacts == 0
+
+
+def test_room_speed_lets_the_robot_turn_parallel_before_it_nears_the_wall(scenario, robot):
+    """0.45 m from a right wall (0.2 m of room beyond the 0.25 m clearance, less the 0.05 m buffer), heading
+    60 deg towards it and turning at 1 rad/s, the robot closes (v / w)(1 - cos 60) = v / 2 on the wall: at most
+    0.3 m/s; at the clearance it turns in place; heading away, or parallel, it is not slowed."""
+    st = WallFollowing(scenario.wall_id, robot)
+    d = st.params.distance_m
+    toward = -math.radians(60.0)  # a right wall: negative heading errors turn towards it
+    assert st.room_speed(1.0, 1.0, 0.45 - d, toward) == pytest.approx(0.15 / 0.5)
+    assert st.room_speed(0.3, 1.0, robot.base.clearance_m - d, toward) == 0.0
+    assert st.room_speed(0.3, 1.0, 0.3 - d, math.radians(60.0)) == 0.3
+    assert st.room_speed(0.3, 0.0, 0.3 - d, 0.0) == 0.3
+
+
 def test_range_cut_is_not_the_end(robot):
     """Far from the wall the visible line is short because the range cuts it: the end is declared only once
     the wall's real end (x = 12) is within range."""

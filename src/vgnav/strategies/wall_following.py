@@ -59,7 +59,10 @@ so 0 once aligned) and sweeps while the line is not in view.
 The end: when the visible line ahead is shorter than ``end_length_m`` on
 the floor (its far end is the wall's end), the robot finishes on
 odometry, holding the wall line estimated in the odometry frame, and stops
-``stop_before_m`` before the end.
+``stop_before_m`` before the end; when it saw the end so late that the
+stop point is already behind it (it joined the line near the end), it
+stops and backs up to it along the line (``max_back_m`` at most; further
+is ``stop_point_passed``).
 """
 
 from __future__ import annotations
@@ -124,6 +127,7 @@ class WallFollowingParams:
     error_filter_s: float = 0.1          # time constant of the low-pass on the image line (pixel noise)
     image_heading_limit_rad: float = math.radians(60.0)  # the image law is tried below this heading error
     bridge_max_m: float = 3.0            # across a doorway gap to the next wall in line: give up after this far
+    max_back_m: float = 1.0              # the end seen so late the stop point is behind: back up to it, this far at most
 
     def __post_init__(self):
         if self.side not in ("right", "left"):
@@ -410,7 +414,7 @@ class WallFollowing:
                 return StrategyStep(self._last_command, info=info)
             self._end_s = self._along(floor_ends[1], cap)
             remaining = self._end_s - p.stop_before_m - self._along(np.zeros(2), proprio)
-            if remaining < -0.05:  # the end came into view too late to stop where asked
+            if remaining < -p.max_back_m:  # the end came into view too late to stop where asked
                 info.update(wall_end_detected=True, remaining_m=remaining)
                 return StrategyStep(Command(), Status.FAILED, Reason.STOP_POINT_PASSED, info)
             self.phase = "finishing"
@@ -487,10 +491,11 @@ class WallFollowing:
         remaining = self._end_s - p.stop_before_m - s_now
         info.update(y_e=y_e, psi_e=psi_e, remaining_m=remaining)
         decel = 0.8 * self.robot.base.max_accel_m_s2
-        v = min(p.speed_m_s, math.sqrt(2 * decel * max(remaining, 0.0)))
-        if remaining <= 0.005:
-            v = 0.0
-            if abs(proprio.v_m_s) < 1e-6:
+        # on to the stop point; past it (the end came into view late, at most max_back_m), back along the line
+        v = math.copysign(min(p.speed_m_s, math.sqrt(2 * decel * abs(remaining))), remaining)
+        if abs(remaining) <= 0.005 or (remaining < 0 and proprio.v_m_s > 1e-6):
+            v = 0.0  # arrived, or still running on: stop first
+            if abs(remaining) <= 0.005 and abs(proprio.v_m_s) < 1e-6:
                 return StrategyStep(Command(), Status.SUCCEEDED, None, info)
         w = self._odometry_turn_rate(y_e, psi_e) if v > 0 else 0.0
         return StrategyStep(Command(v, w, self._pan_rate(0.0, proprio.pan_rad)), info=info)
