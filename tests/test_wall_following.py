@@ -79,6 +79,10 @@ def test_room_speed_lets_the_robot_turn_parallel_before_it_nears_the_wall(scenar
     assert st.room_speed(0.3, 1.0, robot.base.clearance_m - d, toward) == 0.0
     assert st.room_speed(0.3, 1.0, 0.3 - d, math.radians(60.0)) == 0.3
     assert st.room_speed(0.3, 0.0, 0.3 - d, 0.0) == 0.3
+    # in a 0.8 m corridor, heading away from the wall towards its other side is capped too (0.3 m off it: stop)
+    corridor = WallFollowing(scenario.wall_id, robot, dataclasses.replace(st.params, across_m=0.8))
+    assert corridor.room_speed(0.3, 1.0, 0.5 - d, math.radians(60.0)) == pytest.approx(0.0, abs=1e-9)
+    assert corridor.room_speed(1.0, 1.0, 0.3 - d, math.radians(60.0)) == pytest.approx(0.2 / 0.5)
 
 
 def test_range_cut_is_not_the_end(robot):

@@ -62,7 +62,7 @@ from shapely.geometry.polygon import orient
 from vgnav.floorplan.model import FloorPlan
 from vgnav.places.visibility import visibility_polygon
 
-__all__ = ["WallPlaceParams", "WALL_SIDES", "camera_near_distance", "following_distance", "piece_lengths",
+__all__ = ["WallPlaceParams", "WALL_SIDES", "camera_near_distance", "corridor_width", "following_distance", "piece_lengths",
            "wall_band", "direction_region", "wall_place_region", "in_wall_place", "following_stop_before",
            "following_setpoints", "wall_stop_before", "approach_directions", "approach_blocked"]
 
@@ -109,44 +109,53 @@ def camera_near_distance(robot) -> float:
     return robot.camera.height_m / math.tan(below)
 
 
+def corridor_width(free_space, start, end, reach_m: float, samples: int = 5, slack_m: float = 0.05,
+                   max_skew_deg: float = 20.0) -> float:
+    """The free width across the wall ``start``-``end`` (free space on its left) where an opposite wall runs
+    with it (a corridor), in metres; ``inf`` where none does within ``reach_m``. The shortest of ``samples``
+    rays cast along the inward normal from points spread over the wall's middle 60 %: the stretch of free
+    space the ray crosses first, from ``slack_m`` behind the line on (the landmark line is the outline
+    simplified, and the real wall can lie a centimetre or two inside it), to an opposite wall within
+    ``max_skew_deg`` of parallel (a wall that meets this one at an acute corner does not make a corridor)."""
+    a, b = np.asarray(start, float), np.asarray(end, float)
+    edges = _boundary_edges(free_space)
+    d = (b - a) / np.linalg.norm(b - a)
+    n = np.array([-d[1], d[0]])
+    width = math.inf
+    for t in np.linspace(0.2, 0.8, samples):
+        o = a + t * (b - a)
+        inside = LineString([o - slack_m * n, o + reach_m * n]).intersection(free_space)
+        spans = sorted(sorted(float((q - o) @ n) for q in shapely.get_coordinates(g))
+                       for g in getattr(inside, "geoms", [inside]) if not g.is_empty and g.length > 0)
+        # the free stretch that begins at the wall (not one behind a thin wall, which ends before the line)
+        first = next((s for s in spans if s[0] <= slack_m and s[-1] > slack_m), None)
+        if first is None or first[-1] >= reach_m - 1e-9:
+            continue
+        hit = o + first[-1] * n  # a corridor's opposite wall runs with this one, an acute corner's does not
+        k = int(np.argmin(_segment_distances(edges, hit)))
+        e = edges[k, 1] - edges[k, 0]
+        if abs(e[0] * d[1] - e[1] * d[0]) <= math.sin(math.radians(max_skew_deg)) * np.linalg.norm(e):
+            width = min(width, max(0.0, first[-1]))
+    return width
+
+
 def following_distance(free_space, start, end, desired_m: float, samples: int = 5, slack_m: float = 0.05,
                        max_skew_deg: float = 20.0, clearance_m: float | None = None, step_m: float = 0.05,
                        stop_before_m: float | None = None, side: str | None = None) -> float:
     """Wall following's desired distance for the wall ``start``-``end`` (free space on its left): the
     desired one ``desired_m`` (the robot's ``strategies.wall_distance_m``), or half the free width across
-    the wall where that is narrower (a corridor), so that the robot keeps to the middle rather than brushing
-    the opposite wall. The width is the shortest of ``samples`` rays cast along the inward normal from
-    points spread over the wall's middle 60 %: the stretch of free space the ray crosses first, from
-    ``slack_m`` behind the line on (the landmark line is the outline simplified, and the real wall can lie
-    a centimetre or two inside it), to an opposite wall within ``max_skew_deg`` of parallel (a wall that
-    meets this one at an acute corner does not make a corridor). With ``clearance_m`` (the robot's radius
+    the wall where that is narrower (a corridor, :func:`corridor_width` within ``2 desired_m + 1``), so that
+    the robot keeps to the middle rather than brushing the opposite wall. With ``clearance_m`` (the robot's radius
     plus safety margin) the line followed, the wall's line offset by the distance, must keep that clear of
     every obstacle along the wall (pillars, a protruding corner) up to the stop point, ``stop_before_m``
     before the end it runs to (``side`` ``right``: the wall's end, ``left``: its start; without ``side`` up
     to both), and from ``clearance_m + slack_m`` after the other end: else the distance shrinks by
     ``step_m`` until it does (not below ``clearance_m + step_m``)."""
     a, b = np.asarray(start, float), np.asarray(end, float)
-    edges = _boundary_edges(free_space)
     d = (b - a) / np.linalg.norm(b - a)
     n = np.array([-d[1], d[0]])
-    reach = 2.0 * desired_m + 1.0
-    widths = []
-    for t in np.linspace(0.2, 0.8, samples):
-        o = a + t * (b - a)
-        inside = LineString([o - slack_m * n, o + reach * n]).intersection(free_space)
-        spans = sorted(sorted(float((q - o) @ n) for q in shapely.get_coordinates(g))
-                       for g in getattr(inside, "geoms", [inside]) if not g.is_empty and g.length > 0)
-        # the free stretch that begins at the wall (not one behind a thin wall, which ends before the line)
-        first = next((s for s in spans if s[0] <= slack_m and s[-1] > slack_m), None)
-        if first is None or first[-1] >= reach - 1e-9:
-            widths.append(reach)
-            continue
-        hit = o + first[-1] * n  # a corridor's opposite wall runs with this one, an acute corner's does not
-        k = int(np.argmin(_segment_distances(edges, hit)))
-        e = edges[k, 1] - edges[k, 0]
-        parallel = abs(e[0] * d[1] - e[1] * d[0]) <= math.sin(math.radians(max_skew_deg)) * np.linalg.norm(e)
-        widths.append(max(0.0, first[-1]) if parallel else reach)
-    dist = float(min(desired_m, 0.5 * min(widths)))
+    dist = float(min(desired_m, 0.5 * corridor_width(free_space, start, end, 2.0 * desired_m + 1.0, samples,
+                                                     slack_m, max_skew_deg)))
     if clearance_m is None:
         return dist
     length = float(np.linalg.norm(b - a))

@@ -232,20 +232,21 @@ def wall_following_factory(robot, world=None):
     """``make_wall(wall_id, side)``: wall following at ``robot.strategies.wall_distance_m``, stopping
     ``robot.strategies.stop_before_m`` before the end; with ``world`` (the map) each wall is followed at its
     :func:`~vgnav.places.wall_place.following_setpoints`: its distance and stop (as the place graph's edges
-    assume)."""
-    from vgnav.places.wall_place import following_setpoints
+    assume), and knows a corridor's width (:func:`~vgnav.places.wall_place.corridor_width`)."""
+    from vgnav.places.wall_place import corridor_width, following_setpoints
 
     distance_m, stop_before_m = robot.strategies.wall_distance_m, robot.strategies.stop_before_m
 
     def make(wall_id: str, side: str) -> WallFollowing:
-        d, stop = distance_m, stop_before_m
+        d, stop, across = distance_m, stop_before_m, math.inf
         if world is not None:
             w = world.landmark(wall_id)
             d, stop = following_setpoints(world.plan.free_space, w.start, w.end, side, distance_m, stop_before_m,
                                           robot.base.clearance_m)
             stop = stop_before_m if stop is None else stop
+            across = corridor_width(world.plan.free_space, w.start, w.end, 2.0 * distance_m + 1.0)
         return WallFollowing(wall_id, robot, WallFollowingParams.for_robot(robot, distance_m=d, side=side,
-                                                                             stop_before_m=stop))
+                                                                             stop_before_m=stop, across_m=across))
     return make
 
 

@@ -128,6 +128,7 @@ class WallFollowingParams:
     image_heading_limit_rad: float = math.radians(60.0)  # the image law is tried below this heading error
     bridge_max_m: float = 3.0            # across a doorway gap to the next wall in line: give up after this far
     max_back_m: float = 1.0              # the end seen so late the stop point is behind: back up to it, this far at most
+    across_m: float = math.inf           # a corridor's free width, the wall to the opposite one (the map's; inf: open)
 
     def __post_init__(self):
         if self.side not in ("right", "left"):
@@ -271,12 +272,17 @@ class WallFollowing:
         it closes ``(v / |w|) (1 - cos psi)`` on the wall, so ``v <= room |w| / (1 - cos psi)``, ``room`` the
         robot's distance from the wall (``distance_m + y_e``) less the clearance and ``ROOM_BUFFER_M``.
         Re-evaluated every frame, the cap falls to 0 as the room does: in a narrow corridor, facing a wall,
-        the robot turns in place. Headings away from the wall are not capped."""
+        the robot turns in place. Heading away from the wall, the room is to a corridor's other side
+        (``across_m`` less the robot's distance from the wall); in an open room that is not capped."""
         toward = -self._side_sign * psi_e  # > 0: heading towards the wall
-        if v_m_s <= 0.0 or toward <= 0.0:
+        if v_m_s <= 0.0 or toward == 0.0:
             return v_m_s
-        closing = (1.0 - math.cos(min(toward, math.pi / 2))) / max(abs(w_rad_s), MIN_TURN_RATE_RAD_S)
-        room = self.params.distance_m + y_e - self.robot.base.clearance_m - ROOM_BUFFER_M
+        off_m = self.params.distance_m + y_e  # the robot's distance from the wall
+        room = off_m if toward > 0 else self.params.across_m - off_m  # to the wall, or to a corridor's other side
+        if not math.isfinite(room):
+            return v_m_s
+        closing = (1.0 - math.cos(min(abs(toward), math.pi / 2))) / max(abs(w_rad_s), MIN_TURN_RATE_RAD_S)
+        room -= self.robot.base.clearance_m + ROOM_BUFFER_M
         return min(v_m_s, max(room, 0.0) / closing) if closing > 1e-12 else v_m_s
 
     def _pan_rate(self, target_rad: float, pan_rad: float, feedforward: float = 0.0) -> float:
