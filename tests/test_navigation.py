@@ -200,7 +200,8 @@ def test_run_errors(capsys, argv, message):
 
 
 def test_two_wall_lines_fix_the_pose(robot):
-    """A corner's two wall lines in view give the robot's pose exactly (noiseless); one line gives none."""
+    """A corner's two wall lines in view give the robot's pose exactly (noiseless, a full fix); one line fixes
+    the heading and the position across it exactly and leaves the position along it as the estimate had it."""
     from vgnav.floorplan.landmarks import extract_landmarks
     from vgnav.navigation.executor import _fixing_walls, map_sight, walls_fix
 
@@ -208,17 +209,24 @@ def test_two_wall_lines_fix_the_pose(robot):
     world = World(plan, post_height_m=0.75, landmarks=extract_landmarks(plan))
     walls = _fixing_walls(world, [np.array([2.0, 1.5])], 10.0, map_sight(plan.free_space))
     fix = walls_fix(robot, world, walls)
-    for pose, fixed in (((3.0, 2.0, math.radians(-135)), True), ((4.0, 3.0, math.radians(-100)), False)):
+    for pose, full in (((3.0, 2.0, math.radians(-135)), True), ((4.0, 3.0, math.radians(-100)), False)):
         sim = SimulatedRobot(robot, RobotState(*pose), tilt_rad=robot.tilt_rad("door_servoing"))
         sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
         ctx = Context()
         ctx.proprio = sim.proprioception()
         ctx.measurement = sensor.measure(0.0, sim.camera_pose(), frozenset(walls))
-        got = fix(ctx, (np.array(pose[:2]) + 0.1, pose[2] + 0.05))  # a rough estimate resolves the half turn
-        assert (got is not None) is fixed
-        if fixed:
-            assert np.allclose(got[0], pose[:2], atol=1e-6) and math.remainder(got[1] - pose[2], math.tau) == pytest.approx(0, abs=1e-6)
-            assert 0 < got[2] <= 1  # its weight
+        estimate = np.array(pose[:2]) + (0.1, -0.2)
+        got = fix(ctx, (estimate, pose[2] + 0.05))  # a rough estimate resolves the half turn
+        assert got is not None and (got.normal is None) is full
+        assert math.remainder(got.theta_rad - pose[2], math.tau) == pytest.approx(0, abs=1e-6)
+        assert 0 < got.weight <= 1
+        if full:
+            assert np.allclose(got.xy, pose[:2], atol=1e-6)
+        else:  # the wall below the robot (y = 0 in the office): y fixed, x the estimate's
+            n = got.normal
+            assert abs(n[1]) == pytest.approx(1.0)
+            assert n @ got.xy == pytest.approx(n @ np.array(pose[:2]), abs=1e-6)
+            assert np.allclose(got.xy - n * (n @ got.xy), estimate - n * (n @ estimate), atol=1e-9)
 
 
 def test_the_last_stretch_goes_round_an_obstacle():
@@ -304,3 +312,35 @@ def test_the_planner_learns_from_failed_edges(robot, two_doors):
     assert strict.replan((2.0, 2.0), "a failed")[1] is None
     strict.mark_failed(step)
     assert strict.replan((2.0, 2.0), "b failed") == ([], "too many replans; last: b failed")
+
+
+@pytest.mark.parametrize("goal_y, along_m, ok", [(16.0, None, True), (16.0, 2.0, False), (24.0, None, False)])
+def test_a_wall_line_in_view_stretches_the_odometry_budget_along_it(robot, goal_y, along_m, ok):
+    """Down a 3 m x 40 m corridor the corner behind fixes the pose for about 10 m (the camera's range); beyond,
+    the side walls' lines (parallel: no full fix) hold the heading and the position across, and odometry
+    along them runs on ``max_odometry_along_m`` (8 m by default): 6 m of it arrives, 14 m does not, nor
+    6 m when that budget is the plain odometry limit."""
+    import dataclasses
+
+    from shapely.geometry import box
+
+    from vgnav import FloorPlan
+    from vgnav.floorplan.landmarks import extract_landmarks
+    from vgnav.geometry.roadmap import VisibilityRoadmap
+    from vgnav.navigation.executor import NavigationParams, Runs, go_to
+
+    plan = FloorPlan(box(0, 0, 3, 40))
+    world = World(plan, landmarks=extract_landmarks(plan))
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    params = NavigationParams() if along_m is None else dataclasses.replace(NavigationParams(), max_odometry_along_m=along_m)
+    runs = Runs(world, robot, (1.5, 1.0, math.pi / 2), sensor, params, lambda message: None)
+    roadmap = VisibilityRoadmap(plan.free_space.buffer(-(robot.base.clearance_m + 0.1)))
+    r, go, fixed_on = go_to(runs, world, robot, roadmap, (1.5, goal_y), None, params)
+    assert fixed_on == ["walls"]
+    assert (r.status == "succeeded") is ok, r.reason
+    s = runs.robot.state
+    if ok:
+        assert math.dist((s.x_m, s.y_m), (1.5, goal_y)) < 0.10
+        assert go.odometry_m > 2.0  # beyond the plain limit since the last full fix
+    else:
+        assert r.reason == "no_fix" and 10.0 < s.y_m < goal_y - 0.5

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import networkx as nx
 import numpy as np
@@ -57,6 +58,10 @@ __all__ = ["NavigationParams", "NavigationResult", "GoTo", "BackOff", "door_fix"
 @dataclass(frozen=True)
 class NavigationParams:
     max_odometry_m: float = 2.0
+    # the longest run on odometry while a wall line in view holds the heading and the position across it
+    # (the drift along it is then the wheels' scale error alone: 5 cm over 8 m at 0.6 %); runs of both kinds
+    # share one budget, max_odometry_m for the one and this for the other
+    max_odometry_along_m: float = 8.0
     position_tolerance_m: float = 0.10
     heading_tolerance_deg: float = 5.0
     edge_time_s: float = 240.0       # one strategy's time budget (simulated)
@@ -99,8 +104,8 @@ def dead_reckoned(origin, proprio) -> tuple[float, float, float]:
 
 
 def door_fix(robot_cfg, world, door_id: str, tilt_rad: float | None = None):
-    """A pose fix from a doorway's posts (MODEL.md: its features fix the pose): ``fix(ctx) -> ((x, y), theta, weight)``
-    in the world frame, or None when the posts are not both in this frame.
+    """A pose fix from a doorway's posts (MODEL.md: its features fix the pose): ``fix(ctx) -> Fix`` (full)
+    in the world frame, or None when the posts are not both in this frame or are farther than ``FIX_FAR_M``.
 
     The posts' floor positions in the base frame (bearings, and depth from their elevation) against their
     known world positions give the base's pose by the 2-D rigid transform that maps one pair onto the other.
@@ -128,34 +133,50 @@ def door_fix(robot_cfg, world, door_id: str, tilt_rad: float | None = None):
             t = np.array([x, y])
             if len(faces) == 1 or np.allclose(door.posts_facing(t)[:, :2], face[:, :2]):
                 reach = 0.5 * float(np.linalg.norm(a_b) + np.linalg.norm(b_b))
-                return t, th, min(1.0, (FIX_NEAR_M / reach) ** 2)
+                return Fix(t, th, min(1.0, (FIX_NEAR_M / reach) ** 2)) if reach <= FIX_FAR_M else None
         return None
     return fix
 
 
 FIX_NEAR_M = 2.0
-FIX_FAR_M = 5.0  # fixes from landmarks farther than this are not used
-LOOK_M = FIX_FAR_M  # the last stretch looks at landmarks within reach of a fix
-LOOK_MIN_M = 1.0  # and not so near that their features fill the image
+FIX_FAR_M = 5.0  # fixes from a doorway's posts farther than this are not used (two points: their bearings too close)
+LOOK_MIN_M = 1.0  # the last stretch looks at landmarks not so near that their features fill the image
 LOOK_RETRY_M = 0.5  # a landmark looked at that gave no fix for this much travel is given up for another
-FIX_MIN_WEIGHT = (FIX_NEAR_M / FIX_FAR_M) ** 2  # a fix from landmarks farther than this counts for less: (FIX_NEAR_M / distance)^2
+LOOK_GIVE_UP_M = 2.0  # ... and not looked at again for this much travel while another is fit
+
+
+class Fix(NamedTuple):
+    """What one frame's landmark features say of the robot's world pose.
+
+    ``xy`` (m) and ``theta_rad``; ``weight`` in (0, 1], falling as ``(FIX_NEAR_M / distance)^2`` with the
+    landmarks' distance beyond ``FIX_NEAR_M`` (depth from elevation degrades with distance). ``normal``:
+    None for a full fix; a unit world vector for a fix across one wall line only (the line fixes the
+    heading and the position along its normal, ``normal @ xy``; the position along it is not fixed)."""
+
+    xy: np.ndarray
+    theta_rad: float
+    weight: float
+    normal: np.ndarray | None = None
 
 
 def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30.0), tilt_rad: float | None = None):
-    """A pose fix from two or more wall/floor lines in view (MODEL.md: a corner's two wall lines fix the pose).
+    """A pose fix from wall/floor lines in view (MODEL.md: a corner's two wall lines fix the pose):
+    ``fix(ctx, estimate) -> Fix`` or None.
 
     Each line's visible ends, back-projected onto the floor, give its direction and offset in the base
-    frame (the offset from the nearer end, within ``FIX_FAR_M``); against the wall's known world line that
-    fixes the heading (up to a half turn, resolved by the current estimate) and the position across the
-    wall. Lines whose directions differ by at least ``min_angle_rad`` fix the position by least squares;
-    fewer give no fix. The weight falls with the nearer ends' mean distance beyond ``FIX_NEAR_M``.
-    ``tilt_rad`` as for :func:`door_fix`.
+    frame (the offset from the nearer end, within the camera's ``max_range_m``); against the wall's known
+    world line that fixes the heading (up to a half turn, resolved by the current estimate) and the
+    position across the wall. Lines whose directions differ by at least ``min_angle_rad`` fix the position
+    by least squares (a full :class:`Fix`); lines all alike (one wall, or parallel ones) fix the heading and
+    the position across the nearest of them (a :class:`Fix` with its ``normal``). The weight falls with the
+    nearer ends' mean distance beyond ``FIX_NEAR_M``. ``tilt_rad`` as for :func:`door_fix`.
     """
     from vgnav.platform.floor import floor_points_from_image
 
     walls = {w: world.landmark(w) for w in wall_ids}
     tilt = robot_cfg.tilt_rad("door_servoing") if tilt_rad is None else tilt_rad
     offset = robot_cfg.camera.offset_m
+    far_m = robot_cfg.camera.max_range_m
 
     def fix(ctx, estimate=None):
         m = ctx.measurement
@@ -172,51 +193,62 @@ def walls_fix(robot_cfg, world, wall_ids, min_angle_rad: float = math.radians(30
                 continue
             if np.linalg.norm(q[1]) < np.linalg.norm(q[0]):
                 q = q[::-1]  # the nearer end first: its depth is the better
-            if np.linalg.norm(q[0]) > FIX_FAR_M:
+            if np.linalg.norm(q[0]) > far_m:
                 continue
             phi_b = math.atan2(*(q[1] - q[0])[::-1])
             phi_w = math.atan2(*(w.end - w.start)[::-1])
             th = phi_w - phi_b
             th = min((th, th + math.pi), key=lambda t: abs(math.remainder(t - th_est, math.tau)))
             seen.append((w, q, th))
-        if len(seen) < 2:
+        if not seen:
             return None
         dirs = [w.direction for w, _, _ in seen]
         if max(abs(float(u[0] * v[1] - u[1] * v[0])) for u in dirs for v in dirs) < math.sin(min_angle_rad):
-            return None
+            w, q, th = min(seen, key=lambda s: float(np.linalg.norm(s[1][0])))  # across the nearest line only
+            n = np.asarray(w.normal, float)
+            xy = np.asarray(estimate[0], float)
+            xy = xy + n * (n @ w.start - n @ (rot2(th) @ q[0]) - n @ xy)
+            return Fix(xy, th, min(1.0, (FIX_NEAR_M / float(np.linalg.norm(q[0]))) ** 2), n)
         th = th_est + float(np.mean([math.remainder(t - th_est, math.tau) for _, _, t in seen]))
         R = rot2(th)
         A = np.array([w.normal for w, _, _ in seen])
         rhs = np.array([w.normal @ w.start - w.normal @ (R @ q[0]) for w, q, _ in seen])
         t, *_ = np.linalg.lstsq(A, rhs, rcond=None)
         reach = float(np.mean([np.linalg.norm(q[0]) for _, q, _ in seen]))
-        return t, th, min(1.0, (FIX_NEAR_M / reach) ** 2)
+        return Fix(t, th, min(1.0, (FIX_NEAR_M / reach) ** 2))
     return fix
 
 
 def best_fix(*fixes):
-    """Of ``fixes``, the one that fixes the pose with the highest weight this frame (the nearest landmark):
-    ``fix(ctx, estimate) -> ((x, y), theta, weight)`` or None."""
+    """Of ``fixes``, the one that fixes the pose best this frame: ``fix(ctx, estimate) -> Fix`` or None; a full
+    fix before a fix across one line, then the highest weight (the nearest landmarks)."""
     fixes = [f for f in fixes if f is not None]
 
     def fix(ctx, estimate=None):
         got = [g for g in (f(ctx, estimate) for f in fixes) if g is not None]
-        return max(got, key=lambda g: g[2]) if got else None
+        return max(got, key=lambda g: (_normal(g) is None, g[2])) if got else None
     return fix if fixes else None
+
+
+def _normal(got):
+    """A fix's ``normal`` (None: a full fix; a plain ``(xy, theta, weight)`` triple is one)."""
+    return got[3] if len(got) > 3 else None
 
 
 class GoTo(Process):
     """The last stretch to a pose: turn towards it (through the waypoints ``via``, if any), drive, then turn
     to the heading (if any).
 
-    The robot's pose comes from ``fix(ctx)`` whenever that gives one (a landmark's features fixing it;
-    each fix is blended into the estimate with ``fix_gain`` times its weight, a low-pass against pixel
-    noise; fixes from landmarks beyond ``FIX_FAR_M`` are not used), and in between from odometry
-    since the last fix (the first fix: ``origin``, the robot's known pose when
-    GoTo starts, itself the end of the last strategy). Odometry is allowed to run for ``max_m`` from the
-    last fix; beyond that the run fails ``no_fix``. The pan looks at one of ``look_at`` (world points of
-    the fixing landmarks: doorways' middles, corners) when given (see :meth:`_look_target`; ``in_sight(xy,
-    points) -> mask`` tells from the map which are in sight), else straight ahead. While no fix comes and
+    The robot's pose comes from ``fix(ctx, estimate)`` whenever that gives one (a :class:`Fix`: a landmark's
+    features fixing it; each fix is blended into the estimate with ``fix_gain`` times its weight, a low-pass
+    against pixel noise; a fix across one wall line only in its heading and along the line's normal), and
+    in between from odometry since the last fix (the first fix: ``origin``, the robot's known pose when
+    GoTo starts, itself the end of the last strategy). Odometry since the last full fix has one budget:
+    each metre driven with no fix counts ``1 / max_m`` of it, each metre driven while fixes across a wall
+    line come (the last one within ``LOOK_RETRY_M`` of travel) ``1 / max_along_m``; spent, the run fails
+    ``no_fix``. The pan looks at one of ``look_at`` (world points of the fixing landmarks: doorways'
+    middles, corners; each fit within its ``look_far_m``) when given (see :meth:`_look_target`;
+    ``in_sight(xy, points) -> mask`` tells from the map which are in sight), else straight ahead. While no fix comes and
     that landmark is not yet in the image (the pan more than half of the camera's field of view from it),
     the base waits for the pan rather than drive on odometry.
 
@@ -230,8 +262,9 @@ class GoTo(Process):
     def __init__(self, robot, origin, goal_xy, goal_theta_rad=None, max_m: float = 2.0, tolerance_m: float = 0.03,
                  heading_tolerance_rad: float = math.radians(1.0), speed_m_s: float = 0.3, turn_gain_per_s: float = 1.5,
                  fix=None, look_at=None, fix_gain: float = 0.03, via=(), in_sight=None, look_normals=None,
-                 pan_gain_per_s: float = 2.0):
+                 pan_gain_per_s: float = 2.0, max_along_m: float | None = None, look_far_m=None, look_rank=None):
         super().__init__("GoTo")
+        self.max_along_m = max_m if max_along_m is None else max_along_m
         self.fix_gain = fix_gain
         self.via = [np.asarray(v, float) for v in via]  # waypoints before the goal
         self.origin, self.goal = origin, np.asarray(goal_xy, float)
@@ -242,32 +275,43 @@ class GoTo(Process):
         self.fix, self.in_sight = fix, in_sight
         self._look_pts = None if look_at is None else np.atleast_2d(np.asarray(look_at, float))
         self._look_normals = list(look_normals) if look_normals is not None else [()] * len(self._look_pts if look_at is not None else ())
+        n_look = 0 if self._look_pts is None else len(self._look_pts)
+        self._look_far = (np.full(n_look, FIX_FAR_M) if look_far_m is None
+                          else np.broadcast_to(np.asarray(look_far_m, float), (n_look,)))
+        self._look_rank = np.zeros(n_look, int) if look_rank is None else np.asarray(look_rank, int)
+        self._given_up = np.full(n_look, -math.inf)  # the travel (m) at which each look point last gave no fix
         self._looking, self._look_since_m = None, 0.0
-        self.fixes = 0
-        self.odometry_m = 0.0  # the longest run on odometry between fixes
+        self.fixes = 0  # frames with a fix (full or across a line)
+        self.odometry_m = 0.0  # the longest run on odometry between full fixes
 
     def _look_target(self, xy, th, travel_m):
-        """The landmark point the pan looks at: kept while it is fit (within ``LOOK_M`` and no nearer than
+        """The landmark point the pan looks at: kept while it is fit (within its ``look_far_m`` and no nearer than
         ``LOOK_MIN_M``, in sight by the map, within the pan's reach) and has fixed the pose in the last
-        ``LOOK_RETRY_M`` of travel; else the fit one nearest the robot; when none is fit, the one nearest the
-        goal."""
+        ``LOOK_RETRY_M`` of travel; else the fit one of the lowest ``look_rank`` nearest the robot, passing
+        over those that gave no fix within the last ``LOOK_GIVE_UP_M`` of travel; when none is fit, the
+        one nearest the goal (of the lowest rank)."""
         if self._look_pts is None:
             return None
         pts = self._look_pts
         dist = np.linalg.norm(pts - xy, axis=1)
         bearing = np.remainder(np.arctan2(pts[:, 1] - xy[1], pts[:, 0] - xy[0]) - th + math.pi, math.tau) - math.pi
-        fit = (dist <= LOOK_M) & (dist >= LOOK_MIN_M) & (bearing >= self.pan_limits[0]) & (bearing <= self.pan_limits[1])
+        fit = (dist <= self._look_far) & (dist >= LOOK_MIN_M) & (bearing >= self.pan_limits[0]) & (bearing <= self.pan_limits[1])
         for i, normals in enumerate(self._look_normals):  # a corner: in front of both its walls
             if fit[i] and any((xy - pts[i]) @ n <= 0 for n in normals):
                 fit[i] = False
         if self.in_sight is not None and fit.any():
             idx = np.flatnonzero(fit)
             fit[idx] = self.in_sight(xy, pts[idx])
-        k = self._looking
-        stale = travel_m - max(self.travel_at_fix, self._look_since_m) > LOOK_RETRY_M
-        if k is None or not fit[k] or stale:
-            choice = [i for i in np.flatnonzero(fit) if not (stale and i == k)] or list(np.flatnonzero(fit))
-            k = min(choice, key=lambda i: dist[i]) if choice else int(np.argmin(np.linalg.norm(pts - self.goal, axis=1)))
+        k, rank = self._looking, self._look_rank
+        stale = k is not None and travel_m - max(self.held_at, self._look_since_m) > LOOK_RETRY_M
+        if stale:
+            self._given_up[k] = travel_m
+        fresh = fit & (travel_m - self._given_up > LOOK_GIVE_UP_M)
+        better = k is not None and fresh.any() and rank[fresh].min() < rank[k]
+        if k is None or not fit[k] or stale or better:
+            choice = list(np.flatnonzero(fresh)) or list(np.flatnonzero(fit))
+            k = (min(choice, key=lambda i: (rank[i], dist[i])) if choice
+                 else int(np.argmin(np.linalg.norm(pts - self.goal, axis=1) + 1e3 * rank)))
             if k != self._looking:
                 self._looking, self._look_since_m = int(k), travel_m
         return pts[self._looking]
@@ -282,23 +326,31 @@ class GoTo(Process):
     def start(self, ctx):
         p = ctx.proprio
         self.anchor = (dead_reckoned(self.origin, p), (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
-        self.travel_at_fix = p.travel_m
+        self.travel_at_fix = p.travel_m  # the last full fix
+        self.held_at = -math.inf  # the last fix across a line
+        self.spent = 0.0  # of the odometry budget since the last full fix
+        self._travel = p.travel_m
         self.arrived = False
 
     def tick(self, ctx):
         p = ctx.proprio
         got = self.fix(ctx, self.pose(ctx)) if self.fix is not None else None
-        if got is not None and got[2] < FIX_MIN_WEIGHT:
-            got = None  # landmarks beyond FIX_FAR_M: depth from elevation is too biased there
         if got is not None:  # blend the fix into the estimate (a low-pass against pixel noise)
-            (fx, fy), ft, weight = got
+            fxy, ft, weight = np.asarray(got[0], float), got[1], got[2]
+            n = _normal(got)
             xy, th = self.pose(ctx)
             a = self.fix_gain * weight
-            est = xy + a * (np.array([fx, fy]) - xy)
+            est = xy + a * (fxy - xy) if n is None else xy + a * n * (n @ (fxy - xy))
             th = th + a * math.remainder(ft - th, math.tau)
             self.anchor = ((float(est[0]), float(est[1]), float(th)), (p.odom_x_m, p.odom_y_m, p.odom_theta_rad))
-            self.travel_at_fix = p.travel_m
+            self.held_at = p.travel_m
+            if n is None:
+                self.travel_at_fix, self.spent = p.travel_m, 0.0
             self.fixes += 1
+        step, self._travel = p.travel_m - self._travel, p.travel_m
+        if p.travel_m > self.travel_at_fix:  # odometry since the last full fix: along a line that holds, or free
+            held = p.travel_m - self.held_at <= LOOK_RETRY_M
+            self.spent += step / (self.max_along_m if held else self.max_m)
         xy, th = self.pose(ctx)
         while self.via and np.linalg.norm(self.via[0] - xy) < 0.15:
             self.via.pop(0)
@@ -307,7 +359,7 @@ class GoTo(Process):
         dist = float(np.linalg.norm(d))
         since = p.travel_m - self.travel_at_fix
         self.odometry_m = max(self.odometry_m, since)
-        if since > self.max_m or (self.fix is None and since + dist > self.max_m + self.tol):
+        if self.spent > 1.0 or (self.fix is None and since + dist > self.max_m + self.tol):
             ctx.command("base", (0.0, 0.0))
             ctx.command("pan", 0.0)
             return self.fail("no_fix")
@@ -396,9 +448,21 @@ def map_sight(free_space):
     return in_sight
 
 
+MARK_SPACING_M = 1.0  # a wall is looked for at points this far apart along it
+
+
+def wall_marks(wall) -> np.ndarray:
+    """Points 2 cm in front of ``wall`` at most ``MARK_SPACING_M`` apart (at least three): the middles of equal
+    pieces of it, where the robot looks for its line."""
+    n = max(3, int(np.ceil(wall.length_m / MARK_SPACING_M)))
+    t = (np.arange(n) + 0.5) / n
+    return wall.start + np.outer(t, wall.end - wall.start) + 0.02 * np.asarray(wall.normal, float)
+
+
 def _fixing_walls(world, path_xy, range_m: float, in_sight) -> list[str]:
     """The walls of at least 1 m that some point of the path (every 0.5 m along it) faces within ``range_m``
-    and sees at the wall's middle or a quarter from either end."""
+    and sees at one of the wall's marks: points at most ``MARK_SPACING_M`` apart (at least three), the
+    middles of equal pieces of it."""
     pts = [np.asarray(path_xy[0], float)]
     for a, b in zip(path_xy, path_xy[1:]):
         a, b = np.asarray(a, float), np.asarray(b, float)
@@ -408,7 +472,7 @@ def _fixing_walls(world, path_xy, range_m: float, in_sight) -> list[str]:
     for w in world.walls:
         if w.length_m < 1.0:
             continue
-        marks = np.array([w.start + (w.end - w.start) * t + 0.02 * w.normal for t in (0.25, 0.5, 0.75)])
+        marks = wall_marks(w)
         for p in pts:
             near = ((p - marks) @ w.normal > 0) & (np.linalg.norm(marks - p, axis=1) <= range_m)
             if near.any() and in_sight(p, marks[near]).any():
@@ -581,8 +645,9 @@ def go_to(runs: Runs, world, robot_cfg, roadmap, goal_xy, goal_theta_rad, params
     """Run :class:`GoTo` from where the robot is to ``goal_xy`` (and the heading ``goal_theta_rad``, if not None),
     round obstacles by ``roadmap``, on odometry and whatever landmark fixes come: ``(run, go, fixed_on)``.
 
-    Fixes: any doorway's posts in view, or two wall lines that the way to the goal passes in sight of; the pan
-    looks at the nearest doorway or corner (of two such walls) fit to fix the pose.
+    Fixes: any doorway's posts in view, or the lines of the walls that the way to the goal passes in sight
+    of (two at an angle: a full fix; one: a fix across it); the pan looks at the nearest doorway or corner
+    (of two such walls) fit to fix the pose, else at the nearest of those walls' marks.
     """
     gxy = np.asarray(goal_xy, float)
     tilt = robot_cfg.tilt_rad("door_servoing")  # the fixes read the camera at the tilt GoTo runs with
@@ -590,17 +655,24 @@ def go_to(runs: Runs, world, robot_cfg, roadmap, goal_xy, goal_theta_rad, params
     here = runs.here()
     via = roadmap.path(here, gxy)[:-1]  # round obstacles in the way, through the map's free space
     doors = list(world.doors)
-    walls = _fixing_walls(world, [here, *via, gxy], FIX_FAR_M, in_sight)
+    far = robot_cfg.camera.max_range_m
+    walls = _fixing_walls(world, [here, *via, gxy], far, in_sight)
     fix = best_fix(*(door_fix(robot_cfg, world, d.id, tilt_rad=tilt) for d in doors),
-                   walls_fix(robot_cfg, world, walls, tilt_rad=tilt) if len(walls) >= 2 else None)
+                   walls_fix(robot_cfg, world, walls, tilt_rad=tilt) if walls else None)
     corners = [c for c in getattr(world.landmarks, "corners", ()) if set(c.walls) <= set(walls)]
-    look = [d.doorway.midpoint for d in doors] + [np.asarray(c.point, float) for c in corners]
-    normals = [()] * len(doors) + [tuple(world.landmark(w).normal for w in c.walls) for c in corners]
+    marks = [(m, world.landmark(w).normal) for w in walls for m in wall_marks(world.landmark(w))]
+    look = ([d.doorway.midpoint for d in doors] + [np.asarray(c.point, float) for c in corners]
+            + [m for m, _ in marks])
+    normals = ([()] * len(doors) + [tuple(world.landmark(w).normal for w in c.walls) for c in corners]
+               + [(n,) for _, n in marks])
+    look_far = [FIX_FAR_M] * len(doors) + [far] * (len(corners) + len(marks))
+    look_rank = [0] * (len(doors) + len(corners)) + [1] * len(marks)
     go = GoTo(robot_cfg, runs.start, gxy, goal_theta_rad, params.max_odometry_m,
               tolerance_m=0.5 * params.position_tolerance_m, fix=fix, look_at=look or None, in_sight=in_sight,
-              look_normals=normals, via=via)
+              look_normals=normals, via=via, max_along_m=params.max_odometry_along_m, look_far_m=look_far,
+              look_rank=look_rank)
     label = label or f"GoTo({gxy[0]:g}, {gxy[1]:g}{'' if goal_theta_rad is None else f', {math.degrees(goal_theta_rad):g}'})"
-    fixed_on = (["doorways"] if doors else []) + (["walls"] if len(walls) >= 2 else [])
+    fixed_on = (["doorways"] if doors else []) + (["walls"] if walls else [])
     attend = frozenset([d.id for d in doors] + list(walls))
     r = runs.run(go, label + (f" fixed on {' and '.join(fixed_on)}" if fixed_on else " on odometry"), tilt, attend=attend)
     return r, go, fixed_on
