@@ -626,6 +626,9 @@ def _navigation(args, map_arg: str, start_text: str, goal_text: str):
         raise ArgumentError("must be at least 0", "--noise-px")
     if getattr(args, "max_odometry_m", 2.0) <= 0:
         raise ArgumentError("must be positive", "--max-odometry-m")
+    along_m = getattr(args, "max_odometry_along_m", None)
+    if along_m is not None and not along_m > 0:
+        raise ArgumentError("must be positive", "--max-odometry-along-m")
     cfg = _place_robot(args)
     if getattr(args, "graph", None):
         G = _load_graph(args.graph)
@@ -644,7 +647,8 @@ def _navigation(args, map_arg: str, start_text: str, goal_text: str):
     sensor = GeometricSensor(world, cfg.camera.intrinsics, cfg.camera.max_range_m,
                              SensorNoise(pixel_sigma_px=getattr(args, "noise_px", 0.0)),
                              np.random.default_rng(getattr(args, "seed", 0)))
-    params = NavigationParams(max_odometry_m=getattr(args, "max_odometry_m", 2.0))
+    params = NavigationParams(max_odometry_m=getattr(args, "max_odometry_m", 2.0),
+                              **({} if along_m is None else {"max_odometry_along_m": along_m}))
     progress = (lambda message: print(f"vgnav: {message}", file=sys.stderr)) if not getattr(args, "quiet", False) else None
     result = navigate(G, world, cfg, (x, y, math.radians(th)), goal_text, sensor, params, progress=progress)
     goal_xy = goal[1] if goal[0] == "pose" else None
@@ -744,6 +748,7 @@ def _choose_servo_task(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from vgnav.navigation.executor import NavigationParams
     parser = _Parser(
         prog="vgnav",
         description="Visually guided navigation: visual servoing for local moves, a place graph for global ones.",
@@ -861,6 +866,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="put a panel across these doorways at run time (the plan does not know)")
     p.add_argument("--max-odometry-m", type=float, default=2.0, metavar="M",
                    help="the longest stretch run on odometry without a landmark fix (default 2 m)")
+    p.add_argument("--max-odometry-along-m", type=float, default=None, metavar="M",
+                   help="the longest run on odometry along a wall line in view, which holds the heading and the "
+                        f"position across it (default {NavigationParams.max_odometry_along_m:g} m)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="draw floor, places, plan and executed path")
     p.add_argument("--gif", metavar="FILE", help="animate the run with the camera's view cone")
