@@ -394,7 +394,9 @@ class BackOff(Process):
     """After the safety monitor stopped the robot: move straight away from the obstacle (backwards or forwards,
     whichever opens the clearance) until the clearance is ``clear_m``, for at most ``max_m``. Where that
     much is not to be had (a corridor narrower than the robot plus twice ``clear_m``), it stops once the
-    clearance is at least ``min_clear_m`` and has not grown over the last ``settle_m`` of travel."""
+    clearance is at least ``min_clear_m`` and has not grown over the last ``settle_m`` of travel. A way that
+    closes in (the clearance ``CLOSING_M`` below where it started: round a corner, the first few
+    centimetres opened it) is left for the other, once; closing in again, it stops and fails ``stuck``."""
 
     actuators = frozenset({"base", "pan"})
 
@@ -405,16 +407,24 @@ class BackOff(Process):
         self.min_clear_m = clear_m if min_clear_m is None else min_clear_m
         self.settle_m = settle_m
 
+    CLOSING_M = 0.005
+
     def start(self, ctx):
         self.t0 = ctx.proprio.travel_m
         ahead = ctx.values.get("clearance_ahead_m", 0.0) > ctx.values.get("clearance_m", 0.0)
         self.v = self.speed if ahead else -self.speed
         self.best, self.best_at = -math.inf, self.t0
+        self.clear0, self.turned = ctx.values.get("clearance_m", 0.0), False
         self.stopping = False
 
     def tick(self, ctx):
         ctx.command("pan", 0.0)
         clear = ctx.values.get("clearance_m", 0.0)
+        if not self.stopping and clear < self.clear0 - self.CLOSING_M:
+            if self.turned:
+                ctx.command("base", (0.0, 0.0))
+                return self.fail("stuck")
+            self.v, self.turned = -self.v, True
         if clear > self.best + 1e-4:
             self.best, self.best_at = clear, ctx.proprio.travel_m
         settled = self.best >= self.min_clear_m and ctx.proprio.travel_m - self.best_at > self.settle_m

@@ -501,8 +501,9 @@ def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room
     (:func:`direction_region`, with the desired ``distance_m`` and the stop of :func:`wall_stop_before`;
     empty where no stop point is clear) and the way to the line is clear (less :func:`approach_blocked`
     on ``shrunk``, free space shrunk by the clearance, computed when not given, shrunk further by
-    ``approach_margin_m``: the way bends off the straight approach where it joins the line); within
-    ``room`` when given."""
+    ``approach_margin_m``: the way bends off the straight approach where it joins the line; and on ``shrunk``
+    itself, for poses within that margin of an obstacle whose way closes in on it); within ``room`` when
+    given."""
     if band is None:
         band = wall_band(plan, start, end, params)
     if band.is_empty:
@@ -520,6 +521,9 @@ def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room
     kept = shrunk.buffer(-params.approach_margin_m) if params.approach_margin_m > 0 else shrunk
     blocked = approach_blocked(kept, start, end, normal, side, dist, params.approach_rad, params.range_m, region,
                                params.approach_margin_m)
+    if params.approach_margin_m > 0:  # from within the margin of an obstacle, a way that closes in on it
+        blocked = blocked.union(approach_blocked(shrunk, start, end, normal, side, dist, params.approach_rad,
+                                                 params.range_m, region, params.approach_margin_m))
     if not blocked.is_empty:
         region = _polygonal(region.difference(blocked))
     return _polygonal(region.intersection(room)) if room is not None else region
@@ -558,10 +562,12 @@ def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side:
             run_m = (abs(t_p - dist) - params.approach_margin_m) / math.sin(params.approach_rad)
             way = shapely.points(p + np.linspace(0.0, run_m, max(2, int(run_m / resolution_m) + 1))[:, None]
                                  * (down if t_p > dist else up))
-            keep_m = params.clearance_m + params.approach_margin_m
-            kept = (shapely.distance(F.boundary, way) >= keep_m) & shapely.covers(F, way)
-            if np.any(kept[:-1] & ~kept[1:]):
-                return False
+            gap = shapely.distance(F.boundary, way)
+            inside = shapely.covers(F, way)
+            for keep_m in (params.clearance_m + params.approach_margin_m, params.clearance_m):
+                kept = (gap >= keep_m) & inside
+                if np.any(kept[:-1] & ~kept[1:]):
+                    return False
     s = _samples(length, resolution_m)
     pts, inside = _points_at(plan, start, end, s, params.inset_m, n)
     dist_to = np.linalg.norm(pts - p, axis=1)
