@@ -43,6 +43,7 @@ from vgnav.geometry.roadmap import VisibilityRoadmap
 from vgnav.geometry.se2 import rot2, se2_apply, se2_compose
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import Context, Process, TaskError, instantiate
+from vgnav.places.fix_sight import MIN_WALL_M, FixSight, path_points, wall_marks
 from vgnav.places.graph import goal_edges, parse_goal
 from vgnav.places.planning import plan_route
 from vgnav.platform.perception import elevated_points_in_base, pose_from_point_pair
@@ -458,29 +459,13 @@ def map_sight(free_space):
     return in_sight
 
 
-MARK_SPACING_M = 1.0  # a wall is looked for at points this far apart along it
-
-
-def wall_marks(wall) -> np.ndarray:
-    """Points 2 cm in front of ``wall`` at most ``MARK_SPACING_M`` apart (at least three): the middles of equal
-    pieces of it, where the robot looks for its line."""
-    n = max(3, int(np.ceil(wall.length_m / MARK_SPACING_M)))
-    t = (np.arange(n) + 0.5) / n
-    return wall.start + np.outer(t, wall.end - wall.start) + 0.02 * np.asarray(wall.normal, float)
-
-
 def _fixing_walls(world, path_xy, range_m: float, in_sight) -> list[str]:
-    """The walls of at least 1 m that some point of the path (every 0.5 m along it) faces within ``range_m``
-    and sees at one of the wall's marks: points at most ``MARK_SPACING_M`` apart (at least three), the
-    middles of equal pieces of it."""
-    pts = [np.asarray(path_xy[0], float)]
-    for a, b in zip(path_xy, path_xy[1:]):
-        a, b = np.asarray(a, float), np.asarray(b, float)
-        n = max(1, int(np.ceil(np.linalg.norm(b - a) / 0.5)))
-        pts.extend(a + (b - a) * t for t in np.linspace(0, 1, n + 1)[1:])
+    """The walls of at least ``MIN_WALL_M`` that some point of the path (every 0.5 m along it) faces within
+    ``range_m`` and sees at one of the wall's marks (:func:`~vgnav.places.fix_sight.wall_marks`)."""
+    pts = path_points(path_xy)
     out = []
     for w in world.walls:
-        if w.length_m < 1.0:
+        if w.length_m < MIN_WALL_M:
             continue
         marks = wall_marks(w)
         for p in pts:
@@ -489,6 +474,13 @@ def _fixing_walls(world, path_xy, range_m: float, in_sight) -> list[str]:
                 out.append(w.id)
                 break
     return out
+
+
+def fix_sight(world, robot_cfg) -> FixSight:
+    """The fixes ``world``'s map offers the last stretch (:class:`~vgnav.places.fix_sight.FixSight`): its walls
+    within the camera's range, its doorways within ``FIX_FAR_M``."""
+    return FixSight(world.plan.free_space, list(world.walls), [d.doorway.midpoint for d in world.doors],
+                    range_m=robot_cfg.camera.max_range_m, door_range_m=FIX_FAR_M)
 
 
 def _tilt(robot_cfg, text: str) -> float:
@@ -504,10 +496,12 @@ class Planner:
     ``blocked``: where the safety monitor stopped the robot (plans keep clear of them, :func:`plan_route`).
     With ``landmarks`` every plan's steps are checked against them when the plan is made
     (:func:`~vgnav.processes.registry.check_task`: a ``Stop(corner:C)`` whose corner is not on the wall's line).
+    ``fix_sight`` (:func:`fix_sight`): where the map offers the last stretch fixes (:func:`plan_route`).
     """
 
-    def __init__(self, G: nx.DiGraph, roadmap, goal_text: str, params: NavigationParams, landmarks=None):
-        self.landmarks = landmarks
+    def __init__(self, G: nx.DiGraph, roadmap, goal_text: str, params: NavigationParams, landmarks=None,
+                 fix_sight=None):
+        self.landmarks, self.fix_sight = landmarks, fix_sight
         self.graph = G.copy()
         self.roadmap, self.goal_text, self.params = roadmap, goal_text, params
         self.goal = parse_goal(goal_text)
@@ -520,7 +514,8 @@ class Planner:
     def plan(self, xy) -> list[dict]:
         """The steps of a shortest plan from ``xy``; a :class:`~vgnav.errors.VgnavError` when there is none."""
         _, steps = plan_route(self.graph, xy, self.goal_text, self.roadmap, self.params.max_odometry_m,
-                              blocked=self.blocked)
+                              blocked=self.blocked, fix_sight=self.fix_sight,
+                              max_along_m=self.params.max_odometry_along_m)
         if self.landmarks is not None:
             for s in steps:
                 check_task(parse_expression(s["text"]), self.landmarks)
@@ -723,7 +718,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
         goal_theta = math.radians(float(goal_text.split(",")[2]))
     # the region the last stretch drives in: free space shrunk by the robot's radius, the margin and 0.1 m
     roadmap = VisibilityRoadmap(world.plan.free_space.buffer(-(robot_cfg.base.clearance_m + 0.1)))
-    planner = Planner(G, roadmap, goal_text, params, landmarks=world.landmarks)
+    planner = Planner(G, roadmap, goal_text, params, landmarks=world.landmarks, fix_sight=fix_sight(world, robot_cfg))
     steps = planner.plan(start[:2])
     runs = Runs(world, robot_cfg, start, sensor, params, say)
     run_edge = EdgeRunner(runs, planner, robot_cfg, world, params, roadmap)

@@ -57,10 +57,11 @@ import shapely
 from vgnav.places.graph import goal_edges, goal_nodes, parse_goal, places_at
 from vgnav.places.odometry import ODOMETRY_WEIGHT, odometry_targets, odometry_text
 
-__all__ = ["LAST_STRETCH_WEIGHT", "OBSTRUCTED_M", "BLOCKED_CLEARANCE_M", "GOAL", "handover_graph", "plan_route", "place_region", "strategy_cost",
+__all__ = ["LAST_STRETCH_WEIGHT", "UNFIXED_M", "OBSTRUCTED_M", "BLOCKED_CLEARANCE_M", "GOAL", "handover_graph", "plan_route", "place_region", "strategy_cost",
            "wall_entry", "wall_value"]
 
 LAST_STRETCH_WEIGHT = 10.0  # each metre of the last stretch beyond the odometry limit counts this much (it needs fixes)
+UNFIXED_M = 100.0  # what a last stretch costs more where the map's fixes do not keep it within the odometry budget
 OBSTRUCTED_M = 10.0  # what a strategy costs more when obstacles cut across its straight first leg
 BLOCKED_CLEARANCE_M = 0.6  # a straight way this near a point where the robot was stopped is not clear
 GOAL = "<goal>"  # the hand-over graph's goal node
@@ -152,7 +153,7 @@ def _last_stretch_cost(d_m: float, max_odometry_m: float) -> float:
 
 
 def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odometry_m: float = 2.0,
-               strategies=None, blocked=()):
+               strategies=None, blocked=(), fix_sight=None, max_along_m: float = 8.0):
     """From a start position to a goal: ``(cost_m, steps)``, each step ``{strategy, landmark, from, to,
     text, cost_m, length_m, end}`` (``cost_m`` from the position the step starts at, ``length_m`` the path
     it drives, ``end`` where it leaves the robot). For a pose goal the cost includes
@@ -164,6 +165,12 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     ``blocked``: points where the safety monitor stopped the robot (an obstacle the map lacks): no straight
     way within ``BLOCKED_CLEARANCE_M`` of them counts as clear (an odometry move there is not offered, a
     strategy's first leg there costs ``OBSTRUCTED_M`` more).
+    ``fix_sight`` (a :class:`~vgnav.places.fix_sight.FixSight`): where the map offers landmark fixes. With it,
+    a last stretch longer than ``max_odometry_m`` is offered where the fixes along its way keep it within the
+    odometry budget (:meth:`~vgnav.places.fix_sight.FixSight.spent`, ``max_along_m`` along a line in view),
+    from any strategy's end within ``max_odometry_m + max_along_m`` of the goal (so a goal in no place and
+    farther than the odometry limit from every place is reachable where fixes lead to it); one that runs
+    out of fixes costs ``UNFIXED_M`` more (and is offered only where it would be without ``fix_sight``).
 
     The search is networkx's Dijkstra on the hand-over graph (:func:`handover_graph`), weighted by
     :func:`strategy_cost` from each position.
@@ -181,10 +188,11 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         # from any such end within the odometry limit of the goal (a goal in no place has only those)
         targets = set(places_at(G, goal[1]))
         here = shapely.Point(goal[1])
-        if not targets and not any(d["kind"] in ("place", "fix") and d["polygon"].distance(here) <= max_odometry_m
+        reach_m = max_odometry_m + (max_along_m if fix_sight is not None else 0.0)
+        if not targets and not any(d["kind"] in ("place", "fix") and d["polygon"].distance(here) <= reach_m
                                    for _, d in G.nodes(data=True)):
             raise ArgumentError(f"no place holds the goal ({goal[1][0]:g}, {goal[1][1]:g}) or lies within "
-                                f"{max_odometry_m:g} m of it", "--goal")
+                                f"{reach_m:g} m of it", "--goal")
     else:
         targets = set(goal_nodes(G, goal))
     completes = set()
@@ -210,7 +218,7 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     # from the start (its pose is given: a fix) a move on odometry into the places it is not in
     places = [(n, d["polygon"]) for n, d in G.nodes(data=True) if d["kind"] == "place"]
     moves = odometry_targets(places, start, max_odometry_m, clear, exclude=sources)
-    if not sources and not moves:
+    if not sources and not moves and not (goal[0] == "pose" and fix_sight is not None):  # (else: straight to the goal?)
         raise ArgumentError(f"no place holds the start ({start[0]:g}, {start[1]:g}) or lies within "
                             f"{max_odometry_m:g} m of it in the clear", "--start")
     H = handover_graph(G, start, sources, moves, max_odometry_m)
@@ -218,14 +226,21 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     if goal[0] == "pose":  # the last stretch's cost from each position that may end the plan
         gxy = np.asarray(goal[1], float)
         last = [k for k, d in H.nodes(data=True)
-                if d["places"] & targets or np.linalg.norm(d["position"] - gxy) <= max_odometry_m]
+                if d["places"] & targets or np.linalg.norm(d["position"] - gxy) <= reach_m]
         if last:
             lengths = roadmap.lengths_to(gxy, np.array([H.nodes[k]["position"] for k in last]))
             for k, d in zip(last, lengths):
-                if _on_odometry(H, k):
+                if _on_odometry(H, k) or not np.isfinite(d):
                     continue  # the last stretch leaves from a fix (a strategy's end, or the start), not after a move
-                if np.isfinite(d):
-                    H.add_edge(k, GOAL, cost=_last_stretch_cost(float(d), max_odometry_m))
+                cost = _last_stretch_cost(float(d), max_odometry_m)
+                if fix_sight is not None and d > max_odometry_m:
+                    where = H.nodes[k]["position"]
+                    way = [where, *roadmap.path(where, gxy)]
+                    if fix_sight.spent(way, max_odometry_m, max_along_m) > 1.0:
+                        if not (H.nodes[k]["places"] & targets or np.linalg.norm(where - gxy) <= max_odometry_m):
+                            continue
+                        cost += UNFIXED_M
+                H.add_edge(k, GOAL, cost=cost)
     else:  # a landmark goal on completing one of its strategies, a place goal on arriving in it
         for k, d in ends.items():
             if (k in completes) if completes else bool(d["places"] & targets):
