@@ -233,9 +233,11 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
                 if _on_odometry(H, k) or not np.isfinite(d):
                     continue  # the last stretch leaves from a fix (a strategy's end, or the start), not after a move
                 cost = _last_stretch_cost(float(d), max_odometry_m)
+                where = H.nodes[k]["position"]
+                way = [where, *roadmap.path(where, gxy)] if marks is not None or fix_sight is not None else None
+                if marks is not None and shapely.LineString(way).distance(marks) < BLOCKED_CLEARANCE_M:
+                    continue  # past where the robot was stopped (the map lacks what is in the way)
                 if fix_sight is not None and d > max_odometry_m:
-                    where = H.nodes[k]["position"]
-                    way = [where, *roadmap.path(where, gxy)]
                     if fix_sight.spent(way, max_odometry_m, max_along_m) > 1.0:
                         if not (H.nodes[k]["places"] & targets or np.linalg.norm(where - gxy) <= max_odometry_m):
                             continue
