@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -117,3 +118,40 @@ def test_overrides_replace_the_robots_values_for_one_command(robot):
     assert K.hfov_rad == pytest.approx(math.radians(70.0)) and (K.cx_px, K.fy_px / K.fx_px) == (300, pytest.approx(510 / 500))
     with pytest.raises(ConfigError, match="door_setpoint_margin"):
         with_overrides(robot, min_visual_angle_rad=math.radians(55.0))
+
+
+def test_a_door_place_is_where_the_way_to_its_setpoint_is_clear(robot):
+    """0a1b29db's corridor doorways: the places built with door servoing's setpoint hold only poses whose
+    straight way to it keeps the clearance (the point-wise definition agrees on 1500 samples, up to 1 %
+    of the area), and lose what lies round a jamb."""
+    from vgnav.floorplan.landmarks import ExtractionParams, extract_landmarks
+    from vgnav.places.door_place import door_pass, face_for_side
+
+    plan = load_floor_plan(Path(__file__).parent / "data" / "maps" / "0a1b29dba355df2ab02630133187bfab.json")
+    params = DoorPlaceParams.for_robot(robot)
+    assert params.setpoint_angle_rad is not None
+    shrunk = plan.free_space.buffer(-params.clearance_m)
+    lost = 0.0
+    for item in extract_landmarks(plan, ExtractionParams.for_robot(robot)).doorways[:4]:
+        for side in (1.0, -1.0):
+            door = face_for_side(item, side)
+            way = door_pass(item, side, params.setpoint_angle_rad, params.pass_m, shrunk)
+            if way is None:
+                continue
+            free = door_place_region(plan, door, side, params, shrunk=shrunk)
+            region = door_place_region(plan, door, side, params, way.setpoint, shrunk)
+            assert region.difference(free).area < 1e-9
+            lost += free.area - region.area
+            if region.is_empty:
+                continue
+            x0, y0, x1, y1 = free.bounds
+            rng = np.random.default_rng(7)
+            n = bad = 0
+            while n < 1500:
+                q = rng.uniform([x0, y0], [x1, y1])
+                if region.boundary.distance(Point(q)) < 0.01:
+                    continue
+                n += 1
+                bad += region.covers(Point(q)) != in_door_place(plan, door, side, params, q, way.setpoint)
+            assert bad / n * (x1 - x0) * (y1 - y0) <= 0.01 * region.area, (item.id, side)
+    assert lost > 0.1  # some of these places reached round a jamb

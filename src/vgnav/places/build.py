@@ -101,7 +101,7 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     places = []
     shrunk = plan.free_space.buffer(-clearance)
     for k, item in enumerate(lm.doorways, 1):
-        places += door_places(plan, dp, [item])
+        places += door_places(plan, dp, [item], shrunk)
         report(1 + k, total, item.id)
     cut = rooms(plan.free_space, lm.doorways)
     for k, w in enumerate(lm.walls, 1):

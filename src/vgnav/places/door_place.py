@@ -15,7 +15,12 @@ unit normal n:
   distance under which a post leaves the image's top edge
   (:func:`~vgnav.places.horopter.min_post_distance`) plus
   ``NEAR_MARGIN_M`` for the first frames' motion;
-- on that side of the doorway's line.
+- on that side of the doorway's line;
+- the straight way to door servoing's setpoint (:func:`door_pass`) clear:
+  the setpoint in sight within the free space shrunk by the clearance
+  (door servoing heads straight for it; from round a jamb or another
+  doorway's post it would run into the safety monitor), when the
+  parameters give the setpoint's visual angle.
 
 Each connected part is one place. :func:`in_door_place` is the same
 definition tested at one point, directly.
@@ -50,15 +55,19 @@ class DoorPlaceParams:
     range_m: float
     post_inset_m: float = POST_INSET_M
     near_m: float = 0.0
+    setpoint_angle_rad: float | None = None  # door servoing's setpoint (None: the way to it is not asked about)
+    pass_m: float = 0.5  # ... and the end of its pass beyond the far face
 
     @classmethod
     def for_robot(cls, robot, post_height_m: float = POST_HEIGHT_M) -> "DoorPlaceParams":
         """``robot``'s clearance (radius + safety margin) and range; the visual angles from its strategy configuration,
         ``strategies.min_visual_angle_rad`` to :func:`~vgnav.places.horopter.door_visual_angles`' largest
         (``strategies.max_visual_angle_rad`` capped by what fits the image at the door-servoing tilt)."""
+        largest, setpoint = door_visual_angles(robot)
         return cls(clearance_m=robot.base.clearance_m, alpha_min_rad=robot.strategies.min_visual_angle_rad,
-                   alpha_max_rad=door_visual_angles(robot)[0], range_m=robot.camera.max_range_m,
-                   near_m=min_post_distance(robot, post_height_m) + NEAR_MARGIN_M)
+                   alpha_max_rad=largest, range_m=robot.camera.max_range_m,
+                   near_m=min_post_distance(robot, post_height_m) + NEAR_MARGIN_M, setpoint_angle_rad=setpoint,
+                   pass_m=robot.strategies.pass_m)
 
 
 def post_eye(plan: FloorPlan, door: Doorway, side: float, which: int, inset_m: float = POST_INSET_M) -> np.ndarray:
@@ -83,10 +92,14 @@ def _half_plane(door: Doorway, side: float, reach: float) -> Polygon:
     return Polygon([m - reach * d, m + reach * d, m + reach * d + reach * n, m - reach * d + reach * n])
 
 
-def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams):
-    """The (possibly multi-part) region of the doorway's place on ``side`` (+1 front, -1 back)."""
+def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams, setpoint=None,
+                      shrunk=None):
+    """The (possibly multi-part) region of the doorway's place on ``side`` (+1 front, -1 back); with
+    ``setpoint`` (door servoing's, :func:`door_pass`), only where it is in sight in ``shrunk`` (free space
+    shrunk by the clearance; computed when not given)."""
     a, b = np.asarray(door.post_a, float), np.asarray(door.post_b, float)
-    shrunk = plan.free_space.buffer(-params.clearance_m)
+    if shrunk is None:
+        shrunk = plan.free_space.buffer(-params.clearance_m)
     if shrunk.is_empty:
         return shrunk
     seen = visibility_polygon(plan.free_space, post_eye(plan, door, side, 0, params.post_inset_m)).intersection(
@@ -100,12 +113,23 @@ def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorP
     ranged = _disc(a, params.range_m).intersection(_disc(b, params.range_m))
     if params.near_m > 0:
         ranged = ranged.difference(_disc(a, params.near_m, 128).union(_disc(b, params.near_m, 128)))
-    return shrunk.intersection(seen).intersection(angle).intersection(ranged)
+    region = shrunk.intersection(seen).intersection(angle).intersection(ranged)
+    if setpoint is not None and not region.is_empty:
+        region = region.intersection(setpoint_sight(shrunk, setpoint))
+    return region
 
 
-def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams, p) -> bool:
+def setpoint_sight(shrunk, setpoint) -> Polygon:
+    """Where the straight way to ``setpoint`` stays in ``shrunk`` (free space shrunk by the clearance): its
+    visibility polygon in the part of ``shrunk`` that holds it (empty when none does)."""
+    here = Point(setpoint)
+    parts = [g for g in getattr(shrunk, "geoms", [shrunk]) if g.geom_type == "Polygon" and g.covers(here)]
+    return visibility_polygon(parts[0], setpoint) if parts else Polygon()
+
+
+def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams, p, setpoint=None) -> bool:
     """The definition tested directly at ``p``: shrunk free space, side, visual angle, range and near
-    distance, line of sight."""
+    distance, line of sight; with ``setpoint``, the straight way to it at least the clearance from every wall."""
     p = np.asarray(p, float)
     if plan.free_space.boundary.distance(Point(p)) < params.clearance_m or not plan.free_space.covers(Point(p)):
         return False
@@ -117,8 +141,13 @@ def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlace
     da, db = float(np.linalg.norm(p - a)), float(np.linalg.norm(p - b))
     if max(da, db) > params.range_m or min(da, db) < params.near_m:
         return False
-    return all(plan.free_space.covers(LineString([p, post_eye(plan, door, side, k, params.post_inset_m)]))
-               for k in (0, 1))
+    if not all(plan.free_space.covers(LineString([p, post_eye(plan, door, side, k, params.post_inset_m)]))
+               for k in (0, 1)):
+        return False
+    if setpoint is not None:
+        way = LineString([p, setpoint])
+        return plan.free_space.covers(way) and plan.free_space.boundary.distance(way) >= params.clearance_m
+    return True
 
 
 
@@ -190,18 +219,26 @@ def door_pass(extracted, side: float, setpoint_angle_rad: float, pass_m: float, 
     return DoorPass(near_mid - d * through, end, near_mid, through, float(d))
 
 
-def door_places(plan: FloorPlan, params: DoorPlaceParams, doorways=None):
+def door_places(plan: FloorPlan, params: DoorPlaceParams, doorways=None, shrunk=None):
     """Every doorway's places, ``door:NAME:front`` (the side its normal points to) and ``door:NAME:back``.
 
     ``doorways`` may be :class:`~vgnav.floorplan.landmarks.ExtractedDoorway` items: each side's place then
-    uses the posts of its own face of the wall.
+    uses the posts of its own face of the wall. With the parameters' ``setpoint_angle_rad``, each place is
+    where the way to its side's setpoint (:func:`door_pass` in the free space shrunk by the clearance) is
+    clear; a side with no such setpoint keeps the place without that condition (it has no door edge).
     """
     from vgnav.places.cover import split_place
 
     out = []
+    if shrunk is None:
+        shrunk = plan.free_space.buffer(-params.clearance_m)
     for item in doorways if doorways is not None else plan.doorways:
         for side, label in ((1.0, "front"), (-1.0, "back")):
             door = face_for_side(item, side)
-            region = door_place_region(plan, door, side, params)
+            setpoint = None
+            if params.setpoint_angle_rad is not None:
+                way = door_pass(item, side, params.setpoint_angle_rad, params.pass_m, shrunk)
+                setpoint = way.setpoint if way is not None else None
+            region = door_place_region(plan, door, side, params, setpoint, shrunk)
             out += split_place(f"door:{door.name}:{label}", "door", f"door:{door.name}", region)
     return out
