@@ -9,8 +9,9 @@ of the place graph, the strongly connected parts its places fall into, the conne
 the free space shrunk by the robot's radius, and the uncovered area. With ``--pairs K`` (default 8) it also
 draws K points per map (seeded by the map's name) in the free space shrunk by the robot's clearance (radius +
 safety margin; nearer a wall the safety monitor stops the robot at once) and plans between every ordered
-pair in one part (:func:`vgnav.places.planning.plan_route`): ``plans`` counts those with a plan, and every
-pair without one is printed with the planner's message.
+pair in one part (:func:`vgnav.places.planning.plan_route`, with the fixes the map offers the last stretch, as
+``vgnav run`` plans): ``plans`` counts those with a plan, and every pair without one is printed with the
+planner's message.
 
 At the end: the table, and how the build time grows with the map's size (least-squares slope of log time on
 log vertices and on log area).
@@ -42,6 +43,8 @@ from vgnav.geometry.roadmap import VisibilityRoadmap
 from vgnav.io import default_robot_config
 from vgnav.places.build import build_place_model
 from vgnav.places.planning import plan_route
+from vgnav.navigation.executor import NavigationParams, fix_sight
+from vgnav.sim.world import World
 source, k = sys.argv[1], int(sys.argv[2])
 robot = default_robot_config()
 plan = load_floor_plan(source)
@@ -71,6 +74,7 @@ if k:
             points.append(p)
     part = [next((i for i, g in enumerate(parts) if g.covers(shapely.Point(p))), -1) for p in points]
     roadmap = VisibilityRoadmap(G.graph["drive_region"])
+    sight = fix_sight(World(plan, landmarks=model.landmarks), robot)  # the fixes the last stretch has, as vgnav run plans
     ok, missing = 0, []
     for i, a in enumerate(points):
         for j, b in enumerate(points):
@@ -78,7 +82,8 @@ if k:
                 continue
             try:
                 plan_route(G, a, f"{b[0]:.3f},{b[1]:.3f}", roadmap=roadmap,
-                           max_odometry_m=robot.strategies.odometry_move_m, strategies=robot.strategies)
+                           max_odometry_m=robot.strategies.odometry_move_m, strategies=robot.strategies,
+                           fix_sight=sight, max_along_m=NavigationParams.max_odometry_along_m)
                 ok += 1
             except Exception as err:
                 missing.append(f"({a[0]:.2f}, {a[1]:.2f}) -> ({b[0]:.2f}, {b[1]:.2f}): {err}")

@@ -547,12 +547,25 @@ def _load_graph(path: str):
 
 
 def cmd_plan(args) -> int:
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.floorplan.landmarks import extract_landmarks
+    from vgnav.navigation.executor import NavigationParams, fix_sight
     from vgnav.places.planning import plan_route
+    from vgnav.sim.world import World
 
     x, y, _ = _floats(args.start, 3, "--start")
     cfg = _place_robot(args)
-    G = _load_graph(args.graph) if args.graph else _place_model(args, cfg).graph
-    cost, steps = plan_route(G, (x, y), args.goal, strategies=cfg.strategies)
+    if args.graph:
+        G = _load_graph(args.graph)
+        plan = load_floor_plan(args.map)
+        landmarks = extract_landmarks(plan)
+    else:
+        model = _place_model(args, cfg)
+        G, plan, landmarks = model.graph, model.plan, model.landmarks
+    # the fixes the map offers the last stretch, as `vgnav run` plans with them
+    sight = fix_sight(World(plan, landmarks=landmarks), cfg)
+    cost, steps = plan_route(G, (x, y), args.goal, strategies=cfg.strategies, fix_sight=sight,
+                             max_along_m=NavigationParams.max_odometry_along_m)
     driven = sum(s["length_m"] for s in steps)
     odometry = sum(s["length_m"] for s in steps if s["strategy"] == "odometry")
     share = odometry / driven if driven > 0 else 0.0
