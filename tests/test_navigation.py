@@ -171,6 +171,25 @@ def test_backoff_gets_clear_in_a_corridor_narrower_than_its_clearance(robot, wid
     assert (clear >= margin + 0.25) == enough
 
 
+def test_backoff_turns_away_from_a_wall_it_was_stopped_alongside(robot):
+    """Stopped 3 cm from a wall and parallel to it, neither forwards nor backwards opens the clearance:
+    BackOff turns in place until the probe ahead says it faces away, then goes forward and gets clear."""
+    from shapely.geometry import box
+
+    from vgnav import FloorPlan
+    from vgnav.navigation.executor import BackOff
+
+    world = World(FloorPlan(box(0, 0, 6, 3)))
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    sim = SimulatedRobot(robot, RobotState(3.0, robot.base.radius_m + 0.03, 0.0))
+    margin = robot.base.safety_margin_m
+    run = run_process(world, sim, sensor, BackOff(clear_m=margin + 0.25, max_m=1.0, min_clear_m=2 * margin),
+                      safety_margin_m=-1.0)
+    assert run.status == "succeeded", run.reason
+    assert world.clearance_m(sim.state.x_m, sim.state.y_m, robot.base.radius_m) >= margin + 0.25
+    assert run.contacts == 0 and math.sin(sim.state.theta_rad) > 0.5  # it faces away from the wall (y = 0)
+
+
 def test_vgnav_run_json_plot_and_trajectory(tmp_path, capsys):
     out = tmp_path / "t.csv"
     code = main(["run", str(TWO_DOORS), "--start", "2,1.2,0", "--goal", "door:D1", "--json", "-q",

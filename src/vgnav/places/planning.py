@@ -64,6 +64,7 @@ LAST_STRETCH_WEIGHT = 10.0  # each metre of the last stretch beyond the odometry
 UNFIXED_M = 100.0  # what a last stretch costs more where the map's fixes do not keep it within the odometry budget
 OBSTRUCTED_M = 10.0  # what a strategy costs more when obstacles cut across its straight first leg
 BLOCKED_CLEARANCE_M = 0.6  # a straight way this near a point where the robot was stopped is not clear
+MARK_APPROACH_M = 0.1  # ... when it comes this much nearer the point than it starts
 GOAL = "<goal>"  # the hand-over graph's goal node
 
 
@@ -162,9 +163,10 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     over the graph's ``drive_region`` (free space shrunk by the robot's radius, set when it was built from a
     map) or else the union of the places.
     ``strategies`` (a :class:`~vgnav.robot.StrategyConfig`) fills what a wall edge does not carry itself.
-    ``blocked``: points where the safety monitor stopped the robot (an obstacle the map lacks): no straight
-    way within ``BLOCKED_CLEARANCE_M`` of them counts as clear (an odometry move there is not offered, a
-    strategy's first leg there costs ``OBSTRUCTED_M`` more).
+    ``blocked``: points where the safety monitor stopped the robot (an obstacle the map lacks): no way that
+    passes within ``BLOCKED_CLEARANCE_M`` of them, nearer than it starts by ``MARK_APPROACH_M``, counts as
+    clear (an odometry move or a last stretch there is not offered, a strategy's first leg there costs
+    ``OBSTRUCTED_M`` more).
     ``fix_sight`` (a :class:`~vgnav.places.fix_sight.FixSight`): where the map offers landmark fixes. With it,
     a last stretch longer than ``max_odometry_m`` is offered where the fixes along its way keep it within the
     odometry budget (:meth:`~vgnav.places.fix_sight.FixSight.spent`, ``max_along_m`` along a line in view),
@@ -206,12 +208,20 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
 
         roadmap = VisibilityRoadmap(G.graph.get("drive_region") or place_region(G))
 
-    marks = shapely.MultiPoint([tuple(map(float, q)) for q in blocked]) if len(blocked) else None
+    marks = np.array([tuple(map(float, q)) for q in blocked]).reshape(-1, 2) if len(blocked) else None
+
+    def past_mark(way) -> bool:
+        """The way (a polyline) passes a mark nearer than ``BLOCKED_CLEARANCE_M``, and nearer than its start by
+        ``MARK_APPROACH_M`` (a way that leaves from beside a mark, after the back-off, is not held against it)."""
+        line = shapely.LineString(way)
+        near = shapely.distance(line, shapely.points(marks))
+        start = np.linalg.norm(marks - np.asarray(way[0], float), axis=1)
+        return bool(np.any(near < np.minimum(BLOCKED_CLEARANCE_M, start - MARK_APPROACH_M)))
 
     def clear(a, b) -> bool:
         """The straight way a-b is in the drive region and keeps ``BLOCKED_CLEARANCE_M`` from every mark."""
         qa, qb = roadmap.snap(a)[0], roadmap.snap(b)[0]
-        if marks is not None and shapely.LineString([a, b]).distance(marks) < BLOCKED_CLEARANCE_M:
+        if marks is not None and past_mark([a, b]):
             return False
         return bool(roadmap.in_sight(qa, qb)[0])
 
@@ -235,7 +245,7 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
                 cost = _last_stretch_cost(float(d), max_odometry_m)
                 where = H.nodes[k]["position"]
                 way = [where, *roadmap.path(where, gxy)] if marks is not None or fix_sight is not None else None
-                if marks is not None and shapely.LineString(way).distance(marks) < BLOCKED_CLEARANCE_M:
+                if marks is not None and past_mark(way):
                     continue  # past where the robot was stopped (the map lacks what is in the way)
                 if fix_sight is not None and d > max_odometry_m:
                     if fix_sight.spent(way, max_odometry_m, max_along_m) > 1.0:
