@@ -642,23 +642,19 @@ class EdgeRunner:
         if step["strategy"] == "odometry":  # a move on odometry between landmark fixes (GoTo, as the last stretch)
             r, _, _ = go_to(self.runs, self.world, self.robot_cfg, self.roadmap, step["end"], None, self.params,
                             label=step["text"])
-            if r.status == Status.SUCCEEDED:
-                return EdgeOutcome()
-            self.planner.mark_failed(step)
-            if r.reason == "too_close":  # something the map lacks is in the way: plan round it from now on
-                self.planner.blocked.append(tuple(self.runs.here()))
-            return EdgeOutcome(f"{step['text']} failed ({r.reason})")
-        try:
-            root = instantiate(parse_expression(step["text"]), self.registry, self.definitions)
-        except (TaskError, VgnavError) as err:
-            raise VgnavError(f"edge {step['from']} -> {step['to']}: {err}") from None
-        r = self.runs.run(root, step["text"], _tilt(self.robot_cfg, step["text"]), attend=frozenset({step["landmark"]}))
+        else:
+            try:
+                root = instantiate(parse_expression(step["text"]), self.registry, self.definitions)
+            except (TaskError, VgnavError) as err:
+                raise VgnavError(f"edge {step['from']} -> {step['to']}: {err}") from None
+            r = self.runs.run(root, step["text"], _tilt(self.robot_cfg, step["text"]),
+                              attend=frozenset({step["landmark"]}))
         if r.status == Status.SUCCEEDED:
             return EdgeOutcome()
         self.planner.mark_failed(step)
         failure = f"{step['text']} failed ({r.reason})"
-        if r.reason == "too_close":  # get clear first (the monitor watches for contact only meanwhile)
-            self.planner.blocked.append(tuple(self.runs.here()))
+        if r.reason == "too_close":  # something the map lacks is in the way: plan round it from now on,
+            self.planner.blocked.append(tuple(self.runs.here()))  # and get clear first (the monitor off meanwhile)
             margin = self.robot_cfg.base.safety_margin_m
             back = self.runs.run(BackOff(clear_m=margin + 0.25, max_m=1.0, min_clear_m=2.0 * margin), "BackOff",
                                  self.runs.robot.tilt_rad, margin=-1.0, attend=frozenset())

@@ -31,7 +31,7 @@ from vgnav.strategies.base import Command, Reason, Status
 __all__ = ["ProcessRun", "run_process", "held_speed", "HOLD_MAX_S"]
 
 HOLD_MAX_S = 3.0  # the base held this long on end: the task drives into the wall, the run fails too_close
-HOLD_SLACK_M = 0.01  # the predicted disc is held this much beyond the margin
+HOLD_SLACK_M = 0.01  # the disc is predicted this much beyond its braking distance
 
 
 def held_speed(world, state, config, v_cmd: float, w_cmd: float, dt_s: float, clearance_m: float,
@@ -39,7 +39,7 @@ def held_speed(world, state, config, v_cmd: float, w_cmd: float, dt_s: float, cl
     """The forward speed command the safety monitor lets through (m/s): ``v_cmd``, or 0 when the disc,
     carried one frame at the speed it will have and then its braking distance ``v^2 / (2 a_max)`` (plus
     ``HOLD_SLACK_M``) along the commanded turn, would be nearer a wall than ``margin_m`` and nearer than it
-    is now (``clearance_m``)."""
+    is now (``clearance_m``): where the monitor would stop it before it could brake."""
     b = config.base
     if v_cmd == 0.0:
         return 0.0
@@ -50,7 +50,7 @@ def held_speed(world, state, config, v_cmd: float, w_cmd: float, dt_s: float, cl
         return v_cmd
     heading = state.theta_rad + 0.5 * w_cmd * reach / max(abs(v), 1e-3) + (0.0 if v >= 0 else np.pi)
     ahead = world.clearance_m(state.x_m + reach * np.cos(heading), state.y_m + reach * np.sin(heading), b.radius_m)
-    return 0.0 if ahead < margin_m + HOLD_SLACK_M and ahead < clearance_m else v_cmd
+    return 0.0 if ahead < margin_m and ahead < clearance_m else v_cmd
 
 
 @dataclass
