@@ -264,6 +264,13 @@ def test_the_last_stretch_goes_round_an_obstacle():
     length = sum(np.linalg.norm(q - p) for p, q in zip(pts, pts[1:]))
     assert 4.0 < length < 4.0 + 2 * 1.4  # round the 2 m tall block, not the room's far corners
     assert roadmap.lengths_to((5, 2), [(1, 2)])[0] == pytest.approx(length, abs=1e-6)
+    # paths_to: the same lengths and ways from one Dijkstra out of the goal
+    lengths, ways = roadmap.paths_to((5, 2), [(1, 2), (1, 3.2), (4.5, 2.0)])
+    for (x, y), d, way in zip([(1, 2), (1, 3.2), (4.5, 2.0)], lengths, ways):
+        pts = [np.array([x, y], float), *way]
+        assert np.allclose(way[-1], (5, 2)) and all(roadmap.in_sight(p, q)[0] for p, q in zip(pts, pts[1:]))
+        assert sum(np.linalg.norm(q - p) for p, q in zip(pts, pts[1:])) == pytest.approx(d, abs=1e-6)
+    assert len(ways[2]) == 1 and lengths[0] == pytest.approx(length, abs=1e-6)
     assert roadmap.lengths_to((5, 2), [(1, 3.2)])[0] < length + 1.2
     walled = VisibilityRoadmap(box(0, 0, 2, 2).union(box(3, 0, 5, 2)))  # two rooms, no way between
     assert np.isinf(walled.lengths_to((4, 1), [(1, 1)])[0]) and np.isfinite(walled.lengths_to((4, 1), [(4.5, 1)])[0])

@@ -79,12 +79,22 @@ class VisibilityRoadmap:
 
     def lengths_to(self, goal, points) -> np.ndarray:
         """Shortest path length (m) from each of ``points`` (N, 2) to ``goal`` in the region; inf where none."""
+        return self.paths_to(goal, points, waypoints=False)[0]
+
+    def paths_to(self, goal, points, waypoints: bool = True):
+        """``(lengths, paths)``: the shortest path length (m) from each of ``points`` (N, 2) to ``goal`` in the
+        region (inf where none) and, with ``waypoints``, its waypoints as :meth:`path` gives them (``goal``
+        last; ``[goal]`` where none), from one Dijkstra out of the goal."""
         pts = np.atleast_2d(np.asarray(points, float))
+        goal = np.asarray(goal, float)
         g, g_moved = self.snap(goal)
         out = np.full(len(pts), np.inf)
+        paths = [[goal] for _ in pts] if waypoints else None
         if self._inside is None:
-            return out
-        dist = self._from(g)
+            return out, paths
+        H = self._joined(goal=g)
+        dist, route = nx.single_source_dijkstra(H, "goal", weight="weight") if "goal" in H else ({}, {})
+        dist.pop("goal", None)
         idx = np.array(sorted(dist), int)
         via = np.array([dist[k] for k in idx])
         for m, p in enumerate(pts):
@@ -95,8 +105,12 @@ class VisibilityRoadmap:
             if len(idx):
                 ok = self.in_sight(q, self.vertices[idx])
                 if ok.any():
-                    out[m] = float(np.min(np.linalg.norm(self.vertices[idx[ok]] - q, axis=1) + via[ok])) + moved + g_moved
-        return out
+                    total = np.linalg.norm(self.vertices[idx[ok]] - q, axis=1) + via[ok]
+                    best = int(np.argmin(total))
+                    out[m] = float(total[best]) + moved + g_moved
+                    if waypoints:  # the goal's route to the vertex, walked back
+                        paths[m] = [self.vertices[k] for k in reversed(route[int(idx[ok][best])][1:])] + [goal]
+        return out, paths
 
     def path(self, a, b) -> list[np.ndarray]:
         """Waypoints from ``a`` to ``b`` (``b`` last): straight when the segment fits, else through the

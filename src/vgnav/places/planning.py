@@ -169,10 +169,11 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     ``OBSTRUCTED_M`` more).
     ``fix_sight`` (a :class:`~vgnav.places.fix_sight.FixSight`): where the map offers landmark fixes. With it,
     a last stretch longer than ``max_odometry_m`` is offered where the fixes along its way keep it within the
-    odometry budget (:meth:`~vgnav.places.fix_sight.FixSight.spent`, ``max_along_m`` along a line in view),
-    from any strategy's end within ``max_odometry_m + max_along_m`` of the goal (so a goal in no place and
-    farther than the odometry limit from every place is reachable where fixes lead to it); one that runs
-    out of fixes costs ``UNFIXED_M`` more (and is offered only where it would be without ``fix_sight``).
+    odometry budget (:meth:`~vgnav.places.fix_sight.FixSight.spent`, ``max_along_m`` along a line in view);
+    one that runs out of fixes costs ``UNFIXED_M`` more. Where no strategy ends in the goal's places or
+    within ``max_odometry_m`` of the goal, the last stretch may leave from any strategy's end (or the start)
+    within ``max_odometry_m + max_along_m`` of it where the fixes carry it (so a goal in no place and
+    farther than the odometry limit from every place is reachable where fixes lead to it).
 
     The search is networkx's Dijkstra on the hand-over graph (:func:`handover_graph`), weighted by
     :func:`strategy_cost` from each position.
@@ -235,21 +236,26 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     ends = {k: d for k, d in H.nodes(data=True) if k != "start"}
     if goal[0] == "pose":  # the last stretch's cost from each position that may end the plan
         gxy = np.asarray(goal[1], float)
+        # from where a strategy ends in the goal's places or within the odometry limit of it; where none does,
+        # from any end within reach that the map's fixes carry to it
         last = [k for k, d in H.nodes(data=True)
-                if d["places"] & targets or np.linalg.norm(d["position"] - gxy) <= reach_m]
+                if d["places"] & targets or np.linalg.norm(d["position"] - gxy) <= max_odometry_m]
+        near = bool(last)
+        if not near and fix_sight is not None:
+            last = [k for k, d in H.nodes(data=True) if np.linalg.norm(d["position"] - gxy) <= reach_m]
+        last = [k for k in last if not _on_odometry(H, k)]  # the last stretch leaves from a fix, not after a move
         if last:
-            lengths = roadmap.lengths_to(gxy, np.array([H.nodes[k]["position"] for k in last]))
-            for k, d in zip(last, lengths):
-                if _on_odometry(H, k) or not np.isfinite(d):
-                    continue  # the last stretch leaves from a fix (a strategy's end, or the start), not after a move
+            lengths, ways = roadmap.paths_to(gxy, np.array([H.nodes[k]["position"] for k in last]))
+            for k, d, way in zip(last, lengths, ways):
+                if not np.isfinite(d):
+                    continue
                 cost = _last_stretch_cost(float(d), max_odometry_m)
-                where = H.nodes[k]["position"]
-                way = [where, *roadmap.path(where, gxy)] if marks is not None or fix_sight is not None else None
+                way = [H.nodes[k]["position"], *way]
                 if marks is not None and past_mark(way):
                     continue  # past where the robot was stopped (the map lacks what is in the way)
                 if fix_sight is not None and d > max_odometry_m:
                     if fix_sight.spent(way, max_odometry_m, max_along_m) > 1.0:
-                        if not (H.nodes[k]["places"] & targets or np.linalg.norm(where - gxy) <= max_odometry_m):
+                        if not near:
                             continue
                         cost += UNFIXED_M
                 H.add_edge(k, GOAL, cost=cost)
