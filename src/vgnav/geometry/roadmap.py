@@ -81,10 +81,10 @@ class VisibilityRoadmap:
         """Shortest path length (m) from each of ``points`` (N, 2) to ``goal`` in the region; inf where none."""
         return self.paths_to(goal, points, waypoints=False)[0]
 
-    def paths_to(self, goal, points, waypoints: bool = True):
+    def paths_to(self, goal, points, waypoints: bool = True, max_m: float = np.inf):
         """``(lengths, paths)``: the shortest path length (m) from each of ``points`` (N, 2) to ``goal`` in the
-        region (inf where none) and, with ``waypoints``, its waypoints as :meth:`path` gives them (``goal``
-        last; ``[goal]`` where none), from one Dijkstra out of the goal."""
+        region (inf where none, or where longer than ``max_m``) and, with ``waypoints``, its waypoints as
+        :meth:`path` gives them (``goal`` last; ``[goal]`` where none), from one Dijkstra out of the goal."""
         pts = np.atleast_2d(np.asarray(points, float))
         goal = np.asarray(goal, float)
         g, g_moved = self.snap(goal)
@@ -93,7 +93,8 @@ class VisibilityRoadmap:
         if self._inside is None:
             return out, paths
         H = self._joined(goal=g)
-        dist, route = nx.single_source_dijkstra(H, "goal", weight="weight") if "goal" in H else ({}, {})
+        cutoff = None if not np.isfinite(max_m) else float(max_m)
+        dist, route = nx.single_source_dijkstra(H, "goal", cutoff=cutoff, weight="weight") if "goal" in H else ({}, {})
         dist.pop("goal", None)
         idx = np.array(sorted(dist), int)
         via = np.array([dist[k] for k in idx])
@@ -103,7 +104,9 @@ class VisibilityRoadmap:
                 out[m] = float(np.linalg.norm(q - g)) + moved + g_moved
                 continue
             if len(idx):
-                ok = self.in_sight(q, self.vertices[idx])
+                ok = np.linalg.norm(self.vertices[idx] - q, axis=1) + via <= max_m
+                if ok.any():
+                    ok[ok] = self.in_sight(q, self.vertices[idx[ok]])
                 if ok.any():
                     total = np.linalg.norm(self.vertices[idx[ok]] - q, axis=1) + via[ok]
                     best = int(np.argmin(total))

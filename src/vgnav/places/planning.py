@@ -170,10 +170,10 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     ``fix_sight`` (a :class:`~vgnav.places.fix_sight.FixSight`): where the map offers landmark fixes. With it,
     a last stretch longer than ``max_odometry_m`` is offered where the fixes along its way keep it within the
     odometry budget (:meth:`~vgnav.places.fix_sight.FixSight.spent`, ``max_along_m`` along a line in view);
-    one that runs out of fixes costs ``UNFIXED_M`` more. Where no strategy ends in the goal's places or
-    within ``max_odometry_m`` of the goal, the last stretch may leave from any strategy's end (or the start)
-    within ``max_odometry_m + max_along_m`` of it where the fixes carry it (so a goal in no place and
-    farther than the odometry limit from every place is reachable where fixes lead to it).
+    one that runs out of fixes costs ``UNFIXED_M`` more. Besides the ends in the goal's places or within
+    ``max_odometry_m`` of the goal, the last stretch may leave from any strategy's end (or the start) whose
+    way to the goal is at most ``max_odometry_m + max_along_m`` long, where the fixes carry it (so a goal in
+    no place and farther than the odometry limit from every place is reachable where fixes lead to it).
 
     The search is networkx's Dijkstra on the hand-over graph (:func:`handover_graph`), weighted by
     :func:`strategy_cost` from each position.
@@ -236,17 +236,20 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     ends = {k: d for k, d in H.nodes(data=True) if k != "start"}
     if goal[0] == "pose":  # the last stretch's cost from each position that may end the plan
         gxy = np.asarray(goal[1], float)
-        # from where a strategy ends in the goal's places or within the odometry limit of it; where none does,
-        # from any end within reach that the map's fixes carry to it
-        last = [k for k, d in H.nodes(data=True)
-                if d["places"] & targets or np.linalg.norm(d["position"] - gxy) <= max_odometry_m]
-        near = bool(last)
-        if not near and fix_sight is not None:
-            last = [k for k, d in H.nodes(data=True) if np.linalg.norm(d["position"] - gxy) <= reach_m]
-        last = [k for k in last if not _on_odometry(H, k)]  # the last stretch leaves from a fix, not after a move
-        if last:
-            lengths, ways = roadmap.paths_to(gxy, np.array([H.nodes[k]["position"] for k in last]))
-            for k, d, way in zip(last, lengths, ways):
+        # from where a strategy ends in the goal's places or within the odometry limit of it; and from any end
+        # whose way to the goal is within reach, where the map's fixes carry it there
+        near = [k for k, d in H.nodes(data=True) if not _on_odometry(H, k)
+                and (d["places"] & targets or np.linalg.norm(d["position"] - gxy) <= max_odometry_m)]
+        far = []  # (a last stretch leaves from a fix: a strategy's end or the start, not after a move)
+        if fix_sight is not None:
+            taken = set(near)
+            far = [k for k, d in H.nodes(data=True) if k not in taken and not _on_odometry(H, k)
+                   and np.linalg.norm(d["position"] - gxy) <= reach_m]
+        for group, bound in ((near, np.inf), (far, reach_m)):
+            if not group:
+                continue
+            lengths, ways = roadmap.paths_to(gxy, np.array([H.nodes[k]["position"] for k in group]), max_m=bound)
+            for k, d, way in zip(group, lengths, ways):
                 if not np.isfinite(d):
                     continue
                 cost = _last_stretch_cost(float(d), max_odometry_m)
@@ -255,7 +258,7 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
                     continue  # past where the robot was stopped (the map lacks what is in the way)
                 if fix_sight is not None and d > max_odometry_m:
                     if fix_sight.spent(way, max_odometry_m, max_along_m) > 1.0:
-                        if not near:
+                        if bound < np.inf:
                             continue
                         cost += UNFIXED_M
                 H.add_edge(k, GOAL, cost=cost)
