@@ -32,7 +32,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry import LineString, Point, Polygon, box
 
 from vgnav.floorplan.model import POST_HEIGHT_M, Doorway, FloorPlan
 from vgnav.places.horopter import door_visual_angles, horopter, min_post_distance, setpoint_distance, visual_angle
@@ -115,16 +115,28 @@ def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorP
         ranged = ranged.difference(_disc(a, params.near_m, 128).union(_disc(b, params.near_m, 128)))
     region = shrunk.intersection(seen).intersection(angle).intersection(ranged)
     if setpoint is not None and not region.is_empty:
-        region = region.intersection(setpoint_sight(shrunk, setpoint))
+        region = region.intersection(setpoint_sight(shrunk, setpoint, params.range_m + params.range_m))
     return region
 
 
-def setpoint_sight(shrunk, setpoint) -> Polygon:
-    """Where the straight way to ``setpoint`` stays in ``shrunk`` (free space shrunk by the clearance): its
-    visibility polygon in the part of ``shrunk`` that holds it (empty when none does)."""
+SIGHT_TOLERANCE_M = 0.005  # the shrunk free space is simplified this much for the setpoint's visibility polygon
+
+
+def setpoint_sight(shrunk, setpoint, range_m: float = math.inf) -> Polygon:
+    """Where the straight way to ``setpoint`` stays in ``shrunk`` (free space shrunk by the clearance), within
+    ``range_m`` of it: its visibility polygon in the part of ``shrunk`` that holds it, clipped to the square
+    of half-side ``range_m`` round it and simplified by ``SIGHT_TOLERANCE_M`` (empty when no part holds it)."""
     here = Point(setpoint)
+    if math.isfinite(range_m):
+        x, y = float(setpoint[0]), float(setpoint[1])
+        shrunk = shrunk.intersection(box(x - range_m, y - range_m, x + range_m, y + range_m))
     parts = [g for g in getattr(shrunk, "geoms", [shrunk]) if g.geom_type == "Polygon" and g.covers(here)]
-    return visibility_polygon(parts[0], setpoint) if parts else Polygon()
+    if not parts:
+        return Polygon()
+    part = parts[0].simplify(SIGHT_TOLERANCE_M)
+    if not part.covers(here) or part.geom_type != "Polygon":
+        part = parts[0]
+    return visibility_polygon(part, setpoint)
 
 
 def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlaceParams, p, setpoint=None) -> bool:

@@ -437,7 +437,7 @@ def approach_directions(start, end, normal, side: str, angle_rad: float) -> tupl
 
 
 def approach_blocked(kept, start, end, normal, side: str, distance_m: float, approach_rad: float,
-                     depth_m: float, within=None, margin_m: float = 0.0) -> Polygon:
+                     depth_m: float, within=None, margin_m: float = 0.0, back_m: float | None = None) -> Polygon:
     """Where the way to the line is not clear: the poses ``p`` (``t`` off the wall, up to ``depth_m``) whose
     straight approach, heading for the line ``t = distance_m`` at ``approach_rad``
     (:func:`approach_directions`), runs out of ``kept`` (the free space the approach must keep to) before it
@@ -449,7 +449,8 @@ def approach_blocked(kept, start, end, normal, side: str, distance_m: float, app
     approach: it runs out through it) at ``t >= distance_m + margin_m``: the blocked poses are those pieces
     swept back against the approach direction, a parallelogram per boundary segment (and from between the
     line and the wall, the facing segments at ``t <= distance_m - margin_m`` swept back against the way up).
-    ``within``: the region asked about (only segments within reach of its bounds are swept).
+    ``within``: the region asked about (only segments within reach of its bounds are swept); ``back_m``: how
+    far back they are swept (default: beyond any approach from within ``depth_m``).
 
     (The image law's critically damped approach from within a metre or so of the line comes in shallower
     than ``approach_rad``; sweeping a wedge down to half that angle took so much of the places, near every
@@ -457,7 +458,8 @@ def approach_blocked(kept, start, end, normal, side: str, distance_m: float, app
     a = np.asarray(start, float)
     n = np.asarray(normal, float)
     down, up = approach_directions(start, end, n, side, approach_rad)
-    back_m = depth_m / math.sin(approach_rad) + 1.0  # longer than any approach from within depth_m
+    if back_m is None:
+        back_m = depth_m / math.sin(approach_rad) + 1.0  # longer than any approach from within depth_m
     edges = _boundary_edges(_oriented(kept))
     if within is not None:  # only segments an approach from ``within`` can reach
         x0, y0, x1, y1 = within.bounds
@@ -522,11 +524,17 @@ def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room
     blocked = approach_blocked(kept, start, end, normal, side, dist, params.approach_rad, params.range_m, region,
                                params.approach_margin_m)
     if params.approach_margin_m > 0:  # from within the margin of an obstacle, a way that closes in on it
-        blocked = blocked.union(approach_blocked(shrunk, start, end, normal, side, dist, params.approach_rad,
-                                                 params.range_m, region, params.approach_margin_m))
+        band = region.difference(kept)  # (within CLOSING_IN_RAD of the obstacle's direction, it runs on)
+        if not band.is_empty:
+            blocked = blocked.union(approach_blocked(shrunk, start, end, normal, side, dist, params.approach_rad,
+                                                     params.range_m, band, params.approach_margin_m,
+                                                     back_m=params.approach_margin_m / math.sin(CLOSING_IN_RAD)))
     if not blocked.is_empty:
         region = _polygonal(region.difference(blocked))
     return _polygonal(region.intersection(room)) if room is not None else region
+
+
+CLOSING_IN_RAD = math.radians(5.0)  # a way from within the approach margin closing in more shallowly is not asked about
 
 
 def _polygonal(geom):
@@ -564,9 +572,13 @@ def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side:
                                  * (down if t_p > dist else up))
             gap = shapely.distance(F.boundary, way)
             inside = shapely.covers(F, way)
-            for keep_m in (params.clearance_m + params.approach_margin_m, params.clearance_m):
-                kept = (gap >= keep_m) & inside
-                if np.any(kept[:-1] & ~kept[1:]):
+            kept = (gap >= params.clearance_m + params.approach_margin_m) & inside
+            if np.any(kept[:-1] & ~kept[1:]):
+                return False
+            if not kept[0]:  # within the margin of an obstacle: the first stretch must not close in on it
+                first = np.linspace(0.0, run_m, len(gap)) <= params.approach_margin_m / math.sin(CLOSING_IN_RAD)
+                clear = (gap >= params.clearance_m) & inside
+                if np.any((clear[:-1] & ~clear[1:])[first[1:]]):
                     return False
     s = _samples(length, resolution_m)
     pts, inside = _points_at(plan, start, end, s, params.inset_m, n)
