@@ -208,7 +208,7 @@ def test_vgnav_run_json_plot_and_trajectory(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, message", [
     (["--block", "door:D9"], "--block: no doorway 'door:D9'"),
-    (["--gif", "x.png"], "--gif: must end in .gif"),
+    (["--gif", "x.png"], "--gif: picture must end in .gif"),
     (["--trajectory", "x.txt"], "--trajectory: must end in .csv"),
     (["--noise-px", "-1"], "--noise-px: must be at least 0"),
 ])
@@ -370,3 +370,15 @@ def test_a_wall_line_in_view_stretches_the_odometry_budget_along_it(robot, goal_
         assert go.odometry_m > 2.0  # beyond the plain limit since the last full fix
     else:
         assert r.reason == "no_fix" and 10.0 < s.y_m < goal_y - 0.5
+
+
+def test_vgnav_run_writes_the_gif_it_is_asked_for(tmp_path, capsys):
+    """`vgnav run ... --gif run.gif` writes an animation: PIL opens it as a GIF of many frames."""
+    from PIL import Image
+
+    out = tmp_path / "run.gif"
+    code = main(["run", "default", "--start", "3.5,2.5,0", "--goal", "door:D1", "--gif", str(out), "-q"])
+    capsys.readouterr()
+    assert code == 0 and out.is_file()
+    with Image.open(out) as im:
+        assert im.format == "GIF" and im.n_frames > 10

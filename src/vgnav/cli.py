@@ -46,14 +46,16 @@ def _floats(text: str, n: int, flag: str) -> list[float]:
     return values
 
 
-def _plot_path(text: str | None, flag: str = "--plot") -> Path | None:
+def _plot_path(text: str | None, flag: str = "--plot", suffixes=PLOT_SUFFIXES) -> Path | None:
+    """``text`` as the path of a picture to write: a file (not a folder) ending in one of ``suffixes``, in a
+    folder that exists; None for None."""
     if text is None:
         return None
     path = Path(text)
     if path.is_dir():
         raise ArgumentError(f"{text!r} is a folder, not a file name", flag)
-    if path.suffix.lower() not in PLOT_SUFFIXES:
-        raise ArgumentError(f"picture must end in {', '.join(PLOT_SUFFIXES)}, got {text!r}", flag)
+    if path.suffix.lower() not in suffixes:
+        raise ArgumentError(f"picture must end in {', '.join(suffixes)}, got {text!r}", flag)
     if not (path.parent if str(path.parent) else Path(".")).is_dir():
         raise ArgumentError(f"folder {str(path.parent)!r} does not exist", flag)
     return path
@@ -702,9 +704,7 @@ def _summary_lines(result) -> list[str]:
 
 
 def cmd_run(args) -> int:
-    plot, gif = _plot_path(args.plot), _plot_path(args.gif, "--gif") if args.gif else None
-    if gif is not None and gif.suffix.lower() != ".gif":
-        raise ArgumentError("must end in .gif", "--gif")
+    plot, gif = _plot_path(args.plot), _plot_path(args.gif, "--gif", (".gif",))
     traj = Path(args.trajectory) if args.trajectory else None
     if traj is not None and traj.suffix.lower() != ".csv":
         raise ArgumentError("must end in .csv", "--trajectory")
