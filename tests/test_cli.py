@@ -164,3 +164,16 @@ def test_installed_command_runs(tmp_path):
     proc = subprocess.run([exe, "servo", "ibvs", "--seed", "1"], capture_output=True, text=True, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert "succeeded" in proc.stdout
+
+
+def test_negative_numbers_right_after_a_flag_are_values(capsys):
+    """`--goal -1,-3` (and `--start -2,0.5,10`) is read as the flag's value, not as an unknown flag."""
+    from vgnav.cli import negative_values_joined
+
+    assert negative_values_joined(["servo", "door", "--start", "-2,0.5,10", "-q"]) == \
+        ["servo", "door", "--start=-2,0.5,10", "-q"]
+    assert negative_values_joined(["--offset", "-.5", "--heading", "10"]) == ["--offset=-.5", "--heading", "10"]
+    assert negative_values_joined(["-q", "-1"]) == ["-q", "-1"]  # short flags are left alone
+    code = main(["plan", "default", "--start", "3.5,2.5,0", "--goal", "-1,-3", "-q"])
+    err = capsys.readouterr().err
+    assert code == 2 and "expected one argument" not in err and "-1,-3" in err

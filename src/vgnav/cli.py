@@ -12,6 +12,7 @@ import json
 import logging
 import math
 import os
+import re
 import sys
 from pathlib import Path
 from typing import Sequence
@@ -899,10 +900,29 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+_NEGATIVE_VALUE = re.compile(r"^-(\d|\.\d)")  # -2,0.5,10 or -.5: a value, not a flag
+
+
+def negative_values_joined(argv: Sequence[str]) -> list[str]:
+    """``argv`` with each long flag that is followed by a negative number or number list written as one
+    token (``--start -2,0.5,10`` -> ``--start=-2,0.5,10``), which argparse would otherwise read as a flag."""
+    out, args = [], list(argv)
+    k = 0
+    while k < len(args):
+        a = args[k]
+        if a.startswith("--") and "=" not in a and k + 1 < len(args) and _NEGATIVE_VALUE.match(args[k + 1]):
+            out.append(f"{a}={args[k + 1]}")
+            k += 2
+            continue
+        out.append(a)
+        k += 1
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(negative_values_joined(sys.argv[1:] if argv is None else argv))
         logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                             format="vgnav: %(message)s", stream=sys.stderr)
         func = getattr(args, "func", None)
