@@ -43,7 +43,7 @@ from vgnav.geometry.roadmap import VisibilityRoadmap
 from vgnav.geometry.se2 import rot2, se2_apply, se2_compose
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import Context, Process, TaskError, instantiate
-from vgnav.places.fix_sight import MIN_WALL_M, FixSight, path_points, wall_marks
+from vgnav.places.fix_sight import MIN_WALL_M, FixSight, path_points, sight_lines_clear, wall_marks
 from vgnav.places.graph import goal_edges, parse_goal
 from vgnav.places.planning import plan_route
 from vgnav.platform.perception import elevated_points_in_base, pose_from_point_pair
@@ -482,12 +482,7 @@ def map_sight(free_space):
     shapely.prepare(region)
 
     def in_sight(eye_xy, points) -> np.ndarray:
-        eye = np.asarray(eye_xy, float)
-        pts = np.atleast_2d(np.asarray(points, float))
-        d = eye - pts
-        n = np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-12)
-        pulled = pts + d / n * np.minimum(0.02, 0.5 * n)
-        return np.asarray(shapely.covers(region, shapely.linestrings(np.stack([np.broadcast_to(eye, pts.shape), pulled], 1))))
+        return sight_lines_clear(region, eye_xy, points)
     return in_sight
 
 

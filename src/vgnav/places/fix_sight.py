@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-__all__ = ["MARK_SPACING_M", "MIN_WALL_M", "CACHE_GRID_M", "FULL", "ACROSS", "NONE", "wall_marks", "FixSight", "path_points"]
+__all__ = ["MARK_SPACING_M", "MIN_WALL_M", "CACHE_GRID_M", "FULL", "ACROSS", "NONE", "wall_marks", "FixSight", "path_points", "sight_lines_clear"]
 
 MARK_SPACING_M = 1.0  # a wall is looked for at points this far apart along it
 MIN_WALL_M = 1.0  # shorter walls are not used for fixes
@@ -43,6 +43,17 @@ def wall_marks(wall) -> np.ndarray:
     t = (np.arange(n) + 0.5) / n
     return np.asarray(wall.start, float) + np.outer(t, np.asarray(wall.end, float) - wall.start) \
         + 0.02 * np.asarray(wall.normal, float)
+
+
+def sight_lines_clear(region, eyes, points) -> np.ndarray:
+    """Whether each point is seen from its eye (``eyes``: one point or one per point) in ``region`` (a
+    prepared, slightly grown free space): the segment, its end pulled 2 cm towards the eye, lies in it."""
+    pts = np.atleast_2d(np.asarray(points, float))
+    eyes = np.broadcast_to(np.asarray(eyes, float), pts.shape)
+    d = eyes - pts
+    n = np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-12)
+    pulled = pts + d / n * np.minimum(0.02, 0.5 * n)
+    return np.asarray(shapely.covers(region, shapely.linestrings(np.stack([eyes, pulled], 1))))
 
 
 def path_points(path_xy, step_m: float = 0.5) -> np.ndarray:
@@ -80,10 +91,7 @@ class FixSight:
         self._cache: dict[tuple[int, int], int] = {}
 
     def _in_sight(self, eyes: np.ndarray, pts: np.ndarray) -> np.ndarray:
-        d = eyes - pts
-        n = np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-12)
-        pulled = pts + d / n * np.minimum(0.02, 0.5 * n)
-        return np.asarray(shapely.covers(self._region, shapely.linestrings(np.stack([eyes, pulled], 1))))
+        return sight_lines_clear(self._region, eyes, pts)
 
     def kinds(self, points) -> np.ndarray:
         """For each point: ``FULL`` (a doorway, or two walls at an angle, in view), ``ACROSS`` (walls in view,
