@@ -40,7 +40,7 @@ def test_plan_with_a_saved_graph(capsys, saved):
 
 @pytest.mark.parametrize("argv, message", [
     (["places", "nowhere.yaml"], "nowhere.yaml: no such file"),
-    (["places", "default", "--min-visual-angle-deg", "70"], "must be below --max-visual-angle-deg"),
+    (["places", "default", "--min-visual-angle-deg", "70"], "must be below the largest visual angle (60 deg)"),
     (["plan", "default", "--start", "3.5,2.5,0", "--goal", "door:D3", "--graph", "missing.json"], "missing.json: no such file"),
 ])
 def test_errors(capsys, argv, message):
@@ -81,6 +81,62 @@ def test_graph_command_draws_and_exports_graphml(capsys, saved):
         plans.append(json.loads(capsys.readouterr().out))
     first, second = plans
     assert first == second and len(first["steps"]) >= 3
+
+
+@pytest.mark.parametrize("name", ["g.json", "g.graphml"])
+def test_plan_from_a_graph_alone_uses_its_recorded_floor_plan(capsys, saved, name):
+    """Without MAP the graph's own floor plan serves (printed), and the plan is the one made with MAP."""
+    if not (saved / name).exists():
+        assert main(["graph", "--graph", str(saved / "g.json"), "--save", str(saved / name)]) == 0
+        capsys.readouterr()
+    argv = ["--start", "3.5,2.5,0", "--goal", "15,2.5,90", "--graph", str(saved / name)]
+    assert main(["plan", *argv]) == 0
+    alone = capsys.readouterr().out.splitlines()
+    assert alone[0].startswith("# floor plan 'default office' (sha256 ") and alone[0].endswith(str(saved / name))
+    assert main(["plan", "default", *argv]) == 0
+    assert capsys.readouterr().out.splitlines() == alone[1:]  # with MAP: the same plan, no note
+    assert main(["plan", *argv, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    from vgnav.floorplan import load_floor_plan
+    assert data["map"] == "default office" and data["map_sha256"] == load_floor_plan("default").digest
+
+
+def test_a_map_other_than_the_graphs_is_refused(capsys, saved, tmp_path):
+    other = tmp_path / "moved.yaml"  # the office with one hole's corner moved 1 cm: another floor plan
+    import yaml
+    from vgnav.floorplan import load_floor_plan
+    data = load_floor_plan("default").to_mapping()
+    data["free_space"]["exterior"][0][0] += 0.01
+    other.write_text(yaml.safe_dump(data))
+    for cmd in (["plan", str(other), "--start", "3.5,2.5,0", "--goal", "door:D3"], ["graph", str(other)]):
+        assert main([*cmd, "--graph", str(saved / "g.json")]) == 2
+        out, err = capsys.readouterr()
+        assert out == "" and err.count("\n") == 1
+        assert f"{other}: is not the floor plan the place graph {saved / 'g.json'} was built from" in err
+    renamed = tmp_path / "renamed.yaml"  # the same geometry under another name is the same floor plan
+    renamed.write_text(yaml.safe_dump({**load_floor_plan("default").to_mapping(), "name": "elsewhere"}))
+    assert main(["plan", str(renamed), "--start", "3.5,2.5,0", "--goal", "door:D3", "--graph", str(saved / "g.json")]) == 0
+
+
+def test_a_graph_without_its_floor_plan_needs_map_and_an_altered_one_is_refused(capsys, saved, tmp_path):
+    data = json.loads((saved / "g.json").read_text())
+    old = {**data, "graph": {k: v for k, v in data["graph"].items() if not k.startswith("floor_plan")}}
+    (tmp_path / "old.json").write_text(json.dumps(old))
+    argv = ["--start", "3.5,2.5,0", "--goal", "door:D3", "--graph", str(tmp_path / "old.json")]
+    assert main(["plan", *argv]) == 2
+    assert "does not record its floor plan (saved by an earlier vgnav): give the MAP" in capsys.readouterr().err
+    assert main(["plan", "default", *argv]) == 0
+    capsys.readouterr()
+    data["graph"]["floor_plan"]["free_space"]["exterior"][0][1] += 0.001
+    (tmp_path / "altered.json").write_text(json.dumps(data))
+    assert main(["plan", "--start", "3.5,2.5,0", "--goal", "door:D3", "--graph", str(tmp_path / "altered.json")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "does not match its floor_plan_sha256" in err
+
+
+def test_plan_needs_map_or_graph(capsys):
+    assert main(["plan", "--start", "3.5,2.5,0", "--goal", "door:D3"]) == 2
+    assert "MAP: give the floor plan (MAP), or a place graph with --graph FILE" in capsys.readouterr().err
 
 
 def test_graph_json_lists_landmark_sets(capsys, saved):

@@ -8,6 +8,7 @@ status 2; nothing goes to stdout and no output file is left behind.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import logging
 import math
@@ -235,26 +236,16 @@ def _modes_text(modes: dict) -> str:
 
 
 def cmd_servo_wall(args) -> int:
-    from vgnav.sim.experiments import wall_following_run
+    from vgnav.sim.experiments import check_noise, check_wall_setup, wall_following_run
     from vgnav.sim.scenarios import wall_scenario
 
     plot = _plot_path(args.plot)
     cfg = _load_robot(args)
-    if args.distance is None:
-        args.distance = cfg.strategies.wall_distance_m
-    if args.stop_before is None:
-        args.stop_before = cfg.strategies.stop_before_m
-    if not 0.3 <= args.distance <= 4.0:
-        raise ArgumentError(f"must be between 0.3 and 4 m, got {args.distance:g}", "--distance")
-    if args.distance <= cfg.base.radius_m + 0.05:
-        raise ArgumentError(f"must exceed the robot radius ({cfg.base.radius_m:g} m) with a margin", "--distance")
-    if not 0.0 <= args.stop_before <= 8.0:
-        raise ArgumentError(f"must be between 0 and 8 m, got {args.stop_before:g}", "--stop-before")
-    if not (0.0 <= args.noise_px <= 20.0):
-        raise ArgumentError(f"must be between 0 and 20 px, got {args.noise_px:g}", "--noise-px")
-    if args.seed < 0:
-        raise ArgumentError(f"must be a non-negative integer, got {args.seed}", "--seed")
-    scenario = wall_scenario(distance_m=args.distance, post_height_m=cfg.camera.height_m)
+    distance = cfg.strategies.wall_distance_m if args.distance is None else args.distance
+    stop_before = cfg.strategies.stop_before_m if args.stop_before is None else args.stop_before
+    check_wall_setup(cfg, distance, stop_before)
+    check_noise(args.noise_px, args.seed)
+    scenario = wall_scenario(distance_m=distance, post_height_m=cfg.camera.height_m)
     if args.figure4:
         if plot is None:
             raise ArgumentError("needs --plot FILE", "--figure4")
@@ -264,14 +255,14 @@ def cmd_servo_wall(args) -> int:
         runs, summaries = [], []
         for h, o in FIGURE4_STARTS:
             with np.errstate(all="ignore"):
-                r = wall_following_run(cfg, h, o, stop_before_m=args.stop_before, noise_px=args.noise_px,
+                r = wall_following_run(cfg, h, o, stop_before_m=stop_before, noise_px=args.noise_px,
                                        seed=args.seed, scenario=scenario)
             ep, m = r.episode, r.metrics
             runs.append((f"heading {h:g} deg, offset {o:+g} m: {ep.status.value}", ep))
             summaries.append({"heading_deg": h, "offset_m": o, "status": ep.status, "reason": ep.reason, **m})
         with atomic_output(plot, "--plot") as tmp:
             plot_wall_runs(runs, scenario, cfg, tmp, title="wall following from the paper's Fig. 4 headings",
-                           stop_before_m=args.stop_before)
+                           stop_before_m=stop_before)
         if args.json:
             _print_json({"runs": summaries})
         else:
@@ -283,12 +274,9 @@ def cmd_servo_wall(args) -> int:
         return 0 if all(s["status"] == "succeeded" for s in summaries) else 1
     if args.heading is None or args.offset is None:
         raise ArgumentError("needs --heading DEG and --offset M (or --figure4)", "servo wall")
-    if not -180.0 <= args.heading <= 180.0:
-        raise ArgumentError(f"must be between -180 and 180 deg, got {args.heading:g}", "--heading")
-    if not -args.distance + cfg.base.radius_m < args.offset <= 3.0:
-        raise ArgumentError(f"puts the robot's disc into the wall or off the floor: {args.offset:g} m", "--offset")
+    check_wall_setup(cfg, distance, stop_before, args.heading, args.offset)
     with np.errstate(all="ignore"):
-        run = wall_following_run(cfg, args.heading, args.offset, stop_before_m=args.stop_before,
+        run = wall_following_run(cfg, args.heading, args.offset, stop_before_m=stop_before,
                                  noise_px=args.noise_px, seed=args.seed, scenario=scenario)
     ep, strategy, m = run.episode, run.strategy, run.metrics
     end_detected = run.wall_end_detected
@@ -305,7 +293,7 @@ def cmd_servo_wall(args) -> int:
         "final_heading_error_deg": m["final_heading_error_deg"],
         "wall_end_detected": end_detected,
         "stop_x_m": m["stop_x_m"],
-        "stop_target_x_m": scenario.wall_end_x_m() - args.stop_before,
+        "stop_target_x_m": scenario.wall_end_x_m() - stop_before,
         "min_clearance_m": ep.min_clearance_m,
         "contacts": ep.contacts,
         "travel_m": m["travel_m"],
@@ -338,28 +326,19 @@ def cmd_servo_wall(args) -> int:
 
 
 def cmd_servo_door(args) -> int:
-    from vgnav.sim.experiments import door_servoing_run, door_world
+    from vgnav.sim.experiments import check_door_setup, check_noise, door_servoing_run, door_world
     from vgnav.sim.scenarios import in_door_place, sample_door_starts
     from vgnav.places.horopter import door_visual_angles
 
     plot = _plot_path(args.plot)
     cfg = _load_robot(args)
-    if not 0.5 <= args.width <= 2.0:
-        raise ArgumentError(f"must be between 0.5 and 2 m, got {args.width:g}", "--width")
-    if args.width <= 2 * cfg.base.radius_m + 0.1:  # 5 cm each side at the least
-        raise ArgumentError(f"{args.width:g} m is too narrow for the robot's {2 * cfg.base.radius_m:g} m disc", "--width")
-    if not 0.0 <= args.noise_px <= 20.0:
-        raise ArgumentError(f"must be between 0 and 20 px, got {args.noise_px:g}", "--noise-px")
-    if args.seed < 0:
-        raise ArgumentError(f"must be a non-negative integer, got {args.seed}", "--seed")
+    check_door_setup(cfg, args.width)
+    check_noise(args.noise_px, args.seed)
     scenario = door_world(cfg, args.width)
     if args.start is not None:
         x, y, th_deg = _floats(args.start, 3, "--start")
-        if x >= 0:
-            raise ArgumentError(f"the robot must start in front of the door (x < 0), got x = {x:g}", "--start")
-        if scenario.world.clearance_m(x, y, cfg.base.radius_m) < 0:
-            raise ArgumentError(f"the robot's disc at ({x:g}, {y:g}) overlaps a wall or leaves the floor", "--start")
         start = (x, y, math.radians(th_deg))
+        check_door_setup(cfg, args.width, start)
     else:
         drawn = sample_door_starts(scenario, cfg, np.random.default_rng(args.seed), 1, max_draws=20000)
         if not drawn:
@@ -433,30 +412,29 @@ def _geojson_coords(geom):
 
 def _place_robot(args):
     """The robot of a command that builds places: the robot file, with what the place flags give in its
-    stead (``--fov-deg``: the camera's field of view; ``--range-m``: its range; ``--min/max-visual-angle-deg``:
-    the strategy configuration's door-place angles), one configuration for the whole command."""
-    from vgnav.places.build import with_overrides
+    stead (:func:`~vgnav.places.build.place_robot`), one configuration for the whole command."""
+    from vgnav.places.build import place_robot
 
-    for flag, value, lo, hi in (("--fov-deg", args.fov_deg, 1, 179), ("--min-visual-angle-deg", args.min_visual_angle_deg, 0.5, 170),
-                                ("--max-visual-angle-deg", args.max_visual_angle_deg, 1, 179), ("--range-m", args.range_m, 0.5, 100)):
-        if value is not None and not lo <= value <= hi:
-            raise ArgumentError(f"must be between {lo:g} and {hi:g}, got {value:g}", flag)
-    cfg = _load_robot(args)
-    st = cfg.strategies
-    lo = args.min_visual_angle_deg if args.min_visual_angle_deg is not None else math.degrees(st.min_visual_angle_rad)
-    hi = args.max_visual_angle_deg if args.max_visual_angle_deg is not None else math.degrees(st.max_visual_angle_rad)
-    if lo >= hi:
-        if args.min_visual_angle_deg is not None:
-            raise ArgumentError(f"must be below --max-visual-angle-deg ({hi:g} deg)", "--min-visual-angle-deg")
-        raise ArgumentError(f"must be above the robot's min_visual_angle ({lo:g} deg)", "--max-visual-angle-deg")
-    margin = math.degrees(st.door_setpoint_margin_rad)
-    if hi - lo <= margin:
-        raise ArgumentError(f"the visual angles {lo:g} to {hi:g} deg leave no room for the door setpoint's "
-                            f"{margin:g} deg margin (strategies.door_setpoint_margin)",
-                            "--max-visual-angle-deg" if args.max_visual_angle_deg is not None else "--min-visual-angle-deg")
-    rad = lambda v: None if v is None else math.radians(v)  # noqa: E731
-    return with_overrides(cfg, hfov_rad=rad(args.fov_deg), min_visual_angle_rad=rad(args.min_visual_angle_deg),
-                          max_visual_angle_rad=rad(args.max_visual_angle_deg), range_m=args.range_m)
+    return place_robot(_load_robot(args), args.fov_deg, args.min_visual_angle_deg, args.max_visual_angle_deg,
+                       args.range_m)
+
+
+@contextlib.contextmanager
+def _build_progress(args, name: str):
+    """A progress bar on stderr while the places of ``name`` build (none with --quiet or off a terminal):
+    yields the ``progress(done, total, what)`` callback, or None."""
+    log.info("building places for %s", name)
+    if getattr(args, "quiet", False) or not sys.stderr.isatty():
+        yield None
+        return
+    from tqdm import tqdm
+
+    with tqdm(desc=f"places of {name}", unit="landmark", file=sys.stderr, leave=False) as bar:
+        def progress(done, total, what):
+            bar.total = total
+            bar.set_postfix_str(what, refresh=False)
+            bar.update(done - bar.n)
+        yield progress
 
 
 def _place_model(args, cfg=None):
@@ -465,18 +443,35 @@ def _place_model(args, cfg=None):
     from vgnav.places.build import build_place_model
 
     cfg = cfg if cfg is not None else _place_robot(args)
-    plan = load_floor_plan(args.map)
-    log.info("building places for %s", plan.name)
-    if getattr(args, "quiet", False) or not sys.stderr.isatty():
-        return build_place_model(plan, cfg)
-    from tqdm import tqdm
-
-    with tqdm(desc=f"places of {plan.name}", unit="landmark", file=sys.stderr, leave=False) as bar:
-        def progress(done, total, what):
-            bar.total = total
-            bar.set_postfix_str(what, refresh=False)
-            bar.update(done - bar.n)
+    plan = load_floor_plan(_map_argument(args))
+    with _build_progress(args, plan.name) as progress:
         return build_place_model(plan, cfg, progress)
+
+
+def _map_argument(args) -> str:
+    if args.map is None:
+        raise ArgumentError("give the floor plan (MAP), or a place graph with --graph FILE", "MAP")
+    return args.map
+
+
+def _setup(args, cfg, **world):
+    """The navigation set-up (:func:`~vgnav.navigation.navigation_setup`) of a command's MAP and --graph."""
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.navigation import navigation_setup
+
+    graph = getattr(args, "graph", None)
+    plan = load_floor_plan(_map_argument(args)) if args.map is not None or graph is None else None
+    if graph is not None:
+        return navigation_setup(plan, cfg, graph=graph, **world)
+    with _build_progress(args, plan.name) as progress:
+        return navigation_setup(plan, cfg, build_progress=progress, **world)
+
+
+def _recorded_map_line(nav) -> str | None:
+    """``# floor plan 'NAME' recorded in the place graph FILE`` when no MAP was given."""
+    if nav.graph_source is None or nav.plan.source is None or not nav.plan.source.startswith(nav.graph_source):
+        return None
+    return f"# floor plan {nav.plan.name!r} (sha256 {nav.plan.digest[:12]}), recorded in the place graph {nav.graph_source}"
 
 
 def cmd_places(args) -> int:
@@ -550,31 +545,21 @@ def _load_graph(path: str):
 
 
 def cmd_plan(args) -> int:
-    from vgnav.floorplan import load_floor_plan
-    from vgnav.floorplan.landmarks import extract_landmarks
-    from vgnav.navigation.executor import NavigationParams, fix_sight
-    from vgnav.places.planning import plan_route
-    from vgnav.sim.world import World
+    from vgnav.navigation import NavigationParams
 
     x, y, _ = _floats(args.start, 3, "--start")
-    cfg = _place_robot(args)
-    if args.graph:
-        G = _load_graph(args.graph)
-        plan = load_floor_plan(args.map)
-        landmarks = extract_landmarks(plan)
-    else:
-        model = _place_model(args, cfg)
-        G, plan, landmarks = model.graph, model.plan, model.landmarks
-    # the fixes the map offers the last stretch, as `vgnav run` plans with them
-    sight = fix_sight(World(plan, landmarks=landmarks), cfg)
-    cost, steps = plan_route(G, (x, y), args.goal, strategies=cfg.strategies, fix_sight=sight,
-                             max_along_m=NavigationParams.max_odometry_along_m)
+    nav = _setup(args, _place_robot(args))
+    cost, steps = nav.plan_route((x, y), args.goal, NavigationParams())
     driven = sum(s["length_m"] for s in steps)
     odometry = sum(s["length_m"] for s in steps if s["strategy"] == "odometry")
     share = odometry / driven if driven > 0 else 0.0
     if args.json:
-        _print_json({"steps": steps, "cost_m": cost, "path_m": driven, "odometry_m": odometry, "odometry_share": share})
+        _print_json({"map": nav.plan.name, "map_sha256": nav.plan.digest, "steps": steps, "cost_m": cost,
+                     "path_m": driven, "odometry_m": odometry, "odometry_share": share})
     else:
+        recorded = _recorded_map_line(nav)
+        if recorded:
+            print(recorded)
         for s in steps:
             print(s["text"])
         print(f"# cost {cost:.2f} m, {len(steps)} strategies, {driven:.2f} m"
@@ -584,11 +569,12 @@ def cmd_plan(args) -> int:
 
 def cmd_graph(args) -> int:
     from vgnav.floorplan.loaders import load_floor_plan
-    from vgnav.io.place_graph_file import save_place_graph
+    from vgnav.io.place_graph_file import graph_floor_plan, save_place_graph
 
     plot = _plot_path(args.plot)
     if args.graph:
-        G, plan = _load_graph(args.graph), load_floor_plan(args.map)
+        G = _load_graph(args.graph)
+        plan = graph_floor_plan(G, None if args.map is None else load_floor_plan(args.map), args.graph, args.map)
     else:
         model = _place_model(args)
         G, plan = model.graph, model.plan
@@ -624,56 +610,29 @@ DEMO_START = "3.5,2.5,0"      # room R1 of the default map, facing along the roo
 DEMO_GOAL = "15,2.5,90"       # room R3: through D1, along the corridor, through D3
 
 
-def _navigation(args, map_arg: str, start_text: str, goal_text: str):
-    """Plan and run; returns (result, model-or-graph, world, start, goal_xy, robot config)."""
-    import numpy as np
-
-    from vgnav.floorplan.landmarks import extract_landmarks
-    from vgnav.floorplan.loaders import load_floor_plan
-    from vgnav.navigation import NavigationParams, navigate
+def _navigation(args, start_text: str, goal_text: str, params):
+    """Plan and run; returns (result, navigation set-up, start)."""
     from vgnav.places.graph import parse_goal
-    from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
-    from vgnav.sim.world import World
 
     x, y, th = _floats(start_text, 3, "--start")
+    parse_goal(goal_text)
+    nav = _setup(args, _place_robot(args), blocked_doors=args.block, noise_px=args.noise_px, seed=args.seed)
+    progress = (lambda message: print(f"vgnav: {message}", file=sys.stderr)) if not args.quiet else None
+    start = (x, y, math.radians(th))
+    return nav.navigate(start, goal_text, params, progress=progress), nav, start
+
+
+def _goal_xy(goal_text: str):
+    from vgnav.places.graph import parse_goal
+
     goal = parse_goal(goal_text)
-    if getattr(args, "noise_px", 0.0) < 0:
-        raise ArgumentError("must be at least 0", "--noise-px")
-    if getattr(args, "max_odometry_m", 2.0) <= 0:
-        raise ArgumentError("must be positive", "--max-odometry-m")
-    along_m = getattr(args, "max_odometry_along_m", None)
-    if along_m is not None and not along_m > 0:
-        raise ArgumentError("must be positive", "--max-odometry-along-m")
-    cfg = _place_robot(args)
-    if getattr(args, "graph", None):
-        G = _load_graph(args.graph)
-        plan = load_floor_plan(map_arg)
-        landmarks = extract_landmarks(plan)
-    else:
-        model = _place_model(args, cfg)
-        G, plan, landmarks = model.graph, model.plan, model.landmarks
-    world = World(plan, post_height_m=cfg.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=landmarks)
-    known = {d.id for d in world.doors}
-    for door in getattr(args, "block", None) or []:
-        if door not in known:
-            raise ArgumentError(f"no doorway {door!r} in the map (it has {', '.join(sorted(known)) or 'none'})",
-                                "--block")
-        world = world.block_door(door)
-    sensor = GeometricSensor(world, cfg.camera.intrinsics, cfg.camera.max_range_m,
-                             SensorNoise(pixel_sigma_px=getattr(args, "noise_px", 0.0)),
-                             np.random.default_rng(getattr(args, "seed", 0)))
-    params = NavigationParams(max_odometry_m=getattr(args, "max_odometry_m", 2.0),
-                              **({} if along_m is None else {"max_odometry_along_m": along_m}))
-    progress = (lambda message: print(f"vgnav: {message}", file=sys.stderr)) if not getattr(args, "quiet", False) else None
-    result = navigate(G, world, cfg, (x, y, math.radians(th)), goal_text, sensor, params, progress=progress)
-    goal_xy = goal[1] if goal[0] == "pose" else None
-    return result, G, world, (x, y, math.radians(th)), goal_xy, cfg
+    return goal[1] if goal[0] == "pose" else None
 
 
-def _write_run_outputs(result, G, world, start, goal_xy, cfg, plot=None, gif=None, trajectory=None):
+def _write_run_outputs(result, nav, start, goal_xy, plot=None, gif=None, trajectory=None):
     from vgnav.io import atomic_output
 
+    G, world, cfg = nav.graph, nav.world, nav.robot
     hfov = cfg.camera.intrinsics.hfov_rad
     if plot is not None:
         from vgnav.viz.nav_plots import plot_navigation
@@ -709,8 +668,13 @@ def cmd_run(args) -> int:
     traj = Path(args.trajectory) if args.trajectory else None
     if traj is not None and traj.suffix.lower() != ".csv":
         raise ArgumentError("must end in .csv", "--trajectory")
-    result, G, world, start, goal_xy, cfg = _navigation(args, args.map, args.start, args.goal)
-    _write_run_outputs(result, G, world, start, goal_xy, cfg, plot, gif, traj)
+    from vgnav.navigation import NavigationParams
+
+    params = NavigationParams(max_odometry_m=args.max_odometry_m,
+                              **({} if args.max_odometry_along_m is None
+                                 else {"max_odometry_along_m": args.max_odometry_along_m}))
+    result, nav, start = _navigation(args, args.start, args.goal, params)
+    _write_run_outputs(result, nav, start, _goal_xy(args.goal), plot, gif, traj)
     if args.json:
         _print_json(_json_safe(result.to_dict()))
     else:
@@ -719,19 +683,20 @@ def cmd_run(args) -> int:
 
 
 def cmd_demo(args) -> int:
+    from vgnav.navigation import NavigationParams
+
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    args.map, args.graph, args.block, args.noise_px = "default", None, [], 0.0
-    args.fov_deg, args.min_visual_angle_deg, args.max_visual_angle_deg, args.range_m = None, None, None, None
-    args.max_odometry_m = 2.0
     print(f"vgnav demo: the default office, from {DEMO_START} (room R1) to {DEMO_GOAL} (room R3)")
-    result, G, world, start, goal_xy, cfg = _navigation(args, "default", DEMO_START, DEMO_GOAL)
+    demo = argparse.Namespace(**vars(args), map="default", graph=None, block=[], noise_px=0.0, fov_deg=None,
+                              min_visual_angle_deg=None, max_visual_angle_deg=None, range_m=None)
+    result, nav, start = _navigation(demo, DEMO_START, DEMO_GOAL, NavigationParams())
     from vgnav.io import atomic_output
     from vgnav.viz.place_plots import plot_place_graph
 
-    _write_run_outputs(result, G, world, start, goal_xy, cfg, out / "run.png", out / "run.gif", out / "trajectory.csv")
+    _write_run_outputs(result, nav, start, _goal_xy(DEMO_GOAL), out / "run.png", out / "run.gif", out / "trajectory.csv")
     with atomic_output(out / "place_graph.png") as tmp:
-        plot_place_graph(G, tmp, world.plan)
+        plot_place_graph(nav.graph, tmp, nav.plan)
     with atomic_output(out / "run.json") as tmp:
         tmp.write_text(json.dumps(_json_safe(result.to_dict()), indent=1))
     print("plan:")
@@ -743,8 +708,12 @@ def cmd_demo(args) -> int:
     return 0 if result.status == "succeeded" else 1
 
 
-def _add_place_flags(p, robot_file):
-    p.add_argument("map", metavar="MAP", help="floor plan file, or 'default'")
+def _add_place_flags(p, robot_file, map_optional: bool = False):
+    if map_optional:
+        p.add_argument("map", metavar="MAP", nargs="?",
+                       help="floor plan file, or 'default' (with --graph: checked against the graph's own)")
+    else:
+        p.add_argument("map", metavar="MAP", help="floor plan file, or 'default'")
     p.add_argument("--fov-deg", type=float, metavar="DEG",
                    help="the camera's horizontal field of view (default: the robot file's camera)")
     p.add_argument("--min-visual-angle-deg", type=float, metavar="DEG",
@@ -847,7 +816,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plan", parents=[robot_file], help="plan a route as a sequence of strategies",
                        description="Plan from a start pose to a goal (landmark id, place id, X,Y or X,Y,THETA_DEG).")
-    _add_place_flags(p, robot_file)
+    _add_place_flags(p, robot_file, map_optional=True)
     p.add_argument("--start", required=True, metavar="X,Y,THETA_DEG")
     p.add_argument("--goal", required=True)
     p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
@@ -858,7 +827,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("graph", parents=[robot_file], help="the place graph: draw it (paper Fig. 10), export it",
                        description="Build (or load with --graph) the place graph of a map; draw it, export it, "
                                    "summarise it.")
-    _add_place_flags(p, robot_file)
+    _add_place_flags(p, robot_file, map_optional=True)
     p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
     p.add_argument("--plot", metavar="FILE", help="draw the place graph over the floor (.png, .pdf or .svg)")
     p.add_argument("--save", metavar="FILE", help="write the graph: GraphML when FILE ends in .graphml, node-link JSON otherwise")
@@ -870,7 +839,7 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Plan on the place graph and run the plan's strategies with the simulated sensor "
                                    "in the loop, replanning when a strategy fails. Exit 0 when the goal is reached, "
                                    "1 when not.")
-    _add_place_flags(p, robot_file)
+    _add_place_flags(p, robot_file, map_optional=True)
     p.add_argument("--start", required=True, metavar="X,Y,THETA_DEG")
     p.add_argument("--goal", required=True, help="a landmark id, a place id, or X,Y / X,Y,THETA_DEG")
     p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
@@ -919,6 +888,19 @@ def negative_values_joined(argv: Sequence[str]) -> list[str]:
     return out
 
 
+_FLAG_OF = {"blocked_doors": "--block", "distance_m": "--distance", "stop_before_m": "--stop-before",
+            "heading_deg": "--heading", "offset_m": "--offset", "width_m": "--width", "floor_plan": "MAP"}
+"""The flag of a library parameter whose name is not the flag's (``noise_px`` is ``--noise-px``)."""
+
+
+def _as_flag(err: VgnavError) -> VgnavError:
+    """A library's :class:`ArgumentError` names its parameter (``noise_px``); the user typed a flag
+    (``--noise-px``): the error names that."""
+    if isinstance(err, ArgumentError) and err.source and re.fullmatch(r"[a-z][a-z0-9_]*", err.source):
+        err.source = _FLAG_OF.get(err.source, "--" + err.source.replace("_", "-"))
+    return err
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
@@ -930,7 +912,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise ArgumentError("choose a command (see 'vgnav --help')")
         return func(args)
     except VgnavError as err:
-        print(f"vgnav: error: {err}", file=sys.stderr)
+        print(f"vgnav: error: {_as_flag(err)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("vgnav: interrupted", file=sys.stderr)

@@ -9,6 +9,8 @@ landmark extraction build on this type; it validates itself.
 
 from __future__ import annotations
 
+import hashlib
+import json
 import math
 from dataclasses import dataclass, field
 from typing import Iterable
@@ -118,6 +120,26 @@ class FloorPlan:
     ) -> "FloorPlan":
         """Build from an exterior ring and obstacle rings (lists of (x, y) in m)."""
         return cls(Polygon(list(exterior), [list(h) for h in holes]), tuple(doorways), **kwargs)
+
+    def to_mapping(self) -> dict:
+        """The plan as a vgnav YAML mapping (``name``, ``free_space: {exterior, holes}``, ``doorways``), every
+        coordinate as it is (rings without their closing point); :func:`~vgnav.floorplan.loaders.
+        floor_plan_from_yaml_mapping` reads it back to an equal plan."""
+        def ring(r):
+            return [[float(x), float(y)] for x, y in list(r.coords)[:-1]]
+
+        return {"name": self.name,
+                "free_space": {"exterior": ring(self.free_space.exterior),
+                               "holes": [ring(h) for h in self.free_space.interiors]},
+                "doorways": [{"name": d.name, "posts": [[float(c) for c in d.post_a], [float(c) for c in d.post_b]]}
+                             for d in self.doorways]}
+
+    @property
+    def digest(self) -> str:
+        """SHA-256 (hex) of the plan's free space and doorways: :meth:`to_mapping` without the name, as
+        canonical JSON. Two plans with the same digest have the same geometry; a file renamed keeps it."""
+        data = {k: v for k, v in self.to_mapping().items() if k != "name"}
+        return hashlib.sha256(json.dumps(data, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
     def doorway(self, name: str) -> Doorway:
         """The doorway called ``name``."""

@@ -38,7 +38,7 @@ import networkx as nx
 import numpy as np
 from shapely.geometry import Point
 
-from vgnav.errors import VgnavError
+from vgnav.errors import ArgumentError, VgnavError
 from vgnav.geometry.roadmap import VisibilityRoadmap
 from vgnav.geometry.se2 import rot2, se2_apply, se2_compose
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
@@ -53,7 +53,8 @@ from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.strategies.base import Status
 
 __all__ = ["NavigationParams", "NavigationResult", "GoTo", "BackOff", "door_fix", "walls_fix", "Planner", "Runs",
-           "EdgeOutcome", "EdgeRunner", "StretchOutcome", "go_to", "last_stretch", "navigate"]
+           "EdgeOutcome", "EdgeRunner", "StretchOutcome", "go_to", "last_stretch", "navigate", "fix_sight",
+           "stretch_roadmap"]
 
 
 @dataclass(frozen=True)
@@ -69,6 +70,21 @@ class NavigationParams:
     max_replans: int = 10
     tries_per_edge: int = 2          # a strategy that failed this often is taken out of the graph
     failed_penalty_m: float = 10.0   # before that, each failure makes it dearer by this much
+
+    def __post_init__(self):
+        """Every value a finite number, positive (the odometry budgets may be 0: no odometry), the counts
+        whole numbers of at least 1: an :class:`~vgnav.errors.ArgumentError` names the one that is not."""
+        for name in ("max_odometry_m", "max_odometry_along_m", "position_tolerance_m", "heading_tolerance_deg",
+                     "edge_time_s", "failed_penalty_m"):
+            value, zero_ok = getattr(self, name), name.startswith("max_odometry")
+            if (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)
+                    or not (value >= 0 if zero_ok else value > 0)):
+                raise ArgumentError(f"must be a {'non-negative' if zero_ok else 'positive'} number, got {value!r}",
+                                    name)
+        for name in ("max_replans", "tries_per_edge"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ArgumentError(f"must be a whole number of at least 1, got {value!r}", name)
 
 
 @dataclass
@@ -510,6 +526,12 @@ def fix_sight(world, robot_cfg) -> FixSight:
                     range_m=robot_cfg.camera.max_range_m, door_range_m=FIX_FAR_M)
 
 
+def stretch_roadmap(world, robot_cfg) -> VisibilityRoadmap:
+    """The roadmap of the region the last stretch drives in: free space shrunk by the robot's radius, the
+    safety margin and 0.1 m."""
+    return VisibilityRoadmap(world.plan.free_space.buffer(-(robot_cfg.base.clearance_m + 0.1)))
+
+
 def _tilt(robot_cfg, text: str) -> float:
     return robot_cfg.tilt_rad("wall_following" if text.startswith("FollowWall") else "door_servoing")
 
@@ -739,8 +761,7 @@ def navigate(G: nx.DiGraph, world, robot_cfg, start, goal_text: str, sensor, par
     goal_theta = None
     if goal[0] == "pose" and len(goal_text.split(",")) == 3:
         goal_theta = math.radians(float(goal_text.split(",")[2]))
-    # the region the last stretch drives in: free space shrunk by the robot's radius, the margin and 0.1 m
-    roadmap = VisibilityRoadmap(world.plan.free_space.buffer(-(robot_cfg.base.clearance_m + 0.1)))
+    roadmap = stretch_roadmap(world, robot_cfg)
     planner = Planner(G, roadmap, goal_text, params, landmarks=world.landmarks, fix_sight=fix_sight(world, robot_cfg))
     steps = planner.plan(start[:2])
     runs = Runs(world, robot_cfg, start, sensor, params, say)

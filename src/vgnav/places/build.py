@@ -7,7 +7,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from vgnav.errors import ConfigError
+from vgnav.errors import ArgumentError, ConfigError
 from vgnav.floorplan.landmarks import ExtractionParams, Landmarks, extract_landmarks
 from vgnav.floorplan.model import FloorPlan
 from vgnav.floorplan.rooms import room_of, rooms
@@ -17,7 +17,7 @@ from vgnav.places.graph import GraphParams, build_place_graph
 from vgnav.places.wall_place import WALL_SIDES, WallPlaceParams, following_distance, wall_band, wall_place_region
 from vgnav.vision.camera import CameraIntrinsics
 
-__all__ = ["PlaceModel", "build_place_model", "place_params", "with_overrides"]
+__all__ = ["PlaceModel", "build_place_model", "place_params", "place_robot", "with_overrides"]
 
 
 @dataclass
@@ -70,6 +70,40 @@ def with_overrides(robot, hfov_rad: float | None = None, min_visual_angle_rad: f
     return replace(robot, camera=camera, strategies=strategies)
 
 
+PLACE_FLAG_BOUNDS = {"fov_deg": (1.0, 179.0), "min_visual_angle_deg": (0.5, 170.0),
+                     "max_visual_angle_deg": (1.0, 179.0), "range_m": (0.5, 100.0)}
+"""The bounds of :func:`place_robot`'s values (degrees, metres)."""
+
+
+def place_robot(robot, fov_deg: float | None = None, min_visual_angle_deg: float | None = None,
+                max_visual_angle_deg: float | None = None, range_m: float | None = None):
+    """``robot`` with the places' values a study varies (those not None): the camera's horizontal field of
+    view ``fov_deg`` and range ``range_m``, the door places' visual angles (:func:`with_overrides`). Each is
+    checked against ``PLACE_FLAG_BOUNDS``, and the angles against each other and the door setpoint's
+    margin; an :class:`~vgnav.errors.ArgumentError` names the parameter at fault."""
+    given = {"fov_deg": fov_deg, "min_visual_angle_deg": min_visual_angle_deg,
+             "max_visual_angle_deg": max_visual_angle_deg, "range_m": range_m}
+    for name, value in given.items():
+        lo, hi = PLACE_FLAG_BOUNDS[name]
+        if value is not None and not (isinstance(value, (int, float)) and lo <= value <= hi):
+            raise ArgumentError(f"must be between {lo:g} and {hi:g}, got {value!r}", name)
+    st = robot.strategies
+    lo = min_visual_angle_deg if min_visual_angle_deg is not None else math.degrees(st.min_visual_angle_rad)
+    hi = max_visual_angle_deg if max_visual_angle_deg is not None else math.degrees(st.max_visual_angle_rad)
+    if lo >= hi:
+        if min_visual_angle_deg is not None:
+            raise ArgumentError(f"must be below the largest visual angle ({hi:g} deg)", "min_visual_angle_deg")
+        raise ArgumentError(f"must be above the robot's min_visual_angle ({lo:g} deg)", "max_visual_angle_deg")
+    margin = math.degrees(st.door_setpoint_margin_rad)
+    if hi - lo <= margin:
+        raise ArgumentError(f"the visual angles {lo:g} to {hi:g} deg leave no room for the door setpoint's "
+                            f"{margin:g} deg margin (strategies.door_setpoint_margin)",
+                            "max_visual_angle_deg" if max_visual_angle_deg is not None else "min_visual_angle_deg")
+    rad = lambda v: None if v is None else math.radians(v)  # noqa: E731
+    return with_overrides(robot, hfov_rad=rad(fov_deg), min_visual_angle_rad=rad(min_visual_angle_deg),
+                          max_visual_angle_rad=rad(max_visual_angle_deg), range_m=range_m)
+
+
 def _with_hfov(K: CameraIntrinsics, hfov_rad: float) -> CameraIntrinsics:
     """``K`` with ``fx, fy`` scaled by one factor ``k`` so that ``atan(cx/(k fx)) + atan((w - cx)/(k fx))
     = hfov_rad`` (bisection on ``log k``; the field of view falls as ``k`` grows)."""
@@ -116,6 +150,7 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     gateways = find_gateways(places)
     graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners,
                               plan.free_space)
+    graph.graph["floor_plan"] = plan  # what the graph was built from: saved with it (vgnav.io.place_graph_file)
     report(total, total, "place graph")
     return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
                       float(uncovered(shrunk, places).area), robot.base.radius_m, dp, wp, cut, clearance)

@@ -587,7 +587,6 @@ def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side:
     if ok.any():
         lines = shapely.linestrings(np.stack([np.broadcast_to(p, pts[ok].shape), pts[ok]], axis=1))
         ok[np.flatnonzero(ok)] = shapely.covers(F, lines)
-    spacing = length / (len(s) - 1)
     run = np.concatenate([[0], np.cumsum(ok)])
     coarse = _samples(length, params.step_m)  # the pieces of the region's construction, at this resolution
     scale = (len(s) - 1) / (len(coarse) - 1)

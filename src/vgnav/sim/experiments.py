@@ -10,19 +10,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vgnav.errors import ArgumentError
 from vgnav.robot import RobotConfig
 from vgnav.sim.episode import Episode, run_episode
 from vgnav.sim.evaluate import door_servoing_metrics, wall_following_metrics
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import DoorScenario, WallScenario, door_scenario, wall_scenario
-from vgnav.sim.sensor import GeometricSensor, SensorNoise
+from vgnav.sim.sensor import GeometricSensor
 from vgnav.strategies.door_servoing import DoorServoing
+from vgnav.sim.world import DOOR_POST_ABOVE_CAMERA_M
 from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
 
 __all__ = ["DOOR_POST_ABOVE_CAMERA_M", "WallRun", "DoorRun", "wall_following_run", "door_servoing_run",
-           "door_world"]
-
-DOOR_POST_ABOVE_CAMERA_M = 0.25  # door fiducials this far above the optical centre: depth from their elevation
+           "door_world", "check_wall_setup", "check_door_setup", "check_noise"]
 
 
 @dataclass
@@ -46,9 +46,49 @@ class DoorRun:
     setpoint: tuple[float, float]
 
 
+def check_noise(noise_px: float, seed) -> None:
+    """The sensor noise of a set-up: 0 to 20 px of pixel noise (sigma), a non-negative seed."""
+    if not (isinstance(noise_px, (int, float)) and 0.0 <= noise_px <= 20.0):
+        raise ArgumentError(f"must be between 0 and 20 px, got {noise_px!r}", "noise_px")
+    if isinstance(seed, (int, np.integer)) and seed < 0:
+        raise ArgumentError(f"must be a non-negative integer, got {seed}", "seed")
+
+
+def check_wall_setup(robot: RobotConfig, distance_m: float, stop_before_m: float, heading_deg: float | None = None,
+                     offset_m: float | None = None) -> None:
+    """The Fig. 4 set-up's values for ``robot``: the desired distance 0.3 to 4 m and beyond the robot's
+    radius + 5 cm, the stop 0 to 8 m before the wall's end, the start heading within +-180 deg and its
+    offset keeping the disc on the floor and off the wall (when given). An
+    :class:`~vgnav.errors.ArgumentError` names the value at fault."""
+    if not 0.3 <= distance_m <= 4.0:
+        raise ArgumentError(f"must be between 0.3 and 4 m, got {distance_m:g}", "distance_m")
+    if distance_m <= robot.base.radius_m + 0.05:
+        raise ArgumentError(f"must exceed the robot radius ({robot.base.radius_m:g} m) with a margin", "distance_m")
+    if not 0.0 <= stop_before_m <= 8.0:
+        raise ArgumentError(f"must be between 0 and 8 m, got {stop_before_m:g}", "stop_before_m")
+    if heading_deg is not None and not -180.0 <= heading_deg <= 180.0:
+        raise ArgumentError(f"must be between -180 and 180 deg, got {heading_deg:g}", "heading_deg")
+    if offset_m is not None and not -distance_m + robot.base.radius_m < offset_m <= 3.0:
+        raise ArgumentError(f"puts the robot's disc into the wall or off the floor: {offset_m:g} m", "offset_m")
+
+
+def check_door_setup(robot: RobotConfig, width_m: float, start=None) -> None:
+    """The door set-up's values for ``robot``: a door 0.5 to 2 m wide with 5 cm to spare each side of the
+    disc, a start ``(x, y, theta_rad)`` (when given) in front of it (x < 0) with the disc on the floor."""
+    if not 0.5 <= width_m <= 2.0:
+        raise ArgumentError(f"must be between 0.5 and 2 m, got {width_m:g}", "width_m")
+    if width_m <= 2 * robot.base.radius_m + 0.1:
+        raise ArgumentError(f"{width_m:g} m is too narrow for the robot's {2 * robot.base.radius_m:g} m disc", "width_m")
+    if start is not None:
+        x, y = float(start[0]), float(start[1])
+        if x >= 0:
+            raise ArgumentError(f"the robot must start in front of the door (x < 0), got x = {x:g}", "start")
+        if door_world(robot, width_m).world.clearance_m(x, y, robot.base.radius_m) < 0:
+            raise ArgumentError(f"the robot's disc at ({x:g}, {y:g}) overlaps a wall or leaves the floor", "start")
+
+
 def _sensor(world, robot: RobotConfig, noise_px: float, seed, fault=None):
-    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m,
-                             SensorNoise(pixel_sigma_px=noise_px), np.random.default_rng(seed))
+    sensor = GeometricSensor.for_robot(world, robot, noise_px, seed)
     return fault(sensor) if fault is not None else sensor
 
 
@@ -59,6 +99,9 @@ def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, 
     The distance and stop-before default to the robot's strategy configuration."""
     distance_m = robot.strategies.wall_distance_m if distance_m is None else distance_m
     stop_before_m = robot.strategies.stop_before_m if stop_before_m is None else stop_before_m
+    if scenario is None:
+        check_wall_setup(robot, distance_m, stop_before_m, heading_deg, offset_m)
+    check_noise(noise_px, seed)
     sc = scenario or wall_scenario(distance_m=distance_m, post_height_m=robot.camera.height_m)
     x, y, th = sc.start_pose(offset_m, heading_deg)
     params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side)
@@ -75,7 +118,10 @@ def door_world(robot: RobotConfig, width_m: float) -> DoorScenario:
 
 def door_servoing_run(robot: RobotConfig, start, width_m: float = 0.9, noise_px: float = 0.0, seed=0, fault=None,
                       max_time_s: float = 180.0) -> DoorRun:
-    """Door servoing from ``start = (x, y, theta_rad)`` in the door's frame, through the doorway."""
+    """Door servoing from ``start = (x, y, theta_rad)`` in the door's frame, through the doorway
+    (the values checked by :func:`check_door_setup` and :func:`check_noise`)."""
+    check_door_setup(robot, width_m, start)
+    check_noise(noise_px, seed)
     sc = door_world(robot, width_m)
     post_h = robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M
     strategy = DoorServoing(sc.door_id, width_m, post_h, robot)

@@ -132,6 +132,21 @@ class GeometricSensor:
     wall_inset_m: float = 0.04
     _queue: deque = field(default_factory=deque, init=False, repr=False)
 
+    @classmethod
+    def for_robot(cls, world: World, robot, noise_px: float = 0.0, seed=0) -> "GeometricSensor":
+        """The sensor of ``robot``'s camera (its intrinsics and range) in ``world``, with Gaussian pixel
+        noise of ``noise_px`` (sigma, px) drawn from a generator seeded with ``seed`` (an int or a sequence
+        of ints, as :func:`numpy.random.default_rng` takes). A negative, NaN or infinite ``noise_px`` or a
+        negative seed is an :class:`~vgnav.errors.ArgumentError` naming the parameter."""
+        from vgnav.errors import ArgumentError
+
+        if not (isinstance(noise_px, (int, float)) and math.isfinite(noise_px) and noise_px >= 0):
+            raise ArgumentError(f"must be a non-negative number of pixels, got {noise_px!r}", "noise_px")
+        if np.any(np.asarray(seed) < 0):
+            raise ArgumentError(f"must be a non-negative integer, got {seed!r}", "seed")
+        return cls(world, robot.camera.intrinsics, robot.camera.max_range_m, SensorNoise(pixel_sigma_px=float(noise_px)),
+                   np.random.default_rng(seed))
+
     def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
         m = self._noisy(self.true_measurement(t_s, wTc, attend))
         self._queue.append(m)

@@ -25,7 +25,11 @@ from shapely.geometry import LineString, Point
 from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.floorplan.model import POST_HEIGHT_M
 
-__all__ = ["DoorLandmark", "WallLandmark", "World"]
+__all__ = ["DOOR_POST_ABOVE_CAMERA_M", "DoorLandmark", "WallLandmark", "World"]
+
+DOOR_POST_ABOVE_CAMERA_M = 0.25
+"""A doorway's fiducials (its posts, seen as points) sit this far above the robot's optical centre, so that
+their elevation in the image gives their depth (:mod:`vgnav.platform.perception`)."""
 
 
 @dataclass(frozen=True)
@@ -146,6 +150,23 @@ class World:
         self.wall_starts = np.array([[*w.start, 0.0] for w in walls]).reshape(-1, 3)
         self.wall_ends = np.array([[*w.end, 0.0] for w in walls]).reshape(-1, 3)
         self._obstacles = self._build_obstacles()
+
+    @classmethod
+    def for_robot(cls, plan: FloorPlan, robot, landmarks=None, blocked_doors: Iterable[str] = ()) -> "World":
+        """The world a robot navigates: ``plan`` with the door fiducials ``DOOR_POST_ABOVE_CAMERA_M`` above
+        ``robot``'s camera, the ``landmarks`` the place graph was built on (their ids are the plan's), and a
+        panel across each doorway in ``blocked_doors`` (``door:D1``; the plan does not know of them).
+        An unknown door id is an :class:`~vgnav.errors.ArgumentError` naming ``blocked_doors``."""
+        from vgnav.errors import ArgumentError
+
+        world = cls(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=landmarks)
+        known = {d.id for d in world.doors}
+        for door in blocked_doors:
+            if door not in known:
+                raise ArgumentError(f"no doorway {door!r} in the map (it has {', '.join(sorted(known)) or 'none'})",
+                                    "blocked_doors")
+            world = world.block_door(door)
+        return world
 
     def _build_obstacles(self):
         geoms = [self.plan.free_space.boundary, *self.blocks]

@@ -1,0 +1,108 @@
+"""What a navigation run needs, in one call: the robot, the floor plan, its landmarks, the place graph, the
+simulated world and the camera in it.
+
+:func:`navigation_setup` is what ``vgnav run`` and ``vgnav plan`` do before they plan: the place graph is
+built from the floor plan (:func:`~vgnav.places.build.build_place_model`) or loaded from a file saved by
+``vgnav places --save``, whose recorded floor plan serves when no map is given and is checked against the
+map when one is (:func:`~vgnav.io.place_graph_file.graph_floor_plan`). Every bad value is a
+:class:`~vgnav.errors.VgnavError` naming the parameter or the file, raised before anything runs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterable
+
+import networkx as nx
+
+from vgnav.errors import ArgumentError
+from vgnav.floorplan import FloorPlan, load_floor_plan
+from vgnav.floorplan.landmarks import ExtractionParams, Landmarks, extract_landmarks
+from vgnav.navigation.executor import NavigationParams, NavigationResult, fix_sight, navigate, stretch_roadmap
+from vgnav.places.build import PlaceModel, build_place_model
+from vgnav.places.planning import plan_route
+from vgnav.robot import RobotConfig
+from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.world import World
+
+__all__ = ["NavigationSetup", "navigation_setup"]
+
+
+@dataclass
+class NavigationSetup:
+    """A robot in a world with its place graph: plan on ``graph``, run with ``sensor`` in ``world``.
+
+    ``model`` is the place model when the graph was built here (None when it was loaded from
+    ``graph_source``)."""
+
+    robot: RobotConfig
+    plan: FloorPlan
+    landmarks: Landmarks
+    graph: nx.DiGraph
+    world: World
+    sensor: GeometricSensor
+    model: PlaceModel | None = None
+    graph_source: str | None = None
+
+    def navigate(self, start, goal: str, params: NavigationParams | None = None, progress=None) -> NavigationResult:
+        """Plan from ``start = (x_m, y_m, theta_rad)`` to ``goal`` (a landmark id, a place id, ``X,Y`` or
+        ``X,Y,THETA_DEG``) and run it (:func:`~vgnav.navigation.executor.navigate`)."""
+        return navigate(self.graph, self.world, self.robot, _start_pose(start), goal, self.sensor, params,
+                        progress=progress)
+
+    def plan_route(self, start_xy, goal: str, params: NavigationParams | None = None):
+        """``(cost_m, steps)``: the plan ``navigate`` starts with, from ``start_xy`` (the last stretch
+        planned on the fixes the map offers, :func:`~vgnav.navigation.executor.fix_sight`)."""
+        params = params or NavigationParams()
+        x, y = _start_pose((*tuple(start_xy)[:2], 0.0))[:2]
+        return plan_route(self.graph, (x, y), goal, stretch_roadmap(self.world, self.robot), params.max_odometry_m,
+                          strategies=self.robot.strategies, fix_sight=fix_sight(self.world, self.robot),
+                          max_along_m=params.max_odometry_along_m)
+
+
+def _start_pose(start) -> tuple[float, float, float]:
+    try:
+        x, y, th = (float(v) for v in start)
+    except (TypeError, ValueError):
+        raise ArgumentError(f"must be (x_m, y_m, theta_rad), got {start!r}", "start") from None
+    if not all(math.isfinite(v) for v in (x, y, th)):
+        raise ArgumentError(f"must be finite numbers, got {start!r}", "start")
+    return x, y, th
+
+
+def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: RobotConfig | None = None, *,
+                     graph: nx.DiGraph | str | Path | None = None, blocked_doors: Iterable[str] = (),
+                     noise_px: float = 0.0, seed=0, build_progress=None) -> NavigationSetup:
+    """Everything a navigation needs for ``robot`` (default: the packaged robot) on ``floor_plan`` (a
+    :class:`~vgnav.floorplan.FloorPlan`, a map file or ``"default"``).
+
+    ``graph``: a place graph (or the file of one) to plan on instead of building it; its recorded floor
+    plan is used when ``floor_plan`` is None, and must match ``floor_plan`` when both are given.
+    ``blocked_doors``: doorways (``door:D1``) with a panel across at run time (the graph does not know).
+    ``noise_px``, ``seed``: the sensor's Gaussian pixel noise and its generator's seed.
+    ``build_progress(done, total, what)``: called while the places build.
+    """
+    from vgnav.io import default_robot_config
+    from vgnav.io.place_graph_file import graph_floor_plan, load_place_graph
+
+    robot = robot or default_robot_config()
+    plan = load_floor_plan(floor_plan) if isinstance(floor_plan, (str, Path)) else floor_plan
+    model, graph_source = None, None
+    if graph is None:
+        if plan is None:
+            raise ArgumentError("give a floor plan or a place graph", "floor_plan")
+        model = build_place_model(plan, robot, build_progress)
+        G, landmarks = model.graph, model.landmarks
+    else:
+        if isinstance(graph, (str, Path)):
+            graph_source, G = str(graph), load_place_graph(graph)
+        else:
+            G = graph
+        plan = graph_floor_plan(G, plan, graph_source or "the place graph",
+                                None if plan is None else (plan.source or str(floor_plan)))
+        landmarks = extract_landmarks(plan, ExtractionParams.for_robot(robot))
+    world = World.for_robot(plan, robot, landmarks, blocked_doors)
+    sensor = GeometricSensor.for_robot(world, robot, noise_px, seed)
+    return NavigationSetup(robot, plan, landmarks, G, world, sensor, model, graph_source)
