@@ -64,7 +64,7 @@ def test_servo_door_seeded_start_is_reproducible(capsys):
     (["servo", "wall", "--offset", "0"], "needs --heading DEG and --offset M"),
     (["servo", "wall", "--heading", "0", "--offset", "-1.4"], "--offset: puts the robot's disc into the wall"),
     (["servo", "wall", "--heading", "0", "--offset", "0", "--distance", "0.1"], "--distance: must be between"),
-    (["servo", "wall", "--heading", "0", "--offset", "0", "--noise-px", "-1"], "--noise-px: must be between"),
+    (["servo", "wall", "--heading", "0", "--offset", "0", "--noise-px", "-1"], "--noise-px: must be a non-negative number of pixels up to 20"),
     (["servo", "wall", "--figure4"], "--figure4: needs --plot FILE"),
     (["servo", "door", "--start", "1,0,0"], "--start: the robot must start in front of the door"),
     (["servo", "door", "--start=-0.05,0.6,0"], "overlaps a wall"),

@@ -22,18 +22,20 @@ def starts_for(robot, width, n, seed):
     return sample_door_starts(sc, robot, np.random.default_rng(seed), n)
 
 
-CASES = [(w, noise, i) for w in (0.7, 0.9, 1.2) for noise in (0.0, 1.0) for i in range(1)]
+SEED = 1  # one seed for every case, for the start draws and the noise alike
 
 
-@pytest.mark.parametrize("width, noise_px, i", CASES)
-def test_reaches_the_setpoint_and_passes(robot, width, noise_px, i):
-    start = starts_for(robot, width, 2, seed=int(width * 10) + 7 * int(noise_px))[i]
-    ep, m, strategy, sc = run(robot, width, start, noise_px, seed=i + 1)
-    assert ep.status == "succeeded", ep.reason
-    assert m["final_position_error_m"] < 0.05
-    assert m["passed"]
-    assert ep.contacts == 0 and ep.min_clearance_m > 0
-    assert m["max_visual_angle_deg"] < math.degrees(strategy.alpha_max)
+@pytest.mark.parametrize("noise_px", [0.0, 1.0])
+@pytest.mark.parametrize("width", [0.7, 0.9, 1.2])
+def test_reaches_the_setpoint_and_passes(robot, width, noise_px):
+    """From two starts drawn in the doorway's place (the same draw, with and without noise)."""
+    for start in starts_for(robot, width, 2, seed=SEED):
+        ep, m, strategy, sc = run(robot, width, start, noise_px, seed=SEED)
+        assert ep.status == "succeeded", (start, ep.reason)
+        assert m["final_position_error_m"] < 0.05
+        assert m["passed"]
+        assert ep.contacts == 0 and ep.min_clearance_m > 0
+        assert m["max_visual_angle_deg"] < math.degrees(strategy.alpha_max)
 
 
 @pytest.mark.parametrize("start", [(-1.35, 0.3, 0.0), (-4.5, 0.0, math.radians(80)), (-1.2, -1.0, math.radians(-30)),

@@ -1,6 +1,5 @@
 """Where the map offers landmark fixes (vgnav.places.fix_sight), and the planner's use of it."""
 
-import math
 
 import numpy as np
 import pytest

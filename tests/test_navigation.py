@@ -210,7 +210,10 @@ def test_vgnav_run_json_plot_and_trajectory(tmp_path, capsys):
     (["--block", "door:D9"], "--block: no doorway 'door:D9'"),
     (["--gif", "x.png"], "--gif: picture must end in .gif"),
     (["--trajectory", "x.txt"], "--trajectory: must end in .csv"),
-    (["--noise-px", "-1"], "--noise-px: must be at least 0"),
+    (["--noise-px", "-1"], "--noise-px: must be a non-negative number of pixels"),
+    (["--noise-px", "nan"], "--noise-px: must be a non-negative number of pixels up to 20, got nan"),
+    (["--max-odometry-m", "nan"], "--max-odometry-m: must be a non-negative number, got nan"),
+    (["--seed", "-1"], "--seed: must be a non-negative integer"),
 ])
 def test_run_errors(capsys, argv, message):
     assert main(["run", str(TWO_DOORS), "--start", "2,2,0", "--goal", "8,2", "-q", *argv]) == 2

@@ -164,8 +164,12 @@ def test_edge_cost_is_the_mean_path_length_over_the_place(office_graph):
         end = np.asarray(d["end"])
         if d["strategy"] == "wall":
             expected = wall_path_length(pts, end).mean()
-        else:  # at least the straight distance; at most the way via the door's setpoint
-            assert d["cost"] >= np.linalg.norm(pts - end, axis=1).mean() - 1e-9
+        elif d["strategy"] == "door":  # out to the setpoint on the door's axis, then through to the end
+            setpoint = np.asarray(d["setpoint"])
+            expected = door_path_length(pts, setpoint, end).mean()
+            assert np.linalg.norm(setpoint - end) > 1.0  # the setpoint is well before the doorway ...
+            assert d["cost"] > np.linalg.norm(pts - end, axis=1).mean() + 0.05  # ... so the way is longer than straight
+        else:
             continue
         assert d["cost"] == pytest.approx(expected)
     # the path via the setpoint: out to it, then along the axis
@@ -309,7 +313,6 @@ def test_obstructed_first_legs_cost_more_and_wall_entry():
 
 def test_the_robot_files_strategies_go_on_the_edges_the_planner_reads(office_graph, tmp_path):
     from vgnav.io import load_robot_config
-    from vgnav.places.planning import strategy_cost
 
     plan, G, places = office_graph
     f = tmp_path / "r.yaml"

@@ -20,7 +20,7 @@ from vgnav.sim.world import World
 @pytest.fixture(scope="module")
 def office(robot):
     plan = load_floor_plan("default")
-    return World(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=extract_landmarks(plan))
+    return World.for_robot(plan, robot, extract_landmarks(plan))
 
 
 def geometry(robot):
@@ -43,14 +43,56 @@ def run_init_servo(world, robot, start, params, max_time_s=60.0):
     return run, sim, sensor
 
 
+class Hold:
+    """A base at rest for ``seconds``: the process that ends a ``Track || ServoC || Hold`` run."""
+
+    def __new__(cls, seconds):
+        from vgnav.language.runtime import Process
+        from vgnav.strategies.base import Status
+
+        class _Hold(Process):
+            actuators = frozenset({"base"})
+
+            def start(self, ctx):
+                self.t0 = ctx.t_s
+
+            def tick(self, ctx):
+                ctx.command("base", (0.0, 0.0))
+                return Status.SUCCEEDED if ctx.t_s - self.t0 >= seconds else Status.RUNNING
+        return _Hold()
+
+
 @pytest.mark.parametrize("heading_deg", [90.0, 0.0, -90.0, 180.0])
 def test_search_finds_the_door_from_any_heading_and_servo_c_centres_it(office, robot, heading_deg):
+    """InitServo finds D1 by turning the pan (and the base where the pan cannot reach); then, with the base at
+    rest, ServoC brings the posts' image midpoint to the image centre (eq. 7) and holds it there, where the
+    pan's range allows."""
+    from vgnav.language.runtime import ParallelNode, SequenceNode
+
     params = LookingParams.for_robot(robot)
-    run, sim, sensor = run_init_servo(office, robot, (3.5, 2.5, math.radians(heading_deg)), params)
+    start = (3.5, 2.5, math.radians(heading_deg))
+    init = instantiate(parse_expression("InitServo(door:D1)(s)"), registry(robot, params),
+                       parse_definitions(PAPER_DEFINITIONS))
+    hold = ParallelNode([Track(None, "s", params), ServoC(params, geometry(robot)), Hold(3.0)])
+    sim = SimulatedRobot(robot, RobotState(*start), tilt_rad=robot.tilt_rad("door_servoing"))
+    sensor = GeometricSensor(office, robot.camera.intrinsics, robot.camera.max_range_m)
+    centres = []
+    run = run_process(office, sim, sensor, SequenceNode([init, hold]), max_time_s=60.0,
+                      on_tick=lambda ctx: centres.append(getattr(features_of(ctx.measurement, "door:D1"), "centre_x",
+                                                                 None)))
     assert run.status == "succeeded", run.reason
-    feats = run.ctx.values["InitServo.s"] if "InitServo.s" in run.ctx.values else run.ctx.values["s"]
-    assert feats.landmark == "door:D1"
+    assert run.ctx.values["s"].landmark == "door:D1"
     assert run.contacts == 0 and np.allclose(run.trajectory[:, 1:3], [3.5, 2.5])  # the base only turned
+    held = centres[-int(3.0 / robot.camera.frame_period_s):]  # the 3 s of the base at rest
+    assert all(c is not None for c in held)
+    assert all(abs(b) <= abs(a) + 1e-6 for a, b in zip(held, held[1:]))  # the error only shrinks ...
+    pan = run.trajectory[-1, 4]
+    if abs(pan) > robot.pan.max_rad - 1e-6:  # found at the pan's limit (heading -90: D1 behind, 170 deg round):
+        assert abs(held[-1]) > 0.05          # ServoC cannot centre past it with the base at rest
+        return
+    assert abs(held[-1]) < 1e-3  # ... to the centre (normalized x; half a pixel at f = 500 px)
+    found = next(c for c in centres if c is not None)
+    assert abs(found) > 10 * abs(held[-1])  # found off centre: ServoC did the centring, not the search's luck
 
 
 def test_with_a_narrow_pan_the_base_turns_for_the_rest(office, robot):

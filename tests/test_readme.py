@@ -36,14 +36,25 @@ def test_quickstart_vgnav_call_is_valid(capsys, tmp_path, monkeypatch):
 def test_python_navigation_example_runs(capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code = blocks("python")[0]
+    assert code.count("\n") <= 8  # "a handful of lines"
     exec(compile(code, "README.md", "exec"), {})
     out = capsys.readouterr().out
     assert out.startswith("succeeded ['RelPosition(door:D1, back) : Pass(door:D1)']")
     assert (tmp_path / "run.png").read_bytes()[:4] == b"\x89PNG"
 
 
-def test_python_servo_example_runs(capsys):
+def test_python_step_by_step_example_runs(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     code = blocks("python")[1]
+    assert "from vgnav." not in code and "+ 0.25" not in code  # everything it needs is a name of vgnav
+    exec(compile(code, "README.md", "exec"), {})
+    status, n_steps, cost, error = capsys.readouterr().out.split()
+    assert status == "succeeded" and int(n_steps) >= 3 and float(cost) > 10 and float(error) <= 0.1
+    assert (tmp_path / "run.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_python_servo_example_runs(capsys):
+    code = blocks("python")[2]
     exec(compile(code, "README.md", "exec"), {})
     status, steps, ratio = capsys.readouterr().out.split()
     assert status == "succeeded" and float(ratio) <= 1e-6

@@ -14,7 +14,6 @@ from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import TaskError, instantiate
 from vgnav.processes.registry import check_task, standard_registry
-from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
 from vgnav.sim.process_loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.sensor import GeometricSensor
@@ -24,7 +23,7 @@ from vgnav.sim.world import World
 @pytest.fixture(scope="module")
 def office(robot):
     plan = load_floor_plan("default")
-    return World(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=extract_landmarks(plan))
+    return World.for_robot(plan, robot, extract_landmarks(plan))
 
 
 def run_text(world, robot, text, start, strategy="door_servoing", max_time_s=120.0):

@@ -25,12 +25,13 @@ def run(scenario, robot, heading_deg, offset_m, noise_px=0.0, seed=0, fault=None
 
 
 GRID = [(h, o) for h in (-120, -90, -30, 0) for o in (-1.0, 1.0)] + [(-60, 0.0)]
+NOISE_SEED = 1  # one seed for every start: the noise is not chosen per case
 
 
 @pytest.mark.parametrize("noise_px", [0.0, 1.0])
 @pytest.mark.parametrize("heading_deg, offset_m", GRID)
 def test_converges_follows_and_stops_before_the_end(scenario, robot, heading_deg, offset_m, noise_px):
-    ep, m = run(scenario, robot, heading_deg, offset_m, noise_px, seed=int(abs(heading_deg) + 10 * offset_m + 20))
+    ep, m = run(scenario, robot, heading_deg, offset_m, noise_px, seed=NOISE_SEED)
     assert ep.status == "succeeded", ep.reason
     assert m["converged_after_m"] is not None and m["converged_after_m"] <= 6.0
     assert m["max_lateral_error_after_m"] < 0.02

@@ -106,8 +106,10 @@ def cmd_robot(args) -> int:
 def cmd_servo_ibvs(args) -> int:
     from vgnav.geometry.se3 import se3_inverse
     from vgnav.servo import AdaptiveGain, ConstantGain, ServoTask
+    from vgnav.sim.experiments import check_noise
     from vgnav.sim.free_camera import (
         StartOffset,
+        check_ibvs_setup,
         desired_pose_facing,
         perturbed_pose,
         point_features,
@@ -119,20 +121,11 @@ def cmd_servo_ibvs(args) -> int:
     plot = _plot_path(args.plot)
     cfg = _load_robot(args)
     K = cfg.camera.intrinsics
-    for flag, value in (("--side", args.side), ("--depth", args.depth)):
-        if not 0 < value <= 100:
-            raise ArgumentError(f"must be between 0 and 100 m, got {value:g}", flag)
-    if args.seed < 0:
-        raise ArgumentError(f"must be a non-negative integer, got {args.seed}", "--seed")
-    if args.max_steps < 1:
-        raise ArgumentError(f"must be at least 1, got {args.max_steps}", "--max-steps")
+    check_noise(0.0, args.seed)
+    check_ibvs_setup(args.side, args.depth, K, args.max_steps)
     points = square_target(args.side)
     wTc_d = desired_pose_facing(args.depth)
-    desired_proj, desired = point_features(wTc_d, points, K)
-    if not desired_proj.in_image.all():
-        raise ArgumentError(
-            f"a {args.side:g} m square at {args.depth:g} m does not fit the image", "--side/--depth"
-        )
+    _, desired = point_features(wTc_d, points, K)
 
     if args.start is not None:
         tx, ty, dz, rx, ry, rz = _floats(args.start, 6, "--start")
@@ -153,19 +146,17 @@ def cmd_servo_ibvs(args) -> int:
             gain = AdaptiveGain(l0, linf, slope)
         except VgnavError as err:
             raise ArgumentError(err.message, "--adaptive") from None
-        lambda_max, flag = gain.lambda_0, "--adaptive"
+        lambda_max = gain.lambda_0
     else:
         try:
             gain = ConstantGain(args.gain if args.gain is not None else 1.0)
         except VgnavError as err:
             raise ArgumentError(err.message, "--gain") from None
-        lambda_max, flag = gain.lambda_, "--gain"
-    if lambda_max * dt >= 1.0:
-        raise ArgumentError(
-            f"lambda {lambda_max:g}/s times the control period {dt:g} s must stay below 1 "
-            f"(the discrete loop overshoots beyond), so lambda < {1 / dt:g}/s",
-            flag,
-        )
+        lambda_max = gain.lambda_
+    try:
+        check_ibvs_setup(args.side, args.depth, K, args.max_steps, dt, lambda_max)
+    except ArgumentError as err:
+        raise ArgumentError(err.message, "--adaptive" if args.adaptive is not None else "--gain") from None
 
     task = ServoTask(desired, gain=gain, interaction=args.interaction)
     with np.errstate(all="ignore"):  # a diverging run reports its status; no numpy warnings on stderr
@@ -889,6 +880,7 @@ def negative_values_joined(argv: Sequence[str]) -> list[str]:
 
 
 _FLAG_OF = {"blocked_doors": "--block", "distance_m": "--distance", "stop_before_m": "--stop-before",
+            "side_m": "--side", "depth_m": "--depth",
             "heading_deg": "--heading", "offset_m": "--offset", "width_m": "--width", "floor_plan": "MAP"}
 """The flag of a library parameter whose name is not the flag's (``noise_px`` is ``--noise-px``)."""
 

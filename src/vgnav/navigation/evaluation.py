@@ -100,15 +100,13 @@ def run_trial(setup: TrialSetup, i: int, j: int, s: int, g: int, noise_px: float
     m; ``sim`` simulated and ``wall`` wall-clock seconds; ``failed_steps`` each failed strategy's text and
     reason)."""
     from vgnav.navigation import navigate
-    from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.sim.sensor import GeometricSensor
     from vgnav.sim.world import World
 
     robot, plan, model = setup.robot, setup.plan, setup.model
     start, goal = trial_poses(setup, i, j, s, g, clearance_m)
-    world = World(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=model.landmarks)
-    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m,
-                             SensorNoise(pixel_sigma_px=noise_px), np.random.default_rng([i, j, s, g, 1]))
+    world = World.for_robot(plan, robot, model.landmarks)
+    sensor = GeometricSensor.for_robot(world, robot, noise_px, [i, j, s, g, 1])
     t = time.perf_counter()
     r = navigate(model.graph, world, robot, (start[0], start[1], math.radians(start[2])),
                  f"{goal[0]:.3f},{goal[1]:.3f},{goal[2]:.1f}", sensor)
@@ -282,8 +280,7 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
     (the goal unreachable, no place holds the start or the goal) is a failed trial with that reason."""
     from vgnav.errors import VgnavError
     from vgnav.navigation import navigate
-    from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.sim.sensor import GeometricSensor
     from vgnav.sim.world import World
 
     robot, model, name = setup.robot, setup.model, setup.name
@@ -292,10 +289,9 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
     shortest = float(setup.roadmap.lengths_to(np.array(goal), np.array([start[:2]]))[0])
     record = dict(map=name, seed=int(seed), index=int(index), noise=noise, start=start, goal=goal,
                   shortest=shortest if math.isfinite(shortest) else None)
-    world = World(setup.plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=model.landmarks)
+    world = World.for_robot(setup.plan, robot, model.landmarks)
     # (the trailing 1: numpy's SeedSequence reads [a, b] and [a, b, 0] alike, and the pairs use [seed, crc32])
-    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m, SensorNoise(pixel_sigma_px=noise),
-                             np.random.default_rng([int(seed), zlib.crc32(name.encode()), int(index), 1]))
+    sensor = GeometricSensor.for_robot(world, robot, noise, [int(seed), zlib.crc32(name.encode()), int(index), 1])
     t = time.perf_counter()
     try:
         r = navigate(model.graph, world, robot, (start[0], start[1], math.radians(start[2])),

@@ -144,7 +144,6 @@ def handover_setup(source, robot=None, model=None, name: str | None = None) -> H
     from vgnav.io import default_robot_config
     from vgnav.navigation.executor import NavigationParams
     from vgnav.places.build import build_place_model
-    from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
     from vgnav.sim.world import World
 
     robot = robot or default_robot_config()
@@ -153,7 +152,7 @@ def handover_setup(source, robot=None, model=None, name: str | None = None) -> H
     model = model or build_place_model(plan, robot)
     build_s = time.perf_counter() - t
     params = NavigationParams()
-    world = World(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=model.landmarks)
+    world = World.for_robot(plan, robot, model.landmarks)
     roadmap = VisibilityRoadmap(plan.free_space.buffer(-(robot.base.clearance_m + 0.1)))
     return HandoverSetup(name or Path(str(source)).stem, robot, plan, model, world, roadmap, params, build_s)
 
@@ -213,13 +212,12 @@ def run_edge(setup: HandoverSetup, edge: EdgeRunSet, pose, k: int) -> dict:
     (true final position to the edge's ``end``), ``in_target`` (the final position in one of the edge's
     target places, within 1 cm), and :func:`pose_features`."""
     from vgnav.navigation.executor import EdgeRunner, Planner, Runs
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.sim.sensor import GeometricSensor
 
     robot, world, params, G = setup.robot, setup.world, setup.params, setup.model.graph
     noise = RUN_NOISE_PX if k % 2 else 0.0
     seed = [zlib.crc32(setup.name.encode()), int(edge.index), int(k), 1]
-    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m,
-                             SensorNoise(pixel_sigma_px=noise), np.random.default_rng(seed))
+    sensor = GeometricSensor.for_robot(world, robot, noise, seed)
     start = (float(pose[0]), float(pose[1]), float(pose[2]))
     runs = Runs(world, robot, start, sensor, params, lambda message: None)
     planner = Planner(G, setup.roadmap, edge.place, params)  # (its marks of a failure are thrown away)

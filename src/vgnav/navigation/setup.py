@@ -24,7 +24,7 @@ from vgnav.navigation.executor import NavigationParams, NavigationResult, fix_si
 from vgnav.places.build import PlaceModel, build_place_model
 from vgnav.places.planning import plan_route
 from vgnav.robot import RobotConfig
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.sensor import GeometricSensor, check_noise
 from vgnav.sim.world import World
 
 __all__ = ["NavigationSetup", "navigation_setup"]
@@ -51,6 +51,20 @@ class NavigationSetup:
         ``X,Y,THETA_DEG``) and run it (:func:`~vgnav.navigation.executor.navigate`)."""
         return navigate(self.graph, self.world, self.robot, _start_pose(start), goal, self.sensor, params,
                         progress=progress)
+
+    def plot(self, result: NavigationResult, path, goal_xy=None, title: str | None = None) -> None:
+        """Draw the floor, the places, the plans and the executed path with view cones to ``path`` (.png, .pdf,
+        .svg; :func:`~vgnav.viz.plot_navigation`); ``goal_xy`` marks a pose goal."""
+        from vgnav.viz import plot_navigation
+
+        plot_navigation(self.graph, self.world, result, tuple(result.trajectory[0, 1:3]), goal_xy, path,
+                        self.robot.camera.intrinsics.hfov_rad, title)
+
+    def animate(self, result: NavigationResult, path) -> None:
+        """The run animated as a GIF (:func:`~vgnav.viz.animate_navigation`)."""
+        from vgnav.viz import animate_navigation
+
+        animate_navigation(self.world, result, path, self.robot.camera.intrinsics.hfov_rad, self.robot.base.radius_m)
 
     def plan_route(self, start_xy, goal: str, params: NavigationParams | None = None):
         """``(cost_m, steps)``: the plan ``navigate`` starts with, from ``start_xy`` (the last stretch
@@ -87,6 +101,7 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
     from vgnav.io import default_robot_config
     from vgnav.io.place_graph_file import graph_floor_plan, load_place_graph
 
+    check_noise(noise_px, seed)  # before the places build
     robot = robot or default_robot_config()
     plan = load_floor_plan(floor_plan) if isinstance(floor_plan, (str, Path)) else floor_plan
     model, graph_source = None, None

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
 
 from vgnav.errors import ArgumentError
 from vgnav.robot import RobotConfig
@@ -16,7 +15,7 @@ from vgnav.sim.episode import Episode, run_episode
 from vgnav.sim.evaluate import door_servoing_metrics, wall_following_metrics
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import DoorScenario, WallScenario, door_scenario, wall_scenario
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.sensor import GeometricSensor, check_noise
 from vgnav.strategies.door_servoing import DoorServoing
 from vgnav.sim.world import DOOR_POST_ABOVE_CAMERA_M
 from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
@@ -44,14 +43,6 @@ class DoorRun:
     strategy: DoorServoing
     metrics: dict
     setpoint: tuple[float, float]
-
-
-def check_noise(noise_px: float, seed) -> None:
-    """The sensor noise of a set-up: 0 to 20 px of pixel noise (sigma), a non-negative seed."""
-    if not (isinstance(noise_px, (int, float)) and 0.0 <= noise_px <= 20.0):
-        raise ArgumentError(f"must be between 0 and 20 px, got {noise_px!r}", "noise_px")
-    if isinstance(seed, (int, np.integer)) and seed < 0:
-        raise ArgumentError(f"must be a non-negative integer, got {seed}", "seed")
 
 
 def check_wall_setup(robot: RobotConfig, distance_m: float, stop_before_m: float, heading_deg: float | None = None,

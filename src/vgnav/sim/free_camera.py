@@ -25,6 +25,7 @@ from vgnav.vision.camera import CameraIntrinsics, project_points
 from vgnav.vision.features import PointFeature
 
 __all__ = [
+    "check_ibvs_setup",
     "square_target",
     "desired_pose_facing",
     "perturbed_pose",
@@ -161,6 +162,28 @@ class FreeCameraRun:
     def error_ratios(self) -> np.ndarray:
         """Per-step ratios ``|e_{k+1}| / |e_k|``."""
         return self.error_norms[1:] / self.error_norms[:-1]
+
+
+def check_ibvs_setup(side_m: float, depth_m: float, intrinsics: CameraIntrinsics, max_steps: int = 3000,
+                     dt_s: float | None = None, lambda_max_per_s: float | None = None) -> None:
+    """The 4-point IBVS set-up's values: the square's side and the desired depth 0 to 100 m with the square
+    in the image from the desired pose, at least one step, and (given the control period ``dt_s`` and the
+    largest gain) ``lambda dt < 1``, beyond which the discrete loop overshoots. An
+    :class:`~vgnav.errors.ArgumentError` names the value at fault (``side_m``, ``depth_m``, ``max_steps``,
+    ``gain``)."""
+    from vgnav.errors import ArgumentError
+
+    for name, value in (("side_m", side_m), ("depth_m", depth_m)):
+        if not 0 < value <= 100:
+            raise ArgumentError(f"must be between 0 and 100 m, got {value:g}", name)
+    if max_steps < 1:
+        raise ArgumentError(f"must be at least 1, got {max_steps}", "max_steps")
+    proj, _ = point_features(desired_pose_facing(depth_m), square_target(side_m), intrinsics)
+    if not proj.in_image.all():
+        raise ArgumentError(f"a {side_m:g} m square at {depth_m:g} m does not fit the image", "side_m")
+    if dt_s is not None and lambda_max_per_s is not None and lambda_max_per_s * dt_s >= 1.0:
+        raise ArgumentError(f"lambda {lambda_max_per_s:g}/s times the control period {dt_s:g} s must stay below 1 "
+                            f"(the discrete loop overshoots beyond), so lambda < {1 / dt_s:g}/s", "gain")
 
 
 def run_free_camera_ibvs(

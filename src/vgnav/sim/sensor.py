@@ -97,6 +97,22 @@ class SensorNoise:
             raise ValueError("drop_probability must be in [0, 1)")
 
 
+MAX_NOISE_PX = 20.0  # the largest pixel noise (sigma) a run takes: beyond, no feature is worth servoing on
+
+
+def check_noise(noise_px, seed=0) -> None:
+    """A sensor's pixel noise ``noise_px`` (sigma, 0 to ``MAX_NOISE_PX``) and its generator's ``seed`` (a
+    non-negative int or a sequence of them): an :class:`~vgnav.errors.ArgumentError` names the one at fault."""
+    from vgnav.errors import ArgumentError
+
+    if isinstance(noise_px, bool) or not (isinstance(noise_px, (int, float)) and 0.0 <= noise_px <= MAX_NOISE_PX):
+        raise ArgumentError(f"must be a non-negative number of pixels up to {MAX_NOISE_PX:g}, got {noise_px!r}",
+                            "noise_px")
+    values = np.asarray(seed, dtype=object).ravel()
+    if not all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= 0 for v in values):
+        raise ArgumentError(f"must be a non-negative integer, got {seed!r}", "seed")
+
+
 class Sensor(Protocol):
     """One frame from a camera pose; ``None`` when the frame is dropped (or not yet delivered).
 
@@ -136,14 +152,8 @@ class GeometricSensor:
     def for_robot(cls, world: World, robot, noise_px: float = 0.0, seed=0) -> "GeometricSensor":
         """The sensor of ``robot``'s camera (its intrinsics and range) in ``world``, with Gaussian pixel
         noise of ``noise_px`` (sigma, px) drawn from a generator seeded with ``seed`` (an int or a sequence
-        of ints, as :func:`numpy.random.default_rng` takes). A negative, NaN or infinite ``noise_px`` or a
-        negative seed is an :class:`~vgnav.errors.ArgumentError` naming the parameter."""
-        from vgnav.errors import ArgumentError
-
-        if not (isinstance(noise_px, (int, float)) and math.isfinite(noise_px) and noise_px >= 0):
-            raise ArgumentError(f"must be a non-negative number of pixels, got {noise_px!r}", "noise_px")
-        if np.any(np.asarray(seed) < 0):
-            raise ArgumentError(f"must be a non-negative integer, got {seed!r}", "seed")
+        of ints, as :func:`numpy.random.default_rng` takes), both checked by :func:`check_noise`."""
+        check_noise(noise_px, seed)
         return cls(world, robot.camera.intrinsics, robot.camera.max_range_m, SensorNoise(pixel_sigma_px=float(noise_px)),
                    np.random.default_rng(seed))
 
