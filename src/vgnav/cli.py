@@ -667,9 +667,10 @@ def cmd_run(args) -> int:
     result, nav, start = _navigation(args, args.start, args.goal, params)
     _write_run_outputs(result, nav, start, _goal_xy(args.goal), plot, gif, traj)
     if args.json:
-        _print_json(_json_safe(result.to_dict()))
+        _print_json(_json_safe({"map": nav.plan.name, "map_sha256": nav.plan.digest, **result.to_dict()}))
     else:
-        print("\n".join(_summary_lines(result)))
+        recorded = _recorded_map_line(nav)
+        print("\n".join(([recorded] if recorded else []) + _summary_lines(result)))
     return 0 if result.status == "succeeded" else 1
 
 
