@@ -59,7 +59,7 @@ def run_case(case, folder: Path) -> dict:
     ok = (code == case.expect and (case.expect == 0 or (len(lines) == 1 and out == "" and not left))
           and wall <= LIMIT_S)
     return dict(name=case.name, what=case.what, code=code, lines=len(lines), message=lines[0] if lines else "",
-                wall_s=wall, peak_mb=max(peak_mb, before / 1024), left=left, ok=ok)
+                wall_s=wall, peak_mb=peak_mb, left=left, ok=ok)
 
 
 def main() -> int:

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -18,9 +21,9 @@ import yaml
 
 SQUARE = [[0.0, 0.0], [6.0, 0.0], [6.0, 4.0], [0.0, 4.0]]
 ROOM_YAML = {"name": "room", "free_space": {"exterior": SQUARE}}
-ALIAS_BOMB = "\n".join(["a: &a [x, x, x, x, x, x, x, x, x]"]
-                       + [f"{chr(98 + k)}: &{chr(98 + k)} [{', '.join(['*' + chr(97 + k)] * 9)}]" for k in range(8)])
-"""Nine levels of nine aliases (the 'billion laughs'): about 500 bytes that expand to 9^9 = 387 million items."""
+ALIAS_BOMB = ("[&a [x, x, x, x, x, x, x, x, x], "
+              + ", ".join(f"&{chr(98 + k)} [{', '.join(['*' + chr(97 + k)] * 9)}]" for k in range(8)) + "]")
+"""A flow sequence of nine levels of nine aliases (the 'billion laughs'): about 500 bytes that expand to\n9^9 = 387 million items, as one YAML value."""
 
 
 @dataclass
@@ -37,6 +40,15 @@ class Case:
 def _write(folder: Path, name: str, text: str | bytes) -> str:
     p = folder / name
     p.write_bytes(text) if isinstance(text, bytes) else p.write_text(text)
+    return name
+
+
+def _spaces(folder: Path, name: str, n_bytes: int, tail: bytes) -> str:
+    """A file of ``n_bytes`` spaces then ``tail``, written 1 MB at a time (the maker stays small)."""
+    with open(folder / name, "wb") as f:
+        for _ in range(n_bytes >> 20):
+            f.write(b" " * (1 << 20))
+        f.write(tail)
     return name
 
 
@@ -80,14 +92,23 @@ def _robot(folder: Path, sections: dict) -> str:
     return _write(folder, "robot.yaml", yaml.safe_dump(sections))
 
 
-def _saved_graph(folder: Path, mutate=None, name="g.json") -> str:
-    """The default office's place graph saved (once per folder), then changed by ``mutate(data)``."""
-    from vgnav.cli import main
+_OFFICE_GRAPH: list[Path] = []
 
-    cache = folder / "_office.json"
-    if not cache.exists():
-        assert main(["places", "default", "-q", "--save", str(cache)]) == 0
-    data = json.loads(cache.read_text())
+
+def _office_graph() -> Path:
+    """The default office's place graph, saved once per process by a child ``vgnav places --save`` (so a
+    benchmark measuring its children's memory stays small itself)."""
+    if not _OFFICE_GRAPH:
+        path = Path(tempfile.mkdtemp(prefix="vgnav-hostile-")) / "office.json"
+        subprocess.run([sys.executable, "-m", "vgnav.cli", "places", "default", "-q", "--save", str(path)],
+                       check=True, capture_output=True)
+        _OFFICE_GRAPH.append(path)
+    return _OFFICE_GRAPH[0]
+
+
+def _saved_graph(folder: Path, mutate=None, name="g.json") -> str:
+    """The default office's place graph saved, then changed by ``mutate(data)``."""
+    data = json.loads(_office_graph().read_text())
     if mutate is not None:
         mutate(data)
     return _write(folder, name, json.dumps(data))
@@ -157,30 +178,30 @@ CASES: list[Case] = [
          message="resolution: must be a number"),
     Case("grid_image_outside", "map_server `image: /etc/shadow`",
          lambda d: (_places(_grid(d, {"image": "/etc/shadow"})), []),
-         message="image: /etc/shadow lies outside the YAML's folder"),
+         message="image: '/etc/shadow' lies outside the YAML's folder"),
     Case("grid_image_parent", "map_server `image: ../../x.pgm`",
          lambda d: (_places(_grid(d, {"image": "../../x.pgm"})), []),
          message="lies outside the YAML's folder"),
     Case("grid_checkerboard", "checkerboard occupancy grid 1500 x 1500",
          lambda d: (_places(_grid(d, {}, _checkerboard(1500))), []),
-         message="no free region"),
+         message="no room for the robot"),
     Case("grid_too_many_cells", "occupancy grid of 5000 x 4000 cells over --max-cells",
          lambda d: (_places(_grid(d, {}, _pgm(5000, 4000))), []),
          message="20000000 cells, more than --max-cells"),
     # --- alias bombs, devices, FIFOs, huge geometry ---------------------------------------------------------
     Case("yaml_bomb_name", "YAML alias bomb in a map's name",
-         lambda d: (_places(_write(d, "m.yaml", ALIAS_BOMB + "\nname: *i\nfree_space: {exterior: "
-                                   + json.dumps(SQUARE) + "}\n")), []),
+         lambda d: (_places(_write(d, "m.yaml", f"name: {ALIAS_BOMB}\nfree_space: {{exterior: {json.dumps(SQUARE)}}}\n")),
+                    []),
          message="aliases"),
     Case("yaml_bomb_units", "YAML alias bomb in a map's units",
-         lambda d: (_places(_write(d, "m.yaml", ALIAS_BOMB + "\nunits: *i\nfree_space: {exterior: "
-                                   + json.dumps(SQUARE) + "}\n")), []),
+         lambda d: (_places(_write(d, "m.yaml", f"units: {ALIAS_BOMB}\nfree_space: {{exterior: {json.dumps(SQUARE)}}}\n")),
+                    []),
          message="aliases"),
     Case("yaml_bomb_point", "YAML alias bomb in a point",
-         lambda d: (_places(_write(d, "m.yaml", ALIAS_BOMB + "\nfree_space: {exterior: [[0, 0], [6, 0], *i]}\n")), []),
+         lambda d: (_places(_write(d, "m.yaml", f"free_space: {{exterior: [[0, 0], [6, 0], {ALIAS_BOMB}]}}\n")), []),
          message="aliases"),
     Case("robot_bomb_radius", "YAML alias bomb in the robot's radius",
-         lambda d: (["robot", "--robot", _write(d, "robot.yaml", ALIAS_BOMB + "\nbase: {radius_m: *i}\n")], []),
+         lambda d: (["robot", "--robot", _write(d, "robot.yaml", f"base: {{radius_m: {ALIAS_BOMB}}}\n")], []),
          message="aliases"),
     Case("dev_zero", "a symlink to /dev/zero as a map",
          lambda d: (_places(_link(d, "/dev/zero", "zero.yaml")), []), message="not a regular file"),
@@ -190,17 +211,17 @@ CASES: list[Case] = [
     Case("robot_dev_zero", "a symlink to /dev/zero as a robot file",
          lambda d: (["robot", "--robot", _link(d, "/dev/zero", "r.yaml")], []), message="not a regular file"),
     Case("too_many_bytes", "a map of 70 MB over --max-bytes",
-         lambda d: (_places(_write(d, "big.json", b" " * (70 << 20) + b"{}")), []),
+         lambda d: (_places(_spaces(d, "big.json", 70 << 20, b"{}")), []),
          message="more than --max-bytes"),
     Case("zigzag_100k", "a 100 000-vertex zig-zag wall",
          lambda d: (_places(_write(d, "zigzag.json", json.dumps(_zigzag(100000)))), []),
-         message="100002 vertices, more than --max-vertices"),
+         message="100002 vertices, more than --max-vertices (50000)"),
     # --- place graph files ----------------------------------------------------------------------------------
     Case("graph_no_text", "a graph file whose edge lacks its text",
          lambda d: (["plan", *PLAN, "--graph", _saved_graph(d, _drop_text)], []), message="has no task text"),
     Case("graph_nan_cost", "a graph file with a NaN cost",
          lambda d: (["plan", *PLAN, "--graph", _saved_graph(d, _cost(float("nan")))], []),
-         message="cost must be a finite"),
+         message="NaN is not a JSON number"),
     Case("graph_negative_cost", "a graph file with a negative cost",
          lambda d: (["plan", *PLAN, "--graph", _saved_graph(d, _cost(-3.0))], []), message="cost must be a finite"),
     Case("graph_bad_text", "a graph file with a task text that does not parse",
@@ -220,7 +241,7 @@ CASES: list[Case] = [
          message="camera.max_range_m"),
     Case("graph_other_flags", "a graph built with other place flags",
          lambda d: (["plan", *PLAN, "--graph", _saved_graph(d), "--fov-deg", "50"], []),
-         message="camera.hfov"),
+         message="camera.fx_px 554.256"),
     # --- arguments ------------------------------------------------------------------------------------------
     Case("noise_nan", "`run --noise-px nan`",
          lambda d: (["run", "default", *PLAN, "--noise-px", "nan", "-q"], []), message="--noise-px:"),

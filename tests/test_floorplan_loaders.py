@@ -152,9 +152,9 @@ def test_map_server_round_trip_within_a_cell(tmp_path, negate):
     (lambda d: d / "missing.yaml", "no such file"),
     (lambda d: d, "is a directory"),
     (lambda d: (d / "x.txt").write_text("hi") and d / "x.txt", "unknown floor plan format .txt"),
-    (lambda d: (d / "bin.json").write_bytes(b"\xff\xfe\x00garbage") and d / "bin.json", "cannot read"),
+    (lambda d: (d / "bin.json").write_bytes(b"\xff\xfe\x00garbage") and d / "bin.json", "is not UTF-8 text"),
     (lambda d: (d / "m.yaml").write_text("image: none.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n") and d / "m.yaml",
-     "cannot read the map image none.pgm"),
+     "image none.pgm: no such file"),
 ])
 def test_unreadable_files(tmp_path, make, message):
     with pytest.raises(MapError, match=message):

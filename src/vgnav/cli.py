@@ -15,13 +15,14 @@ import math
 import os
 import re
 import sys
+import warnings
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 
 from vgnav import __version__
-from vgnav.errors import ArgumentError, VgnavError
+from vgnav.errors import ArgumentError, VgnavError, brief
 
 __all__ = ["main", "build_parser"]
 
@@ -48,18 +49,39 @@ def _floats(text: str, n: int, flag: str) -> list[float]:
     return values
 
 
-def _plot_path(text: str | None, flag: str = "--plot", suffixes=PLOT_SUFFIXES) -> Path | None:
-    """``text`` as the path of a picture to write: a file (not a folder) ending in one of ``suffixes``, in a
-    folder that exists; None for None."""
+def _output_path(text: str | None, flag: str, suffixes=None, what: str = "file") -> Path | None:
+    """``text`` as the path of a file to write, checked before any work: a file name (not a folder) ending
+    in one of ``suffixes`` (any when None), in a folder that exists and may be written; None for None."""
     if text is None:
         return None
     path = Path(text)
-    if path.is_dir():
-        raise ArgumentError(f"{text!r} is a folder, not a file name", flag)
-    if path.suffix.lower() not in suffixes:
-        raise ArgumentError(f"picture must end in {', '.join(suffixes)}, got {text!r}", flag)
-    if not (path.parent if str(path.parent) else Path(".")).is_dir():
-        raise ArgumentError(f"folder {str(path.parent)!r} does not exist", flag)
+    if not path.name or path.is_dir():
+        raise ArgumentError(f"{brief(text)} is a folder, not a file name", flag)
+    if suffixes is not None and path.suffix.lower() not in suffixes:
+        raise ArgumentError(f"{what} must end in {', '.join(suffixes)}, got {brief(text)}", flag)
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise ArgumentError(f"folder {brief(str(path.parent))} does not exist", flag)
+    if not os.access(folder, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise ArgumentError(f"{brief(text)} cannot be written (no permission)", flag)
+    return path
+
+
+def _plot_path(text: str | None, flag: str = "--plot", suffixes=PLOT_SUFFIXES) -> Path | None:
+    """``text`` as the path of a picture to write (:func:`_output_path`)."""
+    return _output_path(text, flag, suffixes, "picture")
+
+
+def _output_folder(text: str, flag: str) -> Path:
+    """``text`` as a folder to write into: an existing folder, or a new one in a folder that exists."""
+    path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise ArgumentError(f"{brief(text)} is a file, not a folder", flag)
+    parent = path.parent if str(path.parent) else Path(".")
+    if not path.exists() and not parent.is_dir():
+        raise ArgumentError(f"folder {brief(str(path.parent))} does not exist", flag)
+    if not os.access(path if path.exists() else parent, os.W_OK):
+        raise ArgumentError(f"{brief(text)} cannot be written (no permission)", flag)
     return path
 
 
@@ -78,10 +100,25 @@ def _print_json(obj) -> None:
     print(json.dumps(_json_safe(obj), indent=2, allow_nan=False))
 
 
+def _limits(args):
+    """The input limits of a command (:class:`~vgnav.inputs.InputLimits`): its flags, else the defaults."""
+    from vgnav.inputs import DEFAULT_LIMITS, InputLimits
+
+    given = {k: getattr(args, k) for k in ("max_bytes", "max_cells", "max_vertices", "allow_image_outside")
+             if getattr(args, k, None) is not None}
+    return InputLimits(**{**DEFAULT_LIMITS.__dict__, **given}) if given else DEFAULT_LIMITS
+
+
 def _load_robot(args):
     from vgnav.io import load_robot_config
 
-    return load_robot_config(args.robot)
+    return load_robot_config(args.robot, _limits(args))
+
+
+def _load_map(args):
+    from vgnav.floorplan import load_floor_plan
+
+    return load_floor_plan(_map_argument(args), _limits(args))
 
 
 # --- vgnav robot --------------------------------------------------------------------------
@@ -430,11 +467,10 @@ def _build_progress(args, name: str):
 
 def _place_model(args, cfg=None):
     """The place model of ``args.map`` for ``cfg`` (default: :func:`_place_robot`)."""
-    from vgnav.floorplan import load_floor_plan
     from vgnav.places.build import build_place_model
 
     cfg = cfg if cfg is not None else _place_robot(args)
-    plan = load_floor_plan(_map_argument(args))
+    plan = _load_map(args)
     with _build_progress(args, plan.name) as progress:
         return build_place_model(plan, cfg, progress)
 
@@ -447,13 +483,12 @@ def _map_argument(args) -> str:
 
 def _setup(args, cfg, **world):
     """The navigation set-up (:func:`~vgnav.navigation.navigation_setup`) of a command's MAP and --graph."""
-    from vgnav.floorplan import load_floor_plan
     from vgnav.navigation import navigation_setup
 
     graph = getattr(args, "graph", None)
-    plan = load_floor_plan(_map_argument(args)) if args.map is not None or graph is None else None
+    plan = _load_map(args) if args.map is not None or graph is None else None
     if graph is not None:
-        return navigation_setup(plan, cfg, graph=graph, **world)
+        return navigation_setup(plan, cfg, graph=_load_graph(args), graph_source=graph, **world)
     with _build_progress(args, plan.name) as progress:
         return navigation_setup(plan, cfg, build_progress=progress, **world)
 
@@ -467,9 +502,7 @@ def _recorded_map_line(nav) -> str | None:
 
 def cmd_places(args) -> int:
     plot = _plot_path(args.plot)
-    save = Path(args.save) if args.save else None
-    if save is not None and not (save.parent if str(save.parent) else Path(".")).is_dir():
-        raise ArgumentError(f"folder {str(save.parent)!r} does not exist", "--save")
+    save = _output_path(args.save, "--save")
     from vgnav.places.door_place import face_for_side, side_of_place
 
     model = _place_model(args)
@@ -529,10 +562,10 @@ def cmd_places(args) -> int:
     return 0
 
 
-def _load_graph(path: str):
+def _load_graph(args):
     from vgnav.io.place_graph_file import load_place_graph
 
-    return load_place_graph(path)
+    return load_place_graph(args.graph, _limits(args))
 
 
 def cmd_plan(args) -> int:
@@ -559,13 +592,14 @@ def cmd_plan(args) -> int:
 
 
 def cmd_graph(args) -> int:
-    from vgnav.floorplan.loaders import load_floor_plan
-    from vgnav.io.place_graph_file import graph_floor_plan, save_place_graph
+    from vgnav.io.place_graph_file import check_graph_robot, graph_floor_plan, save_place_graph
 
     plot = _plot_path(args.plot)
+    _output_path(args.save, "--save")
     if args.graph:
-        G = _load_graph(args.graph)
-        plan = graph_floor_plan(G, None if args.map is None else load_floor_plan(args.map), args.graph, args.map)
+        G = _load_graph(args)
+        check_graph_robot(G, _place_robot(args), args.graph)
+        plan = graph_floor_plan(G, None if args.map is None else _load_map(args), args.graph, args.map)
     else:
         model = _place_model(args)
         G, plan = model.graph, model.plan
@@ -656,9 +690,7 @@ def _summary_lines(result) -> list[str]:
 
 def cmd_run(args) -> int:
     plot, gif = _plot_path(args.plot), _plot_path(args.gif, "--gif", (".gif",))
-    traj = Path(args.trajectory) if args.trajectory else None
-    if traj is not None and traj.suffix.lower() != ".csv":
-        raise ArgumentError("must end in .csv", "--trajectory")
+    traj = _output_path(args.trajectory, "--trajectory", (".csv",))
     from vgnav.navigation import NavigationParams
 
     params = NavigationParams(max_odometry_m=args.max_odometry_m,
@@ -677,8 +709,8 @@ def cmd_run(args) -> int:
 def cmd_demo(args) -> int:
     from vgnav.navigation import NavigationParams
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _output_folder(args.out, "--out")
+    out.mkdir(exist_ok=True)
     print(f"vgnav demo: the default office, from {DEMO_START} (room R1) to {DEMO_GOAL} (room R3)")
     demo = argparse.Namespace(**vars(args), map="default", graph=None, block=[], noise_px=0.0, fov_deg=None,
                               min_visual_angle_deg=None, max_visual_angle_deg=None, range_m=None)
@@ -700,7 +732,21 @@ def cmd_demo(args) -> int:
     return 0 if result.status == "succeeded" else 1
 
 
+def _add_limit_flags(p):
+    from vgnav.inputs import DEFAULT_LIMITS as L
+
+    g = p.add_argument_group("input limits (what a map, robot or graph file may be)")
+    g.add_argument("--max-bytes", type=int, metavar="N", help=f"the largest input file (default {L.max_bytes})")
+    g.add_argument("--max-cells", type=int, metavar="N",
+                   help=f"the most cells of an occupancy grid's image (default {L.max_cells}: 4000 x 4000)")
+    g.add_argument("--max-vertices", type=int, metavar="N",
+                   help=f"the most vertices of a floor plan's free space (default {L.max_vertices})")
+    g.add_argument("--allow-image-outside", action="store_true", default=None,
+                   help="let a map_server YAML name an image outside its own folder")
+
+
 def _add_place_flags(p, robot_file, map_optional: bool = False):
+    _add_limit_flags(p)
     if map_optional:
         p.add_argument("map", metavar="MAP", nargs="?",
                        help="floor plan file, or 'default' (with --graph: checked against the graph's own)")
@@ -900,6 +946,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(negative_values_joined(sys.argv[1:] if argv is None else argv))
         logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
                             format="vgnav: %(message)s", stream=sys.stderr)
+        # libraries' warnings (shapely, numpy, PIL) are not the user's errors: logged with --verbose only
+        warnings.simplefilter("default" if args.verbose else "ignore")
+        logging.captureWarnings(bool(args.verbose))
         func = getattr(args, "func", None)
         if func is None:
             raise ArgumentError("choose a command (see 'vgnav --help')")

@@ -9,13 +9,34 @@ stderr and exits with status 2; library callers catch ``VgnavError``.
 
 from __future__ import annotations
 
+import reprlib
+from typing import Any
+
 __all__ = [
     "VgnavError",
     "ConfigError",
     "MapError",
     "ArgumentError",
     "UnderconstrainedTaskError",
+    "brief",
+    "clip",
 ]
+
+_brief = reprlib.Repr()
+_brief.maxstring, _brief.maxother, _brief.maxlist, _brief.maxdict, _brief.maxlevel = 60, 60, 6, 6, 3
+_brief.maxtuple = _brief.maxset = 6
+
+
+def brief(value: Any) -> str:
+    """``repr(value)`` cut short (about 60 characters a string, 6 items a list, 3 levels deep), for error
+    messages that quote what a file holds: a message stays one short line whatever the file held."""
+    return _brief.repr(value)
+
+
+def clip(text: str, n: int = 80) -> str:
+    """``text`` cut to ``n`` characters (``...`` at the end when cut)."""
+    text = str(text)
+    return text if len(text) <= n else text[: n - 3] + "..."
 
 
 class VgnavError(Exception):
@@ -31,7 +52,7 @@ class VgnavError(Exception):
     """
 
     def __init__(self, message: str, source: str | None = None):
-        message = " ".join(str(message).split())  # always one line
+        message = clip(" ".join(str(message).split()), 400)  # always one line, and a short one
         super().__init__(message)
         self.message = message
         self.source = None if source is None else str(source)

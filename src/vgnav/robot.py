@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from vgnav.errors import ConfigError
+from vgnav.errors import ConfigError, brief
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = [
@@ -229,12 +229,45 @@ _STRATEGY_FIELDS = {
 }
 
 
+_DEG = math.pi / 180.0
+BOUNDS: dict[tuple[str, str], tuple[float, float]] = {
+    ("base", "radius"): (0.05, 1.0), ("base", "max_speed"): (0.01, 5.0), ("base", "max_accel"): (0.01, 20.0),
+    ("base", "max_turn_rate"): (0.01, 20.0), ("base", "max_turn_accel"): (0.01, 100.0),
+    ("base", "safety_margin"): (0.0, 0.5),
+    ("camera", "width"): (16, 8192), ("camera", "height"): (16, 8192), ("camera", "hfov"): (1 * _DEG, 179 * _DEG),
+    ("camera", "fx"): (1.0, 1e5), ("camera", "fy"): (1.0, 1e5), ("camera", "cx"): (0.0, 8192.0),
+    ("camera", "cy"): (0.0, 8192.0), ("camera", "frame_rate"): (1.0, 1000.0), ("camera", "offset"): (-2.0, 2.0),
+    ("camera", "max_range"): (0.5, 100.0),
+    ("pan", "min"): (-360 * _DEG, 360 * _DEG), ("pan", "max"): (-360 * _DEG, 360 * _DEG), ("pan", "max_rate"): (0.01, 20.0),
+    ("tilt", "wall_following"): (-89 * _DEG, 89 * _DEG), ("tilt", "door_servoing"): (-89 * _DEG, 89 * _DEG),
+    ("strategies", "wall_distance"): (0.1, 10.0), ("strategies", "wall_speed"): (0.01, 5.0),
+    ("strategies", "stop_before"): (0.0, 20.0), ("strategies", "approach"): (1 * _DEG, 89 * _DEG),
+    ("strategies", "convergence_rate"): (0.01, 100.0), ("strategies", "end_length"): (0.01, 10.0),
+    ("strategies", "min_run"): (0.01, 50.0), ("strategies", "min_line"): (0.01, 1.0),
+    ("strategies", "odometry_move"): (0.01, 50.0), ("strategies", "door_setpoint_margin"): (0.0, 90 * _DEG),
+    ("strategies", "min_visual_angle"): (0.5 * _DEG, 179 * _DEG),
+    ("strategies", "max_visual_angle"): (1 * _DEG, 179 * _DEG), ("strategies", "pass"): (0.01, 10.0),
+    ("strategies", "centring_gain"): (0.01, 100.0),
+}
+"""Every robot-file value's range, in SI units (a 1e9 Hz camera, a 1e300 m range, a 5 m disc or a 1e-9 deg
+field of view would make the simulation hang, overflow or fit nowhere; no real robot has them). The
+message gives the bound in the key's own unit."""
+
+
 def _number(value: Any, where: str, source: str | None) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{where}: must be a number, got {value!r}", source)
+        raise ConfigError(f"{where}: must be a number, got {brief(value)}", source)
     if not math.isfinite(value):
-        raise ConfigError(f"{where}: must be finite, got {value!r}", source)
+        raise ConfigError(f"{where}: must be finite, got {brief(value)}", source)
     return float(value)
+
+
+def _in_bounds(name: str, stem: str, key: str, value_si: float, factor: float, source: str | None) -> None:
+    lo, hi = BOUNDS[(name, stem)]
+    if not lo <= value_si <= hi:
+        unit = key[len(stem) + 1:].replace("_", "/", 1) if key != stem else ""
+        raise ConfigError(f"{name}.{key}: must be between {lo / factor:.4g} and {hi / factor:.4g} {unit}, got "
+                          f"{value_si / factor:.4g}".replace("  ", " "), source)
 
 
 def _key_lookup(name: str) -> dict[str, tuple[str, str, float]]:
@@ -271,14 +304,18 @@ def _read_section(name: str, raw: Mapping[str, Any], source: str | None) -> dict
         where = f"{name}.{key}"
         if kind == "vec3_m":
             if not isinstance(value, (list, tuple)) or len(value) != 3:
-                raise ConfigError(f"{where}: must be a list of three numbers [dx, dy, dz], got {value!r}", source)
+                raise ConfigError(f"{where}: must be a list of three numbers [dx, dy, dz], got {brief(value)}", source)
             out[stem] = tuple(_number(v, where, source) for v in value)
+            for v in out[stem]:
+                _in_bounds(name, stem, key, v, factor, source)
         elif stem in ("width", "height"):
             if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
-                raise ConfigError(f"{where}: must be a positive whole number of pixels, got {value!r}", source)
+                raise ConfigError(f"{where}: must be a positive whole number of pixels, got {brief(value)}", source)
+            _in_bounds(name, stem, key, value, factor, source)
             out[stem] = int(value)
         else:
             out[stem] = _number(value, where, source) * factor
+            _in_bounds(name, stem, key, out[stem], factor, source)
     return out
 
 
@@ -373,6 +410,9 @@ def robot_config_from_mapping(
             )
 
     strategies = _strategy_config(st, source)
+    if strategies.centring_gain_per_s / c["frame_rate"] >= 1.0:
+        raise ConfigError(f"strategies.centring_gain_per_s ({strategies.centring_gain_per_s:g}) times the frame period "
+                          f"(1/{c['frame_rate']:g} s) must stay below 1: the discrete pan loop overshoots beyond", source)
     return RobotConfig(
         base=BaseConfig(b["radius"], b["max_speed"], b["max_accel"], b["max_turn_rate"], b["max_turn_accel"],
                         b["safety_margin"]),

@@ -88,23 +88,25 @@ def _start_pose(start) -> tuple[float, float, float]:
 
 def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: RobotConfig | None = None, *,
                      graph: nx.DiGraph | str | Path | None = None, blocked_doors: Iterable[str] = (),
-                     noise_px: float = 0.0, seed=0, build_progress=None) -> NavigationSetup:
+                     noise_px: float = 0.0, seed=0, build_progress=None, graph_source: str | None = None) -> NavigationSetup:
     """Everything a navigation needs for ``robot`` (default: the packaged robot) on ``floor_plan`` (a
     :class:`~vgnav.floorplan.FloorPlan`, a map file or ``"default"``).
 
     ``graph``: a place graph (or the file of one) to plan on instead of building it; its recorded floor
-    plan is used when ``floor_plan`` is None, and must match ``floor_plan`` when both are given.
+    plan is used when ``floor_plan`` is None, and must match ``floor_plan`` when both are given; it must
+    have been built for ``robot`` (:func:`~vgnav.io.place_graph_file.check_graph_robot`).
     ``blocked_doors``: doorways (``door:D1``) with a panel across at run time (the graph does not know).
     ``noise_px``, ``seed``: the sensor's Gaussian pixel noise and its generator's seed.
     ``build_progress(done, total, what)``: called while the places build.
+    ``graph_source``: the file ``graph`` was read from, when it is given as a graph (for messages).
     """
     from vgnav.io import default_robot_config
-    from vgnav.io.place_graph_file import graph_floor_plan, load_place_graph
+    from vgnav.io.place_graph_file import check_graph_robot, graph_floor_plan, load_place_graph
 
     check_noise(noise_px, seed)  # before the places build
     robot = robot or default_robot_config()
     plan = load_floor_plan(floor_plan) if isinstance(floor_plan, (str, Path)) else floor_plan
-    model, graph_source = None, None
+    model = None
     if graph is None:
         if plan is None:
             raise ArgumentError("give a floor plan or a place graph", "floor_plan")
@@ -115,6 +117,7 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
             graph_source, G = str(graph), load_place_graph(graph)
         else:
             G = graph
+        check_graph_robot(G, robot, graph_source or "the place graph")
         plan = graph_floor_plan(G, plan, graph_source or "the place graph",
                                 None if plan is None else (plan.source or str(floor_plan)))
         landmarks = extract_landmarks(plan, ExtractionParams.for_robot(robot))

@@ -7,7 +7,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from vgnav.errors import ArgumentError, ConfigError
+from vgnav.errors import ArgumentError, ConfigError, MapError
 from vgnav.floorplan.landmarks import ExtractionParams, Landmarks, extract_landmarks
 from vgnav.floorplan.model import FloorPlan
 from vgnav.floorplan.rooms import room_of, rooms
@@ -134,6 +134,9 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     report(1, total, "landmarks")
     places = []
     shrunk = plan.free_space.buffer(-clearance)
+    if shrunk.is_empty:
+        raise MapError(f"no room for the robot: its disc and safety margin ({clearance:g} m) fit nowhere in the free "
+                       "space", plan.source or plan.name)
     for k, item in enumerate(lm.doorways, 1):
         places += door_places(plan, dp, [item], shrunk)
         report(1 + k, total, item.id)
@@ -150,7 +153,11 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     gateways = find_gateways(places)
     graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners,
                               plan.free_space)
-    graph.graph["floor_plan"] = plan  # what the graph was built from: saved with it (vgnav.io.place_graph_file)
+    # what the graph was built from, saved with it (vgnav.io.place_graph_file)
+    from vgnav import __version__
+    from vgnav.robot import robot_config_to_mapping
+
+    graph.graph.update(floor_plan=plan, robot=robot_config_to_mapping(robot), vgnav_version=__version__)
     report(total, total, "place graph")
     return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
                       float(uncovered(shrunk, places).area), robot.base.radius_m, dp, wp, cut, clearance)
