@@ -27,6 +27,24 @@ sys.path.insert(0, str(ROOT / "tests"))
 import hostile  # noqa: E402  (the corpus, shared with the tests)
 
 LIMIT_S = 30.0
+SHARED = ROOT.parent / "shared" / "maps"
+
+
+def shared_map_cases() -> list:
+    """Every real map in ../shared/maps (when it is there): the valid ones must build, the broken ones
+    (invalid/) be refused."""
+    if not SHARED.is_dir():
+        return []
+    cases = []
+    for path in sorted((SHARED / "houseexpo").glob("*.json")) + sorted((SHARED / "map_server").glob("*.yaml")):
+        if path.name == "INDEX.json":
+            continue
+        cases.append(hostile.Case(f"real_{path.stem[:8]}", f"real map {path.parent.name}/{path.name[:12]}",
+                                  lambda d, p=path: (["places", str(p), "-q"], []), expect=0))
+    for path in sorted((SHARED / "invalid").glob("*.json")):
+        cases.append(hostile.Case(f"invalid_{path.stem[:8]}", f"broken real map invalid/{path.name[:12]}",
+                                  lambda d, p=path: (["places", str(p), "-q"], []), message="not a valid polygon"))
+    return cases
 
 
 def run_case(case, folder: Path) -> dict:
@@ -67,7 +85,7 @@ def main() -> int:
     ap.add_argument("--markdown", action="store_true", help="print a markdown table")
     ap.add_argument("--only", nargs="+", metavar="NAME", help="run only these cases")
     args = ap.parse_args()
-    cases = [c for c in hostile.CASES if not args.only or c.name in args.only]
+    cases = [c for c in hostile.CASES + shared_map_cases() if not args.only or c.name in args.only]
     rows = []
     for case in cases:
         with tempfile.TemporaryDirectory() as d:

@@ -209,7 +209,7 @@ def test_vgnav_run_json_plot_and_trajectory(tmp_path, capsys):
 @pytest.mark.parametrize("argv, message", [
     (["--block", "door:D9"], "--block: no doorway 'door:D9'"),
     (["--gif", "x.png"], "--gif: picture must end in .gif"),
-    (["--trajectory", "x.txt"], "--trajectory: must end in .csv"),
+    (["--trajectory", "x.txt"], "--trajectory: file must end in .csv"),
     (["--noise-px", "-1"], "--noise-px: must be a non-negative number of pixels"),
     (["--noise-px", "nan"], "--noise-px: must be a non-negative number of pixels up to 20, got nan"),
     (["--max-odometry-m", "nan"], "--max-odometry-m: must be a non-negative number, got nan"),

@@ -136,8 +136,9 @@ def parse_yaml(text: str, source: str, error: type[VgnavError], limits: InputLim
     """``text`` as one YAML document (:class:`StrictYamlLoader`), refused when its aliases would expand it
     beyond ``limits.max_yaml_nodes`` nodes (checked on the composed node graph, before anything expands)
     or when it nests too deep to read."""
-    loader = StrictYamlLoader(text)
+    loader = None
     try:
+        loader = StrictYamlLoader(text)
         node = loader.get_single_node()
         if node is None:
             return None
@@ -154,7 +155,8 @@ def parse_yaml(text: str, source: str, error: type[VgnavError], limits: InputLim
     except RecursionError:
         raise error("not readable YAML: nested too deep", source) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
 
 
 def parse_json(text: str, source: str, error: type[VgnavError]):

@@ -341,7 +341,7 @@ def floor_plan_from_map_server(data: dict, yaml_path: Path, source: str,
     except MapError:
         raise
     except (OSError, ValueError, SyntaxError, Image.DecompressionBombError) as err:
-        raise MapError(f"cannot read the map image {image.name}: {brief(str(err))}", source) from None
+        raise MapError(f"cannot read the map image {image.name}: {clip(str(err), 200)}", source) from None
     finally:
         Image.MAX_IMAGE_PIXELS = bomb_limit
     pix = pix.astype(float)

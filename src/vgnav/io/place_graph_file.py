@@ -33,7 +33,7 @@ import networkx as nx
 from shapely import wkt
 from shapely.geometry import Point
 
-from vgnav.errors import MapError, VgnavError, brief
+from vgnav.errors import MapError, VgnavError, brief, clip
 from vgnav.floorplan.model import FloorPlan
 from vgnav.inputs import DEFAULT_LIMITS, InputLimits, parse_json, read_input_text
 from vgnav.io.outputs import atomic_output
@@ -187,9 +187,9 @@ def load_place_graph(path: str | Path, limits: InputLimits = DEFAULT_LIMITS) -> 
     except IsADirectoryError:
         raise MapError("is a folder, not a place graph file", str(path)) from None
     except (OSError, ValueError, KeyError, TypeError, AttributeError, nx.NetworkXError) as err:
-        raise MapError(f"cannot read the place graph: {brief(str(err))}", str(path)) from None
+        raise MapError(f"cannot read the place graph: {clip(str(err), 200)}", str(path)) from None
     except Exception as err:  # shapely's WKT reader and the XML parser raise their own types
-        raise MapError(f"cannot read the place graph: {type(err).__name__}: {brief(str(err))}", str(path)) from None
+        raise MapError(f"cannot read the place graph: {type(err).__name__}: {clip(str(err), 200)}", str(path)) from None
 
 
 def check_place_graph(G: nx.DiGraph, source: str = "the place graph") -> None:

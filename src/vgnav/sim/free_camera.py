@@ -164,6 +164,9 @@ class FreeCameraRun:
         return self.error_norms[1:] / self.error_norms[:-1]
 
 
+MAX_STEPS = 1_000_000  # a run's step budget at most: a diverging task stops within minutes, not never
+
+
 def check_ibvs_setup(side_m: float, depth_m: float, intrinsics: CameraIntrinsics, max_steps: int = 3000,
                      dt_s: float | None = None, lambda_max_per_s: float | None = None) -> None:
     """The 4-point IBVS set-up's values: the square's side and the desired depth 0 to 100 m with the square
@@ -176,8 +179,8 @@ def check_ibvs_setup(side_m: float, depth_m: float, intrinsics: CameraIntrinsics
     for name, value in (("side_m", side_m), ("depth_m", depth_m)):
         if not 0 < value <= 100:
             raise ArgumentError(f"must be between 0 and 100 m, got {value:g}", name)
-    if max_steps < 1:
-        raise ArgumentError(f"must be at least 1, got {max_steps}", "max_steps")
+    if not 1 <= max_steps <= MAX_STEPS:
+        raise ArgumentError(f"must be between 1 and {MAX_STEPS}, got {max_steps}", "max_steps")
     proj, _ = point_features(desired_pose_facing(depth_m), square_target(side_m), intrinsics)
     if not proj.in_image.all():
         raise ArgumentError(f"a {side_m:g} m square at {depth_m:g} m does not fit the image", "side_m")
