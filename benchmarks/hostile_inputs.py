@@ -26,7 +26,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 import hostile  # noqa: E402  (the corpus, shared with the tests)
 
-LIMIT_S = 30.0
+LIMIT_S = 30.0  # the contract: a bad input is refused within this (each case carries its own limit_s)
 SHARED = ROOT.parent / "shared" / "maps"
 
 
@@ -59,7 +59,7 @@ def run_case(case, folder: Path) -> dict:
             if pid:
                 code = os.waitstatus_to_exitcode(status)
                 break
-            if time.perf_counter() - t > LIMIT_S:
+            if time.perf_counter() - t > case.limit_s:
                 proc.kill()
                 _, _, usage = os.wait4(proc.pid, 0)
                 break
@@ -70,12 +70,12 @@ def run_case(case, folder: Path) -> dict:
         err_f.seek(0)
         out, err = out_f.read(), err_f.read()
     if code is None:
-        err = "(killed after 30 s)\n" + err
+        err = f"(killed after {case.limit_s:g} s)\n" + err
     peak_mb = usage.ru_maxrss / 1024  # KiB on Linux
     lines = [line for line in err.splitlines() if line.strip()]
     left = [str(p) for p in outputs if (folder / p).exists()]
     ok = (code == case.expect and (case.expect == 0 or (len(lines) == 1 and out == "" and not left))
-          and wall <= LIMIT_S)
+          and wall <= case.limit_s)
     return dict(name=case.name, what=case.what, code=code, lines=len(lines), message=lines[0] if lines else "",
                 wall_s=wall, peak_mb=peak_mb, left=left, ok=ok)
 

@@ -34,6 +34,7 @@ class Case:
     expect: int = 2
     message: str = ""                             # a part of the error line
     slow: bool = False                            # left out of the unit tests (the benchmark runs it)
+    limit_s: float = 30.0                         # the benchmark's time limit for it
     tags: tuple[str, ...] = field(default=())
 
 
@@ -215,7 +216,7 @@ CASES: list[Case] = [
          message="more than --max-bytes"),
     Case("zigzag_100k", "a 100 000-vertex zig-zag wall",
          lambda d: (_places(_write(d, "zigzag.json", json.dumps(_zigzag(100000)))), []),
-         message="100002 vertices, more than --max-vertices (50000)"),
+         message="100002 vertices, more than --max-vertices (5000)"),
     # --- place graph files ----------------------------------------------------------------------------------
     Case("graph_no_text", "a graph file whose edge lacks its text",
          lambda d: (["plan", *PLAN, "--graph", _saved_graph(d, _drop_text)], []), message="has no task text"),
@@ -274,6 +275,8 @@ CASES: list[Case] = [
              {"name": "hall", "free_space": {"exterior": [[0, 0], [20, 0], [20, 1.5], [0, 1.5]]}})),
              "--start", "1,0.75,0", "--goal", "19,0.75", "--robot", _robot(d, {"base": {"radius_m": 0.9}})], []),
          message="no room for the robot"),
+    Case("zigzag_5k", "a 5000-vertex zig-zag wall (at --max-vertices)", expect=0, slow=True, limit_s=600.0,
+         make=lambda d: (_places(_write(d, "zigzag.json", json.dumps(_zigzag(4998)))), [])),
     # --- valid inputs that must not be refused --------------------------------------------------------------
     Case("valid_grid_4000", "a valid 4000 x 4000 occupancy grid (one room)", expect=0, slow=True,
          make=lambda d: (_places(_grid(d, {"resolution": 0.01}, _room_pgm(4000, 4000))), [])),

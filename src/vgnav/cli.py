@@ -551,7 +551,7 @@ def cmd_places(args) -> int:
     if args.json:
         _print_json(summary)
     else:
-        shrunk = model.plan.free_space.buffer(-model.clearance_m).area
+        shrunk = model.graph.graph["drive_region"].area  # free space shrunk by the robot's clearance
         print(f"{model.plan.name}: {len(lm.doorways)} doorways, {len(lm.walls)} walls, {len(lm.corners)} corners; "
               f"{len(model.places)} places, {len(model.gateways)} gateways")
         print(f"  free area {model.free_area_m2:.2f} m2; uncovered {model.uncovered_area_m2:.3f} m2 "

@@ -35,7 +35,7 @@ class InputLimits:
 
     max_bytes: int = 64 * 1024 * 1024
     max_cells: int = 16_000_000
-    max_vertices: int = 50_000
+    max_vertices: int = 5_000
     max_yaml_nodes: int = 1_000_000
     allow_image_outside: bool = False
 

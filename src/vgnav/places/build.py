@@ -151,8 +151,9 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
             places += split_place(f"{w.id}:{side}", "wall", w.id, region)
         report(1 + len(lm.doorways) + k, total, w.id)
     gateways = find_gateways(places)
-    graph = build_place_graph(places, gateways, lm.doorways, lm.walls, GraphParams.for_robot(robot), lm.corners,
-                              plan.free_space)
+    gp = GraphParams.for_robot(robot)
+    graph = build_place_graph(places, gateways, lm.doorways, lm.walls, gp, lm.corners, plan.free_space,
+                              shrunk if math.isclose(gp.clearance_m, clearance) else None)
     # what the graph was built from, saved with it (vgnav.io.place_graph_file)
     from vgnav import __version__
     from vgnav.robot import robot_config_to_mapping

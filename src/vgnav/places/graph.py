@@ -112,7 +112,7 @@ def wall_path_length(p: np.ndarray, end: np.ndarray) -> np.ndarray:
 
 
 def build_place_graph(places, gateways, doorways, walls, params: GraphParams | None = None,
-                      corners=(), free_space=None) -> nx.DiGraph:
+                      corners=(), free_space=None, drive_region=None) -> nx.DiGraph:
     """``places``/``gateways`` from :mod:`vgnav.places.cover`; ``doorways`` ExtractedDoorway items (or
     Doorways); ``walls`` :class:`~vgnav.floorplan.landmarks.Wall` items (free space on their left);
     ``corners`` :class:`~vgnav.floorplan.landmarks.Corner` items (a wall-following edge that runs to a
@@ -120,7 +120,8 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
     a wall is followed at :func:`following_distance` (half a narrow corridor's width), else at
     ``params.wall_distance_m``; wall edges carry it as ``distance_m``; and odometry moves bridge what no
     strategy does (:func:`~vgnav.places.odometry.add_odometry_moves`). ``params`` default to those of the
-    packaged default robot (:meth:`GraphParams.for_robot`).
+    packaged default robot (:meth:`GraphParams.for_robot`). ``drive_region``: ``free_space`` shrunk by
+    ``params.clearance_m``, when the caller has it already (it is computed otherwise).
 
     Each edge's ``cost`` is its expected path length (m) over start positions spread evenly over the
     place it leaves. A place node's ``anchor`` is a point beside its landmark (for drawing). Each node carries ``visible`` (the landmarks whose places hold it), ``approachable``
@@ -132,7 +133,8 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
         params = GraphParams.for_robot(default_robot_config())
     G = nx.DiGraph()
     # where the robot's centre may be: radius + safety margin off walls
-    drive_region = free_space.buffer(-params.clearance_m) if free_space is not None else None
+    if drive_region is None and free_space is not None:
+        drive_region = free_space.buffer(-params.clearance_m)
     for p in places:
         G.add_node(p.id, kind="place", place_kind=p.kind, landmark=p.landmark, polygon=p.polygon)
     for g in gateways:
