@@ -169,7 +169,7 @@ CASES: list[Case] = [
          lambda d: (_places(_grid(d, {"origin": [0.0, 0.0, "north"]}, _room_pgm())), []),
          message="origin: must be [x, y, yaw], three numbers"),
     Case("grid_bomb_header", "map_server image header 20000 x 20000 (decompression bomb)",
-         lambda d: (_places(_grid(d, {}, f"P5\n20000 20000\n255\n".encode() + bytes(1000))), []),
+         lambda d: (_places(_grid(d, {}, "P5\n20000 20000\n255\n".encode() + bytes(1000))), []),
          message="400000000 cells"),
     Case("grid_resolution_tiny", "map_server `resolution: 1e-300`",
          lambda d: (_places(_grid(d, {"resolution": 1e-300}, _room_pgm())), []),
