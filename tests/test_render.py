@@ -1,0 +1,119 @@
+"""The rendered camera (vgnav.sim.render): what each pixel shows is where the pinhole model puts it."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vgnav.floorplan import Doorway, FloorPlan
+from vgnav.geometry.se3 import se3_inverse
+from vgnav.platform.frames import world_T_camera
+from vgnav.sim.render import FLOOR, Renderer, RenderOptions
+from vgnav.sim.world import World
+from vgnav.vision.camera import CameraIntrinsics, project_points
+
+ROOM = FloorPlan.from_rings([(0, 0), (8, 0), (8, 6), (0, 6)], name="room")
+
+
+def project(wTc, K, P):
+    proj = project_points((se3_inverse(wTc) @ np.append(P, 1.0))[:3], K)
+    return proj.uv[0]
+
+
+def boundary_samples(labels, a, b, axis):
+    """Where label ``a`` gives way to label ``b``: along rows (axis 1: the column boundary u at each row's
+    centre v) or along columns (axis 0: the row boundary v at each column's centre u), as (v, u) pairs."""
+    out = []
+    if axis == 1:
+        for r in range(labels.shape[0]):
+            row = labels[r]
+            k = np.flatnonzero((row[:-1] == a) & (row[1:] == b))
+            out += [(r + 0.5, float(c + 1)) for c in k]
+    else:
+        for c in range(labels.shape[1]):
+            col = labels[:, c]
+            k = np.flatnonzero((col[:-1] == a) & (col[1:] == b))
+            out += [(float(r + 1), c + 0.5) for r in k]
+    return np.array(out)
+
+
+@pytest.mark.parametrize("size", [(320, 240), (640, 480)])
+@pytest.mark.parametrize("pan_deg, tilt_deg", [(0.0, 0.0), (25.0, 20.0), (-15.0, 10.0)])
+def test_room_corner_edges_and_floor_lines_lie_on_their_projections(robot, size, pan_deg, tilt_deg):
+    """The far corner (8, 6) of a room, seen from (3, 2) facing it: the vertical edge between the two walls
+    and each wall's line on the floor lie within half a pixel of their pinhole projections at every sample
+    (pixel centres are exact), and the corner fitted from them within 0.1 px of the corner's projection."""
+    K = CameraIntrinsics.from_fov(*size, math.radians(60))
+    world = World(ROOM)
+    renderer = Renderer(world, K, RenderOptions(texture=0.0))
+    heading = math.atan2(6 - 2, 8 - 3)
+    wTc = world_T_camera(3.0, 2.0, heading - math.radians(pan_deg), math.radians(pan_deg), math.radians(tilt_deg),
+                         (0.0, 0.0, 0.5))
+    _, labels = renderer.render(wTc, labels=True)
+    east = int(np.flatnonzero((renderer.a == [8, 0]).all(axis=1) & (renderer.b == [8, 6]).all(axis=1))[0])
+    north = int(np.flatnonzero((renderer.a == [8, 6]).all(axis=1) & (renderer.b == [0, 6]).all(axis=1))[0])
+    corner = project(wTc, K, np.array([8.0, 6.0, 0.0]))
+    top = project(wTc, K, np.array([8.0, 6.0, 2.5]))
+    # the vertical edge: the north wall on the image's left of the east wall (facing the corner from inside)
+    edge = boundary_samples(labels, north, east, axis=1)
+    assert len(edge) > 20
+    direction = (top - corner) / np.linalg.norm(top - corner)
+    normal = np.array([-direction[1], direction[0]])
+    dist = (edge[:, ::-1] - corner) @ normal  # (u, v) samples' distances to the projected edge, px
+    assert np.abs(dist).max() <= 0.5 + 1e-6 * np.hypot(*size)
+    fits = []
+    for wall, far in ((east, np.array([8.0, 0.0, 0.0])), (north, np.array([0.0, 6.0, 0.0]))):
+        line = boundary_samples(labels, wall, FLOOR, axis=0)
+        assert len(line) > 20
+        end = project(wTc, K, far)
+        d = (end - corner) / np.linalg.norm(end - corner)
+        n = np.array([-d[1], d[0]])
+        assert np.abs((line[:, ::-1] - corner) @ n).max() <= 0.5 + 1e-9
+        uv = line[:, ::-1]
+        fits.append(np.polyfit(uv[:, 0], uv[:, 1], 1))  # v = c u + e
+    a, b = np.polyfit(edge[:, 0], edge[:, 1], 1)  # u = a v + b
+    for c, e in fits:  # the fitted edge meets each fitted floor line at the projected corner
+        v = (c * b + e) / (1 - c * a)
+        u = a * v + b
+        assert math.hypot(u - corner[0], v - corner[1]) < 0.1
+
+
+def test_door_frame_posts_stand_where_the_posts_project(robot):
+    """A doorway in a 0.1 m wall: the frame's dark stripes stand at the posts' projections, the opening
+    between them shows what lies beyond, and the lintel closes it above the door's height."""
+    plan = FloorPlan.from_rings([(0, 0), (4, 0), (4, 2.5), (4.1, 2.5), (4.1, 0), (8, 0), (8, 6), (4.1, 6), (4.1, 3.4),
+                                 (4, 3.4), (4, 6), (0, 6)],
+                                doorways=[Doorway("D1", (4.0, 2.5), (4.0, 3.4))], name="two rooms")
+    world = World(plan)
+    K = CameraIntrinsics.from_fov(640, 480, math.radians(60))
+    renderer = Renderer(world, K, RenderOptions(texture=0.0))
+    wTc = world_T_camera(0.5, 2.95, 0.0, 0.0, math.radians(-10), (0.0, 0.0, 0.5))  # looking up at the door
+    img, labels = renderer.render(wTc, labels=True)
+    row = 240
+    dark = np.flatnonzero(img[row, :, 0] < 100)  # the frame's brown (R ~ 0.3 * 255)
+    for post_y in (2.5, 3.4):
+        u = project(wTc, K, np.array([4.0, post_y, 1.12]))[0]
+        assert np.min(np.abs(dark + 0.5 - u)) <= 1.0, (post_y, u)
+    u_mid = int(project(wTc, K, np.array([4.0, 2.95, 1.12]))[0])
+    assert labels[row, u_mid] >= 0 and not renderer.is_lintel[labels[row, u_mid]]  # through: the far wall
+    v_head = project(wTc, K, np.array([4.0, 2.95, 2.0]))[1]
+    above = int(v_head) - 3
+    assert 0 <= above and renderer.is_lintel[labels[above, u_mid]]  # the lintel above the opening
+
+
+def test_options_change_the_image_not_the_geometry(robot):
+    K = CameraIntrinsics.from_fov(320, 240, math.radians(60))
+    world = World(ROOM)
+    wTc = world_T_camera(3.0, 2.0, 0.6, 0.0, math.radians(15), (0.0, 0.0, 0.5))
+    base, labels = Renderer(world, K).render(wTc, labels=True)
+    noisy = Renderer(world, K, RenderOptions(pixel_noise_px=3.0)).render(wTc, np.random.default_rng(1))
+    again = Renderer(world, K, RenderOptions(pixel_noise_px=3.0)).render(wTc, np.random.default_rng(1))
+    assert np.array_equal(noisy, again)  # seeded
+    assert 2.0 < np.std(noisy.astype(float) - base) < 4.0
+    dark = Renderer(world, K, RenderOptions(exposure=0.5)).render(wTc)
+    assert abs(dark.mean() / base.mean() - 0.5) < 0.02
+    blurred = Renderer(world, K, RenderOptions(blur_px=1.5)).render(wTc)
+    assert np.abs(np.diff(blurred.astype(float), axis=0)).max() < np.abs(np.diff(base.astype(float), axis=0)).max()
+    _, bent = Renderer(world, K, RenderOptions(k1=-0.2)).render(wTc, labels=True)
+    assert (bent != labels).mean() > 0.001  # barrel distortion moves the edges ...
+    assert (bent[120, 160] == labels[120, 160])  # ... but not the principal point's ray
