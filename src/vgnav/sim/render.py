@@ -155,6 +155,17 @@ class Renderer:
         rows = np.arange(len(q))
         return t[rows, k], ids[rows, k]
 
+    def _cast_one(self, p, q, ids):
+        """:meth:`_cast` with one candidate segment per ray (M,): the horizontal distance, inf on a miss."""
+        a, ab = self.a[ids], (self.b - self.a)[ids]
+        ap = a - p
+        den = q[:, 0] * ab[:, 1] - q[:, 1] * ab[:, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (ap[:, 0] * ab[:, 1] - ap[:, 1] * ab[:, 0]) / den
+            s = (ap[:, 0] * q[:, 1] - ap[:, 1] * q[:, 0]) / den
+        ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (s >= -1e-9) & (s <= 1 + 1e-9)
+        return np.where(ok, t, np.inf)
+
     def surfaces(self, wTc: np.ndarray):
         """Per pixel (H*W,): the surface label (a segment index, ``FLOOR``, ``CEILING``), the hit point in the
         world (H*W, 3) and the ray's horizontal distance to it."""
@@ -166,7 +177,7 @@ class Renderer:
         # azimuth samples over the pixels' range, a quarter pixel apart: each names its candidate segments
         axis = R[:2, 2] if np.hypot(*R[:2, 2]) > 1e-6 else R[:2, 0]
         heading = math.atan2(axis[1], axis[0])
-        rel = np.angle(np.exp(1j * (np.arctan2(q[:, 1], q[:, 0]) - heading)))
+        rel = np.mod(np.arctan2(q[:, 1], q[:, 0]) - heading + math.pi, 2 * math.pi) - math.pi
         step = 0.25 * math.atan(1.0 / self.K.fx_px)
         lo, hi = float(rel.min()), float(rel.max())
         n = max(2, int(math.ceil((hi - lo) / step)) + 1)
@@ -182,7 +193,8 @@ class Renderer:
         k = np.clip(np.rint((rel - lo) / step).astype(int), 0, n - 1)
         nb = np.stack([np.clip(k - 1, 0, n - 1), k, np.clip(k + 1, 0, n - 1)], axis=1)
         cand = id_wall[nb]
-        r_wall, seg = self._cast(e[:2], q, cand[:, 1:2])  # most pixels: one candidate, their sample's
+        seg = cand[:, 1]  # most pixels: one candidate, their sample's
+        r_wall = self._cast_one(e[:2], q, seg)
         edge = (cand[:, 0] != cand[:, 1]) | (cand[:, 2] != cand[:, 1])  # near a corner or an occlusion
         if edge.any():
             r_wall[edge], seg[edge] = self._cast(e[:2], q[edge], cand[edge])
