@@ -20,7 +20,7 @@ import numpy as np
 from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.lines import line_through_image_points
 
-__all__ = ["DetectedLine", "line_segments", "fit_line", "match_line"]
+__all__ = ["DetectedLine", "line_segments", "fit_line", "match_line", "collinear_groups"]
 
 OPENCV_CENTRE_PX = 0.5  # OpenCV's pixel centre (i, j) is vgnav's (i + 0.5, j + 0.5)
 
@@ -91,9 +91,10 @@ def _to_border(c: np.ndarray, d: np.ndarray, s: float, K: CameraIntrinsics) -> n
 
 def match_line(segments: np.ndarray, predicted_ends_uv, intrinsics: CameraIntrinsics, gate_px: float = 6.0,
                gate_deg: float = 3.0) -> DetectedLine | None:
-    """The line among ``segments`` that a prediction (its end points in pixels, (2, 2)) expects: the segments
-    both of whose ends lie within ``gate_px`` of the predicted line and whose direction is within
-    ``gate_deg`` of it, fitted together (:func:`fit_line`); None when none passes the gate."""
+    """The line among ``segments`` that a prediction (its end points in pixels, (2, 2)) expects: of the
+    segments both of whose ends lie within ``gate_px`` of the predicted line and whose direction is within
+    ``gate_deg`` of it, the longest collinear group (:func:`collinear_groups`), fitted (:func:`fit_line`);
+    None when none passes the gate."""
     p = np.asarray(predicted_ends_uv, float)
     d = p[1] - p[0]
     if not np.linalg.norm(d) > 0 or len(segments) == 0:
@@ -105,4 +106,31 @@ def match_line(segments: np.ndarray, predicted_ends_uv, intrinsics: CameraIntrin
     sd = b - a
     cos = np.abs(sd @ d) / np.maximum(np.linalg.norm(sd, axis=1), 1e-12)
     ok = (np.abs(off_a) <= gate_px) & (np.abs(off_b) <= gate_px) & (cos >= math.cos(math.radians(gate_deg)))
-    return fit_line(segments[ok], intrinsics)
+    groups = collinear_groups(segments[ok])
+    if not groups:
+        return None
+    return fit_line(max(groups, key=lambda g: _length(g).sum()), intrinsics)
+
+
+def _length(segments: np.ndarray) -> np.ndarray:
+    return np.hypot(segments[:, 2] - segments[:, 0], segments[:, 3] - segments[:, 1])
+
+
+def collinear_groups(segments: np.ndarray, tol_px: float = 2.0, tol_deg: float = 1.0) -> list[np.ndarray]:
+    """``segments`` grouped into lines: greedily, the longest left and every segment whose ends lie within
+    ``tol_px`` of its line and whose direction is within ``tol_deg`` of it (one image line found in pieces,
+    an occluder or a doorway's gap between them)."""
+    left = segments[np.argsort(-_length(segments))]
+    groups = []
+    while len(left):
+        a, b = left[0, :2], left[0, 2:]
+        d = (b - a) / np.linalg.norm(b - a)
+        n = np.array([-d[1], d[0]])
+        sd = left[:, 2:] - left[:, :2]
+        cos = np.abs(sd @ d) / np.maximum(np.linalg.norm(sd, axis=1), 1e-12)
+        near = ((np.abs((left[:, :2] - a) @ n) <= tol_px) & (np.abs((left[:, 2:] - a) @ n) <= tol_px)
+                & (cos >= math.cos(math.radians(tol_deg))))
+        near[0] = True
+        groups.append(left[near])
+        left = left[~near]
+    return groups
