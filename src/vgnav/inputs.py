@@ -20,7 +20,7 @@ from pathlib import Path
 
 import yaml
 
-from vgnav.errors import VgnavError, brief, clip
+from vgnav.errors import ArgumentError, VgnavError, brief, clip
 
 __all__ = ["InputLimits", "DEFAULT_LIMITS", "read_input_bytes", "read_input_text", "parse_yaml", "parse_json",
            "brief", "clip", "StrictYamlLoader"]
@@ -43,8 +43,6 @@ class InputLimits:
         for name in ("max_bytes", "max_cells", "max_vertices", "max_yaml_nodes"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                from vgnav.errors import ArgumentError
-
                 raise ArgumentError(f"must be a whole number of at least 1, got {value!r}", name)
 
 
