@@ -70,7 +70,7 @@ class NavigationSetup:
         """``(cost_m, steps)``: the plan ``navigate`` starts with, from ``start_xy`` (the last stretch
         planned on the fixes the map offers, :func:`~vgnav.navigation.executor.fix_sight`)."""
         params = params or NavigationParams()
-        x, y = _start_pose((*tuple(start_xy)[:2], 0.0))[:2]
+        x, y, _ = _start_pose((*start_xy[:2], 0.0))
         return plan_route(self.graph, (x, y), goal, stretch_roadmap(self.world, self.robot), params.max_odometry_m,
                           strategies=self.robot.strategies, fix_sight=fix_sight(self.world, self.robot),
                           max_along_m=params.max_odometry_along_m)

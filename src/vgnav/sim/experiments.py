@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-
 from vgnav.errors import ArgumentError
 from vgnav.robot import RobotConfig
 from vgnav.sim.episode import Episode, run_episode
