@@ -49,6 +49,7 @@ from vgnav.places.planning import plan_route
 from vgnav.platform.perception import elevated_points_in_base, pose_from_point_pair
 from vgnav.processes.registry import check_task, standard_registry
 from vgnav.sim.process_loop import run_process
+from vgnav.sim.episode import follow
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.strategies.base import Status
 
@@ -606,6 +607,7 @@ class Runs:
         self.world, self.sensor, self.params, self.say = world, sensor, params, say
         self.start = start
         self.robot = SimulatedRobot(robot_cfg, RobotState(*start))
+        follow(sensor, self.robot, start)
         s = self.robot.state
         self.rows = [[s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad]]
         self.executed: list[dict] = []

@@ -12,7 +12,19 @@ from vgnav.sim.world import World
 from vgnav.sim.contacts import ContactLog
 from vgnav.strategies.base import Reason, Status
 
-__all__ = ["Episode", "run_episode"]
+__all__ = ["Episode", "run_episode", "follow"]
+
+
+def follow(sensor, robot: SimulatedRobot, start=None) -> None:
+    """Give a recognising sensor (one with ``follow``) the robot's belief: its camera pose by dead reckoning
+    from ``start`` (default the robot's own starting pose, which the run is told) and the odometry driven."""
+    if not hasattr(sensor, "follow"):
+        return
+    from vgnav.sim.rendered_sensor import believed_camera_pose
+
+    origin = robot.start_pose if start is None else start
+    sensor.follow(lambda: (believed_camera_pose(origin, p := robot.proprioception(), robot.config, robot.tilt_rad),
+                           p.travel_m))
 
 
 @dataclass
@@ -47,12 +59,14 @@ def run_episode(world: World, robot: SimulatedRobot, sensor: Sensor, strategy, m
     rows, commands, infos, measurements = [], [], [], []
     status, reason = Status.FAILED, Reason.TIMEOUT
     log = ContactLog()
+    follow(sensor, robot)
+    attend = frozenset(x for x in (getattr(strategy, "wall_id", None), getattr(strategy, "door_id", None)) if x) or None
     n_max = int(round(max_time_s / dt))
     for _ in range(n_max + 1):
         s = robot.state
         rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
         log.record(world.clearance_m(s.x_m, s.y_m, radius))
-        m = sensor.measure(s.t_s, robot.camera_pose())
+        m = sensor.measure(s.t_s, robot.camera_pose(), attend)
         measurements.append(m)
         step = strategy.update(m, robot.proprioception())
         infos.append(step.info)

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vgnav.sim.raycast import cast_samples, expose, shade_pixels, texture_table
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = ["RenderOptions", "Renderer", "FLOOR", "CEILING", "NOTHING"]
@@ -61,6 +62,7 @@ WALL_RGB = np.array([0.78, 0.74, 0.66])
 FRAME_RGB = np.array([0.30, 0.20, 0.12])
 FLOOR_RGB = np.array([0.52, 0.46, 0.40])
 CEILING_RGB = np.array([0.90, 0.90, 0.92])
+COLOURS = np.array([WALL_RGB, FRAME_RGB, FLOOR_RGB, CEILING_RGB])
 LIGHT_XY = np.array([0.6, 0.8])  # the light's horizontal direction (walls facing it are brighter)
 
 
@@ -83,24 +85,6 @@ def undistorted_rays(intrinsics: CameraIntrinsics, k1: float = 0.0, k2: float = 
     return np.vstack([x, y, np.ones_like(x)])
 
 
-def _value_noise(a: np.ndarray, b: np.ndarray, cell_m: float, seed: int) -> np.ndarray:
-    """Smooth noise in [-1, 1] over the plane ``(a, b)`` (m): hashed values on a ``cell_m`` lattice,
-    bilinearly interpolated with a smoothstep."""
-    ga, gb = a / cell_m, b / cell_m
-    ia, ib = np.floor(ga), np.floor(gb)
-    fa, fb = ga - ia, gb - ib
-    fa, fb = fa * fa * (3 - 2 * fa), fb * fb * (3 - 2 * fb)
-    ia, ib = ia.astype(np.int64), ib.astype(np.int64)
-
-    def h(i, j):
-        n = (i * 73856093) ^ (j * 19349663) ^ (seed * 83492791)
-        n = (n ^ (n >> 13)) * 1274126177
-        return ((n & 0xFFFF) / 32767.5) - 1.0
-    top = h(ia, ib) * (1 - fa) + h(ia + 1, ib) * fa
-    bottom = h(ia, ib + 1) * (1 - fa) + h(ia + 1, ib + 1) * fa
-    return top * (1 - fb) + bottom * fb
-
-
 class Renderer:
     """Renders ``world`` as its camera with ``intrinsics`` sees it from ``wTc`` (:meth:`render`)."""
 
@@ -108,6 +92,7 @@ class Renderer:
         self.world, self.K, self.options = world, intrinsics, options or RenderOptions()
         o = self.options
         self.rays_c = undistorted_rays(intrinsics, o.k1, o.k2)
+        self._tables = {}  # per tilt: the pixels' rays relative to the heading (see _rays)
         walls = []
         for ring in [world.plan.free_space.exterior, *world.plan.free_space.interiors]:
             c = np.asarray(ring.coords, float)
@@ -129,150 +114,88 @@ class Renderer:
         self.normal = np.column_stack([-ab[:, 1], ab[:, 0]]) / np.maximum(self.length, 1e-12)[:, None]
         self.posts = (np.array([p[:2] for d in world.doors for f in (d.faces if d.faces is not None else [d.posts])
                                 for p in f]).reshape(-1, 2))
-        # per segment, the posts within a frame's width of it (the frame is drawn only there)
+        post_dir = np.array([d.doorway.direction for d in world.doors
+                             for f in (d.faces if d.faces is not None else [d.posts]) for _ in f]).reshape(-1, 2)
+        # per segment, the posts within a frame's width of it (the frame is drawn only there), on the walls
+        # of the door's face only (a thick wall's jambs, across it, keep the wall's colour)
         self.near_posts = []
         for a, b in zip(self.a, self.b):
             ab = b - a
-            t = np.clip(((self.posts - a) @ ab) / max(ab @ ab, 1e-12), 0, 1) if len(self.posts) else np.zeros(0)
-            d = np.linalg.norm(self.posts - (a + t[:, None] * ab), axis=1) if len(self.posts) else np.zeros(0)
-            self.near_posts.append(np.flatnonzero(d <= self.options.frame_width_m + 1e-9))
+            if not len(self.posts):
+                self.near_posts.append(np.zeros(0, int))
+                continue
+            t = np.clip(((self.posts - a) @ ab) / max(ab @ ab, 1e-12), 0, 1)
+            d = np.linalg.norm(self.posts - (a + t[:, None] * ab), axis=1)
+            along = np.abs(post_dir @ ab) / max(np.linalg.norm(ab), 1e-12)
+            self.near_posts.append(np.flatnonzero((d <= self.options.frame_width_m + 1e-9) & (along > 0.98)))
         self.has_post = np.array([len(n) > 0 for n in self.near_posts], bool)
+        self.post_ptr = np.concatenate([[0], np.cumsum([len(n) for n in self.near_posts])]).astype(np.int64)
+        self.post_xy = (self.posts[np.concatenate(self.near_posts).astype(int)] if len(self.posts)
+                        else np.zeros((0, 2))).reshape(-1, 2)
+        self.lambert = 0.75 + 0.25 * np.abs(self.normal @ LIGHT_XY)
+        self.texture = texture_table()
 
-    # --- geometry ----------------------------------------------------------------------------------
-
-    def _cast(self, p, q, ids):
-        """Horizontal distances along unit directions ``q`` (M, 2) from ``p`` to segments ``ids`` (M, C)
-        (inf where a ray misses its candidate), and the hit segment of each ray (M,) among them."""
-        a, ab = self.a[ids], (self.b - self.a)[ids]
-        ap = a - p
-        den = q[:, None, 0] * ab[..., 1] - q[:, None, 1] * ab[..., 0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (ap[..., 0] * ab[..., 1] - ap[..., 1] * ab[..., 0]) / den
-            s = (ap[..., 0] * q[:, None, 1] - ap[..., 1] * q[:, None, 0]) / den
-        ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (s >= -1e-9) & (s <= 1 + 1e-9)
-        t = np.where(ok, t, np.inf)
-        k = np.argmin(t, axis=1)
-        rows = np.arange(len(q))
-        return t[rows, k], ids[rows, k]
-
-    def _cast_one(self, p, q, ids):
-        """:meth:`_cast` with one candidate segment per ray (M,): the horizontal distance, inf on a miss."""
-        a, ab = self.a[ids], (self.b - self.a)[ids]
-        ap = a - p
-        den = q[:, 0] * ab[:, 1] - q[:, 1] * ab[:, 0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (ap[:, 0] * ab[:, 1] - ap[:, 1] * ab[:, 0]) / den
-            s = (ap[:, 0] * q[:, 1] - ap[:, 1] * q[:, 0]) / den
-        ok = (np.abs(den) > 1e-12) & (t > 1e-9) & (s >= -1e-9) & (s <= 1 + 1e-9)
-        return np.where(ok, t, np.inf)
-
-    def surfaces(self, wTc: np.ndarray):
-        """Per pixel (H*W,): the surface label (a segment index, ``FLOOR``, ``CEILING``), the hit point in the
-        world (H*W, 3) and the ray's horizontal distance to it."""
-        R, e = wTc[:3, :3], wTc[:3, 3]
-        D = R @ self.rays_c
-        hxy = np.hypot(D[0], D[1])
-        q = (D[:2] / np.maximum(hxy, 1e-12)).T
-        slope = D[2] / np.maximum(hxy, 1e-12)
-        # azimuth samples over the pixels' range, a quarter pixel apart: each names its candidate segments
+    def _rays(self, wTc: np.ndarray):
+        """Per pixel, its ray's horizontal unit direction ``q_rel`` (N, 2) relative to the camera's heading, the
+        slope ``dz / |d_xy|``, the sample index of its azimuth and its neighbours (N, 3), with the samples'
+        range ``lo``, ``hi``, ``step`` (rad) and count; and the heading (rad). The camera turns about the
+        vertical only (pan and base), so all but the heading depend on the tilt alone and are kept per tilt."""
+        R = wTc[:3, :3]
         axis = R[:2, 2] if np.hypot(*R[:2, 2]) > 1e-6 else R[:2, 0]
         heading = math.atan2(axis[1], axis[0])
-        rel = np.mod(np.arctan2(q[:, 1], q[:, 0]) - heading + math.pi, 2 * math.pi) - math.pi
-        step = 0.25 * math.atan(1.0 / self.K.fx_px)
-        lo, hi = float(rel.min()), float(rel.max())
-        n = max(2, int(math.ceil((hi - lo) / step)) + 1)
-        az = heading + lo + step * np.arange(n)
-        qs = np.column_stack([np.cos(az), np.sin(az)])
-        walls = np.broadcast_to(np.arange(self.n_walls), (n, self.n_walls))
-        t_wall, id_wall = self._cast(e[:2], qs, np.ascontiguousarray(walls))
-        sample_lintel = np.full(n, -1)
-        if len(self.a) > self.n_walls:
-            lint = np.broadcast_to(np.arange(self.n_walls, len(self.a)), (n, len(self.a) - self.n_walls))
-            t_l, id_l = self._cast(e[:2], qs, np.ascontiguousarray(lint))
-            sample_lintel = np.where(t_l < t_wall, id_l, -1)
-        k = np.clip(np.rint((rel - lo) / step).astype(int), 0, n - 1)
-        nb = np.stack([np.clip(k - 1, 0, n - 1), k, np.clip(k + 1, 0, n - 1)], axis=1)
-        cand = id_wall[nb]
-        seg = cand[:, 1]  # most pixels: one candidate, their sample's
-        r_wall = self._cast_one(e[:2], q, seg)
-        edge = (cand[:, 0] != cand[:, 1]) | (cand[:, 2] != cand[:, 1])  # near a corner or an occlusion
-        if edge.any():
-            r_wall[edge], seg[edge] = self._cast(e[:2], q[edge], cand[edge])
-        lint_ids = sample_lintel[nb]
-        has_lintel = (lint_ids >= 0).any(axis=1)
-        r_lint = np.full(len(q), np.inf)
-        seg_lint = np.full(len(q), -1)
-        if has_lintel.any():
-            cand = np.where(lint_ids >= 0, lint_ids, lint_ids.max(axis=1, keepdims=True))  # gaps: a real candidate
-            rl, sl = self._cast(e[:2], q[has_lintel], cand[has_lintel])
-            valid = (lint_ids[has_lintel] >= 0).any(axis=1)
-            r_lint[has_lintel] = np.where(valid, rl, np.inf)
-            seg_lint[has_lintel] = sl
-        wall_h, door_h = self.world.wall_height_m, self.options.door_height_m
-        z_wall = e[2] + slope * r_wall
-        z_lint = e[2] + slope * r_lint
-        label = np.full(len(q), CEILING)
-        r = np.full(len(q), np.inf)
-        down = slope < 0
-        r_floor = np.where(down, -e[2] / np.where(down, slope, -1.0), np.inf)
-        floor = down & (r_floor <= r_wall)
-        label[floor], r[floor] = FLOOR, r_floor[floor]
-        wall = ~floor & (z_wall >= 0) & (z_wall <= wall_h) & np.isfinite(r_wall)
-        label[wall], r[wall] = seg[wall], r_wall[wall]
-        lintel = (r_lint < r_wall) & (z_lint >= door_h) & (z_lint <= wall_h) & (~floor | (r_lint < r_floor))
-        label[lintel], r[lintel] = seg_lint[lintel], r_lint[lintel]
-        finite = np.where(np.isfinite(r), r, 0.0)
-        hit = np.column_stack([e[0] + q[:, 0] * finite, e[1] + q[:, 1] * finite, e[2] + slope * finite])
-        return label, hit, r
+        c, s = math.cos(heading), math.sin(heading)
+        R0 = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]) @ R  # the camera turned back to heading 0
+        upright = abs(R0[2, 0]) < 1e-9 and abs(R0[1, 2]) < 1e-9  # no roll: the x axis horizontal
+        key = round(math.atan2(-R0[2, 2], R0[0, 2]), 12) if upright else None
+        table = self._tables.get(key) if key is not None else None
+        if table is None:
+            D = R0 @ self.rays_c
+            hxy = np.maximum(np.hypot(D[0], D[1]), 1e-12)
+            q_rel = np.ascontiguousarray((D[:2] / hxy).T)
+            slope = D[2] / hxy
+            rel = np.arctan2(q_rel[:, 1], q_rel[:, 0])
+            step = 0.25 * math.atan(1.0 / self.K.fx_px)
+            lo, hi = float(rel.min()), float(rel.max())
+            n = max(2, int(math.ceil((hi - lo) / step)) + 1)
+            k = np.clip(np.rint((rel - lo) / step).astype(np.int64), 0, n - 1)
+            nb = np.ascontiguousarray(np.stack([np.clip(k - 1, 0, n - 1), k, np.clip(k + 1, 0, n - 1)], axis=1))
+            table = (q_rel, slope, nb, lo, hi, step, n)
+            if key is not None:
+                if len(self._tables) > 8:
+                    self._tables.clear()
+                self._tables[key] = table
+        return table, heading
 
-    # --- appearance --------------------------------------------------------------------------------
+    def _in_wedge(self, e, heading, lo, hi) -> np.ndarray:
+        """Indices of the segments that may cross the view's azimuths ``heading + [lo, hi]``: all but those with
+        both ends on the same side beyond them (a segment subtends less than 180 deg, and so does the view)."""
+        rel_a = np.mod(np.arctan2(self.a[:, 1] - e[1], self.a[:, 0] - e[0]) - heading + math.pi, 2 * math.pi) - math.pi
+        rel_b = np.mod(np.arctan2(self.b[:, 1] - e[1], self.b[:, 0] - e[0]) - heading + math.pi, 2 * math.pi) - math.pi
+        if hi - lo >= math.pi:
+            return np.arange(len(self.a))
+        out = ((rel_a < lo) & (rel_b < lo)) | ((rel_a > hi) & (rel_b > hi))
+        return np.flatnonzero(~out)
 
     def render(self, wTc: np.ndarray, rng: np.random.Generator | None = None, labels: bool = False):
         """The RGB image (H, W, 3) uint8 from camera pose ``wTc`` (4 x 4, world from camera); with
         ``labels`` also the surface label image (H, W) (segment index, ``FLOOR``, ``CEILING``)."""
         o, H, W = self.options, self.K.height_px, self.K.width_px
-        label, hit, r = self.surfaces(wTc)
-        rgb = np.tile(CEILING_RGB, (len(label), 1))
-        is_floor = label == FLOOR
-        is_seg = label >= 0
-        tex = o.texture
-        if is_floor.any():
-            x, y = hit[is_floor, 0], hit[is_floor, 1]
-            shade = 1.0 + tex * (0.7 * _value_noise(x, y, 0.35, 1) + 0.3 * _value_noise(x, y, 0.09, 2))
-            rgb[is_floor] = FLOOR_RGB * shade[:, None]
-        if is_seg.any():
-            sid = label[is_seg]
-            p = hit[is_seg]
-            along = np.einsum("ij,ij->i", p[:, :2] - self.a[sid], (self.b - self.a)[sid]) / np.maximum(self.length[sid], 1e-12)
-            lambert = 0.75 + 0.25 * np.abs(self.normal[sid] @ LIGHT_XY)
-            shade = lambert * (1.0 + tex * (0.7 * _value_noise(along + 7.0 * sid, p[:, 2], 0.4, 3)
-                                            + 0.3 * _value_noise(along, p[:, 2], 0.1, 4)))
-            colour = np.tile(WALL_RGB, (len(sid), 1))
-            frame = self._in_frame(p, sid)
-            colour[frame] = FRAME_RGB
-            rgb[is_seg] = colour * shade[:, None]
-        fade = 1.0 / (1.0 + 0.015 * np.where(np.isfinite(r), r, 0.0))
-        img = np.clip(rgb * fade[:, None] * o.exposure, 0.0, 1.0).reshape(H, W, 3) * 255.0
+        e = np.ascontiguousarray(wTc[:3, 3], dtype=float)
+        (q_rel, slope, nb, lo, hi, step, n), heading = self._rays(wTc)
+        near = self._in_wedge(e, heading, lo, hi).astype(np.int64)
+        sample_wall, sample_lintel = cast_samples(e[0], e[1], heading, lo, step, n, self.a, self.b, near, self.n_walls)
+        rgb = np.empty((H * W, 3), np.float32)
+        label = np.empty(H * W, np.int64)
+        shade_pixels(q_rel, slope, nb, heading, e, self.a, self.b, self.normal, self.lambert, self.post_ptr,
+                     self.post_xy, self.n_walls, sample_wall, sample_lintel, float(self.world.wall_height_m),
+                     float(o.door_height_m), float(o.frame_width_m), self.texture, float(o.texture), float(o.exposure),
+                     COLOURS, rgb, label)
         if o.blur_px > 0:
-            from scipy.ndimage import gaussian_filter
+            import cv2
 
-            img = gaussian_filter(img, sigma=(o.blur_px, o.blur_px, 0))
-        if o.pixel_noise_px > 0:
-            img = img + (rng or np.random.default_rng(0)).normal(0.0, o.pixel_noise_px, img.shape)
-        out = np.clip(np.rint(img), 0, 255).astype(np.uint8)
+            rgb = cv2.GaussianBlur(rgb.reshape(H, W, 3), (0, 0), o.blur_px, borderType=cv2.BORDER_REPLICATE).reshape(-1, 3)
+        seed = int((rng or np.random.default_rng(0)).integers(2**31)) if o.pixel_noise_px > 0 else 0
+        out = np.empty((H * W, 3), np.uint8)
+        expose(rgb, float(o.pixel_noise_px), seed, out)
+        out = out.reshape(H, W, 3)
         return (out, label.reshape(H, W)) if labels else out
-
-    def _in_frame(self, p: np.ndarray, sid: np.ndarray) -> np.ndarray:
-        """Which points ``p`` (N, 3) on segments ``sid`` are on a door frame: on a wall within
-        ``frame_width_m`` of a post horizontally, up to the head; on a lintel, within ``frame_width_m``
-        above the opening."""
-        o = self.options
-        head = o.door_height_m + o.frame_width_m
-        low = p[:, 2] <= head
-        frame = self.is_lintel[sid] & low
-        for k in np.unique(sid[self.has_post[sid] & low]):
-            rows = np.flatnonzero((sid == k) & low)
-            posts = self.posts[self.near_posts[k]]
-            d2 = ((p[rows, None, :2] - posts[None]) ** 2).sum(axis=2).min(axis=1)
-            frame[rows] |= d2 <= o.frame_width_m ** 2
-        return frame

@@ -49,6 +49,11 @@ class SimulatedRobot:
         self._start = (state.x_m, state.y_m, state.theta_rad)
         self.travel_m = 0.0
 
+    @property
+    def start_pose(self) -> tuple[float, float, float]:
+        """The pose ``(x, y, theta)`` the robot started from (the origin of its odometry)."""
+        return self._start
+
     def camera_pose(self) -> np.ndarray:
         """``wTc`` of the camera now."""
         s = self.state

@@ -60,11 +60,28 @@ class LineObservation:
 
 @dataclass(frozen=True)
 class Measurement:
-    """What one camera frame saw, captured at ``t_s`` (simulated seconds)."""
+    """What one camera frame saw, captured at ``t_s`` (simulated seconds).
+
+    A labelling sensor (:class:`GeometricSensor`) fills ``points`` and ``lines`` with landmark ids; a camera
+    (:class:`~vgnav.sim.rendered_sensor.RenderedSensor`) gives only what it detected: the image's line
+    ``segments`` (N, 4, pixels ``u0, v0, u1, v1``) and the ``image`` itself; recognition
+    (:class:`~vgnav.sim.rendered_sensor.Recognition`) then names the landmarks it can, and lists in
+    ``missing`` the ``(landmark_id, reason)`` of those it looked for and could not: ``not_found``, ``ambiguous``.
+    """
 
     t_s: float
     points: tuple[PointObservation, ...] = ()
     lines: tuple[LineObservation, ...] = ()
+    segments: np.ndarray | None = None
+    image: np.ndarray | None = None
+    missing: tuple[tuple[str, str], ...] = ()
+
+    def why_missing(self, landmark_id: str) -> str | None:
+        """The reason recognition gave for not naming ``landmark_id`` in this frame (None: not looked for)."""
+        for lid, reason in self.missing:
+            if lid == landmark_id:
+                return reason
+        return None
 
     def point(self, landmark_id: str, index: int) -> PointObservation | None:
         for p in self.points:

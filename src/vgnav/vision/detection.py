@@ -20,7 +20,7 @@ import numpy as np
 from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.lines import line_through_image_points
 
-__all__ = ["DetectedLine", "line_segments", "fit_line", "match_line", "collinear_groups"]
+__all__ = ["DetectedLine", "line_segments", "fit_line", "match_line", "collinear_groups", "post_edges"]
 
 OPENCV_CENTRE_PX = 0.5  # OpenCV's pixel centre (i, j) is vgnav's (i + 0.5, j + 0.5)
 
@@ -90,11 +90,11 @@ def _to_border(c: np.ndarray, d: np.ndarray, s: float, K: CameraIntrinsics) -> n
 
 
 def match_line(segments: np.ndarray, predicted_ends_uv, intrinsics: CameraIntrinsics, gate_px: float = 6.0,
-               gate_deg: float = 3.0) -> DetectedLine | None:
+               gate_deg: float = 3.0, groups_out: list | None = None) -> DetectedLine | None:
     """The line among ``segments`` that a prediction (its end points in pixels, (2, 2)) expects: of the
     segments both of whose ends lie within ``gate_px`` of the predicted line and whose direction is within
     ``gate_deg`` of it, the longest collinear group (:func:`collinear_groups`), fitted (:func:`fit_line`);
-    None when none passes the gate."""
+    None when none passes the gate. ``groups_out``, when given, receives every group, longest first."""
     p = np.asarray(predicted_ends_uv, float)
     d = p[1] - p[0]
     if not np.linalg.norm(d) > 0 or len(segments) == 0:
@@ -106,10 +106,12 @@ def match_line(segments: np.ndarray, predicted_ends_uv, intrinsics: CameraIntrin
     sd = b - a
     cos = np.abs(sd @ d) / np.maximum(np.linalg.norm(sd, axis=1), 1e-12)
     ok = (np.abs(off_a) <= gate_px) & (np.abs(off_b) <= gate_px) & (cos >= math.cos(math.radians(gate_deg)))
-    groups = collinear_groups(segments[ok])
+    groups = sorted(collinear_groups(segments[ok]), key=lambda g: -_length(g).sum())
+    if groups_out is not None:
+        groups_out.extend(groups)
     if not groups:
         return None
-    return fit_line(max(groups, key=lambda g: _length(g).sum()), intrinsics)
+    return fit_line(groups[0], intrinsics)
 
 
 def _length(segments: np.ndarray) -> np.ndarray:
@@ -134,3 +136,80 @@ def collinear_groups(segments: np.ndarray, tol_px: float = 2.0, tol_deg: float =
         groups.append(left[near])
         left = left[~near]
     return groups
+
+
+POLARITY_OFFSET_PX = 2.5  # the grey level is read this far either side of an edge
+MIN_CONTRAST = 12.0        # grey levels (of 255) by which the frame's side must be darker
+
+
+def _side_contrast(grey: np.ndarray, seg: np.ndarray, side: np.ndarray) -> float:
+    """Mean grey on the side of ``seg`` opposite ``side`` minus the mean on ``side`` (a unit image vector)."""
+    h, w = grey.shape
+    ts = np.linspace(0.2, 0.8, 7)
+    pts = seg[:2] + ts[:, None] * (seg[2:] - seg[:2])
+
+    def mean_at(p):
+        ij = np.floor(p).astype(int)  # vgnav pixel i spans [i, i + 1]
+        ok = (ij[:, 0] >= 0) & (ij[:, 0] < w) & (ij[:, 1] >= 0) & (ij[:, 1] < h)
+        return float(grey[ij[ok, 1], ij[ok, 0]].mean()) if ok.any() else math.nan
+    return mean_at(pts - POLARITY_OFFSET_PX * side) - mean_at(pts + POLARITY_OFFSET_PX * side)
+
+
+def _intersect(p, d, q, e):
+    """The point where line ``p + s d`` meets line ``q + t e`` (None when parallel)."""
+    den = d[0] * e[1] - d[1] * e[0]
+    if abs(den) < 1e-9:
+        return None
+    s = ((q[0] - p[0]) * e[1] - (q[1] - p[1]) * e[0]) / den
+    return p + s * d
+
+
+def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outward_uv, floor_out_uv,
+               intrinsics: CameraIntrinsics, gate_px: float, gate_deg: float, min_length_px: float = 15.0) -> list:
+    """Candidate floor contacts (pixels) of one door post: a doorway's post is the inner vertical edge of its
+    frame, the dark frame on the outer side. Predicted: the contact ``contact_uv``, a point ``top_uv`` up the
+    post, the image direction ``outward_uv`` from the contact towards the frame, and ``floor_out_uv``, a point
+    of the floor line of the wall beyond the post.
+
+    Of ``segments`` within ``gate_deg`` of the post's direction, passing within ``gate_px`` of the contact,
+    reaching to within ``gate_px`` of it along the post, at least ``min_length_px`` long, with the outer side
+    at least ``MIN_CONTRAST`` grey levels darker than the inner: each collinear group is one candidate; its
+    contact is where its line meets the floor line beside it (the group of floor-line segments the
+    prediction gates, nearest the post's foot), else the group's lowest end."""
+    c, t = np.asarray(contact_uv, float), np.asarray(top_uv, float)
+    up = t - c
+    if not np.linalg.norm(up) > 0 or len(segments) == 0:
+        return []
+    up = up / np.linalg.norm(up)
+    n = np.array([-up[1], up[0]])
+    out = np.asarray(outward_uv, float)
+    side = n if out @ n >= 0 else -n  # the frame's side of the edge
+    a, b = segments[:, :2], segments[:, 2:]
+    sd = b - a
+    length = np.linalg.norm(sd, axis=1)
+    cos = np.abs(sd @ up) / np.maximum(length, 1e-12)
+    off = np.abs((a - c) @ n)
+    low = np.minimum((a - c) @ up, (b - c) @ up)  # the segment's lower end along the post (0 at the contact)
+    ok = (cos >= math.cos(math.radians(gate_deg))) & (off <= gate_px) & (np.abs(low) <= gate_px) & (length >= min_length_px)
+    ok &= (np.abs((b - c) @ n) <= gate_px + length * math.sin(math.radians(gate_deg)))
+    idx = [k for k in np.flatnonzero(ok) if _side_contrast(grey, segments[k], side) >= MIN_CONTRAST]
+    if not idx:
+        return []
+    floor_line = match_line(segments, [c, np.asarray(floor_out_uv, float)], intrinsics, gate_px=gate_px,
+                            gate_deg=gate_deg + 5.0)
+    found = []
+    for g in collinear_groups(segments[idx]):
+        ends = g.reshape(-1, 2)
+        centre = ends.mean(axis=0)
+        w = np.repeat(np.hypot(g[:, 2] - g[:, 0], g[:, 3] - g[:, 1]), 2)
+        cov = ((ends - centre).T * w) @ (ends - centre)
+        d = np.linalg.eigh(cov)[1][:, 1]
+        d = d if d @ up >= 0 else -d
+        foot = centre + ((ends - centre) @ d).min() * d
+        if floor_line is not None:
+            e = floor_line.ends_uv[1] - floor_line.ends_uv[0]
+            x = _intersect(centre, d, floor_line.ends_uv[0], e)
+            if x is not None and np.linalg.norm(x - foot) <= 3.0:
+                foot = x
+        found.append(foot)
+    return found

@@ -1,0 +1,183 @@
+"""The ray caster's inner loops, compiled (numba): azimuth samples cast in the floor plane, then every pixel.
+
+:mod:`vgnav.sim.render` states the geometry; this module is its per-pixel loop, kept apart so the
+renderer reads as the model and the kernel as plain loops. Numba compiles it on first use (cached on disk
+afterwards). Inputs are flat arrays: segments ``a``, ``b`` (S, 2), their unit normals, the first
+``n_walls`` walls and the rest lintels (the top of a doorway's opening), per segment the door posts within
+a frame's width (CSR: ``post_ptr``, ``post_xy``) and its Lambert shade.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["cast_samples", "shade_pixels", "expose", "texture_table", "TEXTURE_TEXEL_M", "TEXTURE_SIZE"]
+
+TEXTURE_SIZE = 512
+TEXTURE_TEXEL_M = 0.01  # the texture repeats every 5.12 m
+
+
+def texture_table(seed: int = 0) -> np.ndarray:
+    """A periodic smooth-noise texture (``TEXTURE_SIZE`` square, values in about [-1, 1], float32): value noise on
+    lattices of 32 and 8 texels (0.32 m and 0.08 m), weighted 0.7 and 0.3, wrapped so that it tiles without a
+    seam (a seam would be an edge the detector finds)."""
+    n = TEXTURE_SIZE
+    i = np.arange(n)
+    out = np.zeros((n, n), np.float64)
+    for cell, weight, salt in ((32, 0.7, 1), (8, 0.3, 2)):
+        m = n // cell
+        g = np.random.default_rng(seed * 1000 + salt).uniform(-1.0, 1.0, (m, m))
+        f = (i % cell) / cell
+        f = f * f * (3 - 2 * f)
+        i0 = (i // cell) % m
+        i1 = (i0 + 1) % m
+        rows = g[i0][:, i0] * (1 - f)[None, :] + g[i0][:, i1] * f[None, :]
+        rows2 = g[i1][:, i0] * (1 - f)[None, :] + g[i1][:, i1] * f[None, :]
+        out += weight * (rows * (1 - f)[:, None] + rows2 * f[:, None])
+    return out.astype(np.float32)
+
+
+@njit(cache=True)
+def _hit(ex, ey, qx, qy, ax, ay, bx, by):
+    """Horizontal distance from (ex, ey) along (qx, qy) to the segment a-b (inf on a miss)."""
+    abx, aby = bx - ax, by - ay
+    den = qx * aby - qy * abx
+    if abs(den) < 1e-12:
+        return math.inf
+    apx, apy = ax - ex, ay - ey
+    t = (apx * aby - apy * abx) / den
+    s = (apx * qy - apy * qx) / den
+    if t > 1e-9 and s >= -1e-9 and s <= 1.0 + 1e-9:
+        return t
+    return math.inf
+
+
+@njit(cache=True)
+def cast_samples(ex, ey, heading, lo, step, n, a, b, candidates, n_walls):
+    """For ``n`` azimuths ``heading + lo + step i``: the nearest wall (index, or -1) and the nearest lintel nearer
+    than it (or -1), among ``candidates`` (indices into the segments)."""
+    wall = np.full(n, -1, np.int64)
+    lintel = np.full(n, -1, np.int64)
+    for i in range(n):
+        az = heading + lo + step * i
+        qx, qy = math.cos(az), math.sin(az)
+        best, best_l = math.inf, math.inf
+        for j in candidates:
+            t = _hit(ex, ey, qx, qy, a[j, 0], a[j, 1], b[j, 0], b[j, 1])
+            if j < n_walls:
+                if t < best:
+                    best, wall[i] = t, j
+            elif t < best_l:
+                best_l, lintel[i] = t, j
+        if lintel[i] >= 0 and not best_l < best:
+            lintel[i] = -1
+    return wall, lintel
+
+
+@njit(cache=True, fastmath=True)
+def shade_pixels(q_rel, slope, nb, heading, e, a, b, normal, lambert, post_ptr, post_xy, n_walls, sample_wall,
+                 sample_lintel, wall_h, door_h, frame_w, texture, tex_contrast, exposure, colours, rgb, label):
+    """Every pixel: what its ray meets (the floor, a wall, a lintel, or the ceiling) and its colour (0-255, float32
+    ``rgb`` (N, 3)) and surface ``label`` (N,), as :mod:`vgnav.sim.render` describes. ``colours`` (4, 3): the
+    wall's, the door frame's, the floor's and the ceiling's RGB in [0, 1]."""
+    c, s = math.cos(heading), math.sin(heading)
+    ex, ey, ez = e[0], e[1], e[2]
+    size = texture.shape[0]
+    head = door_h + frame_w
+    for p in range(q_rel.shape[0]):
+        qx = c * q_rel[p, 0] - s * q_rel[p, 1]
+        qy = s * q_rel[p, 0] + c * q_rel[p, 1]
+        k0, k1, k2 = sample_wall[nb[p, 0]], sample_wall[nb[p, 1]], sample_wall[nb[p, 2]]
+        seg, r_wall = -1, math.inf
+        if k0 == k1 and k2 == k1:
+            if k1 >= 0:  # the ray meets its sample's segment: its line, exactly
+                den = normal[k1, 0] * qx + normal[k1, 1] * qy
+                if den != 0.0:
+                    t = (normal[k1, 0] * (a[k1, 0] - ex) + normal[k1, 1] * (a[k1, 1] - ey)) / den
+                    if t > 0.0:
+                        seg, r_wall = k1, t
+        else:  # near a corner or an occlusion: each candidate
+            for kk in range(3):
+                k = sample_wall[nb[p, kk]]
+                if k >= 0:
+                    t = _hit(ex, ey, qx, qy, a[k, 0], a[k, 1], b[k, 0], b[k, 1])
+                    if t < r_wall:
+                        seg, r_wall = k, t
+        seg_l, r_l = -1, math.inf
+        for kk in range(3):
+            k = sample_lintel[nb[p, kk]]
+            if k >= 0:
+                t = _hit(ex, ey, qx, qy, a[k, 0], a[k, 1], b[k, 0], b[k, 1])
+                if t < r_l:
+                    seg_l, r_l = k, t
+        sl = slope[p]
+        r_floor = -ez / sl if sl < 0.0 else math.inf
+        kind, r, sid = -2, math.inf, -1  # the ceiling
+        if r_floor <= r_wall:
+            kind, r = -1, r_floor
+        elif seg >= 0:
+            z = ez + sl * r_wall
+            if z >= 0.0 and z <= wall_h:
+                kind, r, sid = 0, r_wall, seg
+        if seg_l >= 0 and r_l < r_wall and (kind != -1 or r_l < r_floor):
+            z = ez + sl * r_l
+            if z >= door_h and z <= wall_h:
+                kind, r, sid = 0, r_l, seg_l
+        # colour
+        if kind == -1:
+            hx, hy = ex + qx * r, ey + qy * r
+            col = 2
+            shade = 1.0 + tex_contrast * _sample(texture, hx, hy, size)
+        elif kind == 0:
+            hx, hy, hz = ex + qx * r, ey + qy * r, ez + sl * r
+            dx, dy = b[sid, 0] - a[sid, 0], b[sid, 1] - a[sid, 1]
+            length = math.hypot(dx, dy)
+            along = ((hx - a[sid, 0]) * dx + (hy - a[sid, 1]) * dy) / max(length, 1e-12)
+            shade = lambert[sid] * (1.0 + tex_contrast * _sample(texture, along + 7.0 * sid, hz, size))
+            col = 0
+            if hz <= head:
+                if sid >= n_walls:
+                    col = 1
+                else:
+                    for m in range(post_ptr[sid], post_ptr[sid + 1]):
+                        if (hx - post_xy[m, 0]) ** 2 + (hy - post_xy[m, 1]) ** 2 <= frame_w * frame_w:
+                            col = 1
+                            break
+        else:
+            col = 3
+            shade = 1.0
+        fade = exposure * 255.0 / (1.0 + 0.015 * (r if r < math.inf else 0.0)) * shade
+        for ch in range(3):
+            v = colours[col, ch] * fade
+            rgb[p, ch] = 255.0 if v > 255.0 else (0.0 if v < 0.0 else v)
+        label[p] = kind if kind < 0 else sid
+
+
+@njit(cache=True, fastmath=True)
+def _sample(texture, u_m, v_m, size):
+    """The texture at (u, v) metres, bilinear, tiled."""
+    u, v = u_m * 100.0, v_m * 100.0  # texels of TEXTURE_TEXEL_M
+    iu, iv = math.floor(u), math.floor(v)
+    fu, fv = u - iu, v - iv
+    mask = size - 1  # a power of two
+    i0, j0 = int(iu) & mask, int(iv) & mask
+    i1, j1 = (i0 + 1) & mask, (j0 + 1) & mask
+    top = texture[j0, i0] * (1.0 - fu) + texture[j0, i1] * fu
+    bottom = texture[j1, i0] * (1.0 - fu) + texture[j1, i1] * fu
+    return top * (1.0 - fv) + bottom * fv
+
+
+@njit(cache=True)
+def expose(rgb, noise_sigma, seed, out):
+    """``out`` (N, 3) uint8: ``rgb`` (N, 3, float 0-255) with Gaussian sensor noise of ``noise_sigma`` grey levels
+    (one draw per pixel, its luminance; the generator seeded with ``seed``), rounded and clipped."""
+    if noise_sigma > 0.0:
+        np.random.seed(seed)
+    for p in range(rgb.shape[0]):
+        d = np.random.standard_normal() * noise_sigma if noise_sigma > 0.0 else 0.0
+        for ch in range(3):
+            v = rgb[p, ch] + d + 0.5
+            out[p, ch] = 255 if v >= 255.0 else (0 if v <= 0.0 else np.uint8(v))

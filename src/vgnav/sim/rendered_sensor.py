@@ -1,0 +1,269 @@
+"""The camera made real: a rendered image each frame, its line segments detected, landmarks recognised by prediction.
+
+:class:`RenderedSensor` renders the world from the camera's true pose (:class:`~vgnav.sim.render.Renderer`)
+and detects the image's straight edges (:func:`~vgnav.vision.detection.line_segments`); its
+:class:`~vgnav.sim.sensor.Measurement` holds those segments and the image, no landmark ids.
+
+:class:`Recognition` is the robot's side: a :class:`~vgnav.sim.sensor.Sensor` that wraps the camera and names
+what it can. It predicts, from the robot's *believed* camera pose (its known start and odometry since, given by
+``belief``: never the simulator's pose) and the map (the world without the run-time panels, the doors' posts
+at their floor contacts), which landmarks are in view and where (:meth:`GeometricSensor.true_measurement
+<vgnav.sim.sensor.GeometricSensor.true_measurement>` of the map from the believed pose), then associates
+detections with them inside gates (:mod:`vgnav.vision.association`). A landmark recognised in the last
+frames is *tracked*: the prediction is moved by the last frame's innovation and the gate is the small
+``track_gate``; one not seen for ``track_frames`` frames is looked for again in the gate its pose
+uncertainty gives. What it looked for and could not name is listed with the reason (``not_found``,
+``ambiguous``) in the measurement's ``missing``.
+
+The door posts: a rendered doorway's posts are the inner vertical edges of its frame, and their depth comes
+from where they meet the floor (back-projected; a post's image alone, two bearings and the width, would
+leave the robot anywhere on a horopter). So in a rendered world the door landmarks' posts are at height 0
+(:data:`RENDERED_POST_HEIGHT_M`) and door servoing looks down by :func:`floor_contact_tilt_rad` to keep them
+in view down to its setpoint.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from vgnav.geometry.se2 import se2_compose
+from vgnav.platform.frames import world_T_camera
+from vgnav.sim.render import Renderer, RenderOptions
+from vgnav.sim.sensor import GeometricSensor, LineObservation, Measurement, PointObservation, check_noise
+from vgnav.sim.world import World
+from vgnav.vision.association import (Gate, PoseUncertainty, associate_door, associate_line, floor_point,
+                                      gate_from_uncertainty, image_of)
+from vgnav.vision.detection import line_segments
+from vgnav.vision.lines import line_through_image_points
+
+__all__ = ["RENDERED_POST_HEIGHT_M", "SENSORS", "RenderedSensor", "Recognition", "believed_camera_pose",
+           "floor_contact_tilt_rad", "robot_for_sensor", "door_post_height_m", "rendered_camera"]
+
+SENSORS = ("geometric", "rendered")
+RENDERED_POST_HEIGHT_M = 0.0  # a rendered doorway's posts are seen where they meet the floor
+STANDARD_DOOR_M = 0.9  # the doorway width the floor-contact tilt is derived for
+DEFAULT_RENDER = RenderOptions(pixel_noise_px=2.0, blur_px=0.5)  # a little sensor noise and lens blur
+
+
+def believed_camera_pose(start, proprio, config, tilt_rad: float) -> np.ndarray:
+    """``wTc`` the robot believes: its known ``start`` ``(x, y, theta)`` composed with the odometry since
+    (``proprio``), at its pan encoder's angle and the strategy's tilt."""
+    x, y, th = se2_compose(start, (proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad))
+    return world_T_camera(x, y, th, proprio.pan_rad, tilt_rad, config.camera.offset_m)
+
+
+def floor_contact_tilt_rad(robot, margin: float = 1.3) -> float:
+    """The door-servoing tilt (rad, down) at which a post's floor contact stays in the image down to door
+    servoing's setpoint: the image's bottom edge must meet the floor no farther ahead than the setpoint of a
+    standard doorway (0.9 m wide) divided by ``margin`` (the post guard's), rounded up to a whole degree. At
+    least the robot file's own tilt; 11 deg for the default camera (0.5 m high, 46.8 deg vertical field of
+    view, setpoint 0.97 m)."""
+    from vgnav.places.horopter import door_visual_angles, setpoint_distance
+
+    K, h = robot.camera.intrinsics, float(robot.camera.offset_m[2])
+    near = setpoint_distance(STANDARD_DOOR_M, door_visual_angles(robot)[1]) / margin
+    below = math.atan((K.height_px - K.cy_px) / K.fy_px)  # the bottom edge below the optical axis
+    need = math.atan(h / near) - below
+    step = math.radians(1.0)
+    return max(robot.tilt_rad("door_servoing"), math.ceil(max(need, 0.0) / step) * step)
+
+
+def robot_for_sensor(robot, sensor: str):
+    """``robot`` as it runs with ``sensor`` (``geometric``: itself; ``rendered``: door servoing tilted down by
+    :func:`floor_contact_tilt_rad`, for the posts' floor contacts). Places and graphs for a rendered run are
+    built with this robot, so its door places leave room for that view."""
+    if sensor not in SENSORS:
+        raise ValueError(f"sensor must be one of {', '.join(SENSORS)}, got {sensor!r}")
+    if sensor == "geometric":
+        return robot
+    tilt = floor_contact_tilt_rad(robot)
+    if tilt == robot.tilt_rad("door_servoing"):
+        return robot
+    return replace(robot, tilt=replace(robot.tilt, door_servoing_rad=tilt))
+
+
+def door_post_height_m(robot, sensor: str) -> float:
+    """The height (m) of a doorway's posts as ``sensor`` sees them: fiducials ``DOOR_POST_ABOVE_CAMERA_M`` above
+    the camera for the geometric sensor, the floor contacts (0) for the rendered one."""
+    from vgnav.sim.world import DOOR_POST_ABOVE_CAMERA_M
+
+    return robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M if sensor == "geometric" else RENDERED_POST_HEIGHT_M
+
+
+def rendered_camera(robot, width_px: int | None = None, height_px: int | None = None):
+    """``robot`` with its camera's image scaled to ``width_px`` x ``height_px`` (the same field of view)."""
+    K = robot.camera.intrinsics
+    if width_px is None or (width_px == K.width_px and height_px == K.height_px):
+        return robot
+    from vgnav.vision.camera import CameraIntrinsics
+
+    s = width_px / K.width_px
+    K2 = CameraIntrinsics(width_px, height_px, K.fx_px * s, K.fy_px * height_px / K.height_px, K.cx_px * s,
+                          K.cy_px * height_px / K.height_px)
+    return replace(robot, camera=replace(robot.camera, intrinsics=K2))
+
+
+@dataclass
+class RenderedSensor:
+    """Renders ``world`` from the true camera pose and detects its line segments: a measurement with
+    ``segments`` and the ``image``, no landmark ids. ``rng`` drives the image noise."""
+
+    world: World
+    intrinsics: object
+    options: RenderOptions = DEFAULT_RENDER
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+    keep_image: bool = True
+    _renderer: Renderer = field(init=False, repr=False)
+
+    def __post_init__(self):
+        self._renderer = Renderer(self.world, self.intrinsics, self.options)
+
+    def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement:
+        image = self._renderer.render(wTc, self.rng)
+        return Measurement(t_s, segments=line_segments(image), image=image)
+
+
+@dataclass
+class Recognition:
+    """A :class:`~vgnav.sim.sensor.Sensor`: the ``camera``'s detections named after the landmarks of ``map_world``
+    they are recognised as (module docstring). ``belief()`` returns the believed camera pose and the odometry
+    driven since the start (m), set by the run (:meth:`follow`); ``noise_px``: Gaussian noise (sigma, px) added
+    to the named features' image points, drawn from ``rng``."""
+
+    camera: RenderedSensor
+    map_world: World
+    intrinsics: object
+    max_range_m: float
+    uncertainty: PoseUncertainty = field(default_factory=PoseUncertainty)
+    track_gate: Gate = Gate(8.0, 3.0)
+    track_frames: int = 5
+    noise_px: float = 0.0
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+    belief: object = None
+    _predictor: GeometricSensor = field(init=False, repr=False)
+    _tracks: dict = field(default_factory=dict, init=False, repr=False)
+    _frame: int = field(default=0, init=False, repr=False)
+
+    def __post_init__(self):
+        self._predictor = GeometricSensor(self.map_world, self.intrinsics, self.max_range_m)
+
+    @classmethod
+    def for_robot(cls, world: World, robot, noise_px: float = 0.0, seed=0, options: RenderOptions | None = None,
+                  keep_image: bool = True) -> "Recognition":
+        """The rendered camera of ``robot`` in ``world`` (doors' posts at their floor contacts) and its recognition
+        against the same plan without the run-time panels; ``noise_px`` as :class:`GeometricSensor` takes it."""
+        check_noise(noise_px, seed)
+        rng = np.random.default_rng(seed)
+        K = robot.camera.intrinsics
+        camera = RenderedSensor(world, K, options or DEFAULT_RENDER, rng, keep_image)
+        return cls(camera, world.with_blocks(()), K, robot.camera.max_range_m, noise_px=float(noise_px), rng=rng)
+
+    def follow(self, belief) -> None:
+        """Take the believed pose from ``belief()`` -> ``(wTc, travel_m)`` from now on; tracks start afresh."""
+        self.belief, self._tracks = belief, {}
+
+    def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
+        raw = self.camera.measure(t_s, wTc, attend)
+        if self.belief is None:
+            raise RuntimeError("Recognition needs the robot's belief: call follow() first")
+        self._frame += 1
+        believed, travel_m = self.belief()
+        predicted = self._predictor.true_measurement(t_s, believed, attend)
+        sxy, sth = self.uncertainty.after(travel_m)
+        segs = raw.segments
+        grey = _grey(raw.image)
+        K = self.intrinsics
+        lines, points, missing = [], [], []
+        for ln in predicted.lines:
+            track = self._track(ln.landmark_id)
+            ends = ln.ends_uv if track is None else track(ln.ends_uv)
+            floor_w = _floor_points(ln.ends_uv, believed, K)
+            gate = self.track_gate if track is not None else gate_from_uncertainty(
+                floor_w, believed, K, sxy, sth, self.uncertainty.k)
+            found, why = associate_line(segs, ends, K, gate)
+            if found is None:
+                missing.append((ln.landmark_id, why))
+                continue
+            uv = self._noisy(found.ends_uv)
+            xy = K.to_normalized(uv)
+            rho, theta = line_through_image_points(xy[0], xy[1])
+            lines.append(LineObservation(ln.landmark_id, rho, theta, uv, xy))
+            self._remember(ln.landmark_id, ln.ends_uv, found.ends_uv)
+        doors = {}
+        for p in predicted.points:
+            doors.setdefault(p.landmark_id, {})[p.index] = p
+        for door_id, seen in doors.items():
+            if len(seen) < 2:  # one post in view: a doorway is recognised by both
+                continue
+            door = self.map_world.landmark(door_id)
+            pred = _door_prediction(door, believed, K)
+            track = self._track(door_id)
+            if track is not None:
+                pred["contacts"] = track(pred["contacts"])
+            posts_w = door.posts_facing(believed[:3, 3][:2])
+            gate = self.track_gate if track is not None else gate_from_uncertainty(
+                posts_w, believed, K, sxy, sth, self.uncertainty.k)
+            found, why = associate_door(grey, segs, pred, believed, K, door.doorway.width_m, gate)
+            if found is None:
+                missing.append((door_id, why))
+                continue
+            self._remember(door_id, _door_prediction(door, believed, K)["contacts"], found)
+            uv = self._noisy(found)
+            for i in range(2):
+                points.append(PointObservation(door_id, i, uv[i], K.to_normalized(uv[i])))
+        return Measurement(t_s, tuple(points), tuple(lines), segs, raw.image, tuple(missing))
+
+    # --- tracking ------------------------------------------------------------------------------
+
+    def _remember(self, landmark_id, predicted_uv, found_uv) -> None:
+        self._tracks[landmark_id] = (self._frame, np.asarray(found_uv, float) - np.asarray(predicted_uv, float))
+
+    def _track(self, landmark_id):
+        """A function moving a prediction by the landmark's last innovation, or None when it is not tracked.
+        For a line the innovation is taken at its predicted ends' nearest points (their shift along the
+        line's normal), so a line whose visible part changed is moved only across itself."""
+        t = self._tracks.get(landmark_id)
+        if t is None or self._frame - t[0] > self.track_frames:
+            return None
+        shift = t[1]
+
+        def move(uv):
+            uv = np.asarray(uv, float)
+            if uv.shape == (2, 2) and landmark_id.startswith("wall:"):
+                d = uv[1] - uv[0]
+                n = np.array([-d[1], d[0]]) / max(np.linalg.norm(d), 1e-12)
+                return uv + (shift @ n).mean() * n
+            return uv + shift
+        return move
+
+    def _noisy(self, uv: np.ndarray) -> np.ndarray:
+        return uv + self.rng.normal(0.0, self.noise_px, uv.shape) if self.noise_px > 0 else uv
+
+
+def _grey(image: np.ndarray) -> np.ndarray:
+    return image if image.ndim == 2 else (image.astype(np.float32) @ np.array([0.299, 0.587, 0.114], np.float32))
+
+
+def _floor_points(ends_uv, wTc, K) -> np.ndarray:
+    """The floor points (N, 3) imaged at ``ends_uv`` from ``wTc``."""
+    pts = [floor_point(uv, wTc, K) for uv in ends_uv]
+    return np.array([[*p, 0.0] for p in pts if p is not None]).reshape(-1, 3)
+
+
+def _door_prediction(door, wTc, K) -> dict:
+    """The image of a doorway's posts from ``wTc`` as :func:`~vgnav.vision.association.associate_door` takes it."""
+    eye = wTc[:3, 3][:2]
+    posts = door.posts_facing(eye)[:, :2]
+    a, b = posts
+    along = (b - a) / np.linalg.norm(b - a)
+    outs = np.array([-along, along])  # A's frame lies beyond A, away from B; B's beyond B
+    floor = np.column_stack([posts, np.zeros(2)])
+    up = np.column_stack([posts, np.full(2, 0.5)])
+    out = np.column_stack([posts + 0.05 * outs, np.zeros(2)])
+    beyond = np.column_stack([posts + 0.6 * outs, np.zeros(2)])
+    c, t, o, f = (image_of(p, wTc, K) for p in (floor, up, out, beyond))
+    return {"contacts": c, "tops": t, "outward": o - c, "floor_out": f}
+

@@ -1,0 +1,158 @@
+"""Recognition without ids: which detected image feature is which map landmark (data association).
+
+The camera returns unlabelled line segments; every doorway looks like every other. A landmark is
+recognised by *prediction and gating*: its features are projected from the robot's believed camera pose
+(odometry and the map), and a detection is accepted only inside a gate round the prediction whose size comes
+from the pose's uncertainty, propagated by sigma points (:func:`gate_from_uncertainty`: the predicted
+features' 3-D points projected from the believed pose moved by ``+-k sigma`` in x, y and heading; the gate is
+the largest image displacement, plus the detector's own error). Inside the gate:
+
+- a wall/floor line: the segments collinear with it grouped (:func:`~vgnav.vision.detection.collinear_groups`);
+  the longest group is the line, unless a second group as long (at least ``AMBIGUOUS_FRACTION`` of it) lies
+  off that line: ``ambiguous``; nothing: ``not_found``;
+- a doorway: each post's candidates (:func:`~vgnav.vision.detection.post_edges`: the door frame's inner
+  vertical edges, the frame on the outer side) paired A with B; a pair is kept when its floor contacts,
+  back-projected on the floor from the believed pose, are the doorway's width apart (within
+  ``width_tolerance``); one pair is the doorway, none ``not_found``, two or more apart ``ambiguous`` (two
+  identical doors in one gate give ``ambiguous``, never the wrong one).
+
+Pure functions of arrays: the prediction itself (what the map says is in view) is the caller's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from vgnav.vision.camera import CameraIntrinsics
+from vgnav.vision.detection import match_line, post_edges
+
+__all__ = ["NOT_FOUND", "AMBIGUOUS", "PoseUncertainty", "Gate", "gate_from_uncertainty", "associate_line",
+           "associate_door", "floor_point", "image_of", "AMBIGUOUS_FRACTION"]
+
+NOT_FOUND, AMBIGUOUS = "not_found", "ambiguous"
+AMBIGUOUS_FRACTION = 0.5  # a second line in the gate at least this long (relative to the first) makes it ambiguous
+
+
+@dataclass(frozen=True)
+class PoseUncertainty:
+    """One-sigma uncertainty of the believed base pose: ``sigma_xy_m`` in each of x and y, ``sigma_theta_rad`` in
+    heading, both growing with the distance driven (``per_m``: sigma gained per metre of odometry); ``k``: the
+    gate's half-width in sigmas."""
+
+    sigma_xy_m: float = 0.05
+    sigma_theta_rad: float = math.radians(1.0)
+    xy_per_m: float = 0.01
+    theta_per_m: float = math.radians(0.2)
+    k: float = 3.0
+
+    def after(self, travel_m: float) -> tuple[float, float]:
+        """``(sigma_xy_m, sigma_theta_rad)`` after ``travel_m`` of odometry."""
+        return self.sigma_xy_m + self.xy_per_m * travel_m, self.sigma_theta_rad + self.theta_per_m * travel_m
+
+
+@dataclass(frozen=True)
+class Gate:
+    """Accept a detection within ``px`` pixels and ``deg`` degrees of the prediction."""
+
+    px: float
+    deg: float
+
+
+MIN_GATE = Gate(4.0, 2.0)  # the detector's own error: the smallest gate
+
+
+def image_of(points_w: np.ndarray, wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray:
+    """Pixels (N, 2) of world points (N, 3) seen from ``wTc`` (NaN behind the camera), pinhole."""
+    R, e = wTc[:3, :3], wTc[:3, 3]
+    P = (points_w - e) @ R
+    z = np.where(P[:, 2] > 1e-6, P[:, 2], np.nan)
+    return np.column_stack([K.fx_px * P[:, 0] / z + K.cx_px, K.fy_px * P[:, 1] / z + K.cy_px])
+
+
+def gate_from_uncertainty(points_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_xy_m: float, sigma_theta_rad: float,
+                          k: float = 3.0, floor: Gate = MIN_GATE) -> Gate:
+    """The gate round the image of ``points_w`` (N, 3, world) seen from the believed ``wTc`` when the base pose is
+    uncertain by ``sigma_xy_m`` / ``sigma_theta_rad``: the largest displacement of the points' images (px) and
+    of the direction between the first two (deg) over the six sigma poses (x, y, heading each moved by
+    ``+-k sigma``; the heading about the vertical through the optical centre), added to ``floor``."""
+    P = np.atleast_2d(np.asarray(points_w, float))
+    uv0 = image_of(P, wTc, K)
+    R, e = wTc[:3, :3], wTc[:3, 3]
+    disp, turn = 0.0, 0.0
+    d0 = uv0[1] - uv0[0] if len(P) > 1 else None
+    for dx, dy, dth in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)):
+        c, s = math.cos(k * sigma_theta_rad * dth), math.sin(k * sigma_theta_rad * dth)
+        Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        T = np.eye(4)
+        T[:3, :3] = Rz @ R
+        T[:3, 3] = e + k * sigma_xy_m * np.array([dx, dy, 0.0])
+        uv = image_of(P, T, K)
+        if not np.all(np.isfinite(uv)):
+            return Gate(math.inf, 90.0)
+        disp = max(disp, float(np.max(np.linalg.norm(uv - uv0, axis=1))))
+        if d0 is not None:
+            d = uv[1] - uv[0]
+            a = math.degrees(abs(math.remainder(math.atan2(d[1], d[0]) - math.atan2(d0[1], d0[0]), math.pi)))
+            turn = max(turn, a)
+    return Gate(floor.px + disp, floor.deg + turn)
+
+
+def associate_line(segments: np.ndarray, predicted_ends_uv, K: CameraIntrinsics, gate: Gate):
+    """``(DetectedLine, None)`` for the wall/floor line predicted at ``predicted_ends_uv`` (2, 2, px), or
+    ``(None, NOT_FOUND | AMBIGUOUS)`` (see the module's rules)."""
+    found = match_line(segments, predicted_ends_uv, K, gate_px=gate.px, gate_deg=gate.deg, groups_out=(groups := []))
+    if found is None:
+        return None, NOT_FOUND
+    best = found
+    d = best.ends_uv[1] - best.ends_uv[0]
+    n = np.array([-d[1], d[0]]) / max(np.linalg.norm(d), 1e-12)
+    for g in groups[1:]:
+        length = float(np.hypot(g[:, 2] - g[:, 0], g[:, 3] - g[:, 1]).sum())
+        if length < AMBIGUOUS_FRACTION * best.length_px:
+            continue
+        off = np.abs((g.reshape(-1, 2) - best.ends_uv[0]) @ n)
+        if off.max() > 3.0:
+            return None, AMBIGUOUS
+    return best, None
+
+
+def floor_point(uv, wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray | None:
+    """Where the ray through pixel ``uv`` meets the floor (x, y), or None when it does not go down."""
+    d = wTc[:3, :3] @ np.array([(uv[0] - K.cx_px) / K.fx_px, (uv[1] - K.cy_px) / K.fy_px, 1.0])
+    e = wTc[:3, 3]
+    if d[2] >= -1e-9:
+        return None
+    return (e + d * (-e[2] / d[2]))[:2]
+
+
+def associate_door(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarray, K: CameraIntrinsics,
+                   width_m: float, gate: Gate, width_tolerance: float = 0.2):
+    """``(contacts_uv (2, 2), None)``: the floor contacts of posts A and B of a doorway predicted by
+    ``predicted`` (a dict of (2, 2) pixel arrays: ``contacts``, the posts' floor contacts; ``tops``, points up
+    each post; ``outward``, image directions from each contact towards its side of the frame; ``floor_out``,
+    a point on the floor line of the wall beyond each post), or ``(None, NOT_FOUND | AMBIGUOUS)``."""
+    cands = []
+    for i in range(2):
+        c = post_edges(grey, segments, predicted["contacts"][i], predicted["tops"][i], predicted["outward"][i],
+                       predicted["floor_out"][i], K, gate.px, gate.deg)
+        if not c:
+            return None, NOT_FOUND
+        cands.append(c)
+    pairs = []
+    for ua in cands[0]:
+        for ub in cands[1]:
+            a, b = floor_point(ua, wTc, K), floor_point(ub, wTc, K)
+            if a is None or b is None:
+                continue
+            if abs(float(np.linalg.norm(b - a)) - width_m) <= width_tolerance * width_m:
+                pairs.append(np.array([ua, ub]))
+    if not pairs:
+        return None, NOT_FOUND
+    first = pairs[0]
+    if any(np.max(np.linalg.norm(p - first, axis=1)) > 3.0 for p in pairs[1:]):
+        return None, AMBIGUOUS
+    return first, None
+
