@@ -110,9 +110,61 @@ def _limits(args):
 
 
 def _load_robot(args):
+    """The robot file (or the packaged robot) with the command's camera model: ``--sensor`` (the rendered one
+    tilts door servoing down, :func:`~vgnav.sim.rendered_sensor.robot_for_sensor`) and ``--image-size``."""
     from vgnav.io import load_robot_config
 
-    return load_robot_config(args.robot, _limits(args))
+    cfg = load_robot_config(args.robot, _limits(args))
+    if getattr(args, "sensor", None) is not None:
+        from vgnav.sim.rendered_sensor import robot_for_sensor
+
+        cfg = robot_for_sensor(cfg, args.sensor)
+    if getattr(args, "image_size", None) is not None:
+        from vgnav.sim.rendered_sensor import rendered_camera
+
+        w, h = _image_size(args.image_size)
+        cfg = rendered_camera(cfg, w, h)
+    return cfg
+
+
+def _image_size(text: str) -> tuple[int, int]:
+    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
+    if not m or not (16 <= int(m.group(1)) <= 4096 and 16 <= int(m.group(2)) <= 4096):
+        raise ArgumentError(f"must be WIDTHxHEIGHT in pixels (16 to 4096 each), got {brief(text)}", "--image-size")
+    return int(m.group(1)), int(m.group(2))
+
+
+@contextlib.contextmanager
+def _camera_outputs(args, cfg, gif: bool = False):
+    """The observers of a rendered camera's frames the command asks for: ``--frames DIR`` (every image as a PNG,
+    written into a new folder beside DIR and moved there when the run is over) and, with ``gif``, the marked
+    thumbnails of the GIF's camera panel. Yields ``(observer, camera_log)``; a geometric sensor has no images,
+    so --frames needs --sensor rendered."""
+    from vgnav.viz.camera_view import CameraLog, FrameWriter, observers
+
+    frames = getattr(args, "frames", None)
+    if cfg.sensor != "rendered":
+        if frames is not None:
+            raise ArgumentError("needs --sensor rendered (the geometric sensor makes no images)", "--frames")
+        yield None, None
+        return
+    log_ = CameraLog() if gif else None
+    if frames is None:
+        yield observers(log_), log_
+        return
+    import shutil
+    import tempfile
+
+    target = _output_folder(frames, "--frames")
+    parent = target.parent if str(target.parent) else Path(".")
+    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=parent))
+    try:
+        yield observers(FrameWriter(tmp), log_), log_
+        target.mkdir(exist_ok=True)
+        for f in sorted(tmp.iterdir()):
+            os.replace(f, target / f.name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def _load_map(args):
@@ -303,9 +355,9 @@ def cmd_servo_wall(args) -> int:
     if args.heading is None or args.offset is None:
         raise ArgumentError("needs --heading DEG and --offset M (or --figure4)", "servo wall")
     check_wall_setup(cfg, distance, stop_before, args.heading, args.offset)
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"), _camera_outputs(args, cfg) as (observer, _):
         run = wall_following_run(cfg, args.heading, args.offset, stop_before_m=stop_before,
-                                 noise_px=args.noise_px, seed=args.seed, scenario=scenario)
+                                 noise_px=args.noise_px, seed=args.seed, scenario=scenario, observer=observer)
     ep, strategy, m = run.episode, run.strategy, run.metrics
     end_detected = run.wall_end_detected
     summary = {
@@ -376,8 +428,8 @@ def cmd_servo_door(args) -> int:
     alpha_max, _ = door_visual_angles(cfg)
     in_place = in_door_place(scenario, start[0], start[1], cfg.strategies.min_visual_angle_rad, alpha_max,
                              cfg.camera.max_range_m)
-    with np.errstate(all="ignore"):
-        run = door_servoing_run(cfg, start, args.width, noise_px=args.noise_px, seed=args.seed)
+    with np.errstate(all="ignore"), _camera_outputs(args, cfg) as (observer, _):
+        run = door_servoing_run(cfg, start, args.width, noise_px=args.noise_px, seed=args.seed, observer=observer)
     ep, strategy, m, setpoint = run.episode, run.strategy, run.metrics, run.setpoint
     traj = _trajectory_rows(ep.trajectory)
     summary = {
@@ -635,16 +687,21 @@ DEMO_START = "3.5,2.5,0"      # room R1 of the default map, facing along the roo
 DEMO_GOAL = "15,2.5,90"       # room R3: through D1, along the corridor, through D3
 
 
-def _navigation(args, start_text: str, goal_text: str, params):
-    """Plan and run; returns (result, navigation set-up, start)."""
+def _navigation(args, start_text: str, goal_text: str, params, gif: bool = False):
+    """Plan and run; returns (result, navigation set-up, start, camera log for the GIF or None)."""
     from vgnav.places.graph import parse_goal
 
     x, y, th = _floats(start_text, 3, "--start")
     parse_goal(goal_text)
-    nav = _setup(args, _place_robot(args), blocked_doors=args.block, noise_px=args.noise_px, seed=args.seed)
-    progress = (lambda message: print(f"vgnav: {message}", file=sys.stderr)) if not args.quiet else None
-    start = (x, y, math.radians(th))
-    return nav.navigate(start, goal_text, params, progress=progress), nav, start
+    cfg = _place_robot(args)
+    with _camera_outputs(args, cfg, gif) as (observer, camera):
+        nav = _setup(args, cfg, blocked_doors=args.block, noise_px=args.noise_px, seed=args.seed)
+        if observer is not None:
+            nav.sensor.observer = observer
+        progress = (lambda message: print(f"vgnav: {message}", file=sys.stderr)) if not args.quiet else None
+        start = (x, y, math.radians(th))
+        result = nav.navigate(start, goal_text, params, progress=progress)
+    return result, nav, start, camera
 
 
 def _goal_xy(goal_text: str):
@@ -654,7 +711,7 @@ def _goal_xy(goal_text: str):
     return goal[1] if goal[0] == "pose" else None
 
 
-def _write_run_outputs(result, nav, start, goal_xy, plot=None, gif=None, trajectory=None):
+def _write_run_outputs(result, nav, start, goal_xy, plot=None, gif=None, trajectory=None, camera=None):
     from vgnav.io import atomic_output
 
     G, world, cfg = nav.graph, nav.world, nav.robot
@@ -668,7 +725,7 @@ def _write_run_outputs(result, nav, start, goal_xy, plot=None, gif=None, traject
         from vgnav.viz.nav_plots import animate_navigation
 
         with atomic_output(gif, "--gif") as tmp:
-            animate_navigation(world, result, tmp, hfov, cfg.base.radius_m)
+            animate_navigation(world, result, tmp, hfov, cfg.base.radius_m, camera=camera)
     if trajectory is not None:
         with atomic_output(trajectory, "--trajectory") as tmp:
             rows = ["t_s,x_m,y_m,theta_deg,pan_deg"] + [",".join(f"{v:.6g}" for v in row)
@@ -696,8 +753,8 @@ def cmd_run(args) -> int:
     params = NavigationParams(max_odometry_m=args.max_odometry_m,
                               **({} if args.max_odometry_along_m is None
                                  else {"max_odometry_along_m": args.max_odometry_along_m}))
-    result, nav, start = _navigation(args, args.start, args.goal, params)
-    _write_run_outputs(result, nav, start, _goal_xy(args.goal), plot, gif, traj)
+    result, nav, start, camera = _navigation(args, args.start, args.goal, params, gif=gif is not None)
+    _write_run_outputs(result, nav, start, _goal_xy(args.goal), plot, gif, traj, camera)
     if args.json:
         _print_json(_json_safe({"map": nav.plan.name, "map_sha256": nav.plan.digest, **result.to_dict()}))
     else:
@@ -712,13 +769,14 @@ def cmd_demo(args) -> int:
     out = _output_folder(args.out, "--out")
     out.mkdir(exist_ok=True)
     print(f"vgnav demo: the default office, from {DEMO_START} (room R1) to {DEMO_GOAL} (room R3)")
-    demo = argparse.Namespace(**vars(args), map="default", graph=None, block=[], noise_px=0.0, fov_deg=None,
+    demo = argparse.Namespace(**vars(args), map="default", graph=None, block=[], fov_deg=None,
                               min_visual_angle_deg=None, max_visual_angle_deg=None, range_m=None)
-    result, nav, start = _navigation(demo, DEMO_START, DEMO_GOAL, NavigationParams())
+    result, nav, start, camera = _navigation(demo, DEMO_START, DEMO_GOAL, NavigationParams(), gif=True)
     from vgnav.io import atomic_output
     from vgnav.viz.place_plots import plot_place_graph
 
-    _write_run_outputs(result, nav, start, _goal_xy(DEMO_GOAL), out / "run.png", out / "run.gif", out / "trajectory.csv")
+    _write_run_outputs(result, nav, start, _goal_xy(DEMO_GOAL), out / "run.png", out / "run.gif", out / "trajectory.csv",
+                       camera)
     with atomic_output(out / "place_graph.png") as tmp:
         plot_place_graph(nav.graph, tmp, nav.plan)
     with atomic_output(out / "run.json") as tmp:
@@ -730,6 +788,17 @@ def cmd_demo(args) -> int:
     print(f"pictures: {out / 'run.png'}, {out / 'run.gif'}, {out / 'place_graph.png'}; "
           f"data: {out / 'run.json'}, {out / 'trajectory.csv'}")
     return 0 if result.status == "succeeded" else 1
+
+
+def _add_sensor_flags(p, frames: bool = True):
+    p.add_argument("--sensor", choices=["geometric", "rendered"], default=None,
+                   help="the camera: geometric (features projected from the map's landmarks, with their ids: the fast "
+                        "oracle) or rendered (an image rendered each frame, its edges detected, landmarks recognised "
+                        "by prediction without ids); default the robot file's (geometric)")
+    p.add_argument("--image-size", metavar="WxH", help="the camera's image size (default: the robot file's, "
+                                                       "640x480); 320x240 renders four times faster")
+    if frames:
+        p.add_argument("--frames", metavar="DIR", help="write every camera image into DIR as PNG (--sensor rendered)")
 
 
 def _add_limit_flags(p):
@@ -823,6 +892,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="stop this far before the end (default: the robot file's strategies.stop_before_m)")
     p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
     p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    _add_sensor_flags(p)
     p.add_argument("--figure4", action="store_true", help="the four runs of the paper's Fig. 4 on one page (with --plot)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
@@ -838,6 +908,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--width", type=float, default=0.9, metavar="M", help="door width (default 0.9 m)")
     p.add_argument("--seed", type=int, default=0, help="seed of the start draw and the sensor noise (default 0)")
     p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    _add_sensor_flags(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
     p.set_defaults(func=cmd_servo_door)
@@ -846,6 +917,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("places", parents=[robot_file], help="landmarks, places, gateways and the place graph of a map",
                        description="Extract landmarks and build the places (MODEL.md 6) of a floor plan.")
     _add_place_flags(p, robot_file)
+    _add_sensor_flags(p, frames=False)
     p.add_argument("--json", action="store_true")
     p.add_argument("--plot", metavar="FILE")
     p.add_argument("--save", metavar="FILE", help="write the place graph: GraphML when FILE ends in .graphml, node-link JSON otherwise")
@@ -855,6 +927,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("plan", parents=[robot_file], help="plan a route as a sequence of strategies",
                        description="Plan from a start pose to a goal (landmark id, place id, X,Y or X,Y,THETA_DEG).")
     _add_place_flags(p, robot_file, map_optional=True)
+    _add_sensor_flags(p, frames=False)
     p.add_argument("--start", required=True, metavar="X,Y,THETA_DEG")
     p.add_argument("--goal", required=True)
     p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
@@ -866,6 +939,7 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Build (or load with --graph) the place graph of a map; draw it, export it, "
                                    "summarise it.")
     _add_place_flags(p, robot_file, map_optional=True)
+    _add_sensor_flags(p, frames=False)
     p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
     p.add_argument("--plot", metavar="FILE", help="draw the place graph over the floor (.png, .pdf or .svg)")
     p.add_argument("--save", metavar="FILE", help="write the graph: GraphML when FILE ends in .graphml, node-link JSON otherwise")
@@ -892,7 +966,9 @@ def build_parser() -> argparse.ArgumentParser:
                         f"position across it (default {NavigationParams.max_odometry_along_m:g} m)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", metavar="FILE", help="draw floor, places, plan and executed path")
-    p.add_argument("--gif", metavar="FILE", help="animate the run with the camera's view cone")
+    p.add_argument("--gif", metavar="FILE", help="animate the run with the camera's view cone (and, rendered, "
+                                                  "the camera's images with the features it found)")
+    _add_sensor_flags(p)
     p.add_argument("--trajectory", metavar="FILE.csv", help="write t, x, y, theta, pan per frame")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=cmd_run)
@@ -902,6 +978,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "and a wall following), print a summary and write pictures and data.")
     p.add_argument("--out", default="vgnav-demo", metavar="DIR", help="where to write (default ./vgnav-demo)")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    _add_sensor_flags(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=cmd_demo)
     return parser

@@ -154,6 +154,7 @@ class RobotConfig:
     tilt: TiltConfig
     strategies: StrategyConfig
     source: str = "default"
+    sensor: str = "geometric"  # the camera model: "geometric" (features by projection) or "rendered" (images)
 
     def tilt_rad(self, strategy: str) -> float:
         """The tilt used by ``strategy`` (``"wall_following"`` or ``"door_servoing"``)."""
@@ -357,9 +358,11 @@ def robot_config_from_mapping(
         data = {}
     if not isinstance(data, Mapping):
         raise ConfigError(f"must be a mapping with sections {', '.join(_SCHEMA)}, got {type(data).__name__}", source)
+    sensor = _perception(data.get("perception"), source)
+    data = {k: v for k, v in data.items() if k != "perception"}
     for key in data:
         if key not in _SCHEMA:
-            raise ConfigError(f"{key}: unknown section (allowed: {', '.join(_SCHEMA)})", source)
+            raise ConfigError(f"{key}: unknown section (allowed: {', '.join([*_SCHEMA, 'perception'])})", source)
     checked = {name: _check_section(name, data[name] if data[name] is not None else {}, source) for name in data}
     merged = _merge(defaults or {}, checked)
     resolved: dict[str, dict[str, Any]] = {}
@@ -421,7 +424,23 @@ def robot_config_from_mapping(
         tilt=TiltConfig(t["wall_following"], t["door_servoing"]),
         strategies=strategies,
         source=source or "default",
+        sensor=sensor,
     )
+
+
+SENSORS = ("geometric", "rendered")
+
+
+def _perception(raw: Any, source: str | None) -> str:
+    """The ``perception:`` section: ``sensor: geometric | rendered`` (default geometric)."""
+    if raw is None:
+        return "geometric"
+    if not isinstance(raw, Mapping) or set(raw) - {"sensor"}:
+        raise ConfigError("perception: must be a mapping with the one key sensor (geometric or rendered)", source)
+    sensor = raw.get("sensor", "geometric")
+    if sensor not in SENSORS:
+        raise ConfigError(f"perception.sensor: must be one of {', '.join(SENSORS)}, got {brief(sensor)}", source)
+    return sensor
 
 
 def _strategy_config(section: Mapping[str, float], source: str | None) -> StrategyConfig:
@@ -464,6 +483,7 @@ def robot_config_to_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
     """The configuration as a nested mapping in file form (angles in degrees), loadable again."""
     deg = math.degrees
     K = cfg.camera.intrinsics
+    perception = {"perception": {"sensor": cfg.sensor}} if cfg.sensor != "geometric" else {}
     return {
         "base": {
             "radius_m": cfg.base.radius_m,
@@ -487,4 +507,5 @@ def robot_config_to_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
         "pan": {"min_deg": deg(cfg.pan.min_rad), "max_deg": deg(cfg.pan.max_rad), "max_rate_rad_s": cfg.pan.max_rate_rad_s},
         "tilt": {f"{s}_deg": deg(cfg.tilt_rad(s)) for s in STRATEGIES},
         "strategies": _strategies_to_mapping(cfg.strategies),
+        **perception,
     }

@@ -24,7 +24,7 @@ from vgnav.navigation.executor import NavigationParams, NavigationResult, fix_si
 from vgnav.places.build import PlaceModel, build_place_model
 from vgnav.places.planning import plan_route
 from vgnav.robot import RobotConfig
-from vgnav.sim.sensor import GeometricSensor, check_noise
+from vgnav.sim.sensor import Sensor, check_noise
 from vgnav.sim.world import World
 
 __all__ = ["NavigationSetup", "navigation_setup"]
@@ -42,7 +42,7 @@ class NavigationSetup:
     landmarks: Landmarks
     graph: nx.DiGraph
     world: World
-    sensor: GeometricSensor
+    sensor: Sensor
     model: PlaceModel | None = None
     graph_source: str | None = None
 
@@ -88,7 +88,8 @@ def _start_pose(start) -> tuple[float, float, float]:
 
 def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: RobotConfig | None = None, *,
                      graph: nx.DiGraph | str | Path | None = None, blocked_doors: Iterable[str] = (),
-                     noise_px: float = 0.0, seed=0, build_progress=None, graph_source: str | None = None) -> NavigationSetup:
+                     noise_px: float = 0.0, seed=0, build_progress=None, graph_source: str | None = None,
+                     sensor: str | None = None) -> NavigationSetup:
     """Everything a navigation needs for ``robot`` (default: the packaged robot) on ``floor_plan`` (a
     :class:`~vgnav.floorplan.FloorPlan`, a map file or ``"default"``).
 
@@ -99,12 +100,24 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
     ``noise_px``, ``seed``: the sensor's Gaussian pixel noise and its generator's seed.
     ``build_progress(done, total, what)``: called while the places build.
     ``graph_source``: the file ``graph`` was read from, when it is given as a graph (for messages).
+    ``sensor``: the camera model, ``geometric`` (features projected, the fast oracle) or ``rendered`` (images
+    rendered and detected, landmarks recognised without ids); default the robot's own. A rendered robot
+    tilts its camera for door servoing (:func:`~vgnav.sim.rendered_sensor.robot_for_sensor`), so its places
+    and graph are its own.
     """
     from vgnav.io import default_robot_config
     from vgnav.io.place_graph_file import check_graph_robot, graph_floor_plan, load_place_graph
 
+    from vgnav.robot import SENSORS
+    from vgnav.sim.experiments import make_sensor
+    from vgnav.sim.rendered_sensor import robot_for_sensor
+
     check_noise(noise_px, seed)  # before the places build
     robot = robot or default_robot_config()
+    if sensor is not None:
+        if sensor not in SENSORS:
+            raise ArgumentError(f"must be one of {', '.join(SENSORS)}, got {sensor!r}", "sensor")
+        robot = robot_for_sensor(robot, sensor)
     plan = load_floor_plan(floor_plan) if isinstance(floor_plan, (str, Path)) else floor_plan
     model = None
     if graph is None:
@@ -122,5 +135,4 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
                                 None if plan is None else (plan.source or str(floor_plan)))
         landmarks = extract_landmarks(plan, ExtractionParams.for_robot(robot))
     world = World.for_robot(plan, robot, landmarks, blocked_doors)
-    sensor = GeometricSensor.for_robot(world, robot, noise_px, seed)
-    return NavigationSetup(robot, plan, landmarks, G, world, sensor, model, graph_source)
+    return NavigationSetup(robot, plan, landmarks, G, world, make_sensor(world, robot, noise_px, seed), model, graph_source)

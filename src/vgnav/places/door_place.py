@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import LineString, Point, Polygon, box
 
-from vgnav.floorplan.model import POST_HEIGHT_M, Doorway, FloorPlan
+from vgnav.floorplan.model import Doorway, FloorPlan
 from vgnav.places.horopter import door_visual_angles, horopter, min_post_distance, setpoint_distance, visual_angle
 from vgnav.places.visibility import visibility_polygon
 
@@ -59,10 +59,14 @@ class DoorPlaceParams:
     pass_m: float = 0.5  # ... and the end of its pass beyond the far face
 
     @classmethod
-    def for_robot(cls, robot, post_height_m: float = POST_HEIGHT_M) -> "DoorPlaceParams":
+    def for_robot(cls, robot, post_height_m: float | None = None) -> "DoorPlaceParams":
         """``robot``'s clearance (radius + safety margin) and range; the visual angles from its strategy configuration,
         ``strategies.min_visual_angle_rad`` to :func:`~vgnav.places.horopter.door_visual_angles`' largest
         (``strategies.max_visual_angle_rad`` capped by what fits the image at the door-servoing tilt)."""
+        from vgnav.sim.rendered_sensor import door_post_height_m
+
+        if post_height_m is None:  # where the robot's sensor sees the posts
+            post_height_m = door_post_height_m(robot)
         largest, setpoint = door_visual_angles(robot)
         return cls(clearance_m=robot.base.clearance_m, alpha_min_rad=robot.strategies.min_visual_angle_rad,
                    alpha_max_rad=largest, range_m=robot.camera.max_range_m,

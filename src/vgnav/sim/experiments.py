@@ -77,61 +77,76 @@ def check_door_setup(robot: RobotConfig, width_m: float, start=None) -> None:
             raise ArgumentError(f"the robot's disc at ({x:g}, {y:g}) overlaps a wall or leaves the floor", "start")
 
 
-def make_sensor(world, robot: RobotConfig, sensor: str = "geometric", noise_px: float = 0.0, seed=0, fault=None):
-    """The ``sensor`` (``geometric``: :class:`~vgnav.sim.sensor.GeometricSensor`; ``rendered``: the rendered camera
-    and its :class:`~vgnav.sim.rendered_sensor.Recognition`) of ``robot`` in ``world``; ``fault`` wraps it."""
-    from vgnav.sim.rendered_sensor import SENSORS, Recognition
+def make_sensor(world, robot: RobotConfig, noise_px: float = 0.0, seed=0, fault=None, observer=None):
+    """``robot``'s sensor in ``world`` (its ``sensor``: ``geometric``, a :class:`~vgnav.sim.sensor.GeometricSensor`;
+    ``rendered``, the rendered camera and its :class:`~vgnav.sim.rendered_sensor.Recognition`, which calls
+    ``observer(t_s, image, measurement)`` each frame); ``fault`` wraps it."""
+    from vgnav.sim.rendered_sensor import Recognition
 
-    if sensor not in SENSORS:
-        raise ArgumentError(f"must be one of {', '.join(SENSORS)}, got {sensor!r}", "sensor")
-    made = (GeometricSensor.for_robot(world, robot, noise_px, seed) if sensor == "geometric"
-            else Recognition.for_robot(world, robot, noise_px, seed))
+    if robot.sensor == "geometric":
+        made = GeometricSensor.for_robot(world, robot, noise_px, seed)
+    else:
+        made = Recognition.for_robot(world, robot, noise_px, seed)
+        made.observer = observer
     return fault(made) if fault is not None else made
 
 
 def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, distance_m: float | None = None,
                        stop_before_m: float | None = None, noise_px: float = 0.0, seed=0, fault=None,
                        max_time_s: float = 180.0, scenario: WallScenario | None = None,
-                       sensor: str = "geometric") -> WallRun:
+                       sensor: str | None = None, observer=None) -> WallRun:
     """Wall following from ``(offset, heading)`` on the Fig. 4 wall; ``fault`` wraps the sensor (e.g. a blackout);
-    ``sensor``: ``geometric`` or ``rendered`` (:func:`make_sensor`).
+    ``sensor``: ``geometric`` or ``rendered`` (default: the robot's own, :func:`make_sensor`); ``observer`` sees
+    each rendered frame.
     The distance and stop-before default to the robot's strategy configuration."""
     distance_m = robot.strategies.wall_distance_m if distance_m is None else distance_m
     stop_before_m = robot.strategies.stop_before_m if stop_before_m is None else stop_before_m
     if scenario is None:
         check_wall_setup(robot, distance_m, stop_before_m, heading_deg, offset_m)
     check_noise(noise_px, seed)
+    robot = _robot_for(robot, sensor)
     sc = scenario or wall_scenario(distance_m=distance_m, post_height_m=robot.camera.height_m)
     x, y, th = sc.start_pose(offset_m, heading_deg)
     params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side)
     strategy = WallFollowing(sc.wall_id, robot, params)
     ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)),
-                     make_sensor(sc.world, robot, sensor, noise_px, seed, fault), strategy, max_time_s=max_time_s)
+                     make_sensor(sc.world, robot, noise_px, seed, fault, observer), strategy, max_time_s=max_time_s)
     return WallRun(ep, sc, strategy, wall_following_metrics(ep, sc, stop_before_m=stop_before_m))
 
 
-def door_world(robot: RobotConfig, width_m: float, sensor: str = "geometric") -> DoorScenario:
-    """The door set-up for this robot: its posts as ``sensor`` sees them
+def _robot_for(robot: RobotConfig, sensor: str | None) -> RobotConfig:
+    """``robot`` with the camera model ``sensor`` (None: its own)."""
+    from vgnav.robot import SENSORS
+    from vgnav.sim.rendered_sensor import robot_for_sensor
+
+    if sensor is None:
+        return robot
+    if sensor not in SENSORS:
+        raise ArgumentError(f"must be one of {', '.join(SENSORS)}, got {sensor!r}", "sensor")
+    return robot_for_sensor(robot, sensor)
+
+
+def door_world(robot: RobotConfig, width_m: float) -> DoorScenario:
+    """The door set-up for this robot: its posts where its sensor sees them
     (:func:`~vgnav.sim.rendered_sensor.door_post_height_m`: fiducials ``DOOR_POST_ABOVE_CAMERA_M`` above its
     camera, or their floor contacts)."""
     from vgnav.sim.rendered_sensor import door_post_height_m
 
-    return door_scenario(width_m, post_height_m=door_post_height_m(robot, sensor))
+    return door_scenario(width_m, post_height_m=door_post_height_m(robot))
 
 
 def door_servoing_run(robot: RobotConfig, start, width_m: float = 0.9, noise_px: float = 0.0, seed=0, fault=None,
-                      max_time_s: float = 180.0, sensor: str = "geometric") -> DoorRun:
+                      max_time_s: float = 180.0, sensor: str | None = None, observer=None) -> DoorRun:
     """Door servoing from ``start = (x, y, theta_rad)`` in the door's frame, through the doorway
     (the values checked by :func:`check_door_setup` and :func:`check_noise`). With ``sensor="rendered"`` the
-    robot is :func:`~vgnav.sim.rendered_sensor.robot_for_sensor`'s (door servoing tilted to see the posts' feet)."""
-    from vgnav.sim.rendered_sensor import robot_for_sensor
-
+    robot is :func:`~vgnav.sim.rendered_sensor.robot_for_sensor`'s (door servoing tilted to see the posts' feet;
+    default: the robot's own sensor)."""
     check_door_setup(robot, width_m, start)
     check_noise(noise_px, seed)
-    robot = robot_for_sensor(robot, sensor)
-    sc = door_world(robot, width_m, sensor)
+    robot = _robot_for(robot, sensor)
+    sc = door_world(robot, width_m)
     strategy = DoorServoing(sc.door_id, width_m, float(sc.world.post_height_m), robot)
     ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(*start)),
-                     make_sensor(sc.world, robot, sensor, noise_px, seed, fault), strategy, max_time_s=max_time_s)
+                     make_sensor(sc.world, robot, noise_px, seed, fault, observer), strategy, max_time_s=max_time_s)
     setpoint = (-strategy.setpoint_distance_m, 0.0)
     return DoorRun(ep, sc, strategy, door_servoing_metrics(ep, sc, setpoint), setpoint)

@@ -171,13 +171,13 @@ def _sample(texture, u_m, v_m, size):
 
 
 @njit(cache=True)
-def expose(rgb, noise_sigma, seed, out):
-    """``out`` (N, 3) uint8: ``rgb`` (N, 3, float 0-255) with Gaussian sensor noise of ``noise_sigma`` grey levels
-    (one draw per pixel, its luminance; the generator seeded with ``seed``), rounded and clipped."""
-    if noise_sigma > 0.0:
-        np.random.seed(seed)
+def expose(rgb, noise_sigma, bank, offset, out):
+    """``out`` (N, 3) uint8: ``rgb`` (N, 3, float 0-255) plus Gaussian sensor noise of ``noise_sigma`` grey levels
+    (one draw per pixel, on its luminance), rounded and clipped. The draws are read from ``bank`` (standard normal
+    values, at least N + ``offset`` of them) from ``offset`` on: a frame's noise is a window of the bank at an
+    offset drawn each frame, so it costs one read per pixel."""
     for p in range(rgb.shape[0]):
-        d = np.random.standard_normal() * noise_sigma if noise_sigma > 0.0 else 0.0
+        d = bank[offset + p] * noise_sigma
         for ch in range(3):
             v = rgb[p, ch] + d + 0.5
             out[p, ch] = 255 if v >= 255.0 else (0 if v <= 0.0 else np.uint8(v))

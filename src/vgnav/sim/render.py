@@ -134,6 +134,8 @@ class Renderer:
                         else np.zeros((0, 2))).reshape(-1, 2)
         self.lambert = 0.75 + 0.25 * np.abs(self.normal @ LIGHT_XY)
         self.texture = texture_table()
+        n = intrinsics.width_px * intrinsics.height_px
+        self._noise = np.random.default_rng(12345).standard_normal(n + (1 << 20), dtype=np.float32)  # see raycast.expose
 
     def _rays(self, wTc: np.ndarray):
         """Per pixel, its ray's horizontal unit direction ``q_rel`` (N, 2) relative to the camera's heading, the
@@ -194,8 +196,8 @@ class Renderer:
             import cv2
 
             rgb = cv2.GaussianBlur(rgb.reshape(H, W, 3), (0, 0), o.blur_px, borderType=cv2.BORDER_REPLICATE).reshape(-1, 3)
-        seed = int((rng or np.random.default_rng(0)).integers(2**31)) if o.pixel_noise_px > 0 else 0
+        offset = int((rng or np.random.default_rng(0)).integers(len(self._noise) - H * W + 1)) if o.pixel_noise_px > 0 else 0
         out = np.empty((H * W, 3), np.uint8)
-        expose(rgb, float(o.pixel_noise_px), seed, out)
+        expose(rgb, float(o.pixel_noise_px), self._noise, offset, out)
         out = out.reshape(H, W, 3)
         return (out, label.reshape(H, W)) if labels else out

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from vgnav.geometry.se2 import se2_compose
+from vgnav.robot import SENSORS
 from vgnav.platform.frames import world_T_camera
 from vgnav.sim.render import Renderer, RenderOptions
 from vgnav.sim.sensor import GeometricSensor, LineObservation, Measurement, PointObservation, check_noise
@@ -42,7 +43,6 @@ from vgnav.vision.lines import line_through_image_points
 __all__ = ["RENDERED_POST_HEIGHT_M", "SENSORS", "RenderedSensor", "Recognition", "believed_camera_pose",
            "floor_contact_tilt_rad", "robot_for_sensor", "door_post_height_m", "rendered_camera"]
 
-SENSORS = ("geometric", "rendered")
 RENDERED_POST_HEIGHT_M = 0.0  # a rendered doorway's posts are seen where they meet the floor
 STANDARD_DOOR_M = 0.9  # the doorway width the floor-contact tilt is derived for
 DEFAULT_RENDER = RenderOptions(pixel_noise_px=2.0, blur_px=0.5)  # a little sensor noise and lens blur
@@ -72,25 +72,29 @@ def floor_contact_tilt_rad(robot, margin: float = 1.3) -> float:
 
 
 def robot_for_sensor(robot, sensor: str):
-    """``robot`` as it runs with ``sensor`` (``geometric``: itself; ``rendered``: door servoing tilted down by
-    :func:`floor_contact_tilt_rad`, for the posts' floor contacts). Places and graphs for a rendered run are
-    built with this robot, so its door places leave room for that view."""
+    """``robot`` with the camera model ``sensor`` (``geometric``: as its file has it; ``rendered``: door servoing
+    tilted down by :func:`floor_contact_tilt_rad`, for the posts' floor contacts). Places and graphs for a
+    rendered run are built with this robot, so its door places leave room for that view, and a graph records
+    which sensor it was built for."""
+    from vgnav.errors import ArgumentError
+
     if sensor not in SENSORS:
-        raise ValueError(f"sensor must be one of {', '.join(SENSORS)}, got {sensor!r}")
+        raise ArgumentError(f"must be one of {', '.join(SENSORS)}, got {sensor!r}", "sensor")
+    if sensor == robot.sensor:
+        return robot
     if sensor == "geometric":
-        return robot
-    tilt = floor_contact_tilt_rad(robot)
-    if tilt == robot.tilt_rad("door_servoing"):
-        return robot
-    return replace(robot, tilt=replace(robot.tilt, door_servoing_rad=tilt))
+        raise ArgumentError(f"the robot configuration {robot.source} is for a rendered camera (perception.sensor); "
+                            "give a geometric one", "sensor")
+    return replace(robot, sensor=sensor, tilt=replace(robot.tilt, door_servoing_rad=floor_contact_tilt_rad(robot)))
 
 
-def door_post_height_m(robot, sensor: str) -> float:
-    """The height (m) of a doorway's posts as ``sensor`` sees them: fiducials ``DOOR_POST_ABOVE_CAMERA_M`` above
-    the camera for the geometric sensor, the floor contacts (0) for the rendered one."""
+def door_post_height_m(robot) -> float:
+    """The height (m) of a doorway's posts as ``robot``'s sensor sees them: fiducials ``DOOR_POST_ABOVE_CAMERA_M``
+    above the camera for the geometric sensor, the floor contacts (0) for the rendered one. The door places,
+    the world's door landmarks and door servoing all take it from here."""
     from vgnav.sim.world import DOOR_POST_ABOVE_CAMERA_M
 
-    return robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M if sensor == "geometric" else RENDERED_POST_HEIGHT_M
+    return robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M if robot.sensor == "geometric" else RENDERED_POST_HEIGHT_M
 
 
 def rendered_camera(robot, width_px: int | None = None, height_px: int | None = None):
@@ -115,7 +119,6 @@ class RenderedSensor:
     intrinsics: object
     options: RenderOptions = DEFAULT_RENDER
     rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
-    keep_image: bool = True
     _renderer: Renderer = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -143,6 +146,8 @@ class Recognition:
     noise_px: float = 0.0
     rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
     belief: object = None
+    observer: object = None  # observer(t_s, image, measurement) each frame (e.g. viz.camera_view.CameraLog)
+    keep_images: bool = False  # whether the measurements handed on keep their image (memory: W x H x 3 each)
     _predictor: GeometricSensor = field(init=False, repr=False)
     _tracks: dict = field(default_factory=dict, init=False, repr=False)
     _frame: int = field(default=0, init=False, repr=False)
@@ -151,14 +156,14 @@ class Recognition:
         self._predictor = GeometricSensor(self.map_world, self.intrinsics, self.max_range_m)
 
     @classmethod
-    def for_robot(cls, world: World, robot, noise_px: float = 0.0, seed=0, options: RenderOptions | None = None,
-                  keep_image: bool = True) -> "Recognition":
+    def for_robot(cls, world: World, robot, noise_px: float = 0.0, seed=0,
+                  options: RenderOptions | None = None) -> "Recognition":
         """The rendered camera of ``robot`` in ``world`` (doors' posts at their floor contacts) and its recognition
         against the same plan without the run-time panels; ``noise_px`` as :class:`GeometricSensor` takes it."""
         check_noise(noise_px, seed)
         rng = np.random.default_rng(seed)
         K = robot.camera.intrinsics
-        camera = RenderedSensor(world, K, options or DEFAULT_RENDER, rng, keep_image)
+        camera = RenderedSensor(world, K, options or DEFAULT_RENDER, rng)
         return cls(camera, world.with_blocks(()), K, robot.camera.max_range_m, noise_px=float(noise_px), rng=rng)
 
     def follow(self, belief) -> None:
@@ -214,7 +219,10 @@ class Recognition:
             uv = self._noisy(found)
             for i in range(2):
                 points.append(PointObservation(door_id, i, uv[i], K.to_normalized(uv[i])))
-        return Measurement(t_s, tuple(points), tuple(lines), segs, raw.image, tuple(missing))
+        out = Measurement(t_s, tuple(points), tuple(lines), segs, raw.image, tuple(missing))
+        if self.observer is not None:
+            self.observer(t_s, raw.image, out)
+        return out if self.keep_images else replace(out, image=None)
 
     # --- tracking ------------------------------------------------------------------------------
 

@@ -152,18 +152,17 @@ class World:
         self._obstacles = self._build_obstacles()
 
     @classmethod
-    def for_robot(cls, plan: FloorPlan, robot, landmarks=None, blocked_doors: Iterable[str] = (),
-                  sensor: str = "geometric") -> "World":
-        """The world a robot navigates: ``plan`` with the door fiducials ``DOOR_POST_ABOVE_CAMERA_M`` above
-        ``robot``'s camera (``sensor="rendered"``: the posts at their floor contacts,
-        :func:`~vgnav.sim.rendered_sensor.door_post_height_m`), the ``landmarks`` the place graph was built on (their ids are the plan's), and a
+    def for_robot(cls, plan: FloorPlan, robot, landmarks=None, blocked_doors: Iterable[str] = ()) -> "World":
+        """The world a robot navigates: ``plan`` with the door posts where ``robot``'s sensor sees them
+        (:func:`~vgnav.sim.rendered_sensor.door_post_height_m`: fiducials ``DOOR_POST_ABOVE_CAMERA_M`` above
+        its camera, or the posts' floor contacts for a rendered camera), the ``landmarks`` the place graph was built on (their ids are the plan's), and a
         panel across each doorway in ``blocked_doors`` (``door:D1``; the plan does not know of them).
         An unknown door id is an :class:`~vgnav.errors.ArgumentError` naming ``blocked_doors``."""
         from vgnav.errors import ArgumentError
 
         from vgnav.sim.rendered_sensor import door_post_height_m
 
-        world = cls(plan, post_height_m=door_post_height_m(robot, sensor), landmarks=landmarks)
+        world = cls(plan, post_height_m=door_post_height_m(robot), landmarks=landmarks)
         known = {d.id for d in world.doors}
         for door in blocked_doors:
             if door not in known:

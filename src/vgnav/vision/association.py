@@ -103,7 +103,8 @@ def gate_from_uncertainty(points_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_
 def associate_line(segments: np.ndarray, predicted_ends_uv, K: CameraIntrinsics, gate: Gate):
     """``(DetectedLine, None)`` for the wall/floor line predicted at ``predicted_ends_uv`` (2, 2, px), or
     ``(None, NOT_FOUND | AMBIGUOUS)`` (see the module's rules)."""
-    found = match_line(segments, predicted_ends_uv, K, gate_px=gate.px, gate_deg=gate.deg, groups_out=(groups := []))
+    found = match_line(segments, predicted_ends_uv, K, gate_px=gate.px, gate_deg=gate.deg, groups_out=(groups := []),
+                       along_px=gate.px)
     if found is None:
         return None, NOT_FOUND
     best = found

@@ -90,11 +90,16 @@ def _to_border(c: np.ndarray, d: np.ndarray, s: float, K: CameraIntrinsics) -> n
 
 
 def match_line(segments: np.ndarray, predicted_ends_uv, intrinsics: CameraIntrinsics, gate_px: float = 6.0,
-               gate_deg: float = 3.0, groups_out: list | None = None) -> DetectedLine | None:
+               gate_deg: float = 3.0, groups_out: list | None = None, along_px: float | None = None) -> DetectedLine | None:
     """The line among ``segments`` that a prediction (its end points in pixels, (2, 2)) expects: of the
     segments both of whose ends lie within ``gate_px`` of the predicted line and whose direction is within
     ``gate_deg`` of it, the longest collinear group (:func:`collinear_groups`), fitted (:func:`fit_line`);
-    None when none passes the gate. ``groups_out``, when given, receives every group, longest first."""
+    None when none passes the gate. ``groups_out``, when given, receives every group, longest first.
+
+    ``along_px``: the predicted segment's extent matters too: segments wholly more than ``along_px`` beyond
+    either predicted end are left out, and of the group the piece without a gap (:func:`_chain_on`) that
+    overlaps the prediction most is fitted (a collinear wall beyond a doorway's gap, or beyond the wall's end,
+    is not this wall)."""
     p = np.asarray(predicted_ends_uv, float)
     d = p[1] - p[0]
     if not np.linalg.norm(d) > 0 or len(segments) == 0:
@@ -106,12 +111,41 @@ def match_line(segments: np.ndarray, predicted_ends_uv, intrinsics: CameraIntrin
     sd = b - a
     cos = np.abs(sd @ d) / np.maximum(np.linalg.norm(sd, axis=1), 1e-12)
     ok = (np.abs(off_a) <= gate_px) & (np.abs(off_b) <= gate_px) & (cos >= math.cos(math.radians(gate_deg)))
+    span = float(np.linalg.norm(p[1] - p[0]))
+    if along_px is not None:
+        s_a, s_b = (a - p[0]) @ d, (b - p[0]) @ d
+        ok &= (np.maximum(s_a, s_b) >= -along_px) & (np.minimum(s_a, s_b) <= span + along_px)
     groups = sorted(collinear_groups(segments[ok]), key=lambda g: -_length(g).sum())
     if groups_out is not None:
         groups_out.extend(groups)
     if not groups:
         return None
-    return fit_line(groups[0], intrinsics)
+    best = groups[0] if along_px is None else _chain_on(groups[0], p[0], d, span)
+    return fit_line(best, intrinsics)
+
+
+GAP_PX = 4.0
+"""Collinear segments more than this far apart along their line are separate pieces (a doorway's gap)."""
+
+
+def _chain_on(group: np.ndarray, origin, d, span: float) -> np.ndarray:
+    """Of a collinear ``group``, the run of segments without a gap over ``GAP_PX`` that overlaps the predicted
+    extent ``[0, span]`` (along ``d`` from ``origin``) most: a wall's own piece, not the collinear wall beyond a
+    doorway or past its end."""
+    s0 = (group[:, :2] - origin) @ d
+    s1 = (group[:, 2:] - origin) @ d
+    lo, hi = np.minimum(s0, s1), np.maximum(s0, s1)
+    order = np.argsort(lo)
+    chains, current, reach = [], [order[0]], hi[order[0]]
+    for k in order[1:]:
+        if lo[k] > reach + GAP_PX:
+            chains.append(current)
+            current = []
+        current.append(k)
+        reach = max(reach, hi[k])
+    chains.append(current)
+    overlap = [max(0.0, min(hi[c].max(), span) - max(lo[c].min(), 0.0)) for c in chains]
+    return group[chains[int(np.argmax(overlap))]]
 
 
 def _length(segments: np.ndarray) -> np.ndarray:

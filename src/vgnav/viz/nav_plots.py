@@ -62,8 +62,11 @@ def plot_navigation(G, world, result, start, goal_xy, path, hfov_rad: float, tit
     plt.close(fig)
 
 
-def animate_navigation(world, result, path, hfov_rad: float, radius_m: float, frames: int = 120, fps: int = 10):
-    """A GIF of the run: the robot's disc, heading and the camera's view cone, the path so far, the strategy."""
+def animate_navigation(world, result, path, hfov_rad: float, radius_m: float, frames: int = 120, fps: int = 10,
+                       camera=None):
+    """A GIF of the run: the robot's disc, heading and the camera's view cone, the path so far, the strategy;
+    with ``camera`` (a :class:`~vgnav.viz.camera_view.CameraLog`), the camera's image nearest each frame's time
+    with the features it detected and recognised, beside the floor plan."""
     plt = _plt()
     from matplotlib.animation import FuncAnimation, PillowWriter
     import matplotlib.patches as mp
@@ -71,7 +74,15 @@ def animate_navigation(world, result, path, hfov_rad: float, radius_m: float, fr
     tr = result.trajectory
     idx = np.unique(np.linspace(0, len(tr) - 1, min(frames, len(tr))).round().astype(int))
     bounds_t = np.cumsum([0.0] + [e["duration_s"] for e in result.executed]) + tr[0, 0]
-    fig, ax = plt.subplots(figsize=(9, 5.6))
+    has_camera = camera is not None and camera.at(tr[0, 0]) is not None
+    if has_camera:
+        fig, (ax, cam_ax) = plt.subplots(1, 2, figsize=(12, 4.6), gridspec_kw={"width_ratios": [1.25, 1]})
+        first = camera.at(tr[0, 0])
+        image = cam_ax.imshow(first, interpolation="nearest")
+        cam_ax.set_axis_off()
+        cam_ax.set_title("camera: segments (cyan), recognised lines (green), door posts (red)", fontsize=8)
+    else:
+        fig, ax = plt.subplots(figsize=(9, 5.6))
     draw_floor(ax, world)
     line, = ax.plot([], [], color="k", lw=1.2)
     disc = mp.Circle((tr[0, 1], tr[0, 2]), radius_m, color="tab:blue", alpha=0.6)
@@ -94,6 +105,8 @@ def animate_navigation(world, result, path, hfov_rad: float, radius_m: float, fr
         k = int(np.searchsorted(bounds_t, t, side="right")) - 1
         text = result.executed[min(max(k, 0), len(result.executed) - 1)]["text"] if result.executed else ""
         label.set_text(f"t = {t:5.1f} s   {text}")
+        if has_camera:
+            image.set_data(camera.at(t))
         return line, disc, cone, nose, label
 
     anim = FuncAnimation(fig, draw, frames=list(idx), blit=False)
