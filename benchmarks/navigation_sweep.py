@@ -9,6 +9,7 @@ contacts, replans, final position errors, path lengths, simulated and wall-clock
 with its reason. ``--json FILE`` keeps every trial's record.
 
 Run: python benchmarks/navigation_sweep.py [--grid 5 | --diagonal 2] [--workers 2] [--json FILE]
+     [--sensor rendered --image-size 320x240 --noise-px 1]
 """
 
 from __future__ import annotations
@@ -45,12 +46,21 @@ def main():
     form.add_argument("--diagonal", type=int, default=2, help="N trials (k, k) per pair (default 2)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", help="write every trial's record here")
+    ap.add_argument("--sensor", choices=["geometric", "rendered"], default="geometric")
+    ap.add_argument("--image-size", default=None, metavar="WxH", help="the camera's image size (default 640x480)")
+    ap.add_argument("--noise-px", type=float, default=None,
+                    help="this pixel noise on every trial (default: 1 px on the odd ones, none on the even)")
     args = ap.parse_args()
     global _SETUP
+    from vgnav.io import default_robot_config
     from vgnav.navigation.evaluation import trial_setup
+    from vgnav.sim.rendered_sensor import rendered_camera, robot_for_sensor
 
     t0 = time.perf_counter()
-    _SETUP = trial_setup()  # built once; forked workers inherit it
+    robot = robot_for_sensor(default_robot_config(), args.sensor)
+    if args.image_size:
+        robot = rendered_camera(robot, *(int(v) for v in args.image_size.lower().split("x")))
+    _SETUP = trial_setup(robot=robot)  # built once; forked workers inherit it
     n = len(_SETUP.rooms)
     if args.grid:
         cells = [(s, g, 1.0 if (s + g) % 2 else 0.0) for s in range(args.grid) for g in range(args.grid)]
@@ -58,6 +68,10 @@ def main():
     else:
         cells = [(k, k, 1.0 if k % 2 else 0.0) for k in range(args.diagonal)]
         form = f"{args.diagonal} trials per pair, odd ones with 1 px noise"
+    if args.noise_px is not None:
+        cells = [(s, g, args.noise_px) for s, g, _ in cells]
+        form += f" (here all with {args.noise_px:g} px)"
+    form += f"; {args.sensor} sensor, {robot.camera.intrinsics.width_px}x{robot.camera.intrinsics.height_px}"
     jobs = [(i, j, s, g, noise) for i in range(n) for j in range(n) if i != j for s, g, noise in cells]
     ctx = multiprocessing.get_context("fork")
     t = time.perf_counter()
@@ -67,7 +81,7 @@ def main():
     ok = [r for r in results if r["status"] == "succeeded"]
     print(f"{len(ok)}/{len(results)} runs succeeded ({n} rooms, {n * (n - 1)} ordered pairs; {form}); "
           f"{wall:.0f} s wall clock for the runs with {args.workers} workers ({time.perf_counter() - t0:.0f} s in all)")
-    for noise in (0.0, 1.0):
+    for noise in sorted({r["noise"] for r in results}):
         rs = [r for r in results if r["noise"] == noise]
         print(f"  {noise:g} px noise: {sum(r['status'] == 'succeeded' for r in rs)}/{len(rs)}")
     for (i, j) in sorted({r["pair"] for r in results}):

@@ -60,7 +60,8 @@ class TrialSetup:
 
 
 def trial_setup(map_name: str = "default", robot=None) -> TrialSetup:
-    """Load the map, build its places, cut its rooms."""
+    """Load the map, build its places for ``robot`` (default: the packaged robot; its ``sensor`` is the run's
+    camera model, :func:`~vgnav.sim.rendered_sensor.robot_for_sensor`), cut its rooms."""
     from vgnav.floorplan import load_floor_plan
     from vgnav.floorplan.rooms import rooms
     from vgnav.io import default_robot_config
@@ -100,13 +101,13 @@ def run_trial(setup: TrialSetup, i: int, j: int, s: int, g: int, noise_px: float
     m; ``sim`` simulated and ``wall`` wall-clock seconds; ``failed_steps`` each failed strategy's text and
     reason)."""
     from vgnav.navigation import navigate
-    from vgnav.sim.sensor import GeometricSensor
+    from vgnav.sim.experiments import make_sensor
     from vgnav.sim.world import World
 
     robot, plan, model = setup.robot, setup.plan, setup.model
     start, goal = trial_poses(setup, i, j, s, g, clearance_m)
     world = World.for_robot(plan, robot, model.landmarks)
-    sensor = GeometricSensor.for_robot(world, robot, noise_px, [i, j, s, g, 1])
+    sensor = make_sensor(world, robot, noise_px, [i, j, s, g, 1])
     t = time.perf_counter()
     r = navigate(model.graph, world, robot, (start[0], start[1], math.radians(start[2])),
                  f"{goal[0]:.3f},{goal[1]:.3f},{goal[2]:.1f}", sensor)
@@ -280,7 +281,7 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
     (the goal unreachable, no place holds the start or the goal) is a failed trial with that reason."""
     from vgnav.errors import VgnavError
     from vgnav.navigation import navigate
-    from vgnav.sim.sensor import GeometricSensor
+    from vgnav.sim.experiments import make_sensor
     from vgnav.sim.world import World
 
     robot, model, name = setup.robot, setup.model, setup.name
@@ -291,7 +292,7 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
                   shortest=shortest if math.isfinite(shortest) else None)
     world = World.for_robot(setup.plan, robot, model.landmarks)
     # (the trailing 1: numpy's SeedSequence reads [a, b] and [a, b, 0] alike, and the pairs use [seed, crc32])
-    sensor = GeometricSensor.for_robot(world, robot, noise, [int(seed), zlib.crc32(name.encode()), int(index), 1])
+    sensor = make_sensor(world, robot, noise, [int(seed), zlib.crc32(name.encode()), int(index), 1])
     t = time.perf_counter()
     try:
         r = navigate(model.graph, world, robot, (start[0], start[1], math.radians(start[2])),

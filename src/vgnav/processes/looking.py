@@ -44,7 +44,7 @@ import numpy as np
 
 from vgnav.language.runtime import Context, Process
 from vgnav.platform.perception import elevated_point_depths
-from vgnav.strategies.base import Reason, Status, applied_base_rates
+from vgnav.strategies.base import Reason, SearchOutcome, Status, applied_base_rates
 from vgnav.strategies.centring import centring_pan_rate
 from vgnav.strategies.search import SearchParams, SearchPlan, pan_rate_towards
 
@@ -150,9 +150,11 @@ class Search(Process):
         super().__init__()
         self.landmark, self.output, self.params = landmark, output, params
         self.plan = SearchPlan(params.search, direction=1.0)
+        self.outcome = SearchOutcome()
 
     def start(self, ctx: Context):
         self.plan.reset()
+        self.outcome.reset()
         pan = ctx.proprio.pan_rad if ctx.proprio is not None else 0.0
         ctx.values["pan_setpoint"] = self.plan.start(ctx.t_s, pan).pan_setpoint_rad
 
@@ -163,12 +165,13 @@ class Search(Process):
             ctx.values.pop("pan_setpoint", None)
             ctx.command("base", (0.0, 0.0))
             return Status.SUCCEEDED
+        self.outcome.note(ctx.measurement, self.landmark)
         pan = ctx.proprio.pan_rad if ctx.proprio is not None else 0.0
         w = ctx.proprio.w_rad_s if ctx.proprio is not None else 0.0
         look = self.plan.look(ctx.t_s, pan, w)
-        if look is None:  # the plan's timeout
+        if look is None:  # the plan's timeout: features_lost, or a camera's not_found / ambiguous
             ctx.command("base", (0.0, 0.0))
-            return self.fail(Reason.FEATURES_LOST)
+            return self.fail(self.outcome.reason())
         ctx.values["pan_setpoint"] = look.pan_setpoint_rad
         ctx.command("base", (0.0, look.base_w_rad_s))
         return Status.RUNNING

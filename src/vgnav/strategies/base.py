@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any, Protocol
 
-__all__ = ["Status", "Reason", "Command", "Proprioception", "ProprioceptionHistory", "StrategyStep", "Strategy",
+__all__ = ["Status", "Reason", "SearchOutcome", "Command", "Proprioception", "ProprioceptionHistory", "StrategyStep", "Strategy",
            "applied_base_rates"]
 
 
@@ -38,6 +38,30 @@ class Reason:
     WRONG_SIDE = "wrong_side"  # RelPosition(door, side): the robot is on the door's other side
     SETPOINT_OUT_OF_VIEW = "setpoint_out_of_view"  # Track(s_d): a setpoint nearer the door than door servoing's min_setpoint_m
     CORNER_NOT_ON_WALL = "corner_not_on_wall"  # Stop(corner:C) after following a wall whose line does not reach C
+    NOT_FOUND = "not_found"  # a camera's search: the landmark never recognised in the images
+    AMBIGUOUS = "ambiguous"  # a camera's search: detections fitted the landmark's prediction more than one way
+
+
+class SearchOutcome:
+    """Why a search for ``landmark_id`` ended empty, from the frames it saw: ``ambiguous`` when recognition ever
+    said so (two doorways alike inside the gate), ``not_found`` when the frames came from a camera (images,
+    recognition by prediction), else ``features_lost`` (a labelling sensor: nothing of it was in view)."""
+
+    def __init__(self):
+        self.ambiguous = False
+        self.camera = False
+
+    def note(self, measurement, landmark_id: str | None) -> None:
+        if measurement is None or landmark_id is None:
+            return
+        self.camera |= measurement.segments is not None
+        self.ambiguous |= measurement.why_missing(landmark_id) == Reason.AMBIGUOUS
+
+    def reason(self) -> str:
+        return Reason.AMBIGUOUS if self.ambiguous else Reason.NOT_FOUND if self.camera else Reason.FEATURES_LOST
+
+    def reset(self) -> None:
+        self.ambiguous = self.camera = False
 
 
 @dataclass(frozen=True)

@@ -266,7 +266,7 @@ class DoorServoing:
                 # a post too close to be in view: back off from it while looking
                 v, w = self._base_towards(self._post_guard(a, b))
                 return StrategyStep(Command(v, w, rate), info={**info, "lost": True, "mode": "odometry"})
-            return self._search.step(proprio, {**info, "mode": "search"})
+            return self._search.step(proprio, {**info, "mode": "search"}, measurement, self.door_id)
         self._search.reset()
         if self.phase == "search":
             self.phase = "approach"

@@ -33,7 +33,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from vgnav.strategies.base import Command, Proprioception, Reason, Status, StrategyStep
+from vgnav.strategies.base import Command, Proprioception, SearchOutcome, Status, StrategyStep
 
 __all__ = ["Look", "PanSearch", "SearchParams", "SearchPlan", "pan_rate_towards"]
 
@@ -169,11 +169,13 @@ class SearchPlan:
 class PanSearch:
     """The strategies' search (paper 3.1): the :class:`SearchPlan`'s set-point, the pan driven there by
     :func:`pan_rate_towards` with the params' gain and rate, the base turning only where the plan says (else
-    still); fails ``features_lost`` when the plan gives up. ``direction`` (+1 left, -1 right) is where the
-    next search looks first."""
+    still); fails when the plan gives up, with the reason of :class:`~vgnav.strategies.base.SearchOutcome`
+    (``features_lost``; with a camera ``not_found`` or ``ambiguous``). ``direction`` (+1 left, -1 right) is
+    where the next search looks first."""
 
     def __init__(self, params: SearchParams, direction: float = 1.0):
         self.plan = SearchPlan(params, direction)
+        self.outcome = SearchOutcome()
 
     @property
     def direction(self) -> float:
@@ -186,13 +188,17 @@ class PanSearch:
     def reset(self) -> None:
         """The landmark was seen: the next search starts afresh."""
         self.plan.reset()
+        self.outcome.reset()
 
-    def step(self, proprio: Proprioception, info: dict) -> StrategyStep:
+    def step(self, proprio: Proprioception, info: dict, measurement=None, landmark_id: str | None = None) -> StrategyStep:
+        """The search's command this tick; ``measurement`` (this tick's, of the landmark ``landmark_id``) tells
+        why it failed, when it does."""
         p = self.plan.params
+        self.outcome.note(measurement, landmark_id)
         look = self.plan.look(proprio.t_s, proprio.pan_rad, proprio.w_rad_s)
         info = {**info, "phase": "search"}
         if look is None:
-            return StrategyStep(Command(), Status.FAILED, Reason.FEATURES_LOST, info)
+            return StrategyStep(Command(), Status.FAILED, self.outcome.reason(), info)
         rate = pan_rate_towards(look.pan_setpoint_rad, proprio.pan_rad, proprio.w_rad_s, p.pan_gain_per_s,
                                 p.pan_rate_rad_s)
         return StrategyStep(Command(0.0, look.base_w_rad_s, rate), info=info)

@@ -348,10 +348,10 @@ class WallFollowing:
                 v = last.v_m_s if abs(self._last_psi_e) < math.pi / 4 and settled else 0.0
                 return StrategyStep(Command(v, last.w_rad_s, last.pan_rate_rad_s),
                                     info={"phase": "coasting", "mode": "coasting"})
-            return self._search.step(proprio, {"mode": "search"})
+            return self._search.step(proprio, {"mode": "search"}, measurement, self.wall_id)
         pose = self.relative_pose(line, cap.pan_rad)
         if pose is None:  # only the horizon of the line is in view: keep searching
-            return self._search.step(proprio, {"mode": "search"})
+            return self._search.step(proprio, {"mode": "search"}, measurement, self.wall_id)
         self._search.reset()
         if searching:
             self._seen_since_t = proprio.t_s
