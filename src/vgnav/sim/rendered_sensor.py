@@ -35,8 +35,8 @@ from vgnav.platform.frames import world_T_camera
 from vgnav.sim.render import Renderer, RenderOptions
 from vgnav.sim.sensor import GeometricSensor, LineObservation, Measurement, PointObservation, check_noise
 from vgnav.sim.world import World
-from vgnav.vision.association import (Gate, PoseUncertainty, associate_door, associate_line, floor_point,
-                                      gate_from_uncertainty, image_of)
+from vgnav.vision.association import (Gate, PoseUncertainty, associate_line, door_pairs, floor_point,
+                                      gate_from_uncertainty, image_of, resolve_doors)
 from vgnav.vision.detection import line_segments
 from vgnav.vision.lines import line_through_image_points
 
@@ -197,25 +197,29 @@ class Recognition:
             rho, theta = line_through_image_points(xy[0], xy[1])
             lines.append(LineObservation(ln.landmark_id, rho, theta, uv, xy))
             self._remember(ln.landmark_id, ln.ends_uv, found.ends_uv)
-        doors = {}
-        for p in predicted.points:
-            doors.setdefault(p.landmark_id, {})[p.index] = p
-        for door_id, seen in doors.items():
-            if len(seen) < 2:  # one post in view: a doorway is recognised by both
-                continue
-            door = self.map_world.landmark(door_id)
+        # every doorway the prediction has in view competes for the detected posts (all doors look alike), the
+        # attended ones are reported
+        candidates, predictions, gates = {}, {}, {}
+        for door in self.map_world.doors:
             pred = _door_prediction(door, believed, K)
-            track = self._track(door_id)
+            track = self._track(door.id)
             if track is not None:
                 pred["contacts"] = track(pred["contacts"])
             posts_w = door.posts_facing(believed[:3, 3][:2])
             gate = self.track_gate if track is not None else gate_from_uncertainty(
                 posts_w, believed, K, sxy, sth, self.uncertainty.k)
-            found, why = associate_door(grey, segs, pred, believed, K, door.doorway.width_m, gate)
+            if not self._door_in_view(door, believed, pred["contacts"], gate):
+                continue
+            candidates[door.id] = door_pairs(grey, segs, pred, believed, K, door.doorway.width_m, gate)
+            predictions[door.id] = _door_prediction(door, believed, K)["contacts"]
+            gates[door.id] = (pred["contacts"], gate)
+        for door_id, (found, why) in resolve_doors(candidates, gates).items():
+            if attend is not None and door_id not in attend:
+                continue
             if found is None:
                 missing.append((door_id, why))
                 continue
-            self._remember(door_id, _door_prediction(door, believed, K)["contacts"], found)
+            self._remember(door_id, predictions[door_id], found)
             uv = self._noisy(found)
             for i in range(2):
                 points.append(PointObservation(door_id, i, uv[i], K.to_normalized(uv[i])))
@@ -223,6 +227,22 @@ class Recognition:
         if self.observer is not None:
             self.observer(t_s, raw.image, out)
         return out if self.keep_images else replace(out, image=None)
+
+    def _door_in_view(self, door, wTc, contacts_uv, gate: Gate) -> bool:
+        """Whether a doorway's two posts may be in the image by the prediction: in front of the camera, within
+        range, in sight by the map, and inside the image grown by the gate (a post predicted just outside
+        may be just inside)."""
+        if not np.all(np.isfinite(contacts_uv)):
+            return False
+        eye = wTc[:3, 3]
+        posts = door.posts_facing(eye[:2])
+        if np.any(np.linalg.norm(posts[:, :2] - eye[:2], axis=1) > self.max_range_m):
+            return False
+        K, m = self.intrinsics, min(gate.px, max(self.intrinsics.width_px, self.intrinsics.height_px))
+        if not np.all((contacts_uv[:, 0] >= -m) & (contacts_uv[:, 0] <= K.width_px + m)
+                      & (contacts_uv[:, 1] >= -m) & (contacts_uv[:, 1] <= K.height_px + m)):
+            return False
+        return bool(np.all(self.map_world.line_of_sight(eye[:2], door.sight_points(eye[:2]))))
 
     # --- tracking ------------------------------------------------------------------------------
 

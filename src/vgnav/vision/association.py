@@ -30,7 +30,7 @@ from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.detection import match_line, post_edges
 
 __all__ = ["NOT_FOUND", "AMBIGUOUS", "PoseUncertainty", "Gate", "gate_from_uncertainty", "associate_line",
-           "associate_door", "floor_point", "image_of", "AMBIGUOUS_FRACTION"]
+           "associate_door", "door_pairs", "resolve_doors", "same_pair", "floor_point", "image_of", "AMBIGUOUS_FRACTION"]
 
 NOT_FOUND, AMBIGUOUS = "not_found", "ambiguous"
 AMBIGUOUS_FRACTION = 0.5  # a second line in the gate at least this long (relative to the first) makes it ambiguous
@@ -75,15 +75,17 @@ def image_of(points_w: np.ndarray, wTc: np.ndarray, K: CameraIntrinsics) -> np.n
 def gate_from_uncertainty(points_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_xy_m: float, sigma_theta_rad: float,
                           k: float = 3.0, floor: Gate = MIN_GATE) -> Gate:
     """The gate round the image of ``points_w`` (N, 3, world) seen from the believed ``wTc`` when the base pose is
-    uncertain by ``sigma_xy_m`` / ``sigma_theta_rad``: the largest displacement of the points' images (px) and
-    of the direction between the first two (deg) over the six sigma poses (x, y, heading each moved by
-    ``+-k sigma``; the heading about the vertical through the optical centre), added to ``floor``."""
+    uncertain by ``sigma_xy_m`` / ``sigma_theta_rad``: over the six sigma poses (x, y, heading each moved by
+    ``+-k sigma``; the heading about the vertical through the optical centre), the largest displacement of
+    the points' images (px) and of the direction between the first two (deg) along each axis, summed over
+    the three axes (the errors may come together: 0.3 m off *and* 5 deg turned), added to ``floor``."""
     P = np.atleast_2d(np.asarray(points_w, float))
     uv0 = image_of(P, wTc, K)
     R, e = wTc[:3, :3], wTc[:3, 3]
-    disp, turn = 0.0, 0.0
+    disp, turn = np.zeros(3), np.zeros(3)
     d0 = uv0[1] - uv0[0] if len(P) > 1 else None
-    for dx, dy, dth in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)):
+    for axis, (dx, dy, dth) in zip((0, 0, 1, 1, 2, 2), ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1),
+                                                       (0, 0, -1))):
         c, s = math.cos(k * sigma_theta_rad * dth), math.sin(k * sigma_theta_rad * dth)
         Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         T = np.eye(4)
@@ -92,12 +94,12 @@ def gate_from_uncertainty(points_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_
         uv = image_of(P, T, K)
         if not np.all(np.isfinite(uv)):
             return Gate(math.inf, 90.0)
-        disp = max(disp, float(np.max(np.linalg.norm(uv - uv0, axis=1))))
+        disp[axis] = max(disp[axis], float(np.max(np.linalg.norm(uv - uv0, axis=1))))
         if d0 is not None:
             d = uv[1] - uv[0]
             a = math.degrees(abs(math.remainder(math.atan2(d[1], d[0]) - math.atan2(d0[1], d0[0]), math.pi)))
-            turn = max(turn, a)
-    return Gate(floor.px + disp, floor.deg + turn)
+            turn[axis] = max(turn[axis], a)
+    return Gate(floor.px + float(disp.sum()), floor.deg + float(turn.sum()))
 
 
 def associate_line(segments: np.ndarray, predicted_ends_uv, K: CameraIntrinsics, gate: Gate):
@@ -129,31 +131,101 @@ def floor_point(uv, wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray | None:
     return (e + d * (-e[2] / d[2]))[:2]
 
 
-def associate_door(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarray, K: CameraIntrinsics,
-                   width_m: float, gate: Gate, width_tolerance: float = 0.2):
-    """``(contacts_uv (2, 2), None)``: the floor contacts of posts A and B of a doorway predicted by
-    ``predicted`` (a dict of (2, 2) pixel arrays: ``contacts``, the posts' floor contacts; ``tops``, points up
+def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarray, K: CameraIntrinsics,
+               width_m: float, gate: Gate, width_tolerance: float = 0.2) -> list:
+    """The distinct post pairs (each (2, 2) pixels: the floor contacts of A and B) that fit a doorway predicted
+    by ``predicted`` (a dict of (2, 2) pixel arrays: ``contacts``, the posts' floor contacts; ``tops``, points up
     each post; ``outward``, image directions from each contact towards its side of the frame; ``floor_out``,
-    a point on the floor line of the wall beyond each post), or ``(None, NOT_FOUND | AMBIGUOUS)``."""
+    a point on the floor line of the wall beyond each post) inside ``gate``: each post's candidates
+    (:func:`~vgnav.vision.detection.post_edges`) paired, a pair kept when its contacts, back-projected on the
+    floor from ``wTc``, are ``width_m`` apart within ``width_tolerance`` (the floor distance does not depend
+    on the believed heading or position, only on the known tilt and height) and the wall's floor line is seen
+    at at least one post's corner, both feet lying on every such line (within ``ON_LINE_PX`` plus
+    ``ON_LINE_SLOPE`` of their distance: the posts stand on one wall)."""
     cands = []
     for i in range(2):
         c = post_edges(grey, segments, predicted["contacts"][i], predicted["tops"][i], predicted["outward"][i],
                        predicted["floor_out"][i], K, gate.px, gate.deg)
         if not c:
-            return None, NOT_FOUND
+            return []
         cands.append(c)
     pairs = []
-    for ua in cands[0]:
-        for ub in cands[1]:
+    for fa in cands[0]:
+        for fb in cands[1]:
+            ua, ub = fa.uv, fb.uv
             a, b = floor_point(ua, wTc, K), floor_point(ub, wTc, K)
             if a is None or b is None:
                 continue
+            # the posts stand on one wall: its floor line seen at one post's corner, the other foot on it too
+            tol = ON_LINE_PX + ON_LINE_SLOPE * float(np.linalg.norm(ua - ub))
+            lines = [f.floor_ends_uv for f in (fa, fb) if f.floor_ends_uv is not None]
+            if not lines or any(_off_line(u, ln) > tol for ln in lines for u in (ua, ub)):
+                continue
+            if _wall_between(grey, ua, ub):
+                continue
             if abs(float(np.linalg.norm(b - a)) - width_m) <= width_tolerance * width_m:
-                pairs.append(np.array([ua, ub]))
-    if not pairs:
-        return None, NOT_FOUND
-    first = pairs[0]
-    if any(np.max(np.linalg.norm(p - first, axis=1)) > 3.0 for p in pairs[1:]):
-        return None, AMBIGUOUS
-    return first, None
+                pair = np.array([ua, ub])
+                if not any(same_pair(pair, q) for q in pairs):
+                    pairs.append(pair)
+    return pairs
 
+
+ON_LINE_PX = 3.0  # a post's foot lies this near the wall's floor line through the other (plus ON_LINE_SLOPE)
+ON_LINE_SLOPE = 0.01  # ... and this fraction of the feet's distance apart (px per px: the line's angle error)
+
+
+def _off_line(uv, ends_uv) -> float:
+    """Distance (px) of ``uv`` from the infinite line through ``ends_uv`` (2, 2)."""
+    d = ends_uv[1] - ends_uv[0]
+    n = np.array([-d[1], d[0]]) / max(float(np.linalg.norm(d)), 1e-12)
+    return abs(float((np.asarray(uv, float) - ends_uv[0]) @ n))
+
+
+GAP_STEP = 12.0  # grey levels: a wall/floor edge across the line between two feet (no opening there)
+
+
+def _wall_between(grey: np.ndarray, ua, ub) -> bool:
+    """Whether the image between two feet shows a wall's floor line (a grey step of ``GAP_STEP`` or more between
+    3 px above and 3 px below, at the median of points over the middle 60 %) rather than the floor running on
+    through an opening: then the two are not one doorway's posts (a pillar between two doorways)."""
+    h, w = grey.shape
+    steps = []
+    for t in np.linspace(0.2, 0.8, 9):
+        p = np.asarray(ua, float) + t * (np.asarray(ub, float) - np.asarray(ua, float))
+        i, j_up, j_down = int(p[0]), int(p[1] - 3.0), int(p[1] + 3.0)
+        if 0 <= i < w and 0 <= j_up and j_down < h:
+            steps.append(abs(float(grey[j_up, i]) - float(grey[j_down, i])))
+    return bool(steps) and float(np.median(steps)) >= GAP_STEP
+
+
+def same_pair(p: np.ndarray, q: np.ndarray, tol_px: float = 3.0) -> bool:
+    """Whether two post pairs (2, 2) are the same posts (each within ``tol_px``)."""
+    return bool(np.max(np.linalg.norm(p - q, axis=1)) <= tol_px)
+
+
+def resolve_doors(candidates: dict, gates: dict | None = None) -> dict:
+    """Doorway id -> ``(pair, None)`` or ``(None, NOT_FOUND | AMBIGUOUS)`` from each doorway's candidate pairs.
+
+    All doors look alike, so a doorway is named only when it has exactly one candidate pair and no other
+    doorway in view could be that pair: none has it among its own candidates, nor (``gates``: doorway id ->
+    ``(predicted contacts (2, 2), Gate)``) has both its predicted posts within its gate of the pair's (its own
+    detection may have missed it). Candidates but no such one: ``ambiguous``; none: ``not_found``."""
+    gates = gates or {}
+    out = {}
+    for door, pairs in candidates.items():
+        if not pairs:
+            out[door] = (None, NOT_FOUND)
+            continue
+        pair = pairs[0]
+        shared = any(same_pair(pair, q) for other, qs in candidates.items() if other != door for q in qs)
+        shared = shared or any(np.max(np.linalg.norm(pair - pred, axis=1)) <= gate.px
+                               for other, (pred, gate) in gates.items() if other != door)
+        out[door] = (pair, None) if len(pairs) == 1 and not shared else (None, AMBIGUOUS)
+    return out
+
+
+def associate_door(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarray, K: CameraIntrinsics,
+                   width_m: float, gate: Gate, width_tolerance: float = 0.2):
+    """``(contacts_uv (2, 2), None)`` for one doorway alone (:func:`door_pairs`, :func:`resolve_doors`), or
+    ``(None, NOT_FOUND | AMBIGUOUS)``."""
+    return resolve_doors({"door": door_pairs(grey, segments, predicted, wTc, K, width_m, gate, width_tolerance)})["door"]

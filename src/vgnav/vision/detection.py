@@ -20,7 +20,7 @@ import numpy as np
 from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.lines import line_through_image_points
 
-__all__ = ["DetectedLine", "line_segments", "fit_line", "match_line", "collinear_groups", "post_edges"]
+__all__ = ["DetectedLine", "line_segments", "fit_line", "match_line", "collinear_groups", "post_edges", "PostFoot"]
 
 OPENCV_CENTRE_PX = 0.5  # OpenCV's pixel centre (i, j) is vgnav's (i + 0.5, j + 0.5)
 
@@ -172,12 +172,14 @@ def collinear_groups(segments: np.ndarray, tol_px: float = 2.0, tol_deg: float =
     return groups
 
 
-POLARITY_OFFSET_PX = 2.5  # the grey level is read this far either side of an edge
+POLARITY_OFFSETS_PX = (1.0, 2.5)  # the grey level is read this far either side of an edge (the best counts: a
+# frame seen edge-on is a thin band)
 MIN_CONTRAST = 12.0        # grey levels (of 255) by which the frame's side must be darker
 
 
 def _side_contrast(grey: np.ndarray, seg: np.ndarray, side: np.ndarray) -> float:
-    """Mean grey on the side of ``seg`` opposite ``side`` minus the mean on ``side`` (a unit image vector)."""
+    """Mean grey on the side of ``seg`` opposite ``side`` minus the mean on ``side`` (a unit image vector), read at
+    each of ``POLARITY_OFFSETS_PX`` from the edge: the largest difference."""
     h, w = grey.shape
     ts = np.linspace(0.2, 0.8, 7)
     pts = seg[:2] + ts[:, None] * (seg[2:] - seg[:2])
@@ -186,7 +188,7 @@ def _side_contrast(grey: np.ndarray, seg: np.ndarray, side: np.ndarray) -> float
         ij = np.floor(p).astype(int)  # vgnav pixel i spans [i, i + 1]
         ok = (ij[:, 0] >= 0) & (ij[:, 0] < w) & (ij[:, 1] >= 0) & (ij[:, 1] < h)
         return float(grey[ij[ok, 1], ij[ok, 0]].mean()) if ok.any() else math.nan
-    return mean_at(pts - POLARITY_OFFSET_PX * side) - mean_at(pts + POLARITY_OFFSET_PX * side)
+    return max(mean_at(pts - o * side) - mean_at(pts + o * side) for o in POLARITY_OFFSETS_PX)
 
 
 def _intersect(p, d, q, e):
@@ -198,18 +200,28 @@ def _intersect(p, d, q, e):
     return p + s * d
 
 
+@dataclass(frozen=True)
+class PostFoot:
+    """A door post found in an image: its floor contact ``uv`` (pixels) and, when seen, the wall's floor line
+    through it (``floor_ends_uv`` (2, 2), the line beside the post on the frame's side; None when not seen)."""
+
+    uv: np.ndarray
+    floor_ends_uv: np.ndarray | None
+
+
 def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outward_uv, floor_out_uv,
                intrinsics: CameraIntrinsics, gate_px: float, gate_deg: float, min_length_px: float = 15.0) -> list:
-    """Candidate floor contacts (pixels) of one door post: a doorway's post is the inner vertical edge of its
-    frame, the dark frame on the outer side. Predicted: the contact ``contact_uv``, a point ``top_uv`` up the
-    post, the image direction ``outward_uv`` from the contact towards the frame, and ``floor_out_uv``, a point
-    of the floor line of the wall beyond the post.
+    """Candidate floor contacts of one door post (:class:`PostFoot`): a doorway's post is the inner vertical
+    edge of its frame, the dark frame on the outer side. Predicted: the contact ``contact_uv``, a point
+    ``top_uv`` up the post, the image direction ``outward_uv`` from the contact towards the frame, and
+    ``floor_out_uv``, a point of the floor line of the wall beyond the post.
 
     Of ``segments`` within ``gate_deg`` of the post's direction, passing within ``gate_px`` of the contact,
-    reaching to within ``gate_px`` of it along the post, at least ``min_length_px`` long, with the outer side
-    at least ``MIN_CONTRAST`` grey levels darker than the inner: each collinear group is one candidate; its
-    contact is where its line meets the floor line beside it (the group of floor-line segments the
-    prediction gates, nearest the post's foot), else the group's lowest end."""
+    reaching down to within ``gate_px`` plus 30 % of the post's predicted image (up to ``top_uv``) of it, at
+    least ``min_length_px`` long, with the outer side at least ``MIN_CONTRAST`` grey levels darker than the
+    inner: each collinear group is one candidate. Its contact is the corner where its line meets the wall's
+    floor line beside it (:func:`_floor_line_at`: segments on the frame's side, in the predicted floor line's
+    direction, starting at the edge's line at or below its lowest end), else the group's lowest end."""
     c, t = np.asarray(contact_uv, float), np.asarray(top_uv, float)
     up = t - c
     if not np.linalg.norm(up) > 0 or len(segments) == 0:
@@ -224,13 +236,15 @@ def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outwa
     cos = np.abs(sd @ up) / np.maximum(length, 1e-12)
     off = np.abs((a - c) @ n)
     low = np.minimum((a - c) @ up, (b - c) @ up)  # the segment's lower end along the post (0 at the contact)
-    ok = (cos >= math.cos(math.radians(gate_deg))) & (off <= gate_px) & (np.abs(low) <= gate_px) & (length >= min_length_px)
+    reach = gate_px + 0.3 * float(np.linalg.norm(t - c))  # the edge may stop short of the floor (the corner)
+    ok = ((cos >= math.cos(math.radians(gate_deg))) & (off <= gate_px) & (low >= -gate_px) & (low <= reach)
+          & (length >= min_length_px))
     ok &= (np.abs((b - c) @ n) <= gate_px + length * math.sin(math.radians(gate_deg)))
     idx = [k for k in np.flatnonzero(ok) if _side_contrast(grey, segments[k], side) >= MIN_CONTRAST]
     if not idx:
         return []
-    floor_line = match_line(segments, [c, np.asarray(floor_out_uv, float)], intrinsics, gate_px=gate_px,
-                            gate_deg=gate_deg + 5.0)
+    floor_dir = np.asarray(floor_out_uv, float) - c
+    floor_dir = floor_dir / max(float(np.linalg.norm(floor_dir)), 1e-12)
     found = []
     for g in collinear_groups(segments[idx]):
         ends = g.reshape(-1, 2)
@@ -240,10 +254,59 @@ def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outwa
         d = np.linalg.eigh(cov)[1][:, 1]
         d = d if d @ up >= 0 else -d
         foot = centre + ((ends - centre) @ d).min() * d
-        if floor_line is not None:
-            e = floor_line.ends_uv[1] - floor_line.ends_uv[0]
-            x = _intersect(centre, d, floor_line.ends_uv[0], e)
-            if x is not None and np.linalg.norm(x - foot) <= 3.0:
+        floor = _floor_line_at(segments, centre, d, foot, floor_dir, gate_deg + 5.0, reach)
+        if floor is not None:
+            x = _intersect(centre, d, floor[0], floor[1] - floor[0])
+            if x is not None:
                 foot = x
-        found.append(foot)
-    return found
+        found.append(PostFoot(foot, floor))
+    return _outermost(found, side, SAME_POST_PX)
+
+
+CORNER_PX = 3.0  # a floor line's corner lies this near the post's edge line
+CORNER_GAP_PX = 20.0  # ... and its detected piece starts at most this far from the corner (the piece under the
+# frame, a few pixels, is often too short for the detector)
+
+
+def _floor_line_at(segments, centre, d, foot, floor_dir, tol_deg: float, reach: float):
+    """The wall's floor line beside a post edge (the line ``centre + s d``, lowest detected end ``foot``): the
+    longest collinear group of segments within ``tol_deg`` of ``floor_dir`` whose line meets the edge's line
+    between ``reach`` below the foot and ``CORNER_PX`` above it, each starting within ``CORNER_GAP_PX`` of that
+    corner and running away from it along ``floor_dir`` (the frame's side). Its end points (2, 2), or None."""
+    if len(segments) == 0:
+        return None
+    a, b = segments[:, :2], segments[:, 2:]
+    sd = b - a
+    length = np.maximum(np.linalg.norm(sd, axis=1), 1e-12)
+    cos = np.abs(sd @ floor_dir) / length
+    near = []
+    for k in np.flatnonzero(cos >= math.cos(math.radians(tol_deg))):
+        x = _intersect(centre, d, a[k], sd[k])
+        if x is None or not -reach <= (x - foot) @ d <= CORNER_PX:
+            continue
+        s0, s1 = sorted(((a[k] - x) @ floor_dir, (b[k] - x) @ floor_dir))
+        if -CORNER_PX <= s0 <= CORNER_GAP_PX:  # starts at the corner (or past the frame's width) and runs away
+            near.append(k)
+    if not near:
+        return None
+    groups = collinear_groups(segments[near])
+    best = max(groups, key=lambda g: _length(g).sum())
+    ends = best.reshape(-1, 2)
+    s = (ends - ends.mean(axis=0)) @ floor_dir
+    return np.array([ends[np.argmin(s)], ends[np.argmax(s)]])
+
+
+SAME_POST_PX = 10.0
+"""Candidates of one post closer than this (px, across the post) are one doorway's: the frame's inner edge is the
+outermost of them; the others are the jamb's far corner of a thick wall, seen inside the opening."""
+
+
+def _outermost(feet: list, side: np.ndarray, within_px: float) -> list:
+    """``feet`` (:class:`PostFoot`) with each cluster (closer than ``within_px`` across the post's direction)
+    reduced to its foot farthest towards ``side`` (the frame)."""
+    order = sorted(feet, key=lambda f: -(f.uv @ side))
+    kept = []
+    for f in order:
+        if all(abs((f.uv - k.uv) @ side) > within_px for k in kept):
+            kept.append(f)
+    return kept
