@@ -140,8 +140,9 @@ def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarra
     (:func:`~vgnav.vision.detection.post_edges`) paired, a pair kept when its contacts, back-projected on the
     floor from ``wTc``, are ``width_m`` apart within ``width_tolerance`` (the floor distance does not depend
     on the believed heading or position, only on the known tilt and height) and the wall's floor line is seen
-    at at least one post's corner, both feet lying on every such line (within ``ON_LINE_PX`` plus
-    ``ON_LINE_SLOPE`` of their distance: the posts stand on one wall)."""
+    at at least one post's corner, every such piece running along the line through both feet
+    (:func:`_along_line`: the posts stand on one wall), and the floor runs on between them
+    (:func:`_wall_between`: a doorway is a gap in the wall's floor line)."""
     cands = []
     for i in range(2):
         c = post_edges(grey, segments, predicted["contacts"][i], predicted["tops"][i], predicted["outward"][i],
@@ -156,10 +157,9 @@ def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarra
             a, b = floor_point(ua, wTc, K), floor_point(ub, wTc, K)
             if a is None or b is None:
                 continue
-            # the posts stand on one wall: its floor line seen at one post's corner, the other foot on it too
-            tol = ON_LINE_PX + ON_LINE_SLOPE * float(np.linalg.norm(ua - ub))
+            # the posts stand on one wall: its floor line seen at a post's corner runs on to the other foot
             lines = [f.floor_ends_uv for f in (fa, fb) if f.floor_ends_uv is not None]
-            if not lines or any(_off_line(u, ln) > tol for ln in lines for u in (ua, ub)):
+            if not lines or not all(_along_line(ln, ua, ub) for ln in lines):
                 continue
             if _wall_between(grey, ua, ub):
                 continue
@@ -170,15 +170,19 @@ def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarra
     return pairs
 
 
-ON_LINE_PX = 3.0  # a post's foot lies this near the wall's floor line through the other (plus ON_LINE_SLOPE)
-ON_LINE_SLOPE = 0.01  # ... and this fraction of the feet's distance apart (px per px: the line's angle error)
+ON_LINE_PX = 3.0  # the end-point precision of a detected floor line (px)
 
 
-def _off_line(uv, ends_uv) -> float:
-    """Distance (px) of ``uv`` from the infinite line through ``ends_uv`` (2, 2)."""
+def _along_line(ends_uv, ua, ub) -> bool:
+    """Whether the floor line piece ``ends_uv`` (2, 2) runs along the line through the two feet: its direction
+    within the angle its own end-point precision allows (``atan(ON_LINE_PX / length)``) plus 1 deg of it."""
     d = ends_uv[1] - ends_uv[0]
-    n = np.array([-d[1], d[0]]) / max(float(np.linalg.norm(d)), 1e-12)
-    return abs(float((np.asarray(uv, float) - ends_uv[0]) @ n))
+    e = np.asarray(ub, float) - np.asarray(ua, float)
+    length = float(np.linalg.norm(d))
+    if length < 1e-9 or not np.linalg.norm(e) > 0:
+        return False
+    angle = abs(math.remainder(math.atan2(d[1], d[0]) - math.atan2(e[1], e[0]), math.pi))
+    return angle <= math.atan(ON_LINE_PX / length) + math.radians(1.0)
 
 
 GAP_STEP = 12.0  # grey levels: a wall/floor edge across the line between two feet (no opening there)
