@@ -44,9 +44,10 @@ def draw_features(image: np.ndarray, m) -> np.ndarray:
 
 
 class CameraLog:
-    """Marked thumbnails (``width_px`` wide) of the camera's frames, one every ``every_s`` of simulated time."""
+    """Marked thumbnails (``width_px`` wide) of the camera's frames, one every ``every_s`` of simulated time,
+    smoothed a little for display (sensor noise makes a GIF large)."""
 
-    def __init__(self, every_s: float = 0.25, width_px: int = 320):
+    def __init__(self, every_s: float = 0.25, width_px: int = 240):
         self.every_s, self.width_px = every_s, width_px
         self.times: list[float] = []
         self.images: list[np.ndarray] = []
@@ -56,7 +57,8 @@ class CameraLog:
             return
         import cv2
 
-        marked = draw_features(image, m)
+        small = cv2.GaussianBlur(image, (0, 0), 1.0)
+        marked = draw_features(small, m)
         if marked.shape[1] > self.width_px:
             h = round(marked.shape[0] * self.width_px / marked.shape[1])
             marked = cv2.resize(marked, (self.width_px, h), interpolation=cv2.INTER_AREA)

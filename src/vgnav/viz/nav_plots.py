@@ -76,7 +76,8 @@ def animate_navigation(world, result, path, hfov_rad: float, radius_m: float, fr
     bounds_t = np.cumsum([0.0] + [e["duration_s"] for e in result.executed]) + tr[0, 0]
     has_camera = camera is not None and camera.at(tr[0, 0]) is not None
     if has_camera:
-        fig, (ax, cam_ax) = plt.subplots(1, 2, figsize=(12, 4.6), gridspec_kw={"width_ratios": [1.25, 1]})
+        fig, (ax, cam_ax) = plt.subplots(1, 2, figsize=(10, 3.8), gridspec_kw={"width_ratios": [1.25, 1]})
+        fig.subplots_adjust(left=0.06, right=0.99, top=0.93, bottom=0.1, wspace=0.08)
         first = camera.at(tr[0, 0])
         image = cam_ax.imshow(first, interpolation="nearest")
         cam_ax.set_axis_off()
@@ -110,5 +111,5 @@ def animate_navigation(world, result, path, hfov_rad: float, radius_m: float, fr
         return line, disc, cone, nose, label
 
     anim = FuncAnimation(fig, draw, frames=list(idx), blit=False)
-    anim.save(path, writer=PillowWriter(fps=fps))
+    anim.save(path, writer=PillowWriter(fps=fps), dpi=80 if has_camera else None)
     plt.close(fig)

@@ -1,0 +1,200 @@
+"""Recognition without ids (vgnav.sim.rendered_sensor, vgnav.vision.association): rendered images, detected
+features, landmarks named by prediction and gating, and the strategies closing the loop on them."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from shapely.geometry import box
+
+from vgnav.errors import ArgumentError, ConfigError
+from vgnav.floorplan import Doorway, FloorPlan
+from vgnav.io import default_robot_config
+from vgnav.platform.frames import world_T_camera
+from vgnav.robot import robot_config_from_mapping, robot_config_to_mapping
+from vgnav.sim.experiments import door_servoing_run, door_world, wall_following_run
+from vgnav.sim.rendered_sensor import (Recognition, door_post_height_m, floor_contact_tilt_rad, rendered_camera,
+                                       robot_for_sensor)
+from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.world import World
+from vgnav.strategies.base import Reason
+from vgnav.vision.association import PoseUncertainty
+
+OFF = PoseUncertainty(sigma_xy_m=0.1, sigma_theta_rad=math.radians(5.0 / 3.0), xy_per_m=0.0, theta_per_m=0.0)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return rendered_camera(robot_for_sensor(default_robot_config(), "rendered"), 320, 240)
+
+
+def two_doors_world(robot):
+    near, far = box(-6.0, -4.0, 0.0, 4.0), box(0.1, -4.0, 6.1, 4.0)
+    free = near.union(box(0.0, -1.2, 0.1, -0.3)).union(box(0.0, 0.3, 0.1, 1.2)).union(far)
+    plan = FloorPlan(free, (Doorway("D1", (0.0, -1.2), (0.0, -0.3)), Doorway("D2", (0.0, 0.3), (0.0, 1.2))),
+                     name="two doors")
+    return World(plan, post_height_m=door_post_height_m(robot))
+
+
+def recognise(robot, world, pose, belief, attend=None, uncertainty=None):
+    tilt = robot.tilt_rad("door_servoing")
+    rec = Recognition.for_robot(world, robot, seed=3)
+    if uncertainty is not None:
+        rec.uncertainty = uncertainty
+    bTc = world_T_camera(*belief, tilt, robot.camera.offset_m)
+    rec.follow(lambda: (bTc, 0.0))
+    return rec.measure(0.0, world_T_camera(*pose, tilt, robot.camera.offset_m), attend)
+
+
+def truth(robot, world, pose, door_id):
+    tilt = robot.tilt_rad("door_servoing")
+    m = GeometricSensor(world, robot.camera.intrinsics, 10.0).true_measurement(
+        0.0, world_T_camera(*pose, tilt, robot.camera.offset_m))
+    return np.array([m.point(door_id, 0).uv, m.point(door_id, 1).uv])
+
+
+def test_the_rendered_robot_looks_down_for_the_posts_feet_and_says_so_in_its_configuration():
+    base = default_robot_config()
+    r = robot_for_sensor(base, "rendered")
+    assert math.degrees(floor_contact_tilt_rad(base)) == pytest.approx(11.0)
+    assert r.tilt_rad("door_servoing") == pytest.approx(math.radians(11.0))
+    assert r.tilt_rad("wall_following") == base.tilt_rad("wall_following")
+    assert door_post_height_m(r) == 0.0 and door_post_height_m(base) == pytest.approx(0.75)
+    mapping = robot_config_to_mapping(r)
+    assert mapping["perception"] == {"sensor": "rendered"} and "perception" not in robot_config_to_mapping(base)
+    assert robot_config_from_mapping(mapping, "x.yaml").sensor == "rendered"
+    with pytest.raises(ConfigError, match="perception.sensor"):
+        robot_config_from_mapping({"perception": {"sensor": "lidar"}}, "x.yaml")
+    with pytest.raises(ArgumentError, match="rendered camera"):
+        robot_for_sensor(r, "geometric")
+
+
+def test_two_identical_doors_are_each_named_right_from_the_true_pose(robot):
+    world = two_doors_world(robot)
+    pose = (-3.0, 0.2, math.radians(-4.0), 0.0)
+    m = recognise(robot, world, pose, pose)
+    for door in ("door:D1", "door:D2"):
+        found = np.array([m.point(door, 0).uv, m.point(door, 1).uv])
+        assert np.max(np.linalg.norm(found - truth(robot, world, pose, door), axis=1)) < 1.5
+
+
+@pytest.mark.parametrize("shift_y", [0.3, -0.3])
+def test_a_door_predicted_onto_its_twin_is_never_named_as_the_twin(robot, shift_y):
+    """The belief 0.3 m sideways and 5 deg turned: a door's gate reaches its twin's posts; it comes out right or
+    ambiguous, never with the other door's posts."""
+    world = two_doors_world(robot)
+    pose = (-3.6, 0.1, math.radians(2.0), 0.0)
+    belief = (pose[0], pose[1] + shift_y, pose[2] + math.copysign(math.radians(5.0), shift_y), 0.0)
+    m = recognise(robot, world, pose, belief, uncertainty=OFF)
+    named = 0
+    for door in ("door:D1", "door:D2"):
+        p = m.point(door, 0)
+        if p is None:
+            assert m.why_missing(door) in ("ambiguous", "not_found")
+            continue
+        found = np.array([p.uv, m.point(door, 1).uv])
+        assert np.max(np.linalg.norm(found - truth(robot, world, pose, door), axis=1)) < 3.0
+        named += 1
+    assert named + sum(m.why_missing(d) == "ambiguous" for d in ("door:D1", "door:D2")) >= 1
+
+
+def test_doors_whose_gates_each_hold_both_doorways_are_ambiguous_not_guessed(robot):
+    """A pose uncertainty of 0.5 m (a 1.5 m gate, the doors' spacing): either door's gate holds both doorways'
+    posts, so neither can be told apart from the other by prediction: both ambiguous."""
+    world = two_doors_world(robot)
+    pose = (-3.6, 0.1, math.radians(2.0), 0.0)
+    wide = PoseUncertainty(sigma_xy_m=0.5, sigma_theta_rad=math.radians(1.0), xy_per_m=0.0, theta_per_m=0.0)
+    m = recognise(robot, world, pose, (pose[0], pose[1] + 0.3, pose[2] + math.radians(5.0), 0.0), uncertainty=wide)
+    assert m.points == ()
+    assert m.why_missing("door:D1") == "ambiguous" and m.why_missing("door:D2") == "ambiguous"
+
+
+def test_a_panel_across_a_doorway_is_not_taken_for_its_opening(robot):
+    world = two_doors_world(robot).block_door("door:D1")
+    pose = (-3.0, -0.6, 0.0, 0.0)
+    m = recognise(robot, world, pose, pose, attend={"door:D1"})
+    assert m.point("door:D1", 0) is None and m.why_missing("door:D1") == "not_found"
+
+
+def test_the_wall_line_is_recognised_within_a_pixel_even_from_a_belief_off_by_a_third_of_a_metre(robot):
+    from vgnav.sim.scenarios import wall_scenario
+
+    sc = wall_scenario(distance_m=1.5, post_height_m=0.5)
+    tilt = robot.tilt_rad("wall_following")
+    pose = (3.0, -0.4, math.radians(-20.0), 0.0)
+    wTc = world_T_camera(*pose, tilt, robot.camera.offset_m)
+    want = GeometricSensor(sc.world, robot.camera.intrinsics, 10.0).true_measurement(0.0, wTc).line(sc.wall_id)
+    for belief, unc in ((pose, None), ((3.2, -0.2, math.radians(-15.0), 0.0), OFF)):
+        rec = Recognition.for_robot(sc.world, robot, seed=1)
+        if unc is not None:
+            rec.uncertainty = unc
+        bTc = world_T_camera(*belief, tilt, robot.camera.offset_m)
+        rec.follow(lambda bTc=bTc: (bTc, 0.0))
+        got = rec.measure(0.0, wTc, {sc.wall_id}).line(sc.wall_id)
+        assert got is not None
+        assert max(min(np.linalg.norm(e - q) for q in got.ends_uv) for e in want.ends_uv) < 1.5
+        assert abs(math.degrees(math.remainder(got.theta - want.theta, math.pi))) < 0.3
+
+
+def test_a_rendered_door_servoing_run_reaches_its_setpoint_and_passes(robot):
+    run = door_servoing_run(robot, (-2.6, 0.6, math.radians(-15.0)), 0.9)
+    assert run.episode.status == "succeeded", run.episode.reason
+    assert run.metrics["final_position_error_m"] < 0.05 and run.metrics["passed"]
+    assert run.episode.contacts == 0
+    assert run.episode.measurements[5].segments is not None  # the frames were images, not labelled features
+
+
+def test_a_rendered_wall_following_run_meets_the_fig4_tolerances(robot):
+    run = wall_following_run(robot, -60.0, 0.5)
+    m = run.metrics
+    assert run.episode.status == "succeeded", run.episode.reason
+    assert m["converged_after_m"] is not None and m["converged_after_m"] <= 6.0
+    assert m["max_lateral_error_after_m"] < 0.02 and m["max_heading_error_after_deg"] < 1.0
+    assert abs(m["stop_error_m"]) < 0.1 and run.wall_end_detected
+
+
+def test_a_search_for_a_door_the_camera_cannot_find_fails_not_found(robot):
+    """The map's doorway is panelled over: the images never show it; the search ends not_found (the labelling
+    sensor would say features_lost)."""
+    from vgnav.sim.episode import run_episode
+    from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.strategies.door_servoing import DoorServoing
+
+    sc = door_world(robot, 0.9)
+    world = sc.world.block_door(sc.door_id)
+    rec = Recognition.for_robot(world, robot)
+    strategy = DoorServoing(sc.door_id, 0.9, float(world.post_height_m), robot)
+    ep = run_episode(world, SimulatedRobot(robot, RobotState(-2.5, 0.3, 0.0)), rec, strategy, max_time_s=60.0)
+    assert ep.status == "failed" and ep.reason == Reason.NOT_FOUND
+
+
+def test_servo_door_with_the_rendered_camera_writes_every_frame_it_saw(tmp_path, capsys):
+    from vgnav.cli import main
+
+    out = tmp_path / "frames"
+    code = main(["servo", "door", "--start", "-2.5,0.5,-10", "--sensor", "rendered", "--image-size", "320x240",
+                 "--frames", str(out), "--json"])
+    summary = json.loads(capsys.readouterr().out)
+    assert code == 0 and summary["status"] == "succeeded"
+    frames = sorted(out.glob("frame_*.png"))
+    assert len(frames) == summary["steps"] + 1  # one image per tick, the last one included
+    import cv2
+
+    assert cv2.imread(str(frames[0])).shape == (240, 320, 3)
+    assert not list(tmp_path.glob(".frames.*"))  # the folder it was written in first is gone
+
+
+@pytest.mark.parametrize("argv, flag", [
+    (["servo", "door", "--start", "-2.5,0.5,-10", "--frames", "F"], "--frames"),
+    (["servo", "wall", "--heading", "-30", "--offset", "0.5", "--sensor", "rendered", "--image-size", "big"],
+     "--image-size"),
+])
+def test_camera_flags_that_cannot_work_are_refused(tmp_path, capsys, argv, flag, monkeypatch):
+    from vgnav.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert flag in err and "Traceback" not in err
+    assert not (tmp_path / "F").exists()
