@@ -55,14 +55,18 @@ def believed_camera_pose(start, proprio, config, tilt_rad: float) -> np.ndarray:
     return world_T_camera(x, y, th, proprio.pan_rad, tilt_rad, config.camera.offset_m)
 
 
-def floor_contact_tilt_rad(robot, margin: float = 1.3) -> float:
+def floor_contact_tilt_rad(robot, margin: float | None = None) -> float:
     """The door-servoing tilt (rad, down) at which a post's floor contact stays in the image down to door
     servoing's setpoint: the image's bottom edge must meet the floor no farther ahead than the setpoint of a
-    standard doorway (0.9 m wide) divided by ``margin`` (the post guard's), rounded up to a whole degree. At
-    least the robot file's own tilt; 11 deg for the default camera (0.5 m high, 46.8 deg vertical field of
-    view, setpoint 0.97 m)."""
+    standard doorway (0.9 m wide) divided by ``margin`` (default the post guard's,
+    :attr:`DoorServoingParams.post_distance_margin <vgnav.strategies.door_servoing.DoorServoingParams>`),
+    rounded up to a whole degree. At least the robot file's own tilt; 11 deg for the default camera (0.5 m
+    high, 46.8 deg vertical field of view, setpoint 0.97 m)."""
     from vgnav.places.horopter import door_visual_angles, setpoint_distance
+    from vgnav.strategies.door_servoing import DoorServoingParams
 
+    if margin is None:
+        margin = DoorServoingParams.__dataclass_fields__["post_distance_margin"].default
     K, h = robot.camera.intrinsics, float(robot.camera.offset_m[2])
     near = setpoint_distance(STANDARD_DOOR_M, door_visual_angles(robot)[1]) / margin
     below = math.atan((K.height_px - K.cy_px) / K.fy_px)  # the bottom edge below the optical axis
