@@ -12,6 +12,7 @@ contacts, the odometry-move share, path against the shortest path, wall time) wi
 named. ``--json FILE`` keeps every trial's record and the build times.
 
 Run: python benchmarks/real_maps.py [--pairs 10] [--seed 0] [--maps NAME_OR_PATH ...] [--workers 2] [--json FILE]
+     [--sensor rendered --image-size 320x240]
 (``--maps``: a file, ``default`` for the embedded office, or the first characters of a shared map's name.)
 """
 
@@ -49,6 +50,9 @@ def resolve(names: list[str], known: list[Path]) -> list[str]:
     return out
 
 
+ROBOT = None  # the robot with the run's sensor and image size, set in main (forked workers inherit it)
+
+
 def evaluate_map(job) -> tuple[str, float | None, list[dict]]:
     """One map's trials in a worker: ``(name, build seconds or None, records)``; a map whose model does not
     build gives error records, and so does a trial that raises."""
@@ -57,7 +61,7 @@ def evaluate_map(job) -> tuple[str, float | None, list[dict]]:
     source, seed, n = job
     name = map_name(source)
     try:
-        setup = map_setup(source)
+        setup = map_setup(source, ROBOT)
     except Exception as err:  # the map's failure is the evaluation's result, not its end
         return name, None, [error_record(name, seed, k, err) for k in range(n)]
     records = []
@@ -80,9 +84,17 @@ def main():
     ap.add_argument("--maps", nargs="+", help="maps to run (default: every shared map)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", help="write every trial's record here")
+    ap.add_argument("--sensor", choices=["geometric", "rendered"], default="geometric")
+    ap.add_argument("--image-size", metavar="WxH", help="the camera's image size (default 640x480)")
     args = ap.parse_args()
+    global ROBOT
+    from vgnav.io import default_robot_config
     from vgnav.navigation.evaluation import summary_lines, table_lines
+    from vgnav.sim.rendered_sensor import rendered_camera, robot_for_sensor
 
+    ROBOT = robot_for_sensor(default_robot_config(), args.sensor)
+    if args.image_size:
+        ROBOT = rendered_camera(ROBOT, *(int(v) for v in args.image_size.lower().split("x")))
     known = shared_maps() if SHARED.is_dir() else []
     if args.maps:
         sources = resolve(args.maps, known)
@@ -106,8 +118,9 @@ def main():
     records = [r for n in names for r in done[n][1]]
     build = {n: done[n][0] for n in names if done[n][0] is not None}
     print()
-    print(f"{len(names)} maps, {args.pairs} pairs each, seed {args.seed}; {time.perf_counter() - t0:.0f} s wall clock "
-          f"with {args.workers} workers")
+    K = ROBOT.camera.intrinsics
+    print(f"{len(names)} maps, {args.pairs} pairs each, seed {args.seed}, {args.sensor} sensor {K.width_px}x{K.height_px}; "
+          f"{time.perf_counter() - t0:.0f} s wall clock with {args.workers} workers")
     print("\n".join(table_lines(records, build)))
     print()
     print("\n".join(summary_lines(records)))
