@@ -2,7 +2,8 @@
 
 Per frame, over the frames of a navigation (the demo's route, R1 to R3 on the default office, run once with
 the geometric sensor for the poses): the median time of rendering, of line segment detection, and of
-recognition (prediction and association), at 320 x 240 and 640 x 480. Then the demo route's wall-clock time
+recognition (prediction and association), at 320 x 240 and 640 x 480, every pose seen at the wall-following
+tilt. Then the demo route's wall-clock time
 with each sensor (the rendered one at both sizes), and the ratio to the geometric run.
 
     python benchmarks/rendered_speed.py [--every 10]
@@ -11,7 +12,6 @@ with each sensor (the rendered one at both sizes), and the ratio to the geometri
 from __future__ import annotations
 
 import argparse
-import math
 import time
 
 import numpy as np
@@ -32,8 +32,8 @@ def frame_costs(poses, size, every):
     renderer = rec.camera._renderer
     rng = np.random.default_rng(0)
     t_render, t_detect, t_recognise = [], [], []
+    tilt = robot.tilt_rad("wall_following")
     for x, y, th, pan in poses[::every]:
-        tilt = robot.tilt_rad("wall_following")
         wTc = world_T_camera(x, y, th, pan, tilt, robot.camera.offset_m)
         t = time.perf_counter()
         img = renderer.render(wTc, rng)
