@@ -198,3 +198,37 @@ def test_camera_flags_that_cannot_work_are_refused(tmp_path, capsys, argv, flag,
     err = capsys.readouterr().err
     assert flag in err and "Traceback" not in err
     assert not (tmp_path / "F").exists()
+
+
+def test_the_gate_grows_with_the_pose_uncertainty_and_sums_the_axes(robot):
+    from vgnav.vision.association import MIN_GATE, gate_from_uncertainty, image_of
+
+    K = robot.camera.intrinsics
+    wTc = world_T_camera(0.0, 0.0, 0.0, 0.0, 0.0, robot.camera.offset_m)
+    P = np.array([[3.0, -0.5, 0.0], [3.0, 0.5, 0.0]])
+    assert gate_from_uncertainty(P, wTc, K, 0.0, 0.0).px == pytest.approx(MIN_GATE.px)
+    turn = gate_from_uncertainty(P, wTc, K, 0.0, math.radians(1.0))
+    move = gate_from_uncertainty(P, wTc, K, 0.1, 0.0)
+    both = gate_from_uncertainty(P, wTc, K, 0.1, math.radians(1.0))
+    assert both.px - MIN_GATE.px == pytest.approx((turn.px - MIN_GATE.px) + (move.px - MIN_GATE.px))
+    # a 3 deg turn moves a point 3 m ahead by about fx tan(3 deg) pixels
+    assert turn.px - MIN_GATE.px == pytest.approx(K.fx_px * math.tan(math.radians(3.0)), rel=0.1)
+    # and the gate holds the image of the points seen from the pose moved by 3 sigma on every axis at once
+    moved = world_T_camera(0.3, 0.3, math.radians(3.0), 0.0, 0.0, robot.camera.offset_m)
+    assert np.max(np.linalg.norm(image_of(P, moved, K) - image_of(P, wTc, K), axis=1)) <= both.px
+
+
+def test_a_pair_two_doors_could_be_is_given_to_neither():
+    from vgnav.vision.association import Gate, resolve_doors
+
+    p = np.array([[100.0, 50.0], [60.0, 52.0]])
+    q = np.array([[220.0, 50.0], [180.0, 52.0]])
+    assert resolve_doors({"A": [p], "B": [q]})["A"][1] is None
+    assert resolve_doors({"A": [p], "B": [p + 1.0]}) == {"A": (None, "ambiguous"), "B": (None, "ambiguous")}
+    assert resolve_doors({"A": [p, q]})["A"] == (None, "ambiguous")
+    assert resolve_doors({"A": []})["A"] == (None, "not_found")
+    # B saw nothing, but its prediction's gate holds A's pair: A is not named
+    gates = {"A": (p, Gate(10.0, 2.0)), "B": (p + 20.0, Gate(40.0, 2.0))}  # 28 px off, inside B's 40 px gate
+    assert resolve_doors({"A": [p], "B": []}, gates)["A"][1] == "ambiguous"
+    gates["B"] = (p + 20.0, Gate(20.0, 2.0))  # outside B's 20 px gate
+    assert resolve_doors({"A": [p], "B": []}, gates)["A"][1] is None
