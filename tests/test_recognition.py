@@ -232,3 +232,22 @@ def test_a_pair_two_doors_could_be_is_given_to_neither():
     assert resolve_doors({"A": [p], "B": []}, gates)["A"][1] == "ambiguous"
     gates["B"] = (p + 20.0, Gate(20.0, 2.0))  # outside B's 20 px gate
     assert resolve_doors({"A": [p], "B": []}, gates)["A"][1] is None
+
+
+def test_landmarks_seen_where_predicted_keep_the_pose_uncertainty_from_growing_with_odometry(robot):
+    """Forty metres of odometry with no landmark would leave gates a metre and more wide, and two identical doors
+    1.5 m apart ambiguous; seen where predicted each frame, they confirm the pose and stay named."""
+    world = two_doors_world(robot)
+    tilt = robot.tilt_rad("door_servoing")
+    wTc = world_T_camera(-3.6, 0.1, math.radians(2.0), 0.0, tilt, robot.camera.offset_m)
+    stale = Recognition.for_robot(world, robot, seed=3)
+    stale.follow(lambda: (wTc, 40.0))
+    m = stale.measure(0.0, wTc)
+    assert m.why_missing("door:D1") == "ambiguous" and m.why_missing("door:D2") == "ambiguous"
+    rec = Recognition.for_robot(world, robot, seed=3)
+    travel = [0.0]
+    rec.follow(lambda: (wTc, travel[0]))
+    for k in range(41):
+        travel[0] = float(k)
+        m = rec.measure(0.0, wTc)
+    assert m.point("door:D1", 0) is not None and m.point("door:D2", 0) is not None

@@ -12,7 +12,9 @@ at their floor contacts), which landmarks are in view and where (:meth:`Geometri
 detections with them inside gates (:mod:`vgnav.vision.association`). A landmark recognised in the last
 frames is *tracked*: the prediction is moved by the last frame's innovation and the gate is the small
 ``track_gate``; one not seen for ``track_frames`` frames is looked for again in the gate its pose
-uncertainty gives. What it looked for and could not name is listed with the reason (``not_found``,
+uncertainty gives. That uncertainty grows with the odometry driven since the last *fix*: a landmark found
+within ``FIX_INNOVATION_PX`` of where it was predicted (a wall line confirms the heading; a doorway, or two
+walls at an angle, the position too). What it looked for and could not name is listed with the reason (``not_found``,
 ``ambiguous``) in the measurement's ``missing``.
 
 The door posts: a rendered doorway's posts are the inner vertical edges of its frame, and their depth comes
@@ -155,6 +157,7 @@ class Recognition:
     _predictor: GeometricSensor = field(init=False, repr=False)
     _tracks: dict = field(default_factory=dict, init=False, repr=False)
     _frame: int = field(default=0, init=False, repr=False)
+    _fix_travel: list = field(default_factory=lambda: [0.0, 0.0], init=False, repr=False)  # (xy, heading) at the last fix
 
     def __post_init__(self):
         self._predictor = GeometricSensor(self.map_world, self.intrinsics, self.max_range_m)
@@ -171,8 +174,10 @@ class Recognition:
         return cls(camera, world.with_blocks(()), K, robot.camera.max_range_m, noise_px=float(noise_px), rng=rng)
 
     def follow(self, belief) -> None:
-        """Take the believed pose from ``belief()`` -> ``(wTc, travel_m)`` from now on; tracks start afresh."""
+        """Take the believed pose from ``belief()`` -> ``(wTc, travel_m)`` from now on; tracks start afresh, and the
+        pose's uncertainty from its initial value (the start is known)."""
         self.belief, self._tracks = belief, {}
+        self._fix_travel = [0.0, 0.0]
 
     def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
         raw = self.camera.measure(t_s, wTc, attend)
@@ -181,7 +186,10 @@ class Recognition:
         self._frame += 1
         believed, travel_m = self.belief()
         predicted = self._predictor.true_measurement(t_s, believed, attend)
-        sxy, sth = self.uncertainty.after(travel_m)
+        # the pose's uncertainty grows with the odometry driven since the last fix (a landmark seen where predicted)
+        sxy = self.uncertainty.after(max(travel_m - self._fix_travel[0], 0.0))[0]
+        sth = self.uncertainty.after(max(travel_m - self._fix_travel[1], 0.0))[1]
+        confirmed_lines = []
         segs = raw.segments
         grey = _grey(raw.image)
         K = self.intrinsics
@@ -201,6 +209,8 @@ class Recognition:
             rho, theta = line_through_image_points(xy[0], xy[1])
             lines.append(LineObservation(ln.landmark_id, rho, theta, uv, xy))
             self._remember(ln.landmark_id, ln.ends_uv, found.ends_uv)
+            if _off_predicted_line(found.ends_uv, ln.ends_uv) <= FIX_INNOVATION_PX:
+                confirmed_lines.append(self.map_world.landmark(ln.landmark_id).direction)
         # every doorway the prediction has in view competes for the detected posts (all doors look alike), the
         # attended ones are reported
         candidates, predictions, gates = {}, {}, {}
@@ -217,7 +227,10 @@ class Recognition:
             candidates[door.id] = door_pairs(grey, segs, pred, believed, K, door.doorway.width_m, gate)
             predictions[door.id] = _door_prediction(door, believed, K)["contacts"]
             gates[door.id] = (pred["contacts"], gate)
+        fixed = False
         for door_id, (found, why) in resolve_doors(candidates, gates).items():
+            if found is not None and np.max(np.linalg.norm(found - predictions[door_id], axis=1)) <= FIX_INNOVATION_PX:
+                fixed = True  # a doorway where predicted: the whole pose confirmed
             if attend is not None and door_id not in attend:
                 continue
             if found is None:
@@ -227,6 +240,13 @@ class Recognition:
             uv = self._noisy(found)
             for i in range(2):
                 points.append(PointObservation(door_id, i, uv[i], K.to_normalized(uv[i])))
+        if confirmed_lines:  # a wall line where predicted: the heading; two at an angle: the position too
+            self._fix_travel[1] = travel_m
+            if fixed or any(abs(float(a[0] * b[1] - a[1] * b[0])) >= math.sin(math.radians(30.0))
+                            for a in confirmed_lines for b in confirmed_lines):
+                self._fix_travel[0] = travel_m
+        if fixed:
+            self._fix_travel = [travel_m, travel_m]
         out = Measurement(t_s, tuple(points), tuple(lines), segs, raw.image, tuple(missing))
         if self.observer is not None:
             self.observer(t_s, raw.image, out)
@@ -273,6 +293,19 @@ class Recognition:
 
     def _noisy(self, uv: np.ndarray) -> np.ndarray:
         return uv + self.rng.normal(0.0, self.noise_px, uv.shape) if self.noise_px > 0 else uv
+
+
+FIX_INNOVATION_PX = 4.0
+"""A landmark found this near (px) its untracked prediction confirms the believed pose: the uncertainty's growth
+with odometry starts again from there (a wall line: the heading; a doorway, or two walls at 30 deg or more: the
+position too)."""
+
+
+def _off_predicted_line(found_uv, predicted_uv) -> float:
+    """The largest distance (px) of the found line's ends from the predicted line (infinite)."""
+    d = predicted_uv[1] - predicted_uv[0]
+    n = np.array([-d[1], d[0]]) / max(float(np.linalg.norm(d)), 1e-12)
+    return float(np.max(np.abs((np.asarray(found_uv) - predicted_uv[0]) @ n)))
 
 
 def _grey(image: np.ndarray) -> np.ndarray:
