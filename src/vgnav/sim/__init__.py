@@ -2,7 +2,9 @@
 
 The world (a floor plan extruded, its landmarks with ids), the geometric sensor and its noise, the robot
 under its limits, the episode loop, the paper's set-ups (the Fig. 4 wall, the door) and their runs, a
-free-flying camera for IBVS.
+free-flying camera for IBVS. The rendered camera and its recognition are :mod:`vgnav.sim.rendered_sensor`
+(with :mod:`vgnav.sim.render` and its compiled loops, :mod:`vgnav.sim.raycast`), imported on their own so
+that ``import vgnav`` does not load numba and OpenCV.
 """
 
 from vgnav.sim.episode import Episode, run_episode
