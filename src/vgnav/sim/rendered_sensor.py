@@ -160,7 +160,9 @@ class Recognition:
     _fix_travel: list = field(default_factory=lambda: [0.0, 0.0], init=False, repr=False)  # (xy, heading) at the last fix
 
     def __post_init__(self):
-        self._predictor = GeometricSensor(self.map_world, self.intrinsics, self.max_range_m)
+        # the prediction only places the gates (the detections give the ends): occlusion to 5 cm is enough
+        self._predictor = GeometricSensor(self.map_world, self.intrinsics, self.max_range_m,
+                                          occlusion_step_m=PREDICTION_STEP_M, refine_tol_m=PREDICTION_STEP_M / 4)
 
     @classmethod
     def for_robot(cls, world: World, robot, noise_px: float = 0.0, seed=0,
@@ -294,6 +296,8 @@ class Recognition:
     def _noisy(self, uv: np.ndarray) -> np.ndarray:
         return uv + self.rng.normal(0.0, self.noise_px, uv.shape) if self.noise_px > 0 else uv
 
+
+PREDICTION_STEP_M = 0.2  # the predictor's occlusion sampling along a wall (its ends bisected to a quarter of it)
 
 FIX_INNOVATION_PX = 4.0
 """A landmark found this near (px) its untracked prediction confirms the believed pose: the uncertainty's growth

@@ -163,6 +163,7 @@ class GeometricSensor:
     rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
     occlusion_step_m: float = 0.05
     wall_inset_m: float = 0.04
+    refine_tol_m: float = 1e-3  # a partly occluded wall's visible ends are bisected to this
     _queue: deque = field(default_factory=deque, init=False, repr=False)
 
     @classmethod
@@ -277,7 +278,7 @@ class GeometricSensor:
 
         def refine(inside_t, outside_t):
             for _ in range(60):
-                if abs(outside_t - inside_t) < 1e-3:
+                if abs(outside_t - inside_t) < self.refine_tol_m:
                     break
                 mid = 0.5 * (inside_t + outside_t)
                 p = wall.start + mid * wall.direction + off
