@@ -27,6 +27,13 @@ def follow(sensor, robot: SimulatedRobot, start=None) -> None:
                            p.travel_m))
 
 
+def _attended(strategy):
+    """The landmarks the strategy works on now (its region of interest; wall following moves on to the next wall
+    past a doorway's gap), or None for all."""
+    ids = frozenset(x for x in (getattr(strategy, "wall_id", None), getattr(strategy, "door_id", None)) if x)
+    return ids or None
+
+
 @dataclass
 class Episode:
     """The record of a run: ``trajectory`` rows ``[t, x, y, theta, pan]``, per-tick infos and measurements."""
@@ -60,13 +67,12 @@ def run_episode(world: World, robot: SimulatedRobot, sensor: Sensor, strategy, m
     status, reason = Status.FAILED, Reason.TIMEOUT
     log = ContactLog()
     follow(sensor, robot)
-    attend = frozenset(x for x in (getattr(strategy, "wall_id", None), getattr(strategy, "door_id", None)) if x) or None
     n_max = int(round(max_time_s / dt))
     for _ in range(n_max + 1):
         s = robot.state
         rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
         log.record(world.clearance_m(s.x_m, s.y_m, radius))
-        m = sensor.measure(s.t_s, robot.camera_pose(), attend)
+        m = sensor.measure(s.t_s, robot.camera_pose(), _attended(strategy))
         measurements.append(m)
         step = strategy.update(m, robot.proprioception())
         infos.append(step.info)
