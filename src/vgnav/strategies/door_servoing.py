@@ -133,9 +133,14 @@ class DoorServoing:
 
     @property
     def near_setpoint(self) -> bool:
-        """Whether the setpoint is nearer than where both posts still fit the image (a doorway off a narrow
-        corridor): the approach then ends on the odometry-frame door estimate once the posts leave the view."""
-        return setpoint_distance(self.width_m, self.alpha_max - self.params.guard_margin_rad) > self.setpoint_distance_m
+        """Whether the setpoint is nearer than where both posts still fit the image: across (a doorway off a
+        narrow corridor, its visual angle there beyond the largest usable one) or up and down (the posts nearer
+        than the post guard keeps them, ``post_distance_margin`` times their vertical-view limit: a narrow
+        doorway whose posts' feet leave the image's bottom edge before its setpoint). The approach then ends on
+        the odometry-frame door estimate once the posts leave the view."""
+        across = setpoint_distance(self.width_m, self.alpha_max - self.params.guard_margin_rad) > self.setpoint_distance_m
+        post_at_setpoint = math.hypot(self.setpoint_distance_m, self.width_m / 2)
+        return across or post_at_setpoint < self.params.post_distance_margin * self.min_post_distance_m
 
     def set_desired(self, side: str | None = None, distance_m: float | None = None) -> None:
         """The task's ``s_d``: servo on ``side`` (``front``: the side the doorway's normal points to, A to B
