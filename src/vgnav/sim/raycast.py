@@ -56,6 +56,20 @@ def _hit(ex, ey, qx, qy, ax, ay, bx, by):
 
 
 @njit(cache=True)
+def _nearest_candidate(samples, nb, p, ex, ey, qx, qy, a, b):
+    """Of the segments named by pixel ``p``'s three azimuth samples (``samples[nb[p]]``, -1 for none), the one its
+    ray (from (ex, ey) along (qx, qy)) meets first, and the distance: ``(-1, inf)`` when none."""
+    seg, r = -1, math.inf
+    for kk in range(3):
+        k = samples[nb[p, kk]]
+        if k >= 0:
+            t = _hit(ex, ey, qx, qy, a[k, 0], a[k, 1], b[k, 0], b[k, 1])
+            if t < r:
+                seg, r = k, t
+    return seg, r
+
+
+@njit(cache=True)
 def cast_samples(ex, ey, heading, lo, step, n, a, b, candidates, n_walls):
     """For ``n`` azimuths ``heading + lo + step i``: the nearest wall (index, or -1) and the nearest lintel nearer
     than it (or -1), among ``candidates`` (indices into the segments)."""
@@ -100,19 +114,8 @@ def shade_pixels(q_rel, slope, nb, heading, e, a, b, normal, lambert, post_ptr, 
                     if t > 0.0:
                         seg, r_wall = k1, t
         else:  # near a corner or an occlusion: each candidate
-            for kk in range(3):
-                k = sample_wall[nb[p, kk]]
-                if k >= 0:
-                    t = _hit(ex, ey, qx, qy, a[k, 0], a[k, 1], b[k, 0], b[k, 1])
-                    if t < r_wall:
-                        seg, r_wall = k, t
-        seg_l, r_l = -1, math.inf
-        for kk in range(3):
-            k = sample_lintel[nb[p, kk]]
-            if k >= 0:
-                t = _hit(ex, ey, qx, qy, a[k, 0], a[k, 1], b[k, 0], b[k, 1])
-                if t < r_l:
-                    seg_l, r_l = k, t
+            seg, r_wall = _nearest_candidate(sample_wall, nb, p, ex, ey, qx, qy, a, b)
+        seg_l, r_l = _nearest_candidate(sample_lintel, nb, p, ex, ey, qx, qy, a, b)
         sl = slope[p]
         r_floor = -ez / sl if sl < 0.0 else math.inf
         kind, r, sid = -2, math.inf, -1  # the ceiling

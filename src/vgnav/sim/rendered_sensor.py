@@ -218,16 +218,17 @@ class Recognition:
         candidates, predictions, gates = {}, {}, {}
         for door in self.map_world.doors:
             pred = _door_prediction(door, believed, K)
+            untracked = pred["contacts"]
             track = self._track(door.id)
             if track is not None:
-                pred["contacts"] = track(pred["contacts"])
+                pred["contacts"] = track(untracked)
             posts_w = door.posts_facing(believed[:3, 3][:2])
             gate = self.track_gate if track is not None else gate_from_uncertainty(
                 posts_w, believed, K, sxy, sth, self.uncertainty.k)
             if not self._door_in_view(door, believed, pred["contacts"], gate):
                 continue
             candidates[door.id] = door_pairs(grey, segs, pred, believed, K, door.doorway.width_m, gate)
-            predictions[door.id] = _door_prediction(door, believed, K)["contacts"]
+            predictions[door.id] = untracked
             gates[door.id] = (pred["contacts"], gate)
         fixed = False
         for door_id, (found, why) in resolve_doors(candidates, gates).items():
