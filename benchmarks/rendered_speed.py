@@ -1,10 +1,12 @@
 """The rendered camera's cost against the geometric sensor's, side by side in one run (issue 14).
 
 Per frame, over the frames of a navigation (the demo's route, R1 to R3 on the default office, run once with
-the geometric sensor for the poses): the median time of rendering, of line segment detection, and of
-recognition (prediction and association), at 320 x 240 and 640 x 480, every pose seen at the wall-following
-tilt. Then the demo route's wall-clock time
-with each sensor (the rendered one at both sizes), and the ratio to the geometric run.
+the geometric sensor for the poses), every pose seen at the wall-following tilt, at 320 x 240 and
+640 x 480: the median time of rendering the whole image and of line segment detection on it (what a whole
+camera frame costs), and of recognition as a run does it (:class:`~vgnav.sim.rendered_sensor.Recognition`:
+the frame rendered and detected only in the windows round the predicted features' gates, then associated),
+with the share of the image's pixels it rendered. Then the demo route's wall-clock time with each sensor (the
+rendered one at both sizes), its time per control tick, and the ratios to the geometric run.
 
     python benchmarks/rendered_speed.py [--every 10]
 """
@@ -24,15 +26,28 @@ from vgnav.vision.detection import line_segments
 START, GOAL = (3.5, 2.5, 0.0), "15,2.5,90"
 
 
+def _counting(rec):
+    """Wrap ``rec``'s camera so that each captured frame is kept (their ``pixels_shaded``)."""
+    frames, capture = [], rec.camera.capture
+
+    def keep(wTc):
+        frames.append(capture(wTc))
+        return frames[-1]
+    rec.camera.capture = keep
+    return frames
+
+
 def frame_costs(poses, size, every):
     from vgnav.io import default_robot_config
 
     nav = navigation_setup("default", rendered_camera(default_robot_config(), *size), sensor="rendered")
     rec, robot = nav.sensor, nav.robot
     renderer = rec.camera._renderer
+    frames = _counting(rec)
     rng = np.random.default_rng(0)
     t_render, t_detect, t_recognise = [], [], []
     tilt = robot.tilt_rad("wall_following")
+    rec.follow(lambda: (wTc, 0.0))
     for x, y, th, pan in poses[::every]:
         wTc = world_T_camera(x, y, th, pan, tilt, robot.camera.offset_m)
         t = time.perf_counter()
@@ -41,11 +56,11 @@ def frame_costs(poses, size, every):
         t = time.perf_counter()
         line_segments(img)
         t_detect.append(time.perf_counter() - t)
-        rec.follow(lambda wTc=wTc: (wTc, 0.0))
         t = time.perf_counter()
         rec.measure(0.0, wTc)
-        t_recognise.append(time.perf_counter() - t - t_render[-1] - t_detect[-1])
-    return [1000 * float(np.median(v)) for v in (t_render, t_detect, t_recognise)]
+        t_recognise.append(time.perf_counter() - t)
+    shaded = np.mean([f.pixels_shaded for f in frames]) / (size[0] * size[1])
+    return [1000 * float(np.median(v)) for v in (t_render, t_detect, t_recognise)] + [shaded]
 
 
 def route_time(sensor, size=None):
@@ -53,32 +68,37 @@ def route_time(sensor, size=None):
 
     robot = default_robot_config() if size is None else rendered_camera(default_robot_config(), *size)
     nav = navigation_setup("default", robot, sensor=sensor)
+    frames = _counting(nav.sensor) if sensor == "rendered" else []
     t = time.perf_counter()
     r = nav.navigate(START, GOAL)
-    return time.perf_counter() - t, r
+    wall = time.perf_counter() - t
+    shaded = np.mean([f.pixels_shaded for f in frames]) / (size[0] * size[1]) if frames else 1.0
+    return wall, r, shaded
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--every", type=int, default=10, help="every N-th frame of the route (default 10)")
     args = ap.parse_args()
-    wall_g, geo = route_time("geometric")
+    route_time("geometric")  # warm up (imports, compiled kernels)
+    wall_g, geo, _ = route_time("geometric")
     poses = [(x, y, th, pan) for _, x, y, th, pan in geo.trajectory]
     frames = len(poses)
     print(f"demo route: {frames} frames ({geo.time_s:.1f} s simulated)\n")
-    print("| image | render ms | detect ms | recognise ms | all ms / frame |")
+    print("| image | whole frame: render ms | whole frame: LSD ms | recognition (windows) ms | pixels rendered |")
     print("|---|---|---|---|---|")
     for size in ((320, 240), (640, 480)):
-        r, d, g = frame_costs(poses, size, args.every)
-        print(f"| {size[0]}x{size[1]} | {r:.1f} | {d:.1f} | {g:.1f} | {r + d + g:.1f} |", flush=True)
-    print("\n| sensor | run wall s | ms / frame | status | x geometric |")
-    print("|---|---|---|---|---|")
-    print(f"| geometric | {wall_g:.1f} | {1000 * wall_g / frames:.1f} | {geo.status.value} | 1 |", flush=True)
+        r, d, g, shaded = frame_costs(poses, size, args.every)
+        print(f"| {size[0]}x{size[1]} | {r:.1f} | {d:.1f} | {g:.1f} | {100 * shaded:.0f} % |", flush=True)
+    print("\n| sensor | run wall s | ticks | ms / tick | pixels rendered | status | run x geometric | tick x geometric |")
+    print("|---|---|---|---|---|---|---|---|")
+    print(f"| geometric | {wall_g:.1f} | {frames} | {1000 * wall_g / frames:.2f} | - | {geo.status.value} | 1 | 1 |",
+          flush=True)
     for size in ((320, 240), (640, 480)):
-        wall, r = route_time("rendered", size)
+        wall, r, shaded = route_time("rendered", size)
         n = len(r.trajectory)
-        print(f"| rendered {size[0]}x{size[1]} | {wall:.1f} | {1000 * wall / n:.1f} | {r.status.value} | "
-              f"{wall / wall_g * frames / n:.1f} (per frame) |", flush=True)
+        print(f"| rendered {size[0]}x{size[1]} | {wall:.1f} | {n} | {1000 * wall / n:.2f} | {100 * shaded:.0f} % | "
+              f"{r.status.value} | {wall / wall_g:.1f} | {wall / wall_g * frames / n:.1f} |", flush=True)
 
 
 if __name__ == "__main__":

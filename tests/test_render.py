@@ -117,3 +117,21 @@ def test_options_change_the_image_not_the_geometry(robot):
     _, bent = Renderer(world, K, RenderOptions(k1=-0.2)).render(wTc, labels=True)
     assert (bent != labels).mean() > 0.001  # barrel distortion moves the edges ...
     assert (bent[120, 160] == labels[120, 160])  # ... but not the principal point's ray
+
+
+def test_a_window_of_a_frame_is_the_full_image_there(robot):
+    """A frame rendered only where it is looked at: each window (blurred, noisy, touching the image's edge or
+    not) equals the full image's pixels there, and pixels shared by windows are shaded once."""
+    K = CameraIntrinsics.from_fov(320, 240, math.radians(60))
+    plan = FloorPlan.from_rings([(0, 0), (8, 0), (8, 6), (0, 6)], name="room")
+    renderer = Renderer(World(plan), K, RenderOptions(pixel_noise_px=3.0, blur_px=0.8))
+    wTc = world_T_camera(3.0, 2.0, 0.6, 0.1, math.radians(12), np.array([0.1, 0.0, 0.5]))
+    full = renderer.render(wTc, np.random.default_rng(7))
+    frame = renderer.frame(wTc, np.random.default_rng(7))
+    for x0, y0, x1, y1 in ((37, 50, 150, 121), (0, 200, 40, 240), (140, 100, 320, 200), (300, 0, 330, 10)):
+        np.testing.assert_array_equal(frame.window(x0, y0, x1, y1), full[y0:min(y1, 240), x0:min(x1, 320)])
+    shaded = frame.pixels_shaded
+    frame.window(40, 60, 100, 100)  # inside the first window (and its blur margin): nothing new to shade
+    assert frame.pixels_shaded == shaded
+    assert shaded < 320 * 240
+    np.testing.assert_array_equal(frame.image(), full)

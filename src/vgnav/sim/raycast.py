@@ -92,16 +92,17 @@ def cast_samples(ex, ey, heading, lo, step, n, a, b, candidates, n_walls):
 
 
 @njit(cache=True, fastmath=True)
-def shade_pixels(q_rel, slope, nb, heading, e, a, b, normal, lambert, post_ptr, post_xy, n_walls, sample_wall,
+def shade_pixels(pixels, q_rel, slope, nb, heading, e, a, b, normal, lambert, post_ptr, post_xy, n_walls, sample_wall,
                  sample_lintel, wall_h, door_h, frame_w, texture, tex_contrast, exposure, colours, rgb, label):
-    """Every pixel: what its ray meets (the floor, a wall, a lintel, or the ceiling) and its colour (0-255, float32
-    ``rgb`` (N, 3)) and surface ``label`` (N,), as :mod:`vgnav.sim.render` describes. ``colours`` (4, 3): the
-    wall's, the door frame's, the floor's and the ceiling's RGB in [0, 1]."""
+    """The pixels ``pixels`` (indices, row by row): what each one's ray meets (the floor, a wall, a lintel, or the
+    ceiling) and its colour (0-255, float32 ``rgb`` (N, 3)) and surface ``label`` (N,), as :mod:`vgnav.sim.render`
+    describes. ``colours`` (4, 3): the wall's, the door frame's, the floor's and the ceiling's RGB in [0, 1]."""
     c, s = math.cos(heading), math.sin(heading)
     ex, ey, ez = e[0], e[1], e[2]
     size = texture.shape[0]
     head = door_h + frame_w
-    for p in range(q_rel.shape[0]):
+    for j in range(pixels.shape[0]):
+        p = pixels[j]
         qx = c * q_rel[p, 0] - s * q_rel[p, 1]
         qy = s * q_rel[p, 0] + c * q_rel[p, 1]
         k0, k1, k2 = sample_wall[nb[p, 0]], sample_wall[nb[p, 1]], sample_wall[nb[p, 2]]
@@ -174,13 +175,43 @@ def _sample(texture, u_m, v_m, size):
 
 
 @njit(cache=True)
-def expose(rgb, noise_sigma, bank, offset, out):
-    """``out`` (N, 3) uint8: ``rgb`` (N, 3, float 0-255) plus Gaussian sensor noise of ``noise_sigma`` grey levels
-    (one draw per pixel, on its luminance), rounded and clipped. The draws are read from ``bank`` (standard normal
-    values, at least N + ``offset`` of them) from ``offset`` on: a frame's noise is a window of the bank at an
-    offset drawn each frame, so it costs one read per pixel."""
-    for p in range(rgb.shape[0]):
+def expose(rgb, pixels, noise_sigma, bank, offset, out):
+    """``out`` (N, 3) uint8: ``rgb`` (N, 3, float 0-255) of the pixels ``pixels`` (their indices in the image) plus
+    Gaussian sensor noise of ``noise_sigma`` grey levels (one draw per pixel, on its luminance), rounded and
+    clipped. Pixel ``p``'s draw is ``bank[offset + p]`` (standard normal values): a frame's noise is a window of
+    the bank at an offset drawn each frame, so it costs one read per pixel, and a pixel's value is the same
+    whichever part of the frame is exposed."""
+    for j in range(rgb.shape[0]):
+        p = j if pixels.shape[0] == 0 else pixels[j]
         d = bank[offset + p] * noise_sigma
         for ch in range(3):
-            v = rgb[p, ch] + d + 0.5
-            out[p, ch] = 255 if v >= 255.0 else (0 if v <= 0.0 else np.uint8(v))
+            v = rgb[j, ch] + d + 0.5
+            out[j, ch] = 255 if v >= 255.0 else (0 if v <= 0.0 else np.uint8(v))
+
+
+@njit(cache=True)
+def claim_window(done, x0, y0, x1, y1):
+    """The indices (row by row, of an image ``done.shape[1]`` wide) of the pixels of ``[y0, y1) x [x0, x1)`` not yet
+    ``done``, marked done."""
+    width = done.shape[1]
+    out = np.empty((y1 - y0) * (x1 - x0), np.int64)
+    n = 0
+    for j in range(y0, y1):
+        for i in range(x0, x1):
+            if not done[j, i]:
+                done[j, i] = True
+                out[n] = j * width + i
+                n += 1
+    return out[:n]
+
+
+@njit(cache=True)
+def window_indices(width, x0, y0, x1, y1):
+    """The indices (row by row, of an image ``width`` wide) of the pixels of ``[y0, y1) x [x0, x1)``."""
+    out = np.empty((y1 - y0) * (x1 - x0), np.int64)
+    n = 0
+    for j in range(y0, y1):
+        for i in range(x0, x1):
+            out[n] = j * width + i
+            n += 1
+    return out

@@ -30,10 +30,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vgnav.sim.raycast import cast_samples, expose, shade_pixels, texture_table
+from vgnav.sim.raycast import cast_samples, claim_window, expose, shade_pixels, texture_table, window_indices
 from vgnav.vision.camera import CameraIntrinsics
 
-__all__ = ["RenderOptions", "Renderer", "FLOOR", "CEILING", "NOTHING"]
+__all__ = ["RenderOptions", "Renderer", "RenderedFrame", "FLOOR", "CEILING", "NOTHING"]
 
 FLOOR, CEILING, NOTHING = -1, -2, -3  # surface labels besides the segment indices
 
@@ -178,26 +178,86 @@ class Renderer:
         out = ((rel_a < lo) & (rel_b < lo)) | ((rel_a > hi) & (rel_b > hi))
         return np.flatnonzero(~out)
 
+    def frame(self, wTc: np.ndarray, rng: np.random.Generator | None = None) -> "RenderedFrame":
+        """The frame seen from camera pose ``wTc`` (4 x 4, world from camera), its pixels rendered when asked for
+        (:class:`RenderedFrame`); ``rng`` draws its sensor noise."""
+        return RenderedFrame(self, wTc, rng)
+
     def render(self, wTc: np.ndarray, rng: np.random.Generator | None = None, labels: bool = False):
         """The RGB image (H, W, 3) uint8 from camera pose ``wTc`` (4 x 4, world from camera); with
         ``labels`` also the surface label image (H, W) (segment index, ``FLOOR``, ``CEILING``)."""
-        o, H, W = self.options, self.K.height_px, self.K.width_px
-        e = np.ascontiguousarray(wTc[:3, 3], dtype=float)
-        (q_rel, slope, nb, lo, hi, step, n), heading = self._rays(wTc)
-        near = self._in_wedge(e, heading, lo, hi).astype(np.int64)
-        sample_wall, sample_lintel = cast_samples(e[0], e[1], heading, lo, step, n, self.a, self.b, near, self.n_walls)
-        rgb = np.empty((H * W, 3), np.float32)
-        label = np.empty(H * W, np.int64)
-        shade_pixels(q_rel, slope, nb, heading, e, self.a, self.b, self.normal, self.lambert, self.post_ptr,
-                     self.post_xy, self.n_walls, sample_wall, sample_lintel, float(self.world.wall_height_m),
-                     float(o.door_height_m), float(o.frame_width_m), self.texture, float(o.texture), float(o.exposure),
-                     COLOURS, rgb, label)
+        frame = self.frame(wTc, rng)
+        image = frame.image()
+        return (image, frame.labels()) if labels else image
+
+
+class RenderedFrame:
+    """One frame of a :class:`Renderer`: the cast from its pose is done once, the pixels are shaded when a window
+    of the image is asked for (:meth:`window`), each pixel once. A window's pixels are exactly those of the whole
+    image at that place (the blur reads a margin round it; the noise of pixel ``p`` is the same draw whichever
+    window exposes it), so a detector looking only where it expects features sees what it would in the full
+    frame at a fraction of the cost."""
+
+    def __init__(self, renderer: Renderer, wTc: np.ndarray, rng: np.random.Generator | None = None):
+        r, o = renderer, renderer.options
+        self.renderer, self.wTc = r, np.asarray(wTc, float)
+        self.H, self.W = r.K.height_px, r.K.width_px
+        self.e = np.ascontiguousarray(self.wTc[:3, 3], dtype=float)
+        (self._q_rel, self._slope, self._nb, lo, hi, step, n), self._heading = r._rays(self.wTc)
+        near = r._in_wedge(self.e, self._heading, lo, hi).astype(np.int64)
+        self._samples = cast_samples(self.e[0], self.e[1], self._heading, lo, step, n, r.a, r.b, near, r.n_walls)
+        self._offset = (int((rng or np.random.default_rng(0)).integers(len(r._noise) - self.H * self.W + 1))
+                        if o.pixel_noise_px > 0 else 0)
+        self._rgb = np.empty((self.H * self.W, 3), np.float32)  # shaded radiance, before blur and noise
+        self._label = np.empty(self.H * self.W, np.int64)
+        self._done = np.zeros((self.H, self.W), bool)
+        self._pad = blur_radius_px(o.blur_px)
+        self.pixels_shaded = 0
+
+    def _shade(self, y0: int, y1: int, x0: int, x1: int) -> None:
+        pix = claim_window(self._done, x0, y0, x1, y1)
+        if not len(pix):
+            return
+        r, o = self.renderer, self.renderer.options
+        shade_pixels(pix, self._q_rel, self._slope, self._nb, self._heading, self.e, r.a, r.b, r.normal, r.lambert,
+                     r.post_ptr, r.post_xy, r.n_walls, self._samples[0], self._samples[1],
+                     float(r.world.wall_height_m), float(o.door_height_m), float(o.frame_width_m), r.texture,
+                     float(o.texture), float(o.exposure), COLOURS, self._rgb, self._label)
+        self.pixels_shaded += len(pix)
+
+    def window(self, x0: int, y0: int, x1: int, y1: int) -> np.ndarray:
+        """The image's pixels ``[y0, y1) x [x0, x1)`` (clipped to the image), (h, w, 3) uint8."""
+        H, W, pad = self.H, self.W, self._pad
+        x0, x1, y0, y1 = max(0, int(x0)), min(W, int(x1)), max(0, int(y0)), min(H, int(y1))
+        if x1 <= x0 or y1 <= y0:
+            return np.zeros((0, 0, 3), np.uint8)
+        px0, px1, py0, py1 = max(0, x0 - pad), min(W, x1 + pad), max(0, y0 - pad), min(H, y1 + pad)
+        self._shade(py0, py1, px0, px1)
+        rgb = self._rgb.reshape(H, W, 3)[py0:py1, px0:px1]
+        o = self.renderer.options
         if o.blur_px > 0:
             import cv2
 
-            rgb = cv2.GaussianBlur(rgb.reshape(H, W, 3), (0, 0), o.blur_px, borderType=cv2.BORDER_REPLICATE).reshape(-1, 3)
-        offset = int((rng or np.random.default_rng(0)).integers(len(self._noise) - H * W + 1)) if o.pixel_noise_px > 0 else 0
-        out = np.empty((H * W, 3), np.uint8)
-        expose(rgb, float(o.pixel_noise_px), self._noise, offset, out)
-        out = out.reshape(H, W, 3)
-        return (out, label.reshape(H, W)) if labels else out
+            rgb = cv2.GaussianBlur(rgb, (0, 0), o.blur_px, borderType=cv2.BORDER_REPLICATE)
+        rgb = np.ascontiguousarray(rgb[y0 - py0:y1 - py0, x0 - px0:x1 - px0]).reshape(-1, 3)
+        pix = window_indices(W, x0, y0, x1, y1)
+        out = np.empty((len(pix), 3), np.uint8)
+        expose(rgb, pix, float(o.pixel_noise_px), self.renderer._noise, self._offset, out)
+        return out.reshape(y1 - y0, x1 - x0, 3)
+
+    def image(self) -> np.ndarray:
+        """The whole image (H, W, 3) uint8."""
+        return self.window(0, 0, self.W, self.H)
+
+    def labels(self) -> np.ndarray:
+        """The surface label image (H, W): segment index, ``FLOOR``, ``CEILING``."""
+        self._shade(0, self.H, 0, self.W)
+        return self._label.reshape(self.H, self.W).copy()
+
+
+def blur_radius_px(sigma_px: float) -> int:
+    """The half-width (px) of OpenCV's Gaussian kernel for ``sigma_px`` on float images
+    (``ksize = round(8 sigma + 1) | 1``): how far the blur reads beyond a window."""
+    if sigma_px <= 0:
+        return 0
+    return (int(round(8.0 * sigma_px + 1.0)) | 1) // 2

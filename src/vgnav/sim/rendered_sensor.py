@@ -9,7 +9,11 @@ what it can. It predicts, from the robot's *believed* camera pose (its known sta
 ``belief``: never the simulator's pose) and the map (the world without the run-time panels, the doors' posts
 at their floor contacts), which landmarks are in view and where (:meth:`GeometricSensor.true_measurement
 <vgnav.sim.sensor.GeometricSensor.true_measurement>` of the map from the believed pose), then associates
-detections with them inside gates (:mod:`vgnav.vision.association`). A landmark recognised in the last
+detections with them inside gates (:mod:`vgnav.vision.association`). The frame is rendered and its segments
+detected only in windows round those gates (:mod:`vgnav.vision.attention`; the windows' pixels are the whole
+image's there, :class:`~vgnav.sim.render.RenderedFrame`), the whole frame when the windows would cover half of
+it. Every doorway the prediction has in view competes for the posts found (all doors look alike); one not
+attended whose posts are predicted beyond the image's edge competes by its gate alone. A landmark recognised in the last
 frames is *tracked*: the prediction is moved by the last frame's innovation and the gate is the small
 ``track_gate``; one not seen for ``track_frames`` frames is looked for again in the gate its pose
 uncertainty gives. That uncertainty grows with the odometry driven since the last *fix*: a landmark found
@@ -34,11 +38,12 @@ import numpy as np
 from vgnav.geometry.se2 import se2_compose
 from vgnav.robot import SENSORS
 from vgnav.platform.frames import world_T_camera
-from vgnav.sim.render import Renderer, RenderOptions
+from vgnav.sim.render import RenderedFrame, Renderer, RenderOptions
 from vgnav.sim.sensor import GeometricSensor, LineObservation, Measurement, PointObservation, check_noise
 from vgnav.sim.world import World
 from vgnav.vision.association import (Gate, PoseUncertainty, associate_line, door_pairs, floor_point,
                                       gate_from_uncertainty, image_of, resolve_doors)
+from vgnav.vision.attention import MARGIN_PX, Window, box_around, clip_segments, line_windows
 from vgnav.vision.detection import line_segments
 from vgnav.vision.lines import line_through_image_points
 
@@ -134,6 +139,86 @@ class RenderedSensor:
         image = self._renderer.render(wTc, self.rng)
         return Measurement(t_s, segments=line_segments(image), image=image)
 
+    def capture(self, wTc: np.ndarray) -> RenderedFrame:
+        """This tick's frame from the true camera pose, its pixels rendered where they are looked at
+        (:class:`~vgnav.sim.render.RenderedFrame`)."""
+        return self._renderer.frame(wTc, self.rng)
+
+
+FULL_FRAME_FRACTION = 0.5
+"""Windows covering this much of the image or more are not worth cutting: the whole frame is detected once."""
+
+
+class _Looks:
+    """The line segments of one frame where recognition looks (:mod:`vgnav.vision.attention`): each window's
+    pixels rendered and detected once; ``grey`` reads the grey levels anywhere (:class:`_Grey`)."""
+
+    def __init__(self, frame: RenderedFrame):
+        self.frame, self.W, self.H = frame, frame.W, frame.H
+        self.grey = _Grey(frame)
+        self._found = {}
+        self._full = None
+
+    def _detect(self, w: Window) -> np.ndarray:
+        key = (w.x0, w.y0, w.x1, w.y1)
+        if key not in self._found:
+            grey = self.grey.window(w.x0, w.y0, w.x1, w.y1)
+            segs = line_segments(grey)
+            self._found[key] = segs + np.array([w.x0, w.y0, w.x0, w.y0], float) if len(segs) else segs
+        return clip_segments(self._found[key], w)
+
+    def full(self) -> np.ndarray:
+        if self._full is None:
+            self._full = self._detect(Window(0, 0, self.W, self.H))
+        return self._full
+
+    def segments(self, windows: list) -> np.ndarray:
+        """The segments found in ``windows`` (N, 4, image pixels)."""
+        if self._full is not None or sum(w.area for w in windows) >= FULL_FRAME_FRACTION * self.W * self.H:
+            return self.full()
+        found = [self._detect(w) for w in windows]
+        return np.vstack(found) if found else np.zeros((0, 4))
+
+    def all_segments(self) -> np.ndarray:
+        """Every segment detected this frame (as each window found it)."""
+        if self._full is not None:
+            return self._full
+        return np.vstack(list(self._found.values())) if self._found else np.zeros((0, 4))
+
+
+class _Grey:
+    """A frame's grey levels (uint8, OpenCV's RGB to grey), read like an (H, W) array: the pixels read are
+    rendered on first reading (a column's run of rows at a time, or the box round them when many columns are
+    read)."""
+
+    def __init__(self, frame: RenderedFrame):
+        self.frame = frame
+        self.shape = (frame.H, frame.W)
+        self._grey = np.zeros(self.shape, np.uint8)
+        self._done = np.zeros(self.shape, bool)
+
+    def window(self, x0: int, y0: int, x1: int, y1: int) -> np.ndarray:
+        """The grey pixels ``[y0, y1) x [x0, x1)`` (a view), rendered where not yet."""
+        if not self._done[y0:y1, x0:x1].all():
+            import cv2
+
+            self._grey[y0:y1, x0:x1] = cv2.cvtColor(self.frame.window(x0, y0, x1, y1), cv2.COLOR_RGB2GRAY)
+            self._done[y0:y1, x0:x1] = True
+        return self._grey[y0:y1, x0:x1]
+
+    def __getitem__(self, index):
+        j, i = index
+        ja, ia = np.atleast_1d(np.asarray(j)), np.atleast_1d(np.asarray(i))
+        if ja.size and not self._done[ja, ia].all():
+            columns = np.unique(ia)
+            if len(columns) > 16:
+                self.window(int(ia.min()), int(ja.min()), int(ia.max()) + 1, int(ja.max()) + 1)
+            else:
+                for c in columns:
+                    rows = ja[ia == c]
+                    self.window(int(c), int(rows.min()), int(c) + 1, int(rows.max()) + 1)
+        return self._grey[j, i]
+
 
 @dataclass
 class Recognition:
@@ -157,6 +242,8 @@ class Recognition:
     _predictor: GeometricSensor = field(init=False, repr=False)
     _tracks: dict = field(default_factory=dict, init=False, repr=False)
     _frame: int = field(default=0, init=False, repr=False)
+    _door_mid: np.ndarray | None = field(default=None, init=False, repr=False)
+    _door_reach: np.ndarray | None = field(default=None, init=False, repr=False)
     _fix_travel: list = field(default_factory=lambda: [0.0, 0.0], init=False, repr=False)  # (xy, heading) at the last fix
 
     def __post_init__(self):
@@ -182,7 +269,6 @@ class Recognition:
         self._fix_travel = [0.0, 0.0]
 
     def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
-        raw = self.camera.measure(t_s, wTc, attend)
         if self.belief is None:
             raise RuntimeError("Recognition needs the robot's belief: call follow() first")
         self._frame += 1
@@ -192,8 +278,8 @@ class Recognition:
         sxy = self.uncertainty.after(max(travel_m - self._fix_travel[0], 0.0))[0]
         sth = self.uncertainty.after(max(travel_m - self._fix_travel[1], 0.0))[1]
         confirmed_lines = []
-        segs = raw.segments
-        grey = _grey(raw.image)
+        frame = self.camera.capture(wTc)
+        looks = _Looks(frame)
         K = self.intrinsics
         lines, points, missing = [], [], []
         for ln in predicted.lines:
@@ -202,6 +288,7 @@ class Recognition:
             floor_w = _floor_points(ln.ends_uv, believed, K)
             gate = self.track_gate if track is not None else gate_from_uncertainty(
                 floor_w, believed, K, sxy, sth, self.uncertainty.k)
+            segs = looks.segments(line_windows(ends, gate.px, gate.px, K.width_px, K.height_px))
             found, why = associate_line(segs, ends, K, gate)
             if found is None:
                 missing.append((ln.landmark_id, why))
@@ -216,30 +303,34 @@ class Recognition:
         # every doorway the prediction has in view competes for the detected posts (all doors look alike), the
         # attended ones are reported
         candidates, predictions, gates = {}, {}, {}
-        for door in self.map_world.doors:
-            pred = _door_prediction(door, believed, K)
+        for door in self._doors_ahead(believed):
+            posts_w = door.posts_facing(believed[:3, 3][:2])
+            pred = _door_prediction(posts_w, believed, K)
             untracked = pred["contacts"]
             track = self._track(door.id)
             if track is not None:
                 pred["contacts"] = track(untracked)
-            posts_w = door.posts_facing(believed[:3, 3][:2])
             gate = self.track_gate if track is not None else gate_from_uncertainty(
                 posts_w, believed, K, sxy, sth, self.uncertainty.k)
-            if not self._door_in_view(door, believed, pred["contacts"], gate):
+            if not self._door_in_view(door, posts_w, believed, pred["contacts"], gate):
                 continue
-            candidates[door.id] = door_pairs(grey, segs, pred, believed, K, door.doorway.width_m, gate)
-            predictions[door.id] = untracked
             gates[door.id] = (pred["contacts"], gate)
+            if not (attend is None or door.id in attend or _in_image(pred["contacts"], K, self.track_gate.px)):
+                continue  # an unattended doorway predicted across the image's edge: its gate alone competes
+            segs = looks.segments(_post_windows(pred, gate, K))
+            candidates[door.id] = door_pairs(looks.grey, segs, pred, believed, K, door.doorway.width_m, gate)
+            predictions[door.id] = untracked
         fixed = False
         for door_id, (found, why) in resolve_doors(candidates, gates).items():
             if found is not None and np.max(np.linalg.norm(found - predictions[door_id], axis=1)) <= FIX_INNOVATION_PX:
                 fixed = True  # a doorway where predicted: the whole pose confirmed
+            if found is not None:  # named: tracked from now on, attended or not (its gate shrinks)
+                self._remember(door_id, predictions[door_id], found)
             if attend is not None and door_id not in attend:
                 continue
             if found is None:
                 missing.append((door_id, why))
                 continue
-            self._remember(door_id, predictions[door_id], found)
             uv = self._noisy(found)
             for i in range(2):
                 points.append(PointObservation(door_id, i, uv[i], K.to_normalized(uv[i])))
@@ -250,19 +341,34 @@ class Recognition:
                 self._fix_travel[0] = travel_m
         if fixed:
             self._fix_travel = [travel_m, travel_m]
-        out = Measurement(t_s, tuple(points), tuple(lines), segs, raw.image, tuple(missing))
+        image = frame.image() if self.observer is not None or self.keep_images else None
+        out = Measurement(t_s, tuple(points), tuple(lines), looks.all_segments(), image, tuple(missing))
         if self.observer is not None:
-            self.observer(t_s, raw.image, out)
-        return out if self.keep_images else replace(out, image=None)
+            self.observer(t_s, image, out)
+        return out
 
-    def _door_in_view(self, door, wTc, contacts_uv, gate: Gate) -> bool:
+    def _doors_ahead(self, wTc) -> list:
+        """The map's doorways that may be in view from ``wTc``: within range (and a doorway's width) and not wholly
+        behind the camera (a cheap first cut; :meth:`_door_in_view` decides)."""
+        doors = self.map_world.doors
+        if not doors:
+            return []
+        if self._door_mid is None:
+            self._door_mid = np.array([d.doorway.midpoint for d in doors], float).reshape(-1, 2)
+            self._door_reach = np.array([d.doorway.width_m for d in doors], float) + 0.5
+        eye, axis = wTc[:3, 3][:2], wTc[:3, 2][:2]
+        rel = self._door_mid - eye
+        near = np.hypot(rel[:, 0], rel[:, 1]) <= self.max_range_m + self._door_reach
+        ahead = rel @ axis >= -self._door_reach * max(float(np.hypot(*axis)), 1e-9)
+        return [doors[k] for k in np.flatnonzero(near & ahead)]
+
+    def _door_in_view(self, door, posts, wTc, contacts_uv, gate: Gate) -> bool:
         """Whether a doorway's two posts may be in the image by the prediction: in front of the camera, within
         range, in sight by the map, and inside the image grown by the gate (a post predicted just outside
         may be just inside)."""
         if not np.all(np.isfinite(contacts_uv)):
             return False
         eye = wTc[:3, 3]
-        posts = door.posts_facing(eye[:2])
         if np.any(np.linalg.norm(posts[:, :2] - eye[:2], axis=1) > self.max_range_m):
             return False
         K, m = self.intrinsics, min(gate.px, max(self.intrinsics.width_px, self.intrinsics.height_px))
@@ -313,27 +419,52 @@ def _off_predicted_line(found_uv, predicted_uv) -> float:
     return float(np.max(np.abs((np.asarray(found_uv) - predicted_uv[0]) @ n)))
 
 
-def _grey(image: np.ndarray) -> np.ndarray:
-    return image if image.ndim == 2 else (image.astype(np.float32) @ np.array([0.299, 0.587, 0.114], np.float32))
-
-
 def _floor_points(ends_uv, wTc, K) -> np.ndarray:
     """The floor points (N, 3) imaged at ``ends_uv`` from ``wTc``."""
     pts = [floor_point(uv, wTc, K) for uv in ends_uv]
     return np.array([[*p, 0.0] for p in pts if p is not None]).reshape(-1, 3)
 
 
-def _door_prediction(door, wTc, K) -> dict:
-    """The image of a doorway's posts from ``wTc`` as :func:`~vgnav.vision.association.associate_door` takes it."""
-    eye = wTc[:3, 3][:2]
-    posts = door.posts_facing(eye)[:, :2]
+POST_LOOK_PX = 40.0
+"""How far (px) up a post and along the floor line beside it the detector looks from the predicted floor contact
+(the post's edge needs 15 px, the floor line's piece starts within 20 px of the corner)."""
+
+
+def _in_image(uv, K, margin_px: float) -> bool:
+    """Whether every image point ``uv`` (N, 2) lies inside the image grown by ``margin_px``."""
+    uv = np.asarray(uv, float)
+    return bool(np.all((uv[:, 0] >= -margin_px) & (uv[:, 0] <= K.width_px + margin_px)
+                       & (uv[:, 1] >= -margin_px) & (uv[:, 1] <= K.height_px + margin_px)))
+
+
+def _post_windows(pred: dict, gate, K) -> list:
+    """A window round each of a doorway's predicted posts: from the floor contact up the post and along the floor
+    line beyond it, ``POST_LOOK_PX`` at most, grown by the gate."""
+    out = []
+    for i in range(2):
+        c = pred["contacts"][i]
+        pts = [c]
+        for q in (pred["tops"][i], pred["floor_out"][i]):
+            v = q - c
+            n = float(np.hypot(*v))
+            pts.append(c + v * min(1.0, POST_LOOK_PX / n) if n > 0 else c)
+        box = box_around(np.array(pts), gate.px + MARGIN_PX, K.width_px, K.height_px)
+        if box is not None:
+            out.append(box)
+    return out
+
+
+def _door_prediction(posts_w, wTc, K) -> dict:
+    """The image of a doorway's posts (``posts_w``: those of the face towards the eye) from ``wTc`` as
+    :func:`~vgnav.vision.association.associate_door` takes it."""
+    posts = np.asarray(posts_w, float)[:, :2]
     a, b = posts
     along = (b - a) / np.linalg.norm(b - a)
     outs = np.array([-along, along])  # A's frame lies beyond A, away from B; B's beyond B
-    floor = np.column_stack([posts, np.zeros(2)])
-    up = np.column_stack([posts, np.full(2, 0.5)])
-    out = np.column_stack([posts + 0.05 * outs, np.zeros(2)])
-    beyond = np.column_stack([posts + 0.6 * outs, np.zeros(2)])
-    c, t, o, f = (image_of(p, wTc, K) for p in (floor, up, out, beyond))
+    pts = np.zeros((8, 3))
+    pts[0:2, :2], pts[2:4, :2], pts[4:6, :2], pts[6:8, :2] = posts, posts, posts + 0.05 * outs, posts + 0.6 * outs
+    pts[2:4, 2] = 0.5  # a point up each post
+    uv = image_of(pts, wTc, K)
+    c, t, o, f = uv[0:2], uv[2:4], uv[4:6], uv[6:8]
     return {"contacts": c, "tops": t, "outward": o - c, "floor_out": f}
 

@@ -80,26 +80,31 @@ def gate_from_uncertainty(points_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_
     the points' images (px) and of the direction between the first two (deg) along each axis, summed over
     the three axes (the errors may come together: 0.3 m off *and* 5 deg turned), added to ``floor``."""
     P = np.atleast_2d(np.asarray(points_w, float))
-    uv0 = image_of(P, wTc, K)
     R, e = wTc[:3, :3], wTc[:3, 3]
-    disp, turn = np.zeros(3), np.zeros(3)
-    d0 = uv0[1] - uv0[0] if len(P) > 1 else None
-    for axis, (dx, dy, dth) in zip((0, 0, 1, 1, 2, 2), ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1),
-                                                       (0, 0, -1))):
-        c, s = math.cos(k * sigma_theta_rad * dth), math.sin(k * sigma_theta_rad * dth)
-        Rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        T = np.eye(4)
-        T[:3, :3] = Rz @ R
-        T[:3, 3] = e + k * sigma_xy_m * np.array([dx, dy, 0.0])
-        uv = image_of(P, T, K)
-        if not np.all(np.isfinite(uv)):
-            return Gate(math.inf, 90.0)
-        disp[axis] = max(disp[axis], float(np.max(np.linalg.norm(uv - uv0, axis=1))))
-        if d0 is not None:
-            d = uv[1] - uv[0]
-            a = math.degrees(abs(math.remainder(math.atan2(d[1], d[0]) - math.atan2(d0[1], d0[0]), math.pi)))
-            turn[axis] = max(turn[axis], a)
-    return Gate(floor.px + float(disp.sum()), floor.deg + float(turn.sum()))
+    # the believed pose and the six sigma poses at once: heading turns about the vertical through e, shifts in xy
+    turn = k * sigma_theta_rad * np.array([0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0])
+    shift = k * sigma_xy_m * np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1], [0, 0], [0, 0]], float)
+    c, s = np.cos(turn), np.sin(turn)
+    rel = np.repeat((P - e)[None], 7, axis=0)
+    rel[:, :, :2] -= shift[:, None, :]
+    # camera coordinates: (Rz R)^T rel = R^T Rz^T rel
+    x = c[:, None] * rel[:, :, 0] + s[:, None] * rel[:, :, 1]
+    y = -s[:, None] * rel[:, :, 0] + c[:, None] * rel[:, :, 1]
+    Pc = np.stack([x, y, rel[:, :, 2]], axis=-1) @ R  # (7, N, 3)
+    if np.any(Pc[:, :, 2] <= 1e-6):  # a point behind the camera from one of the poses: no bound
+        return Gate(math.inf, 90.0)
+    uv = np.stack([K.fx_px * Pc[:, :, 0] / Pc[:, :, 2] + K.cx_px, K.fy_px * Pc[:, :, 1] / Pc[:, :, 2] + K.cy_px], axis=-1)
+    moved = np.linalg.norm(uv[1:] - uv[0][None], axis=2).max(axis=1)  # (6,)
+    disp = np.maximum(moved[0::2], moved[1::2])
+    if len(P) > 1:
+        d = uv[:, 1] - uv[:, 0]
+        ang = np.arctan2(d[:, 1], d[:, 0])
+        a = np.degrees(np.abs(np.remainder(ang[1:] - ang[0] + math.pi / 2, math.pi) - math.pi / 2))
+        rot = np.maximum(a[0::2], a[1::2])
+    else:
+        rot = np.zeros(3)
+    return Gate(floor.px + float(disp.sum()), floor.deg + float(rot.sum()))
+
 
 
 def associate_line(segments: np.ndarray, predicted_ends_uv, K: CameraIntrinsics, gate: Gate):
@@ -193,13 +198,16 @@ def _wall_between(grey: np.ndarray, ua, ub) -> bool:
     3 px above and 3 px below, at the median of points over the middle 60 %) rather than the floor running on
     through an opening: then the two are not one doorway's posts (a pillar between two doorways)."""
     h, w = grey.shape
-    steps = []
-    for t in np.linspace(0.2, 0.8, 9):
-        p = np.asarray(ua, float) + t * (np.asarray(ub, float) - np.asarray(ua, float))
-        i, j_up, j_down = int(p[0]), int(p[1] - 3.0), int(p[1] + 3.0)
-        if 0 <= i < w and 0 <= j_up and j_down < h:
-            steps.append(abs(float(grey[j_up, i]) - float(grey[j_down, i])))
-    return bool(steps) and float(np.median(steps)) >= GAP_STEP
+    ts = np.linspace(0.2, 0.8, 9)
+    p = np.asarray(ua, float) + ts[:, None] * (np.asarray(ub, float) - np.asarray(ua, float))
+    i, j_up, j_down = p[:, 0].astype(int), (p[:, 1] - 3.0).astype(int), (p[:, 1] + 3.0).astype(int)
+    ok = (i >= 0) & (i < w) & (j_up >= 0) & (j_down < h)
+    if not ok.any():
+        return False
+    i, j_up, j_down = i[ok], j_up[ok], j_down[ok]
+    values = np.asarray(grey[np.concatenate([j_up, j_down]), np.concatenate([i, i])], float)
+    steps = np.abs(values[:len(i)] - values[len(i):])
+    return float(np.median(steps)) >= GAP_STEP
 
 
 def same_pair(p: np.ndarray, q: np.ndarray, tol_px: float = 3.0) -> bool:

@@ -177,18 +177,25 @@ POLARITY_OFFSETS_PX = (1.0, 2.5)  # the grey level is read this far either side 
 MIN_CONTRAST = 12.0        # grey levels (of 255) by which the frame's side must be darker
 
 
-def _side_contrast(grey: np.ndarray, seg: np.ndarray, side: np.ndarray) -> float:
-    """Mean grey on the side of ``seg`` opposite ``side`` minus the mean on ``side`` (a unit image vector), read at
-    each of ``POLARITY_OFFSETS_PX`` from the edge: the largest difference."""
+def _side_contrast(grey: np.ndarray, segments: np.ndarray, side: np.ndarray) -> np.ndarray:
+    """Per segment (K, 4): the mean grey on the side opposite ``side`` (a unit image vector) minus the mean on
+    ``side``, read at each of ``POLARITY_OFFSETS_PX`` from the edge: the largest difference (NaN where a side is
+    wholly outside the image). One read of ``grey`` for all of them."""
     h, w = grey.shape
+    segs = np.asarray(segments, float).reshape(-1, 4)
     ts = np.linspace(0.2, 0.8, 7)
-    pts = seg[:2] + ts[:, None] * (seg[2:] - seg[:2])
-
-    def mean_at(p):
-        ij = np.floor(p).astype(int)  # vgnav pixel i spans [i, i + 1]
-        ok = (ij[:, 0] >= 0) & (ij[:, 0] < w) & (ij[:, 1] >= 0) & (ij[:, 1] < h)
-        return float(grey[ij[ok, 1], ij[ok, 0]].mean()) if ok.any() else math.nan
-    return max(mean_at(pts - o * side) - mean_at(pts + o * side) for o in POLARITY_OFFSETS_PX)
+    pts = segs[:, None, :2] + ts[None, :, None] * (segs[:, None, 2:] - segs[:, None, :2])  # (K, 7, 2)
+    offs = np.array([s * o for o in POLARITY_OFFSETS_PX for s in (-1.0, 1.0)])  # far side, frame side, ...
+    q = pts[:, None, :, :] + offs[None, :, None, None] * np.asarray(side, float)  # (K, 4, 7, 2)
+    ij = np.floor(q).astype(int)  # vgnav pixel i spans [i, i + 1]
+    ok = (ij[..., 0] >= 0) & (ij[..., 0] < w) & (ij[..., 1] >= 0) & (ij[..., 1] < h)
+    values = np.zeros(ok.shape)
+    if ok.any():
+        values[ok] = grey[ij[..., 1][ok], ij[..., 0][ok]]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        means = (values * ok).sum(axis=2) / ok.sum(axis=2)  # (K, 4)
+    diff = means[:, 0::2] - means[:, 1::2]
+    return np.max(diff, axis=1)
 
 
 def _intersect(p, d, q, e):
@@ -240,8 +247,11 @@ def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outwa
     ok = ((cos >= math.cos(math.radians(gate_deg))) & (off <= gate_px) & (low >= -gate_px) & (low <= reach)
           & (length >= min_length_px))
     ok &= (np.abs((b - c) @ n) <= gate_px + length * math.sin(math.radians(gate_deg)))
-    idx = [k for k in np.flatnonzero(ok) if _side_contrast(grey, segments[k], side) >= MIN_CONTRAST]
-    if not idx:
+    idx = np.flatnonzero(ok)
+    if not len(idx):
+        return []
+    idx = idx[_side_contrast(grey, segments[idx], side) >= MIN_CONTRAST]
+    if not len(idx):
         return []
     floor_dir = np.asarray(floor_out_uv, float) - c
     floor_dir = floor_dir / max(float(np.linalg.norm(floor_dir)), 1e-12)
