@@ -136,6 +136,14 @@ def floor_point(uv, wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray | None:
     return (e + d * (-e[2] / d[2]))[:2]
 
 
+def vertical_vanishing_point(wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray:
+    """The homogeneous image point (3,) where the images of the world's vertical lines meet: ``K wRc^T e_z``. It
+    depends on the camera's tilt (and roll) only, not on its heading or position, so a believed pose with the
+    right tilt gives it exactly."""
+    d = np.asarray(wTc, float)[2, :3]  # wRc^T e_z
+    return np.array([K.fx_px * d[0] + K.cx_px * d[2], K.fy_px * d[1] + K.cy_px * d[2], d[2]])
+
+
 def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarray, K: CameraIntrinsics,
                width_m: float, gate: Gate, width_tolerance: float = 0.2) -> list:
     """The distinct post pairs (each (2, 2) pixels: the floor contacts of A and B) that fit a doorway predicted
@@ -144,21 +152,27 @@ def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarra
     a point on the floor line of the wall beyond each post) inside ``gate``: each post's candidates
     (:func:`~vgnav.vision.detection.post_edges`) paired, a pair kept when its contacts, back-projected on the
     floor from ``wTc``, are ``width_m`` apart within ``width_tolerance`` (the floor distance does not depend
-    on the believed heading or position, only on the known tilt and height) and the wall's floor line is seen
+    on the believed heading or position, only on the known tilt and height), each post's frame is on the side
+    away from the other post (an edge of the right polarity on the wrong side, such as the far frame's outer
+    edge, is not this post), and the wall's floor line is seen
     at at least one post's corner, every such piece running along the line through both feet
     (:func:`_along_line`: the posts stand on one wall), and the floor runs on between them
     (:func:`_wall_between`: a doorway is a gap in the wall's floor line)."""
     cands = []
+    vp = vertical_vanishing_point(wTc, K)
     for i in range(2):
         c = post_edges(grey, segments, predicted["contacts"][i], predicted["tops"][i], predicted["outward"][i],
-                       predicted["floor_out"][i], K, gate.px, gate.deg)
+                       predicted["floor_out"][i], K, gate.px, gate.deg, vertical_vp=vp)
         if not c:
             return []
         cands.append(c)
     pairs = []
+    out_a, out_b = np.asarray(predicted["outward"][0], float), np.asarray(predicted["outward"][1], float)
     for fa in cands[0]:
         for fb in cands[1]:
             ua, ub = fa.uv, fb.uv
+            if (ub - ua) @ out_a >= 0 or (ua - ub) @ out_b >= 0:
+                continue  # each post's frame is on its outer side: the other post lies the other way
             a, b = floor_point(ua, wTc, K), floor_point(ub, wTc, K)
             if a is None or b is None:
                 continue

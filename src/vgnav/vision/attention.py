@@ -6,10 +6,11 @@ pixels ``[x0, x1) x [y0, y1)`` (vgnav pixels, :mod:`vgnav.vision.camera`) in whi
 runs:
 
 * a wall/floor line's gate, a band ``gate`` px either side of the predicted line and ``along`` px beyond its
-  ends, is covered by *tiles* along the line's dominant image axis (a diagonal line's bounding box would be
-  most of the image). Each tile *owns* ``tile_px`` of that axis and reads ``overlap_px`` more on either side,
-  so that the detector's border effects fall outside the part it owns; its segments are clipped to the part
-  it owns (:func:`clip_segments`), and the pieces of one edge from neighbouring tiles meet end to end.
+  ends, is covered by one box, or for a steep line by *tiles* along its dominant image axis (a diagonal
+  line's bounding box would be most of the image): as many equal tiles as make the least area. Each tile
+  *owns* its part of that axis and reads ``overlap_px`` more on either side, so that the detector's border
+  effects fall outside the part it owns; its segments are clipped to the part it owns
+  (:func:`clip_segments`), and the pieces of one edge from neighbouring tiles meet end to end.
 * a doorway's posts: one box round the predicted floor contacts, the points up the posts and the floor lines
   beyond them, grown by the gate.
 """
@@ -23,8 +24,9 @@ import numpy as np
 
 __all__ = ["Window", "line_windows", "box_around", "clip_segments"]
 
-TILE_PX = 40
-OVERLAP_PX = 6
+TILE_PX = 40  # the shortest tile (px along the line's axis)
+OVERLAP_PX = 12
+TILE_COST_PX = 2000  # a tile's overhead and its boundary's risk (a piece of the line cut short), as pixels
 MARGIN_PX = 6  # read this far beyond a gate (the detector's support round an edge)
 
 
@@ -83,21 +85,32 @@ def line_windows(ends_uv, gate_px: float, along_px: float, width: int, height: i
     lo, hi = max(0.0, corners[:, ax].min()), min(float(limit[ax]), corners[:, ax].max())
     slope = d[bx] / d[ax]  # b per a along the line
     half_b = half / abs(d[ax])  # the band's half-width measured along b
-    out = []
-    a = math.floor(lo)
-    while a < hi:
-        own_hi = min(a + tile_px, hi)
-        r0, r1 = a - overlap_px, own_hi + overlap_px
-        b_at = p[0][bx] + (np.array([r0, r1]) - p[0][ax]) * slope
-        b0 = max(b_at.min() - half_b, corners[:, bx].min())
-        b1 = min(b_at.max() + half_b, corners[:, bx].max())
-        own = {"axis": ax, "own_lo": float(a), "own_hi": float(own_hi)}
-        w = (_clipped(r0, b0, r1, b1, width, height, **own) if ax == 0
-             else _clipped(b0, r0, b1, r1, width, height, **own))
-        if w is not None:
-            out.append(w)
-        a = own_hi
-    return out
+    b_lo, b_hi = corners[:, bx].min(), corners[:, bx].max()
+
+    def tiles(n: int) -> list[Window]:
+        out, step = [], (hi - lo) / n
+        for k in range(n):
+            own_lo, own_hi = lo + k * step, (lo + (k + 1) * step if k < n - 1 else hi)
+            r0, r1 = own_lo - overlap_px, own_hi + overlap_px
+            b_at = p[0][bx] + (np.array([r0, r1]) - p[0][ax]) * slope
+            b0, b1 = max(b_at.min() - half_b, b_lo), min(b_at.max() + half_b, b_hi)
+            own = {"axis": ax, "own_lo": -math.inf if k == 0 else own_lo, "own_hi": math.inf if k == n - 1 else own_hi}
+            w = (_clipped(r0, b0, r1, b1, width, height, **own) if ax == 0
+                 else _clipped(b0, r0, b1, r1, width, height, **own))
+            if w is not None:
+                out.append(w)
+        return out
+
+    if not hi > lo:
+        return []
+    # as many tiles as make the least area, each tile beyond the first counted as TILE_COST_PX more pixels
+    best = None
+    for n in range(1, max(1, int((hi - lo) // tile_px)) + 1):
+        t = tiles(n)
+        cost = sum(w.area for w in t) + TILE_COST_PX * (n - 1)
+        if best is None or cost < best[0]:
+            best = (cost, t)
+    return best[1]
 
 
 def clip_segments(segments: np.ndarray, window: Window) -> np.ndarray:
