@@ -251,3 +251,39 @@ def test_landmarks_seen_where_predicted_keep_the_pose_uncertainty_from_growing_w
         travel[0] = float(k)
         m = rec.measure(0.0, wTc)
     assert m.point("door:D1", 0) is not None and m.point("door:D2", 0) is not None
+
+
+def test_the_verticals_vanishing_point_depends_on_the_tilt_alone(robot):
+    """Every vertical world line's image runs through ``vertical_vanishing_point``, from any heading and
+    position at one tilt."""
+    from vgnav.vision.association import image_of, vertical_vanishing_point
+
+    K = robot.camera.intrinsics
+    tilt = robot.tilt_rad("door_servoing")
+    vps = []
+    for x, y, th in ((0.0, 0.0, 0.0), (1.5, -2.0, 2.0), (-3.0, 1.0, -1.0)):
+        wTc = world_T_camera(x, y, th, 0.2, tilt, robot.camera.offset_m)
+        vp = vertical_vanishing_point(wTc, K)
+        vps.append(vp[:2] / vp[2])
+        ahead = wTc[:3, 3] + 2.5 * wTc[:3, 2] + 0.4 * wTc[:3, 0]
+        uv = image_of(np.array([[ahead[0], ahead[1], 0.0], [ahead[0], ahead[1], 0.4]]), wTc, K)
+        d = uv[1] - uv[0]
+        n = np.array([-d[1], d[0]]) / np.linalg.norm(d)
+        assert abs((vps[-1] - uv[0]) @ n) < 1e-6 * np.linalg.norm(vps[-1] - uv[0])
+    assert np.allclose(vps, vps[0])
+
+
+@pytest.mark.parametrize("width_m, pose", [(0.7, (-0.98, -0.32, 0.3)), (0.7, (-1.08, 0.32, -0.3)),
+                                           (1.2, (-1.38, 0.06, 0.0))])
+def test_a_doorway_close_up_is_named_right_from_a_belief_off_by_a_third_of_a_metre(robot, width_m, pose):
+    """Near a doorway, from a belief 0.3 m and 5 deg off, the gate covers the whole image: the far frame's outer
+    edges (the right polarity, on the wrong side) do not make a second pair, and a post predicted outside the
+    image is still found where it is (its edge runs to the verticals' vanishing point)."""
+    sc = door_world(robot, width_m)
+    x, y, th = pose
+    belief = (x + 0.3 * math.cos(1.0), y + 0.3 * math.sin(1.0), th + math.radians(5.0))
+    want = truth(robot, sc.world, (x, y, th, 0.0), sc.door_id)
+    m = recognise(robot, sc.world, (x, y, th, 0.0), (*belief, 0.0), {sc.door_id}, OFF)
+    assert m.why_missing(sc.door_id) is None
+    got = np.array([m.point(sc.door_id, 0).uv, m.point(sc.door_id, 1).uv])
+    assert np.max(np.linalg.norm(got - want, axis=1)) < 2.0

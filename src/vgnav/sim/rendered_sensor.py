@@ -243,6 +243,7 @@ class Recognition:
     _tracks: dict = field(default_factory=dict, init=False, repr=False)
     _frame: int = field(default=0, init=False, repr=False)
     _door_mid: np.ndarray | None = field(default=None, init=False, repr=False)
+    _wall_ids: frozenset | None = field(default=None, init=False, repr=False)
     _door_reach: np.ndarray | None = field(default=None, init=False, repr=False)
     _fix_travel: list = field(default_factory=lambda: [0.0, 0.0], init=False, repr=False)  # (xy, heading) at the last fix
 
@@ -273,7 +274,11 @@ class Recognition:
             raise RuntimeError("Recognition needs the robot's belief: call follow() first")
         self._frame += 1
         believed, travel_m = self.belief()
-        predicted = self._predictor.true_measurement(t_s, believed, attend)
+        if self._wall_ids is None:
+            self._wall_ids = frozenset(w.id for w in self.map_world.walls)
+        # the walls' lines are predicted by projection; the doorways below, each for its own association
+        predicted = self._predictor.true_measurement(t_s, believed, self._wall_ids if attend is None
+                                                     else self._wall_ids.intersection(attend))
         # the pose's uncertainty grows with the odometry driven since the last fix (a landmark seen where predicted)
         sxy = self.uncertainty.after(max(travel_m - self._fix_travel[0], 0.0))[0]
         sth = self.uncertainty.after(max(travel_m - self._fix_travel[1], 0.0))[1]
