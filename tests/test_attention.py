@@ -43,3 +43,8 @@ def test_box_around_ignores_points_behind_and_clips_to_the_image():
     assert box_around([[np.nan, np.nan]], 5.0, 320, 240) is None
     b = box_around([[10.0, 20.0], [np.nan, 1.0], [300.0, 250.0]], 5.0, 320, 240)
     assert (b.x0, b.y0, b.x1, b.y1) == (5, 15, 305, 240)
+
+
+def test_an_unbounded_gate_looks_at_the_whole_image():
+    assert line_windows([(10.0, 20.0), (200.0, 100.0)], float("inf"), float("inf"), 320, 240) == [Window(0, 0, 320, 240)]
+    assert box_around([[10.0, 20.0]], float("inf"), 320, 240) == Window(0, 0, 320, 240)

@@ -61,6 +61,8 @@ def box_around(points_uv, grow_px: float, width: int, height: int) -> Window | N
     p = p[np.all(np.isfinite(p), axis=1)]
     if not len(p):
         return None
+    if not math.isfinite(grow_px):  # an unbounded gate: the whole image
+        return Window(0, 0, width, height)
     lo, hi = p.min(axis=0) - grow_px, p.max(axis=0) + grow_px
     return _clipped(lo[0], lo[1], hi[0], hi[1], width, height)
 
@@ -74,6 +76,8 @@ def line_windows(ends_uv, gate_px: float, along_px: float, width: int, height: i
     length = float(np.hypot(*d))
     if not length > 0 or not np.all(np.isfinite(p)):
         return []
+    if not (math.isfinite(gate_px) and math.isfinite(along_px)):  # an unbounded gate: the whole image
+        return [Window(0, 0, width, height)]
     d = d / length
     ax = 0 if abs(d[0]) >= abs(d[1]) else 1  # the dominant axis: the tiles run along it
     bx = 1 - ax
