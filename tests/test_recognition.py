@@ -287,3 +287,29 @@ def test_a_doorway_close_up_is_named_right_from_a_belief_off_by_a_third_of_a_met
     assert m.why_missing(sc.door_id) is None
     got = np.array([m.point(sc.door_id, 0).uv, m.point(sc.door_id, 1).uv])
     assert np.max(np.linalg.norm(got - want, axis=1)) < 2.0
+
+
+def test_a_doorway_seen_through_a_nearer_ones_opening_does_not_make_the_nearer_one_ambiguous(robot):
+    """Two doorways in line, the far one 2.5 m behind the near one and seen through its opening: their images
+    are a few pixels apart, but the near pair's feet lie at the near doorway's depth, metres from the far
+    one's, so the near doorway is named (was ``ambiguous``: the far one's image gate held the near posts)."""
+    from vgnav.vision.association import DepthGate, resolve_doors
+
+    near_room, far_room = box(-6.0, -4.0, 0.0, 4.0), box(0.1, -4.0, 2.6, 4.0)
+    free = (near_room.union(box(0.0, -0.45, 0.1, 0.45)).union(far_room).union(box(2.6, -0.45, 2.7, 0.45))
+            .union(box(2.7, -4.0, 6.0, 4.0)))
+    plan = FloorPlan(free, (Doorway("D1", (0.0, -0.45), (0.0, 0.45)), Doorway("D2", (2.6, -0.45), (2.6, 0.45))),
+                     name="doors in line")
+    world = World(plan, post_height_m=door_post_height_m(robot))
+    pose = (-2.2, 0.05, 0.0, 0.0)
+    m = recognise(robot, world, pose, pose, {"door:D1"})
+    assert m.why_missing("door:D1") is None
+    got = np.array([m.point("door:D1", 0).uv, m.point("door:D1", 1).uv])
+    assert np.max(np.linalg.norm(got - truth(robot, world, pose, "door:D1"), axis=1)) < 2.0
+    # the depth gate is what tells them apart: without it the same pair is the far door's too
+    pair, K = got, robot.camera.intrinsics
+    wTc = world_T_camera(*pose, robot.tilt_rad("door_servoing"), robot.camera.offset_m)
+    from vgnav.vision.association import Gate
+    wide = Gate(60.0, 10.0)
+    assert resolve_doors({"a": [pair]}, {"b": (pair + 5.0, wide)})["a"][1] is not None
+    assert resolve_doors({"a": [pair]}, {"b": (pair + 5.0, wide, DepthGate(4.7, 0.5))}, wTc, K)["a"][1] is None

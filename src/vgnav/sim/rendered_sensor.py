@@ -41,7 +41,7 @@ from vgnav.platform.frames import world_T_camera
 from vgnav.sim.render import RenderedFrame, Renderer, RenderOptions
 from vgnav.sim.sensor import GeometricSensor, LineObservation, Measurement, PointObservation, check_noise
 from vgnav.sim.world import World
-from vgnav.vision.association import (Gate, PoseUncertainty, associate_line, door_pairs, floor_point,
+from vgnav.vision.association import (Gate, PoseUncertainty, associate_line, depth_gate, door_pairs, floor_point,
                                       gate_from_uncertainty, image_of, resolve_doors)
 from vgnav.vision.attention import MARGIN_PX, Window, box_around, clip_segments, line_windows
 from vgnav.vision.detection import line_segments
@@ -319,14 +319,16 @@ class Recognition:
                 posts_w, believed, K, sxy, sth, self.uncertainty.k)
             if not self._door_in_view(door, posts_w, believed, pred["contacts"], gate):
                 continue
-            gates[door.id] = (pred["contacts"], gate)
+            depth = depth_gate(posts_w, believed, K, sxy, self.uncertainty.k)
+            gates[door.id] = (pred["contacts"], gate, depth)
             if not (attend is None or door.id in attend or _in_image(pred["contacts"], K, self.track_gate.px)):
                 continue  # an unattended doorway predicted across the image's edge: its gate alone competes
             segs = looks.segments(_post_windows(pred, gate, K))
-            candidates[door.id] = door_pairs(looks.grey, segs, pred, believed, K, door.doorway.width_m, gate)
+            candidates[door.id] = door_pairs(looks.grey, segs, pred, believed, K, door.doorway.width_m, gate,
+                                             depth=depth)
             predictions[door.id] = untracked
         fixed = False
-        for door_id, (found, why) in resolve_doors(candidates, gates).items():
+        for door_id, (found, why) in resolve_doors(candidates, gates, believed, K).items():
             if found is not None and np.max(np.linalg.norm(found - predictions[door_id], axis=1)) <= FIX_INNOVATION_PX:
                 fixed = True  # a doorway where predicted: the whole pose confirmed
             if found is not None:  # named: tracked from now on, attended or not (its gate shrinks)

@@ -63,6 +63,42 @@ class Gate:
 
 MIN_GATE = Gate(4.0, 2.0)  # the detector's own error: the smallest gate
 
+DEPTH_SLACK_M = 0.1  # the door model's own error in depth (a thick wall's faces, the frame)
+
+
+@dataclass(frozen=True)
+class DepthGate:
+    """Accept a doorway's post pair when its feet, back-projected on the floor from the believed camera, lie at a
+    mean horizontal distance within ``tol_m`` of the doorway's predicted ``distance_m``. The image gate is
+    isotropic in pixels, but a depth error shrinks in the image with distance: a doorway twice as far seen
+    through a nearer one's opening has posts a few pixels from the nearer one's, yet metres behind them. The
+    feet's distance does not depend on the believed position or heading (only on the known tilt and height), so
+    this gate is the position uncertainty plus the depth a pixel's error makes."""
+
+    distance_m: float
+    tol_m: float
+
+    def accepts(self, pair_uv, wTc: np.ndarray, K: CameraIntrinsics) -> bool:
+        feet = [floor_point(uv, wTc, K) for uv in pair_uv]
+        if any(f is None for f in feet):
+            return False
+        eye = np.asarray(wTc, float)[:2, 3]
+        d = float(np.mean([np.hypot(*(f - eye)) for f in feet]))
+        return abs(d - self.distance_m) <= self.tol_m
+
+
+def depth_gate(posts_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_xy_m: float, k: float = 3.0,
+               detector_px: float = MIN_GATE.px) -> DepthGate:
+    """The :class:`DepthGate` of a doorway with posts ``posts_w`` (2, 2+, world) seen from the believed ``wTc``: its
+    predicted distance ``d`` (the posts' mean horizontal distance), tolerance ``2 k sigma_xy`` (x and y summed, as
+    :func:`gate_from_uncertainty` sums them) ``+ d^2 detector_px / (f_y h)`` (the depth of a floor point moved
+    ``detector_px`` in the image, ``h`` the camera's height) ``+ DEPTH_SLACK_M``."""
+    eye = np.asarray(wTc, float)[:3, 3]
+    P = np.asarray(posts_w, float)[:, :2]
+    d = float(np.mean(np.hypot(P[:, 0] - eye[0], P[:, 1] - eye[1])))
+    h = max(float(eye[2]), 1e-3)
+    return DepthGate(d, 2.0 * k * sigma_xy_m + d * d * detector_px / (K.fy_px * h) + DEPTH_SLACK_M)
+
 
 def image_of(points_w: np.ndarray, wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray:
     """Pixels (N, 2) of world points (N, 3) seen from ``wTc`` (NaN behind the camera), pinhole."""
@@ -145,7 +181,7 @@ def vertical_vanishing_point(wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray
 
 
 def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarray, K: CameraIntrinsics,
-               width_m: float, gate: Gate, width_tolerance: float = 0.2) -> list:
+               width_m: float, gate: Gate, width_tolerance: float = 0.2, depth: DepthGate | None = None) -> list:
     """The distinct post pairs (each (2, 2) pixels: the floor contacts of A and B) that fit a doorway predicted
     by ``predicted`` (a dict of (2, 2) pixel arrays: ``contacts``, the posts' floor contacts; ``tops``, points up
     each post; ``outward``, image directions from each contact towards its side of the frame; ``floor_out``,
@@ -157,7 +193,8 @@ def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarra
     edge, is not this post), and the wall's floor line is seen
     at at least one post's corner, every such piece running along the line through both feet
     (:func:`_along_line`: the posts stand on one wall), and the floor runs on between them
-    (:func:`_wall_between`: a doorway is a gap in the wall's floor line)."""
+    (:func:`_wall_between`: a doorway is a gap in the wall's floor line), and (given ``depth``) at the doorway's
+    distance (:class:`DepthGate`)."""
     cands = []
     vp = vertical_vanishing_point(wTc, K)
     for i in range(2):
@@ -175,6 +212,8 @@ def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarra
                 continue  # each post's frame is on its outer side: the other post lies the other way
             a, b = floor_point(ua, wTc, K), floor_point(ub, wTc, K)
             if a is None or b is None:
+                continue
+            if depth is not None and not depth.accepts((ua, ub), wTc, K):
                 continue
             # the posts stand on one wall: its floor line seen at a post's corner runs on to the other foot
             lines = [f.floor_ends_uv for f in (fa, fb) if f.floor_ends_uv is not None]
@@ -229,23 +268,31 @@ def same_pair(p: np.ndarray, q: np.ndarray, tol_px: float = 3.0) -> bool:
     return bool(np.max(np.linalg.norm(p - q, axis=1)) <= tol_px)
 
 
-def resolve_doors(candidates: dict, gates: dict | None = None) -> dict:
+def resolve_doors(candidates: dict, gates: dict | None = None, wTc: np.ndarray | None = None,
+                  K: CameraIntrinsics | None = None) -> dict:
     """Doorway id -> ``(pair, None)`` or ``(None, NOT_FOUND | AMBIGUOUS)`` from each doorway's candidate pairs.
 
     All doors look alike, so a doorway is named only when it has exactly one candidate pair and no other
     doorway in view could be that pair: none has it among its own candidates, nor (``gates``: doorway id ->
-    ``(predicted contacts (2, 2), Gate)``) has both its predicted posts within its gate of the pair's (its own
-    detection may have missed it). Candidates but no such one: ``ambiguous``; none: ``not_found``."""
+    ``(predicted contacts (2, 2), Gate)`` or ``(contacts, Gate, DepthGate)``, the depth judged from the believed
+    ``wTc`` with intrinsics ``K``) has both its predicted posts within its gate of the pair's (its own detection
+    may have missed it). Candidates but no such one: ``ambiguous``; none: ``not_found``."""
     gates = gates or {}
     out = {}
+
+    def could_be(pair, g) -> bool:
+        pred, gate = g[0], g[1]
+        if not np.max(np.linalg.norm(pair - pred, axis=1)) <= gate.px:
+            return False
+        return len(g) < 3 or g[2] is None or wTc is None or g[2].accepts(pair, wTc, K)
+
     for door, pairs in candidates.items():
         if not pairs:
             out[door] = (None, NOT_FOUND)
             continue
         pair = pairs[0]
         shared = any(same_pair(pair, q) for other, qs in candidates.items() if other != door for q in qs)
-        shared = shared or any(np.max(np.linalg.norm(pair - pred, axis=1)) <= gate.px
-                               for other, (pred, gate) in gates.items() if other != door)
+        shared = shared or any(could_be(pair, g) for other, g in gates.items() if other != door)
         out[door] = (pair, None) if len(pairs) == 1 and not shared else (None, AMBIGUOUS)
     return out
 
