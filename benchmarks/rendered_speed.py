@@ -8,7 +8,7 @@ the frame rendered and detected only in the windows round the predicted features
 with the share of the image's pixels it rendered. Then the demo route's wall-clock time with each sensor (the
 rendered one at both sizes), its time per control tick, and the ratios to the geometric run.
 
-    python benchmarks/rendered_speed.py [--every 10]
+    python benchmarks/rendered_speed.py [--every 10] [--repeat 3]
 """
 
 from __future__ import annotations
@@ -63,12 +63,19 @@ def frame_costs(poses, size, every):
     return [1000 * float(np.median(v)) for v in (t_render, t_detect, t_recognise)] + [shaded]
 
 
-def route_time(sensor, size=None):
+def route_setup(sensor, size=None):
     from vgnav.io import default_robot_config
 
     robot = default_robot_config() if size is None else rendered_camera(default_robot_config(), *size)
     nav = navigation_setup("default", robot, sensor=sensor)
     frames = _counting(nav.sensor) if sensor == "rendered" else []
+    return nav, frames, size
+
+
+def route_time(setup):
+    """One run of the demo route on a prebuilt set-up: wall seconds, the result, the share of pixels rendered."""
+    nav, frames, size = setup
+    frames.clear()
     t = time.perf_counter()
     r = nav.navigate(START, GOAL)
     wall = time.perf_counter() - t
@@ -79,9 +86,20 @@ def route_time(sensor, size=None):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--every", type=int, default=10, help="every N-th frame of the route (default 10)")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of the route per sensor, alternating; the fastest "
+                    "is reported (default 3)")
     args = ap.parse_args()
-    route_time("geometric")  # warm up (imports, compiled kernels)
-    wall_g, geo, _ = route_time("geometric")
+    setups = {"geometric": route_setup("geometric"), "rendered 320x240": route_setup("rendered", (320, 240)),
+              "rendered 640x480": route_setup("rendered", (640, 480))}
+    for s in setups.values():
+        route_time(s)  # warm up (imports, compiled kernels, first-use caches)
+    best = {}
+    for _ in range(args.repeat):
+        for name, s in setups.items():
+            run = route_time(s)
+            if name not in best or run[0] < best[name][0]:
+                best[name] = run
+    wall_g, geo, _ = best["geometric"]
     poses = [(x, y, th, pan) for _, x, y, th, pan in geo.trajectory]
     frames = len(poses)
     print(f"demo route: {frames} frames ({geo.time_s:.1f} s simulated)\n")
@@ -90,14 +108,14 @@ def main() -> None:
     for size in ((320, 240), (640, 480)):
         r, d, g, shaded = frame_costs(poses, size, args.every)
         print(f"| {size[0]}x{size[1]} | {r:.1f} | {d:.1f} | {g:.1f} | {100 * shaded:.0f} % |", flush=True)
-    print("\n| sensor | run wall s | ticks | ms / tick | pixels rendered | status | run x geometric | tick x geometric |")
+    print(f"\nthe route's wall clock, fastest of {args.repeat} runs each, alternating sensors:\n")
+    print("| sensor | run wall s | ticks | ms / tick | pixels rendered | status | run x geometric | tick x geometric |")
     print("|---|---|---|---|---|---|---|---|")
-    print(f"| geometric | {wall_g:.1f} | {frames} | {1000 * wall_g / frames:.2f} | - | {geo.status.value} | 1 | 1 |",
-          flush=True)
-    for size in ((320, 240), (640, 480)):
-        wall, r, shaded = route_time("rendered", size)
+    print(f"| geometric | {wall_g:.1f} | {frames} | {1000 * wall_g / frames:.2f} | - | {geo.status.value} | 1 | 1 |")
+    for name in ("rendered 320x240", "rendered 640x480"):
+        wall, r, shaded = best[name]
         n = len(r.trajectory)
-        print(f"| rendered {size[0]}x{size[1]} | {wall:.1f} | {n} | {1000 * wall / n:.2f} | {100 * shaded:.0f} % | "
+        print(f"| {name} | {wall:.1f} | {n} | {1000 * wall / n:.2f} | {100 * shaded:.0f} % | "
               f"{r.status.value} | {wall / wall_g:.1f} | {wall / wall_g * frames / n:.1f} |", flush=True)
 
 
