@@ -199,7 +199,7 @@ def door_pairs(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.ndarra
     vp = vertical_vanishing_point(wTc, K)
     for i in range(2):
         c = post_edges(grey, segments, predicted["contacts"][i], predicted["tops"][i], predicted["outward"][i],
-                       predicted["floor_out"][i], K, gate.px, gate.deg, vertical_vp=vp)
+                       predicted["floor_out"][i], K, vp, gate.px, gate.deg)
         if not c:
             return []
         cands.append(c)

@@ -221,17 +221,16 @@ class PostFoot:
 
 
 def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outward_uv, floor_out_uv,
-               intrinsics: CameraIntrinsics, gate_px: float, gate_deg: float, min_length_px: float = 15.0,
-               vertical_vp=None) -> list:
+               intrinsics: CameraIntrinsics, vertical_vp, gate_px: float, gate_deg: float,
+               min_length_px: float = 15.0) -> list:
     """Candidate floor contacts of one door post (:class:`PostFoot`): a doorway's post is the inner vertical
     edge of its frame, the dark frame on the outer side. Predicted: the contact ``contact_uv``, a point
     ``top_uv`` up the post, the image direction ``outward_uv`` from the contact towards the frame, and
     ``floor_out_uv``, a point of the floor line of the wall beyond the post.
 
-    Of ``segments`` within ``gate_deg`` of the post's direction (given ``vertical_vp``, the homogeneous image
-    point where the world's verticals meet, which depends on the camera's tilt alone: running to it within
-    ``VERTICAL_TOL_DEG`` plus the angle ``VERTICAL_TOL_PX`` subtends over the segment), passing within
-    ``gate_px`` of the contact,
+    Of ``segments`` running to ``vertical_vp`` (the homogeneous image point where the world's verticals meet,
+    which depends on the camera's tilt alone) within ``VERTICAL_TOL_DEG`` plus the angle ``VERTICAL_TOL_PX``
+    subtends over the segment, passing within ``gate_px`` of the contact,
     reaching down to within ``gate_px`` plus 30 % of the post's predicted image (up to ``top_uv``) of it, at
     least ``min_length_px`` long, with the outer side at least ``MIN_CONTRAST`` grey levels darker than the
     inner: each collinear group is one candidate. Its contact is the corner where its line meets the wall's
@@ -248,15 +247,11 @@ def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outwa
     a, b = segments[:, :2], segments[:, 2:]
     sd = b - a
     length = np.linalg.norm(sd, axis=1)
-    if vertical_vp is None:
-        cos = np.abs(sd @ up) / np.maximum(length, 1e-12)
-        cos_min = math.cos(math.radians(gate_deg))
-    else:  # a post is vertical: its image runs to the vanishing point of the verticals wherever it is
-        vp = np.asarray(vertical_vp, float)
-        mid = 0.5 * (a + b)
-        to_vp = vp[:2][None, :] - mid * vp[2]
-        cos = np.abs(np.einsum("ij,ij->i", sd, to_vp)) / np.maximum(length * np.linalg.norm(to_vp, axis=1), 1e-12)
-        cos_min = np.cos(np.radians(VERTICAL_TOL_DEG) + np.arctan(VERTICAL_TOL_PX / np.maximum(length, 1e-12)))
+    # a post is vertical: its image runs to the vanishing point of the verticals wherever it is
+    vp = np.asarray(vertical_vp, float)
+    to_vp = vp[:2][None, :] - 0.5 * (a + b) * vp[2]
+    cos = np.abs(np.einsum("ij,ij->i", sd, to_vp)) / np.maximum(length * np.linalg.norm(to_vp, axis=1), 1e-12)
+    cos_min = np.cos(np.radians(VERTICAL_TOL_DEG) + np.arctan(VERTICAL_TOL_PX / np.maximum(length, 1e-12)))
     off = np.abs((a - c) @ n)
     low = np.minimum((a - c) @ up, (b - c) @ up)  # the segment's lower end along the post (0 at the contact)
     reach = gate_px + 0.3 * float(np.linalg.norm(t - c))  # the edge may stop short of the floor (the corner)
@@ -272,18 +267,12 @@ def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outwa
     floor_dir = np.asarray(floor_out_uv, float) - c
     floor_dir = floor_dir / max(float(np.linalg.norm(floor_dir)), 1e-12)
     found = []
-    vp = None if vertical_vp is None else np.asarray(vertical_vp, float)
-    for g in (collinear_groups(segments[idx]) if vp is None else _vertical_groups(segments[idx], vp, c[1])):
+    for g in _vertical_groups(segments[idx], vp, c[1]):
         ends = g.reshape(-1, 2)
         w = np.repeat(np.hypot(g[:, 2] - g[:, 0], g[:, 3] - g[:, 1]), 2)
-        if vp is None:
-            centre = ends.mean(axis=0)
-            cov = ((ends - centre).T * w) @ (ends - centre)
-            d = np.linalg.eigh(cov)[1][:, 1]
-        else:  # the vertical through the group's weighted centre: the line to the vanishing point
-            centre = (w @ ends) / w.sum()
-            d = vp[:2] - centre * vp[2]
-            d = d / max(float(np.linalg.norm(d)), 1e-12)
+        centre = (w @ ends) / w.sum()  # the vertical through the group's weighted centre: the line to the vanishing point
+        d = vp[:2] - centre * vp[2]
+        d = d / max(float(np.linalg.norm(d)), 1e-12)
         d = d if d @ up >= 0 else -d
         foot = centre + ((ends - centre) @ d).min() * d
         floor = _floor_line_at(segments, centre, d, foot, floor_dir, gate_deg + 5.0, reach)
