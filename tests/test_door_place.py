@@ -155,3 +155,22 @@ def test_a_door_place_is_where_the_way_to_its_setpoint_is_clear(robot):
                 bad += region.covers(Point(q)) != in_door_place(plan, door, side, params, q, way.setpoint)
             assert bad / n * (x1 - x0) * (y1 - y0) <= 0.01 * region.area, (item.id, side)
     assert lost > 0.1  # some of these places reached round a jamb
+
+
+def test_a_corridor_meeting_the_opening_square_on_offers_no_rendered_place(robot):
+    """A corridor 1.2 m wide runs into a room's wall: from the room the posts are framed on the room's wall,
+    from the corridor the side walls meet the opening square on and carry no frame. The rendered sensor's
+    door places keep the room side only; the geometric sensor's fiducials keep both."""
+    from vgnav.floorplan import Doorway, FloorPlan
+    from vgnav.floorplan.door_frame import posts_framed
+    from vgnav.sim.rendered_sensor import robot_for_sensor
+
+    door = Doorway("D", (1.8, 3.1), (3.0, 3.1))  # normal +y: the front side is the room
+    plan = FloorPlan.from_rings([(0, 3.1), (1.8, 3.1), (1.8, 0), (3.0, 0), (3.0, 3.1), (5, 3.1), (5, 6), (0, 6)],
+                                doorways=[door])
+    assert posts_framed(plan, door, 1.0) and not posts_framed(plan, door, -1.0)
+    for sensor, corridor_place in (("geometric", True), ("rendered", False)):
+        params = DoorPlaceParams.for_robot(robot_for_sensor(robot, sensor))
+        assert not door_place_region(plan, door, 1.0, params).is_empty
+        assert door_place_region(plan, door, -1.0, params).is_empty != corridor_place
+        assert in_door_place(plan, door, -1.0, params, (2.4, 1.5)) == corridor_place

@@ -16,6 +16,9 @@ unit normal n:
   (:func:`~vgnav.places.horopter.min_post_distance`) plus
   ``NEAR_MARGIN_M`` for the first frames' motion;
 - on that side of the doorway's line;
+- for a camera that sees the posts as their door frame's edges (the rendered sensor), each post framed on a
+  wall piece facing that side (:func:`~vgnav.floorplan.door_frame.posts_framed`): a corridor's side wall
+  meeting the opening square on carries no frame, and no place promises a post that is not there to see;
 - the straight way to door servoing's setpoint (:func:`door_pass`) clear:
   the setpoint in sight within the free space shrunk by the clearance
   (door servoing heads straight for it; from round a jamb or another
@@ -34,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 from shapely.geometry import LineString, Point, Polygon, box
 
+from vgnav.floorplan.door_frame import FRAME_WIDTH_M, posts_framed
 from vgnav.floorplan.model import Doorway, FloorPlan
 from vgnav.places.horopter import door_visual_angles, horopter, min_post_distance, setpoint_distance, visual_angle
 from vgnav.places.visibility import visibility_polygon
@@ -57,12 +61,16 @@ class DoorPlaceParams:
     near_m: float = 0.0
     setpoint_angle_rad: float | None = None  # door servoing's setpoint (None: the way to it is not asked about)
     pass_m: float = 0.5  # ... and the end of its pass beyond the far face
+    frame_width_m: float | None = None  # posts seen by their door frame: each must be framed facing the side
 
     @classmethod
     def for_robot(cls, robot, post_height_m: float | None = None) -> "DoorPlaceParams":
         """``robot``'s clearance (radius + safety margin) and range; the visual angles from its strategy configuration,
         ``strategies.min_visual_angle_rad`` to :func:`~vgnav.places.horopter.door_visual_angles`' largest
-        (``strategies.max_visual_angle_rad`` capped by what fits the image at the door-servoing tilt)."""
+        (``strategies.max_visual_angle_rad`` capped by what fits the image at the door-servoing tilt). The
+        rendered sensor sees a post as its door frame's edge: its places then need the frames
+        (``frame_width_m``, :func:`~vgnav.floorplan.door_frame.posts_framed`); the geometric one's fiducials
+        need nothing."""
         from vgnav.sim.rendered_sensor import door_post_height_m
 
         if post_height_m is None:  # where the robot's sensor sees the posts
@@ -71,7 +79,8 @@ class DoorPlaceParams:
         return cls(clearance_m=robot.base.clearance_m, alpha_min_rad=robot.strategies.min_visual_angle_rad,
                    alpha_max_rad=largest, range_m=robot.camera.max_range_m,
                    near_m=min_post_distance(robot, post_height_m) + NEAR_MARGIN_M, setpoint_angle_rad=setpoint,
-                   pass_m=robot.strategies.pass_m)
+                   pass_m=robot.strategies.pass_m,
+                   frame_width_m=None if robot.sensor == "geometric" else FRAME_WIDTH_M)
 
 
 def post_eye(plan: FloorPlan, door: Doorway, side: float, which: int, inset_m: float = POST_INSET_M) -> np.ndarray:
@@ -106,6 +115,8 @@ def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorP
         shrunk = plan.free_space.buffer(-params.clearance_m)
     if shrunk.is_empty:
         return shrunk
+    if params.frame_width_m is not None and not posts_framed(plan, door, side, params.frame_width_m):
+        return Polygon()
     seen = visibility_polygon(plan.free_space, post_eye(plan, door, side, 0, params.post_inset_m)).intersection(
         visibility_polygon(plan.free_space, post_eye(plan, door, side, 1, params.post_inset_m)))
     n = side * door.normal
@@ -151,6 +162,8 @@ def in_door_place(plan: FloorPlan, door: Doorway, side: float, params: DoorPlace
         return False
     a, b = np.asarray(door.post_a, float), np.asarray(door.post_b, float)
     if (p - door.midpoint) @ (side * door.normal) <= 0:
+        return False
+    if params.frame_width_m is not None and not posts_framed(plan, door, side, params.frame_width_m):
         return False
     if not params.alpha_min_rad <= visual_angle(p, a, b) <= params.alpha_max_rad:
         return False

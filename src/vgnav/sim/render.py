@@ -30,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vgnav.floorplan.door_frame import FRAME_WIDTH_M, frame_walls
 from vgnav.sim.raycast import cast_samples, claim_window, expose, shade_pixels, texture_table, window_indices
 from vgnav.vision.camera import CameraIntrinsics
 
@@ -49,7 +50,7 @@ class RenderOptions:
     (0 for flat surfaces)."""
 
     door_height_m: float = 2.0
-    frame_width_m: float = 0.06
+    frame_width_m: float = FRAME_WIDTH_M
     pixel_noise_px: float = 0.0
     blur_px: float = 0.0
     exposure: float = 1.0
@@ -116,18 +117,9 @@ class Renderer:
                                 for p in f]).reshape(-1, 2))
         post_dir = np.array([d.doorway.direction for d in world.doors
                              for f in (d.faces if d.faces is not None else [d.posts]) for _ in f]).reshape(-1, 2)
-        # per segment, the posts within a frame's width of it (the frame is drawn only there), on the walls
-        # of the door's face only (a thick wall's jambs, across it, keep the wall's colour)
-        self.near_posts = []
-        for a, b in zip(self.a, self.b):
-            ab = b - a
-            if not len(self.posts):
-                self.near_posts.append(np.zeros(0, int))
-                continue
-            t = np.clip(((self.posts - a) @ ab) / max(ab @ ab, 1e-12), 0, 1)
-            d = np.linalg.norm(self.posts - (a + t[:, None] * ab), axis=1)
-            along = np.abs(post_dir @ ab) / max(np.linalg.norm(ab), 1e-12)
-            self.near_posts.append(np.flatnonzero((d <= self.options.frame_width_m + 1e-9) & (along > 0.98)))
+        # per segment, the posts it frames (the frame is drawn only there: vgnav.floorplan.door_frame), on the
+        # walls of the door's face only (a thick wall's jambs, across it, keep the wall's colour)
+        self.near_posts = frame_walls(self.a, self.b, self.posts, post_dir, self.options.frame_width_m)
         self.has_post = np.array([len(n) > 0 for n in self.near_posts], bool)
         self.post_ptr = np.concatenate([[0], np.cumsum([len(n) for n in self.near_posts])]).astype(np.int64)
         self.post_xy = (self.posts[np.concatenate(self.near_posts).astype(int)] if len(self.posts)
