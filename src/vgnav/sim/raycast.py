@@ -72,34 +72,59 @@ def _nearest_candidate(samples, nb, p, ex, ey, qx, qy, a, b):
 @njit(cache=True)
 def cast_samples(ex, ey, heading, lo, step, n, a, b, candidates, n_walls):
     """For ``n`` azimuths ``heading + lo + step i``: the nearest wall (index, or -1) and the nearest lintel nearer
-    than it (or -1), among ``candidates`` (indices into the segments)."""
+    than it (or -1), among ``candidates`` (indices into the segments, ascending). Each segment is tested on the
+    azimuths between its ends' only (one sample more either side; the whole view when its ends straddle the
+    direction behind the camera), the nearest kept, the lower index on a tie."""
     wall = np.full(n, -1, np.int64)
     lintel = np.full(n, -1, np.int64)
+    best = np.full(n, math.inf)
+    best_l = np.full(n, math.inf)
+    qx = np.empty(n)
+    qy = np.empty(n)
     for i in range(n):
         az = heading + lo + step * i
-        qx, qy = math.cos(az), math.sin(az)
-        best, best_l = math.inf, math.inf
-        for j in candidates:
-            t = _hit(ex, ey, qx, qy, a[j, 0], a[j, 1], b[j, 0], b[j, 1])
+        qx[i], qy[i] = math.cos(az), math.sin(az)
+    for j in candidates:
+        ra = _relative_azimuth(a[j, 0] - ex, a[j, 1] - ey, heading)
+        rb = _relative_azimuth(b[j, 0] - ex, b[j, 1] - ey, heading)
+        first, last = 0, n - 1
+        if abs(ra - rb) < math.pi:
+            first = max(0, int(math.floor((min(ra, rb) - lo) / step)) - 1)
+            last = min(n - 1, int(math.ceil((max(ra, rb) - lo) / step)) + 1)
+        for i in range(first, last + 1):
+            t = _hit(ex, ey, qx[i], qy[i], a[j, 0], a[j, 1], b[j, 0], b[j, 1])
             if j < n_walls:
-                if t < best:
-                    best, wall[i] = t, j
-            elif t < best_l:
-                best_l, lintel[i] = t, j
-        if lintel[i] >= 0 and not best_l < best:
+                if t < best[i]:
+                    best[i], wall[i] = t, j
+            elif t < best_l[i]:
+                best_l[i], lintel[i] = t, j
+    for i in range(n):
+        if lintel[i] >= 0 and not best_l[i] < best[i]:
             lintel[i] = -1
     return wall, lintel
 
 
+@njit(cache=True)
+def _relative_azimuth(dx, dy, heading):
+    """The azimuth of ``(dx, dy)`` relative to ``heading``, in [-pi, pi)."""
+    r = math.atan2(dy, dx) - heading
+    return (r + math.pi) % (2.0 * math.pi) - math.pi
+
+
 @njit(cache=True, fastmath=True)
-def shade_pixels(pixels, q_rel, slope, nb, heading, e, a, b, normal, lambert, post_ptr, post_xy, n_walls, sample_wall,
+def shade_pixels(pixels, q_rel, slope, nb, heading, e, a, b, normal, unit, lambert, post_ptr, post_xy, n_walls, sample_wall,
                  sample_lintel, wall_h, door_h, frame_w, texture, tex_contrast, exposure, colours, rgb, label):
     """The pixels ``pixels`` (indices, row by row): what each one's ray meets (the floor, a wall, a lintel, or the
     ceiling) and its colour (0-255, float32 ``rgb`` (N, 3)) and surface ``label`` (N,), as :mod:`vgnav.sim.render`
-    describes. ``colours`` (4, 3): the wall's, the door frame's, the floor's and the ceiling's RGB in [0, 1]."""
+    describes. ``unit`` (S, 2): each segment's unit direction a to b. ``colours`` (4, 3): the wall's, the door frame's, the floor's and the ceiling's RGB in [0, 1]."""
     c, s = math.cos(heading), math.sin(heading)
     ex, ey, ez = e[0], e[1], e[2]
     size = texture.shape[0]
+    any_lintel = False  # no lintel in view: no pixel needs the lintel test
+    for i in range(sample_lintel.shape[0]):
+        if sample_lintel[i] >= 0:
+            any_lintel = True
+            break
     head = door_h + frame_w
     for j in range(pixels.shape[0]):
         p = pixels[j]
@@ -116,7 +141,9 @@ def shade_pixels(pixels, q_rel, slope, nb, heading, e, a, b, normal, lambert, po
                         seg, r_wall = k1, t
         else:  # near a corner or an occlusion: each candidate
             seg, r_wall = _nearest_candidate(sample_wall, nb, p, ex, ey, qx, qy, a, b)
-        seg_l, r_l = _nearest_candidate(sample_lintel, nb, p, ex, ey, qx, qy, a, b)
+        seg_l, r_l = -1, math.inf
+        if any_lintel:
+            seg_l, r_l = _nearest_candidate(sample_lintel, nb, p, ex, ey, qx, qy, a, b)
         sl = slope[p]
         r_floor = -ez / sl if sl < 0.0 else math.inf
         kind, r, sid = -2, math.inf, -1  # the ceiling
@@ -137,9 +164,7 @@ def shade_pixels(pixels, q_rel, slope, nb, heading, e, a, b, normal, lambert, po
             shade = 1.0 + tex_contrast * _sample(texture, hx, hy, size)
         elif kind == 0:
             hx, hy, hz = ex + qx * r, ey + qy * r, ez + sl * r
-            dx, dy = b[sid, 0] - a[sid, 0], b[sid, 1] - a[sid, 1]
-            length = math.hypot(dx, dy)
-            along = ((hx - a[sid, 0]) * dx + (hy - a[sid, 1]) * dy) / max(length, 1e-12)
+            along = (hx - a[sid, 0]) * unit[sid, 0] + (hy - a[sid, 1]) * unit[sid, 1]
             shade = lambert[sid] * (1.0 + tex_contrast * _sample(texture, along + 7.0 * sid, hz, size))
             col = 0
             if hz <= head:

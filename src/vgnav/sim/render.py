@@ -112,7 +112,8 @@ class Renderer:
         self.is_lintel = np.arange(len(segs)) >= self.n_walls
         ab = self.b - self.a
         self.length = np.linalg.norm(ab, axis=1)
-        self.normal = np.column_stack([-ab[:, 1], ab[:, 0]]) / np.maximum(self.length, 1e-12)[:, None]
+        self.unit = ab / np.maximum(self.length, 1e-12)[:, None]
+        self.normal = np.column_stack([-self.unit[:, 1], self.unit[:, 0]])
         self.posts = (np.array([p[:2] for d in world.doors for f in (d.faces if d.faces is not None else [d.posts])
                                 for p in f]).reshape(-1, 2))
         post_dir = np.array([d.doorway.direction for d in world.doors
@@ -211,7 +212,8 @@ class RenderedFrame:
         if not len(pix):
             return
         r, o = self.renderer, self.renderer.options
-        shade_pixels(pix, self._q_rel, self._slope, self._nb, self._heading, self.e, r.a, r.b, r.normal, r.lambert,
+        shade_pixels(pix, self._q_rel, self._slope, self._nb, self._heading, self.e, r.a, r.b, r.normal, r.unit,
+                     r.lambert,
                      r.post_ptr, r.post_xy, r.n_walls, self._samples[0], self._samples[1],
                      float(r.world.wall_height_m), float(o.door_height_m), float(o.frame_width_m), r.texture,
                      float(o.texture), float(o.exposure), COLOURS, self._rgb, self._label)
