@@ -306,9 +306,12 @@ class Recognition:
             if _off_predicted_line(found.ends_uv, ln.ends_uv) <= FIX_INNOVATION_PX:
                 confirmed_lines.append(self.map_world.landmark(ln.landmark_id).direction)
         # every doorway the prediction has in view competes for the detected posts (all doors look alike), the
-        # attended ones are reported
+        # attended ones are reported; while no doorway is attended (following a wall), none is looked for
         candidates, predictions, gates = {}, {}, {}
-        for door in self._doors_ahead(believed):
+        ahead = self._doors_ahead(believed)
+        if attend is not None and not any(door.id in attend for door in ahead):
+            ahead = []
+        for door in ahead:
             posts_w = door.posts_facing(believed[:3, 3][:2])
             pred = _door_prediction(posts_w, believed, K)
             untracked = pred["contacts"]
