@@ -56,16 +56,17 @@ def _hit(ex, ey, qx, qy, ax, ay, bx, by):
 
 
 @njit(cache=True)
-def _nearest_candidate(samples, nb, p, ex, ey, qx, qy, a, b):
-    """Of the segments named by pixel ``p``'s three azimuth samples (``samples[nb[p]]``, -1 for none), the one its
-    ray (from (ex, ey) along (qx, qy)) meets first, and the distance: ``(-1, inf)`` when none."""
+def _nearest_candidate(samples, k, ex, ey, qx, qy, a, b):
+    """Of the segments named by the azimuth samples ``k - 1``, ``k``, ``k + 1`` (``samples``, -1 for none), the
+    one the ray from (ex, ey) along (qx, qy) meets first, and the distance: ``(-1, inf)`` when none."""
     seg, r = -1, math.inf
-    for kk in range(3):
-        k = samples[nb[p, kk]]
-        if k >= 0:
-            t = _hit(ex, ey, qx, qy, a[k, 0], a[k, 1], b[k, 0], b[k, 1])
+    last = samples.shape[0] - 1
+    for d in range(-1, 2):
+        j = samples[min(max(k + d, 0), last)]
+        if j >= 0:
+            t = _hit(ex, ey, qx, qy, a[j, 0], a[j, 1], b[j, 0], b[j, 1])
             if t < r:
-                seg, r = k, t
+                seg, r = j, t
     return seg, r
 
 
@@ -112,14 +113,18 @@ def _relative_azimuth(dx, dy, heading):
 
 
 @njit(cache=True, fastmath=True)
-def shade_pixels(pixels, q_rel, slope, nb, heading, e, a, b, normal, unit, lambert, post_ptr, post_xy, n_walls, sample_wall,
-                 sample_lintel, wall_h, door_h, frame_w, texture, tex_contrast, exposure, colours, rgb, label):
+def shade_pixels(pixels, q_rel, slope, sample_of, heading, e, a, b, normal, unit, lambert, post_ptr, post_xy, n_walls,
+                 sample_wall, sample_lintel, wall_h, door_h, frame_w, texture, tex_contrast, exposure, colours, rgb, label):
     """The pixels ``pixels`` (indices, row by row): what each one's ray meets (the floor, a wall, a lintel, or the
     ceiling) and its colour (0-255, float32 ``rgb`` (N, 3)) and surface ``label`` (N,), as :mod:`vgnav.sim.render`
-    describes. ``unit`` (S, 2): each segment's unit direction a to b. ``colours`` (4, 3): the wall's, the door frame's, the floor's and the ceiling's RGB in [0, 1]."""
+    describes. Per pixel (all float32 or int32, to keep the memory read small): its ray's horizontal direction
+    relative to the heading ``q_rel`` (N, 2), slope (N,) and azimuth sample ``sample_of`` (N,) (its neighbours
+    either side are tested too). ``unit`` (S, 2): each segment's unit direction a to b. ``colours`` (4, 3): the
+    wall's, the door frame's, the floor's and the ceiling's RGB in [0, 1]."""
     c, s = math.cos(heading), math.sin(heading)
     ex, ey, ez = e[0], e[1], e[2]
     size = texture.shape[0]
+    last = sample_wall.shape[0] - 1
     any_lintel = False  # no lintel in view: no pixel needs the lintel test
     for i in range(sample_lintel.shape[0]):
         if sample_lintel[i] >= 0:
@@ -130,7 +135,8 @@ def shade_pixels(pixels, q_rel, slope, nb, heading, e, a, b, normal, unit, lambe
         p = pixels[j]
         qx = c * q_rel[p, 0] - s * q_rel[p, 1]
         qy = s * q_rel[p, 0] + c * q_rel[p, 1]
-        k0, k1, k2 = sample_wall[nb[p, 0]], sample_wall[nb[p, 1]], sample_wall[nb[p, 2]]
+        ks = np.int64(sample_of[p])
+        k0, k1, k2 = sample_wall[max(ks - 1, 0)], sample_wall[ks], sample_wall[min(ks + 1, last)]
         seg, r_wall = -1, math.inf
         if k0 == k1 and k2 == k1:
             if k1 >= 0:  # the ray meets its sample's segment: its line, exactly
@@ -140,10 +146,10 @@ def shade_pixels(pixels, q_rel, slope, nb, heading, e, a, b, normal, unit, lambe
                     if t > 0.0:
                         seg, r_wall = k1, t
         else:  # near a corner or an occlusion: each candidate
-            seg, r_wall = _nearest_candidate(sample_wall, nb, p, ex, ey, qx, qy, a, b)
+            seg, r_wall = _nearest_candidate(sample_wall, ks, ex, ey, qx, qy, a, b)
         seg_l, r_l = -1, math.inf
         if any_lintel:
-            seg_l, r_l = _nearest_candidate(sample_lintel, nb, p, ex, ey, qx, qy, a, b)
+            seg_l, r_l = _nearest_candidate(sample_lintel, ks, ex, ey, qx, qy, a, b)
         sl = slope[p]
         r_floor = -ez / sl if sl < 0.0 else math.inf
         kind, r, sid = -2, math.inf, -1  # the ceiling

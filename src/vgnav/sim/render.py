@@ -132,7 +132,7 @@ class Renderer:
 
     def _rays(self, wTc: np.ndarray):
         """Per pixel, its ray's horizontal unit direction ``q_rel`` (N, 2) relative to the camera's heading, the
-        slope ``dz / |d_xy|``, the sample index of its azimuth and its neighbours (N, 3), with the samples'
+        slope ``dz / |d_xy|`` (float32 both), the sample index of its azimuth (N,) (int32), with the samples'
         range ``lo``, ``hi``, ``step`` (rad) and count; and the heading (rad). The camera turns about the
         vertical only (pan and base), so all but the heading depend on the tilt alone and are kept per tilt."""
         R = wTc[:3, :3]
@@ -146,15 +146,14 @@ class Renderer:
         if table is None:
             D = R0 @ self.rays_c
             hxy = np.maximum(np.hypot(D[0], D[1]), 1e-12)
-            q_rel = np.ascontiguousarray((D[:2] / hxy).T)
-            slope = D[2] / hxy
+            q_rel = (D[:2] / hxy).T
             rel = np.arctan2(q_rel[:, 1], q_rel[:, 0])
             step = 0.25 * math.atan(1.0 / self.K.fx_px)
             lo, hi = float(rel.min()), float(rel.max())
             n = max(2, int(math.ceil((hi - lo) / step)) + 1)
-            k = np.clip(np.rint((rel - lo) / step).astype(np.int64), 0, n - 1)
-            nb = np.ascontiguousarray(np.stack([np.clip(k - 1, 0, n - 1), k, np.clip(k + 1, 0, n - 1)], axis=1))
-            table = (q_rel, slope, nb, lo, hi, step, n)
+            k = np.clip(np.rint((rel - lo) / step), 0, n - 1).astype(np.int32)
+            table = (np.ascontiguousarray(q_rel, np.float32), np.ascontiguousarray(D[2] / hxy, np.float32), k,
+                     lo, hi, step, n)
             if key is not None:
                 if len(self._tables) > 8:
                     self._tables.clear()
@@ -196,13 +195,13 @@ class RenderedFrame:
         self.renderer, self.wTc = r, np.asarray(wTc, float)
         self.H, self.W = r.K.height_px, r.K.width_px
         self.e = np.ascontiguousarray(self.wTc[:3, 3], dtype=float)
-        (self._q_rel, self._slope, self._nb, lo, hi, step, n), self._heading = r._rays(self.wTc)
+        (self._q_rel, self._slope, self._sample_of, lo, hi, step, n), self._heading = r._rays(self.wTc)
         near = r._in_wedge(self.e, self._heading, lo, hi).astype(np.int64)
         self._samples = cast_samples(self.e[0], self.e[1], self._heading, lo, step, n, r.a, r.b, near, r.n_walls)
         self._offset = (int((rng or np.random.default_rng(0)).integers(len(r._noise) - self.H * self.W + 1))
                         if o.pixel_noise_px > 0 else 0)
         self._rgb = np.empty((self.H * self.W, 3), np.float32)  # shaded radiance, before blur and noise
-        self._label = np.empty(self.H * self.W, np.int64)
+        self._label = np.empty(self.H * self.W, np.int32)
         self._done = np.zeros((self.H, self.W), bool)
         self._pad = blur_radius_px(o.blur_px)
         self.pixels_shaded = 0
@@ -212,7 +211,7 @@ class RenderedFrame:
         if not len(pix):
             return
         r, o = self.renderer, self.renderer.options
-        shade_pixels(pix, self._q_rel, self._slope, self._nb, self._heading, self.e, r.a, r.b, r.normal, r.unit,
+        shade_pixels(pix, self._q_rel, self._slope, self._sample_of, self._heading, self.e, r.a, r.b, r.normal, r.unit,
                      r.lambert,
                      r.post_ptr, r.post_xy, r.n_walls, self._samples[0], self._samples[1],
                      float(r.world.wall_height_m), float(o.door_height_m), float(o.frame_width_m), r.texture,
@@ -246,7 +245,7 @@ class RenderedFrame:
     def labels(self) -> np.ndarray:
         """The surface label image (H, W): segment index, ``FLOOR``, ``CEILING``."""
         self._shade(0, self.H, 0, self.W)
-        return self._label.reshape(self.H, self.W).copy()
+        return self._label.reshape(self.H, self.W).astype(np.int64)
 
 
 def blur_radius_px(sigma_px: float) -> int:
