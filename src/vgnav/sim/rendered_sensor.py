@@ -186,10 +186,15 @@ class _Looks:
         return np.vstack(list(self._found.values())) if self._found else np.zeros((0, 4))
 
 
+BOX_READ_PX = 4096
+"""Pixels read scattered within a box this small (px) are rendered as the box at once (a window's cost is mostly
+its fixed part); else a column's run of rows at a time, unless more than 16 columns are read."""
+
+
 class _Grey:
     """A frame's grey levels (uint8, OpenCV's RGB to grey), read like an (H, W) array: the pixels read are
-    rendered on first reading (a column's run of rows at a time, or the box round them when many columns are
-    read)."""
+    rendered on first reading (their box when it is small or many columns are read, else a column's run of rows
+    at a time)."""
 
     def __init__(self, frame: RenderedFrame):
         self.frame = frame
@@ -211,7 +216,8 @@ class _Grey:
         ja, ia = np.atleast_1d(np.asarray(j)), np.atleast_1d(np.asarray(i))
         if ja.size and not self._done[ja, ia].all():
             columns = np.unique(ia)
-            if len(columns) > 16:
+            box = (int(ia.max()) - int(ia.min()) + 1) * (int(ja.max()) - int(ja.min()) + 1)
+            if len(columns) > 16 or box <= BOX_READ_PX:
                 self.window(int(ia.min()), int(ja.min()), int(ia.max()) + 1, int(ja.max()) + 1)
             else:
                 for c in columns:
