@@ -135,3 +135,41 @@ def test_a_window_of_a_frame_is_the_full_image_there(robot):
     assert frame.pixels_shaded == shaded
     assert shaded < 320 * 240
     np.testing.assert_array_equal(frame.image(), full)
+
+
+def test_each_segment_cast_over_its_azimuths_is_every_segment_at_every_azimuth(robot):
+    """The azimuth samples cast per segment over the azimuths between its ends give the same nearest wall and
+    lintel at every sample as testing every segment at every azimuth (random poses in the office, the camera
+    turned every way)."""
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.sim.raycast import cast_samples
+
+    plan = load_floor_plan("default")
+    r = Renderer(World(plan), CameraIntrinsics(160, 120, 140.0, 140.0, 80.0, 60.0))
+    rng = np.random.default_rng(4)
+    x0, y0, x1, y1 = plan.free_space.bounds
+    checked = 0
+    while checked < 12:
+        x, y = rng.uniform([x0, y0], [x1, y1])
+        if not plan.contains(x, y):
+            continue
+        wTc = world_T_camera(x, y, rng.uniform(-math.pi, math.pi), 0.0, math.radians(-10), robot.camera.offset_m)
+        (_, _, _, lo, _, step, n), heading = r._rays(wTc)
+        e = wTc[:3, 3]
+        wall, lintel = cast_samples(e[0], e[1], heading, lo, step, n, r.a, r.b, np.arange(len(r.a)), r.n_walls)
+        az = heading + lo + step * np.arange(n)
+        q = np.column_stack([np.cos(az), np.sin(az)])  # every azimuth against every segment, in numpy
+        ab = r.b - r.a
+        den = q[:, None, 0] * ab[None, :, 1] - q[:, None, 1] * ab[None, :, 0]
+        ap = r.a[None] - e[None, None, :2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (ap[..., 0] * ab[None, :, 1] - ap[..., 1] * ab[None, :, 0]) / den
+            s = (ap[..., 0] * q[:, None, 1] - ap[..., 1] * q[:, None, 0]) / den
+        t = np.where((np.abs(den) >= 1e-12) & (t > 1e-9) & (s >= -1e-9) & (s <= 1 + 1e-9), t, np.inf)
+        walls_t, lintels_t = t[:, :r.n_walls], t[:, r.n_walls:]
+        want_wall = np.where(np.isfinite(walls_t.min(axis=1)), walls_t.argmin(axis=1), -1)
+        near_lintel = lintels_t.min(axis=1) < walls_t.min(axis=1) if lintels_t.shape[1] else np.zeros(n, bool)
+        want_lintel = np.where(near_lintel, lintels_t.argmin(axis=1) + r.n_walls, -1) if lintels_t.shape[1] \
+            else np.full(n, -1)
+        assert np.array_equal(wall, want_wall) and np.array_equal(lintel, want_lintel)
+        checked += 1
