@@ -313,3 +313,28 @@ def test_a_doorway_seen_through_a_nearer_ones_opening_does_not_make_the_nearer_o
     wide = Gate(60.0, 10.0)
     assert resolve_doors({"a": [pair]}, {"b": (pair + 5.0, wide)})["a"][1] is not None
     assert resolve_doors({"a": [pair]}, {"b": (pair + 5.0, wide, DepthGate(4.7, 0.5))}, wTc, K)["a"][1] is None
+
+
+def test_doorways_are_looked_for_only_while_one_is_attended(robot):
+    """Following a wall (attending it alone) the robot does not look for the doorways ahead: none is tracked and
+    fewer pixels are rendered; attending a doorway, both doorways in view compete and the attended one is named
+    and tracked."""
+    world = two_doors_world(robot)
+    tilt = robot.tilt_rad("door_servoing")
+    pose = (-3.0, 0.0, 0.0, 0.0)
+    wall = next(w.id for w in world.walls if abs(w.start[0]) < 1e-6 or abs(w.end[0]) < 1e-6)
+    shaded = {}
+    for attend in ({wall}, {wall, "door:D1"}):
+        rec = Recognition.for_robot(world, robot, seed=3)
+        frames = []
+        capture = rec.camera.capture
+        rec.camera.capture = lambda wTc: frames.append(capture(wTc)) or frames[-1]
+        bTc = world_T_camera(*pose, tilt, robot.camera.offset_m)
+        rec.follow(lambda bTc=bTc: (bTc, 0.0))
+        m = rec.measure(0.0, bTc, frozenset(attend))
+        shaded[len(attend)] = frames[0].pixels_shaded
+        if "door:D1" in attend:
+            assert m.why_missing("door:D1") is None and "door:D1" in rec._tracks
+        else:
+            assert not m.points and not any(k.startswith("door:") for k in rec._tracks)
+    assert shaded[1] < shaded[2]
