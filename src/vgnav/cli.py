@@ -763,6 +763,16 @@ def cmd_run(args) -> int:
     return 0 if result.status == "succeeded" else 1
 
 
+def cmd_bench(args) -> int:
+    from vgnav.bench import run_benchmarks
+
+    if args.maps and not Path(args.maps).is_dir():
+        raise ArgumentError(f"{brief(args.maps)} is not a folder", "--maps")
+    _output_path(args.json, "--json", (".json",))
+    run_benchmarks(quick=args.quick, json_path=args.json, peers=args.peers, maps_dir=args.maps)
+    return 0
+
+
 def cmd_demo(args) -> int:
     from vgnav.navigation import NavigationParams
 
@@ -982,6 +992,18 @@ def build_parser() -> argparse.ArgumentParser:
     _add_sensor_flags(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=cmd_demo)
+
+    p = sub.add_parser("bench", help="benchmarks side by side with the peers (VisiLibity1, ...)",
+                       description="Time vgnav's hot paths and, on the identical inputs, the peers in their own "
+                                   "virtual environments (nothing is installed; a peer not there is skipped and "
+                                   "named); print each figure, the peer's and their ratio.")
+    p.add_argument("--quick", action="store_true", help="fewer inputs per benchmark (a quick look)")
+    p.add_argument("--json", metavar="FILE", help="write every figure, the peers' versions and the machine here")
+    p.add_argument("--peers", metavar="DIR", help="the peers' environments (default $VGNAV_PEERS, else "
+                   "~/.cache/vgnav/peers)")
+    p.add_argument("--maps", metavar="DIR", help="HouseExpo homes (JSON) to benchmark on (default "
+                   "../shared/maps/houseexpo when there, else the default office)")
+    p.set_defaults(func=cmd_bench)
     return parser
 
 

@@ -1,0 +1,95 @@
+"""What ``vgnav bench`` runs, and its report (the figures printed as tables, and the JSON)."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+from pathlib import Path
+
+from vgnav.bench.peers import PEERS, peers_dir
+
+__all__ = ["BENCHMARKS", "run_benchmarks", "machine"]
+
+BENCHMARKS = ("visibility",)
+SHARED_HOUSEEXPO = Path("..") / "shared" / "maps" / "houseexpo"
+
+
+def machine() -> dict:
+    """The machine the figures come from."""
+    return {"platform": platform.platform(), "processor": platform.processor() or platform.machine(),
+            "cpus": os.cpu_count(), "python": platform.python_version()}
+
+
+def _maps(maps_dir: str | None) -> list:
+    """(name, free space) of the HouseExpo homes in ``maps_dir`` (default ``../shared/maps/houseexpo`` when
+    there), by vertex count; the embedded office when there are none."""
+    from vgnav.floorplan import load_floor_plan
+
+    root = Path(maps_dir) if maps_dir else SHARED_HOUSEEXPO
+    files = sorted(f for f in root.glob("*.json") if f.name != "INDEX.json") if root.is_dir() else []
+    plans = [(f.stem[:8], load_floor_plan(str(f)).free_space) for f in files] or \
+        [("default", load_floor_plan("default").free_space)]
+    return sorted(plans, key=lambda m: len(m[1].exterior.coords) + sum(len(h.coords) for h in m[1].interiors))
+
+
+def _ms(t: dict) -> str:
+    return f"{1000 * t['median_s']:.2f} [{1000 * t['q1_s']:.2f}-{1000 * t['q3_s']:.2f}]"
+
+
+def _visibility_lines(result: dict) -> list[str]:
+    s = result["summary"]
+    out = [f"1. visibility polygons: vgnav against {s['peer']} ({s['peer_status']})", "",
+           "| map | vertices | vgnav ms (median [quartiles]) | VisiLibity1 ms | its environment ms | ratio | agree |",
+           "|---|---|---|---|---|---|---|"]
+    for r in result["rows"]:
+        peer = r.get("visilibity")
+        out.append(f"| {r['map']} | {r['vertices']} | {_ms(r['vgnav'])} | "
+                   + (f"{_ms(peer)} | {1000 * peer['environment_s']:.2f} | {r['ratio']:.2f} | "
+                      f"{r['agree']}/{r['observers']} (max {r['max_difference_m2']:.1e} m2) |" if peer
+                      else "- | - | - | - |"))
+    if "geometric_mean_ratio" in s:
+        big = s["min_ratio_200_vertices"]
+        out += ["", f"geometric mean ratio {s['geometric_mean_ratio']:.2f} (target >= 1), smallest on maps of 200 "
+                f"vertices or more {big:.2f} (target >= 1)" if big is not None else
+                f"geometric mean ratio {s['geometric_mean_ratio']:.2f} (target >= 1)",
+                f"agreement: {100 * s['agree_share']:.1f} % of observers within 1e-6 of the area (target 99 %), "
+                f"largest difference {s['max_difference_m2']:.1e} m2 (target 1e-4)",
+                f"targets: speed {'met' if s['speed_met'] else 'missed'}, agreement "
+                f"{'met' if s['agreement_met'] else 'missed'}"]
+        for r in result["rows"]:
+            for d in r.get("disagreements", ()):
+                out.append(f"  {r['map']}: observer ({d['observer'][0]:.3f}, {d['observer'][1]:.3f}) differs by "
+                           f"{d['difference_m2']:.3g} m2; of {d['samples']} points the segment test classifies "
+                           f"{d['vgnav_wrong']} otherwise than vgnav, {d['peer_wrong']} than the peer")
+    return out
+
+
+def run_benchmarks(quick: bool = False, json_path: str | None = None, peers: str | None = None,
+                   maps_dir: str | None = None, only=None, echo=print) -> dict:
+    """Run the benchmarks (``only``: their names), print each table through ``echo``, and write everything to
+    ``json_path`` (with the peers' versions and the machine) when given."""
+    from vgnav.bench.visibility import visibility_benchmark
+
+    root = peers_dir(peers)
+    versions = {}
+    for name, peer in PEERS.items():
+        py = peer.python(root)
+        versions[name] = (peer.version(py) if py else None) or "not installed"
+    echo(f"peers in {root}: " + ", ".join(f"{PEERS[n].title} {v}" for n, v in versions.items()))
+    for name, v in versions.items():
+        if v == "not installed":
+            echo(f"  {PEERS[name].title} is not installed (skipped): {PEERS[name].install.replace('DIR', str(root))}")
+    out = {"machine": machine(), "peers": versions, "quick": quick, "benchmarks": {}}
+    names = list(only or BENCHMARKS)
+    if "visibility" in names:
+        res = visibility_benchmark(_maps(maps_dir), 5 if quick else 20, root)
+        out["benchmarks"]["visibility"] = res
+        echo("")
+        for line in _visibility_lines(res):
+            echo(line)
+    if json_path:
+        tmp = Path(str(json_path) + ".part")
+        tmp.write_text(json.dumps(out, indent=1))
+        tmp.replace(json_path)
+    return out

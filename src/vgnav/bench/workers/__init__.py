@@ -1,0 +1,1 @@
+"""Scripts the peers' own Pythons run (:func:`vgnav.bench.peers.run_worker`); never imported by vgnav."""

@@ -1,0 +1,55 @@
+"""``vgnav bench``: runs from an install with no peer there (each named, skipped), checks its own agreement
+arbiter, and follows the error contract. No timing is asserted."""
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+from shapely.geometry import Point, box
+
+from vgnav.bench.visibility import _arbitrate, observers_in
+from vgnav.cli import main
+from vgnav.places.visibility import visibility_polygon
+
+MAPS = Path(__file__).parent / "data" / "maps"
+
+
+def test_bench_without_peers_times_vgnav_and_names_each_missing_peer(tmp_path, capsys):
+    maps = tmp_path / "maps"
+    maps.mkdir()
+    shutil.copy(MAPS / "616b8b905c793034ca57032351589df0.json", maps)
+    out = tmp_path / "bench.json"
+    code = main(["bench", "--quick", "--peers", str(tmp_path / "no-peers"), "--maps", str(maps), "--json", str(out)])
+    printed = capsys.readouterr().out
+    assert code == 0
+    for title in ("VisiLibity1", "Machine Vision Toolbox for Python", "ir-sim"):
+        assert f"{title} is not installed (skipped)" in printed
+    data = json.loads(out.read_text())
+    assert set(data["peers"].values()) == {"not installed"} and data["machine"]["cpus"] >= 1
+    (row,) = data["benchmarks"]["visibility"]["rows"]
+    assert row["map"] == "616b8b90" and row["vertices"] == 40
+    assert row["vgnav"]["n"] == 5 and 0 < row["vgnav"]["min_s"] <= row["vgnav"]["median_s"] <= row["vgnav"]["max_s"]
+    assert "ratio" not in row and not list(tmp_path.glob("*.part"))
+
+
+def test_the_arbiter_tells_the_right_polygon_from_a_wrong_one():
+    """In an L-shaped room, the observer in one arm does not see round the corner: the whole room offered as its
+    visibility polygon is wrong on the hidden arm's points, vgnav's is right."""
+    room = box(0, 0, 4, 1).union(box(3, 0, 4, 4))
+    p = np.array([0.5, 0.5])
+    verdict = _arbitrate(room, p, visibility_polygon(room, p), list(room.exterior.coords), 1.0)
+    assert verdict["samples"] == 2000 and verdict["vgnav_wrong"] == 0 and verdict["peer_wrong"] > 100
+
+
+def test_observers_are_seeded_and_inside():
+    room = box(0, 0, 4, 1).union(box(3, 0, 4, 4))
+    a, b = observers_in(room, 20, 7), observers_in(room, 20, 7)
+    assert np.array_equal(a, b) and not np.array_equal(a, observers_in(room, 20, 8))
+    assert all(room.buffer(-1e-3).contains(Point(q)) for q in a)
+
+
+def test_bench_on_a_folder_that_is_not_there_is_one_line_and_status_2(tmp_path, capsys):
+    code = main(["bench", "--quick", "--maps", str(tmp_path / "nowhere")])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1 and "nowhere" in err
