@@ -31,6 +31,9 @@ def test_bench_without_peers_times_vgnav_and_names_each_missing_peer(tmp_path, c
     assert row["map"] == "616b8b90" and row["vertices"] == 40
     assert row["vgnav"]["n"] == 5 and 0 < row["vgnav"]["min_s"] <= row["vgnav"]["median_s"] <= row["vgnav"]["max_s"]
     assert "ratio" not in row and not list(tmp_path.glob("*.part"))
+    servo = data["benchmarks"]["servo"]
+    assert servo["starts"] == 3 and servo["peer_status"] == "not installed" and "mvtb" not in servo
+    assert abs(servo["numpy"]["pose_book"][2][3] - 2.0) < 1e-3 and servo["numpy"]["steps_book"] > 10
 
 
 def test_the_arbiter_tells_the_right_polygon_from_a_wrong_one():

@@ -7,11 +7,13 @@ import os
 import platform
 from pathlib import Path
 
+import numpy as np
+
 from vgnav.bench.peers import PEERS, peers_dir
 
 __all__ = ["BENCHMARKS", "run_benchmarks", "machine"]
 
-BENCHMARKS = ("visibility",)
+BENCHMARKS = ("visibility", "servo")
 SHARED_HOUSEEXPO = Path("..") / "shared" / "maps" / "houseexpo"
 
 
@@ -65,6 +67,29 @@ def _visibility_lines(result: dict) -> list[str]:
     return out
 
 
+def _servo_lines(r: dict) -> list[str]:
+    out = [f"2. a servo iteration (project 4 points, interaction matrices, control law, pose update) against the "
+           f"{r['peer']}'s IBVS on its book's scene, {r['starts']} starts ({r['peer_status']})", "",
+           "| | us / iteration (median [quartiles]) | iterations from the book's start | ratio | converged pose "
+           "against the toolbox's |", "|---|---|---|---|---|"]
+    for name in ("numpy", "compiled", "mvtb"):
+        if name not in r:
+            continue
+        t = r[name]
+        label = {"numpy": "vgnav, numpy", "compiled": "vgnav, compiled (numba)", "mvtb": r["peer"]}[name]
+        diff = t.get("pose_difference")
+        out.append(f"| {label} | {1e6 * t['median_s']:.1f} [{1e6 * t['q1_s']:.1f}-{1e6 * t['q3_s']:.1f}] | "
+                   f"{t['steps_book']} | " + (f"{t['ratio']:.1f} | " if "ratio" in t else "- | ")
+                   + (f"{1000 * diff['translation_m']:.2f} mm, {np.degrees(diff['rotation_rad']):.3f} deg |" if diff
+                      else "- |"))
+    if "mvtb" in r:
+        out.append("")
+        out.append("targets: numpy " + ("met" if r["numpy"]["ratio"] >= 10 else "missed") + " (10x)"
+                   + (", compiled " + ("met" if r["compiled"]["ratio"] >= 30 else "missed") + " (30x)"
+                      if "compiled" in r else ""))
+    return out
+
+
 def run_benchmarks(quick: bool = False, json_path: str | None = None, peers: str | None = None,
                    maps_dir: str | None = None, only=None, echo=print) -> dict:
     """Run the benchmarks (``only``: their names), print each table through ``echo``, and write everything to
@@ -87,6 +112,14 @@ def run_benchmarks(quick: bool = False, json_path: str | None = None, peers: str
         out["benchmarks"]["visibility"] = res
         echo("")
         for line in _visibility_lines(res):
+            echo(line)
+    if "servo" in names:
+        from vgnav.bench.servo import servo_benchmark
+
+        res = servo_benchmark(3 if quick else 10, root)
+        out["benchmarks"]["servo"] = res
+        echo("")
+        for line in _servo_lines(res):
             echo(line)
     if json_path:
         tmp = Path(str(json_path) + ".part")

@@ -7,6 +7,8 @@ b to frame a, ``p_a = aTb @ p_b``. A velocity screw is
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["rot_x", "rot_y", "rot_z", "skew", "se3_exp", "se3_inverse", "transform_points"]
@@ -45,25 +47,27 @@ def se3_exp(xi) -> np.ndarray:
     Multiply ``xi`` by ``dt`` for a step of ``dt`` seconds; the result is
     ``aTa'``, the pose after the step in the frame before it.
     """
-    xi = np.asarray(xi, dtype=float)
-    v, w = xi[:3], xi[3:]
-    t = float(np.linalg.norm(w))
-    K = skew(w)
-    K2 = K @ K
+    vx, vy, vz, wx, wy, wz = (float(c) for c in np.asarray(xi, dtype=float).reshape(6))
+    t2 = wx * wx + wy * wy + wz * wz
+    t = math.sqrt(t2)
     if t < 1e-2:  # Taylor series (avoids the cancellation in t - sin t); next terms < 1e-20
-        t2 = t * t
         t4 = t2 * t2
         A = 1.0 - t2 / 6.0 + t4 / 120.0 - t4 * t2 / 5040.0
         B = 0.5 - t2 / 24.0 + t4 / 720.0 - t4 * t2 / 40320.0
         C = 1.0 / 6.0 - t2 / 120.0 + t4 / 5040.0 - t4 * t2 / 362880.0
     else:
-        A = np.sin(t) / t
-        B = (1.0 - np.cos(t)) / (t * t)
-        C = (t - np.sin(t)) / (t**3)
-    T = np.eye(4)
-    T[:3, :3] = np.eye(3) + A * K + B * K2
-    T[:3, 3] = (np.eye(3) + B * K + C * K2) @ v
-    return T
+        A = math.sin(t) / t
+        B = (1.0 - math.cos(t)) / t2
+        C = (t - math.sin(t)) / (t2 * t)
+    # element by element, with K^2 = w w^T - t^2 I (a few scalars beat a dozen small array operations)
+    xx, yy, zz, xy, xz, yz = wx * wx - t2, wy * wy - t2, wz * wz - t2, wx * wy, wx * wz, wy * wz
+    r = ((1.0 + B * xx, -A * wz + B * xy, A * wy + B * xz),
+         (A * wz + B * xy, 1.0 + B * yy, -A * wx + B * yz),
+         (-A * wy + B * xz, A * wx + B * yz, 1.0 + B * zz))
+    V = ((1.0 + C * xx, -B * wz + C * xy, B * wy + C * xz),
+         (B * wz + C * xy, 1.0 + C * yy, -B * wx + C * yz),
+         (-B * wy + C * xz, B * wx + C * yz, 1.0 + C * zz))
+    return np.array([[*r[k], V[k][0] * vx + V[k][1] * vy + V[k][2] * vz] for k in range(3)] + [[0.0, 0.0, 0.0, 1.0]])
 
 
 def se3_inverse(aTb: np.ndarray) -> np.ndarray:
