@@ -13,9 +13,9 @@ rays. So, with ``theta_0 < theta_1 < ... `` the vertices' bearings,
 ``e_k`` the first edge hit by the ray at ``(theta_k + theta_k+1) / 2``,
 
 and its boundary is the chain of those pieces in bearing order. The
-nearest edge of every sector is found at once (numpy over sectors x
-edges, in blocks), so a query costs O(n^2) arithmetic and no geometry
-library calls; sectors wider than 45 deg are split so that every ray meets
+nearest edge of every sector is found by testing every edge (a compiled
+loop over sectors x edges), so a query costs O(n^2) arithmetic and no
+geometry library calls; sectors wider than 45 deg are split so that every ray meets
 its edge's line at a bounded distance.
 
 An observer on the boundary (within 1e-9 m) is the degenerate case (rays
@@ -31,6 +31,7 @@ import math
 
 import numpy as np
 import shapely
+from numba import njit
 from shapely.geometry import Point, Polygon
 
 from vgnav.errors import VgnavError
@@ -38,7 +39,6 @@ from vgnav.errors import VgnavError
 __all__ = ["visibility_polygon", "boundary_edges"]
 
 _MAX_SECTOR_RAD = math.pi / 4
-_BLOCK = 1 << 18  # sectors x edges handled per numpy block
 
 
 def boundary_edges(poly: Polygon) -> np.ndarray:
@@ -65,8 +65,9 @@ def _sector_bearings(p: np.ndarray, a: np.ndarray) -> np.ndarray:
     closed = np.concatenate([theta, [theta[0] + 2 * math.pi]])
     gaps = np.diff(closed)
     k = np.maximum(1, np.ceil(gaps / _MAX_SECTOR_RAD).astype(int))
-    if np.any(k > 1):
-        theta = np.concatenate([t0 + g * np.arange(n) / n for t0, g, n in zip(closed[:-1], gaps, k)])
+    if np.any(k > 1):  # sector s split in k[s]: t0 + g i / k for i < k, every sector at once
+        i = np.arange(int(k.sum())) - np.repeat(np.cumsum(k) - k, k)
+        theta = np.repeat(closed[:-1], k) + np.repeat(gaps, k) * i / np.repeat(k, k)
         closed = np.concatenate([theta, [theta[0] + 2 * math.pi]])
     return closed
 
@@ -74,18 +75,34 @@ def _sector_bearings(p: np.ndarray, a: np.ndarray) -> np.ndarray:
 def _nearest_edge(p: np.ndarray, a: np.ndarray, e: np.ndarray, bearings: np.ndarray) -> np.ndarray:
     """For each ray from p at ``bearings``, the index of the first edge it crosses (-1: none)."""
     r = np.column_stack([np.cos(bearings), np.sin(bearings)])
-    ap = a - p
-    out = np.empty(len(r), dtype=int)
-    step = max(1, _BLOCK // max(len(a), 1))
-    for i in range(0, len(r), step):
-        rb = r[i:i + step]
-        denom = rb[:, None, 0] * e[None, :, 1] - rb[:, None, 1] * e[None, :, 0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (ap[None, :, 0] * e[None, :, 1] - ap[None, :, 1] * e[None, :, 0]) / denom
-            u = (ap[None, :, 0] * rb[:, None, 1] - ap[None, :, 1] * rb[:, None, 0]) / denom
-        t = np.where((np.abs(denom) > 1e-15) & (t > 0) & (u >= 0) & (u <= 1), t, np.inf)
-        best = np.argmin(t, axis=1)
-        out[i:i + step] = np.where(np.isfinite(t[np.arange(len(rb)), best]), best, -1)
+    d = _edge_distances(p, a, e)
+    order = np.argsort(d, kind="stable")
+    return _first_crossings(np.ascontiguousarray(r), np.ascontiguousarray(a - p), np.ascontiguousarray(e),
+                            order, d[order])
+
+
+@njit(cache=True)
+def _first_crossings(r, ap, e, order, dist):  # pragma: no cover - compiled
+    """Per ray ``r[i]`` (unit, from the observer), the edge ``ap[j] + u e[j]`` (relative to the observer) it
+    crosses first: ``t = (ap x e) / (r x e) > 0`` and ``u = (ap x r) / (r x e)`` in [0, 1], ``|r x e| > 1e-15``;
+    the lowest index among equal ``t``; -1 for none. The edges are tried nearest first (``order``, their
+    distances from the observer ``dist`` ascending) and the search stops at the first edge farther than the
+    nearest crossing found: no edge beyond it can be crossed nearer."""
+    out = np.full(r.shape[0], -1, np.int64)
+    for i in range(r.shape[0]):
+        rx, ry = r[i, 0], r[i, 1]
+        best = np.inf
+        for k in range(order.shape[0]):
+            if dist[k] > best:
+                break
+            j = order[k]
+            denom = rx * e[j, 1] - ry * e[j, 0]
+            if abs(denom) > 1e-15:
+                t = (ap[j, 0] * e[j, 1] - ap[j, 1] * e[j, 0]) / denom
+                if t > 0 and (t < best or (t == best and j < out[i])):
+                    u = (ap[j, 0] * ry - ap[j, 1] * rx) / denom
+                    if u >= 0 and u <= 1:
+                        best, out[i] = t, j
     return out
 
 
