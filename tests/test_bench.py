@@ -34,6 +34,9 @@ def test_bench_without_peers_times_vgnav_and_names_each_missing_peer(tmp_path, c
     servo = data["benchmarks"]["servo"]
     assert servo["starts"] == 3 and servo["peer_status"] == "not installed" and "mvtb" not in servo
     assert abs(servo["numpy"]["pose_book"][2][3] - 2.0) < 1e-3 and servo["numpy"]["steps_book"] > 10
+    loop = data["benchmarks"]["full-loop"]
+    assert loop["peer_status"] == "not installed" and "ir-sim" not in loop["scenes"]["fig4"]
+    assert loop["scenes"]["fig4"]["vgnav"]["n"] == 2 and min(loop["scenes"]["fig4"]["vgnav"]["steps"]) > 100
 
 
 def test_the_arbiter_tells_the_right_polygon_from_a_wrong_one():

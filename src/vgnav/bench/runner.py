@@ -13,7 +13,7 @@ from vgnav.bench.peers import PEERS, peers_dir
 
 __all__ = ["BENCHMARKS", "run_benchmarks", "machine"]
 
-BENCHMARKS = ("visibility", "servo")
+BENCHMARKS = ("visibility", "servo", "full-loop")
 SHARED_HOUSEEXPO = Path("..") / "shared" / "maps" / "houseexpo"
 
 
@@ -90,6 +90,18 @@ def _servo_lines(r: dict) -> list[str]:
     return out
 
 
+def _full_loop_lines(r: dict) -> list[str]:
+    out = [f"3. a full-loop step (geometric frame, strategy, kinematics) against {r['peer']} (one diff-drive robot, "
+           f"200-beam lidar, display off) ({r['peer_status']})", "",
+           "| scene | vgnav ms / step (median [quartiles]) | ir-sim ms / step | ratio (target >= 3) |", "|---|---|---|---|"]
+    for name, row in r["scenes"].items():
+        v, p = row["vgnav"], row.get("ir-sim")
+        out.append(f"| {name} | {1000 * v['median_s']:.3f} [{1000 * v['q1_s']:.3f}-{1000 * v['q3_s']:.3f}] | "
+                   + (f"{1000 * p['median_s']:.3f} [{1000 * p['q1_s']:.3f}-{1000 * p['q3_s']:.3f}] | "
+                      f"{row['ratio']:.2f} |" if p else "- | - |"))
+    return out
+
+
 def run_benchmarks(quick: bool = False, json_path: str | None = None, peers: str | None = None,
                    maps_dir: str | None = None, only=None, echo=print) -> dict:
     """Run the benchmarks (``only``: their names), print each table through ``echo``, and write everything to
@@ -120,6 +132,14 @@ def run_benchmarks(quick: bool = False, json_path: str | None = None, peers: str
         out["benchmarks"]["servo"] = res
         echo("")
         for line in _servo_lines(res):
+            echo(line)
+    if "full-loop" in names:
+        from vgnav.bench.full_loop import full_loop_benchmark
+
+        res = full_loop_benchmark(2 if quick else 6, root)
+        out["benchmarks"]["full-loop"] = res
+        echo("")
+        for line in _full_loop_lines(res):
             echo(line)
     if json_path:
         tmp = Path(str(json_path) + ".part")

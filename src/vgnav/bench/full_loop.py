@@ -1,0 +1,79 @@
+"""Benchmark 3: a full-loop step, vgnav against ir-sim (issue 15).
+
+One control period of vgnav: a geometric-sensor frame (visibility of the wall with occlusion against every edge
+of the map), the wall-following strategy, the safety monitor and the kinematics (:func:`~vgnav.sim.episode.
+run_episode`); of ir-sim: ``env.step()`` of one differential-drive robot with a 200-beam 2-D lidar over the
+same map's boundary, display off. On the paper's Fig. 4 wall (a 12 m wall in a 28 x 18 m box), from the Fig. 4
+starts: a step's time is a run's wall clock over its steps, the median over the runs. The ratio is ir-sim's
+step time over vgnav's (above 1: vgnav steps faster).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from vgnav.bench.peers import PEERS, PeerError, run_worker
+from vgnav.bench.timing import Timing
+
+FIG4_STARTS = [(-30.0, 0.5), (-120.0, 0.5), (0.0, 0.5), (-90.0, 0.5), (-30.0, -0.5), (0.0, 1.0)]
+LIDAR = {"number": 200, "range_max": 10.0, "angle_range": math.pi}
+IRSIM_STEPS = 200
+
+__all__ = ["full_loop_benchmark"]
+
+
+def _vgnav_fig4(starts) -> tuple[list[float], list[int], dict]:
+    from vgnav.io import default_robot_config
+    from vgnav.sim.episode import run_episode
+    from vgnav.sim.experiments import make_sensor
+    from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.sim.scenarios import wall_scenario
+    from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
+
+    robot = default_robot_config()
+    sc = wall_scenario(distance_m=robot.strategies.wall_distance_m, post_height_m=robot.camera.height_m)
+    params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=robot.strategies.stop_before_m,
+                                           side=sc.side)
+    per_step, steps = [], []
+    for k, (heading, offset) in enumerate([starts[0], *starts]):  # the first run warms up
+        x, y, th = sc.start_pose(offset, heading)
+        sensor = make_sensor(sc.world, robot, 0.0, 0, None, None)
+        strategy = WallFollowing(sc.wall_id, robot, params)
+        t = time.perf_counter()
+        ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)), sensor, strategy, max_time_s=180.0)
+        wall = time.perf_counter() - t
+        if k:
+            per_step.append(wall / max(len(ep.trajectory), 1))
+            steps.append(len(ep.trajectory))
+    fs = sc.world.plan.free_space
+    scene = {"name": "fig4", "rings": [np.asarray(r.coords).tolist() for r in [fs.exterior, *fs.interiors]],
+             "bounds": list(fs.bounds), "step_time": robot.camera.frame_period_s, "radius": robot.base.radius_m,
+             "lidar": LIDAR, "steps": IRSIM_STEPS, "warmup": 10,
+             "runs": [{"start": list(sc.start_pose(o, h)), "goal": [12.0, sc.start_pose(o, h)[1], 0.0]}
+                      for h, o in starts]}
+    return per_step, steps, scene
+
+
+def full_loop_benchmark(n_starts: int, root: Path) -> dict:
+    """The benchmark over the first ``n_starts`` Fig. 4 starts, with ir-sim from its environment under ``root``."""
+    starts = FIG4_STARTS[:n_starts]
+    per_step, steps, scene = _vgnav_fig4(starts)
+    result = {"scenes": {"fig4": {"vgnav": {**Timing.of(per_step).to_dict(), "steps": steps}}}}
+    peer = PEERS["ir-sim"]
+    python = peer.python(root)
+    status = "not installed" if python is None else "ran"
+    if python is not None:
+        try:
+            a = run_worker(python, "irsim_worker", {"scenes": [scene]})
+            for s in a["scenes"]:
+                row = result["scenes"][s["name"]]
+                row["ir-sim"] = Timing.of(r["seconds_per_step"] for r in s["runs"]).to_dict()
+                row["ratio"] = row["ir-sim"]["median_s"] / row["vgnav"]["median_s"]
+        except PeerError as err:
+            status = f"failed: {err}"
+    result["peer"], result["peer_status"] = peer.title, status
+    return result
