@@ -2,7 +2,7 @@ import math
 import warnings
 
 import pytest
-from shapely.geometry import Polygon
+from shapely.geometry import Point, Polygon
 
 from vgnav import Doorway, FloorPlan, MapError
 
@@ -53,3 +53,23 @@ def test_unknown_doorway_names_the_known_ones():
     plan = FloorPlan.from_rings(ROOM, doorways=[Doorway("D1", (6, 1), (6, 2))])
     with pytest.raises(MapError, match="doorways: D1"):
         plan.doorway("D9")
+
+
+def test_tiled_copies_of_the_office_join_into_one_floor_through_doorways():
+    """Four copies on a 2 x 2 grid: one polygon, each copy's own doorways renamed and moved, and one 0.9 m
+    doorway through each of the four shared walls (0.9 x 0.2 m of free space more each)."""
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.floorplan.tiling import tiled_floor
+
+    office = load_floor_plan("default")
+    floor = tiled_floor(office, 4)
+    assert floor.free_space.geom_type == "Polygon"
+    assert floor.free_space.area == pytest.approx(4 * office.free_space.area + 4 * 0.9 * 0.2, abs=1e-6)
+    joins = [d for d in floor.doorways if d.name.startswith("J")]
+    assert sorted(d.name for d in joins) == ["J0E", "J0N", "J1N", "J2E"]
+    assert len(floor.doorways) == 4 * len(office.doorways) + 4
+    moved = floor.doorway("C3.D1")
+    assert moved.post_a == pytest.approx((office.doorway("D1").post_a[0] + 20.0, office.doorway("D1").post_a[1] + 12.0))
+    for d in joins:
+        assert d.width_m == pytest.approx(0.9)
+        assert all(floor.free_space.boundary.distance(Point(p)) < 1e-6 for p in (d.post_a, d.post_b))
