@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import shapely
 from shapely.affinity import translate
 from shapely.geometry import LineString, Polygon, box
