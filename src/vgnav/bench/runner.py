@@ -102,12 +102,32 @@ def _full_loop_lines(r: dict) -> list[str]:
     return out
 
 
+def _run_visibility(quick, root, maps_dir):
+    from vgnav.bench.visibility import visibility_benchmark
+
+    return visibility_benchmark(_maps(maps_dir), 5 if quick else 20, root)
+
+
+def _run_servo(quick, root, maps_dir):
+    from vgnav.bench.servo import servo_benchmark
+
+    return servo_benchmark(3 if quick else 10, root)
+
+
+def _run_full_loop(quick, root, maps_dir):
+    from vgnav.bench.full_loop import full_loop_benchmark
+
+    return full_loop_benchmark(2 if quick else 6, root)
+
+
+_RUNS = {"visibility": _run_visibility, "servo": _run_servo, "full-loop": _run_full_loop}
+_LINES = {"visibility": _visibility_lines, "servo": _servo_lines, "full-loop": _full_loop_lines}
+
+
 def run_benchmarks(quick: bool = False, json_path: str | None = None, peers: str | None = None,
                    maps_dir: str | None = None, only=None, echo=print) -> dict:
     """Run the benchmarks (``only``: their names), print each table through ``echo``, and write everything to
     ``json_path`` (with the peers' versions and the machine) when given."""
-    from vgnav.bench.visibility import visibility_benchmark
-
     root = peers_dir(peers)
     versions = {}
     for name, peer in PEERS.items():
@@ -118,28 +138,11 @@ def run_benchmarks(quick: bool = False, json_path: str | None = None, peers: str
         if v == "not installed":
             echo(f"  {PEERS[name].title} is not installed (skipped): {PEERS[name].install.replace('DIR', str(root))}")
     out = {"machine": machine(), "peers": versions, "quick": quick, "benchmarks": {}}
-    names = list(only or BENCHMARKS)
-    if "visibility" in names:
-        res = visibility_benchmark(_maps(maps_dir), 5 if quick else 20, root)
-        out["benchmarks"]["visibility"] = res
+    for name in only or BENCHMARKS:
+        res = _RUNS[name](quick, root, maps_dir)
+        out["benchmarks"][name] = res
         echo("")
-        for line in _visibility_lines(res):
-            echo(line)
-    if "servo" in names:
-        from vgnav.bench.servo import servo_benchmark
-
-        res = servo_benchmark(3 if quick else 10, root)
-        out["benchmarks"]["servo"] = res
-        echo("")
-        for line in _servo_lines(res):
-            echo(line)
-    if "full-loop" in names:
-        from vgnav.bench.full_loop import full_loop_benchmark
-
-        res = full_loop_benchmark(2 if quick else 6, root)
-        out["benchmarks"]["full-loop"] = res
-        echo("")
-        for line in _full_loop_lines(res):
+        for line in _LINES[name](res):
             echo(line)
     if json_path:
         tmp = Path(str(json_path) + ".part")

@@ -47,7 +47,13 @@ def se3_exp(xi) -> np.ndarray:
     Multiply ``xi`` by ``dt`` for a step of ``dt`` seconds; the result is
     ``aTa'``, the pose after the step in the frame before it.
     """
-    vx, vy, vz, wx, wy, wz = (float(c) for c in np.asarray(xi, dtype=float).reshape(6))
+    e = se3_exp_elements(*(float(c) for c in np.asarray(xi, dtype=float).reshape(6)))
+    return np.array([e[0:4], e[4:8], e[8:12], (0.0, 0.0, 0.0, 1.0)])
+
+
+def se3_exp_elements(vx: float, vy: float, vz: float, wx: float, wy: float, wz: float) -> tuple:
+    """The top three rows of :func:`se3_exp` of the screw ``(v, w)``, row by row (12 floats), from scalars alone
+    (a few scalars beat a dozen small array operations; numba compiles it as it is for the compiled kernels)."""
     t2 = wx * wx + wy * wy + wz * wz
     t = math.sqrt(t2)
     if t < 1e-2:  # Taylor series (avoids the cancellation in t - sin t); next terms < 1e-20
@@ -59,15 +65,14 @@ def se3_exp(xi) -> np.ndarray:
         A = math.sin(t) / t
         B = (1.0 - math.cos(t)) / t2
         C = (t - math.sin(t)) / (t2 * t)
-    # element by element, with K^2 = w w^T - t^2 I (a few scalars beat a dozen small array operations)
+    # K^2 = w w^T - t^2 I
     xx, yy, zz, xy, xz, yz = wx * wx - t2, wy * wy - t2, wz * wz - t2, wx * wy, wx * wz, wy * wz
-    r = ((1.0 + B * xx, -A * wz + B * xy, A * wy + B * xz),
-         (A * wz + B * xy, 1.0 + B * yy, -A * wx + B * yz),
-         (-A * wy + B * xz, A * wx + B * yz, 1.0 + B * zz))
-    V = ((1.0 + C * xx, -B * wz + C * xy, B * wy + C * xz),
-         (B * wz + C * xy, 1.0 + C * yy, -B * wx + C * yz),
-         (-B * wy + C * xz, B * wx + C * yz, 1.0 + C * zz))
-    return np.array([[*r[k], V[k][0] * vx + V[k][1] * vy + V[k][2] * vz] for k in range(3)] + [[0.0, 0.0, 0.0, 1.0]])
+    return (1.0 + B * xx, -A * wz + B * xy, A * wy + B * xz,
+            (1.0 + C * xx) * vx + (-B * wz + C * xy) * vy + (B * wy + C * xz) * vz,
+            A * wz + B * xy, 1.0 + B * yy, -A * wx + B * yz,
+            (B * wz + C * xy) * vx + (1.0 + C * yy) * vy + (-B * wx + C * yz) * vz,
+            -A * wy + B * xz, A * wx + B * yz, 1.0 + B * zz,
+            (-B * wy + C * xz) * vx + (B * wx + C * yz) * vy + (1.0 + C * zz) * vz)
 
 
 def se3_inverse(aTb: np.ndarray) -> np.ndarray:

@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from vgnav.errors import UnderconstrainedTaskError
-from vgnav.geometry.se3 import se3_exp
+from vgnav.geometry.se3 import se3_exp, se3_exp_elements
 from vgnav.vision.features import point_interaction_matrix
 
 __all__ = ["point_ibvs_step", "point_ibvs_step_numpy", "run_point_ibvs", "HAVE_COMPILED"]
@@ -51,6 +51,8 @@ except ImportError:  # the compiled kernel is optional
 
 
 if njit is not None:
+    _exp_elements = njit(cache=True)(se3_exp_elements)
+
     @njit(cache=True)
     def _step_compiled(wTc, points_w, s_star, gain, dt, out):  # pragma: no cover - compiled
         """The iteration with explicit loops: ``out`` (4 x 4) the next pose; returns ``|e|``, or -1 when the
@@ -106,30 +108,12 @@ if njit is not None:
             for k in range(p + 1, 6):
                 acc -= Lc[k, p] * u[k]
             u[p] = acc / Lc[p, p]
-        # exp of the screw u dt (se3_exp's series: Rodrigues, and V for the translation)
-        vx, vy, vz = u[0] * dt, u[1] * dt, u[2] * dt
-        wx, wy, wz = u[3] * dt, u[4] * dt, u[5] * dt
-        th = math.sqrt(wx * wx + wy * wy + wz * wz)
-        if th < 1e-2:
-            t2 = th * th
-            t4 = t2 * t2
-            ca = 1.0 - t2 / 6.0 + t4 / 120.0 - t4 * t2 / 5040.0
-            cb = 0.5 - t2 / 24.0 + t4 / 720.0 - t4 * t2 / 40320.0
-            cc = 1.0 / 6.0 - t2 / 120.0 + t4 / 5040.0 - t4 * t2 / 362880.0
-        else:
-            ca = math.sin(th) / th
-            cb = (1.0 - math.cos(th)) / (th * th)
-            cc = (th - math.sin(th)) / (th * th * th)
-        K = np.array([[0.0, -wz, wy], [wz, 0.0, -wx], [-wy, wx, 0.0]])
-        K2 = K @ K
+        # exp of the screw u dt (se3_exp's, compiled)
+        el = _exp_elements(u[0] * dt, u[1] * dt, u[2] * dt, u[3] * dt, u[4] * dt, u[5] * dt)
         D = np.eye(4)
         for p in range(3):
-            for q in range(3):
-                eye = 1.0 if p == q else 0.0
-                D[p, q] = eye + ca * K[p, q] + cb * K2[p, q]
-            D[p, 3] = ((1.0 if p == 0 else 0.0) + cb * K[p, 0] + cc * K2[p, 0]) * vx \
-                + ((1.0 if p == 1 else 0.0) + cb * K[p, 1] + cc * K2[p, 1]) * vy \
-                + ((1.0 if p == 2 else 0.0) + cb * K[p, 2] + cc * K2[p, 2]) * vz
+            for q in range(4):
+                D[p, q] = el[4 * p + q]
         for p in range(4):
             for q in range(4):
                 acc = 0.0
