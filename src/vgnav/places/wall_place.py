@@ -56,7 +56,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 import shapely.ops
-from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry import LineString, Point, Polygon, box
 from shapely.geometry.polygon import orient
 
 from vgnav.floorplan.model import FloorPlan
@@ -349,7 +349,7 @@ def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None
     n = _inward_normal(plan, start, end)
     out_m, past_m = _reach(params, length)
     window = _rect(a, d, n, -past_m, length + past_m, -0.2, out_m)
-    local = free.intersection(window)
+    local = shapely.clip_by_rect(free, *window.bounds).intersection(window)
     parts = [g for g in getattr(local, "geoms", [local]) if g.geom_type == "Polygon" and not g.is_empty]
     corners = shapely.get_coordinates(free.boundary)
     corners = corners[shapely.contains_xy(window, corners[:, 0], corners[:, 1])]
@@ -387,9 +387,15 @@ def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None
             pieces.append(region)
     if not pieces:
         return Polygon()
-    if shrunk is None:
-        shrunk = plan.free_space.buffer(-params.clearance_m)
-    return shapely.union_all(pieces).intersection(shrunk)
+    band = shapely.union_all(pieces)
+    if shrunk is None:  # the free space shrunk by the clearance near the band (where it is the whole one's)
+        x0, y0, x1, y1 = band.bounds
+        grow = params.clearance_m + 0.1
+        shrunk = plan.free_space.intersection(box(x0 - grow, y0 - grow, x1 + grow, y1 + grow)).buffer(
+            -params.clearance_m)
+    else:
+        shrunk = shapely.clip_by_rect(shrunk, *band.bounds)
+    return band.intersection(shrunk)
 
 
 def _cones(vertices: np.ndarray, qa, qb, reach_m: float) -> list[Polygon]:
@@ -520,13 +526,22 @@ def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room
     if shrunk is None:
         shrunk = plan.free_space.buffer(-params.clearance_m)
     dist = params.wall_distance_m if distance_m is None else distance_m
-    kept = shrunk.buffer(-params.approach_margin_m) if params.approach_margin_m > 0 else shrunk
+    # the longest approach from the region: from its pose farthest off the line, at approach_rad
+    t = (shapely.get_coordinates(region) - np.asarray(start, float)) @ normal
+    back = max(float(t.max()) - dist, dist - float(t.min()), 0.0) / math.sin(params.approach_rad) + 1.0
+    # the free space near the region only: every boundary segment an approach from the region can meet lies
+    # within that reach of it, and the window's own sides, shrunk by the margin, stay beyond it (so the work per
+    # wall does not grow with the map)
+    reach = back + params.approach_margin_m + 1.0
+    x0, y0, x1, y1 = region.bounds
+    near = shrunk.intersection(box(x0 - reach, y0 - reach, x1 + reach, y1 + reach))
+    kept = near.buffer(-params.approach_margin_m) if params.approach_margin_m > 0 else near
     blocked = approach_blocked(kept, start, end, normal, side, dist, params.approach_rad, params.range_m, region,
-                               params.approach_margin_m)
+                               params.approach_margin_m, back_m=back)
     if params.approach_margin_m > 0:  # from within the margin of an obstacle, a way that closes in on it
         band = region.difference(kept)  # (within CLOSING_IN_RAD of the obstacle's direction, it runs on)
         if not band.is_empty:
-            blocked = blocked.union(approach_blocked(shrunk, start, end, normal, side, dist, params.approach_rad,
+            blocked = blocked.union(approach_blocked(near, start, end, normal, side, dist, params.approach_rad,
                                                      params.range_m, band, params.approach_margin_m,
                                                      back_m=params.approach_margin_m / math.sin(CLOSING_IN_RAD)))
     if not blocked.is_empty:
