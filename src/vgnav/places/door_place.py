@@ -35,6 +35,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import shapely
 from shapely.geometry import LineString, Point, Polygon, box
 
 from vgnav.floorplan.door_frame import FRAME_WIDTH_M, posts_framed
@@ -117,8 +118,8 @@ def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorP
         return shrunk
     if params.frame_width_m is not None and not posts_framed(plan, door, side, params.frame_width_m):
         return Polygon()
-    seen = visibility_polygon(plan.free_space, post_eye(plan, door, side, 0, params.post_inset_m)).intersection(
-        visibility_polygon(plan.free_space, post_eye(plan, door, side, 1, params.post_inset_m)))
+    seen = _seen_within_range(plan, post_eye(plan, door, side, 0, params.post_inset_m), params.range_m).intersection(
+        _seen_within_range(plan, post_eye(plan, door, side, 1, params.post_inset_m), params.range_m))
     n = side * door.normal
     c_min, r_min = horopter(a, b, params.alpha_min_rad, n)
     c_max, r_max = horopter(a, b, params.alpha_max_rad, n)
@@ -132,6 +133,19 @@ def door_place_region(plan: FloorPlan, door: Doorway, side: float, params: DoorP
     if setpoint is not None and not region.is_empty:
         region = region.intersection(setpoint_sight(shrunk, setpoint, params.range_m + params.range_m))
     return region
+
+
+def _seen_within_range(plan: FloorPlan, eye, range_m: float) -> Polygon:
+    """What ``eye`` sees of the free space within ``range_m``: the visibility polygon in the free space clipped to
+    the square round the eye (a sight line shorter than the range stays inside it, so the two agree there;
+    the place is cut to the range afterwards), the piece of it that holds the eye."""
+    if not math.isfinite(range_m):
+        return visibility_polygon(plan.free_space, eye)
+    x, y, r = float(eye[0]), float(eye[1]), range_m + 0.1
+    near = shapely.clip_by_rect(plan.free_space, x - r, y - r, x + r, y + r)
+    here = Point(eye)
+    part = next((g for g in getattr(near, "geoms", [near]) if g.geom_type == "Polygon" and g.covers(here)), None)
+    return visibility_polygon(part if part is not None else plan.free_space, eye)
 
 
 SIGHT_TOLERANCE_M = 0.005  # the shrunk free space is simplified this much for the setpoint's visibility polygon
