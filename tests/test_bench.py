@@ -6,6 +6,7 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pytest
 from shapely.geometry import Point, box
 
 from vgnav.bench.visibility import _arbitrate, observers_in
@@ -20,7 +21,8 @@ def test_bench_without_peers_times_vgnav_and_names_each_missing_peer(tmp_path, c
     maps.mkdir()
     shutil.copy(MAPS / "616b8b905c793034ca57032351589df0.json", maps)
     out = tmp_path / "bench.json"
-    code = main(["bench", "--quick", "--peers", str(tmp_path / "no-peers"), "--maps", str(maps), "--json", str(out)])
+    code = main(["bench", "--quick", "--peers", str(tmp_path / "no-peers"), "--maps", str(maps), "--json", str(out),
+                 "--only", "visibility", "servo", "full-loop"])
     printed = capsys.readouterr().out
     assert code == 0
     for title in ("VisiLibity1", "Machine Vision Toolbox for Python", "ir-sim"):
@@ -59,3 +61,13 @@ def test_bench_on_a_folder_that_is_not_there_is_one_line_and_status_2(tmp_path, 
     code = main(["bench", "--quick", "--maps", str(tmp_path / "nowhere")])
     out, err = capsys.readouterr()
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1 and "nowhere" in err
+
+
+def test_a_build_is_timed_in_its_own_process_and_the_growth_fitted():
+    from vgnav.bench.builds import _build, growth_exponent
+
+    row = _build("home", str(MAPS / "616b8b905c793034ca57032351589df0.json"), 300)
+    assert row["vertices"] == 40 and row["places"] > 0 and row["seconds"] > 0 and row["peak_mb"] >= 0
+    assert growth_exponent([1, 2, 4, 8], [3.0, 6.0, 12.0, 24.0]) == pytest.approx(1.0)
+    assert growth_exponent([10, 100], [1.0, 100.0]) == pytest.approx(2.0)
+    assert growth_exponent([5], [1.0]) is None

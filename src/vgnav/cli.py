@@ -769,7 +769,7 @@ def cmd_bench(args) -> int:
     if args.maps and not Path(args.maps).is_dir():
         raise ArgumentError(f"{brief(args.maps)} is not a folder", "--maps")
     _output_path(args.json, "--json", (".json",))
-    run_benchmarks(quick=args.quick, json_path=args.json, peers=args.peers, maps_dir=args.maps)
+    run_benchmarks(quick=args.quick, json_path=args.json, peers=args.peers, maps_dir=args.maps, only=args.only)
     return 0
 
 
@@ -1003,6 +1003,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "~/.cache/vgnav/peers)")
     p.add_argument("--maps", metavar="DIR", help="HouseExpo homes (JSON) to benchmark on (default "
                    "../shared/maps/houseexpo when there, else the default office)")
+    p.add_argument("--only", nargs="+", metavar="NAME", choices=["visibility", "servo", "full-loop", "builds"],
+                   help="run only these: visibility, servo, full-loop, builds (default all)")
     p.set_defaults(func=cmd_bench)
     return parser
 

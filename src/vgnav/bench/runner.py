@@ -13,7 +13,7 @@ from vgnav.bench.peers import PEERS, peers_dir
 
 __all__ = ["BENCHMARKS", "run_benchmarks", "machine"]
 
-BENCHMARKS = ("visibility", "servo", "full-loop")
+BENCHMARKS = ("visibility", "servo", "full-loop", "builds")
 SHARED_HOUSEEXPO = Path("..") / "shared" / "maps" / "houseexpo"
 
 
@@ -23,16 +23,28 @@ def machine() -> dict:
             "cpus": os.cpu_count(), "python": platform.python_version()}
 
 
-def _maps(maps_dir: str | None) -> list:
-    """(name, free space) of the HouseExpo homes in ``maps_dir`` (default ``../shared/maps/houseexpo`` when
-    there), by vertex count; the embedded office when there are none."""
+def _home_files(maps_dir: str | None) -> list[tuple[str, str]]:
+    """(name, file) of the HouseExpo homes in ``maps_dir`` (default ``../shared/maps/houseexpo`` when there), by
+    vertex count."""
     from vgnav.floorplan import load_floor_plan
 
     root = Path(maps_dir) if maps_dir else SHARED_HOUSEEXPO
     files = sorted(f for f in root.glob("*.json") if f.name != "INDEX.json") if root.is_dir() else []
-    plans = [(f.stem[:8], load_floor_plan(str(f)).free_space) for f in files] or \
+    sized = []
+    for f in files:
+        fs = load_floor_plan(str(f)).free_space
+        sized.append((len(fs.exterior.coords) + sum(len(h.coords) for h in fs.interiors), f.stem[:8], str(f)))
+    return [(name, path) for _, name, path in sorted(sized)]
+
+
+def _maps(maps_dir: str | None) -> list:
+    """(name, free space) of the homes (:func:`_home_files`), by vertex count; the embedded office when there
+    are none."""
+    from vgnav.floorplan import load_floor_plan
+
+    homes = _home_files(maps_dir)
+    return [(name, load_floor_plan(path).free_space) for name, path in homes] or \
         [("default", load_floor_plan("default").free_space)]
-    return sorted(plans, key=lambda m: len(m[1].exterior.coords) + sum(len(h.coords) for h in m[1].interiors))
 
 
 def _ms(t: dict) -> str:
@@ -120,8 +132,34 @@ def _run_full_loop(quick, root, maps_dir):
     return full_loop_benchmark(2 if quick else 6, root)
 
 
-_RUNS = {"visibility": _run_visibility, "servo": _run_servo, "full-loop": _run_full_loop}
-_LINES = {"visibility": _visibility_lines, "servo": _servo_lines, "full-loop": _full_loop_lines}
+def _run_builds(quick, root, maps_dir):
+    from vgnav.bench.builds import build_benchmark
+
+    homes = _home_files(maps_dir)
+    if quick and homes:
+        homes = [homes[0], homes[len(homes) // 2], homes[-1]]
+    return build_benchmark(homes, [1, 2, 4] if quick else [1, 2, 4, 8, 16, 32, 64])
+
+
+def _builds_lines(r: dict) -> list[str]:
+    out = ["5. building the place model as maps grow (each in a fresh process)", "",
+           "| map | vertices | places | build s | peak MB |", "|---|---|---|---|---|"]
+    for row in r["rows"]:
+        if "seconds" in row:
+            out.append(f"| {row['map']} | {row['vertices']} | {row['places']} | {row['seconds']:.2f} | "
+                       f"{row['peak_mb']:.0f} |")
+        else:
+            out.append(f"| {row['map']} | - | - | {row['error']} | - |")
+    fmt = (lambda v: "-" if v is None else f"{v:.2f}")
+    largest = r["largest_home_s"]
+    out += ["", f"growth exponent: tiled offices {fmt(r['tiled_exponent'])} (target <= 1.3), homes by vertices "
+            f"{fmt(r['homes_exponent'])}; the largest home {fmt(largest)} s (target < 10 s)"]
+    return out
+
+
+_RUNS = {"visibility": _run_visibility, "servo": _run_servo, "full-loop": _run_full_loop, "builds": _run_builds}
+_LINES = {"visibility": _visibility_lines, "servo": _servo_lines, "full-loop": _full_loop_lines,
+          "builds": _builds_lines}
 
 
 def run_benchmarks(quick: bool = False, json_path: str | None = None, peers: str | None = None,

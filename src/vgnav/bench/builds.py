@@ -1,0 +1,72 @@
+"""Benchmark 5: building the place model as maps grow (issue 15).
+
+The HouseExpo homes by vertex count, and floors of 1 to 64 copies of the default office tiled into one
+(:func:`~vgnav.floorplan.tiling.tiled_floor`): each built once in a fresh Python process (``build_place_model``
+on the default robot), its wall time and peak memory (the process's maximum resident set, less the same
+process's before the build) read there. The growth exponent is the slope of log(time) on log(size) (vertices
+for the homes, copies for the tiled floors), least squares.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+
+__all__ = ["build_benchmark", "growth_exponent"]
+
+CHILD = r"""
+import json, resource, sys, time
+from vgnav.floorplan import load_floor_plan
+from vgnav.floorplan.tiling import tiled_floor
+from vgnav.io import default_robot_config
+from vgnav.places.build import build_place_model
+kind, arg = sys.argv[1], sys.argv[2]
+plan = tiled_floor(load_floor_plan("default"), int(arg)) if kind == "tiled" else load_floor_plan(arg)
+robot = default_robot_config()
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+t = time.perf_counter()
+model = build_place_model(plan, robot)
+seconds = time.perf_counter() - t
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+fs = plan.free_space
+vertices = len(fs.exterior.coords) - 1 + sum(len(h.coords) - 1 for h in fs.interiors)
+print(json.dumps({"seconds": seconds, "peak_mb": (peak - before) / 1024, "vertices": vertices,
+                  "places": len(model.places), "nodes": model.graph.number_of_nodes()}))
+"""
+
+
+def _build(kind: str, arg: str, timeout_s: float) -> dict:
+    try:
+        r = subprocess.run([sys.executable, "-c", CHILD, kind, arg], capture_output=True, text=True,
+                           timeout=timeout_s, check=False)
+    except subprocess.TimeoutExpired:
+        return {"error": f"no answer within {timeout_s:.0f} s"}
+    if r.returncode != 0:
+        return {"error": " | ".join(r.stderr.strip().splitlines()[-2:])}
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def growth_exponent(sizes, seconds) -> float | None:
+    """The slope of log(seconds) on log(sizes), least squares (None for fewer than two sizes)."""
+    x, y = np.log(np.asarray(sizes, float)), np.log(np.asarray(seconds, float))
+    if len(x) < 2 or np.ptp(x) == 0:
+        return None
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def build_benchmark(homes: list[tuple[str, str]], copies: list[int], timeout_s: float = 1800.0) -> dict:
+    """Builds of ``homes`` ((name, file)) and of tiled offices of each of ``copies``, with the two exponents."""
+    rows = [{"map": name, "kind": "home", **_build("home", path, timeout_s)} for name, path in homes]
+    rows += [{"map": f"office x {n}", "kind": "tiled", "copies": n, **_build("tiled", str(n), timeout_s)}
+             for n in copies]
+    ok = [r for r in rows if "seconds" in r]
+    home = [r for r in ok if r["kind"] == "home"]
+    tiled = [r for r in ok if r["kind"] == "tiled"]
+    return {"rows": rows,
+            "homes_exponent": growth_exponent([r["vertices"] for r in home], [r["seconds"] for r in home]),
+            "tiled_exponent": growth_exponent([r["copies"] for r in tiled], [r["seconds"] for r in tiled]),
+            "largest_home_s": max((r["seconds"] for r in home if r["vertices"] == max(h["vertices"] for h in home)),
+                                  default=None)}
