@@ -10,7 +10,10 @@ nothing to find. The renderer draws the frame from :func:`frame_walls`; the door
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
+from shapely import points
 
 from vgnav.floorplan.model import Doorway, FloorPlan
 
@@ -52,10 +55,12 @@ def _wall_segments(plan: FloorPlan) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(a), np.concatenate(b)
 
 
+@lru_cache(maxsize=1024)
 def posts_framed(plan: FloorPlan, door: Doorway, side: float, width_m: float = FRAME_WIDTH_M) -> bool:
     """Whether each post of ``door`` (one face of a doorway) has its frame on a wall piece that faces ``side``
     (+1 the side ``door.normal`` points to, -1 the other): a framed piece (:func:`frame_walls`) with free space
-    ``FACE_PROBE_M`` off it towards that side, at a point of it within ``width_m`` of the post."""
+    ``FACE_PROBE_M`` off it towards that side, at a point of it within ``width_m`` of the post. Remembered per
+    plan, door and side (the place's pointwise test asks it at every point)."""
     a, b = _wall_segments(plan)
     posts = np.array([door.post_a, door.post_b], float)
     framing = frame_walls(a, b, posts, np.array([door.direction, door.direction]), width_m)
@@ -71,8 +76,6 @@ def posts_framed(plan: FloorPlan, door: Doorway, side: float, width_m: float = F
 def _faces(plan: FloorPlan, p: np.ndarray, q: np.ndarray, post: np.ndarray, probe: np.ndarray,
            width_m: float) -> bool:
     """Free space just off segment ``p -> q`` along ``probe``, at a point of it within ``width_m`` of ``post``."""
-    from shapely import points
-
     ab = q - p
     t0 = float(np.clip(((post - p) @ ab) / max(ab @ ab, 1e-12), 0, 1))
     ts = np.clip(t0 + np.linspace(-1, 1, 9) * width_m / max(float(np.linalg.norm(ab)), 1e-12), 0, 1)
