@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["wrap_angle"]
@@ -13,6 +15,8 @@ def wrap_angle(angle_rad):
     ``wrap(a) = a - 2 pi * ceil((a - pi) / (2 pi))``; works element-wise on
     arrays and returns a float for a scalar.
     """
+    if isinstance(angle_rad, float):  # a python or numpy float: the same formula in floats
+        return angle_rad - 2.0 * math.pi * math.ceil((angle_rad - math.pi) / (2.0 * math.pi))
     a = np.asarray(angle_rad, dtype=float)
     wrapped = a - 2.0 * np.pi * np.ceil((a - np.pi) / (2.0 * np.pi))
     return float(wrapped) if wrapped.ndim == 0 else wrapped

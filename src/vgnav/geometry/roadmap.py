@@ -27,6 +27,8 @@ class VisibilityRoadmap:
         self.region = region
         poly = region.simplify(tolerance_m) if not region.is_empty else region
         self._poly = poly
+        if not poly.is_empty:
+            shapely.prepare(poly)  # snap's point-in-region test, asked for every way the planner weighs
         self._inside = poly.buffer(1e-6) if not poly.is_empty else None
         if self._inside is not None:
             shapely.prepare(self._inside)

@@ -529,8 +529,12 @@ def fix_sight(world, robot_cfg) -> FixSight:
 
 def stretch_roadmap(world, robot_cfg) -> VisibilityRoadmap:
     """The roadmap of the region the last stretch drives in: free space shrunk by the robot's radius, the
-    safety margin and 0.1 m."""
-    return VisibilityRoadmap(world.plan.free_space.buffer(-(robot_cfg.base.clearance_m + 0.1)))
+    safety margin and 0.1 m; built once per world and margin (the map's preprocessing: its vertices' visibility
+    graph), then reused by every plan on that world."""
+    margin_m = float(robot_cfg.base.clearance_m) + 0.1
+    if margin_m not in world.roadmaps:
+        world.roadmaps[margin_m] = VisibilityRoadmap(world.plan.free_space.buffer(-margin_m))
+    return world.roadmaps[margin_m]
 
 
 def _tilt(robot_cfg, text: str) -> float:

@@ -35,7 +35,7 @@ def floor_points_from_image(xy, pan_rad: float, tilt_rad: float, offset_m) -> np
     """Floor points (N, 2) in the base frame under normalized image points ``xy`` (N, 2); NaN above the horizon."""
     xy = np.atleast_2d(np.asarray(xy, float))
     R = base_R_camera(pan_rad, tilt_rad)
-    d = np.column_stack([xy, np.ones(len(xy))]) @ R.T
+    d = xy @ R[:, :2].T + R[:, 2]  # (x, y, 1) @ R^T
     P = np.asarray(offset_m, float)
     with np.errstate(divide="ignore", invalid="ignore"):
         lam = np.where(d[:, 2] < -1e-12, -P[2] / d[:, 2], np.nan)

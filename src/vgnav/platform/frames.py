@@ -17,6 +17,8 @@ the columns of ``bRc`` (at ``psi = phi = 0``: z_c forward, x_c right, y_c down).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from vgnav.geometry.se2 import rot2
@@ -26,12 +28,11 @@ __all__ = ["base_R_camera", "world_T_base", "world_T_camera"]
 
 def base_R_camera(pan_rad: float, tilt_rad: float) -> np.ndarray:
     """``bRc``: the camera axes (columns x_c, y_c, z_c) in the base frame."""
-    cp, sp = np.cos(pan_rad), np.sin(pan_rad)
-    ct, st = np.cos(tilt_rad), np.sin(tilt_rad)
-    x_c = [sp, -cp, 0.0]
-    y_c = [-st * cp, -st * sp, -ct]
-    z_c = [ct * cp, ct * sp, -st]
-    return np.column_stack([x_c, y_c, z_c])
+    cp, sp = math.cos(pan_rad), math.sin(pan_rad)
+    ct, st = math.cos(tilt_rad), math.sin(tilt_rad)
+    return np.array([[sp, -st * cp, ct * cp],  # columns x_c, y_c, z_c
+                     [-cp, -st * sp, ct * sp],
+                     [0.0, -ct, -st]])
 
 
 def world_T_base(x_m: float, y_m: float, theta_rad: float) -> np.ndarray:

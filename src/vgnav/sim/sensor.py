@@ -25,7 +25,8 @@ import numpy as np
 from vgnav.geometry.se3 import se3_inverse, transform_points
 from vgnav.sim.world import WallLandmark, World
 from vgnav.vision.camera import CameraIntrinsics, project_points
-from vgnav.vision.lines import line_through_image_points, project_segments
+from vgnav.sim.wall_view import visible_wall_parts
+from vgnav.vision.lines import line_through_image_points
 
 __all__ = [
     "PointObservation",
@@ -204,56 +205,35 @@ class GeometricSensor:
                 points.append(PointObservation(door.id, int(i), proj.uv[i].copy(), proj.xy[i].copy()))
         lines = []
         walls = self.world.walls
-        near = self._walls_in_range(eye)
-        if attend is not None and near.size:
-            near = near[[walls[k].id in attend for k in near]]
-        if near.size:
-            starts, ends = self.world.wall_starts[near], self.world.wall_ends[near]
-            seg = project_segments(transform_points(cTw, starts), transform_points(cTw, ends), self.intrinsics)
-            for k in np.flatnonzero(seg.visible):
-                obs = self._wall_observation(walls[near[k]], seg.ends_cam[k], wTc, cTw, eye)
-                if obs is not None:
-                    lines.append(obs)
+        parts = visible_wall_parts(cTw, self.world.wall_starts[:, :2], self.world.wall_ends[:, :2],
+                                   self.world.wall_lengths, eye, np.asarray(self.intrinsics.normalized_bounds),
+                                   1e-3, float(self.max_range_m))
+        for k in np.flatnonzero(~np.isnan(parts[:, 0])):
+            if attend is not None and walls[k].id not in attend:
+                continue
+            obs = self._wall_observation(walls[k], (parts[k, 0], parts[k, 1]), cTw, eye)
+            if obs is not None:
+                lines.append(obs)
         return Measurement(t_s, tuple(points), tuple(lines))
 
-    def _walls_in_range(self, eye) -> np.ndarray:
-        """Indices of the walls with some point within range of the eye (distance to each segment, vectorized)."""
-        a, b = self.world.wall_starts, self.world.wall_ends
-        if not len(a):
-            return np.zeros(0, dtype=int)
-        d = b - a
-        t = np.clip(np.einsum("ij,ij->i", eye - a, d) / np.maximum(np.einsum("ij,ij->i", d, d), 1e-300), 0.0, 1.0)
-        closest = a + t[:, None] * d
-        return np.flatnonzero(np.linalg.norm(closest - eye, axis=1) <= self.max_range_m)
-
-    def _wall_observation(self, wall: WallLandmark, ends_cam, wTc, cTw, eye) -> LineObservation | None:
-        """The visible part of a wall whose segment reaches into the image (``ends_cam``: that part's ends)."""
-        # the part in the image, as parameters t along the wall
-        in_image_w = transform_points(wTc, ends_cam)[:, :2]
-        t = np.sort([(q - wall.start) @ wall.direction for q in in_image_w])
-        t = self._clip_to_range(wall, eye, t)
-        if t is None:
-            return None
+    def _wall_observation(self, wall: WallLandmark, t, cTw, eye) -> LineObservation | None:
+        """The line of a wall's stretch ``t = (t0, t1)`` (m along it: the part imaged and within range,
+        :func:`~vgnav.sim.wall_view.visible_wall_parts`), cut to its longest unoccluded run."""
         t = self._longest_unoccluded(wall, eye, t)
         if t is None:
             return None
-        floor = np.array([[*(wall.start + ti * wall.direction), 0.0] for ti in t])
-        Pc = transform_points(cTw, floor)
-        xy = Pc[:, :2] / Pc[:, 2:3]
+        K = self.intrinsics
+        (sx, sy), (dx, dy) = wall.start, wall.direction
+        xy = np.empty((2, 2))
+        for j in range(2):  # the ends on the floor (z = 0) into the camera frame, then the image plane
+            fx, fy = sx + t[j] * dx, sy + t[j] * dy
+            X = cTw[0, 0] * fx + cTw[0, 1] * fy + cTw[0, 3]
+            Y = cTw[1, 0] * fx + cTw[1, 1] * fy + cTw[1, 3]
+            Z = cTw[2, 0] * fx + cTw[2, 1] * fy + cTw[2, 3]
+            xy[j] = X / Z, Y / Z
         rho, theta = line_through_image_points(xy[0], xy[1])
-        return LineObservation(wall.id, rho, theta, self.intrinsics.to_pixels(xy), xy)
-
-    def _clip_to_range(self, wall: WallLandmark, eye, t):
-        """Restrict [t0, t1] to floor points within ``max_range_m`` of the optical centre."""
-        # |s + t d - e|^2 <= r^2 with s, d on the floor (z = 0) and e the eye
-        s = np.array([*wall.start, 0.0]) - eye
-        d = np.array([*wall.direction, 0.0])
-        b, c = s @ d, s @ s - self.max_range_m**2
-        disc = b * b - c
-        if disc < 0:
-            return None
-        lo, hi = max(t[0], -b - math.sqrt(disc)), min(t[1], -b + math.sqrt(disc))
-        return (lo, hi) if hi - lo > 1e-6 else None
+        uv = np.column_stack([K.fx_px * xy[:, 0] + K.cx_px, K.fy_px * xy[:, 1] + K.cy_px])
+        return LineObservation(wall.id, rho, theta, uv, xy)
 
     def _longest_unoccluded(self, wall: WallLandmark, eye, t):
         """The longest run of [t0, t1] seen from the eye, its ends refined by bisection to 1 mm."""

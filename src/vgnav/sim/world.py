@@ -20,7 +20,7 @@ from typing import Iterable
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString, Point
+from shapely.geometry import LineString
 
 from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.floorplan.model import POST_HEIGHT_M
@@ -117,6 +117,9 @@ class World:
     landmarks: object = None
     doors: tuple[DoorLandmark, ...] = field(init=False)
     walls: tuple[WallLandmark, ...] = field(init=False)
+    roadmaps: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+    """Roadmaps of the plan's free space shrunk by a margin (m -> :class:`~vgnav.geometry.roadmap.VisibilityRoadmap`),
+    built once per world and reused by every plan on it (:func:`vgnav.navigation.executor.stretch_roadmap`)."""
 
     def __post_init__(self):
         h = self.post_height_m
@@ -149,7 +152,10 @@ class World:
         # wall/floor lines as arrays (3-D, z = 0) for per-frame culling and projection
         self.wall_starts = np.array([[*w.start, 0.0] for w in walls]).reshape(-1, 3)
         self.wall_ends = np.array([[*w.end, 0.0] for w in walls]).reshape(-1, 3)
+        self.wall_lengths = np.array([w.length_m for w in walls], float)
         self._obstacles = self._build_obstacles()
+        self.obstacle_edges = _edges_of(self._obstacles)
+        self._boundary_edges = _edges_of(self.plan.free_space.boundary)
 
     @classmethod
     def for_robot(cls, plan: FloorPlan, robot, landmarks=None, blocked_doors: Iterable[str] = ()) -> "World":
@@ -212,25 +218,34 @@ class World:
         Targets on a wall are pulled ``nudge_m`` towards the eye first, so
         touching their own wall does not count as occlusion.
         """
-        eye = np.asarray(eye_xy, float)
-        t = np.atleast_2d(np.asarray(targets_xy, float))
-        d = eye - t
-        dist = np.linalg.norm(d, axis=1)
-        pulled = t + d * (np.minimum(nudge_m, 0.5 * dist) / np.maximum(dist, 1e-300))[:, None]
-        lines = shapely.linestrings(np.stack([np.broadcast_to(eye, t.shape), pulled], axis=1))
-        return ~shapely.intersects(lines, self._obstacles)
+        from vgnav.sim.occlusion import segments_blocked
+
+        t = np.ascontiguousarray(np.atleast_2d(np.asarray(targets_xy, float)))
+        return ~segments_blocked(float(eye_xy[0]), float(eye_xy[1]), t, self.obstacle_edges, float(nudge_m))
 
     def sees_whole_segment(self, eye_xy, a_xy, b_xy) -> bool:
         """Whether the triangle from the eye to the segment a-b (just off its wall) is free of walls."""
-        tri = shapely.polygons([eye_xy, a_xy, b_xy, eye_xy])
-        return not shapely.intersects(tri, self._obstacles)
+        from vgnav.sim.occlusion import triangle_blocked
+
+        return not triangle_blocked(float(eye_xy[0]), float(eye_xy[1]), float(a_xy[0]), float(a_xy[1]),
+                                    float(b_xy[0]), float(b_xy[1]), self.obstacle_edges)
 
     def clearance_m(self, x_m: float, y_m: float, radius_m: float = 0.0) -> float:
         """Distance from the robot's disc (centre (x, y), radius) to the nearest wall or panel; negative inside one."""
-        p = Point(x_m, y_m)
-        d = self._obstacles.distance(p)
-        inside = self.plan.free_space.covers(p)
-        return (d if inside else -d) - radius_m
+        from vgnav.sim.occlusion import distance_and_inside
+
+        d, inside = distance_and_inside(float(x_m), float(y_m), self.obstacle_edges, self._boundary_edges)
+        return (d if inside or d == 0.0 else -d) - radius_m  # on the boundary: covered
+
+
+def _edges_of(lines) -> np.ndarray:
+    """The straight pieces ``(x0, y0, x1, y1)`` (M, 4) of a (multi-)line geometry."""
+    pieces = []
+    for part in shapely.get_parts(lines):
+        c = shapely.get_coordinates(part)
+        if len(c) >= 2:
+            pieces.append(np.hstack([c[:-1], c[1:]]))
+    return np.ascontiguousarray(np.vstack(pieces) if pieces else np.zeros((0, 4)))
 
 
 def _sight_points(plan: FloorPlan, item) -> np.ndarray:

@@ -14,6 +14,7 @@ centre, whose normal is ``n = P1 x P2``: ``n_x x + n_y y + n_z = 0``, so
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,6 +42,8 @@ def normalize_line(rho, theta):
     the principal point (``rho = 0``) takes ``theta`` in ``(-pi/2, pi/2]``.
     Element-wise on arrays.
     """
+    if isinstance(rho, float) and isinstance(theta, float):  # a scalar (python float or numpy float64)
+        return _normalize_scalar(rho, theta)
     rho = np.asarray(rho, dtype=float)
     theta = np.asarray(theta, dtype=float)
     flip = rho < 0
@@ -54,6 +57,30 @@ def normalize_line(rho, theta):
     return rho_n, theta_n
 
 
+def _wrap(a: float) -> float:
+    """:func:`~vgnav.geometry.angles.wrap_angle` of one float."""
+    return a - 2.0 * math.pi * math.ceil((a - math.pi) / (2.0 * math.pi))
+
+
+def _normalize_scalar(rho: float, theta: float) -> tuple[float, float]:
+    """:func:`normalize_line` of one line, in floats (the same values as the array path)."""
+    if rho < 0:
+        rho, theta = -rho, theta + math.pi
+    rho = rho + 0.0
+    theta = _wrap(theta)
+    if rho == 0:
+        theta = _wrap(2.0 * theta) / 2.0
+    return float(rho), float(theta)
+
+
+def _line_scalar(nx: float, ny: float, nz: float) -> tuple[float, float]:
+    """:func:`_line_from_homogeneous` of one row, in floats: canonical ``(rho, theta)``, NaN when degenerate."""
+    k = math.hypot(nx, ny)
+    if not k > 1e-12 * max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-300):
+        return math.nan, math.nan
+    return _normalize_scalar(-nz / k, math.atan2(ny, nx))
+
+
 def nearest_line_representation(rho, theta, rho_ref, theta_ref):
     """The representation of the line ``(rho, theta)`` closest to ``(rho_ref, theta_ref)``.
 
@@ -62,6 +89,11 @@ def nearest_line_representation(rho, theta, rho_ref, theta_ref):
     returns it with ``theta`` unwrapped to within pi of ``theta_ref``, so a
     line crossing the principal point keeps a continuous error.
     """
+    if all(isinstance(v, float) for v in (rho, theta, rho_ref, theta_ref)):
+        same, flip = _wrap(theta - theta_ref), _wrap(theta + math.pi - theta_ref)
+        if (-rho - rho_ref) ** 2 + flip**2 < (rho - rho_ref) ** 2 + same**2:
+            return float(-rho), float(theta_ref + flip)
+        return float(rho), float(theta_ref + same)
     d_theta_same = wrap_angle(np.asarray(theta, float) - theta_ref)
     d_theta_flip = wrap_angle(np.asarray(theta, float) + np.pi - theta_ref)
     cost_same = (np.asarray(rho, float) - rho_ref) ** 2 + d_theta_same**2
@@ -93,6 +125,10 @@ def line_through_image_points(xy1, xy2):
     The homogeneous line is ``[x1, y1, 1] x [x2, y2, 1]``. Returns canonical
     ``(rho, theta)``; NaN when the points coincide.
     """
+    if np.ndim(xy1) == 1 and np.ndim(xy2) == 1:
+        x1, y1 = float(xy1[0]), float(xy1[1])
+        x2, y2 = float(xy2[0]), float(xy2[1])
+        return _line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)
     a = np.atleast_2d(np.asarray(xy1, float))
     b = np.atleast_2d(np.asarray(xy2, float))
     ha = np.column_stack([a, np.ones(len(a))])
@@ -110,9 +146,10 @@ def rotate_line(rho, theta, R):
     sin theta, -rho)`` maps by ``l' = R l`` (R orthonormal). Returns the
     canonical ``(rho', theta')``; NaN when the line goes to infinity.
     """
-    l = np.array([np.cos(theta), np.sin(theta), -rho], dtype=float)
-    r, t, _ = _line_from_homogeneous((np.asarray(R, float) @ l)[None, :])
-    return float(r[0]), float(t[0])
+    c, s, m = math.cos(theta), math.sin(theta), -float(rho)
+    R = np.asarray(R, float)
+    return _line_scalar(R[0, 0] * c + R[0, 1] * s + R[0, 2] * m, R[1, 0] * c + R[1, 1] * s + R[1, 2] * m,
+                        R[2, 0] * c + R[2, 1] * s + R[2, 2] * m)
 
 
 def project_line(P1, P2):

@@ -1,0 +1,110 @@
+"""The stretch of each wall/floor line a camera images and has in range, compiled (numba).
+
+Per wall, the floor segment ``S``-``E`` (z = 0) in the camera frame (``P = cTw S``): clipped to depth
+``Z >= min_depth_m``, projected (``x = X / Z``), clipped to the image rectangle (Liang-Barsky), its visible ends
+taken back to the segment by the ray through each (the point ``P1 + s d`` nearest the ray ``lambda (x, y, 1)``),
+then cut to the floor points within ``max_range_m`` of the optical centre. This is
+:func:`vgnav.vision.lines.project_segments` and the sensor's range clip for a whole map's walls in one call,
+element by element (the numpy path costs its fixed overhead per call, most of a frame on a small map); the two
+agree to rounding (tests).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["visible_wall_parts"]
+
+
+@njit(cache=True)
+def visible_wall_parts(cTw, starts, ends, lengths, eye, bounds, min_depth_m, max_range_m):
+    """(N, 2): for each wall (``starts``, ``ends`` (N, 2) floor points, ``lengths`` (N,) m) the parameters
+    ``t0 <= t1`` (m from its start) of the stretch imaged and within range, NaN where there is none; ``eye`` (3,)
+    the optical centre in the world, ``bounds`` the normalized image rectangle ``(x0, x1, y0, y1)``. A wall no
+    point of which is within range is skipped first."""
+    n = starts.shape[0]
+    out = np.full((n, 2), np.nan)
+    r2 = max_range_m * max_range_m
+    bx0, bx1, by0, by1 = bounds[0], bounds[1], bounds[2], bounds[3]
+    for k in range(n):
+        sx, sy, ex_, ey_ = starts[k, 0], starts[k, 1], ends[k, 0], ends[k, 1]
+        # some point within range of the eye (3-D distance to the segment)
+        dx, dy = ex_ - sx, ey_ - sy
+        t = ((eye[0] - sx) * dx + (eye[1] - sy) * dy) / max(dx * dx + dy * dy, 1e-300)
+        t = min(max(t, 0.0), 1.0)
+        cx, cy = sx + t * dx - eye[0], sy + t * dy - eye[1]
+        if not math.sqrt(cx * cx + cy * cy + eye[2] * eye[2]) <= max_range_m:
+            continue
+        # camera frame
+        p1 = np.empty(3)
+        p2 = np.empty(3)
+        for i in range(3):
+            p1[i] = cTw[i, 0] * sx + cTw[i, 1] * sy + cTw[i, 3]
+            p2[i] = cTw[i, 0] * ex_ + cTw[i, 1] * ey_ + cTw[i, 3]
+        # degenerate: the line through the optical centre
+        nx = p1[1] * p2[2] - p1[2] * p2[1]
+        ny = p1[2] * p2[0] - p1[0] * p2[2]
+        nz = p1[0] * p2[1] - p1[1] * p2[0]
+        if not math.hypot(nx, ny) > 1e-12 * max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-300):
+            continue
+        d0, d1, d2 = p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]
+        z1, z2, dz = p1[2], p2[2], p2[2] - p1[2]
+        t_cross = (min_depth_m - z1) / dz if dz != 0.0 else (math.inf if min_depth_m - z1 > 0 else -math.inf)
+        t_lo = 0.0 if z1 >= min_depth_m else (t_cross if dz > 0 else math.inf)
+        t_hi = 1.0 if z2 >= min_depth_m else (t_cross if dz < 0 else -math.inf)
+        if not t_lo <= t_hi:
+            continue  # behind the camera
+        az, bz = z1 + t_lo * dz, z1 + t_hi * dz
+        ax, ay = (p1[0] + t_lo * d0) / az, (p1[1] + t_lo * d1) / az
+        bx, by = (p1[0] + t_hi * d0) / bz, (p1[1] + t_hi * d1) / bz
+        # Liang-Barsky to the image rectangle
+        ux, uy = bx - ax, by - ay
+        u_lo, u_hi, inside = 0.0, 1.0, True
+        for e in range(4):
+            if e == 0:
+                p, q = -ux, ax - bx0
+            elif e == 1:
+                p, q = ux, bx1 - ax
+            elif e == 2:
+                p, q = -uy, ay - by0
+            else:
+                p, q = uy, by1 - ay
+            if p == 0.0:
+                if q < 0.0:
+                    inside = False
+            elif p < 0.0:
+                u_lo = max(u_lo, q / p)
+            else:
+                u_hi = min(u_hi, q / p)
+        if not inside or not u_lo <= u_hi:
+            continue  # outside the image
+        # the visible ends back on the segment: s of the point nearest the ray (x, y, 1)
+        dd = d0 * d0 + d1 * d1 + d2 * d2
+        dp = d0 * p1[0] + d1 * p1[1] + d2 * p1[2]
+        s_end = np.empty(2)
+        for j in range(2):
+            u = u_lo if j == 0 else u_hi
+            rx, ry = ax + u * ux, ay + u * uy
+            dr = d0 * rx + d1 * ry + d2
+            rr = rx * rx + ry * ry + 1.0
+            rp = rx * p1[0] + ry * p1[1] + p1[2]
+            s = (-dp * rr + dr * rp) / (dd * rr - dr * dr)
+            # an end of the wall itself, exactly (rounding would move the occlusion test's sample grid)
+            s_end[j] = 0.0 if abs(s) <= 1e-12 else (1.0 if abs(s - 1.0) <= 1e-12 else s)
+        t0 = min(s_end[0], s_end[1]) * lengths[k]
+        t1 = max(s_end[0], s_end[1]) * lengths[k]
+        # floor points within range: |S + t dir - eye|^2 <= r^2
+        ox, oy = (sx - eye[0]), (sy - eye[1])
+        dirx, diry = dx / lengths[k], dy / lengths[k]
+        b = ox * dirx + oy * diry
+        c = ox * ox + oy * oy + eye[2] * eye[2] - r2
+        disc = b * b - c
+        if disc < 0.0:
+            continue
+        lo, hi = max(t0, -b - math.sqrt(disc)), min(t1, -b + math.sqrt(disc))
+        if hi - lo > 1e-6:
+            out[k, 0], out[k, 1] = lo, hi
+    return out

@@ -1,0 +1,122 @@
+"""The compiled occlusion tests and wall view against the shapely and numpy definitions they replace."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import LineString
+
+from vgnav.floorplan.loaders import load_floor_plan
+from vgnav.platform import world_T_camera
+from vgnav.sim.wall_view import visible_wall_parts
+from vgnav.sim.world import World
+from vgnav.vision.lines import project_segments
+
+MAPS = ["default", str(Path(__file__).parent / "data" / "maps" / "0a1b29dba355df2ab02630133187bfab.json")]
+
+
+def _eyes(plan, rng, n):
+    fs = plan.free_space
+    x0, y0, x1, y1 = fs.bounds
+    out = []
+    while len(out) < n:
+        p = rng.uniform([x0, y0], [x1, y1])
+        if fs.contains(shapely.Point(p)):
+            out.append(p)
+    return out
+
+
+@pytest.mark.parametrize("path", MAPS)
+def test_sight_lines_and_triangles_agree_with_shapely(path):
+    world = World(load_floor_plan(path))
+    fs, rng = world.plan.free_space, np.random.default_rng(7)
+    x0, y0, x1, y1 = fs.bounds
+    blocked_lines = blocked_triangles = 0
+    for eye in _eyes(world.plan, rng, 25):
+        targets = rng.uniform([x0, y0], [x1, y1], (40, 2))
+        d = eye - targets
+        dist = np.linalg.norm(d, axis=1)
+        pulled = targets + d * (np.minimum(1e-3, 0.5 * dist) / dist)[:, None]
+        lines = shapely.linestrings(np.stack([np.broadcast_to(eye, targets.shape), pulled], axis=1))
+        expected = ~shapely.intersects(lines, world._obstacles)
+        np.testing.assert_array_equal(world.line_of_sight(eye, targets), expected)
+        blocked_lines += int((~expected).sum())
+        for a, b in zip(targets[::2], targets[1::2]):
+            tri = shapely.polygons([eye, a, b, eye])
+            expected_clear = not shapely.intersects(tri, world._obstacles)
+            assert world.sees_whole_segment(eye, a, b) == expected_clear
+            blocked_triangles += not expected_clear
+    assert 0 < blocked_lines < 25 * 40 and 0 < blocked_triangles < 25 * 20  # both answers occur
+
+
+def test_a_pillar_inside_the_sight_triangle_blocks_it():
+    from shapely.geometry import Polygon
+
+    from vgnav import FloorPlan
+
+    room = Polygon([(0, 0), (10, 0), (10, 10), (0, 10)], [[(4, 4.5), (4, 5.5), (5, 5.5), (5, 4.5)]])
+    world = World(FloorPlan(room, ()))
+    assert not world.sees_whole_segment((1.0, 5.0), (9.0, 2.0), (9.0, 8.0))  # the pillar lies inside: no side crossed
+    assert world.sees_whole_segment((1.0, 5.0), (9.0, 8.0), (9.0, 9.0))
+
+
+@pytest.mark.parametrize("path", MAPS)
+def test_visible_wall_parts_are_the_projected_segments_within_range(path, robot):
+    world = World(load_floor_plan(path))
+    K, r = robot.camera.intrinsics, robot.camera.max_range_m
+    rng = np.random.default_rng(11)
+    seen = 0
+    for eye in _eyes(world.plan, rng, 60):
+        th, pan, tilt = rng.uniform(-np.pi, np.pi), rng.uniform(-1, 1), rng.uniform(0.0, 0.3)
+        wTc = world_T_camera(eye[0], eye[1], th, pan, tilt, robot.camera.offset_m)
+        cTw = np.linalg.inv(wTc)
+        e = wTc[:3, 3]
+        parts = visible_wall_parts(cTw, world.wall_starts[:, :2], world.wall_ends[:, :2], world.wall_lengths, e,
+                                   np.asarray(K.normalized_bounds), 1e-3, r)
+        P1 = world.wall_starts @ cTw[:3, :3].T + cTw[:3, 3]
+        P2 = world.wall_ends @ cTw[:3, :3].T + cTw[:3, 3]
+        seg = project_segments(P1, P2, K)
+        for k, wall in enumerate(world.walls):
+            expected = None
+            if seg.visible[k]:
+                q = seg.ends_cam[k] @ wTc[:3, :3].T + wTc[:3, 3]
+                t = np.sort((q[:, :2] - wall.start) @ wall.direction)
+                s, d = np.array([*wall.start, 0.0]) - e, np.array([*wall.direction, 0.0])
+                b, c = s @ d, s @ s - r * r
+                if b * b - c >= 0:
+                    lo, hi = max(t[0], -b - np.sqrt(b * b - c)), min(t[1], -b + np.sqrt(b * b - c))
+                    expected = (lo, hi) if hi - lo > 1e-6 else None
+            if expected is None:
+                assert np.isnan(parts[k]).all(), (wall.id, parts[k])
+            else:
+                seen += 1
+                np.testing.assert_allclose(parts[k], expected, atol=1e-9)
+    assert seen > 60
+
+
+@pytest.mark.parametrize("path", MAPS)
+def test_clearance_agrees_with_shapely_inside_and_out_and_with_a_panel(path):
+    world = World(load_floor_plan(path))
+    x0, y0, x1, y1 = world.plan.free_space.bounds
+    c = world.plan.free_space.representative_point()
+    blocked = world.block_door(world.doors[0].id) if world.doors else world.with_blocks(
+        [LineString([(c.x - 0.5, c.y), (c.x + 0.5, c.y)])])
+    x0, y0, x1, y1 = world.plan.free_space.bounds
+    rng = np.random.default_rng(5)
+    outside = 0
+    for w in (world, blocked):
+        for p in rng.uniform([x0 - 1, y0 - 1], [x1 + 1, y1 + 1], (300, 2)):
+            q = shapely.Point(p)
+            d = w._obstacles.distance(q)
+            expected = (d if w.plan.free_space.covers(q) else -d) - 0.2
+            assert w.clearance_m(p[0], p[1], 0.2) == pytest.approx(expected, abs=1e-12)
+            outside += expected < -0.2
+    assert 0 < outside < 600
+    if world.doors:
+        door = world.doors[0].doorway
+        mid = 0.5 * (np.asarray(door.post_a) + np.asarray(door.post_b))
+    else:
+        mid = np.array([c.x + 0.2, c.y])
+    assert blocked.clearance_m(*mid) == pytest.approx(0.0, abs=1e-9)  # on the panel
+    assert world.clearance_m(*mid) > 0.3
