@@ -71,3 +71,24 @@ def test_a_build_is_timed_in_its_own_process_and_the_growth_fitted():
     assert growth_exponent([1, 2, 4, 8], [3.0, 6.0, 12.0, 24.0]) == pytest.approx(1.0)
     assert growth_exponent([10, 100], [1.0, 100.0]) == pytest.approx(2.0)
     assert growth_exponent([5], [1.0]) is None
+
+
+def test_planning_queries_are_timed_after_the_build_with_the_roadmap_apart():
+    from vgnav.bench.builds import _build
+
+    row = _build("home", str(MAPS / "616b8b905c793034ca57032351589df0.json"), 300, queries=3)
+    assert len(row["plan_s"]) == 3 and all(t > 0 for t in row["plan_s"]) and row["roadmap_s"] > 0
+    assert 0 <= row["planned"] <= 3
+    assert "plan_s" not in _build("home", str(MAPS / "616b8b905c793034ca57032351589df0.json"), 300)
+
+
+def test_the_first_plan_builds_the_roadmap_and_the_next_reuses_it():
+    from vgnav.io import default_robot_config
+    from vgnav.navigation.executor import stretch_roadmap
+    from vgnav.sim.world import World
+    from vgnav.floorplan import load_floor_plan
+
+    world, robot = World(load_floor_plan("default")), default_robot_config()
+    first = stretch_roadmap(world, robot)
+    assert stretch_roadmap(world, robot) is first and len(first.vertices) > 0
+    assert stretch_roadmap(World(world.plan), robot) is not first  # per world (a new world builds its own)

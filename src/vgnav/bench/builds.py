@@ -15,6 +15,8 @@ import sys
 
 import numpy as np
 
+from vgnav.bench.timing import Timing
+
 __all__ = ["build_benchmark", "growth_exponent"]
 
 CHILD = r"""
@@ -33,14 +35,44 @@ seconds = time.perf_counter() - t
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 fs = plan.free_space
 vertices = len(fs.exterior.coords) - 1 + sum(len(h.coords) - 1 for h in fs.interiors)
-print(json.dumps({"seconds": seconds, "peak_mb": (peak - before) / 1024, "vertices": vertices,
-                  "places": len(model.places), "nodes": model.graph.number_of_nodes()}))
+out = {"seconds": seconds, "peak_mb": (peak - before) / 1024, "vertices": vertices,
+       "places": len(model.places), "nodes": model.graph.number_of_nodes()}
+queries = int(sys.argv[3])
+if queries:  # planning on the model: the roadmap (the map's preprocessing) once, then seeded queries
+    import numpy as np
+    import shapely
+    from vgnav.navigation.executor import stretch_roadmap
+    from vgnav.navigation.setup import navigation_setup
+    nav = navigation_setup(plan, robot, graph=model.graph)
+    t = time.perf_counter()
+    stretch_roadmap(nav.world, nav.robot)
+    out["roadmap_s"] = time.perf_counter() - t
+    places = [d["polygon"] for _, d in model.graph.nodes(data=True) if d["kind"] == "place"]
+    rng = np.random.default_rng(0)
+    def inside(poly):
+        x0, y0, x1, y1 = poly.bounds
+        while True:
+            p = rng.uniform([x0, y0], [x1, y1])
+            if poly.contains(shapely.Point(p)):
+                return p
+    times, planned = [], 0
+    for _ in range(queries):
+        s, g = inside(places[rng.integers(len(places))]), inside(places[rng.integers(len(places))])
+        t = time.perf_counter()
+        try:
+            nav.plan_route(s, f"{g[0]:.3f},{g[1]:.3f}")
+            planned += 1
+        except Exception:
+            pass
+        times.append(time.perf_counter() - t)
+    out.update(plan_s=times, planned=planned)
+print(json.dumps(out))
 """
 
 
-def _build(kind: str, arg: str, timeout_s: float) -> dict:
+def _build(kind: str, arg: str, timeout_s: float, queries: int = 0) -> dict:
     try:
-        r = subprocess.run([sys.executable, "-c", CHILD, kind, arg], capture_output=True, text=True,
+        r = subprocess.run([sys.executable, "-c", CHILD, kind, arg, str(queries)], capture_output=True, text=True,
                            timeout=timeout_s, check=False)
     except subprocess.TimeoutExpired:
         return {"error": f"no answer within {timeout_s:.0f} s"}
@@ -57,11 +89,17 @@ def growth_exponent(sizes, seconds) -> float | None:
     return float(np.polyfit(x, y, 1)[0])
 
 
-def build_benchmark(homes: list[tuple[str, str]], copies: list[int], timeout_s: float = 1800.0) -> dict:
-    """Builds of ``homes`` ((name, file)) and of tiled offices of each of ``copies``, with the two exponents."""
+def build_benchmark(homes: list[tuple[str, str]], copies: list[int], timeout_s: float = 1800.0,
+                    queries: int = 5) -> dict:
+    """Builds of ``homes`` ((name, file)) and of tiled offices of each of ``copies``, with the two exponents;
+    on each tiled floor then ``queries`` seeded planning queries (benchmark 6: from a point of one place to a
+    pose in another, drawn at random; the last stretch's roadmap built first and timed on its own)."""
     rows = [{"map": name, "kind": "home", **_build("home", path, timeout_s)} for name, path in homes]
-    rows += [{"map": f"office x {n}", "kind": "tiled", "copies": n, **_build("tiled", str(n), timeout_s)}
+    rows += [{"map": f"office x {n}", "kind": "tiled", "copies": n, **_build("tiled", str(n), timeout_s, queries)}
              for n in copies]
+    for r in rows:
+        if "plan_s" in r:
+            r["plan"] = Timing.of(r.pop("plan_s")).to_dict()
     ok = [r for r in rows if "seconds" in r]
     home = [r for r in ok if r["kind"] == "home"]
     tiled = [r for r in ok if r["kind"] == "tiled"]

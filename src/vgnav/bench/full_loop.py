@@ -58,11 +58,29 @@ def _vgnav_fig4(starts) -> tuple[list[float], list[int], dict]:
     return per_step, steps, scene
 
 
-def full_loop_benchmark(n_starts: int, root: Path) -> dict:
-    """The benchmark over the first ``n_starts`` Fig. 4 starts, with ir-sim from its environment under ``root``."""
+def navigate_benchmark(n_pairs: int) -> dict:
+    """``navigate()`` on the default office's prebuilt place model (geometric sensor, no noise), one run per
+    ordered pair of rooms (the first ``n_pairs`` of the 30; start and goal as the room-to-room suite draws its
+    trial (0, 0)), after one untimed warm-up run: the wall clock of each run, imports and the build excluded."""
+    from vgnav.navigation.evaluation import run_trial, trial_setup
+
+    setup = trial_setup()
+    n = len(setup.rooms)
+    pairs = [(i, j) for i in range(n) for j in range(n) if i != j][:n_pairs]
+    run_trial(setup, *pairs[0], 0, 0, 0.0)
+    runs = [run_trial(setup, i, j, 0, 0, 0.0) for i, j in pairs]
+    status = [str(getattr(r["status"], "value", r["status"])) for r in runs]
+    return {**Timing.of(r["wall"] for r in runs).to_dict(), "succeeded": status.count("succeeded"),
+            "runs": len(runs), "sim_median_s": float(np.median([r["sim"] for r in runs]))}
+
+
+def full_loop_benchmark(n_starts: int, root: Path, n_pairs: int = 30) -> dict:
+    """The benchmark over the first ``n_starts`` Fig. 4 starts, with ir-sim from its environment under ``root``;
+    and ``navigate()`` over ``n_pairs`` room pairs of the office (:func:`navigate_benchmark`)."""
     starts = FIG4_STARTS[:n_starts]
     per_step, steps, scene = _vgnav_fig4(starts)
     result = {"scenes": {"fig4": {"vgnav": {**Timing.of(per_step).to_dict(), "steps": steps}}}}
+    result["navigate"] = navigate_benchmark(n_pairs)
     peer = PEERS["ir-sim"]
     python = peer.python(root)
     status = "not installed" if python is None else "ran"

@@ -111,6 +111,11 @@ def _full_loop_lines(r: dict) -> list[str]:
         out.append(f"| {name} | {1000 * v['median_s']:.3f} [{1000 * v['q1_s']:.3f}-{1000 * v['q3_s']:.3f}] | "
                    + (f"{1000 * p['median_s']:.3f} [{1000 * p['q1_s']:.3f}-{1000 * p['q3_s']:.3f}] | "
                       f"{row['ratio']:.2f} |" if p else "- | - |"))
+    nav = r.get("navigate")
+    if nav:
+        out += ["", f"navigate() on the office's prebuilt model, geometric sensor, {nav['runs']} room pairs: median "
+                f"{nav['median_s']:.2f} s of wall clock [{nav['q1_s']:.2f}-{nav['q3_s']:.2f}], slowest {nav['max_s']:.2f} s "
+                f"(target < 1 s); {nav['succeeded']}/{nav['runs']} arrived, median {nav['sim_median_s']:.0f} s simulated"]
     return out
 
 
@@ -129,7 +134,7 @@ def _run_servo(quick, root, maps_dir):
 def _run_full_loop(quick, root, maps_dir):
     from vgnav.bench.full_loop import full_loop_benchmark
 
-    return full_loop_benchmark(2 if quick else 6, root)
+    return full_loop_benchmark(2 if quick else 6, root, 4 if quick else 30)
 
 
 def _run_builds(quick, root, maps_dir):
@@ -154,6 +159,16 @@ def _builds_lines(r: dict) -> list[str]:
     largest = r["largest_home_s"]
     out += ["", f"growth exponent: tiled offices {fmt(r['tiled_exponent'])} (target <= 1.3), homes by vertices "
             f"{fmt(r['homes_exponent'])}; the largest home {fmt(largest)} s (target < 10 s)"]
+    planned = [row for row in r["rows"] if "plan" in row]
+    if planned:
+        out += ["", "6. planning on the tiled floors' place graphs (seeded queries: a point of one place to a pose in "
+                "another; the last stretch's roadmap built once first)", "",
+                "| map | graph nodes | roadmap s | query s (median [quartiles]) | slowest s | planned |",
+                "|---|---|---|---|---|---|"]
+        for row in planned:
+            p = row["plan"]
+            out.append(f"| {row['map']} | {row['nodes']} | {row['roadmap_s']:.2f} | {p['median_s']:.3f} "
+                       f"[{p['q1_s']:.3f}-{p['q3_s']:.3f}] | {p['max_s']:.3f} | {row['planned']}/{p['n']} |")
     return out
 
 
