@@ -18,7 +18,7 @@ __all__ = ["LANDMARK_FIGSIZE", "GATEWAYS_FIGSIZE", "DPI", "place_name", "gateway
            "draw_gateways", "plot_gateways", "map_axes", "fill_axes", "finish", "wrap"]
 
 LANDMARK_FIGSIZE = (12.0, 8.0)  # inches: the picture of `vgnav places MAP --landmark ID --plot FILE`
-GATEWAYS_FIGSIZE = (16.0, 10.0)  # ... and of `--gateways`
+GATEWAYS_FIGSIZE = (16.0, 9.0)  # ... and of `--gateways`
 DPI = 100
 
 DOOR_COLOURS = {"front": "tab:orange", "back": "tab:purple"}
@@ -392,7 +392,7 @@ def draw_gateways(ax, model, gateways=None, labels=None, legend_names: bool = Fa
     order = sorted(range(len(gateways)), key=lambda k: -gateways[k].polygon.area)  # the small ones on top
     for k in order:
         g, colour = gateways[k], cmap(k % 10)
-        draw_region(ax, g.polygon, facecolor=colour, alpha=0.3 if few else 0.1, edgecolor="none",
+        draw_region(ax, g.polygon, facecolor=colour, alpha=0.3 if few else 0.1, edgecolor=colour, lw=0,
                     hatch="++" if few else None, zorder=2)
         draw_region(ax, g.polygon, facecolor="none", edgecolor=colour, lw=1.4 if few else 0.8, zorder=2)
     for k, g in enumerate(gateways):
@@ -404,8 +404,8 @@ def draw_gateways(ax, model, gateways=None, labels=None, legend_names: bool = Fa
     x0, y0, x1, y1 = model.plan.free_space.bounds
     points = label_points([g.polygon for g in gateways], 0.012 * max(x1 - x0, y1 - y0) * font_size / 7.0 * 2.5)
     for k, (g, xy) in enumerate(zip(gateways, points)):
-        _text(ax, xy, labels[g.id], fontsize=font_size, color=cmap(k % 10), fontweight="bold",
-              bbox=dict(boxstyle="round,pad=0.1", facecolor="white", edgecolor="none", alpha=0.7))
+        _text(ax, xy, labels[g.id], fontsize=font_size, color="k", fontweight="bold",
+              bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor=cmap(k % 10), lw=1.0, alpha=0.85))
     for d in model.landmarks.doorways:
         for a, b in d.faces:
             ax.plot([a[0], b[0]], [a[1], b[1]], color="tab:green", lw=3, zorder=5)
