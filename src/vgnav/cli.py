@@ -23,6 +23,7 @@ import numpy as np
 
 from vgnav import __version__
 from vgnav.errors import ArgumentError, VgnavError, brief
+from vgnav.figures import DEMO_GOAL, DEMO_START, FIGURE4_STARTS  # the demo's route; the paper's Fig. 4 starts
 
 __all__ = ["main", "build_parser"]
 
@@ -307,7 +308,6 @@ def _trajectory_rows(trajectory) -> list[list[float]]:
             for t, x, y, th, pan in trajectory.tolist()]
 
 
-FIGURE4_STARTS = ((-30.0, 1.0), (-120.0, 0.5), (0.0, -1.0), (-90.0, 1.0))  # (heading deg, offset m)
 
 
 def _modes_text(modes: dict) -> str:
@@ -517,12 +517,12 @@ def _build_progress(args, name: str):
         yield progress
 
 
-def _place_model(args, cfg=None):
-    """The place model of ``args.map`` for ``cfg`` (default: :func:`_place_robot`)."""
+def _place_model(args, cfg=None, plan=None):
+    """The place model of ``args.map`` (or of ``plan``, already loaded) for ``cfg`` (default: :func:`_place_robot`)."""
     from vgnav.places.build import build_place_model
 
     cfg = cfg if cfg is not None else _place_robot(args)
-    plan = _load_map(args)
+    plan = plan if plan is not None else _load_map(args)
     with _build_progress(args, plan.name) as progress:
         return build_place_model(plan, cfg, progress)
 
@@ -552,12 +552,28 @@ def _recorded_map_line(nav) -> str | None:
     return f"# floor plan {nav.plan.name!r} (sha256 {nav.plan.digest[:12]}), recorded in the place graph {nav.graph_source}"
 
 
+def _picked_landmark(args, cfg, plan) -> str | None:
+    """``--landmark ID`` as a landmark id of ``plan`` (checked before its places build), or None."""
+    if args.landmark is None:
+        return None
+    from vgnav.floorplan.landmarks import ExtractionParams, extract_landmarks
+    from vgnav.places.landmark_places import resolve_landmark
+
+    return resolve_landmark(extract_landmarks(plan, ExtractionParams.for_robot(cfg)), args.landmark, plan.name)
+
+
 def cmd_places(args) -> int:
     plot = _plot_path(args.plot)
     save = _output_path(args.save, "--save")
+    picture = "--landmark" if args.landmark is not None else "--gateways" if args.gateways else None
+    if picture and plot is None:
+        raise ArgumentError("needs --plot FILE (it chooses what the picture shows)", picture)
     from vgnav.places.door_place import face_for_side, side_of_place
 
-    model = _place_model(args)
+    cfg = _place_robot(args)
+    plan = _load_map(args)
+    landmark = _picked_landmark(args, cfg, plan)
+    model = _place_model(args, cfg, plan)
     lm = model.landmarks
     doors = {d.id: d for d in lm.doorways}
 
@@ -596,10 +612,20 @@ def cmd_places(args) -> int:
         save_place_graph(model.graph, save, "--save")
     if plot is not None:
         from vgnav.io import atomic_output
-        from vgnav.viz.place_plots import plot_places
 
         with atomic_output(plot, "--plot") as tmp:
-            plot_places(model, tmp)
+            if landmark is not None:
+                from vgnav.viz.landmark_plots import plot_landmark
+
+                plot_landmark(model, landmark, tmp)
+            elif args.gateways:
+                from vgnav.viz.landmark_plots import plot_gateways
+
+                plot_gateways(model, tmp)
+            else:
+                from vgnav.viz.place_plots import plot_places
+
+                plot_places(model, tmp)
     if args.json:
         _print_json(summary)
     else:
@@ -608,6 +634,17 @@ def cmd_places(args) -> int:
               f"{len(model.places)} places, {len(model.gateways)} gateways")
         print(f"  free area {model.free_area_m2:.2f} m2; uncovered {model.uncovered_area_m2:.3f} m2 "
               f"({100 * model.uncovered_area_m2 / max(shrunk, 1e-9):.2f} % of free space shrunk by the robot's clearance, {model.clearance_m:g} m)")
+        if landmark is not None:
+            from vgnav.places.landmark_places import landmark_places
+
+            own = landmark_places(model, landmark)
+            print(f"  {landmark}: " + (", ".join(f"{p.id} ({p.polygon.area:.2f} m2)" for p in own) or "no places"))
+        if args.gateways:
+            from vgnav.viz.landmark_plots import gateway_labels
+
+            labels = gateway_labels(model.gateways)
+            for g in model.gateways:
+                print(f"  {labels[g.id]:>5s}  {g.id} ({g.polygon.area:.2f} m2)")
         for path, what in ((plot, "picture"), (save, "place graph")):
             if path is not None:
                 print(f"  {what}: {path}")
@@ -683,8 +720,6 @@ def cmd_graph(args) -> int:
     return 0
 
 
-DEMO_START = "3.5,2.5,0"      # room R1 of the default map, facing along the room
-DEMO_GOAL = "15,2.5,90"       # room R3: through D1, along the corridor, through D3
 
 
 def _navigation(args, start_text: str, goal_text: str, params, gif: bool = False):
@@ -798,6 +833,31 @@ def cmd_demo(args) -> int:
     print(f"pictures: {out / 'run.png'}, {out / 'run.gif'}, {out / 'place_graph.png'}; "
           f"data: {out / 'run.json'}, {out / 'trajectory.csv'}")
     return 0 if result.status == "succeeded" else 1
+
+
+def cmd_figure(args) -> int:
+    from vgnav.figures import FIGURE_NAMES, PaperFigures
+    from vgnav.io import atomic_output
+
+    out = _output_folder(args.out, "--out")
+    names = list(FIGURE_NAMES) if args.name == "all" else [args.name]
+    out.mkdir(exist_ok=True)
+    with _build_progress(args, "default office") as progress:
+        figures = PaperFigures(progress=progress)
+        entries = []
+        for name in names:
+            target = out / f"{name}.png"
+            with atomic_output(target, "--out") as tmp:
+                caption = figures.draw(name, tmp)
+            entries.append((target.name, caption))
+            print(f"{name}: {target}  ({caption.title})")
+    if args.name == "all":
+        from vgnav.viz.figure_index import index_html
+
+        with atomic_output(out / "index.html", "--out") as tmp:
+            tmp.write_text(index_html(entries), encoding="utf-8")
+        print(f"index: {out / 'index.html'}")
+    return 0
 
 
 def _add_sensor_flags(p, frames: bool = True):
@@ -929,7 +989,13 @@ def build_parser() -> argparse.ArgumentParser:
     _add_place_flags(p, robot_file)
     _add_sensor_flags(p, frames=False)
     p.add_argument("--json", action="store_true")
-    p.add_argument("--plot", metavar="FILE")
+    p.add_argument("--plot", metavar="FILE", help="draw every place (or, with --landmark or --gateways, what they "
+                                                  "choose) over the floor (.png, .pdf or .svg)")
+    shown = p.add_mutually_exclusive_group()
+    shown.add_argument("--landmark", metavar="ID", help="with --plot: one landmark's places alone (door:D1 as the "
+                       "paper's Fig. 6, wall:W12, corner:C3 as Fig. 7; the bare D1 too)")
+    shown.add_argument("--gateways", action="store_true", help="with --plot: the gateways, labelled G1... in the "
+                       "order --json lists them, over the places drawn faintly (the paper's Fig. 9)")
     p.add_argument("--save", metavar="FILE", help="write the place graph: GraphML when FILE ends in .graphml, node-link JSON otherwise")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr while the places build")
     p.set_defaults(func=cmd_places)
@@ -992,6 +1058,18 @@ def build_parser() -> argparse.ArgumentParser:
     _add_sensor_flags(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=cmd_demo)
+
+    p = sub.add_parser("figure", help="the paper's figures (4, 6-10) on the default office, each as the paper lays it out",
+                       description="Draw one of the paper's figures on the embedded office (fig4: wall following "
+                                   "from four headings; fig6: a doorway's places; fig7: a corner's; fig8: a run, "
+                                   "door then wall to a corner; fig9: the gateways; fig10: the place graph) into "
+                                   "DIR/NAME.png; 'all' draws them all and writes DIR/index.html with their captions.")
+    p.add_argument("name", metavar="NAME", choices=["fig4", "fig6", "fig7", "fig8", "fig9", "fig10", "all"],
+                   help="fig4, fig6, fig7, fig8, fig9, fig10 or all")
+    p.add_argument("--out", default="vgnav-figures", metavar="DIR",
+                   help="where to write (default ./vgnav-figures, made if missing)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr while the places build")
+    p.set_defaults(func=cmd_figure)
 
     p = sub.add_parser("bench", help="benchmarks side by side with the peers (VisiLibity1, ...)",
                        description="Time vgnav's hot paths and, on the identical inputs, the peers in their own "

@@ -67,8 +67,9 @@ CAPTIONS = {
         "of view at the near horopter, the posts and door servoing's setpoints ({setpoint:.0f} deg).",
         "Both sides, one place each (the paper draws one); places keep the robot's clearance ({clearance:g} m) off "
         "the walls and need the straight way to the setpoint clear; the near limit (a post leaving the image's "
-        "top edge) is vgnav's; the range does not bind here: the {alpha_min:.0f} deg horopter lies within "
-        "{far:.1f} m of the door."),
+        "top edge) is vgnav's; the door is {width:.2f} m, not 1 m; the paper ties 10 deg to its 10 m range, but "
+        "the {alpha_min:.0f} deg horopter lies within {far:.1f} m of this door (5.7 m of a 1 m one), so the range "
+        "does not bind."),
     "fig7": Caption(
         "Fig. 7: the approachability region of corner C2",
         "The approachability region of a corner: the visibility regions (striped) of the two walls leading to "
@@ -86,7 +87,7 @@ CAPTIONS = {
         "Landmarks of the lab's 2-D map; the gateway between a doorway's visibility region and a wall's "
         "(checkered); starting in the doorway's region the robot servos on the door, then follows the wall, "
         "aligns with it and approaches the corner.",
-        "A run on the office from room R1 ({start}) to corner C24 at the corridor's west end: {texts}; the "
+        "A run on the office from room R1 (at {start}) to corner C24 at the corridor's west end: {texts}; the "
         "places the strategies ran from (hatched), the gateways they handed over in (checkered, labelled as in "
         "Fig. 9), the executed path with the camera's view cones. {facts}",
         "Simulated (geometric sensor), not recorded; vgnav's door servoing passes through the doorway, so the "
@@ -226,7 +227,8 @@ class PaperFigures:
         if name == "fig7":
             return {"min_angle": math.degrees(m.wall_params.min_angle_rad), "near": m.wall_params.near_m}
         if name == "fig8":
-            return {"start": f"({FIG8_START.replace(',', ', ')} deg)", "texts": "", "facts": ""}
+            return {"start": f"{FIG8_START.replace(',', ', ')} deg",
+                    "texts": "", "facts": ""}
         if name == "fig9":
             shown = {h.gateway for hs in self.route_handovers().values() for h in hs if h.gateway}
             return {"n_gateways": len(m.gateways), "omitted": len(m.gateways) - len(shown)}
