@@ -1,0 +1,219 @@
+"""The paper's figures from one command each (vgnav figure), one landmark's places and the gateways (vgnav places
+--landmark / --gateways), and what they are drawn from (vgnav.places.landmark_places, route_gateways)."""
+
+import math
+import re
+
+import numpy as np
+import pytest
+from shapely.geometry import Point
+
+from vgnav.cli import main
+from vgnav.figures import FIGURE_NAMES, PaperFigures
+from vgnav.places.horopter import visual_angle
+from vgnav.places.landmark_places import corner_view, door_view, horopter_arc, resolve_landmark, wall_view
+from vgnav.places.route_gateways import route_graph
+from vgnav.viz.landmark_plots import DPI, GATEWAYS_FIGSIZE, LANDMARK_FIGSIZE
+from vgnav.viz.paper_figures import DPI as FIGURE_DPI
+from vgnav.viz.paper_figures import FIGURE_SIZES
+
+
+def picture(path, figsize, dpi):
+    """The PNG at ``path`` is ``figsize`` inches at ``dpi`` and not blank: its pixels vary, in several colours."""
+    import matplotlib.image as mpimg
+
+    assert path.read_bytes()[:4] == b"\x89PNG"
+    image = mpimg.imread(path)[:, :, :3]
+    assert image.shape[:2] == (round(figsize[1] * dpi), round(figsize[0] * dpi))
+    assert image.std() > 0.05
+    colours = np.unique((image.reshape(-1, 3) * 255).astype(np.uint8), axis=0)
+    assert len(colours) > 50
+    return image
+
+
+@pytest.fixture(scope="module")
+def figures(tmp_path_factory):
+    out = tmp_path_factory.mktemp("figs") / "new"  # made by the command
+    assert main(["figure", "all", "--out", str(out), "-q"]) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def paper():
+    """The office's figures' data: the place model, the plans (built once)."""
+    return PaperFigures()
+
+
+@pytest.mark.parametrize("name", FIGURE_NAMES)
+def test_figure_all_writes_each_picture_at_its_size(figures, name):
+    picture(figures / f"{name}.png", FIGURE_SIZES[name], FIGURE_DPI)
+
+
+def test_figure_all_writes_an_index_with_relative_links_and_three_captions_each(figures):
+    text = (figures / "index.html").read_text()
+    sources = re.findall(r'<img src="([^"]+)"', text)
+    assert sources == [f"{n}.png" for n in FIGURE_NAMES]  # relative, in order, each there
+    assert all((figures / s).is_file() for s in sources)
+    for heading in ("The paper's figure", "vgnav's", "What differs"):
+        assert text.count(f"<dt>{heading}</dt>") == len(FIGURE_NAMES)
+    body = text.split("</style>", 1)[1]
+    assert "{" not in body  # every number in the captions filled in
+    assert "5.1 m" in text and "237 gateways" in text  # D1's far horopter; the office's gateways
+
+
+def test_help_lists_the_figure_command(capsys):
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    assert re.search(r"^    figure\s+the paper's figures", capsys.readouterr().out, flags=re.M)
+
+
+def test_figure_one_name_writes_that_picture_only(tmp_path, capsys):
+    assert main(["figure", "fig4", "--out", str(tmp_path)]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig4.png"]
+    assert "fig4.png" in capsys.readouterr().out
+    picture(tmp_path / "fig4.png", FIGURE_SIZES["fig4"], FIGURE_DPI)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["figure", "fig5"], "invalid choice: 'fig5'"),
+    (["figure", "all", "--out", "{file}"], "is a file, not a folder"),
+    (["places", "default", "--landmark", "D1"], "--landmark: needs --plot FILE"),
+    (["places", "default", "--gateways"], "--gateways: needs --plot FILE"),
+    (["places", "default", "--landmark", "D1", "--gateways", "--plot", "{png}"], "not allowed with argument"),
+])
+def test_errors(capsys, tmp_path, argv, message):
+    (tmp_path / "a_file").write_text("x")
+    argv = [a.format(file=tmp_path / "a_file", png=tmp_path / "p.png") for a in argv]
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and message in err
+    assert not (tmp_path / "p.png").exists()
+
+
+def test_unknown_landmark_is_one_line_naming_it_and_the_map_and_no_picture(capsys, tmp_path):
+    png = tmp_path / "p.png"
+    assert main(["places", "default", "--landmark", "door:D9", "--plot", str(png)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and "Traceback" not in err
+    assert err.startswith("vgnav: error: --landmark: no landmark 'door:D9' on the map 'default office'")
+    assert "door:D1" in err and "wall:W1" in err and "corner:C1" in err  # a few valid ids
+    assert not png.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_places_landmark_draws_one_doorway(capsys, tmp_path):
+    png = tmp_path / "d1.png"
+    assert main(["places", "default", "--landmark", "D1", "--plot", str(png), "-q"]) == 0  # the bare name
+    out = capsys.readouterr().out
+    assert "door:D1: door:D1:front (4.81 m2), door:D1:back (18.48 m2)" in out
+    picture(png, LANDMARK_FIGSIZE, DPI)
+
+
+def test_places_gateways_draws_and_lists_them(capsys, tmp_path):
+    png = tmp_path / "gw.png"
+    assert main(["places", "default", "--gateways", "--plot", str(png), "-q"]) == 0
+    out = capsys.readouterr().out
+    listed = re.findall(r"^\s+G(\d+)\s+gw:\S+", out, flags=re.M)
+    assert [int(k) for k in listed] == list(range(1, 238))  # G1 ... G237, in --json's order
+    picture(png, GATEWAYS_FIGSIZE, DPI)
+
+
+def test_resolve_landmark(paper):
+    lm, name = paper.model.landmarks, paper.model.plan.name
+    assert resolve_landmark(lm, "door:D1", name) == "door:D1"
+    assert resolve_landmark(lm, "d1", name) == "door:D1"
+    assert resolve_landmark(lm, "W12", name) == "wall:W12"
+    assert resolve_landmark(lm, "C3", name) == "corner:C3"
+    from vgnav.errors import ArgumentError
+
+    with pytest.raises(ArgumentError, match="no landmark 'D1:front'"):
+        resolve_landmark(lm, "D1:front", name)
+
+
+def test_a_bare_name_two_landmarks_share_is_ambiguous(paper):
+    from dataclasses import replace
+
+    from vgnav.errors import ArgumentError
+    from vgnav.floorplan.landmarks import Landmarks
+
+    lm = paper.model.landmarks
+    door = lm.doorways[0]
+    clash = Landmarks(walls=lm.walls, corners=lm.corners, doorways=[replace(door, id="door:W1")])
+    with pytest.raises(ArgumentError, match="ambiguous.*door:W1 or wall:W1"):
+        resolve_landmark(clash, "W1", "m")
+    assert resolve_landmark(clash, "wall:W1", "m") == "wall:W1"
+
+
+@pytest.mark.parametrize("angle_deg", [10.0, 60.0, 120.0])
+def test_horopter_arc_sees_the_posts_under_its_angle_on_its_side(angle_deg):
+    a, b, n = np.array([1.0, 2.0]), np.array([1.9, 2.3]), np.array([-0.3, 0.9])
+    n /= np.linalg.norm(n)
+    h = horopter_arc(a, b, math.radians(angle_deg), n)
+    np.testing.assert_allclose(h.arc[0], a, atol=1e-9)
+    np.testing.assert_allclose(h.arc[-1], b, atol=1e-9)
+    inner = h.arc[5:-5]
+    assert np.all((inner - 0.5 * (a + b)) @ n > 0)
+    np.testing.assert_allclose([math.degrees(visual_angle(p, a, b)) for p in inner], angle_deg, atol=1e-6)
+    assert math.degrees(visual_angle(h.apex, a, b)) == pytest.approx(angle_deg)
+
+
+def test_door_view_places_lie_between_its_horopters_on_their_side(paper):
+    from vgnav.places.graph import place_samples
+
+    view = door_view(paper.model, "door:D1")
+    assert [s.side for s in view.sides] == ["front", "back"]
+    for s in view.sides:
+        assert s.places and s.setpoint is not None
+        lo, hi = s.far.angle_rad, s.near.angle_rad
+        for p in s.places:
+            pts = place_samples(p.polygon, 200)
+            assert np.all((pts - 0.5 * (s.post_a + s.post_b)) @ s.normal > 0)
+            angles = np.array([visual_angle(q, s.post_a, s.post_b) for q in pts])
+            assert np.all((angles >= lo - 1e-3) & (angles <= hi + 1e-3))
+            assert s.seen.buffer(1e-6).covers(p.polygon)  # where both posts are in sight
+        # the setpoint on the axis sees the posts under the setpoint's angle
+        assert visual_angle(s.setpoint, s.post_a, s.post_b) == pytest.approx(view.setpoint_angle_rad, abs=1e-6)
+
+
+def test_wall_view_band_holds_its_places_and_runs_go_opposite_ways(paper):
+    view = wall_view(paper.model, "wall:W6")
+    right, left = view.runs
+    assert (right.side, left.side) == ("right", "left")
+    np.testing.assert_allclose(right.along, -left.along)
+    for run in view.runs:
+        assert run.places and all(view.band.buffer(1e-6).covers(p.polygon) for p in run.places)
+        assert (run.line[1] - run.line[0]) @ run.along > 0  # the line runs towards its stop point
+
+
+def test_corner_view_runs_its_two_walls_towards_it(paper):
+    view = corner_view(paper.model, "corner:C2")
+    (w_in, w_out) = view.approaches
+    assert (w_in.wall, w_in.side, w_out.wall, w_out.side) == ("wall:W2", "right", "wall:W3", "left")
+    assert {p.id for p in w_in.places} == {"wall:W2:right"} and {p.id for p in w_out.places} == {"wall:W3:left"}
+    for run in view.approaches:  # each line ends nearer the corner than it starts, 1 m before it along the wall
+        start, stop = run.line
+        assert np.linalg.norm(stop - view.point) < np.linalg.norm(start - view.point)
+        assert (view.point - stop) @ run.along == pytest.approx(1.0, abs=1e-6)
+
+
+def test_route_handovers_are_gateways_of_the_next_place_holding_the_pose(paper):
+    G = paper.model.graph
+    for steps, hands in zip(paper.plans().values(), paper.route_handovers().values()):
+        assert [h.place for h in hands] == [s["from"] for s in steps]
+        for h in hands[:-1]:
+            assert h.gateway is not None
+            d = G.nodes[h.gateway]
+            assert d["kind"] == "gateway" and h.next_place in d["places"]
+            assert d["polygon"].covers(Point(h.pose))
+
+
+def test_route_graph_joins_the_plans_at_their_start_and_labels_each_edge(paper):
+    routes = paper.route_handovers()
+    R = route_graph(paper.model.graph, [routes["demo"], routes["fig8"]])
+    start = routes["demo"][0].place
+    assert start == routes["fig8"][0].place == "door:D1:back"
+    assert R.in_degree(start) == 0 and R.out_degree(start) == 2  # the plans branch after D1
+    for u, v, d in R.edges(data=True):
+        assert d["text"] and d["strategy"] in ("door", "wall")
+        assert d["place"] in R.nodes[u]["places"]  # the strategy leaves one of the node's places
+    texts = [d["text"] for *_, d in R.edges(data=True)]
+    assert "FollowWall(wall:W34, left) : Stop(corner:C24)" in texts
