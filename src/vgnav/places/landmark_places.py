@@ -186,14 +186,15 @@ class WallRun:
 
 @dataclass(frozen=True)
 class WallView:
-    """A wall ``start``-``end`` (free space on its left), its ``band`` (both travel directions) and its
-    :class:`WallRun` pair."""
+    """A wall ``start``-``end`` (free space on its left), its ``band`` (both travel directions), its
+    :class:`WallRun` pair and ``min_length_m``, the least piece of its line the band is built from."""
 
     id: str
     start: np.ndarray
     end: np.ndarray
     band: object
     runs: tuple[WallRun, ...]
+    min_length_m: float = 1.0
 
 
 def _wall_run(model, wall, side: str) -> WallRun:
@@ -230,7 +231,7 @@ def wall_view(model, wall_id: str) -> WallView:
 
     wall = next(w for w in model.landmarks.walls if w.id == wall_id)
     return WallView(wall_id, np.asarray(wall.start, float), np.asarray(wall.end, float), _band(model, wall),
-                    tuple(_wall_run(model, wall, side) for side in WALL_SIDES))
+                    tuple(_wall_run(model, wall, side) for side in WALL_SIDES), model.wall_params.min_length_m)
 
 
 @dataclass(frozen=True)

@@ -108,8 +108,9 @@ def draw_plan(ax, plan, walls_lw: float = 1.8):
     ax.set_ylabel("y (m)")
 
 
-def _view(ax, plan, geoms, points=(), margin_m: float = 0.6):
-    """Limit the axes to ``geoms`` and ``points`` plus ``margin_m``, within the floor plan's bounds plus the margin."""
+def _view(ax, plan, geoms, points=(), margin_m: float = 0.6, min_span_m: float = 4.0):
+    """Limit the axes to ``geoms`` and ``points`` plus ``margin_m`` (at least ``min_span_m`` across), within the
+    floor plan's bounds plus the margin."""
     xs, ys = [], []
     for g in geoms:
         if g is not None and not g.is_empty:
@@ -123,12 +124,15 @@ def _view(ax, plan, geoms, points=(), margin_m: float = 0.6):
     X0, Y0, X1, Y1 = plan.free_space.bounds
     if not xs:
         xs, ys = [X0, X1], [Y0, Y1]
+    for v in (xs, ys):  # at least min_span_m across, so a short wall's surroundings show
+        c, half = 0.5 * (min(v) + max(v)), 0.5 * max(max(v) - min(v), min_span_m - 2 * margin_m)
+        v += [c - half, c + half]
     ax.set_xlim(max(min(xs) - margin_m, X0 - margin_m), min(max(xs) + margin_m, X1 + margin_m))
     ax.set_ylim(max(min(ys) - margin_m, Y0 - margin_m), min(max(ys) + margin_m, Y1 + margin_m))
 
 
 def _text(ax, xy, text, **kw):
-    style = dict(fontsize=9, ha="center", va="center", zorder=8,
+    style = dict(fontsize=9, ha="center", va="center", zorder=8, clip_on=True,
                  bbox=dict(boxstyle="round,pad=0.2", facecolor="white", edgecolor="none", alpha=0.85))
     style.update(kw)
     return ax.text(float(xy[0]), float(xy[1]), text, **style)
@@ -142,7 +146,7 @@ def _lens(a, b, r: float, n: int = 720) -> np.ndarray:
     return np.asarray(lens.exterior.coords) if not lens.is_empty else np.zeros((0, 2))
 
 
-def draw_door_view(ax, view, plan):
+def draw_door_view(ax, view, plan, zoom_m: float | None = None):
     """A doorway's places on both sides (the paper's Fig. 6): where both posts are in sight (grey), each side's
     place (hatched), the far and near horopters with their angles, the range and near limits round the posts,
     the field of view at the near horopter (the posts at the image's edges), the posts and the setpoints."""
@@ -183,8 +187,9 @@ def draw_door_view(ax, view, plan):
                     label=(f"setpoints (posts seen under {deg(view.setpoint_angle_rad):.0f} deg)"
                            if s.side == "front" else None))
     a, b = view.sides[0].post_a, view.sides[0].post_b
-    for q, name in ((a, "A"), (b, "B")):
-        ax.plot(*q, "o", color="darkgreen", ms=8, mec="k", zorder=7)
+    for s in view.sides:  # each side's posts: the corners of the wall's face on that side
+        for q in (s.post_a, s.post_b):
+            ax.plot(*q, "o", color="darkgreen", ms=8, mec="k", zorder=7)
     for s in view.sides:
         mid = 0.5 * (s.post_a + s.post_b)
         _text(ax, mid + 0.45 * s.normal, s.side, fontsize=8, color=DOOR_COLOURS[s.side])
@@ -192,9 +197,14 @@ def draw_door_view(ax, view, plan):
         ax.plot([], [], ":", color="tab:brown", label=f"near limit {view.near_m:.2f} m round each post")
     _text(ax, 0.5 * (a + b) + 0.25 * np.array([1.0, 1.0]) * 0, view.id.split(":")[1], fontsize=11, fontweight="bold",
           color="darkgreen")
-    ax.plot([], [], "o", color="darkgreen", mec="k", label="posts A, B")
+    ax.plot([], [], "o", color="darkgreen", mec="k", label="posts A, B of each side's face of the wall")
     geoms = [p.polygon for s in view.sides for p in s.places]
-    _view(ax, plan, geoms, [s.far.apex for s in view.sides] + [s.setpoint for s in view.sides], margin_m=0.8)
+    if zoom_m is None:
+        _view(ax, plan, geoms, [s.far.apex for s in view.sides] + [s.setpoint for s in view.sides], margin_m=0.8)
+    else:  # the doorway close up
+        m = 0.5 * (a + b)
+        ax.set_xlim(m[0] - zoom_m, m[0] + zoom_m)
+        ax.set_ylim(m[1] - zoom_m, m[1] + zoom_m)
     fill_axes(ax)
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
     shown = False
@@ -247,8 +257,12 @@ def draw_wall_view(ax, view, plan):
     """A wall's band and places: the stretch of wall they are built on (thick), the band where some piece of its
     wall/floor line is seen well enough to lock on (light), each travel direction's place (hatched) and the line
     followed to its stop point."""
+    if view.band.is_empty:
+        ax.plot([], [], lw=0, label="no band: nowhere is enough of its wall/floor line seen to lock on"
+                + (" (the wall is shorter than the least piece, "
+                   f"{view.min_length_m:g} m)" if np.linalg.norm(view.end - view.start) < view.min_length_m else ""))
     draw_region(ax, view.band, facecolor="tab:blue", alpha=0.12, edgecolor="tab:blue", lw=0.6, zorder=1,
-                label=f"band: >= 1 m of its wall/floor line seen to lock on ({view.band.area:.1f} m2)")
+                label=f"band: >= {view.min_length_m:g} m of its wall/floor line seen to lock on ({view.band.area:.1f} m2)")
     for run in view.runs:
         colour = WALL_COLOURS[run.side]
         for p in run.places:
@@ -367,7 +381,15 @@ def plot_landmark(model, landmark_id: str, path, title: str | None = None, figsi
     fig, ax, lax = map_axes(figsize, title=title or f"{model.plan.name}: {landmark_id}, {what}")
     draw_plan(ax, model.plan)
     if kind == "door":
-        draw_door_view(ax, door_view(model, landmark_id), model.plan)
+        view = door_view(model, landmark_id)
+        draw_door_view(ax, view, model.plan)
+        zoom = fig.add_axes([0.66, 0.07, 0.3, 0.4])  # the doorway close up, below the legend
+        draw_plan(zoom, model.plan)
+        draw_door_view(zoom, view, model.plan, zoom_m=max(1.2, 1.6 * view.sides[0].near.radius_m))
+        zoom.set_xlabel("")
+        zoom.set_ylabel("")
+        zoom.tick_params(labelsize=7)
+        zoom.set_title(f"{landmark_id.split(':')[1]} close up", fontsize=8)
     elif kind == "wall":
         draw_wall_view(ax, wall_view(model, landmark_id), model.plan)
     else:
