@@ -49,13 +49,59 @@ def _vgnav_fig4(starts) -> tuple[list[float], list[int], dict]:
         if k:
             per_step.append(wall / max(len(ep.trajectory), 1))
             steps.append(len(ep.trajectory))
-    fs = sc.world.plan.free_space
-    scene = {"name": "fig4", "rings": [np.asarray(r.coords).tolist() for r in [fs.exterior, *fs.interiors]],
-             "bounds": list(fs.bounds), "step_time": robot.camera.frame_period_s, "radius": robot.base.radius_m,
-             "lidar": LIDAR, "steps": IRSIM_STEPS, "warmup": 10,
-             "runs": [{"start": list(sc.start_pose(o, h)), "goal": [12.0, sc.start_pose(o, h)[1], 0.0]}
-                      for h, o in starts]}
-    return per_step, steps, scene
+    runs = [{"start": list(sc.start_pose(o, h)), "goal": [12.0, sc.start_pose(o, h)[1], 0.0]} for h, o in starts]
+    return per_step, steps, _scene("fig4", sc.world.plan.free_space, robot, runs)
+
+
+HOME = "15ded3a1"  # the home of 401 vertices the issue names
+
+
+def _scene(name, free_space, robot, runs) -> dict:
+    """ir-sim's job for one scene: the free space's boundary rings as obstacles, one robot per run."""
+    return {"name": name, "rings": [np.asarray(r.coords).tolist() for r in [free_space.exterior, *free_space.interiors]],
+            "bounds": list(free_space.bounds), "step_time": robot.camera.frame_period_s, "radius": robot.base.radius_m,
+            "lidar": LIDAR, "steps": IRSIM_STEPS, "warmup": 10, "runs": runs}
+
+
+def _vgnav_home(path: str, n_runs: int) -> tuple[list[float], list[int], dict]:
+    """Wall following on a home: the ``n_runs`` longest wall-following edges of its place graph, each run from its
+    place's anchor heading along the wall, the strategy as the executor makes it (the wall's own distance and
+    stop), occlusion against every edge of the map; the place model is built first, untimed."""
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.io import default_robot_config
+    from vgnav.places.build import build_place_model
+    from vgnav.processes.strategies import wall_following_factory
+    from vgnav.sim.episode import run_episode
+    from vgnav.sim.experiments import make_sensor
+    from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.sim.world import World
+
+    plan, robot = load_floor_plan(path), default_robot_config()
+    model = build_place_model(plan, robot)
+    world = World.for_robot(plan, robot, model.landmarks)
+    make = wall_following_factory(robot, world)
+    G, edges, seen = model.graph, [], set()
+    for u, _, e in G.edges(data=True):
+        if e.get("strategy") == "wall" and e.get("along") is not None and G.nodes[u]["kind"] == "place" \
+                and e["landmark"] not in seen:
+            seen.add(e["landmark"])
+            edges.append((u, e))
+    edges = sorted(edges, key=lambda ue: -float(ue[1]["length_m"]))[:n_runs]
+    per_step, steps, runs = [], [], []
+    for k, (u, e) in enumerate([edges[0], *edges]):  # the first run warms up
+        x, y = G.nodes[u]["anchor"]
+        th = math.atan2(e["along"][1], e["along"][0])
+        side = u.split(":")[2].split("#")[0]
+        sensor = make_sensor(world, robot, 0.0, 0, None, None)
+        strategy = make(e["landmark"], side)
+        t = time.perf_counter()
+        ep = run_episode(world, SimulatedRobot(robot, RobotState(x, y, th)), sensor, strategy, max_time_s=180.0)
+        wall = time.perf_counter() - t
+        if k:
+            per_step.append(wall / max(len(ep.trajectory), 1))
+            steps.append(len(ep.trajectory))
+            runs.append({"start": [x, y, th], "goal": [*e["end"], th]})
+    return per_step, steps, _scene(HOME, plan.free_space, robot, runs)
 
 
 def navigate_benchmark(n_pairs: int) -> dict:
@@ -74,19 +120,24 @@ def navigate_benchmark(n_pairs: int) -> dict:
             "runs": len(runs), "sim_median_s": float(np.median([r["sim"] for r in runs]))}
 
 
-def full_loop_benchmark(n_starts: int, root: Path, n_pairs: int = 30) -> dict:
-    """The benchmark over the first ``n_starts`` Fig. 4 starts, with ir-sim from its environment under ``root``;
-    and ``navigate()`` over ``n_pairs`` room pairs of the office (:func:`navigate_benchmark`)."""
-    starts = FIG4_STARTS[:n_starts]
-    per_step, steps, scene = _vgnav_fig4(starts)
+def full_loop_benchmark(n_starts: int, root: Path, n_pairs: int = 30, home: str | None = None) -> dict:
+    """The benchmark over the first ``n_starts`` Fig. 4 starts and as many wall-following runs on ``home`` (the
+    file of home 15ded3a1; left out when None), with ir-sim from its environment under ``root``; and
+    ``navigate()`` over ``n_pairs`` room pairs of the office (:func:`navigate_benchmark`)."""
+    per_step, steps, scene = _vgnav_fig4(FIG4_STARTS[:n_starts])
     result = {"scenes": {"fig4": {"vgnav": {**Timing.of(per_step).to_dict(), "steps": steps}}}}
+    scenes = [scene]
+    if home is not None:
+        per_step, steps, scene = _vgnav_home(home, n_starts)
+        result["scenes"][HOME] = {"vgnav": {**Timing.of(per_step).to_dict(), "steps": steps}}
+        scenes.append(scene)
     result["navigate"] = navigate_benchmark(n_pairs)
     peer = PEERS["ir-sim"]
     python = peer.python(root)
     status = "not installed" if python is None else "ran"
     if python is not None:
         try:
-            a = run_worker(python, "irsim_worker", {"scenes": [scene]})
+            a = run_worker(python, "irsim_worker", {"scenes": scenes})
             for s in a["scenes"]:
                 row = result["scenes"][s["name"]]
                 row["ir-sim"] = Timing.of(r["seconds_per_step"] for r in s["runs"]).to_dict()

@@ -132,9 +132,10 @@ def _run_servo(quick, root, maps_dir):
 
 
 def _run_full_loop(quick, root, maps_dir):
-    from vgnav.bench.full_loop import full_loop_benchmark
+    from vgnav.bench.full_loop import HOME, full_loop_benchmark
 
-    return full_loop_benchmark(2 if quick else 6, root, 4 if quick else 30)
+    home = next((path for name, path in _home_files(maps_dir) if name == HOME), None)
+    return full_loop_benchmark(2 if quick else 6, root, 4 if quick else 30, home)
 
 
 def _run_builds(quick, root, maps_dir):
