@@ -120,3 +120,34 @@ def test_clearance_agrees_with_shapely_inside_and_out_and_with_a_panel(path):
         mid = np.array([c.x + 0.2, c.y])
     assert blocked.clearance_m(*mid) == pytest.approx(0.0, abs=1e-9)  # on the panel
     assert world.clearance_m(*mid) > 0.3
+
+
+@pytest.mark.parametrize("path", MAPS)
+def test_the_doors_posts_projected_together_are_each_doors_own(path, robot):
+    """The sensor's door posts (all doors at once, :meth:`World.door_sides`) against each door projected alone
+    from its face on the eye's side, seen within range and in sight (thick walls' faces included)."""
+    from vgnav.floorplan.landmarks import extract_landmarks
+    from vgnav.sim.sensor import GeometricSensor
+    from vgnav.vision.camera import project_points
+
+    plan = load_floor_plan(path)
+    world = World.for_robot(plan, robot, extract_landmarks(plan))
+    sensor = GeometricSensor.for_robot(world, robot)
+    rng, compared = np.random.default_rng(2), 0
+    for eye in _eyes(plan, rng, 150):
+        wTc = world_T_camera(eye[0], eye[1], rng.uniform(-np.pi, np.pi), rng.uniform(-1, 1), rng.uniform(0, 0.3),
+                             robot.camera.offset_m)
+        cTw, e = np.linalg.inv(wTc), wTc[:3, 3]
+        expected = []
+        for door in world.doors:
+            posts = door.posts_facing(e[:2])
+            proj = project_points(posts @ cTw[:3, :3].T + cTw[:3, 3], sensor.intrinsics)
+            ok = proj.in_image & (np.linalg.norm(posts - e, axis=1) <= sensor.max_range_m)
+            ok &= world.line_of_sight(e[:2], door.sight_points(e[:2]))
+            expected += [(door.id, int(i), proj.uv[i]) for i in np.flatnonzero(ok)]
+        got = sensor.true_measurement(0.0, wTc).points
+        assert [(p.landmark_id, p.index) for p in got] == [x[:2] for x in expected]
+        for p, x in zip(got, expected):
+            np.testing.assert_allclose(p.uv, x[2], atol=1e-9)
+        compared += len(got)
+    assert compared > 20

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
 
 from vgnav.errors import UnderconstrainedTaskError
@@ -71,7 +73,7 @@ def check_rank(L, rtol: float = 1e-8, condition_limit: float = 1e6) -> RankRepor
     L = np.atleast_2d(np.asarray(L, dtype=float))
     k, m = L.shape
     if m == 1:  # one column: its one singular value is its norm, V = [1]
-        sv, Vt = np.array([float(np.sqrt(np.sum(L * L)))]), np.ones((1, 1))
+        sv, Vt = np.array([math.sqrt(float(L[:, 0] @ L[:, 0]))]), np.ones((1, 1))
     else:
         _, sv, Vt = np.linalg.svd(L, full_matrices=True)
     s_max = sv[0] if sv.size else 0.0

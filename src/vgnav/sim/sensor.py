@@ -22,7 +22,7 @@ from typing import Protocol
 
 import numpy as np
 
-from vgnav.geometry.se3 import se3_inverse, transform_points
+from vgnav.geometry.se3 import se3_inverse
 from vgnav.sim.world import WallLandmark, World
 from vgnav.vision.camera import CameraIntrinsics, project_points
 from vgnav.sim.wall_view import visible_wall_parts
@@ -193,16 +193,19 @@ class GeometricSensor:
         cTw = se3_inverse(wTc)
         eye = wTc[:3, 3]
         points = []
-        for door in self.world.doors:
-            if attend is not None and door.id not in attend:
-                continue
-            posts = door.posts_facing(eye[:2])
-            P = transform_points(cTw, posts)
-            proj = project_points(P, self.intrinsics)
-            in_range = np.linalg.norm(posts - eye, axis=1) <= self.max_range_m
-            seen = self.world.line_of_sight(eye[:2], door.sight_points(eye[:2]))
-            for i in np.flatnonzero(proj.in_image & in_range & seen):
-                points.append(PointObservation(door.id, int(i), proj.uv[i].copy(), proj.xy[i].copy()))
+        doors = self.world.door_sides()
+        if len(doors.ids):
+            k = np.where(np.einsum("ij,ij->i", eye[:2] - doors.midpoints, doors.normals) >= 0, 0, 1)  # the eye's side
+            rows = np.arange(len(k))
+            posts, sight = doors.posts[rows, k].reshape(-1, 3), doors.sight[rows, k].reshape(-1, 2)
+            proj = project_points(posts @ cTw[:3, :3].T + cTw[:3, 3], self.intrinsics)
+            seen = proj.in_image & (np.linalg.norm(posts - eye, axis=1) <= self.max_range_m)
+            if attend is not None:
+                seen &= np.repeat([d in attend for d in doors.ids], 2)
+            if seen.any():
+                seen[seen] = self.world.line_of_sight(eye[:2], sight[seen])
+            for j in np.flatnonzero(seen):
+                points.append(PointObservation(doors.ids[j // 2], int(j % 2), proj.uv[j].copy(), proj.xy[j].copy()))
         lines = []
         walls = self.world.walls
         parts = visible_wall_parts(cTw, self.world.wall_starts[:, :2], self.world.wall_ends[:, :2],

@@ -93,6 +93,20 @@ class WallLandmark:
         object.__setattr__(self, "normal", np.array([-d[1], d[0]]) / n)
 
 
+@dataclass(frozen=True)
+class DoorSides:
+    """A world's doors as arrays for a frame's projection: ``ids`` (D,), the doorways' ``midpoints`` and
+    ``normals`` (D, 2); per door and side (0: the front, where ``(eye - midpoint) . normal >= 0``; 1: the back)
+    the ``posts`` the camera sees (D, 2, 2, 3; :meth:`DoorLandmark.posts_facing`) and the ``sight`` points
+    (D, 2, 2, 2; :meth:`DoorLandmark.sight_points`)."""
+
+    ids: tuple
+    midpoints: np.ndarray
+    normals: np.ndarray
+    posts: np.ndarray
+    sight: np.ndarray
+
+
 def _rings(poly) -> list[np.ndarray]:
     """Exterior counter-clockwise and holes clockwise, so free space is left of every edge."""
     poly = shapely.geometry.polygon.orient(poly, sign=1.0)
@@ -117,6 +131,7 @@ class World:
     landmarks: object = None
     doors: tuple[DoorLandmark, ...] = field(init=False)
     walls: tuple[WallLandmark, ...] = field(init=False)
+    _door_sides: "DoorSides | None" = field(default=None, init=False, repr=False, compare=False)
     roadmaps: dict = field(default_factory=dict, init=False, repr=False, compare=False)
     """Roadmaps of the plan's free space shrunk by a margin (m -> :class:`~vgnav.geometry.roadmap.VisibilityRoadmap`),
     built once per world and reused by every plan on it (:func:`vgnav.navigation.executor.stretch_roadmap`)."""
@@ -182,6 +197,19 @@ class World:
         merged = shapely.union_all(geoms)
         shapely.prepare(merged)
         return merged
+
+    def door_sides(self) -> "DoorSides":
+        """The doors as arrays, per side (:class:`DoorSides`), made on first use."""
+        if self._door_sides is None:
+            doors = self.doors
+            mids = np.array([d.doorway.midpoint for d in doors], float).reshape(-1, 2)
+            normals = np.array([d.doorway.normal for d in doors], float).reshape(-1, 2)
+            posts = np.array([[d.posts_facing(m + s * n) for s in (1.0, -1.0)]
+                              for d, m, n in zip(doors, mids, normals)], float).reshape(-1, 2, 2, 3)
+            sight = np.array([[d.sight_points(m + s * n) for s in (1.0, -1.0)]
+                              for d, m, n in zip(doors, mids, normals)], float).reshape(-1, 2, 2, 2)
+            self._door_sides = DoorSides(tuple(d.id for d in doors), mids, normals, posts, sight)
+        return self._door_sides
 
     def with_blocks(self, blocks: Iterable[LineString]) -> "World":
         """The same world with panels across openings (e.g. a blocked door)."""

@@ -41,6 +41,12 @@ def point_interaction_matrix(x, y, Z) -> np.ndarray:
 
     Scalars give ``(2, 6)``; arrays of shape ``(N,)`` give ``(N, 2, 6)``.
     """
+    if type(x) is float and type(y) is float and type(Z) is float:  # one point: the matrix written out
+        if not Z > 0:
+            raise VgnavError(f"point depth Z must be positive, got {Z:g}")
+        iz = 1.0 / Z
+        return np.array([[-iz, 0.0, x * iz, x * y, -(1.0 + x * x), y],
+                         [0.0, -iz, y * iz, 1.0 + y * y, -x * y, -x]])
     x, y, Z = (np.asarray(v, dtype=float) for v in (x, y, Z))
     if np.any(~(Z > 0)):
         raise VgnavError(f"point depth Z must be positive, got {float(np.ravel(Z[~(Z > 0)])[0]):g}")
@@ -188,8 +194,11 @@ class MeanAbscissaFeature:
         return np.array([sum(p.x for p in self.points) / len(self.points)])
 
     def interaction_matrix(self) -> np.ndarray:
-        L = point_interaction_matrix([p.x for p in self.points], [p.y for p in self.points], [p.Z for p in self.points])
-        return L[:, 0, :].sum(axis=0, keepdims=True) / len(self.points)
+        n = len(self.points)
+        if any(not p.Z > 0 for p in self.points):
+            raise VgnavError(f"point depth Z must be positive, got {next(p.Z for p in self.points if not p.Z > 0):g}")
+        rows = [(-1.0 / p.Z, 0.0, p.x * (1.0 / p.Z), p.x * p.y, -(1.0 + p.x * p.x), p.y) for p in self.points]
+        return np.array([[sum(col) for col in zip(*rows)]]) / n  # the mean of the points' L_x rows
 
     def error(self, desired: "MeanAbscissaFeature") -> np.ndarray:
         return self.s - desired.s
