@@ -19,6 +19,47 @@ from shapely.geometry import Point
 __all__ = ["VisibilityRoadmap"]
 
 
+PAIR_ROWS = 512
+"""Vertices whose pairs (with every later vertex) are tested for sight at once: the test's memory stays about
+``PAIR_ROWS x n`` segments on a large region (a 64-office floor has 10 000 vertices: 50 million pairs)."""
+
+
+def _pairs_from(i0: int, i1: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The pairs (i, j), ``i0 <= i < i1``, ``i < j < n``."""
+    i = np.repeat(np.arange(i0, i1), n - 1 - np.arange(i0, i1))
+    start = np.cumsum(np.concatenate([[0], n - 1 - np.arange(i0, i1 - 1)]))
+    j = np.arange(len(i)) - np.repeat(start, n - 1 - np.arange(i0, i1)) + np.repeat(np.arange(i0, i1), n - 1 - np.arange(i0, i1)) + 1
+    return i, j
+
+
+def _reflex_vertices(parts) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The reflex vertices of the polygons ``parts`` (interior angle above 180 deg: where the region's boundary turns
+    away from it), each with the vertices before and after it on its ring: ``(vertices, before, after)``, (K, 2)
+    each. A shortest path in a polygonal region bends only at these."""
+    out = ([], [], [])
+    for g in parts:
+        g = shapely.geometry.polygon.orient(g, 1.0)  # the region on the left of every ring
+        for ring in [g.exterior, *g.interiors]:
+            c = np.asarray(ring.coords, float)[:-1]
+            prev, nxt = np.roll(c, 1, axis=0), np.roll(c, -1, axis=0)
+            turn = (c[:, 0] - prev[:, 0]) * (nxt[:, 1] - c[:, 1]) - (c[:, 1] - prev[:, 1]) * (nxt[:, 0] - c[:, 0])
+            keep = turn < 0  # a right turn with the region on the left: reflex
+            for lst, arr in zip(out, (c, prev, nxt)):
+                lst.append(arr[keep])
+    return tuple(np.vstack(lst) if lst else np.zeros((0, 2)) for lst in out)
+
+
+def _tangent(v, w, before, after) -> np.ndarray:
+    """Whether the line from each vertex ``v`` towards ``w`` (N, 2) touches the boundary at ``v``: the vertices
+    ``before`` and ``after`` it on its ring lie on one side of the line (or on it). A shortest path through ``v``
+    arrives and leaves along such lines (it wraps round the corner), so only the segments tangent at both ends
+    are the roadmap's edges (the reduced visibility graph)."""
+    d = w - v
+    s1 = d[:, 0] * (before[:, 1] - v[:, 1]) - d[:, 1] * (before[:, 0] - v[:, 0])
+    s2 = d[:, 0] * (after[:, 1] - v[:, 1]) - d[:, 1] * (after[:, 0] - v[:, 0])
+    return s1 * s2 >= 0
+
+
 class VisibilityRoadmap:
     """Shortest paths in ``region`` (a shapely Polygon or MultiPolygon), its outline simplified by
     ``tolerance_m`` (legs may cut that much into the region's margin)."""
@@ -33,16 +74,18 @@ class VisibilityRoadmap:
         if self._inside is not None:
             shapely.prepare(self._inside)
         parts = getattr(poly, "geoms", [poly]) if not poly.is_empty else []
-        verts = [np.asarray(c, float) for g in parts for r in [g.exterior, *g.interiors] for c in list(r.coords)[:-1]]
-        self.vertices = np.array(verts).reshape(-1, 2)
+        self.vertices, before, after = _reflex_vertices(parts)
         self.graph = nx.Graph()
         n = len(self.vertices)
         self.graph.add_nodes_from(range(n))
-        if n:
-            i, j = np.triu_indices(n, 1)
+        for i0 in range(0, n, PAIR_ROWS):  # the vertex pairs tested a block of rows at a time (memory: n x rows)
+            i, j = _pairs_from(i0, min(n, i0 + PAIR_ROWS), n)
+            v, w = self.vertices[i], self.vertices[j]
+            tangent = _tangent(v, w, before[i], after[i]) & _tangent(w, v, before[j], after[j])
+            i, j = i[tangent], j[tangent]
             ok = self.in_sight(self.vertices[i], self.vertices[j])
-            for a, b in zip(i[ok], j[ok]):
-                self.graph.add_edge(int(a), int(b), weight=float(np.linalg.norm(self.vertices[a] - self.vertices[b])))
+            d = np.linalg.norm(self.vertices[i[ok]] - self.vertices[j[ok]], axis=1)
+            self.graph.add_weighted_edges_from(zip(i[ok].tolist(), j[ok].tolist(), d.tolist()))
 
     def in_sight(self, a, b) -> np.ndarray:
         """Whether each segment a[k]-b[k] ((N, 2) arrays, or single points) lies in the region (vectorized)."""

@@ -1,4 +1,4 @@
-"""The compiled occlusion tests and wall view against the shapely and numpy definitions they replace."""
+"""The compiled and vectorized fast paths (occlusion, wall view, doors, clearance, the reduced roadmap) against the definitions they replace."""
 
 from pathlib import Path
 
@@ -151,3 +151,43 @@ def test_the_doors_posts_projected_together_are_each_doors_own(path, robot):
             np.testing.assert_allclose(p.uv, x[2], atol=1e-9)
         compared += len(got)
     assert compared > 20
+
+
+@pytest.mark.parametrize("path", MAPS)
+def test_the_reduced_roadmap_gives_the_shortest_paths_of_the_full_visibility_graph(path):
+    """Reflex vertices and the segments tangent at both ends only (the reduced visibility graph) against every
+    vertex pair in sight: the same path lengths between random points (and the same unreachable ones)."""
+    import networkx as nx
+
+    from vgnav.geometry.roadmap import VisibilityRoadmap
+
+    region = load_floor_plan(path).free_space.buffer(-0.35)
+    rm = VisibilityRoadmap(region)
+    parts = getattr(rm._poly, "geoms", [rm._poly])
+    verts = np.array([c for g in parts for r in [g.exterior, *g.interiors] for c in list(r.coords)[:-1]], float)
+    assert len(rm.vertices) < len(verts)
+    full = nx.Graph()
+    i, j = np.triu_indices(len(verts), 1)
+    ok = rm.in_sight(verts[i], verts[j])
+    full.add_weighted_edges_from((a, b, float(np.linalg.norm(verts[a] - verts[b]))) for a, b in zip(i[ok], j[ok]))
+    rng = np.random.default_rng(3)
+    x0, y0, x1, y1 = region.bounds
+    pts = [p for p in rng.uniform([x0, y0], [x1, y1], (400, 2)) if region.contains(shapely.Point(p))][:24]
+    via_vertex = 0
+    for g in pts[:4]:
+        lengths = rm.lengths_to(g, np.array(pts))
+        for p, got in zip(pts, lengths):
+            if rm.in_sight(p, g)[0]:
+                assert got == pytest.approx(np.linalg.norm(p - g), abs=1e-9)
+                continue
+            H = full.copy()
+            for name, q in (("p", p), ("g", g)):
+                H.add_weighted_edges_from((name, int(k), float(np.linalg.norm(verts[k] - q)))
+                                          for k in np.flatnonzero(rm.in_sight(q, verts)))
+            try:
+                expected = nx.dijkstra_path_length(H, "p", "g")
+            except (nx.NetworkXNoPath, nx.NodeNotFound):
+                expected = np.inf
+            assert got == pytest.approx(expected, abs=1e-9)
+            via_vertex += np.isfinite(expected)
+    assert via_vertex > 5
