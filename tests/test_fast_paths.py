@@ -1,4 +1,4 @@
-"""The compiled and vectorized fast paths (occlusion, wall view, doors, clearance, the reduced roadmap) against the definitions they replace."""
+"""The compiled and vectorized fast paths (occlusion, wall view, doors, clearance, the reduced roadmap, A*) against the definitions they replace."""
 
 from pathlib import Path
 
@@ -191,3 +191,39 @@ def test_the_reduced_roadmap_gives_the_shortest_paths_of_the_full_visibility_gra
             assert got == pytest.approx(expected, abs=1e-9)
             via_vertex += np.isfinite(expected)
     assert via_vertex > 5
+
+
+def test_a_star_to_a_pose_goal_plans_what_dijkstra_plans(robot, monkeypatch):
+    """Plans to pose goals by A* (the straight-distance heuristic) against Dijkstra on the same hand-over graph:
+    the same cost and the same steps, on seeded queries across the office."""
+    import networkx as nx
+
+    import vgnav.places.planning as planning
+    from vgnav.navigation.setup import navigation_setup
+
+    nav = navigation_setup("default", robot)
+    places = [d["polygon"] for _, d in nav.graph.nodes(data=True) if d["kind"] == "place"]
+    rng = np.random.default_rng(1)
+
+    def inside(poly):
+        x0, y0, x1, y1 = poly.bounds
+        while True:
+            p = rng.uniform([x0, y0], [x1, y1])
+            if poly.contains(shapely.Point(p)):
+                return p
+    queries = [(inside(places[rng.integers(len(places))]), inside(places[rng.integers(len(places))]))
+               for _ in range(12)]
+
+    def plans():
+        out = []
+        for s, g in queries:
+            cost, steps = nav.plan_route(s, f"{g[0]:.3f},{g[1]:.3f}")
+            out.append((cost, [x["text"] for x in steps]))
+        return out
+    with_a_star = plans()
+
+    def dijkstra(H, source, target, heuristic=None, weight=None):
+        return nx.single_source_dijkstra(H, source, target, weight=weight)[1]
+    monkeypatch.setattr(planning.nx, "astar_path", dijkstra)
+    assert plans() == with_a_star
+    assert sum(len(steps) >= 2 for _, steps in with_a_star) >= 4  # plans through several strategies

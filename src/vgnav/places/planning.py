@@ -175,7 +175,9 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     way to the goal is at most ``max_odometry_m + max_along_m`` long, where the fixes carry it (so a goal in
     no place and farther than the odometry limit from every place is reachable where fixes lead to it).
 
-    The search is networkx's Dijkstra on the hand-over graph (:func:`handover_graph`), weighted by
+    The search is networkx's A* to a pose goal (the heuristic: the straight distance from a position to the goal,
+    which no strategy, odometry move or last stretch undercuts) and Dijkstra to a landmark or a place, on the
+    hand-over graph (:func:`handover_graph`), weighted by
     :func:`strategy_cost` from each position.
 
     An unreachable goal is a :class:`~vgnav.errors.VgnavError` naming what the start reaches and where the
@@ -277,7 +279,13 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         return strategy_cost(H.nodes[v]["edge"], H.nodes[u]["position"], clear, strategies)
 
     try:
-        cost, path = nx.single_source_dijkstra(H, "start", GOAL, weight=weight)
+        if goal[0] == "pose":  # A*: a strategy costs at least the way it displaces the robot, the last stretch too
+            def to_goal(n, _=None) -> float:
+                return 0.0 if n == GOAL else float(np.hypot(*(H.nodes[n]["position"] - gxy)))
+            path = nx.astar_path(H, "start", GOAL, heuristic=to_goal, weight=weight)
+            cost = sum(weight(u, v, H[u][v]) for u, v in zip(path[:-1], path[1:]))
+        else:
+            cost, path = nx.single_source_dijkstra(H, "start", GOAL, weight=weight)
     except nx.NetworkXNoPath:
         done = nx.single_source_dijkstra_path_length(H, "start", weight=weight)
         reached = set(sources).union(*(H.nodes[k]["places"] for k in done if k != GOAL))
