@@ -24,8 +24,8 @@ import numpy as np
 
 from vgnav.geometry.se3 import se3_inverse
 from vgnav.sim.world import WallLandmark, World
-from vgnav.vision.camera import CameraIntrinsics, project_points
-from vgnav.sim.wall_view import visible_wall_parts
+from vgnav.vision.camera import CameraIntrinsics
+from vgnav.sim.wall_view import visible_posts, visible_wall_parts
 from vgnav.vision.lines import line_through_image_points
 
 __all__ = [
@@ -195,17 +195,17 @@ class GeometricSensor:
         points = []
         doors = self.world.door_sides()
         if len(doors.ids):
-            k = np.where(np.einsum("ij,ij->i", eye[:2] - doors.midpoints, doors.normals) >= 0, 0, 1)  # the eye's side
-            rows = np.arange(len(k))
-            posts, sight = doors.posts[rows, k].reshape(-1, 3), doors.sight[rows, k].reshape(-1, 2)
-            proj = project_points(posts @ cTw[:3, :3].T + cTw[:3, 3], self.intrinsics)
-            seen = proj.in_image & (np.linalg.norm(posts - eye, axis=1) <= self.max_range_m)
+            K = self.intrinsics
+            index, side, xy, uv = visible_posts(cTw, eye, doors.midpoints, doors.normals, doors.posts, K.fx_px, K.fy_px,
+                                                K.cx_px, K.cy_px, float(K.width_px), float(K.height_px),
+                                                float(self.max_range_m))
             if attend is not None:
-                seen &= np.repeat([d in attend for d in doors.ids], 2)
-            if seen.any():
-                seen[seen] = self.world.line_of_sight(eye[:2], sight[seen])
-            for j in np.flatnonzero(seen):
-                points.append(PointObservation(doors.ids[j // 2], int(j % 2), proj.uv[j].copy(), proj.xy[j].copy()))
+                keep = [doors.ids[j // 2] in attend for j in index]
+                index, xy, uv = index[keep], xy[keep], uv[keep]
+            if len(index):
+                seen = self.world.line_of_sight(eye[:2], doors.sight[index // 2, side[index // 2], index % 2])
+                for j, x, u in zip(index[seen], xy[seen], uv[seen]):
+                    points.append(PointObservation(doors.ids[j // 2], int(j % 2), u, x))
         lines = []
         walls = self.world.walls
         parts = visible_wall_parts(cTw, self.world.wall_starts[:, :2], self.world.wall_ends[:, :2],

@@ -108,3 +108,38 @@ def visible_wall_parts(cTw, starts, ends, lengths, eye, bounds, min_depth_m, max
         if hi - lo > 1e-6:
             out[k, 0], out[k, 1] = lo, hi
     return out
+
+
+@njit(cache=True)
+def visible_posts(cTw, eye, midpoints, normals, posts, fx, fy, cx, cy, width, height, max_range_m):
+    """The door posts a camera images within range, before occlusion: per door the face on the eye's side (side
+    0 where ``(eye - midpoint) . normal >= 0``, else 1; ``posts`` (D, 2, 2, 3) per door and side), each post in
+    front of the camera (``Z > 1e-6``), inside the image (``0 <= u <= width``, ``0 <= v <= height``) and within
+    ``max_range_m`` of the optical centre. Returns ``(index, side, xy, uv)``: ``index`` (K,) ``2 door + post``,
+    ``side`` (D,), their normalized (K, 2) and pixel (K, 2) points (:func:`vgnav.vision.camera.project_points`'s
+    test, element by element)."""
+    d = posts.shape[0]
+    side = np.empty(d, np.int64)
+    index = np.empty(2 * d, np.int64)
+    xy = np.empty((2 * d, 2))
+    uv = np.empty((2 * d, 2))
+    k = 0
+    for i in range(d):
+        s = 0 if (eye[0] - midpoints[i, 0]) * normals[i, 0] + (eye[1] - midpoints[i, 1]) * normals[i, 1] >= 0 else 1
+        side[i] = s
+        for j in range(2):
+            px, py, pz = posts[i, s, j, 0], posts[i, s, j, 1], posts[i, s, j, 2]
+            Z = cTw[2, 0] * px + cTw[2, 1] * py + cTw[2, 2] * pz + cTw[2, 3]
+            if not Z > 1e-6:
+                continue
+            x = (cTw[0, 0] * px + cTw[0, 1] * py + cTw[0, 2] * pz + cTw[0, 3]) / Z
+            y = (cTw[1, 0] * px + cTw[1, 1] * py + cTw[1, 2] * pz + cTw[1, 3]) / Z
+            u, v = fx * x + cx, fy * y + cy
+            if not (u >= 0.0 and u <= width and v >= 0.0 and v <= height):
+                continue
+            if not math.sqrt((px - eye[0]) ** 2 + (py - eye[1]) ** 2 + (pz - eye[2]) ** 2) <= max_range_m:
+                continue
+            index[k] = 2 * i + j
+            xy[k, 0], xy[k, 1], uv[k, 0], uv[k, 1] = x, y, u, v
+            k += 1
+    return index[:k], side, xy[:k], uv[:k]
