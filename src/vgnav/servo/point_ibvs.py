@@ -22,26 +22,46 @@ import numpy as np
 
 from vgnav.errors import UnderconstrainedTaskError
 from vgnav.geometry.se3 import se3_exp, se3_exp_elements
-from vgnav.vision.features import point_interaction_matrix
 
 __all__ = ["point_ibvs_step", "point_ibvs_step_numpy", "run_point_ibvs", "HAVE_COMPILED"]
+
+
+def _monomial_map() -> np.ndarray:
+    """(16, 12): the rows ``L_x``, ``L_y`` of a point's interaction matrix (:func:`~vgnav.vision.features.
+    point_interaction_matrix`) as combinations of the products ``v_i v_j`` of ``v = (x, y, 1, 1/Z)``:
+    ``L_x = [-1/Z, 0, x/Z, x y, -(1 + x^2), y]``, ``L_y = [0, -1/Z, y/Z, 1 + y^2, -x y, -x]``."""
+    X, Y, ONE, IZ = range(4)
+    C = np.zeros((16, 12))
+    for (i, j), col, c in (((ONE, IZ), 0, -1.0), ((X, IZ), 2, 1.0), ((X, Y), 3, 1.0), ((ONE, ONE), 4, -1.0),
+                           ((X, X), 4, -1.0), ((ONE, Y), 5, 1.0),
+                           ((ONE, IZ), 7, -1.0), ((Y, IZ), 8, 1.0), ((ONE, ONE), 9, 1.0), ((Y, Y), 9, 1.0),
+                           ((X, Y), 10, -1.0), ((ONE, X), 11, -1.0)):
+        C[4 * i + j, col] = c
+    return C
+
+
+_MONOMIALS_TO_L = _monomial_map()
 
 
 def point_ibvs_step_numpy(wTc: np.ndarray, points_w: np.ndarray, s_star: np.ndarray, gain: float,
                           dt: float = 1.0) -> tuple[np.ndarray, float]:
     """One iteration (module docstring) in numpy: the next ``wTc`` (4 x 4) and ``|s - s*|`` before the step.
-    ``points_w`` (N, 3) world points, ``s_star`` (N, 2) their desired normalized image points."""
-    R, t = wTc[:3, :3], wTc[:3, 3]
-    P = (np.asarray(points_w, float) - t) @ R
-    s = P[:, :2] / P[:, 2:3]
-    L = point_interaction_matrix(s[:, 0], s[:, 1], P[:, 2]).reshape(-1, 6)
-    e = (s - s_star).ravel()
-    A = L.T @ L
+    ``points_w`` (N, 3) world points, ``s_star`` (N, 2) their desired normalized image points. Each point's
+    ``v = (x, y, 1, 1/Z) = (X, Y, Z, 1) / Z``; ``L`` (2N x 6) is the products ``v_i v_j`` mapped by a constant
+    matrix (:func:`_monomial_map`), so that a few array operations build it whatever N."""
+    P = (np.asarray(points_w, float) - wTc[:3, 3]) @ wTc[:3]  # (X, Y, Z, junk): R^T (P_w - t), then 1 below
+    P[:, 3] = 1.0
+    if not min(P[:, 2].tolist()) > 0:
+        raise UnderconstrainedTaskError("a point is behind the camera: it has no image")
+    v = P / P[:, 2:3]
+    n = len(v)
+    L = ((v[:, :, None] * v[:, None, :]).reshape(n, 16) @ _MONOMIALS_TO_L).reshape(2 * n, 6)
+    e = (v[:, :2] - s_star).ravel()
     try:
-        u = -gain * np.linalg.solve(A, L.T @ e)
+        u = np.linalg.solve(L.T @ L, L.T @ e) * (-gain * dt)
     except np.linalg.LinAlgError as err:
         raise UnderconstrainedTaskError("the points' interaction matrix has not full column rank") from err
-    return wTc @ se3_exp(u * dt), float(np.linalg.norm(e))
+    return wTc @ se3_exp(u), math.sqrt(e @ e)
 
 
 try:
