@@ -47,8 +47,7 @@ def se3_exp(xi) -> np.ndarray:
     Multiply ``xi`` by ``dt`` for a step of ``dt`` seconds; the result is
     ``aTa'``, the pose after the step in the frame before it.
     """
-    e = se3_exp_elements(*(float(c) for c in np.asarray(xi, dtype=float).reshape(6)))
-    return np.array([e[0:4], e[4:8], e[8:12], (0.0, 0.0, 0.0, 1.0)])
+    return np.array(se3_exp_elements(*np.asarray(xi, dtype=float).reshape(6).tolist()) + (0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
 
 
 def se3_exp_elements(vx: float, vy: float, vz: float, wx: float, wy: float, wz: float) -> tuple:

@@ -46,10 +46,10 @@ _MONOMIALS_TO_L = _monomial_map()
 def point_ibvs_step_numpy(wTc: np.ndarray, points_w: np.ndarray, s_star: np.ndarray, gain: float,
                           dt: float = 1.0) -> tuple[np.ndarray, float]:
     """One iteration (module docstring) in numpy: the next ``wTc`` (4 x 4) and ``|s - s*|`` before the step.
-    ``points_w`` (N, 3) world points, ``s_star`` (N, 2) their desired normalized image points. Each point's
+    ``points_w`` (N, 3) world points, ``s_star`` (N, 2) their desired normalized image points (float arrays). Each point's
     ``v = (x, y, 1, 1/Z) = (X, Y, Z, 1) / Z``; ``L`` (2N x 6) is the products ``v_i v_j`` mapped by a constant
     matrix (:func:`_monomial_map`), so that a few array operations build it whatever N."""
-    P = (np.asarray(points_w, float) - wTc[:3, 3]) @ wTc[:3]  # (X, Y, Z, junk): R^T (P_w - t), then 1 below
+    P = (points_w - wTc[:3, 3]) @ wTc[:3]  # (X, Y, Z, junk): R^T (P_w - t), then 1 below
     P[:, 3] = 1.0
     if not min(P[:, 2].tolist()) > 0:
         raise UnderconstrainedTaskError("a point is behind the camera: it has no image")
@@ -164,6 +164,7 @@ def run_point_ibvs(wTc: np.ndarray, points_w: np.ndarray, s_star: np.ndarray, ga
     """Iterate :func:`point_ibvs_step` until ``|s - s*| < tol`` (normalized) or ``max_steps``: the last pose,
     the steps taken and the last error norm."""
     wTc = np.array(wTc, float)
+    points_w, s_star = np.asarray(points_w, float), np.asarray(s_star, float)
     e = math.inf
     for k in range(max_steps):
         nxt, e = point_ibvs_step(wTc, points_w, s_star, gain, dt, compiled)
