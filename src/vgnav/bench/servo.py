@@ -5,7 +5,7 @@ The toolbox book's scene: its default camera (f 8 mm, 10 um pixels: 800 px, 1000
 0.08, from ``Trans(1, 1, -3) Rz(0.6)`` and from seeded starts round it (x, y, z within 0.2 m, the turn within
 0.2 rad), each run until the image error is under 0.5 px. An iteration is project, interaction matrices,
 control law, pose update (:mod:`vgnav.servo.point_ibvs`, in numpy and compiled); its time is a run's time over
-its iterations, the median over the starts. The converged poses from the book's start are compared.
+its iterations (the fastest of ``REPEATS`` runs, on both sides), the median over the starts. The converged poses from the book's start are compared.
 """
 
 from __future__ import annotations
@@ -51,13 +51,21 @@ def _desired() -> np.ndarray:
     return np.array([[-1, -1], [-1, 1], [1, 1], [1, -1]], float) * DESIRED_PX / F_PX
 
 
+REPEATS = 3
+"""Each start's run is timed this many times, on either side, and its fastest kept: a run lasts milliseconds, so
+a moment's load on a shared machine would otherwise decide the ratio (the same treatment for the peer)."""
+
+
 def _vgnav_runs(runs, compiled: bool):
     s_star, out = _desired(), []
     run_point_ibvs(_pose(runs[0]), POINTS, s_star, GAIN, tol=ETERM_PX / F_PX, compiled=compiled)  # warm-up
     for s in runs:
-        t = time.perf_counter()
-        pose, steps, _ = run_point_ibvs(_pose(s), POINTS, s_star, GAIN, tol=ETERM_PX / F_PX, compiled=compiled)
-        out.append(((time.perf_counter() - t) / max(steps, 1), steps, pose))
+        best = np.inf
+        for _ in range(REPEATS):
+            t = time.perf_counter()
+            pose, steps, _ = run_point_ibvs(_pose(s), POINTS, s_star, GAIN, tol=ETERM_PX / F_PX, compiled=compiled)
+            best = min(best, time.perf_counter() - t)
+        out.append((best / max(steps, 1), steps, pose))
     return out
 
 
@@ -75,11 +83,12 @@ def servo_benchmark(n_starts: int, root: Path, seed: int = 0) -> dict:
     status = "not installed" if python is None else "ran"
     if python is not None:
         try:
-            a = run_worker(python, "mvtb_ibvs_worker", {"starts": [runs[0]] + runs, "iterations": 1000,
-                                                        "gain": GAIN, "warmup": 1})
-            per = [r["seconds"] / max(r["steps"], 1) for r in a["runs"]]
-            result["mvtb"] = {**Timing.of(per).to_dict(), "steps_book": a["runs"][0]["steps"],
-                              "pose_book": a["runs"][0]["pose"]}
+            a = run_worker(python, "mvtb_ibvs_worker", {"starts": [runs[0]] + [s for s in runs for _ in range(REPEATS)],
+                                                        "iterations": 1000, "gain": GAIN, "warmup": 1})
+            timed = a["runs"][-REPEATS * len(runs):]  # (the worker's warm-up run, if it reports it, left out)
+            per = [min(r["seconds"] / max(r["steps"], 1) for r in timed[k * REPEATS:(k + 1) * REPEATS])
+                   for k in range(len(runs))]
+            result["mvtb"] = {**Timing.of(per).to_dict(), "steps_book": timed[0]["steps"], "pose_book": timed[0]["pose"]}
             theirs = np.array(a["runs"][0]["pose"])
             for name, _ in kinds:
                 mine = np.array(result[name]["pose_book"])
