@@ -24,7 +24,10 @@ from __future__ import annotations
 import numpy as np
 
 from vgnav.platform.kinematics import platform_jacobian
-from vgnav.servo import ConstantGain, ServoCommand, ServoTask
+from vgnav.errors import UnderconstrainedTaskError
+from vgnav.servo import ConstantGain, ServoCommand
+from vgnav.servo.rank import check_rank, require_full_rank
+from vgnav.servo.task import positivity
 from vgnav.vision.features import MeanAbscissaFeature, PointFeature
 
 __all__ = ["centring_command", "centring_pan_rate"]
@@ -33,16 +36,31 @@ __all__ = ["centring_command", "centring_pan_rate"]
 def centring_command(xy, depths_m, pan_rad: float, tilt_rad: float, offset_m, v_m_s: float, w_rad_s: float,
                      gain_per_s: float) -> ServoCommand:
     """The task-function command (``u = [w_c]``) centring the mean abscissa of the normalized image points
-    ``xy`` (N, 2) at camera-frame depths ``depths_m`` (N,), with the base's ``(v, w)`` fed forward."""
+    ``xy`` (N, 2) at camera-frame depths ``depths_m`` (N,), with the base's ``(v, w)`` fed forward.
+
+    It is :class:`~vgnav.servo.ServoTask`'s law for the task of the module's text (``C = 1``, ``L`` at the
+    current points, one input: every matrix 1 x 1), written out: ``w_c = (-lambda e - L_m J_vw [v, w]) / (L_m J_c)``
+    with ``e = x_m - x_m*``, and the same checks (``L_m J_c`` of full rank at the desired and the current
+    points); the same command to rounding (tested)."""
     xy = np.atleast_2d(np.asarray(xy, float))
     Z = np.asarray(depths_m, float).reshape(-1)
     current = MeanAbscissaFeature(tuple(PointFeature(float(x), float(y), float(z)) for (x, y), z in zip(xy, Z)))
     x_m = float(current.s[0])
     desired = MeanAbscissaFeature(tuple(PointFeature(float(x) - x_m, float(y), float(z)) for (x, y), z in zip(xy, Z)))
     J = platform_jacobian(pan_rad, tilt_rad, offset_m)
-    task = ServoTask([desired], gain=ConstantGain(gain_per_s), interaction="current", jacobian=J[:, [2]],
-                     input_names=("pan_rate",), combination=[[1.0]])
-    return task.command([current], feedforward_screw=J[:, :2] @ np.array([v_m_s, w_rad_s], float))
+    Jc = J[:, [2]]
+    require_full_rank(desired.interaction_matrix() @ Jc, ("pan_rate",))  # as the task's construction checks it
+    L = current.interaction_matrix()
+    LJ = L @ Jc
+    ff = L @ (J[:, :2] @ np.array([v_m_s, w_rad_s], float))
+    rank = check_rank(LJ)
+    if not rank.full_rank:
+        raise UnderconstrainedTaskError(rank.describe(("pan_rate",)))
+    err = current.error(desired)
+    lam = float(ConstantGain(gain_per_s)(abs(float(err[0]))))
+    u = np.array([(-lam * float(err[0]) - float(ff[0])) / float(LJ[0, 0])])
+    return ServoCommand(u=u, error=err, L=LJ, gain=lam, rank=rank, task_error=err.copy(), CLJ=LJ, CLJ_used=LJ,
+                        positive=positivity(LJ, LJ))
 
 
 def centring_pan_rate(xy, depths_m, pan_rad: float, tilt_rad: float, offset_m, v_m_s: float, w_rad_s: float,
