@@ -13,6 +13,7 @@ interaction matrix and their error with respect to a desired feature.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
@@ -81,6 +82,14 @@ def line_interaction_matrix(rho, theta, plane) -> np.ndarray:
     matrix. Scalars with ``plane`` (4,) give ``(2, 6)``; N lines with
     planes (N, 4) give ``(N, 2, 6)``.
     """
+    if type(rho) is float and type(theta) is float and isinstance(plane, tuple) and len(plane) == 4:
+        A, B, C, D = (float(v) for v in plane)  # one line: the matrix written out
+        if abs(D) < 1e-12:
+            raise VgnavError("line plane passes through the optical centre (D = 0): choose another plane through the line")
+        c, s = math.cos(theta), math.sin(theta)
+        lr, lt, q = (A * rho * c + B * rho * s + C) / D, (A * s - B * c) / D, 1.0 + rho * rho
+        return np.array([[lr * c, lr * s, -lr * rho, q * s, -q * c, 0.0],
+                         [lt * c, lt * s, -lt * rho, -rho * c, -rho * s, -1.0]])
     rho = np.asarray(rho, dtype=float)
     theta = np.asarray(theta, dtype=float)
     plane = np.asarray(plane, dtype=float)
