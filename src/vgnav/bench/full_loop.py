@@ -4,7 +4,8 @@ One control period of vgnav: a geometric-sensor frame (visibility of the wall wi
 of the map), the wall-following strategy, the safety monitor and the kinematics (:func:`~vgnav.sim.episode.
 run_episode`); of ir-sim: ``env.step()`` of one differential-drive robot with a 200-beam 2-D lidar over the
 same map's boundary, display off. On the paper's Fig. 4 wall (a 12 m wall in a 28 x 18 m box), from the Fig. 4
-starts: a step's time is a run's wall clock over its steps, the median over the runs. The ratio is ir-sim's
+starts, and on home 15ded3a1: a step's time is a run's wall clock over its steps (the fastest of ``REPEATS``
+runs, on both sides), the median over the runs. The ratio is ir-sim's
 step time over vgnav's (above 1: vgnav steps faster).
 """
 
@@ -38,22 +39,35 @@ def _vgnav_fig4(starts) -> tuple[list[float], list[int], dict]:
     sc = wall_scenario(distance_m=robot.strategies.wall_distance_m, post_height_m=robot.camera.height_m)
     params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=robot.strategies.stop_before_m,
                                            side=sc.side)
-    per_step, steps = [], []
-    for k, (heading, offset) in enumerate([starts[0], *starts]):  # the first run warms up
+    def run(heading, offset):
         x, y, th = sc.start_pose(offset, heading)
         sensor = make_sensor(sc.world, robot, 0.0, 0, None, None)
-        strategy = WallFollowing(sc.wall_id, robot, params)
-        t = time.perf_counter()
-        ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)), sensor, strategy, max_time_s=180.0)
-        wall = time.perf_counter() - t
-        if k:
-            per_step.append(wall / max(len(ep.trajectory), 1))
-            steps.append(len(ep.trajectory))
+        return lambda: run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)), sensor,
+                                   WallFollowing(sc.wall_id, robot, params), max_time_s=180.0)
+    run(*starts[0])()  # warm-up
+    per_step, steps = [], []
+    for heading, offset in starts:
+        seconds, n = _fastest(lambda: run(heading, offset)())
+        per_step.append(seconds / n)
+        steps.append(n)
     runs = [{"start": list(sc.start_pose(o, h)), "goal": [12.0, sc.start_pose(o, h)[1], 0.0]} for h, o in starts]
     return per_step, steps, _scene("fig4", sc.world.plan.free_space, robot, runs)
 
 
 HOME = "15ded3a1"  # the home of 401 vertices the issue names
+REPEATS = 3
+"""Each run is timed this many times, vgnav's and ir-sim's alike, and its fastest kept (on a shared machine a
+moment's load otherwise decides the ratio)."""
+
+
+def _fastest(go) -> tuple[float, int]:
+    """The fastest of ``REPEATS`` runs of ``go()`` (an episode): its wall seconds and its steps."""
+    best, steps = math.inf, 1
+    for _ in range(REPEATS):
+        t = time.perf_counter()
+        ep = go()
+        best, steps = min(best, time.perf_counter() - t), max(len(ep.trajectory), 1)
+    return best, steps
 
 
 def _scene(name, free_space, robot, runs) -> dict:
@@ -87,20 +101,21 @@ def _vgnav_home(path: str, n_runs: int) -> tuple[list[float], list[int], dict]:
             seen.add(e["landmark"])
             edges.append((u, e))
     edges = sorted(edges, key=lambda ue: -float(ue[1]["length_m"]))[:n_runs]
-    per_step, steps, runs = [], [], []
-    for k, (u, e) in enumerate([edges[0], *edges]):  # the first run warms up
+    def episode(u, e):
         x, y = G.nodes[u]["anchor"]
         th = math.atan2(e["along"][1], e["along"][0])
         side = u.split(":")[2].split("#")[0]
-        sensor = make_sensor(world, robot, 0.0, 0, None, None)
-        strategy = make(e["landmark"], side)
-        t = time.perf_counter()
-        ep = run_episode(world, SimulatedRobot(robot, RobotState(x, y, th)), sensor, strategy, max_time_s=180.0)
-        wall = time.perf_counter() - t
-        if k:
-            per_step.append(wall / max(len(ep.trajectory), 1))
-            steps.append(len(ep.trajectory))
-            runs.append({"start": [x, y, th], "goal": [*e["end"], th]})
+        return (x, y, th), lambda: run_episode(world, SimulatedRobot(robot, RobotState(x, y, th)),
+                                               make_sensor(world, robot, 0.0, 0, None, None),
+                                               make(e["landmark"], side), max_time_s=180.0)
+    episode(*edges[0])[1]()  # warm-up
+    per_step, steps, runs = [], [], []
+    for u, e in edges:
+        (x, y, th), go = episode(u, e)
+        seconds, n = _fastest(go)
+        per_step.append(seconds / n)
+        steps.append(n)
+        runs.append({"start": [x, y, th], "goal": [*e["end"], th]})
     return per_step, steps, _scene(HOME, plan.free_space, robot, runs)
 
 
@@ -137,10 +152,12 @@ def full_loop_benchmark(n_starts: int, root: Path, n_pairs: int = 30, home: str 
     status = "not installed" if python is None else "ran"
     if python is not None:
         try:
-            a = run_worker(python, "irsim_worker", {"scenes": scenes})
+            a = run_worker(python, "irsim_worker", {"scenes": [{**sc, "runs": [r for r in sc["runs"] for _ in range(REPEATS)]}
+                                                               for sc in scenes]})
             for s in a["scenes"]:
                 row = result["scenes"][s["name"]]
-                row["ir-sim"] = Timing.of(r["seconds_per_step"] for r in s["runs"]).to_dict()
+                per = [r["seconds_per_step"] for r in s["runs"]]
+                row["ir-sim"] = Timing.of(min(per[k:k + REPEATS]) for k in range(0, len(per), REPEATS)).to_dict()
                 row["ratio"] = row["ir-sim"]["median_s"] / row["vgnav"]["median_s"]
         except PeerError as err:
             status = f"failed: {err}"
