@@ -255,3 +255,22 @@ def test_the_centring_law_written_out_is_the_servo_tasks():
         assert got.u[0] == pytest.approx(want.u[0], abs=1e-12)
         assert got.CLJ[0, 0] == pytest.approx(want.CLJ[0, 0], abs=1e-12) and got.positive == want.positive
         assert got.error[0] == pytest.approx(want.error[0], abs=1e-15) and got.rank.full_rank
+
+
+def test_a_desired_interaction_task_reuses_its_matrix_and_commands_the_same(robot):
+    """With ``interaction="desired"`` and the task's own Jacobian, ``C L J`` is the construction's: the command
+    is the one computed afresh (the Jacobian passed in, which takes the general path)."""
+    from vgnav.strategies.wall_following import WallFollowing
+    from vgnav.vision.features import LineFeature
+
+    wf = WallFollowing("wall:W1", robot)
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        s = wf.s_d + rng.normal(0, [0.05, 0.1])
+        f = [LineFeature(float(s[0]), float(s[1]), wf.floor_plane)]
+        ff = wf.J_vw[:, 0] * rng.uniform(0, 0.5)
+        a = wf.task.command(f, feedforward_screw=ff)
+        b = wf.task.command(f, jacobian=wf.task.jacobian, feedforward_screw=ff)
+        np.testing.assert_array_equal(a.u, b.u)
+        np.testing.assert_array_equal(a.CLJ, b.CLJ)
+        assert a.positive == b.positive and a.rank.rank == b.rank.rank and a.gain == b.gain

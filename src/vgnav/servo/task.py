@@ -205,9 +205,11 @@ class ServoTask:
                 raise VgnavError("weights shape ViSP's default combination; with a given combination matrix choose C instead")
             C.setflags(write=False)
             self._C = C
-        self._desired_rank = require_full_rank(
-            self._L_desired @ self._jacobian, self._input_names, condition_limit=self._condition_limit
-        )
+        self._LJ_desired = self._L_desired @ self._jacobian
+        self._desired_rank = require_full_rank(self._LJ_desired, self._input_names, condition_limit=self._condition_limit)
+        if self._C is not None:  # the law's matrix at the desired features (the "desired" choice inverts it each time)
+            self._CLJ_desired = self._C @ self._LJ_desired
+            self._CLJ_desired_rank = check_rank(self._CLJ_desired, condition_limit=self._condition_limit)
         if not self._desired_rank.ok:
             log.warning("servo task: %s", self._desired_rank.describe(self._input_names))
 
@@ -244,11 +246,23 @@ class ServoTask:
         ``C L J``) has lost rank (a singular configuration).
         """
         err = self.error(current)
+        fixed = self._interaction is InteractionChoice.DESIRED and jacobian is None  # L J the same every time
         L = self._matrix(current)
         J = self._J(jacobian)
-        LJ = L @ J
+        LJ = self._LJ_desired if fixed else L @ J
         L_now = L if self._interaction is InteractionChoice.CURRENT else self._current_matrix(current)
         ff = np.zeros(len(err)) if feedforward_screw is None else L @ np.asarray(feedforward_screw, dtype=float)
+        if self._C is not None and fixed:  # C L J and its rank, as at the construction
+            if not self._CLJ_desired_rank.full_rank:
+                raise UnderconstrainedTaskError(self._CLJ_desired_rank.describe(self._input_names))
+            C = self._C
+            e = C @ err
+            lam = float(self._gain(float(np.max(np.abs(e)))))
+            u = np.linalg.solve(self._CLJ_desired, -lam * e - C @ ff)
+            CLJ = C @ L_now @ J
+            return ServoCommand(u=u, error=err, L=self._CLJ_desired, gain=lam, rank=self._CLJ_desired_rank,
+                                task_error=e, CLJ=CLJ, CLJ_used=self._CLJ_desired,
+                                positive=positivity(CLJ, self._CLJ_desired))
         if self._C is None:
             report = check_rank(LJ, condition_limit=self._condition_limit)
             if not report.full_rank:
