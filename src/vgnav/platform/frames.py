@@ -45,7 +45,13 @@ def world_T_base(x_m: float, y_m: float, theta_rad: float) -> np.ndarray:
 
 def world_T_camera(x_m, y_m, theta_rad, pan_rad, tilt_rad, offset_m) -> np.ndarray:
     """``wTc = wTb bTc`` with ``bTc = [[bRc(pan, tilt), offset], [0, 1]]``."""
-    bTc = np.eye(4)
-    bTc[:3, :3] = base_R_camera(pan_rad, tilt_rad)
-    bTc[:3, 3] = np.asarray(offset_m, dtype=float)
-    return world_T_base(x_m, y_m, theta_rad) @ bTc
+    R = base_R_camera(pan_rad, tilt_rad)
+    ox, oy, oz = (float(v) for v in offset_m)
+    c, s = math.cos(theta_rad), math.sin(theta_rad)
+    out = np.empty((4, 4))
+    out[0, :3] = c * R[0] - s * R[1]  # Rz(theta) bRc, row by row
+    out[1, :3] = s * R[0] + c * R[1]
+    out[2, :3] = R[2]
+    out[:3, 3] = x_m + c * ox - s * oy, y_m + s * ox + c * oy, oz
+    out[3] = 0.0, 0.0, 0.0, 1.0
+    return out

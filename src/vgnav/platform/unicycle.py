@@ -17,14 +17,13 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 __all__ = ["unicycle_step"]
 
 
 def unicycle_step(x_m: float, y_m: float, theta_rad: float, v_m_s: float, w_rad_s: float, dt_s: float):
     """The pose ``(x, y, theta)`` after ``dt_s`` at constant ``(v, w)``; theta is not wrapped."""
     d = w_rad_s * dt_s
-    chord = v_m_s * dt_s * float(np.sinc(d / (2.0 * math.pi)))  # numpy's sinc is sin(pi x) / (pi x)
+    half = 0.5 * d
+    chord = v_m_s * dt_s * (math.sin(half) / half if half != 0.0 else 1.0)  # v dt sinc(d / 2)
     mid = theta_rad + 0.5 * d
     return x_m + chord * math.cos(mid), y_m + chord * math.sin(mid), theta_rad + d
