@@ -77,9 +77,10 @@ def se3_exp_elements(vx: float, vy: float, vz: float, wx: float, wy: float, wz: 
 def se3_inverse(aTb: np.ndarray) -> np.ndarray:
     """``bTa = inv(aTb) = [[R^T, -R^T t], [0, 1]]``."""
     R, t = aTb[:3, :3], aTb[:3, 3]
-    out = np.eye(4)
+    out = np.empty((4, 4))
     out[:3, :3] = R.T
     out[:3, 3] = -R.T @ t
+    out[3] = 0.0, 0.0, 0.0, 1.0
     return out
 
 

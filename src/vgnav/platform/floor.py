@@ -37,8 +37,9 @@ def floor_points_from_image(xy, pan_rad: float, tilt_rad: float, offset_m) -> np
     R = base_R_camera(pan_rad, tilt_rad)
     d = xy @ R[:, :2].T + R[:, 2]  # (x, y, 1) @ R^T
     P = np.asarray(offset_m, float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lam = np.where(d[:, 2] < -1e-12, -P[2] / d[:, 2], np.nan)
+    down = d[:, 2] < -1e-12
+    lam = np.full(len(d), np.nan)
+    lam[down] = -P[2] / d[down, 2]
     return P[:2] + lam[:, None] * d[:, :2]
 
 

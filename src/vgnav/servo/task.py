@@ -258,7 +258,9 @@ class ServoTask:
             C = self._C
             e = C @ err
             lam = float(self._gain(float(np.max(np.abs(e)))))
-            u = np.linalg.solve(self._CLJ_desired, -lam * e - C @ ff)
+            rhs = -lam * e - C @ ff
+            M = self._CLJ_desired
+            u = rhs / M[0, 0] if M.shape == (1, 1) else np.linalg.solve(M, rhs)  # (one input: LAPACK's LU divides)
             CLJ = C @ L_now @ J
             return ServoCommand(u=u, error=err, L=self._CLJ_desired, gain=lam, rank=self._CLJ_desired_rank,
                                 task_error=e, CLJ=CLJ, CLJ_used=self._CLJ_desired,
