@@ -201,18 +201,10 @@ def test_a_star_to_a_pose_goal_plans_what_dijkstra_plans(robot, monkeypatch):
     import vgnav.places.planning as planning
     from vgnav.navigation.setup import navigation_setup
 
-    nav = navigation_setup("default", robot)
-    places = [d["polygon"] for _, d in nav.graph.nodes(data=True) if d["kind"] == "place"]
-    rng = np.random.default_rng(1)
+    from vgnav.bench.builds import planning_queries
 
-    def inside(poly):
-        x0, y0, x1, y1 = poly.bounds
-        while True:
-            p = rng.uniform([x0, y0], [x1, y1])
-            if poly.contains(shapely.Point(p)):
-                return p
-    queries = [(inside(places[rng.integers(len(places))]), inside(places[rng.integers(len(places))]))
-               for _ in range(12)]
+    nav = navigation_setup("default", robot)
+    queries = planning_queries(nav.graph, 12, seed=1)
 
     def plans():
         out = []
@@ -274,3 +266,11 @@ def test_a_desired_interaction_task_reuses_its_matrix_and_commands_the_same(robo
         np.testing.assert_array_equal(a.u, b.u)
         np.testing.assert_array_equal(a.CLJ, b.CLJ)
         assert a.positive == b.positive and a.rank.rank == b.rank.rank and a.gain == b.gain
+
+
+def test_the_roadmaps_vertex_pairs_come_in_blocks_of_rows_each_pair_once():
+    from vgnav.geometry.roadmap import _pairs_from
+
+    for n, step in ((1, 1), (2, 1), (7, 3), (40, 512), (40, 6)):
+        got = [p for i0 in range(0, n, step) for p in zip(*(a.tolist() for a in _pairs_from(i0, min(n, i0 + step), n)))]
+        assert got == [(i, j) for i in range(n) for j in range(i + 1, n)]

@@ -17,7 +17,7 @@ import numpy as np
 
 from vgnav.bench.timing import Timing
 
-__all__ = ["build_benchmark", "growth_exponent"]
+__all__ = ["build_benchmark", "growth_exponent", "planning_queries"]
 
 CHILD = r"""
 import json, resource, sys, time
@@ -39,25 +39,15 @@ out = {"seconds": seconds, "peak_mb": (peak - before) / 1024, "vertices": vertic
        "places": len(model.places), "nodes": model.graph.number_of_nodes()}
 queries = int(sys.argv[3])
 if queries:  # planning on the model: the roadmap (the map's preprocessing) once, then seeded queries
-    import numpy as np
-    import shapely
     from vgnav.navigation.executor import stretch_roadmap
     from vgnav.navigation.setup import navigation_setup
     nav = navigation_setup(plan, robot, graph=model.graph)
     t = time.perf_counter()
     stretch_roadmap(nav.world, nav.robot)
     out["roadmap_s"] = time.perf_counter() - t
-    places = [d["polygon"] for _, d in model.graph.nodes(data=True) if d["kind"] == "place"]
-    rng = np.random.default_rng(0)
-    def inside(poly):
-        x0, y0, x1, y1 = poly.bounds
-        while True:
-            p = rng.uniform([x0, y0], [x1, y1])
-            if poly.contains(shapely.Point(p)):
-                return p
+    from vgnav.bench.builds import planning_queries
     times, planned = [], 0
-    for _ in range(queries):
-        s, g = inside(places[rng.integers(len(places))]), inside(places[rng.integers(len(places))])
+    for s, g in planning_queries(model.graph, queries):
         t = time.perf_counter()
         try:
             nav.plan_route(s, f"{g[0]:.3f},{g[1]:.3f}")
@@ -68,6 +58,23 @@ if queries:  # planning on the model: the roadmap (the map's preprocessing) once
     out.update(plan_s=times, planned=planned)
 print(json.dumps(out))
 """
+
+
+def planning_queries(graph, n: int, seed: int = 0) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``n`` seeded planning queries on a place graph: each a start and a goal point (2,) drawn uniform in two
+    places picked at random (the start's place first)."""
+    import shapely
+
+    places = [d["polygon"] for _, d in graph.nodes(data=True) if d["kind"] == "place"]
+    rng = np.random.default_rng(seed)
+
+    def inside(poly) -> np.ndarray:
+        x0, y0, x1, y1 = poly.bounds
+        while True:
+            p = rng.uniform([x0, y0], [x1, y1])
+            if poly.contains(shapely.Point(p)):
+                return p
+    return [(inside(places[rng.integers(len(places))]), inside(places[rng.integers(len(places))])) for _ in range(n)]
 
 
 def _build(kind: str, arg: str, timeout_s: float, queries: int = 0) -> dict:

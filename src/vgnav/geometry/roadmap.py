@@ -25,11 +25,12 @@ PAIR_ROWS = 512
 
 
 def _pairs_from(i0: int, i1: int, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """The pairs (i, j), ``i0 <= i < i1``, ``i < j < n``."""
-    i = np.repeat(np.arange(i0, i1), n - 1 - np.arange(i0, i1))
-    start = np.cumsum(np.concatenate([[0], n - 1 - np.arange(i0, i1 - 1)]))
-    j = np.arange(len(i)) - np.repeat(start, n - 1 - np.arange(i0, i1)) + np.repeat(np.arange(i0, i1), n - 1 - np.arange(i0, i1)) + 1
-    return i, j
+    """The pairs (i, j), ``i0 <= i < i1``, ``i < j < n``, row by row."""
+    rows = np.arange(i0, i1)
+    counts = n - 1 - rows  # row i pairs with i + 1 .. n - 1
+    i = np.repeat(rows, counts)
+    first = np.repeat(np.cumsum(counts) - counts, counts)  # where each row's run starts
+    return i, np.arange(len(i)) - first + i + 1
 
 
 def _reflex_vertices(parts) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
