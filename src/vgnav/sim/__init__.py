@@ -4,7 +4,8 @@ The world (a floor plan extruded, its landmarks with ids), the geometric sensor 
 under its limits, the episode loop, the paper's set-ups (the Fig. 4 wall, the door) and their runs, a
 free-flying camera for IBVS. The rendered camera and its recognition are :mod:`vgnav.sim.rendered_sensor`
 (with :mod:`vgnav.sim.render` and its compiled loops, :mod:`vgnav.sim.raycast`), imported on their own so
-that ``import vgnav`` does not load numba and OpenCV.
+that ``import vgnav`` does not load OpenCV (numba it does: the visibility kernel, the geometric sensor's wall
+view and its occlusion tests are compiled, :mod:`vgnav.sim.wall_view`, :mod:`vgnav.sim.occlusion`).
 """
 
 from vgnav.sim.episode import Episode, run_episode
