@@ -24,6 +24,7 @@ from shapely.geometry import LineString
 
 from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.floorplan.model import POST_HEIGHT_M
+from vgnav.sim.occlusion import distance_and_inside, segments_blocked, triangle_blocked
 
 __all__ = ["DOOR_POST_ABOVE_CAMERA_M", "DoorLandmark", "WallLandmark", "World"]
 
@@ -246,22 +247,16 @@ class World:
         Targets on a wall are pulled ``nudge_m`` towards the eye first, so
         touching their own wall does not count as occlusion.
         """
-        from vgnav.sim.occlusion import segments_blocked
-
         t = np.ascontiguousarray(np.atleast_2d(np.asarray(targets_xy, float)))
         return ~segments_blocked(float(eye_xy[0]), float(eye_xy[1]), t, self.obstacle_edges, float(nudge_m))
 
     def sees_whole_segment(self, eye_xy, a_xy, b_xy) -> bool:
         """Whether the triangle from the eye to the segment a-b (just off its wall) is free of walls."""
-        from vgnav.sim.occlusion import triangle_blocked
-
         return not triangle_blocked(float(eye_xy[0]), float(eye_xy[1]), float(a_xy[0]), float(a_xy[1]),
                                     float(b_xy[0]), float(b_xy[1]), self.obstacle_edges)
 
     def clearance_m(self, x_m: float, y_m: float, radius_m: float = 0.0) -> float:
         """Distance from the robot's disc (centre (x, y), radius) to the nearest wall or panel; negative inside one."""
-        from vgnav.sim.occlusion import distance_and_inside
-
         d, inside = distance_and_inside(float(x_m), float(y_m), self.obstacle_edges, self._boundary_edges)
         return (d if inside or d == 0.0 else -d) - radius_m  # on the boundary: covered
 
