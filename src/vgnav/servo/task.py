@@ -252,19 +252,6 @@ class ServoTask:
         LJ = self._LJ_desired if fixed else L @ J
         L_now = L if self._interaction is InteractionChoice.CURRENT else self._current_matrix(current)
         ff = np.zeros(len(err)) if feedforward_screw is None else L @ np.asarray(feedforward_screw, dtype=float)
-        if self._C is not None and fixed:  # C L J and its rank, as at the construction
-            if not self._CLJ_desired_rank.full_rank:
-                raise UnderconstrainedTaskError(self._CLJ_desired_rank.describe(self._input_names))
-            C = self._C
-            e = C @ err
-            lam = float(self._gain(float(np.max(np.abs(e)))))
-            rhs = -lam * e - C @ ff
-            M = self._CLJ_desired
-            u = rhs / M[0, 0] if M.shape == (1, 1) else np.linalg.solve(M, rhs)  # (one input: LAPACK's LU divides)
-            CLJ = C @ L_now @ J
-            return ServoCommand(u=u, error=err, L=self._CLJ_desired, gain=lam, rank=self._CLJ_desired_rank,
-                                task_error=e, CLJ=CLJ, CLJ_used=self._CLJ_desired,
-                                positive=positivity(CLJ, self._CLJ_desired))
         if self._C is None:
             report = check_rank(LJ, condition_limit=self._condition_limit)
             if not report.full_rank:
@@ -278,12 +265,17 @@ class ServoTask:
                                 CLJ_used=CLJ_used, positive=positivity(CLJ, CLJ_used))
         C = self._C
         e = C @ err
-        CLJ_used = C @ LJ
-        report = check_rank(CLJ_used, condition_limit=self._condition_limit)
+        if fixed:  # C L J and its rank, as at the construction
+            CLJ_used, report = self._CLJ_desired, self._CLJ_desired_rank
+        else:
+            CLJ_used = C @ LJ
+            report = check_rank(CLJ_used, condition_limit=self._condition_limit)
         if not report.full_rank:
             raise UnderconstrainedTaskError(report.describe(self._input_names))
         lam = float(self._gain(float(np.max(np.abs(e)))))
-        u = np.linalg.solve(CLJ_used, -lam * e - C @ ff)
+        rhs = -lam * e - C @ ff
+        # (one input: LAPACK's LU of a 1 x 1 matrix is this division)
+        u = rhs / CLJ_used[0, 0] if CLJ_used.shape == (1, 1) else np.linalg.solve(CLJ_used, rhs)
         CLJ = C @ L_now @ J
         return ServoCommand(u=u, error=err, L=CLJ_used, gain=lam, rank=report, task_error=e, CLJ=CLJ,
                             CLJ_used=CLJ_used, positive=positivity(CLJ, CLJ_used))

@@ -52,7 +52,7 @@ def visible_wall_parts(cTw, starts, ends, lengths, eye, bounds, min_depth_m, max
             continue
         d0, d1, d2 = p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]
         z1, z2, dz = p1[2], p2[2], p2[2] - p1[2]
-        t_cross = (min_depth_m - z1) / dz if dz != 0.0 else (math.inf if min_depth_m - z1 > 0 else -math.inf)
+        t_cross = (min_depth_m - z1) / dz if dz != 0.0 else 0.0  # (used only where dz is nonzero)
         t_lo = 0.0 if z1 >= min_depth_m else (t_cross if dz > 0 else math.inf)
         t_hi = 1.0 if z2 >= min_depth_m else (t_cross if dz < 0 else -math.inf)
         if not t_lo <= t_hi:

@@ -57,19 +57,14 @@ def normalize_line(rho, theta):
     return rho_n, theta_n
 
 
-def _wrap(a: float) -> float:
-    """:func:`~vgnav.geometry.angles.wrap_angle` of one float."""
-    return a - 2.0 * math.pi * math.ceil((a - math.pi) / (2.0 * math.pi))
-
-
 def _normalize_scalar(rho: float, theta: float) -> tuple[float, float]:
     """:func:`normalize_line` of one line, in floats (the same values as the array path)."""
     if rho < 0:
         rho, theta = -rho, theta + math.pi
     rho = rho + 0.0
-    theta = _wrap(theta)
+    theta = wrap_angle(theta)
     if rho == 0:
-        theta = _wrap(2.0 * theta) / 2.0
+        theta = wrap_angle(2.0 * theta) / 2.0
     return float(rho), float(theta)
 
 
@@ -90,7 +85,7 @@ def nearest_line_representation(rho, theta, rho_ref, theta_ref):
     line crossing the principal point keeps a continuous error.
     """
     if all(isinstance(v, float) for v in (rho, theta, rho_ref, theta_ref)):
-        same, flip = _wrap(theta - theta_ref), _wrap(theta + math.pi - theta_ref)
+        same, flip = wrap_angle(theta - theta_ref), wrap_angle(theta + math.pi - theta_ref)
         if (-rho - rho_ref) ** 2 + flip**2 < (rho - rho_ref) ** 2 + same**2:
             return float(-rho), float(theta_ref + flip)
         return float(rho), float(theta_ref + same)
