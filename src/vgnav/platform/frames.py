@@ -20,19 +20,23 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from vgnav.geometry.se2 import rot2
 
-__all__ = ["base_R_camera", "world_T_base", "world_T_camera"]
+__all__ = ["base_R_camera", "camera_pose", "world_T_base", "world_T_camera"]
 
 
+@njit(cache=True)
 def base_R_camera(pan_rad: float, tilt_rad: float) -> np.ndarray:
-    """``bRc``: the camera axes (columns x_c, y_c, z_c) in the base frame."""
+    """``bRc``: the camera axes (columns x_c, y_c, z_c) in the base frame (compiled: the kernels' too)."""
     cp, sp = math.cos(pan_rad), math.sin(pan_rad)
     ct, st = math.cos(tilt_rad), math.sin(tilt_rad)
-    return np.array([[sp, -st * cp, ct * cp],  # columns x_c, y_c, z_c
-                     [-cp, -st * sp, ct * sp],
-                     [0.0, -ct, -st]])
+    R = np.empty((3, 3))
+    R[0, 0], R[0, 1], R[0, 2] = sp, -st * cp, ct * cp  # columns x_c, y_c, z_c
+    R[1, 0], R[1, 1], R[1, 2] = -cp, -st * sp, ct * sp
+    R[2, 0], R[2, 1], R[2, 2] = 0.0, -ct, -st
+    return R
 
 
 def world_T_base(x_m: float, y_m: float, theta_rad: float) -> np.ndarray:
@@ -45,13 +49,20 @@ def world_T_base(x_m: float, y_m: float, theta_rad: float) -> np.ndarray:
 
 def world_T_camera(x_m, y_m, theta_rad, pan_rad, tilt_rad, offset_m) -> np.ndarray:
     """``wTc = wTb bTc`` with ``bTc = [[bRc(pan, tilt), offset], [0, 1]]``."""
-    R = base_R_camera(pan_rad, tilt_rad)
     ox, oy, oz = (float(v) for v in offset_m)
+    return camera_pose(float(x_m), float(y_m), float(theta_rad), float(pan_rad), float(tilt_rad), ox, oy, oz)
+
+
+@njit(cache=True)
+def camera_pose(x_m, y_m, theta_rad, pan_rad, tilt_rad, ox, oy, oz) -> np.ndarray:
+    """:func:`world_T_camera` with the offset as three floats, compiled (the batch's and the robot's)."""
+    R = base_R_camera(pan_rad, tilt_rad)
     c, s = math.cos(theta_rad), math.sin(theta_rad)
     out = np.empty((4, 4))
-    out[0, :3] = c * R[0] - s * R[1]  # Rz(theta) bRc, row by row
-    out[1, :3] = s * R[0] + c * R[1]
-    out[2, :3] = R[2]
-    out[:3, 3] = x_m + c * ox - s * oy, y_m + s * ox + c * oy, oz
-    out[3] = 0.0, 0.0, 0.0, 1.0
+    for j in range(3):  # Rz(theta) bRc, row by row
+        out[0, j] = c * R[0, j] - s * R[1, j]
+        out[1, j] = s * R[0, j] + c * R[1, j]
+        out[2, j] = R[2, j]
+    out[0, 3], out[1, 3], out[2, 3] = x_m + c * ox - s * oy, y_m + s * ox + c * oy, oz
+    out[3, 0], out[3, 1], out[3, 2], out[3, 3] = 0.0, 0.0, 0.0, 1.0
     return out

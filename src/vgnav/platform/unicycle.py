@@ -17,11 +17,15 @@ from __future__ import annotations
 
 import math
 
+from numba import njit
+
 __all__ = ["unicycle_step"]
 
 
+@njit(cache=True)
 def unicycle_step(x_m: float, y_m: float, theta_rad: float, v_m_s: float, w_rad_s: float, dt_s: float):
-    """The pose ``(x, y, theta)`` after ``dt_s`` at constant ``(v, w)``; theta is not wrapped."""
+    """The pose ``(x, y, theta)`` after ``dt_s`` at constant ``(v, w)``; theta is not wrapped (compiled: the
+    simulated robot's and the batch's)."""
     d = w_rad_s * dt_s
     half = 0.5 * d
     chord = v_m_s * dt_s * (math.sin(half) / half if half != 0.0 else 1.0)  # v dt sinc(d / 2)

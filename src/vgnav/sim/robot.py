@@ -11,18 +11,53 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
+import math
 
-from vgnav.geometry.se2 import se2_apply_inverse
-from vgnav.platform import unicycle_step, world_T_camera
+import numpy as np
+from numba import njit
+
+from vgnav.platform.frames import camera_pose
+from vgnav.platform.unicycle import unicycle_step
 from vgnav.robot import RobotConfig
 from vgnav.strategies.base import Command, Proprioception
 
-__all__ = ["RobotState", "SimulatedRobot"]
+__all__ = ["RobotState", "SimulatedRobot", "limits_of", "base_step", "odometry"]
 
 
+@njit(cache=True)
 def _toward(current: float, target: float, max_step: float) -> float:
     return current + min(max(target - current, -max_step), max_step)
+
+
+def limits_of(config: RobotConfig) -> np.ndarray:
+    """The robot's limits as :func:`base_step` takes them: max speed, turn rate, acceleration, turn
+    acceleration, pan min, pan max, pan rate (SI)."""
+    b, p = config.base, config.pan
+    return np.array([b.max_speed_m_s, b.max_turn_rate_rad_s, b.max_accel_m_s2, b.max_turn_accel_rad_s2,
+                     p.min_rad, p.max_rad, p.max_rate_rad_s])
+
+
+@njit(cache=True)
+def base_step(x, y, theta, pan, v_now, w_now, v_cmd, w_cmd, pan_rate_cmd, limits, dt_s):
+    """One control period (compiled: the simulated robot's and the batch's): the command limited (speed and
+    turn rate, their accelerations from the applied ``v_now, w_now``, the pan's rate and angle) and held for
+    ``dt_s`` on the exact arc. Returns ``(x, y, theta, pan, pan_rate, v, w)``."""
+    v_c = min(max(v_cmd, -limits[0]), limits[0])
+    w_c = min(max(w_cmd, -limits[1]), limits[1])
+    v = _toward(v_now, v_c, limits[2] * dt_s)
+    w = _toward(w_now, w_c, limits[3] * dt_s)
+    rate = min(max(pan_rate_cmd, -limits[6]), limits[6])
+    new_pan = min(max(pan + rate * dt_s, limits[4]), limits[5])
+    x, y, theta = unicycle_step(x, y, theta, v, w, dt_s)
+    return x, y, theta, new_pan, (new_pan - pan) / dt_s, v, w
+
+
+@njit(cache=True)
+def odometry(x0, y0, theta0, x, y):
+    """The position ``(x, y)`` in the frame of the start ``(x0, y0, theta0)``: ``R(theta0)^T (q - t)``."""
+    dx, dy = x - x0, y - y0
+    c, s = math.cos(theta0), math.sin(theta0)
+    return c * dx + s * dy, -s * dx + c * dy
 
 
 @dataclass
@@ -48,6 +83,7 @@ class SimulatedRobot:
         self.tilt_rad = tilt_rad
         self._start = (state.x_m, state.y_m, state.theta_rad)
         self.travel_m = 0.0
+        self._limits = limits_of(config)
 
     @property
     def start_pose(self) -> tuple[float, float, float]:
@@ -57,12 +93,13 @@ class SimulatedRobot:
     def camera_pose(self) -> np.ndarray:
         """``wTc`` of the camera now."""
         s = self.state
-        return world_T_camera(s.x_m, s.y_m, s.theta_rad, s.pan_rad, self.tilt_rad, self.config.camera.offset_m)
+        ox, oy, oz = (float(v) for v in self.config.camera.offset_m)
+        return camera_pose(s.x_m, s.y_m, s.theta_rad, s.pan_rad, float(self.tilt_rad), ox, oy, oz)
 
     def proprioception(self) -> Proprioception:
         """Odometry (pose relative to the start, exact for now), pan encoder, applied speeds."""
         s = self.state
-        odom_x, odom_y = se2_apply_inverse(self._start, (s.x_m, s.y_m))  # the heading is not wrapped
+        odom_x, odom_y = odometry(*self._start, s.x_m, s.y_m)  # the heading is not wrapped
         return Proprioception(
             t_s=s.t_s,
             odom_x_m=float(odom_x),
@@ -76,16 +113,9 @@ class SimulatedRobot:
 
     def apply(self, command: Command, dt_s: float) -> None:
         """Limit ``command`` and move for ``dt_s``."""
-        b, p, s = self.config.base, self.config.pan, self.state
-        v_cmd = min(max(command.v_m_s, -b.max_speed_m_s), b.max_speed_m_s)
-        w_cmd = min(max(command.w_rad_s, -b.max_turn_rate_rad_s), b.max_turn_rate_rad_s)
-        v = _toward(s.v_m_s, v_cmd, b.max_accel_m_s2 * dt_s)
-        w = _toward(s.w_rad_s, w_cmd, b.max_turn_accel_rad_s2 * dt_s)
-        pan_rate = min(max(command.pan_rate_rad_s, -p.max_rate_rad_s), p.max_rate_rad_s)
-        pan = p.clip(s.pan_rad + pan_rate * dt_s)
-        s.x_m, s.y_m, s.theta_rad = unicycle_step(s.x_m, s.y_m, s.theta_rad, v, w, dt_s)
-        s.pan_rate_rad_s = (pan - s.pan_rad) / dt_s
-        s.pan_rad = pan
-        s.v_m_s, s.w_rad_s = v, w
+        s = self.state
+        s.x_m, s.y_m, s.theta_rad, s.pan_rad, s.pan_rate_rad_s, s.v_m_s, s.w_rad_s = base_step(
+            s.x_m, s.y_m, s.theta_rad, s.pan_rad, s.v_m_s, s.w_rad_s, float(command.v_m_s), float(command.w_rad_s),
+            float(command.pan_rate_rad_s), self._limits, float(dt_s))
         s.t_s += dt_s
-        self.travel_m += abs(v) * dt_s
+        self.travel_m += abs(s.v_m_s) * dt_s

@@ -33,11 +33,15 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+import numpy as np
+from numba import njit
+
 from vgnav.strategies.base import Command, Proprioception, SearchOutcome, Status, StrategyStep
 
-__all__ = ["Look", "PanSearch", "SearchParams", "SearchPlan", "pan_rate_towards"]
+__all__ = ["Look", "PanSearch", "SearchParams", "SearchPlan", "pan_rate_towards", "plan_look", "plan_start", "new_plan"]
 
 
+@njit(cache=True)
 def pan_rate_towards(setpoint_rad: float, pan_rad: float, base_w_rad_s: float, gain_per_s: float,
                      max_rate_rad_s: float) -> float:
     """The pan's rate (rad/s) towards ``setpoint_rad``: ``gain * (setpoint - pan) - w`` (the base's turn rate
@@ -75,6 +79,13 @@ class SearchParams:
         """What the pan cannot see (rad): the full turn less the pan's range widened by the field of view."""
         return max(0.0, 2.0 * math.pi - ((self.pan_max_rad - self.pan_min_rad) + self.hfov_rad))
 
+    def as_array(self) -> np.ndarray:
+        """The values :func:`plan_look` takes (``step_fov`` NaN for None, ``base_turn_rad`` last)."""
+        return np.array([self.pan_min_rad, self.pan_max_rad, self.hfov_rad,
+                         math.nan if self.step_fov is None else self.step_fov, self.timeout_s,
+                         self.base_turn_rate_rad_s, self.setpoint_tolerance_rad, self.pan_gain_per_s,
+                         self.pan_rate_rad_s, self.base_turn_rad])
+
     @classmethod
     def sweep(cls, robot, rate_rad_s: float, **kw) -> "SearchParams":
         """The strategies' search (paper 3.1: the pan head swept until the landmark is seen): straight from limit
@@ -101,69 +112,143 @@ class Look:
     base_w_rad_s: float = 0.0
 
 
+MAX_SETPOINTS = 256
+# the plan's state (float64 array of PLAN_SIZE): where the plan stands, then its set-points
+STARTED, STARTED_T, LAST_T, K, TURNING, TURNED, N_SET, DIRECTION, SETPOINTS = range(9)
+PLAN_SIZE = SETPOINTS + MAX_SETPOINTS
+# :meth:`SearchParams.as_array`'s order
+_PAN_MIN, _PAN_MAX, _HFOV, _STEP_FOV, _TIMEOUT, _TURN_RATE, _TOL, GAIN, RATE, _BASE_TURN = range(10)
+
+
+def new_plan(direction: float = 1.0) -> np.ndarray:
+    """A plan's state, not started, looking first towards ``direction`` (+1: ``pan_max_rad``, left; -1: right)."""
+    q = np.zeros(PLAN_SIZE)
+    q[DIRECTION] = direction
+    return q
+
+
+@njit(cache=True)
+def _append_towards(q, n, a, b, params):
+    """Append to the set-points (``n`` so far) those after ``a`` on the way to ``b`` (``b`` the last),
+    ``step_fov * hfov`` apart; returns the new count."""
+    step_fov = params[_STEP_FOV]
+    if not math.isnan(step_fov) and a != b:
+        step = math.copysign(step_fov * params[_HFOV], b - a)
+        m = math.ceil(abs(b - a) / abs(step))  # a + i step for 0 < i < m lie strictly between a and b
+        for i in range(1, m):
+            if n >= MAX_SETPOINTS - 1:
+                raise ValueError("a search of more than 256 set-points: step_fov is too small for the pan's range")
+            q[SETPOINTS + n] = a + i * step
+            n += 1
+    q[SETPOINTS + n] = b
+    return n + 1
+
+
+@njit(cache=True)
+def plan_start(q, params, t_s, pan_rad):
+    """Begin at ``t_s`` (s) from ``pan_rad``: the set-points from there to the first limit, then to the other.
+    Returns the first set-point."""
+    q[STARTED], q[STARTED_T], q[LAST_T] = 1.0, t_s, t_s
+    lo, hi = params[_PAN_MIN], params[_PAN_MAX]
+    first, second = (hi, lo) if q[DIRECTION] >= 0 else (lo, hi)
+    n = _append_towards(q, 0, pan_rad, first, params)
+    q[N_SET] = _append_towards(q, n, first, second, params)
+    q[K], q[TURNING], q[TURNED] = 0.0, 0.0, 0.0
+    return q[SETPOINTS]
+
+
+@njit(cache=True)
+def _reverse_setpoints(q):
+    n = int(q[N_SET])
+    for i in range(n // 2):
+        a, b = SETPOINTS + i, SETPOINTS + n - 1 - i
+        q[a], q[b] = q[b], q[a]
+
+
+@njit(cache=True)
+def plan_look(q, params, t_s, pan_rad, w_rad_s):
+    """Where to look at ``t_s`` (s), the pan at ``pan_rad`` and the base turning at ``w_rad_s`` (measured):
+    ``(going_on, pan_setpoint_rad, base_w_rad_s)`` (:meth:`SearchPlan.look`); ``going_on`` False: time is up."""
+    if q[STARTED] == 0.0:
+        plan_start(q, params, t_s, pan_rad)
+    dt = t_s - q[LAST_T]
+    q[LAST_T] = t_s
+    if t_s - q[STARTED_T] > params[_TIMEOUT]:
+        return False, 0.0, 0.0
+    w = 0.0
+    turn_w = math.copysign(params[_TURN_RATE], q[DIRECTION])
+    k, n = int(q[K]), int(q[N_SET])
+    if q[TURNING] != 0.0:  # the base turns the rest of the way round, then the pan sweeps back
+        q[TURNED] += abs(w_rad_s) * dt
+        if q[TURNED] >= params[_BASE_TURN]:
+            q[TURNING], q[TURNED] = 0.0, 0.0
+            _reverse_setpoints(q)
+            k = 0
+        else:
+            w = turn_w
+    elif abs(pan_rad - q[SETPOINTS + k]) <= params[_TOL]:
+        if k + 1 < n:
+            k += 1
+        elif params[_BASE_TURN] > 0:
+            q[TURNING], w = 1.0, turn_w
+        else:
+            _reverse_setpoints(q)
+            k = min(1, n - 1)
+    q[K] = k
+    return True, q[SETPOINTS + k], w
+
+
 class SearchPlan:
     """Where to look next until the landmark is seen (:mod:`module docstring <vgnav.strategies.search>`);
     ``direction`` (+1: towards ``pan_max_rad``, left; -1: right) is where it looks first, and the way the base
-    turns."""
+    turns. Its state is an array (:func:`new_plan`) stepped by the compiled :func:`plan_look`, the one the
+    strategies' kernels step too."""
 
     def __init__(self, params: SearchParams, direction: float = 1.0):
-        self.params, self.direction = params, direction
-        self.reset()
+        self.params = params
+        self._p = params.as_array()
+        self.state = new_plan(direction)
+
+    @property
+    def direction(self) -> float:
+        return float(self.state[DIRECTION])
+
+    @direction.setter
+    def direction(self, value: float) -> None:
+        self.state[DIRECTION] = value
 
     def reset(self) -> None:
         """The landmark was seen: the next look starts afresh (from the pan of then, with a new timeout)."""
-        self.started_t_s = None
+        self.state[STARTED] = 0.0
 
     @property
     def started(self) -> bool:
-        return self.started_t_s is not None
+        return bool(self.state[STARTED])
+
+    @property
+    def started_t_s(self) -> float | None:
+        return float(self.state[STARTED_T]) if self.started else None
+
+    @property
+    def setpoints(self) -> list[float]:
+        """The set-points of the look under way, in order."""
+        return [float(v) for v in self.state[SETPOINTS:SETPOINTS + int(self.state[N_SET])]]
+
+    @property
+    def turning(self) -> bool:
+        return bool(self.state[TURNING])
 
     def start(self, t_s: float, pan_rad: float) -> Look:
         """Begin at time ``t_s`` (s) from ``pan_rad``: the set-points from there to the first limit, then to the
         other."""
-        p = self.params
-        self.started_t_s = self._last_t_s = t_s
-        first, second = (p.pan_max_rad, p.pan_min_rad) if self.direction >= 0 else (p.pan_min_rad, p.pan_max_rad)
-        self.setpoints, self.k = self._towards(pan_rad, first) + self._towards(first, second), 0
-        self.turning, self.turned_rad = False, 0.0
-        return Look(self.setpoints[0])
-
-    def _towards(self, a: float, b: float) -> list[float]:
-        """The set-points after ``a`` on the way to ``b`` (``b`` the last), ``step_fov * hfov`` apart."""
-        p = self.params
-        if p.step_fov is None or a == b:
-            return [b]
-        step = math.copysign(p.step_fov * p.hfov_rad, b - a)
-        n = math.ceil(abs(b - a) / abs(step))  # a + i step for 0 < i < n lie strictly between a and b
-        return [a + i * step for i in range(1, n)] + [b]
+        return Look(float(plan_start(self.state, self._p, float(t_s), float(pan_rad))))
 
     def look(self, t_s: float, pan_rad: float, w_rad_s: float) -> Look | None:
         """Where to look at time ``t_s`` (s), the pan at ``pan_rad`` and the base turning at ``w_rad_s`` (measured,
         rad/s): the next set-point once the pan is within tolerance of this one; after the last, the base's turn
         (if the pan cannot see all round) and the set-points back the other way. None: time is up, give up."""
-        p = self.params
-        if self.started_t_s is None:
-            self.start(t_s, pan_rad)
-        dt, self._last_t_s = t_s - self._last_t_s, t_s
-        if t_s - self.started_t_s > p.timeout_s:
-            return None
-        w = 0.0
-        turn_w = math.copysign(p.base_turn_rate_rad_s, self.direction)
-        if self.turning:  # the base turns the rest of the way round, then the pan sweeps back
-            self.turned_rad += abs(w_rad_s) * dt
-            if self.turned_rad >= p.base_turn_rad:
-                self.turning, self.turned_rad = False, 0.0
-                self.setpoints, self.k = self.setpoints[::-1], 0
-            else:
-                w = turn_w
-        elif abs(pan_rad - self.setpoints[self.k]) <= p.setpoint_tolerance_rad:
-            if self.k + 1 < len(self.setpoints):
-                self.k += 1
-            elif p.base_turn_rad > 0:
-                self.turning, w = True, turn_w
-            else:
-                self.setpoints, self.k = self.setpoints[::-1], min(1, len(self.setpoints) - 1)
-        return Look(self.setpoints[self.k], w)
+        going_on, setpoint, w = plan_look(self.state, self._p, float(t_s), float(pan_rad), float(w_rad_s))
+        return Look(setpoint, w) if going_on else None
 
 
 class PanSearch:

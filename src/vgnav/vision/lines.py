@@ -18,8 +18,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
-from vgnav.geometry.angles import wrap_angle
+from vgnav.geometry.angles import wrap_angle, wrap_scalar
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = [
@@ -57,17 +58,19 @@ def normalize_line(rho, theta):
     return rho_n, theta_n
 
 
+@njit(cache=True)
 def _normalize_scalar(rho: float, theta: float) -> tuple[float, float]:
-    """:func:`normalize_line` of one line, in floats (the same values as the array path)."""
+    """:func:`normalize_line` of one line, in floats (the same values as the array path), compiled."""
     if rho < 0:
         rho, theta = -rho, theta + math.pi
     rho = rho + 0.0
-    theta = wrap_angle(theta)
+    theta = wrap_scalar(theta)
     if rho == 0:
-        theta = wrap_angle(2.0 * theta) / 2.0
-    return float(rho), float(theta)
+        theta = wrap_scalar(2.0 * theta) / 2.0
+    return rho, theta
 
 
+@njit(cache=True)
 def _line_scalar(nx: float, ny: float, nz: float) -> tuple[float, float]:
     """:func:`_line_from_homogeneous` of one row, in floats: canonical ``(rho, theta)``, NaN when degenerate."""
     k = math.hypot(nx, ny)
@@ -85,10 +88,7 @@ def nearest_line_representation(rho, theta, rho_ref, theta_ref):
     line crossing the principal point keeps a continuous error.
     """
     if all(isinstance(v, float) for v in (rho, theta, rho_ref, theta_ref)):
-        same, flip = wrap_angle(theta - theta_ref), wrap_angle(theta + math.pi - theta_ref)
-        if (-rho - rho_ref) ** 2 + flip**2 < (rho - rho_ref) ** 2 + same**2:
-            return float(-rho), float(theta_ref + flip)
-        return float(rho), float(theta_ref + same)
+        return nearest_line_scalar(float(rho), float(theta), float(rho_ref), float(theta_ref))
     d_theta_same = wrap_angle(np.asarray(theta, float) - theta_ref)
     d_theta_flip = wrap_angle(np.asarray(theta, float) + np.pi - theta_ref)
     cost_same = (np.asarray(rho, float) - rho_ref) ** 2 + d_theta_same**2
@@ -99,6 +99,15 @@ def nearest_line_representation(rho, theta, rho_ref, theta_ref):
     if np.ndim(rho_out) == 0:
         return float(rho_out), float(theta_out)
     return rho_out, theta_out
+
+
+@njit(cache=True)
+def nearest_line_scalar(rho: float, theta: float, rho_ref: float, theta_ref: float) -> tuple[float, float]:
+    """:func:`nearest_line_representation` of one line, in floats, compiled (the kernels' and the scalar path's)."""
+    same, flip = wrap_scalar(theta - theta_ref), wrap_scalar(theta + math.pi - theta_ref)
+    if (-rho - rho_ref) ** 2 + flip**2 < (rho - rho_ref) ** 2 + same**2:
+        return -rho, theta_ref + flip
+    return rho, theta_ref + same
 
 
 def _line_from_homogeneous(n):
