@@ -72,14 +72,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vgnav.geometry.angles import wrap_angle
-from vgnav.geometry.se2 import rot2, se2_apply
+from vgnav.geometry.se2 import rot2
 from vgnav.platform.floor import (
-    floor_line_from_image_line,
     floor_plane_in_camera,
-    floor_points_from_image,
     image_line_of_floor_line,
-    virtual_pan_rotation,
 )
 from vgnav.platform.frames import base_R_camera
 from vgnav.platform.kinematics import platform_jacobian
@@ -92,16 +88,13 @@ from vgnav.strategies.base import (
     Reason,
     Status,
     StrategyStep,
-    applied_base_rates,
 )
+from vgnav.strategies import wall_following_kernel as kernel
 from vgnav.strategies.search import PanSearch, SearchParams
 from vgnav.vision.features import LineFeature
-from vgnav.vision.lines import nearest_line_representation, rotate_line
 
 __all__ = ["WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired_wall_line"]
 
-ROOM_BUFFER_M = 0.05  # room_speed keeps this beyond the clearance: the stop takes v^2 / (2 a) = 0.04 m from 0.2 m/s
-MIN_TURN_RATE_RAD_S = 0.2  # room_speed counts a slower turn as this fast (a turn just begun)
 
 
 @dataclass(frozen=True)
@@ -190,20 +183,27 @@ class WallFollowing:
         self.C = np.array([[0.5 * self._side_sign * a, 1.0]]) @ np.linalg.inv(self.error_jacobian())
         self.task = ServoTask([desired], gain=ConstantGain(2.0 * a * v), interaction="desired",
                               jacobian=self.J_vw[:, [1]], input_names=("w",), combination=self.C)
-        self.phase = "following"
-        self._last_seen_t = -math.inf
-        self._seen_since_t = math.inf  # since when the line has been in view without a search
         self._search = PanSearch(SearchParams.sweep(robot, p.search_rate_rad_s),
                                  direction=-1.0 if p.side == "right" else 1.0)
-        self._line_odom = None  # filtered (alpha, c) of the wall line in the odometry frame
-        self._end_s = None
-        self._start_travel = None
-        self._last_command = Command()
-        self._s_f = None  # the low-passed virtual-camera line (rho, theta)
         self._history = ProprioceptionHistory()
-        self._last_psi_e = math.pi
         self._pending: list[str] = []  # walls in line beyond this one (across doorway gaps) to follow on to
         self._bridge_from_m = None      # travel where the last gap was entered (the next wall not yet seen)
+        # the tick is compiled (:mod:`~vgnav.strategies.wall_following_kernel`): its constants, state and output
+        self.kernel_params = kernel.wall_following_params(self)
+        self.state = kernel.new_state()
+        self._out = np.zeros(kernel.O_SIZE)
+        self._line = np.zeros(kernel.LINE_SIZE)
+
+    @property
+    def phase(self) -> str:
+        """``following`` or ``finishing`` (on odometry to the stop point)."""
+        return "finishing" if self.state[kernel.PHASE] == kernel.FINISHING else "following"
+
+    @phase.setter
+    def phase(self, value: str) -> None:
+        if value not in ("following", "finishing"):
+            raise ValueError(f"phase must be 'following' or 'finishing', got {value!r}")
+        self.state[kernel.PHASE] = kernel.FINISHING if value == "finishing" else kernel.FOLLOWING
 
     # --- geometry from one measurement ---------------------------------------------------
 
@@ -232,207 +232,102 @@ class WallFollowing:
         a left one): ``psi_e`` is the robot's heading relative to it,
         ``y_e`` its distance less the desired one. ``floor_ends`` (2, 2) are
         the visible part's ends on the floor, base frame, in travel order.
+        None when only the line's horizon is in view.
         """
-        floor = floor_line_from_image_line(line.rho, line.theta, pan_rad, self.tilt_rad, self.offset_m)
-        q = floor_points_from_image(line.ends_xy, pan_rad, self.tilt_rad, self.offset_m)
-        if floor is None or not np.all(np.isfinite(q)):
-            return None
-        n, c = floor  # n . q = c on the wall line
-        if c > 0:
-            n, c = -n, -c  # n now points from the wall to the robot (origin): n . 0 - c > 0
-        # travel direction: n is its left normal for a right wall, its right normal for a left one
-        u = np.array([n[1], -n[0]]) if self.params.side == "right" else np.array([-n[1], n[0]])
-        dist = -c
-        if (q[1] - q[0]) @ u < 0:
-            q = q[::-1]
-        return dist - self.params.distance_m, -math.atan2(u[1], u[0]), q
+        (x0, y0), (x1, y1) = line.ends_xy
+        ok, y_e, psi_e, *q = kernel.relative_pose(self.kernel_params, float(line.rho), float(line.theta), float(x0),
+                                                  float(y0), float(x1), float(y1), float(pan_rad))
+        return (y_e, psi_e, np.array(q).reshape(2, 2)) if ok else None
 
     # --- the control law ------------------------------------------------------------------
 
     def virtual_line(self, rho: float, theta: float, pan_rad: float) -> np.ndarray:
-        """The line ``(rho, theta)`` seen at ``pan_rad`` as the virtual pan-0 camera sees it, in the representation
-        nearest ``s_d``."""
-        rho0, theta0 = rotate_line(rho, theta, virtual_pan_rotation(pan_rad, self.tilt_rad))
-        return np.array(nearest_line_representation(rho0, theta0, *self.s_d))
+        """The line ``(rho, theta)`` seen at ``pan_rad`` as the virtual pan-0 camera sees it
+        (:func:`~vgnav.platform.floor.virtual_pan_rotation`), in the representation nearest ``s_d``."""
+        return np.array(kernel.virtual_line(self.kernel_params, float(rho), float(theta), float(pan_rad)))
 
     def image_law(self, s, v_m_s: float):
         """The task-function command for the virtual-camera line ``s = (rho, theta)`` at forward speed
-        ``v_m_s`` (fed forward): a :class:`~vgnav.servo.ServoCommand` whose ``u[0]`` is ``w``."""
+        ``v_m_s`` (fed forward): a :class:`~vgnav.servo.ServoCommand` whose ``u[0]`` is ``w``. The tick uses
+        the same law written out (:func:`~vgnav.strategies.wall_following_kernel.image_law_w`, tested equal)."""
         feature = LineFeature(float(s[0]), float(s[1]), self.floor_plane)
         return self.task.command([feature], feedforward_screw=self.J_vw[:, 0] * v_m_s)
 
     def speed(self, heading_error_rad: float) -> float:
         """Set speed below 45 deg of heading error, linearly to 0 at 90 deg, 0 beyond."""
-        a = abs(heading_error_rad)
-        return self.params.speed_m_s * min(1.0, max(0.0, (math.pi / 2 - a) / (math.pi / 4)))
+        return kernel.speed(self.kernel_params, float(heading_error_rad))
 
     def room_speed(self, v_m_s: float, w_rad_s: float, y_e: float, psi_e: float) -> float:
-        """``v`` capped so that the robot, heading towards the wall, turns parallel to it before it comes within
-        its clearance (radius + safety margin) of it: turning at ``|w|`` from ``psi`` off the wall's direction,
-        it closes ``(v / |w|) (1 - cos psi)`` on the wall, so ``v <= room |w| / (1 - cos psi)``, ``room`` the
-        robot's distance from the wall (``distance_m + y_e``) less the clearance and ``ROOM_BUFFER_M``.
-        Re-evaluated every frame, the cap falls to 0 as the room does: in a narrow corridor, facing a wall,
-        the robot turns in place. Heading away from the wall, the room is to a corridor's other side
-        (``across_m`` less the robot's distance from the wall); in an open room that is not capped."""
-        toward = -self._side_sign * psi_e  # > 0: heading towards the wall
-        if v_m_s <= 0.0 or toward == 0.0:
-            return v_m_s
-        off_m = self.params.distance_m + y_e  # the robot's distance from the wall
-        room = off_m if toward > 0 else self.params.across_m - off_m  # to the wall, or to a corridor's other side
-        if not math.isfinite(room):
-            return v_m_s
-        closing = (1.0 - math.cos(min(abs(toward), math.pi / 2))) / max(abs(w_rad_s), MIN_TURN_RATE_RAD_S)
-        room -= self.robot.base.clearance_m + ROOM_BUFFER_M
-        return min(v_m_s, max(room, 0.0) / closing) if closing > 1e-12 else v_m_s
-
-    def _pan_rate(self, target_rad: float, pan_rad: float, feedforward: float = 0.0) -> float:
-        pan = self.robot.pan
-        target = pan.clip(target_rad)
-        rate = self.params.pan_gain_per_s * (target - pan_rad) + feedforward
-        return float(np.clip(rate, -pan.max_rate_rad_s, pan.max_rate_rad_s))
-
-    # --- the odometry-frame estimate of the wall ------------------------------------------
-
-    def _update_line_odom(self, y_e, psi_e, proprio: Proprioception, dt: float):
-        """Low-pass the wall line ``(alpha, c)`` in the odometry frame: direction ``alpha``, ``n . p = c`` on it."""
-        alpha = proprio.odom_theta_rad - psi_e
-        n = np.array([-math.sin(alpha), math.cos(alpha)])
-        p = np.array([proprio.odom_x_m, proprio.odom_y_m])
-        d = self.params.distance_m + y_e
-        c = n @ p - (d if self.params.side == "right" else -d)  # right wall: the robot is left of it, n . p = c + d
-        if self._line_odom is None or abs(psi_e) > math.radians(20):
-            self._line_odom = (alpha, c)
-            return
-        a0, c0 = self._line_odom
-        k = min(1.0, dt / self.params.filter_time_s)
-        alpha_f = a0 + k * wrap_angle(alpha - a0)
-        self._line_odom = (alpha_f, c0 + k * (c - c0))
-
-    def _errors_from_odometry(self, proprio: Proprioception):
-        alpha, c = self._line_odom
-        n = np.array([-math.sin(alpha), math.cos(alpha)])
-        p = np.array([proprio.odom_x_m, proprio.odom_y_m])
-        d = (n @ p - c) if self.params.side == "right" else (c - n @ p)
-        return d - self.params.distance_m, wrap_angle(proprio.odom_theta_rad - alpha), alpha, p
+        """The forward speed capped so that the turn under way brings the heading back along the wall before
+        the disc, ``clearance_m`` plus a buffer, meets it: turning at ``w`` from ``psi`` towards the wall the
+        robot closes in by ``v (1 - cos psi) / |w|``, which must not exceed the room left (``distance_m + y_e``
+        less the clearance, towards the wall; towards a corridor's other side ``across_m`` less the robot's
+        distance from the wall); in an open room that is not capped."""
+        return kernel.room_speed(self.kernel_params, float(v_m_s), float(w_rad_s), float(y_e), float(psi_e))
 
     # --- update ---------------------------------------------------------------------------
 
     def update(self, measurement, proprio: Proprioception) -> StrategyStep:
-        p = self.params
-        dt = self.robot.camera.frame_period_s
-        if self._start_travel is None:
-            self._start_travel = proprio.travel_m
+        p, S = self.params, self.state
+        if np.isnan(S[kernel.START_TRAVEL]):
+            S[kernel.START_TRAVEL] = proprio.travel_m
         self._history.record(proprio)
         line = measurement.line(self.wall_id) if measurement is not None else None
         # a frame is read with the pan and odometry of its capture (latency)
         cap = self._history.at(measurement.t_s) if measurement is not None else proprio
-
-        if self.phase == "finishing":
-            return self._finish(proprio, line, cap=cap)
-        if self._bridge_from_m is not None:
+        if self.phase != "finishing" and self._bridge_from_m is not None:
             if line is not None and np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]) >= p.min_image_length_px:
                 self._bridge_from_m = None  # the next wall in line is in view: follow it
-                self._last_seen_t = self._seen_since_t = proprio.t_s
+                S[kernel.LAST_SEEN] = S[kernel.SEEN_SINCE] = proprio.t_s
             else:
                 return self._bridge(proprio)
-
-        searching = proprio.t_s - self._last_seen_t >= p.lost_after_s
-        if line is not None and searching and np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]) < p.min_image_length_px:
-            line = None  # a sliver at the image's edge is not enough to find the wall by: search on
+        out, ln = self._out, self._line
         if line is None:
-            if not searching:
-                # a brief loss: keep turning as commanded; keep driving only if aligned with the wall and
-                # following it for a while already (not on a first glimpse)
-                last = self._last_command
-                settled = self._last_seen_t - self._seen_since_t >= p.lost_after_s
-                v = last.v_m_s if abs(self._last_psi_e) < math.pi / 4 and settled else 0.0
-                return StrategyStep(Command(v, last.w_rad_s, last.pan_rate_rad_s),
-                                    info={"phase": "coasting", "mode": "coasting"})
-            return self._search.step(proprio, {"mode": "search"}, measurement, self.wall_id)
-        pose = self.relative_pose(line, cap.pan_rad)
-        if pose is None:  # only the horizon of the line is in view: keep searching
-            return self._search.step(proprio, {"mode": "search"}, measurement, self.wall_id)
-        self._search.reset()
-        if searching:
-            self._seen_since_t = proprio.t_s
-        self._last_seen_t = proprio.t_s
-        y_e, psi_e, floor_ends = pose
-        s_now = self.virtual_line(line.rho, line.theta, cap.pan_rad)
-        if self._s_f is None or abs(psi_e) > math.pi / 4:
-            self._s_f = s_now
+            ln[0] = 0.0
         else:
-            k = min(1.0, dt / p.error_filter_s)
-            s_ref = self._s_f
-            self._s_f = s_ref + k * np.array([s_now[0] - s_ref[0], wrap_angle(s_now[1] - s_ref[1])])
-        image_length_px = float(np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]))
-        reliable = image_length_px >= p.min_image_length_px or self._line_odom is None
-        saturated = abs(self.k_y * y_e / self.k_psi) > p.approach_rad
-        servo = None
-        if reliable and not saturated and abs(psi_e) < p.image_heading_limit_rad:
-            v = self.speed(psi_e)
-            servo = self.image_law(self._s_f, v)
-        if servo is not None and servo.positive:
-            w, steer = float(servo.u[0]), "image"
-        elif reliable or saturated:
-            # far from aligned the image law loses its positivity (the image error no longer tells the way to
-            # turn), and far from the line the linear law would face the wall: steer on the pose estimate,
-            # heading for the line
-            w, steer = self._odometry_turn_rate(y_e, psi_e), "pose"
-            # slow down while the heading is far from the approach heading: 0 at 45 deg from it, full speed on it
-            v = p.speed_m_s * max(0.0, 1.0 - abs(wrap_angle(psi_e - self._approach_heading(y_e))) / (math.pi / 4))
-        else:  # too short a line to steer on: hold the wall estimated in the odometry frame
-            y_o, psi_o, _, _ = self._errors_from_odometry(proprio)
-            w, steer = self._odometry_turn_rate(y_o, psi_o), "odometry"
-            v = self.speed(psi_e)
-        limit = self.robot.base.max_turn_rate_rad_s
-        w = min(max(w, -limit), limit)
-        v = self.room_speed(v, w, *((y_e, psi_e) if steer != "odometry" else (y_o, psi_o)))
-        if reliable:
-            self._update_line_odom(y_e, psi_e, cap, dt)
-        # look along the wall: pan -> -psi_e, with the base's turn (as it will be applied) fed forward
-        _, w_applied = applied_base_rates(v, w, proprio, self.robot.base, dt)
-        # (far off the line, look 45 deg towards the wall instead: along it the wall would be out of view)
-        look = -psi_e if steer != "pose" else -psi_e - self._side_sign * math.pi / 4
-        # and, while still off the line, never so far off its visible part that it slides out of the image
-        # (near a wall's end, looking along the way, the little wall left is out of view)
-        if abs(y_e) > p.converged_m:
-            mid = floor_ends.mean(axis=0)
-            keep = 0.5 * self._hfov_rad - math.radians(10.0)
-            seen_at = math.atan2(mid[1], mid[0])
-            off = wrap_angle(look - seen_at)
-            look = seen_at + (off if abs(off) <= keep else math.copysign(keep, off))
-        pan_rate = self._pan_rate(look, proprio.pan_rad, feedforward=-w_applied)
-        self._last_psi_e = psi_e
-        error = self._s_f - self.s_d
-        info = {"phase": "following", "mode": steer, "y_e": y_e, "psi_e": psi_e, "e_rho": float(error[0]),
-                "e_theta": float(wrap_angle(error[1])), "image_length_px": image_length_px, "steer": steer}
-        if servo is not None:
-            info.update(task_error=float(servo.task_error[0]), CLJ=float(servo.CLJ[0, 0]), positive=servo.positive)
+            ln[0], ln[1], ln[2] = 1.0, line.rho, line.theta
+            ln[3:7] = line.ends_xy.ravel()
+            ln[7:11] = line.ends_uv.ravel()
+        kernel.wall_following_tick(self.kernel_params, S, self._search.plan.state, self._search.plan._p,
+                                   _proprio_array(proprio), _proprio_array(cap), ln, bool(self._pending), out)
+        return self._step(out, measurement, proprio)
 
-        visible_m = float(np.linalg.norm(floor_ends[1] - floor_ends[0]))
-        far_ahead = floor_ends[1][0] > 0
-        if (visible_m < p.end_length_m and abs(psi_e) < math.radians(10) and far_ahead
-                and self._is_true_end(line, floor_ends, cap.pan_rad)):
-            if self._pending:  # a doorway gap: the line goes on with the next wall
-                info["wall_end_passed"] = self.wall_id
-                self._next_wall(proprio)
-                self._last_command = Command(v, w, pan_rate)
-                return StrategyStep(self._last_command, info=info)
-            self._end_s = self._along(floor_ends[1], cap)
-            remaining = self._end_s - p.stop_before_m - self._along(np.zeros(2), proprio)
-            if remaining < -p.max_back_m:  # the end came into view too late to stop where asked
-                info.update(wall_end_detected=True, remaining_m=remaining)
-                return StrategyStep(Command(), Status.FAILED, Reason.STOP_POINT_PASSED, info)
-            self.phase = "finishing"
-            info["wall_end_detected"] = True
-            return self._finish(proprio, line, info, cap=cap)
-
-        if proprio.travel_m - self._start_travel > p.not_converging_after_m and abs(y_e) > 0.1:
-            return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
-        self._last_command = Command(v, w, pan_rate)
-        if pan_rate != 0:
-            self._search.direction = math.copysign(1.0, pan_rate)
-        return StrategyStep(self._last_command, info=info)
+    def _step(self, out, measurement, proprio) -> StrategyStep:
+        """The tick's ``out`` as a :class:`StrategyStep` with its info (the values logs, plots and tests read)."""
+        kind = out[kernel.O_KIND]
+        if out[kernel.O_SEEN]:
+            self._search.outcome.reset()
+        command = Command(float(out[kernel.O_V]), float(out[kernel.O_W]), float(out[kernel.O_PAN]))
+        if kind == kernel.KIND_COASTING:
+            return StrategyStep(command, info={"phase": "coasting", "mode": "coasting"})
+        if kind == kernel.KIND_SEARCH:
+            self._search.outcome.note(measurement, self.wall_id)
+            info = {"mode": "search", "phase": "search"}
+            if out[kernel.O_STATUS] == kernel.FAILED:
+                return StrategyStep(Command(), Status.FAILED, self._search.outcome.reason(), info)
+            return StrategyStep(command, info=info)
+        info = {}
+        if kind == kernel.KIND_FOLLOWING or out[kernel.O_FROM_FOLLOWING]:
+            steer = _STEER[int(out[kernel.O_STEER])]
+            info = {"phase": "following", "mode": steer, "y_e": float(out[kernel.O_Y]),
+                    "psi_e": float(out[kernel.O_PSI]), "e_rho": float(out[kernel.O_ERHO]),
+                    "e_theta": float(out[kernel.O_ETH]), "image_length_px": float(out[kernel.O_LEN]), "steer": steer}
+            if out[kernel.O_SERVO]:
+                info.update(task_error=float(out[kernel.O_TASK_E]), CLJ=float(out[kernel.O_CLJ]),
+                            positive=bool(out[kernel.O_POS]))
+            if out[kernel.O_END_DET]:
+                info["wall_end_detected"] = True
+        if kind == kernel.KIND_FINISHING:
+            info.update(phase="finishing", mode="odometry", y_e=float(out[kernel.O_Y]), psi_e=float(out[kernel.O_PSI]),
+                        remaining_m=float(out[kernel.O_REMAIN]))
+        elif out[kernel.O_END_PASSED]:
+            info["wall_end_passed"] = self.wall_id
+            self._next_wall(proprio)
+        elif out[kernel.O_END_DET]:
+            info["remaining_m"] = float(out[kernel.O_REMAIN])
+        status = _STATUS[int(out[kernel.O_STATUS])]
+        reason = _REASON[int(out[kernel.O_REASON])]
+        return StrategyStep(command if status is Status.RUNNING else Command(), status, reason, info)
 
     def continue_along(self, walls, proprio: Proprioception) -> None:
         """Follow on past the end just seen, along ``walls`` (the walls in line beyond it, across doorway gaps,
@@ -440,7 +335,7 @@ class WallFollowing:
         self._pending = list(walls)
         if self._pending:
             self.phase = "following"
-            self._end_s = None
+            self.state[kernel.END_S] = np.nan
             self._next_wall(proprio)
 
     def _next_wall(self, proprio: Proprioception) -> None:
@@ -449,70 +344,26 @@ class WallFollowing:
 
     def _bridge(self, proprio: Proprioception) -> StrategyStep:
         """Across a doorway gap: hold the wall line estimated in the odometry frame until the next wall is seen."""
-        p = self.params
-        y_o, psi_o, _, _ = self._errors_from_odometry(proprio)
+        P, S = self.kernel_params, self.state
+        pro = _proprio_array(proprio)
+        y_o, psi_o, _, _, _ = kernel.errors_from_odometry(P, S, pro)
         info = {"phase": "following", "mode": "odometry", "bridging": True, "y_e": y_o, "psi_e": psi_o}
-        if proprio.travel_m - self._bridge_from_m > p.bridge_max_m:
+        if proprio.travel_m - self._bridge_from_m > self.params.bridge_max_m:
             return StrategyStep(Command(), Status.FAILED, Reason.FEATURES_LOST, info)
         limit = self.robot.base.max_turn_rate_rad_s
-        w = min(max(self._odometry_turn_rate(y_o, psi_o), -limit), limit)
-        v = self.speed(psi_o)
-        _, w_applied = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
-        self._last_command = Command(v, w, self._pan_rate(-psi_o, proprio.pan_rad, feedforward=-w_applied))
-        return StrategyStep(self._last_command, info=info)
+        w = min(max(kernel.odometry_turn_rate(P, y_o, psi_o), -limit), limit)
+        v = kernel.speed(P, psi_o)
+        _, w_applied = kernel.applied_rates(P, v, w, pro)
+        rate = kernel.pan_rate(P, -psi_o, proprio.pan_rad, -w_applied)
+        S[kernel.CMD_V], S[kernel.CMD_W], S[kernel.CMD_PAN] = v, w, rate
+        return StrategyStep(Command(v, w, rate), info=info)
 
-    def _is_true_end(self, line, floor_ends, pan_rad: float) -> bool:
-        """Whether the far end of the visible line is the wall's end, not a cut by the image border or the range.
 
-        Occlusion cuts cannot be told from ends in one image; the landmark
-        model's wall is followed to where it is seen to stop.
-        """
-        K = self.robot.camera.intrinsics
-        q = floor_points_from_image(line.ends_xy, pan_rad, self.tilt_rad, self.offset_m)
-        j = int(np.argmin(np.linalg.norm(q - floor_ends[1], axis=1)))  # the image end of the far floor point
-        u, v = line.ends_uv[j]
-        if min(u, K.width_px - u, v, K.height_px - v) <= 2.0:
-            return False
-        far_3d = np.array([floor_ends[1][0], floor_ends[1][1], 0.0]) - np.asarray(self.offset_m, float)
-        return float(np.linalg.norm(far_3d)) < self.robot.camera.max_range_m - 0.1
+_STEER = ("image", "pose", "odometry")
+_STATUS = (Status.RUNNING, Status.SUCCEEDED, Status.FAILED)
+_REASON = (None, Reason.FEATURES_LOST, Reason.NOT_CONVERGING, Reason.STOP_POINT_PASSED)
 
-    def _along(self, point_b, proprio: Proprioception) -> float:
-        """Coordinate along the odometry-frame wall direction of a base-frame point."""
-        alpha = self._line_odom[0]
-        q = se2_apply((proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad), point_b)
-        return float(q @ np.array([math.cos(alpha), math.sin(alpha)]))
 
-    def _finish(self, proprio: Proprioception, line, info=None, cap=None) -> StrategyStep:
-        """Drive on odometry along the estimated wall line to ``stop_before_m`` before its end, then stop."""
-        p = self.params
-        info = dict(info or {}, phase="finishing", mode="odometry")
-        cap = cap or proprio
-        if line is not None:
-            pose = self.relative_pose(line, cap.pan_rad)
-            if pose is not None and np.linalg.norm(pose[2][1] - pose[2][0]) < 2 * p.end_length_m:
-                # refine the end while it is still in view
-                self._end_s = 0.8 * self._end_s + 0.2 * self._along(pose[2][1], cap)
-        y_e, psi_e, alpha, pos = self._errors_from_odometry(proprio)
-        s_now = float(pos @ np.array([math.cos(alpha), math.sin(alpha)]))
-        remaining = self._end_s - p.stop_before_m - s_now
-        info.update(y_e=y_e, psi_e=psi_e, remaining_m=remaining)
-        decel = 0.8 * self.robot.base.max_accel_m_s2
-        # on to the stop point; past it (the end came into view late, at most max_back_m), back along the line
-        v = math.copysign(min(p.speed_m_s, math.sqrt(2 * decel * abs(remaining))), remaining)
-        if abs(remaining) <= 0.005 or (remaining < 0 and proprio.v_m_s > 1e-6):
-            v = 0.0  # arrived, or still running on: stop first
-            if abs(remaining) <= 0.005 and abs(proprio.v_m_s) < 1e-6:
-                return StrategyStep(Command(), Status.SUCCEEDED, None, info)
-        w = self._odometry_turn_rate(y_e, psi_e) if v > 0 else 0.0
-        return StrategyStep(Command(v, w, self._pan_rate(0.0, proprio.pan_rad)), info=info)
-
-    def _approach_heading(self, y_e: float) -> float:
-        """``psi_ref = -sat(k_y y_e / k_psi, approach_rad)``: the heading error the lateral law asks for."""
-        a = self.params.approach_rad
-        return -min(max(self.k_y * y_e / self.k_psi, -a), a)
-
-    def _odometry_turn_rate(self, y_e: float, psi_e: float) -> float:
-        """``w = -k_psi (psi_e - psi_ref)``: near the line ``-k_y y_e - k_psi psi_e`` (``k_y`` signed by the side),
-        the law the image gains reproduce near the goal; farther off, the lateral term saturates so the robot
-        heads for the line at ``approach_rad`` instead of turning to face the wall."""
-        return -self.k_psi * wrap_angle(psi_e - self._approach_heading(y_e))
+def _proprio_array(p: Proprioception) -> np.ndarray:
+    """:class:`Proprioception` in the kernel's order (``PRO_SIZE``)."""
+    return np.array([p.t_s, p.odom_x_m, p.odom_y_m, p.odom_theta_rad, p.pan_rad, p.v_m_s, p.w_rad_s, p.travel_m])
