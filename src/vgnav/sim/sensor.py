@@ -25,8 +25,7 @@ import numpy as np
 from vgnav.geometry.se3 import se3_inverse
 from vgnav.sim.world import WallLandmark, World
 from vgnav.vision.camera import CameraIntrinsics
-from vgnav.sim.wall_view import visible_posts, visible_wall_parts
-from vgnav.vision.lines import line_through_image_points
+from vgnav.sim.wall_view import floor_stretch_image, line_of_pixels, longest_unoccluded, visible_posts, visible_wall_parts
 
 __all__ = [
     "PointObservation",
@@ -221,59 +220,22 @@ class GeometricSensor:
 
     def _wall_observation(self, wall: WallLandmark, t, cTw, eye) -> LineObservation | None:
         """The line of a wall's stretch ``t = (t0, t1)`` (m along it: the part imaged and within range,
-        :func:`~vgnav.sim.wall_view.visible_wall_parts`), cut to its longest unoccluded run."""
-        t = self._longest_unoccluded(wall, eye, t)
-        if t is None:
+        :func:`~vgnav.sim.wall_view.visible_wall_parts`), cut to its longest unoccluded run (sight lines to
+        points ``wall_inset_m`` off it into the room, its ends bisected to ``refine_tol_m``:
+        :func:`~vgnav.sim.wall_view.longest_unoccluded`)."""
+        (sx, sy), (dx, dy) = wall.start, wall.direction
+        off = self.wall_inset_m * wall.normal
+        ok, t0, t1 = longest_unoccluded(float(eye[0]), float(eye[1]), float(sx), float(sy), float(dx), float(dy),
+                                        float(off[0]), float(off[1]), float(t[0]), float(t[1]),
+                                        self.world.obstacle_edges, float(self.occlusion_step_m),
+                                        float(self.refine_tol_m))
+        if not ok:
             return None
         K = self.intrinsics
-        (sx, sy), (dx, dy) = wall.start, wall.direction
-        xy = np.empty((2, 2))
-        for j in range(2):  # the ends on the floor (z = 0) into the camera frame, then the image plane
-            fx, fy = sx + t[j] * dx, sy + t[j] * dy
-            X = cTw[0, 0] * fx + cTw[0, 1] * fy + cTw[0, 3]
-            Y = cTw[1, 0] * fx + cTw[1, 1] * fy + cTw[1, 3]
-            Z = cTw[2, 0] * fx + cTw[2, 1] * fy + cTw[2, 3]
-            xy[j] = X / Z, Y / Z
-        rho, theta = line_through_image_points(xy[0], xy[1])
-        uv = np.column_stack([K.fx_px * xy[:, 0] + K.cx_px, K.fy_px * xy[:, 1] + K.cy_px])
+        uv, xy = np.empty((2, 2)), np.empty((2, 2))
+        rho, theta = floor_stretch_image(cTw, float(sx), float(sy), float(dx), float(dy), t0, t1, K.fx_px, K.fy_px,
+                                         K.cx_px, K.cy_px, uv, xy)
         return LineObservation(wall.id, rho, theta, uv, xy)
-
-    def _longest_unoccluded(self, wall: WallLandmark, eye, t):
-        """The longest run of [t0, t1] seen from the eye, its ends refined by bisection to 1 mm."""
-        t0, t1 = t
-        off = self.wall_inset_m * wall.normal  # off the wall's line, in the room
-        a, b = wall.start + t0 * wall.direction + off, wall.start + t1 * wall.direction + off
-        if self.world.sees_whole_segment(eye[:2], a, b):
-            return t0, t1
-        n = max(2, int(math.ceil((t1 - t0) / self.occlusion_step_m)) + 1)
-        ts = np.linspace(t0, t1, n)
-        pts = wall.start + ts[:, None] * wall.direction + off
-        seen = self.world.line_of_sight(eye[:2], pts)
-        if not seen.any():
-            return None
-        if seen.all():
-            return t0, t1
-        # runs of True
-        edges = np.flatnonzero(np.diff(np.concatenate([[0], seen.astype(int), [0]])))
-        starts, stops = edges[::2], edges[1::2] - 1
-        k = int(np.argmax(ts[stops] - ts[starts]))
-        a, b = starts[k], stops[k]
-
-        def refine(inside_t, outside_t):
-            for _ in range(60):
-                if abs(outside_t - inside_t) < self.refine_tol_m:
-                    break
-                mid = 0.5 * (inside_t + outside_t)
-                p = wall.start + mid * wall.direction + off
-                if self.world.line_of_sight(eye[:2], p[None])[0]:
-                    inside_t = mid
-                else:
-                    outside_t = mid
-            return inside_t
-
-        lo = ts[a] if a == 0 else refine(ts[a], ts[a - 1])
-        hi = ts[b] if b == n - 1 else refine(ts[b], ts[b + 1])
-        return (lo, hi) if hi - lo > 1e-6 else None
 
     # --- noise ----------------------------------------------------------------------------
 
@@ -289,7 +251,7 @@ class GeometricSensor:
         lines = []
         for ln in m.lines:
             uv = ln.ends_uv + self.rng.normal(0.0, sigma, (2, 2))
-            xy = K.to_normalized(uv)
-            rho, theta = line_through_image_points(xy[0], xy[1])
+            xy = np.empty((2, 2))
+            rho, theta = line_of_pixels(uv, K.fx_px, K.fy_px, K.cx_px, K.cy_px, xy)
             lines.append(LineObservation(ln.landmark_id, rho, theta, uv, xy))
         return Measurement(m.t_s, tuple(points), tuple(lines))

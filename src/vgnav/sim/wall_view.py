@@ -16,7 +16,10 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["visible_wall_parts"]
+from vgnav.sim.occlusion import segments_blocked, triangle_blocked
+from vgnav.vision.lines import _line_scalar
+
+__all__ = ["visible_wall_parts", "visible_posts", "longest_unoccluded", "floor_stretch_image", "line_of_pixels"]
 
 
 @njit(cache=True)
@@ -143,3 +146,93 @@ def visible_posts(cTw, eye, midpoints, normals, posts, fx, fy, cx, cy, width, he
             xy[k, 0], xy[k, 1], uv[k, 0], uv[k, 1] = x, y, u, v
             k += 1
     return index[:k], side, xy[:k], uv[:k]
+
+
+@njit(cache=True)
+def _sees(ex, ey, px, py, edges):
+    """The sight line from the eye to one point, clear of the obstacle pieces (the 1 mm nudge of
+    :meth:`~vgnav.sim.world.World.line_of_sight`)."""
+    target = np.empty((1, 2))
+    target[0, 0], target[0, 1] = px, py
+    return not segments_blocked(ex, ey, target, edges, 1e-3)[0]
+
+
+@njit(cache=True)
+def longest_unoccluded(ex, ey, sx, sy, dx, dy, ox, oy, t0, t1, edges, step_m, tol_m):
+    """``(ok, lo, hi)``: the longest run of the wall's stretch ``[t0, t1]`` (m from its start ``(sx, sy)`` along
+    ``(dx, dy)``) seen from the eye ``(ex, ey)`` through points offset ``(ox, oy)`` into the room: the whole when
+    its sight triangle is clear, else sampled every ``step_m`` and its ends bisected to ``tol_m``."""
+    ax, ay = sx + t0 * dx + ox, sy + t0 * dy + oy
+    bx, by = sx + t1 * dx + ox, sy + t1 * dy + oy
+    if not triangle_blocked(ex, ey, ax, ay, bx, by, edges):
+        return True, t0, t1
+    n = max(2, int(math.ceil((t1 - t0) / step_m)) + 1)
+    ts = np.empty(n)
+    pts = np.empty((n, 2))
+    h = (t1 - t0) / (n - 1)
+    for i in range(n):
+        ts[i] = t0 + i * h if i < n - 1 else t1
+        pts[i, 0], pts[i, 1] = sx + ts[i] * dx + ox, sy + ts[i] * dy + oy
+    blocked = segments_blocked(ex, ey, pts, edges, 1e-3)
+    # the longest run of seen samples (the first of equal length)
+    best, a, b, i = -1.0, -1, -1, 0
+    while i < n:
+        if blocked[i]:
+            i += 1
+            continue
+        j = i
+        while j + 1 < n and not blocked[j + 1]:
+            j += 1
+        if ts[j] - ts[i] > best:
+            best, a, b = ts[j] - ts[i], i, j
+        i = j + 1
+    if a < 0:
+        return False, 0.0, 0.0
+    if a == 0 and b == n - 1:
+        return True, t0, t1
+    lo, hi = ts[a], ts[b]
+    for end in range(2):  # bisect each occluded end: inside seen, outside not
+        if (end == 0 and a == 0) or (end == 1 and b == n - 1):
+            continue
+        inside, outside = (ts[a], ts[a - 1]) if end == 0 else (ts[b], ts[b + 1])
+        for _ in range(60):
+            if abs(outside - inside) < tol_m:
+                break
+            mid = 0.5 * (inside + outside)
+            if _sees(ex, ey, sx + mid * dx + ox, sy + mid * dy + oy, edges):
+                inside = mid
+            else:
+                outside = mid
+        if end == 0:
+            lo = inside
+        else:
+            hi = inside
+    if not hi - lo > 1e-6:
+        return False, 0.0, 0.0
+    return True, lo, hi
+
+
+@njit(cache=True)
+def floor_stretch_image(cTw, sx, sy, dx, dy, t0, t1, fx, fy, cx, cy, uv, xy):
+    """The image line ``(rho, theta)`` of the floor stretch ``[t0, t1]`` of a wall (its ends into the camera
+    frame, then the image plane), its ends written to ``xy`` (normalized) and ``uv`` (pixels), (2, 2) each."""
+    for j in range(2):
+        t = t0 if j == 0 else t1
+        px, py = sx + t * dx, sy + t * dy
+        X = cTw[0, 0] * px + cTw[0, 1] * py + cTw[0, 3]
+        Y = cTw[1, 0] * px + cTw[1, 1] * py + cTw[1, 3]
+        Z = cTw[2, 0] * px + cTw[2, 1] * py + cTw[2, 3]
+        xy[j, 0], xy[j, 1] = X / Z, Y / Z
+        uv[j, 0], uv[j, 1] = fx * xy[j, 0] + cx, fy * xy[j, 1] + cy
+    x1, y1, x2, y2 = xy[0, 0], xy[0, 1], xy[1, 0], xy[1, 1]
+    return _line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)
+
+
+@njit(cache=True)
+def line_of_pixels(uv, fx, fy, cx, cy, xy):
+    """The image line through the pixel ends ``uv`` (2, 2) (noisy ones): ``xy`` (2, 2) written, ``(rho, theta)``
+    returned."""
+    for j in range(2):
+        xy[j, 0], xy[j, 1] = (uv[j, 0] - cx) / fx, (uv[j, 1] - cy) / fy
+    x1, y1, x2, y2 = xy[0, 0], xy[0, 1], xy[1, 0], xy[1, 1]
+    return _line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)

@@ -1,0 +1,195 @@
+"""Many episodes of wall following at once: the starts in arrays, the closed loop compiled (issue 15, item 4).
+
+A batch is a Monte Carlo study's inner loop: N starts ``(x, y, theta)`` against one wall of one world, each run
+to its end as :func:`~vgnav.sim.episode.run_episode` runs :class:`~vgnav.strategies.wall_following.WallFollowing`
+with a :class:`~vgnav.sim.sensor.GeometricSensor` and a :class:`~vgnav.sim.robot.SimulatedRobot`. It is the same
+computation, not a second model of it: each tick calls the functions those classes call,
+
+- the sensor's frame for the attended wall: :func:`~vgnav.sim.wall_view.visible_wall_parts`, its longest run
+  clear of the obstacles (:func:`~vgnav.sim.wall_view.longest_unoccluded`), its image
+  (:func:`~vgnav.sim.wall_view.floor_stretch_image`), pixel noise drawn from the episode's own generator and
+  the line through the noisy ends (:func:`~vgnav.sim.wall_view.line_of_pixels`);
+- the strategy's tick, :func:`~vgnav.strategies.wall_following_kernel.wall_following_tick`, on a fresh copy of
+  the strategy's state;
+- the robot's limited step :func:`~vgnav.sim.robot.base_step` and its odometry, and the contact log's clearance,
+
+so one episode of a batch equals one single run (``tests/test_batch.py``: 100 starts, noise on, to 1e-9).
+Episode ``i`` draws its noise from ``numpy.random.default_rng(episode_seed(seed, i))``; the single run made with
+that seed (:func:`~vgnav.sim.experiments.make_sensor`) draws the same numbers in the same order. The batch
+takes a sensor without latency or dropped frames (those are the single path's).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from vgnav.platform.frames import camera_pose
+from vgnav.sim.occlusion import distance_and_inside
+from vgnav.sim.robot import base_step, limits_of, odometry
+from vgnav.sim.wall_view import floor_stretch_image, line_of_pixels, longest_unoccluded, visible_wall_parts
+from vgnav.strategies import wall_following_kernel as kernel
+from vgnav.strategies.base import Reason, Status
+
+__all__ = ["BatchResult", "episode_seed", "run_wall_following_batch"]
+
+TIMEOUT = 4.0  # the batch's status code beyond the strategy's reasons: max_time_s ran out
+
+
+def episode_seed(seed: int, episode: int) -> list[int]:
+    """The seed of episode ``episode``'s noise generator in a batch seeded ``seed``."""
+    return [int(seed), int(episode)]
+
+
+@dataclass
+class BatchResult:
+    """Per episode (N,): ``status`` (``succeeded``/``failed``), ``reason`` (None or the failure's), ``steps``
+    (control ticks that commanded the robot), the final pose ``(x, y, theta)``, ``travel_m``, the disc's smallest
+    clearance and its contacts; ``trajectories`` (with ``record``) the rows ``[t, x, y, theta, pan]`` of each,
+    as :class:`~vgnav.sim.episode.Episode` records them."""
+
+    status: list
+    reason: list
+    steps: np.ndarray
+    final_pose: np.ndarray
+    travel_m: np.ndarray
+    min_clearance_m: np.ndarray
+    contacts: np.ndarray
+    trajectories: list | None = None
+
+    @property
+    def robot_steps(self) -> int:
+        """Robot-steps simulated: ticks over all episodes (each a sensor frame, a strategy tick and a move)."""
+        return int(np.sum(self.steps))
+
+    @property
+    def succeeded(self) -> np.ndarray:
+        return np.array([s is Status.SUCCEEDED for s in self.status])
+
+
+@njit(cache=True)
+def _episode(P, S, plan, plan_params, x, y, theta, limits, starts, ends, lengths, sx, sy, dx, dy, ox, oy, edges,
+             boundary, bounds, max_range, step_m, tol_m, fx, fy, cx, cy, radius, tilt, cam, n_max, sigma, rng,
+             rows):
+    """One episode to its end (run_episode's loop); ``rows`` (n_max + 2, 5) filled when it has rows. Returns
+    ``(status, reason, steps, x, y, theta, travel, min_clearance, contacts, rows_written)``."""
+    dt = P[kernel.DT]
+    x0, y0, th0 = x, y, theta
+    pan, v, w, t, travel = 0.0, 0.0, 0.0, 0.0, 0.0
+    min_clear, contacts, touching = math.inf, 0, False
+    line = np.zeros(kernel.LINE_SIZE)
+    pro = np.empty(kernel.PRO_SIZE)
+    out = np.zeros(kernel.O_SIZE)
+    uv, xy = np.empty((2, 2)), np.empty((2, 2))
+    record = rows.shape[0] > 0
+    status, reason, steps, written = kernel.FAILED, TIMEOUT, 0, 0
+    for _ in range(n_max + 1):
+        if record:
+            rows[written, 0], rows[written, 1], rows[written, 2], rows[written, 3], rows[written, 4] = t, x, y, theta, pan
+            written += 1
+        # the contact log: the disc's clearance (negative inside a wall)
+        d, inside = distance_and_inside(x, y, edges, boundary)
+        clearance = (d if inside or d == 0.0 else -d) - radius
+        min_clear = min(min_clear, clearance)
+        if clearance < 0 and not touching:
+            contacts += 1
+        touching = clearance < 0
+        # the sensor's frame of the wall
+        wTc = camera_pose(x, y, theta, pan, tilt, cam[0], cam[1], cam[2])
+        cTw = np.empty((4, 4))
+        for i in range(3):
+            for j in range(3):
+                cTw[i, j] = wTc[j, i]
+        for i in range(3):
+            cTw[i, 3] = -(wTc[0, i] * wTc[0, 3] + wTc[1, i] * wTc[1, 3] + wTc[2, i] * wTc[2, 3])
+        cTw[3, 0], cTw[3, 1], cTw[3, 2], cTw[3, 3] = 0.0, 0.0, 0.0, 1.0
+        eye = wTc[:3, 3].copy()
+        line[0] = 0.0
+        part = visible_wall_parts(cTw, starts, ends, lengths, eye, bounds, 1e-3, max_range)
+        if not math.isnan(part[0, 0]):
+            ok, t0, t1 = longest_unoccluded(eye[0], eye[1], sx, sy, dx, dy, ox, oy, part[0, 0], part[0, 1], edges,
+                                            step_m, tol_m)
+            if ok:
+                rho, th_line = floor_stretch_image(cTw, sx, sy, dx, dy, t0, t1, fx, fy, cx, cy, uv, xy)
+                if sigma > 0:
+                    uv += rng.normal(0.0, sigma, (2, 2))
+                    rho, th_line = line_of_pixels(uv, fx, fy, cx, cy, xy)
+                line[0], line[1], line[2] = 1.0, rho, th_line
+                line[3], line[4], line[5], line[6] = xy[0, 0], xy[0, 1], xy[1, 0], xy[1, 1]
+                line[7], line[8], line[9], line[10] = uv[0, 0], uv[0, 1], uv[1, 0], uv[1, 1]
+        # proprioception: odometry from the start, the pan encoder, the applied speeds
+        odom_x, odom_y = odometry(x0, y0, th0, x, y)
+        pro[0], pro[1], pro[2], pro[3], pro[4], pro[5], pro[6], pro[7] = t, odom_x, odom_y, theta - th0, pan, v, w, \
+            travel
+        kernel.wall_following_tick(P, S, plan, plan_params, pro, pro, line, False, out)
+        if out[kernel.O_STATUS] != kernel.RUNNING:
+            status, reason = out[kernel.O_STATUS], out[kernel.O_REASON]
+            break
+        steps += 1
+        x, y, theta, pan, _, v, w = base_step(x, y, theta, pan, v, w, out[kernel.O_V], out[kernel.O_W],
+                                              out[kernel.O_PAN], limits, dt)
+        t += dt
+        travel += abs(v) * dt
+    else:
+        if record:
+            rows[written, 0], rows[written, 1], rows[written, 2], rows[written, 3], rows[written, 4] = t, x, y, theta, pan
+            written += 1
+    return status, reason, steps, x, y, theta, travel, min_clear, contacts, written
+
+
+def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, noise_px: float = 0.0, seed: int = 0,
+                             max_time_s: float = 180.0, record: bool = False, sensor=None) -> BatchResult:
+    """Follow ``wall_id`` of ``world`` from each start ``(x, y, theta_rad)`` (N, 3), as N single runs would
+    (module docstring). ``params``: the strategy's (default the robot's); ``noise_px``: the pixel noise's sigma;
+    ``sensor``: a :class:`~vgnav.sim.sensor.GeometricSensor` whose geometry to use (default the robot's, as
+    :func:`~vgnav.sim.experiments.make_sensor` makes it); ``record``: keep each trajectory."""
+    from vgnav.sim.sensor import GeometricSensor, check_noise
+    from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
+
+    check_noise(noise_px, seed)
+    starts = np.asarray(starts, float).reshape(-1, 3)
+    sensor = sensor or GeometricSensor.for_robot(world, robot, noise_px, seed)
+    if sensor.noise.latency_frames or sensor.noise.drop_probability:
+        raise ValueError("the batch takes a sensor without latency or dropped frames")
+    strategy = WallFollowing(wall_id, robot, params or WallFollowingParams.for_robot(robot))
+    k = next((i for i, wall in enumerate(world.walls) if wall.id == wall_id), None)
+    if k is None:
+        raise ValueError(f"no wall {wall_id!r} in the world")
+    wall = world.walls[k]
+    off = sensor.wall_inset_m * wall.normal
+    K = sensor.intrinsics
+    dt = robot.camera.frame_period_s
+    n_max = int(round(max_time_s / dt))
+    limits = limits_of(robot)
+    cam = np.array([float(v) for v in robot.camera.offset_m])
+    bounds = np.asarray(K.normalized_bounds, float)
+    n = len(starts)
+    codes = np.empty((n, 2))
+    steps = np.empty(n, np.int64)
+    final = np.empty((n, 3))
+    travel, clearance, contacts = np.empty(n), np.empty(n), np.empty(n, np.int64)
+    trajectories = [] if record else None
+    for i, (x, y, th) in enumerate(starts):
+        rows = np.empty((n_max + 2, 5)) if record else np.empty((0, 5))
+        rng = np.random.default_rng(episode_seed(seed, i))
+        st, rs, steps[i], *pose, travel[i], clearance[i], contacts[i], written = _episode(
+            strategy.kernel_params, kernel.new_state(), strategy._search.plan.state.copy(), strategy._search.plan._p,
+            float(x), float(y), float(th), limits, world.wall_starts[k:k + 1, :2], world.wall_ends[k:k + 1, :2],
+            world.wall_lengths[k:k + 1], float(wall.start[0]), float(wall.start[1]), float(wall.direction[0]),
+            float(wall.direction[1]), float(off[0]), float(off[1]), world.obstacle_edges, world._boundary_edges,
+            bounds, float(sensor.max_range_m), float(sensor.occlusion_step_m), float(sensor.refine_tol_m), K.fx_px,
+            K.fy_px, K.cx_px, K.cy_px, float(robot.base.radius_m), float(strategy.tilt_rad), cam, n_max,
+            float(noise_px), rng, rows)
+        codes[i] = st, rs
+        final[i] = pose
+        if record:
+            trajectories.append(rows[:written].copy())
+    status = [Status.SUCCEEDED if c == kernel.SUCCEEDED else Status.FAILED for c in codes[:, 0]]
+    reasons = {kernel.NO_REASON: None, kernel.SEARCH_GAVE_UP: Reason.FEATURES_LOST,
+               kernel.NOT_CONVERGING: Reason.NOT_CONVERGING, kernel.STOP_POINT_PASSED: Reason.STOP_POINT_PASSED,
+               TIMEOUT: Reason.TIMEOUT}
+    return BatchResult(status, [reasons[c] for c in codes[:, 1]], steps, final, travel, clearance, contacts,
+                       trajectories)
