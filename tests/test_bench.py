@@ -92,3 +92,13 @@ def test_the_first_plan_builds_the_roadmap_and_the_next_reuses_it():
     first = stretch_roadmap(world, robot)
     assert stretch_roadmap(world, robot) is first and len(first.vertices) > 0
     assert stretch_roadmap(World(world.plan), robot) is not first  # per world (a new world builds its own)
+
+
+def test_the_batch_benchmark_counts_robot_steps_and_checks_itself_against_single_runs():
+    from vgnav.bench.batch import batch_benchmark
+
+    r = batch_benchmark(12, 3, 2)
+    assert r["episodes"] == 12 and r["succeeded"] == 12 and r["robot_steps"] > 12 * 300
+    assert r["single_path"]["same_outcome"] == 2 and r["single_path"]["max_trajectory_difference"] <= 1e-9
+    s = r["steps_per_s"]
+    assert 0 < s["q1"] <= s["median"] <= s["q3"] and r["overall_steps_per_s"] == pytest.approx(r["robot_steps"] / r["seconds"])

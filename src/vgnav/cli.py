@@ -1081,8 +1081,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "~/.cache/vgnav/peers)")
     p.add_argument("--maps", metavar="DIR", help="HouseExpo homes (JSON) to benchmark on (default "
                    "../shared/maps/houseexpo when there, else the default office)")
-    p.add_argument("--only", nargs="+", metavar="NAME", choices=["visibility", "servo", "full-loop", "builds"],
-                   help="run only these: visibility, servo, full-loop, builds (default all)")
+    p.add_argument("--only", nargs="+", metavar="NAME", choices=["visibility", "servo", "full-loop", "batch", "builds"],
+                   help="run only these: visibility, servo, full-loop, batch, builds (default all)")
     p.set_defaults(func=cmd_bench)
     return parser
 

@@ -13,7 +13,7 @@ from vgnav.bench.peers import PEERS, peers_dir
 
 __all__ = ["BENCHMARKS", "run_benchmarks", "machine"]
 
-BENCHMARKS = ("visibility", "servo", "full-loop", "builds")
+BENCHMARKS = ("visibility", "servo", "full-loop", "batch", "builds")
 SHARED_HOUSEEXPO = Path("..") / "shared" / "maps" / "houseexpo"
 
 
@@ -138,6 +138,26 @@ def _run_full_loop(quick, root, maps_dir):
     return full_loop_benchmark(2 if quick else 6, root, 4 if quick else 30, home)
 
 
+def _run_batch(quick, root, maps_dir):
+    from vgnav.bench.batch import batch_benchmark
+
+    return batch_benchmark(500, 5, 10) if quick else batch_benchmark(10_000, 10, 100)
+
+
+def _batch_lines(r: dict) -> list[str]:
+    s, one = r["steps_per_s"], r["single_path"]
+    return [f"4. a batch of {r['episodes']} wall-following episodes on the Fig. 4 wall ({r['noise_px']:g} px noise), "
+            f"one core, in {r['chunks']} chunks", "",
+            "| | robot-steps / s (median [quartiles] over chunks) | episodes | succeeded |", "|---|---|---|---|",
+            f"| vgnav batch | {s['median']:,.0f} [{s['q1']:,.0f}-{s['q3']:,.0f}] | {r['episodes']} | {r['succeeded']} |",
+            f"| vgnav single-episode path | {one['steps_per_s']:,.0f} | {one['episodes']} | - |", "",
+            f"{r['robot_steps']:,} robot-steps in {r['seconds']:.1f} s: {r['overall_steps_per_s']:,.0f} / s, "
+            f"{r['ratio_to_single_path']:.0f}x the single-episode path (target >= 1,000,000 / s); the first "
+            f"{one['episodes']} episodes equal their single runs: {one['same_outcome']}/{one['episodes']} same outcome "
+            f"and steps, trajectories within {one['max_trajectory_difference']:.1e} (target 1e-9); target "
+            + ("met" if r["target_met"] else "missed")]
+
+
 def _run_builds(quick, root, maps_dir):
     from vgnav.bench.builds import build_benchmark
 
@@ -173,9 +193,10 @@ def _builds_lines(r: dict) -> list[str]:
     return out
 
 
-_RUNS = {"visibility": _run_visibility, "servo": _run_servo, "full-loop": _run_full_loop, "builds": _run_builds}
+_RUNS = {"visibility": _run_visibility, "servo": _run_servo, "full-loop": _run_full_loop, "batch": _run_batch,
+         "builds": _run_builds}
 _LINES = {"visibility": _visibility_lines, "servo": _servo_lines, "full-loop": _full_loop_lines,
-          "builds": _builds_lines}
+          "batch": _batch_lines, "builds": _builds_lines}
 
 
 def run_benchmarks(quick: bool = False, json_path: str | None = None, peers: str | None = None,

@@ -5,7 +5,7 @@ to its end as :func:`~vgnav.sim.episode.run_episode` runs :class:`~vgnav.strateg
 with a :class:`~vgnav.sim.sensor.GeometricSensor` and a :class:`~vgnav.sim.robot.SimulatedRobot`. It is the same
 computation, not a second model of it: each tick calls the functions those classes call,
 
-- the sensor's frame for the attended wall: :func:`~vgnav.sim.wall_view.visible_wall_parts`, its longest run
+- the sensor's frame for the attended wall: :func:`~vgnav.sim.wall_view.visible_wall_part`, its longest run
   clear of the obstacles (:func:`~vgnav.sim.wall_view.longest_unoccluded`), its image
   (:func:`~vgnav.sim.wall_view.floor_stretch_image`), pixel noise drawn from the episode's own generator and
   the line through the noisy ends (:func:`~vgnav.sim.wall_view.line_of_pixels`);
@@ -27,10 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from vgnav.platform.frames import camera_pose
+from vgnav.platform.frames import camera_pose_into
 from vgnav.sim.occlusion import distance_and_inside
 from vgnav.sim.robot import base_step, limits_of, odometry
-from vgnav.sim.wall_view import floor_stretch_image, line_of_pixels, longest_unoccluded, visible_wall_parts
+from vgnav.sim.wall_view import floor_stretch_image, line_of_pixels, longest_unoccluded, visible_wall_part
 from vgnav.strategies import wall_following_kernel as kernel
 from vgnav.strategies.base import Reason, Status
 
@@ -71,7 +71,7 @@ class BatchResult:
 
 
 @njit(cache=True)
-def _episode(P, S, plan, plan_params, x, y, theta, limits, starts, ends, lengths, sx, sy, dx, dy, ox, oy, edges,
+def _episode(P, S, plan, plan_params, x, y, theta, limits, wall, sx, sy, dx, dy, ox, oy, edges,
              boundary, bounds, max_range, step_m, tol_m, fx, fy, cx, cy, radius, tilt, cam, n_max, sigma, rng,
              rows):
     """One episode to its end (run_episode's loop); ``rows`` (n_max + 2, 5) filled when it has rows. Returns
@@ -84,6 +84,7 @@ def _episode(P, S, plan, plan_params, x, y, theta, limits, starts, ends, lengths
     pro = np.empty(kernel.PRO_SIZE)
     out = np.zeros(kernel.O_SIZE)
     uv, xy = np.empty((2, 2)), np.empty((2, 2))
+    wTc, cTw = np.empty((4, 4)), np.empty((4, 4))
     record = rows.shape[0] > 0
     status, reason, steps, written = kernel.FAILED, TIMEOUT, 0, 0
     for _ in range(n_max + 1):
@@ -98,24 +99,24 @@ def _episode(P, S, plan, plan_params, x, y, theta, limits, starts, ends, lengths
             contacts += 1
         touching = clearance < 0
         # the sensor's frame of the wall
-        wTc = camera_pose(x, y, theta, pan, tilt, cam[0], cam[1], cam[2])
-        cTw = np.empty((4, 4))
+        camera_pose_into(wTc, x, y, theta, pan, tilt, cam[0], cam[1], cam[2])
         for i in range(3):
             for j in range(3):
                 cTw[i, j] = wTc[j, i]
         for i in range(3):
             cTw[i, 3] = -(wTc[0, i] * wTc[0, 3] + wTc[1, i] * wTc[1, 3] + wTc[2, i] * wTc[2, 3])
         cTw[3, 0], cTw[3, 1], cTw[3, 2], cTw[3, 3] = 0.0, 0.0, 0.0, 1.0
-        eye = wTc[:3, 3].copy()
         line[0] = 0.0
-        part = visible_wall_parts(cTw, starts, ends, lengths, eye, bounds, 1e-3, max_range)
-        if not math.isnan(part[0, 0]):
-            ok, t0, t1 = longest_unoccluded(eye[0], eye[1], sx, sy, dx, dy, ox, oy, part[0, 0], part[0, 1], edges,
-                                            step_m, tol_m)
+        t0, t1 = visible_wall_part(cTw, wall[0], wall[1], wall[2], wall[3], wall[4], wTc[0, 3], wTc[1, 3], wTc[2, 3],
+                                   bounds, 1e-3, max_range)
+        if not math.isnan(t0):
+            ok, t0, t1 = longest_unoccluded(wTc[0, 3], wTc[1, 3], sx, sy, dx, dy, ox, oy, t0, t1, edges, step_m, tol_m)
             if ok:
                 rho, th_line = floor_stretch_image(cTw, sx, sy, dx, dy, t0, t1, fx, fy, cx, cy, uv, xy)
-                if sigma > 0:
-                    uv += rng.normal(0.0, sigma, (2, 2))
+                if sigma > 0:  # the four ends' noise in the order of the single sensor's (2, 2) draw
+                    for i in range(2):
+                        for j in range(2):
+                            uv[i, j] += rng.normal(0.0, sigma)
                     rho, th_line = line_of_pixels(uv, fx, fy, cx, cy, xy)
                 line[0], line[1], line[2] = 1.0, rho, th_line
                 line[3], line[4], line[5], line[6] = xy[0, 0], xy[0, 1], xy[1, 0], xy[1, 1]
@@ -141,11 +142,14 @@ def _episode(P, S, plan, plan_params, x, y, theta, limits, starts, ends, lengths
 
 
 def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, noise_px: float = 0.0, seed: int = 0,
-                             max_time_s: float = 180.0, record: bool = False, sensor=None) -> BatchResult:
+                             max_time_s: float = 180.0, record: bool = False, sensor=None,
+                             first_episode: int = 0) -> BatchResult:
     """Follow ``wall_id`` of ``world`` from each start ``(x, y, theta_rad)`` (N, 3), as N single runs would
     (module docstring). ``params``: the strategy's (default the robot's); ``noise_px``: the pixel noise's sigma;
     ``sensor``: a :class:`~vgnav.sim.sensor.GeometricSensor` whose geometry to use (default the robot's, as
-    :func:`~vgnav.sim.experiments.make_sensor` makes it); ``record``: keep each trajectory."""
+    :func:`~vgnav.sim.experiments.make_sensor` makes it); ``record``: keep each trajectory; ``first_episode``: the
+    index of the first start among a study's episodes (its noise seed, :func:`episode_seed`), for a study run in
+    chunks."""
     from vgnav.sim.sensor import GeometricSensor, check_noise
     from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
 
@@ -160,6 +164,7 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
         raise ValueError(f"no wall {wall_id!r} in the world")
     wall = world.walls[k]
     off = sensor.wall_inset_m * wall.normal
+    wall_ends = np.array([*world.wall_starts[k, :2], *world.wall_ends[k, :2], world.wall_lengths[k]])
     K = sensor.intrinsics
     dt = robot.camera.frame_period_s
     n_max = int(round(max_time_s / dt))
@@ -174,11 +179,10 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
     trajectories = [] if record else None
     for i, (x, y, th) in enumerate(starts):
         rows = np.empty((n_max + 2, 5)) if record else np.empty((0, 5))
-        rng = np.random.default_rng(episode_seed(seed, i))
+        rng = np.random.default_rng(episode_seed(seed, first_episode + i))
         st, rs, steps[i], *pose, travel[i], clearance[i], contacts[i], written = _episode(
             strategy.kernel_params, kernel.new_state(), strategy._search.plan.state.copy(), strategy._search.plan._p,
-            float(x), float(y), float(th), limits, world.wall_starts[k:k + 1, :2], world.wall_ends[k:k + 1, :2],
-            world.wall_lengths[k:k + 1], float(wall.start[0]), float(wall.start[1]), float(wall.direction[0]),
+            float(x), float(y), float(th), limits, wall_ends, float(wall.start[0]), float(wall.start[1]), float(wall.direction[0]),
             float(wall.direction[1]), float(off[0]), float(off[1]), world.obstacle_edges, world._boundary_edges,
             bounds, float(sensor.max_range_m), float(sensor.occlusion_step_m), float(sensor.refine_tol_m), K.fx_px,
             K.fy_px, K.cx_px, K.cy_px, float(robot.base.radius_m), float(strategy.tilt_rad), cam, n_max,

@@ -19,7 +19,7 @@ from numba import njit
 from vgnav.sim.occlusion import segments_blocked, triangle_blocked
 from vgnav.vision.lines import _line_scalar
 
-__all__ = ["visible_wall_parts", "visible_posts", "longest_unoccluded", "floor_stretch_image", "line_of_pixels"]
+__all__ = ["visible_wall_parts", "visible_wall_part", "visible_posts", "longest_unoccluded", "floor_stretch_image", "line_of_pixels"]
 
 
 @njit(cache=True)
@@ -30,87 +30,100 @@ def visible_wall_parts(cTw, starts, ends, lengths, eye, bounds, min_depth_m, max
     point of which is within range is skipped first."""
     n = starts.shape[0]
     out = np.full((n, 2), np.nan)
+    for k in range(n):
+        out[k, 0], out[k, 1] = visible_wall_part(cTw, starts[k, 0], starts[k, 1], ends[k, 0], ends[k, 1], lengths[k],
+                                                 eye[0], eye[1], eye[2], bounds, min_depth_m, max_range_m)
+    return out
+
+
+@njit(cache=True)
+def visible_wall_part(cTw, sx, sy, ex_, ey_, length, eye_x, eye_y, eye_z, bounds, min_depth_m, max_range_m):
+    """:func:`visible_wall_parts` of one wall, from ``(sx, sy)`` to ``(ex_, ey_)``: ``(t0, t1)``, NaN for none."""
+    nan = math.nan
     r2 = max_range_m * max_range_m
     bx0, bx1, by0, by1 = bounds[0], bounds[1], bounds[2], bounds[3]
-    for k in range(n):
-        sx, sy, ex_, ey_ = starts[k, 0], starts[k, 1], ends[k, 0], ends[k, 1]
-        # some point within range of the eye (3-D distance to the segment)
-        dx, dy = ex_ - sx, ey_ - sy
-        t = ((eye[0] - sx) * dx + (eye[1] - sy) * dy) / max(dx * dx + dy * dy, 1e-300)
-        t = min(max(t, 0.0), 1.0)
-        cx, cy = sx + t * dx - eye[0], sy + t * dy - eye[1]
-        if not math.sqrt(cx * cx + cy * cy + eye[2] * eye[2]) <= max_range_m:
-            continue
-        # camera frame
-        p1 = np.empty(3)
-        p2 = np.empty(3)
-        for i in range(3):
-            p1[i] = cTw[i, 0] * sx + cTw[i, 1] * sy + cTw[i, 3]
-            p2[i] = cTw[i, 0] * ex_ + cTw[i, 1] * ey_ + cTw[i, 3]
-        # degenerate: the line through the optical centre
-        nx = p1[1] * p2[2] - p1[2] * p2[1]
-        ny = p1[2] * p2[0] - p1[0] * p2[2]
-        nz = p1[0] * p2[1] - p1[1] * p2[0]
-        if not math.hypot(nx, ny) > 1e-12 * max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-300):
-            continue
-        d0, d1, d2 = p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]
-        z1, z2, dz = p1[2], p2[2], p2[2] - p1[2]
-        t_cross = (min_depth_m - z1) / dz if dz != 0.0 else 0.0  # (used only where dz is nonzero)
-        t_lo = 0.0 if z1 >= min_depth_m else (t_cross if dz > 0 else math.inf)
-        t_hi = 1.0 if z2 >= min_depth_m else (t_cross if dz < 0 else -math.inf)
-        if not t_lo <= t_hi:
-            continue  # behind the camera
-        az, bz = z1 + t_lo * dz, z1 + t_hi * dz
-        ax, ay = (p1[0] + t_lo * d0) / az, (p1[1] + t_lo * d1) / az
-        bx, by = (p1[0] + t_hi * d0) / bz, (p1[1] + t_hi * d1) / bz
-        # Liang-Barsky to the image rectangle
-        ux, uy = bx - ax, by - ay
-        u_lo, u_hi, inside = 0.0, 1.0, True
-        for e in range(4):
-            if e == 0:
-                p, q = -ux, ax - bx0
-            elif e == 1:
-                p, q = ux, bx1 - ax
-            elif e == 2:
-                p, q = -uy, ay - by0
-            else:
-                p, q = uy, by1 - ay
-            if p == 0.0:
-                if q < 0.0:
-                    inside = False
-            elif p < 0.0:
-                u_lo = max(u_lo, q / p)
-            else:
-                u_hi = min(u_hi, q / p)
-        if not inside or not u_lo <= u_hi:
-            continue  # outside the image
-        # the visible ends back on the segment: s of the point nearest the ray (x, y, 1)
-        dd = d0 * d0 + d1 * d1 + d2 * d2
-        dp = d0 * p1[0] + d1 * p1[1] + d2 * p1[2]
-        s_end = np.empty(2)
-        for j in range(2):
-            u = u_lo if j == 0 else u_hi
-            rx, ry = ax + u * ux, ay + u * uy
-            dr = d0 * rx + d1 * ry + d2
-            rr = rx * rx + ry * ry + 1.0
-            rp = rx * p1[0] + ry * p1[1] + p1[2]
-            s = (-dp * rr + dr * rp) / (dd * rr - dr * dr)
-            # an end of the wall itself, exactly (rounding would move the occlusion test's sample grid)
-            s_end[j] = 0.0 if abs(s) <= 1e-12 else (1.0 if abs(s - 1.0) <= 1e-12 else s)
-        t0 = min(s_end[0], s_end[1]) * lengths[k]
-        t1 = max(s_end[0], s_end[1]) * lengths[k]
-        # floor points within range: |S + t dir - eye|^2 <= r^2
-        ox, oy = (sx - eye[0]), (sy - eye[1])
-        dirx, diry = dx / lengths[k], dy / lengths[k]
-        b = ox * dirx + oy * diry
-        c = ox * ox + oy * oy + eye[2] * eye[2] - r2
-        disc = b * b - c
-        if disc < 0.0:
-            continue
-        lo, hi = max(t0, -b - math.sqrt(disc)), min(t1, -b + math.sqrt(disc))
-        if hi - lo > 1e-6:
-            out[k, 0], out[k, 1] = lo, hi
-    return out
+    # some point within range of the eye (3-D distance to the segment)
+    dx, dy = ex_ - sx, ey_ - sy
+    t = ((eye_x - sx) * dx + (eye_y - sy) * dy) / max(dx * dx + dy * dy, 1e-300)
+    t = min(max(t, 0.0), 1.0)
+    cx, cy = sx + t * dx - eye_x, sy + t * dy - eye_y
+    if not math.sqrt(cx * cx + cy * cy + eye_z * eye_z) <= max_range_m:
+        return nan, nan
+    # camera frame
+    p10 = cTw[0, 0] * sx + cTw[0, 1] * sy + cTw[0, 3]
+    p11 = cTw[1, 0] * sx + cTw[1, 1] * sy + cTw[1, 3]
+    p12 = cTw[2, 0] * sx + cTw[2, 1] * sy + cTw[2, 3]
+    p20 = cTw[0, 0] * ex_ + cTw[0, 1] * ey_ + cTw[0, 3]
+    p21 = cTw[1, 0] * ex_ + cTw[1, 1] * ey_ + cTw[1, 3]
+    p22 = cTw[2, 0] * ex_ + cTw[2, 1] * ey_ + cTw[2, 3]
+    # degenerate: the line through the optical centre
+    nx = p11 * p22 - p12 * p21
+    ny = p12 * p20 - p10 * p22
+    nz = p10 * p21 - p11 * p20
+    if not math.hypot(nx, ny) > 1e-12 * max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-300):
+        return nan, nan
+    d0, d1, d2 = p20 - p10, p21 - p11, p22 - p12
+    z1, z2, dz = p12, p22, p22 - p12
+    t_cross = (min_depth_m - z1) / dz if dz != 0.0 else 0.0  # (used only where dz is nonzero)
+    t_lo = 0.0 if z1 >= min_depth_m else (t_cross if dz > 0 else math.inf)
+    t_hi = 1.0 if z2 >= min_depth_m else (t_cross if dz < 0 else -math.inf)
+    if not t_lo <= t_hi:
+        return nan, nan  # behind the camera
+    az, bz = z1 + t_lo * dz, z1 + t_hi * dz
+    ax, ay = (p10 + t_lo * d0) / az, (p11 + t_lo * d1) / az
+    bx, by = (p10 + t_hi * d0) / bz, (p11 + t_hi * d1) / bz
+    # Liang-Barsky to the image rectangle
+    ux, uy = bx - ax, by - ay
+    u_lo, u_hi, inside = 0.0, 1.0, True
+    for e in range(4):
+        if e == 0:
+            p, q = -ux, ax - bx0
+        elif e == 1:
+            p, q = ux, bx1 - ax
+        elif e == 2:
+            p, q = -uy, ay - by0
+        else:
+            p, q = uy, by1 - ay
+        if p == 0.0:
+            if q < 0.0:
+                inside = False
+        elif p < 0.0:
+            u_lo = max(u_lo, q / p)
+        else:
+            u_hi = min(u_hi, q / p)
+    if not inside or not u_lo <= u_hi:
+        return nan, nan  # outside the image
+    # the visible ends back on the segment: s of the point nearest the ray (x, y, 1)
+    dd = d0 * d0 + d1 * d1 + d2 * d2
+    dp = d0 * p10 + d1 * p11 + d2 * p12
+    s_lo, s_hi = 0.0, 0.0
+    for j in range(2):
+        u = u_lo if j == 0 else u_hi
+        rx, ry = ax + u * ux, ay + u * uy
+        dr = d0 * rx + d1 * ry + d2
+        rr = rx * rx + ry * ry + 1.0
+        rp = rx * p10 + ry * p11 + p12
+        s = (-dp * rr + dr * rp) / (dd * rr - dr * dr)
+        # an end of the wall itself, exactly (rounding would move the occlusion test's sample grid)
+        s = 0.0 if abs(s) <= 1e-12 else (1.0 if abs(s - 1.0) <= 1e-12 else s)
+        if j == 0:
+            s_lo = s
+        else:
+            s_hi = s
+    t0 = min(s_lo, s_hi) * length
+    t1 = max(s_lo, s_hi) * length
+    # floor points within range: |S + t dir - eye|^2 <= r^2
+    ox, oy = (sx - eye_x), (sy - eye_y)
+    dirx, diry = dx / length, dy / length
+    b = ox * dirx + oy * diry
+    c = ox * ox + oy * oy + eye_z * eye_z - r2
+    disc = b * b - c
+    if disc < 0.0:
+        return nan, nan
+    lo, hi = max(t0, -b - math.sqrt(disc)), min(t1, -b + math.sqrt(disc))
+    if hi - lo > 1e-6:
+        return lo, hi
+    return nan, nan
 
 
 @njit(cache=True)

@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from vgnav.geometry.angles import wrap_scalar
-from vgnav.platform.frames import base_R_camera
+from vgnav.platform.frames import base_R_camera_rows
 from vgnav.strategies.search import DIRECTION, GAIN, RATE, STARTED, plan_look, pan_rate_towards
 from vgnav.vision.lines import _line_scalar, nearest_line_scalar
 
@@ -112,10 +112,11 @@ def new_state() -> np.ndarray:
 
 @njit(cache=True)
 def _floor_point(R, x, y, ox, oy, oz):
-    """The floor point (base frame) under the normalized image point ``(x, y)``; NaN above the horizon."""
-    d0 = R[0, 0] * x + R[0, 1] * y + R[0, 2]
-    d1 = R[1, 0] * x + R[1, 1] * y + R[1, 2]
-    d2 = R[2, 0] * x + R[2, 1] * y + R[2, 2]
+    """The floor point (base frame) under the normalized image point ``(x, y)`` (``R`` = bRc's nine floats);
+    NaN above the horizon."""
+    d0 = R[0] * x + R[1] * y + R[2]
+    d1 = R[3] * x + R[4] * y + R[5]
+    d2 = R[6] * x + R[7] * y + R[8]
     if not d2 < -1e-12:
         return math.nan, math.nan
     lam = -oz / d2
@@ -127,11 +128,11 @@ def relative_pose(P, rho, theta, x0, y0, x1, y1, pan_rad):
     """``(ok, y_e, psi_e, q0x, q0y, q1x, q1y)`` from one line observation (WallFollowing.relative_pose): the
     back-projected floor line ``n . q = c`` oriented along the travel direction, ``q0, q1`` the visible part's
     ends on the floor (base frame) in travel order. ``ok`` False: only the horizon of the line is in view."""
-    R = base_R_camera(pan_rad, P[TILT])
+    R = base_R_camera_rows(pan_rad, P[TILT])
     c_t, s_t = math.cos(theta), math.sin(theta)
-    N0 = R[0, 0] * c_t + R[0, 1] * s_t - R[0, 2] * rho
-    N1 = R[1, 0] * c_t + R[1, 1] * s_t - R[1, 2] * rho
-    N2 = R[2, 0] * c_t + R[2, 1] * s_t - R[2, 2] * rho
+    N0 = R[0] * c_t + R[1] * s_t - R[2] * rho
+    N1 = R[3] * c_t + R[4] * s_t - R[5] * rho
+    N2 = R[6] * c_t + R[7] * s_t - R[8] * rho
     k = math.hypot(N0, N1)
     nan = math.nan
     if k < 1e-12:
@@ -154,16 +155,15 @@ def relative_pose(P, rho, theta, x0, y0, x1, y1, pan_rad):
 def virtual_line(P, rho, theta, pan_rad):
     """The line seen at ``pan_rad`` as the virtual pan-0 camera sees it (``l_v = vRc l``), in the representation
     nearest ``s_d``."""
-    R = base_R_camera(pan_rad, P[TILT])
-    R0 = base_R_camera(0.0, P[TILT])
+    R = base_R_camera_rows(pan_rad, P[TILT])
+    R0 = base_R_camera_rows(0.0, P[TILT])
     c_t, s_t, m = math.cos(theta), math.sin(theta), -rho
-    l_b = np.empty(3)
-    for i in range(3):
-        l_b[i] = R[i, 0] * c_t + R[i, 1] * s_t + R[i, 2] * m
-    l_v = np.empty(3)
-    for j in range(3):  # vRc = R0^T R
-        l_v[j] = R0[0, j] * l_b[0] + R0[1, j] * l_b[1] + R0[2, j] * l_b[2]
-    rho0, theta0 = _line_scalar(l_v[0], l_v[1], l_v[2])
+    b0 = R[0] * c_t + R[1] * s_t + R[2] * m  # the line's plane normal in the base frame
+    b1 = R[3] * c_t + R[4] * s_t + R[5] * m
+    b2 = R[6] * c_t + R[7] * s_t + R[8] * m
+    # in the virtual camera: vRc l = R0^T (R l)
+    rho0, theta0 = _line_scalar(R0[0] * b0 + R0[3] * b1 + R0[6] * b2, R0[1] * b0 + R0[4] * b1 + R0[7] * b2,
+                                R0[2] * b0 + R0[5] * b1 + R0[8] * b2)
     return nearest_line_scalar(rho0, theta0, P[RHO_D], P[THETA_D])
 
 
@@ -280,7 +280,7 @@ def _along(S, bx, by, pro):
 @njit(cache=True)
 def _is_true_end(P, line, q1x, q1y, pan_rad):
     """Whether the far end of the visible line is the wall's end, not a cut by the image border or the range."""
-    R = base_R_camera(pan_rad, P[TILT])
+    R = base_R_camera_rows(pan_rad, P[TILT])
     ax, ay = _floor_point(R, line[3], line[4], P[OX], P[OY], P[OZ])
     bx, by = _floor_point(R, line[5], line[6], P[OX], P[OY], P[OZ])
     j = 0 if math.hypot(ax - q1x, ay - q1y) <= math.hypot(bx - q1x, by - q1y) else 1
