@@ -159,7 +159,11 @@ def desired_wall_line(robot: RobotConfig, params: WallFollowingParams):
 
 
 class WallFollowing:
-    """Follow ``wall_id`` on its ``side`` at ``distance_m`` to its end; a :class:`~vgnav.strategies.base.Strategy`."""
+    """Follow ``wall_id`` on its ``side`` at ``distance_m`` to its end; a :class:`~vgnav.strategies.base.Strategy`.
+
+    Each :meth:`update` steps the compiled tick (:func:`~vgnav.strategies.wall_following_kernel.wall_following_tick`)
+    on this strategy's ``state`` array, the one a batch of episodes (:mod:`vgnav.sim.batch`) steps per episode;
+    the frame's latency (the capture's proprioception) and the bridge across a doorway gap are read here."""
 
     def __init__(self, wall_id: str, robot: RobotConfig, params: WallFollowingParams | None = None):
         self.wall_id = wall_id
@@ -167,7 +171,6 @@ class WallFollowing:
         self.params = params or WallFollowingParams.for_robot(robot)
         p = self.params
         self.tilt_rad = robot.tilt_rad("wall_following")
-        self._hfov_rad = robot.camera.intrinsics.hfov_rad
         self.offset_m = robot.camera.offset_m
         self.s_d = np.array(desired_wall_line(robot, p))
         # the virtual pan-0 camera is fixed to the base: its screw is J [v, w] (pan rate 0), the line on the floor
