@@ -2,8 +2,8 @@
 
 The HouseExpo homes by vertex count, and floors of 1 to 64 copies of the default office tiled into one
 (:func:`~vgnav.floorplan.tiling.tiled_floor`): each built once in a fresh Python process (``build_place_model``
-on the default robot), its wall time and peak memory (the process's maximum resident set, less the same
-process's before the build) read there. The growth exponent is the slope of log(time) on log(size) (vertices
+on the default robot), its wall time and peak memory (the process's resident set's high-water mark during the
+build, reset when it starts where Linux allows, less the resident set before it) read there. The growth exponent is the slope of log(time) on log(size) (vertices
 for the homes, copies for the tiled floors), least squares.
 """
 
@@ -28,11 +28,25 @@ from vgnav.places.build import build_place_model
 kind, arg = sys.argv[1], sys.argv[2]
 plan = tiled_floor(load_floor_plan("default"), int(arg)) if kind == "tiled" else load_floor_plan(arg)
 robot = default_robot_config()
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+def status_kb(key):
+    try:
+        for row in open("/proc/self/status"):
+            if row.startswith(key + ":"):
+                return int(row.split()[1])
+    except OSError:
+        return None
+try:  # the high-water mark reset (Linux), so that the imports' own peak does not hide the build's
+    open("/proc/self/clear_refs", "w").write("5")
+    before = status_kb("VmRSS")
+except OSError:
+    before = None
+if before is None:
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 t = time.perf_counter()
 model = build_place_model(plan, robot)
 seconds = time.perf_counter() - t
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+peak = status_kb("VmHWM") if status_kb("VmRSS") is not None else None
+peak = peak if peak is not None else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 fs = plan.free_space
 vertices = len(fs.exterior.coords) - 1 + sum(len(h.coords) - 1 for h in fs.interiors)
 out = {"seconds": seconds, "peak_mb": (peak - before) / 1024, "vertices": vertices,

@@ -5,7 +5,8 @@ The toolbox book's scene: its default camera (f 8 mm, 10 um pixels: 800 px, 1000
 0.08, from ``Trans(1, 1, -3) Rz(0.6)`` and from seeded starts round it (x, y, z within 0.2 m, the turn within
 0.2 rad), each run until the image error is under 0.5 px. An iteration is project, interaction matrices,
 control law, pose update (:mod:`vgnav.servo.point_ibvs`, in numpy and compiled); its time is a run's time over
-its iterations (the fastest of ``REPEATS`` runs, on both sides), the median over the starts. The converged poses from the book's start are compared.
+its iterations (the fastest of ``ROUNDS`` runs, the sides timed in turns), the median over the starts. The
+converged poses from the book's start are compared.
 """
 
 from __future__ import annotations
@@ -51,53 +52,59 @@ def _desired() -> np.ndarray:
     return np.array([[-1, -1], [-1, 1], [1, 1], [1, -1]], float) * DESIRED_PX / F_PX
 
 
-REPEATS = 3
-"""Each start's run is timed this many times, on either side, and its fastest kept: a run lasts milliseconds, so
-a moment's load on a shared machine would otherwise decide the ratio (the same treatment for the peer)."""
+ROUNDS = 3
+"""Each start's run is timed once a round on either side, the sides taking turns (vgnav numpy, vgnav compiled,
+the toolbox), and its fastest over the rounds kept: a run lasts milliseconds and this shared machine's speed
+drifts by half within minutes, so the sides are timed in alternation, not one after the other."""
 
 
-def _vgnav_runs(runs, compiled: bool):
+def _vgnav_round(runs, compiled: bool):
     s_star, out = _desired(), []
-    run_point_ibvs(_pose(runs[0]), POINTS, s_star, GAIN, tol=ETERM_PX / F_PX, compiled=compiled)  # warm-up
     for s in runs:
-        best = np.inf
-        for _ in range(REPEATS):
-            t = time.perf_counter()
-            pose, steps, _ = run_point_ibvs(_pose(s), POINTS, s_star, GAIN, tol=ETERM_PX / F_PX, compiled=compiled)
-            best = min(best, time.perf_counter() - t)
-        out.append((best / max(steps, 1), steps, pose))
+        t = time.perf_counter()
+        pose, steps, _ = run_point_ibvs(_pose(s), POINTS, s_star, GAIN, tol=ETERM_PX / F_PX, compiled=compiled)
+        out.append((time.perf_counter() - t, steps, pose))
     return out
 
 
 def servo_benchmark(n_starts: int, root: Path, seed: int = 0) -> dict:
     """The benchmark over ``n_starts`` starts with the toolbox from its environment under ``root`` when there."""
     runs = starts(n_starts, seed)
-    result = {"starts": len(runs)}
+    result = {"starts": len(runs), "rounds": ROUNDS}
     kinds = [("numpy", False)] + ([("compiled", True)] if HAVE_COMPILED else [])
-    for name, compiled in kinds:
-        r = _vgnav_runs(runs, compiled)
-        result[name] = {**Timing.of(x[0] for x in r).to_dict(), "steps_book": r[0][1],
-                        "pose_book": r[0][2].tolist()}
     peer = PEERS["mvtb"]
     python = peer.python(root)
     status = "not installed" if python is None else "ran"
-    if python is not None:
-        try:
-            a = run_worker(python, "mvtb_ibvs_worker", {"starts": [runs[0]] + [s for s in runs for _ in range(REPEATS)],
-                                                        "iterations": 1000, "gain": GAIN, "warmup": 1})
-            timed = a["runs"][-REPEATS * len(runs):]  # (the worker's warm-up run, if it reports it, left out)
-            per = [min(r["seconds"] / max(r["steps"], 1) for r in timed[k * REPEATS:(k + 1) * REPEATS])
-                   for k in range(len(runs))]
-            result["mvtb"] = {**Timing.of(per).to_dict(), "steps_book": timed[0]["steps"], "pose_book": timed[0]["pose"]}
-            theirs = np.array(a["runs"][0]["pose"])
-            for name, _ in kinds:
-                mine = np.array(result[name]["pose_book"])
-                result[name]["ratio"] = result["mvtb"]["median_s"] / result[name]["median_s"]
-                result[name]["pose_difference"] = {
-                    "translation_m": float(np.linalg.norm(mine[:3, 3] - theirs[:3, 3])),
-                    "rotation_rad": float(np.arccos(np.clip((np.trace(mine[:3, :3].T @ theirs[:3, :3]) - 1) / 2,
-                                                            -1, 1)))}
-        except PeerError as err:
-            status = f"failed: {err}"
+    for _, compiled in kinds:  # warm-up
+        run_point_ibvs(_pose(runs[0]), POINTS, _desired(), GAIN, tol=ETERM_PX / F_PX, compiled=compiled)
+    mine = {name: [] for name, _ in kinds}
+    theirs = []
+    for _ in range(ROUNDS):
+        for name, compiled in kinds:
+            mine[name].append(_vgnav_round(runs, compiled))
+        if python is not None and status == "ran":
+            try:
+                a = run_worker(python, "mvtb_ibvs_worker", {"starts": [runs[0]] + runs, "iterations": 1000,
+                                                            "gain": GAIN, "warmup": 1})
+                theirs.append(a["runs"])
+            except PeerError as err:
+                status = f"failed: {err}"
+    for name, _ in kinds:
+        rounds = mine[name]
+        per = [min(r[k][0] for r in rounds) / max(rounds[0][k][1], 1) for k in range(len(runs))]
+        result[name] = {**Timing.of(per).to_dict(), "steps_book": rounds[0][0][1],
+                        "pose_book": rounds[0][0][2].tolist()}
+    if theirs and status == "ran":
+        timed = [r[-len(runs):] for r in theirs]  # (each worker's warm-up run, if it reports it, left out)
+        per = [min(t[k]["seconds"] / max(t[k]["steps"], 1) for t in timed) for k in range(len(runs))]
+        result["mvtb"] = {**Timing.of(per).to_dict(), "steps_book": timed[0][0]["steps"],
+                          "pose_book": timed[0][0]["pose"]}
+        book = np.array(theirs[0][0]["pose"])
+        for name, _ in kinds:
+            pose = np.array(result[name]["pose_book"])
+            result[name]["ratio"] = result["mvtb"]["median_s"] / result[name]["median_s"]
+            result[name]["pose_difference"] = {
+                "translation_m": float(np.linalg.norm(pose[:3, 3] - book[:3, 3])),
+                "rotation_rad": float(np.arccos(np.clip((np.trace(pose[:3, :3].T @ book[:3, :3]) - 1) / 2, -1, 1)))}
     result["peer"], result["peer_status"] = peer.title, status
     return result
