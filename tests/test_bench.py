@@ -102,3 +102,4 @@ def test_the_batch_benchmark_counts_robot_steps_and_checks_itself_against_single
     assert r["single_path"]["same_outcome"] == 2 and r["single_path"]["max_trajectory_difference"] <= 1e-9
     s = r["steps_per_s"]
     assert 0 < s["q1"] <= s["median"] <= s["q3"] and r["overall_steps_per_s"] == pytest.approx(r["robot_steps"] / r["seconds"])
+    assert 0 < r["cpu_per_wall"] < 1.5  # one thread (a shared machine may give it less than a whole core)

@@ -232,3 +232,65 @@ def test_positivity_holds_on_every_image_law_tick_of_the_figure4_runs(robot):
         assert all(i["positive"] and i["CLJ"] > 0 for i in image)
         modes = r.metrics["mode_distance_m"]
         assert modes["image"] > 5.5 and sum(modes.values()) == pytest.approx(r.metrics["travel_m"], rel=1e-9)
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_the_compiled_tick_law_is_the_servo_task(robot, side):
+    """The tick's written-out law (wall_following_kernel.image_law_w) gives ServoTask's command: ``w``, the task
+    error, ``C L(s) J_w`` and the positivity, on lines far from and near the desired one, both sides; and the
+    compiled relative pose agrees with the back-projection of the platform's floor functions."""
+    from vgnav.platform.floor import floor_line_from_image_line, floor_points_from_image
+    from vgnav.strategies import wall_following_kernel as kernel
+    from vgnav.strategies.wall_following import WallFollowingParams
+
+    st = WallFollowing("w", robot, WallFollowingParams.for_robot(robot, side=side))
+    rng = np.random.default_rng(11)
+    seen_negative = False
+    for _ in range(300):
+        s = st.s_d + rng.normal(0, [0.2, 0.6])
+        v = float(rng.uniform(0.0, 0.3))
+        want = st.image_law(s, v)
+        w, e, clj, positive = kernel.image_law_w(st.kernel_params, float(s[0]), float(s[1]), v)
+        assert w == pytest.approx(float(want.u[0]), rel=1e-12, abs=1e-12)
+        assert e == pytest.approx(float(want.task_error[0]), rel=1e-12, abs=1e-12)
+        assert clj == pytest.approx(float(want.CLJ[0, 0]), rel=1e-12, abs=1e-12) and positive == want.positive
+        seen_negative |= not positive
+    assert seen_negative  # the positivity test is exercised both ways
+    for _ in range(100):
+        y, psi = rng.uniform(-0.2, 1.0), rng.uniform(-0.6, 0.6)
+        pan = -psi + rng.uniform(-0.3, 0.3)  # looking along the wall, as the strategy does
+        a, b = wall_line_in_base_pts(st, y, psi)
+        xy = np.array([_project(st, a, pan), _project(st, b, pan)])
+        rho, theta = _line_through(xy)
+        got = st.relative_pose(_Obs(rho, theta, xy), pan)
+        assert got is not None, (y, psi, pan, xy)
+        n, c = floor_line_from_image_line(rho, theta, pan, st.tilt_rad, st.offset_m)
+        q = floor_points_from_image(xy, pan, st.tilt_rad, st.offset_m)
+        assert abs(abs(c) - (st.params.distance_m + got[0])) < 1e-9 and got[0] == pytest.approx(y, abs=1e-9)
+        assert got[1] == pytest.approx(psi, abs=1e-9)
+        assert {tuple(np.round(p, 9)) for p in got[2]} == {tuple(np.round(p, 9)) for p in q}
+
+
+class _Obs:
+    def __init__(self, rho, theta, xy):
+        self.rho, self.theta, self.ends_xy = rho, theta, xy
+
+
+def wall_line_in_base_pts(st, y, psi):
+    from vgnav.strategies.wall_following import wall_line_in_base
+
+    a, b = wall_line_in_base(y, psi, st.params.distance_m, st.params.side)
+    return a + 0.5 * (b - a), a + 0.9 * (b - a)
+
+
+def _project(st, p, pan):
+    from vgnav.platform.floor import image_of_floor_points
+
+    P = image_of_floor_points([p], pan, st.tilt_rad, st.offset_m)[0]
+    return P[:2] / P[2]
+
+
+def _line_through(xy):
+    from vgnav.vision.lines import line_through_image_points
+
+    return line_through_image_points(xy[0], xy[1])

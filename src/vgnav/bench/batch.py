@@ -4,7 +4,8 @@ The Fig. 4 wall (the full-loop benchmark's scene), seeded starts over the Fig. 4
 0 deg, offsets -1 to +1 m), 1 px of pixel noise, each episode to its end. The starts are timed in chunks (distinct
 inputs per repetition); a chunk's rate is its robot-steps (ticks that moved the robot: a sensor frame, a strategy
 tick and a step each) over its wall clock, and the median and quartiles are over the chunks. The loop runs on one
-core and calls no BLAS (numba kernels, one thread). Beside it: the single-episode path
+core and calls no BLAS (numba kernels, one thread): the process's CPU time over the wall clock (``cpu_per_wall``)
+shows it, about 1. Beside it: the single-episode path
 (:func:`~vgnav.sim.episode.run_episode` with the strategy and sensor objects) on the first starts, and the check
 that the batch's trajectories equal those single runs to 1e-9, noise included.
 """
@@ -59,11 +60,12 @@ def batch_benchmark(n_episodes: int, n_chunks: int, n_checked: int) -> dict:
                                         first_episode=first)
 
     batch(starts[:2])  # warm-up: the kernels load (compiled on first use)
-    rates, steps, succeeded, seconds = [], 0, 0, 0.0
+    rates, steps, succeeded, seconds, cpu = [], 0, 0, 0.0, 0.0
     for k, chunk in enumerate(np.array_split(np.arange(n_episodes), n_chunks)):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         res = batch(starts[chunk], first=int(chunk[0]))
         dt = time.perf_counter() - t
+        cpu += time.process_time() - c
         rates.append(res.robot_steps / dt)
         steps += res.robot_steps
         seconds += dt
@@ -87,6 +89,7 @@ def batch_benchmark(n_episodes: int, n_chunks: int, n_checked: int) -> dict:
     return {"episodes": n_episodes, "chunks": n_chunks, "robot_steps": steps, "seconds": seconds,
             "steps_per_s": {"median": 1.0 / timing.median_s, "q1": 1.0 / timing.q3_s, "q3": 1.0 / timing.q1_s},
             "overall_steps_per_s": steps / seconds, "succeeded": succeeded, "noise_px": NOISE_PX,
+            "cpu_per_wall": cpu / seconds,
             "single_path": {"episodes": n_checked, "steps_per_s": single_rate, "same_outcome": same,
                             "max_trajectory_difference": worst},
             "ratio_to_single_path": (steps / seconds) / single_rate,

@@ -151,7 +151,8 @@ def _batch_lines(r: dict) -> list[str]:
             "| | robot-steps / s (median [quartiles] over chunks) | episodes | succeeded |", "|---|---|---|---|",
             f"| vgnav batch | {s['median']:,.0f} [{s['q1']:,.0f}-{s['q3']:,.0f}] | {r['episodes']} | {r['succeeded']} |",
             f"| vgnav single-episode path | {one['steps_per_s']:,.0f} | {one['episodes']} | - |", "",
-            f"{r['robot_steps']:,} robot-steps in {r['seconds']:.1f} s: {r['overall_steps_per_s']:,.0f} / s, "
+            f"{r['robot_steps']:,} robot-steps in {r['seconds']:.1f} s (CPU time / wall clock "
+            f"{r.get('cpu_per_wall', float('nan')):.2f}: one core): {r['overall_steps_per_s']:,.0f} / s, "
             f"{r['ratio_to_single_path']:.0f}x the single-episode path (target >= 1,000,000 / s); the first "
             f"{one['episodes']} episodes equal their single runs: {one['same_outcome']}/{one['episodes']} same outcome "
             f"and steps, trajectories within {one['max_trajectory_difference']:.1e} (target 1e-9); target "
