@@ -21,16 +21,63 @@ Door servoing (``vgnav servo door``) and the task language's ServoC
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from vgnav.platform.kinematics import platform_jacobian
-from vgnav.errors import UnderconstrainedTaskError
+import numpy as np
+from numba import njit
+
+from vgnav.errors import UnderconstrainedTaskError, VgnavError
 from vgnav.servo import ConstantGain, ServoCommand
 from vgnav.servo.rank import check_rank, require_full_rank
 from vgnav.servo.task import positivity
-from vgnav.vision.features import MeanAbscissaFeature, PointFeature
 
-__all__ = ["centring_command", "centring_pan_rate"]
+__all__ = ["centring_command", "centring_law", "centring_pan_rate"]
+
+
+@njit(cache=True)
+def centring_law(xy, depths_m, pan_rad, tilt_rad, dx, dy, v_m_s, w_rad_s, gain_per_s):
+    """The law's numbers (compiled): ``(w_c, e, L_m J_c, L_m* J_c)`` for the points ``xy`` (N, 2) at depths
+    ``depths_m`` (N,), ``e = x_m - x_m*`` against the same points shifted to a zero mean, ``L_m`` the mean of
+    the points' ``L_x`` rows (``[-1/Z, 0, x/Z, x y, -(1 + x^2), y]``) and ``J`` the platform Jacobian
+    (:func:`~vgnav.platform.kinematics.platform_jacobian`, camera offset ``(dx, dy)``)."""
+    n = xy.shape[0]
+    sx = 0.0
+    for i in range(n):
+        sx += xy[i, 0]
+    x_m = sx / n
+    sd = 0.0
+    for i in range(n):
+        sd += xy[i, 0] - x_m
+    e = x_m - sd / n
+    cur = np.zeros(6)
+    des = np.zeros(6)
+    for i in range(n):
+        x, y, iz = xy[i, 0], xy[i, 1], 1.0 / depths_m[i]
+        xd = x - x_m
+        cur[0] += -iz
+        cur[2] += x * iz
+        cur[3] += x * y
+        cur[4] += -(1.0 + x * x)
+        cur[5] += y
+        des[0] += -iz
+        des[2] += xd * iz
+        des[3] += xd * y
+        des[4] += -(1.0 + xd * xd)
+        des[5] += y
+    for j in range(6):
+        cur[j] /= n
+        des[j] /= n
+    cp, sp = math.cos(pan_rad), math.sin(pan_rad)
+    ct, st = math.cos(tilt_rad), math.sin(tilt_rad)
+    a_w = -cp * dy + sp * dx
+    b_w = sp * dy + cp * dx
+    # the camera screw of the base's (v, w): J[:, :2] [v, w]; the pan's column J_c = (0, 0, 0, 0, -ct, -st)
+    T0, T1, T2 = sp * v_m_s - b_w * w_rad_s, -cp * st * v_m_s - a_w * st * w_rad_s, cp * ct * v_m_s + a_w * ct * w_rad_s
+    T4, T5 = -ct * w_rad_s, -st * w_rad_s
+    ff = cur[0] * T0 + cur[1] * T1 + cur[2] * T2 + cur[4] * T4 + cur[5] * T5
+    lj = -ct * cur[4] - st * cur[5]
+    lj_desired = -ct * des[4] - st * des[5]
+    return (-gain_per_s * e - ff) / lj, e, lj, lj_desired
 
 
 def centring_command(xy, depths_m, pan_rad: float, tilt_rad: float, offset_m, v_m_s: float, w_rad_s: float,
@@ -39,28 +86,25 @@ def centring_command(xy, depths_m, pan_rad: float, tilt_rad: float, offset_m, v_
     ``xy`` (N, 2) at camera-frame depths ``depths_m`` (N,), with the base's ``(v, w)`` fed forward.
 
     It is :class:`~vgnav.servo.ServoTask`'s law for the task of the module's text (``C = 1``, ``L`` at the
-    current points, one input: every matrix 1 x 1), written out: ``w_c = (-lambda e - L_m J_vw [v, w]) / (L_m J_c)``
-    with ``e = x_m - x_m*``, and the same checks (``L_m J_c`` of full rank at the desired and the current
-    points); the same command to rounding (tested)."""
-    xy = np.atleast_2d(np.asarray(xy, float))
-    Z = np.asarray(depths_m, float).reshape(-1)
-    current = MeanAbscissaFeature(tuple(PointFeature(float(x), float(y), float(z)) for (x, y), z in zip(xy, Z)))
-    x_m = float(current.s[0])
-    desired = MeanAbscissaFeature(tuple(PointFeature(float(x) - x_m, float(y), float(z)) for (x, y), z in zip(xy, Z)))
-    J = platform_jacobian(pan_rad, tilt_rad, offset_m)
-    Jc = J[:, [2]]
-    require_full_rank(desired.interaction_matrix() @ Jc, ("pan_rate",))  # as the task's construction checks it
-    L = current.interaction_matrix()
-    LJ = L @ Jc
-    ff = L @ (J[:, :2] @ np.array([v_m_s, w_rad_s], float))
+    current points, one input: every matrix 1 x 1), written out (:func:`centring_law`):
+    ``w_c = (-lambda e - L_m J_vw [v, w]) / (L_m J_c)`` with ``e = x_m - x_m*``, and the same checks (``L_m J_c``
+    of full rank at the desired and the current points); the same command to rounding (tested)."""
+    xy = np.ascontiguousarray(np.atleast_2d(np.asarray(xy, float)))
+    Z = np.ascontiguousarray(np.asarray(depths_m, float).reshape(-1))
+    if not np.all(Z > 0):
+        raise VgnavError(f"point depth Z must be positive, got {float(Z[~(Z > 0)][0]):g}")
+    lam = float(ConstantGain(gain_per_s)(0.0))  # (checks the gain)
+    u, e, lj, lj_desired = centring_law(xy, Z, float(pan_rad), float(tilt_rad), float(offset_m[0]),
+                                        float(offset_m[1]), float(v_m_s), float(w_rad_s), lam)
+    if not abs(lj_desired) > 0:  # as the task's construction checks it
+        require_full_rank(np.array([[lj_desired]]), ("pan_rate",))
+    LJ = np.array([[lj]])
     rank = check_rank(LJ)
     if not rank.full_rank:
         raise UnderconstrainedTaskError(rank.describe(("pan_rate",)))
-    err = current.error(desired)
-    lam = float(ConstantGain(gain_per_s)(abs(float(err[0]))))
-    u = np.array([(-lam * float(err[0]) - float(ff[0])) / float(LJ[0, 0])])
-    return ServoCommand(u=u, error=err, L=LJ, gain=lam, rank=rank, task_error=err.copy(), CLJ=LJ, CLJ_used=LJ,
-                        positive=positivity(LJ, LJ))
+    err = np.array([e])
+    return ServoCommand(u=np.array([u]), error=err, L=LJ, gain=lam, rank=rank, task_error=err.copy(), CLJ=LJ,
+                        CLJ_used=LJ, positive=positivity(LJ, LJ))
 
 
 def centring_pan_rate(xy, depths_m, pan_rad: float, tilt_rad: float, offset_m, v_m_s: float, w_rad_s: float,
