@@ -19,14 +19,9 @@ from numba import njit
 from vgnav.platform.frames import camera_pose
 from vgnav.platform.unicycle import unicycle_step
 from vgnav.robot import RobotConfig
-from vgnav.strategies.base import Command, Proprioception
+from vgnav.strategies.base import Command, Proprioception, limited_rates
 
 __all__ = ["RobotState", "SimulatedRobot", "limits_of", "base_step", "odometry"]
-
-
-@njit(cache=True)
-def _toward(current: float, target: float, max_step: float) -> float:
-    return current + min(max(target - current, -max_step), max_step)
 
 
 def limits_of(config: RobotConfig) -> np.ndarray:
@@ -42,10 +37,7 @@ def base_step(x, y, theta, pan, v_now, w_now, v_cmd, w_cmd, pan_rate_cmd, limits
     """One control period (compiled: the simulated robot's and the batch's): the command limited (speed and
     turn rate, their accelerations from the applied ``v_now, w_now``, the pan's rate and angle) and held for
     ``dt_s`` on the exact arc. Returns ``(x, y, theta, pan, pan_rate, v, w)``."""
-    v_c = min(max(v_cmd, -limits[0]), limits[0])
-    w_c = min(max(w_cmd, -limits[1]), limits[1])
-    v = _toward(v_now, v_c, limits[2] * dt_s)
-    w = _toward(w_now, w_c, limits[3] * dt_s)
+    v, w = limited_rates(v_now, w_now, v_cmd, w_cmd, limits[0], limits[1], limits[2], limits[3], dt_s)
     rate = min(max(pan_rate_cmd, -limits[6]), limits[6])
     new_pan = min(max(pan + rate * dt_s, limits[4]), limits[5])
     x, y, theta = unicycle_step(x, y, theta, v, w, dt_s)

@@ -15,8 +15,10 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any, Protocol
 
+from numba import njit
+
 __all__ = ["Status", "Reason", "SearchOutcome", "Command", "Proprioception", "ProprioceptionHistory", "StrategyStep", "Strategy",
-           "applied_base_rates"]
+           "applied_base_rates", "limited_rates"]
 
 
 class Status(StrEnum):
@@ -117,17 +119,24 @@ class StrategyStep:
     info: dict[str, Any] = field(default_factory=dict)
 
 
+@njit(cache=True)
+def limited_rates(v_now, w_now, v_cmd, w_cmd, max_v, max_w, max_accel, max_turn_accel, dt_s):
+    """The base's limit law (compiled; the simulated robot's and every strategy's): the commands clipped to
+    ``+-max_v``, ``+-max_w``, then the rates moved from the present ``v_now, w_now`` by at most the
+    accelerations times ``dt_s``. Returns the ``(v, w)`` applied over the period."""
+    v = min(max(v_cmd, -max_v), max_v)
+    w = min(max(w_cmd, -max_w), max_w)
+    step_v, step_w = max_accel * dt_s, max_turn_accel * dt_s
+    return v_now + min(max(v - v_now, -step_v), step_v), w_now + min(max(w - w_now, -step_w), step_w)
+
+
 def applied_base_rates(v_cmd: float, w_cmd: float, proprio: Proprioception, base, dt_s: float) -> tuple[float, float]:
     """The ``(v, w)`` the base will actually apply next period: commands clipped to the limits, rates
-    moved from the present ones by at most the acceleration limits (what a pan law must feed forward)."""
-
-    def toward(now, target, step):
-        return now + min(max(target - now, -step), step)
-
-    v = min(max(v_cmd, -base.max_speed_m_s), base.max_speed_m_s)
-    w = min(max(w_cmd, -base.max_turn_rate_rad_s), base.max_turn_rate_rad_s)
-    return (toward(proprio.v_m_s, v, base.max_accel_m_s2 * dt_s),
-            toward(proprio.w_rad_s, w, base.max_turn_accel_rad_s2 * dt_s))
+    moved from the present ones by at most the acceleration limits (what a pan law must feed forward;
+    :func:`limited_rates`)."""
+    return limited_rates(float(proprio.v_m_s), float(proprio.w_rad_s), float(v_cmd), float(w_cmd),
+                         float(base.max_speed_m_s), float(base.max_turn_rate_rad_s), float(base.max_accel_m_s2),
+                         float(base.max_turn_accel_rad_s2), float(dt_s))
 
 
 class Strategy(Protocol):

@@ -261,11 +261,14 @@ class WallFollowing:
         return kernel.speed(self.kernel_params, float(heading_error_rad))
 
     def room_speed(self, v_m_s: float, w_rad_s: float, y_e: float, psi_e: float) -> float:
-        """The forward speed capped so that the turn under way brings the heading back along the wall before
-        the disc, ``clearance_m`` plus a buffer, meets it: turning at ``w`` from ``psi`` towards the wall the
-        robot closes in by ``v (1 - cos psi) / |w|``, which must not exceed the room left (``distance_m + y_e``
-        less the clearance, towards the wall; towards a corridor's other side ``across_m`` less the robot's
-        distance from the wall); in an open room that is not capped."""
+        """``v`` capped so that the robot, heading towards the wall, turns parallel to it before it comes within
+        its clearance (radius + safety margin) of it: turning at ``|w|`` from ``psi`` off the wall's direction,
+        it closes ``(v / |w|) (1 - cos psi)`` on the wall, so ``v <= room |w| / (1 - cos psi)``, ``room`` the
+        robot's distance from the wall (``distance_m + y_e``) less the clearance and ``ROOM_BUFFER_M``
+        (:mod:`~vgnav.strategies.wall_following_kernel`). Re-evaluated every frame, the cap falls to 0 as the
+        room does: in a narrow corridor, facing a wall, the robot turns in place. Heading away from the wall,
+        the room is to a corridor's other side (``across_m`` less the robot's distance from the wall); in an
+        open room that is not capped."""
         return kernel.room_speed(self.kernel_params, float(v_m_s), float(w_rad_s), float(y_e), float(psi_e))
 
     # --- update ---------------------------------------------------------------------------

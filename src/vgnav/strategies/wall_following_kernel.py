@@ -28,6 +28,7 @@ from numba import njit
 
 from vgnav.geometry.angles import wrap_scalar
 from vgnav.platform.frames import base_R_camera_rows
+from vgnav.strategies.base import limited_rates
 from vgnav.strategies.search import DIRECTION, GAIN, RATE, STARTED, plan_look, pan_rate_towards
 from vgnav.vision.lines import _line_scalar, nearest_line_scalar
 
@@ -230,16 +231,9 @@ def pan_rate(P, target_rad, pan_rad, feedforward):
 
 
 @njit(cache=True)
-def _toward(now, target, step):
-    return now + min(max(target - now, -step), step)
-
-
-@njit(cache=True)
 def applied_rates(P, v_cmd, w_cmd, pro):
-    """The ``(v, w)`` the base will apply next period (:func:`~vgnav.strategies.base.applied_base_rates`)."""
-    v = min(max(v_cmd, -P[MAX_V]), P[MAX_V])
-    w = min(max(w_cmd, -P[MAX_W]), P[MAX_W])
-    return _toward(pro[V_NOW], v, P[MAX_ACC] * P[DT]), _toward(pro[W_NOW], w, P[MAX_TACC] * P[DT])
+    """The ``(v, w)`` the base will apply next period (:func:`~vgnav.strategies.base.limited_rates`)."""
+    return limited_rates(pro[V_NOW], pro[W_NOW], v_cmd, w_cmd, P[MAX_V], P[MAX_W], P[MAX_ACC], P[MAX_TACC], P[DT])
 
 
 # --- the odometry-frame estimate of the wall ----------------------------------------------------
@@ -299,7 +293,7 @@ def _command(out, v, w, rate):
 
 
 @njit(cache=True)
-def _search(S, plan, plan_params, pro, out):
+def _search(plan, plan_params, pro, out):
     """The sweep while the line is out of view (:class:`~vgnav.strategies.search.PanSearch`'s step)."""
     out[O_KIND] = KIND_SEARCH
     going_on, setpoint, base_w = plan_look(plan, plan_params, pro[T], pro[PAN], pro[W_NOW])
@@ -360,12 +354,12 @@ def wall_following_tick(P, S, plan, plan_params, pro, cap, line, has_pending, ou
             out[O_KIND] = KIND_COASTING
             _command(out, v, S[CMD_W], S[CMD_PAN])
             return
-        _search(S, plan, plan_params, pro, out)
+        _search(plan, plan_params, pro, out)
         return
     ok, y_e, psi_e, q0x, q0y, q1x, q1y = relative_pose(P, line[1], line[2], line[3], line[4], line[5], line[6],
                                                        cap[PAN])
     if not ok:  # only the horizon of the line is in view: keep searching
-        _search(S, plan, plan_params, pro, out)
+        _search(plan, plan_params, pro, out)
         return
     plan[STARTED] = 0.0
     out[O_SEEN] = 1.0
