@@ -171,6 +171,23 @@ def _sees(ex, ey, px, py, edges):
 
 
 @njit(cache=True)
+def _pieces_near(edges, x_lo, x_hi, y_lo, y_hi):
+    """The obstacle pieces (rows of ``edges``) whose bounding box meets the box ``[x_lo, x_hi] x [y_lo, y_hi]``."""
+    keep = np.empty(edges.shape[0], np.int64)
+    k = 0
+    for i in range(edges.shape[0]):
+        ax, ay, bx, by = edges[i, 0], edges[i, 1], edges[i, 2], edges[i, 3]
+        if max(ax, bx) < x_lo or min(ax, bx) > x_hi or max(ay, by) < y_lo or min(ay, by) > y_hi:
+            continue
+        keep[k] = i
+        k += 1
+    out = np.empty((k, 4))
+    for j in range(k):
+        out[j] = edges[keep[j]]
+    return out
+
+
+@njit(cache=True)
 def longest_unoccluded(ex, ey, sx, sy, dx, dy, ox, oy, t0, t1, edges, step_m, tol_m):
     """``(ok, lo, hi)``: the longest run of the wall's stretch ``[t0, t1]`` (m from its start ``(sx, sy)`` along
     ``(dx, dy)``) seen from the eye ``(ex, ey)`` through points offset ``(ox, oy)`` into the room: the whole when
@@ -179,6 +196,9 @@ def longest_unoccluded(ex, ey, sx, sy, dx, dy, ox, oy, t0, t1, edges, step_m, to
     bx, by = sx + t1 * dx + ox, sy + t1 * dy + oy
     if not triangle_blocked(ex, ey, ax, ay, bx, by, edges):
         return True, t0, t1
+    # every sight line below lies in that triangle: only the pieces whose bounding box meets the triangle's can
+    # cut one (the rest are rejected once here, not at each sample and bisection step)
+    edges = _pieces_near(edges, min(ex, ax, bx), max(ex, ax, bx), min(ey, ay, by), max(ey, ay, by))
     n = max(2, int(math.ceil((t1 - t0) / step_m)) + 1)
     ts = np.empty(n)
     pts = np.empty((n, 2))
