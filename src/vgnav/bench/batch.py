@@ -1,7 +1,9 @@
 """Benchmark 4: many wall-following episodes at once (:mod:`vgnav.sim.batch`), robot-steps per second on one core.
 
 The Fig. 4 wall (the full-loop benchmark's scene), seeded starts over the Fig. 4 grid's range (headings -120 to
-0 deg, offsets -1 to +1 m), 1 px of pixel noise, each episode to its end. The starts are timed in chunks (distinct
+0 deg, offsets -1 to +1 m), 1 px of pixel noise, each episode to its end; and, when the HouseExpo homes are
+there, home 15ded3a1's longest wall from starts beside it (60 s each at most: some fail, lose the wall or time
+out), the occlusion against every edge of the plan. The starts are timed in chunks (distinct
 inputs per repetition); a chunk's rate is its robot-steps (ticks that moved the robot: a sensor frame, a strategy
 tick and a step each) over its wall clock, and the median and quartiles are over the chunks. The loop runs on one
 core and calls no BLAS (numba kernels, one thread): the process's CPU time over the wall clock (``cpu_per_wall``)
@@ -43,25 +45,35 @@ def fig4_starts(sc, n: int, seed: int = SEED) -> np.ndarray:
     return np.array([sc.start_pose(o, h) for h, o in zip(rng.uniform(-120.0, 0.0, n), rng.uniform(-1.0, 1.0, n))])
 
 
-def batch_benchmark(n_episodes: int, n_chunks: int, n_checked: int) -> dict:
-    """``n_episodes`` starts timed in ``n_chunks`` chunks; the first ``n_checked`` also run one by one on the
-    single-episode path, timed and compared."""
+def beside_wall_starts(world, wall, robot, n: int, seed: int = SEED) -> np.ndarray:
+    """``n`` seeded starts beside ``wall``: 0.3 to 2 m along it from its start, 0.4 to 1.6 m off it into the room,
+    heading along it within 40 deg, the disc at least 5 cm clear of the plan."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        p = wall.start + rng.uniform(0.3, 2.0) * wall.direction + rng.uniform(0.4, 1.6) * wall.normal
+        th = float(np.arctan2(wall.direction[1], wall.direction[0]) + np.radians(rng.uniform(-40.0, 40.0)))
+        if world.clearance_m(float(p[0]), float(p[1]), robot.base.radius_m) > 0.05:
+            out.append((float(p[0]), float(p[1]), th))
+    return np.array(out)
+
+
+def _scene(world, wall_id, robot, params, starts, n_chunks: int, n_checked: int, max_time_s: float) -> dict:
+    """The starts timed in chunks, and the first ``n_checked`` on the single-episode path (module docstring)."""
     from vgnav.sim.batch import episode_seed, run_wall_following_batch
     from vgnav.sim.episode import run_episode
     from vgnav.sim.robot import RobotState, SimulatedRobot
     from vgnav.sim.sensor import GeometricSensor
     from vgnav.strategies.wall_following import WallFollowing
 
-    robot, sc, params = _setup()
-    starts = fig4_starts(sc, n_episodes)
-
     def batch(chunk, record=False, first=0):
-        return run_wall_following_batch(sc.world, robot, sc.wall_id, chunk, params, NOISE_PX, SEED, record=record,
-                                        first_episode=first)
+        return run_wall_following_batch(world, robot, wall_id, chunk, params, NOISE_PX, SEED, max_time_s=max_time_s,
+                                        record=record, first_episode=first)
 
+    n_episodes = len(starts)
     batch(starts[:2])  # warm-up: the kernels load (compiled on first use)
     rates, steps, succeeded, seconds, cpu = [], 0, 0, 0.0, 0.0
-    for k, chunk in enumerate(np.array_split(np.arange(n_episodes), n_chunks)):
+    for chunk in np.array_split(np.arange(n_episodes), n_chunks):
         t, c = time.perf_counter(), time.process_time()
         res = batch(starts[chunk], first=int(chunk[0]))
         dt = time.perf_counter() - t
@@ -75,9 +87,9 @@ def batch_benchmark(n_episodes: int, n_chunks: int, n_checked: int) -> dict:
     worst, same, single_steps, single_s = 0.0, 0, 0, 0.0
     for i, start in enumerate(starts[:n_checked]):
         t = time.perf_counter()
-        ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(*start)),
-                         GeometricSensor.for_robot(sc.world, robot, NOISE_PX, episode_seed(SEED, i)),
-                         WallFollowing(sc.wall_id, robot, params), max_time_s=180.0)
+        ep = run_episode(world, SimulatedRobot(robot, RobotState(*start)),
+                         GeometricSensor.for_robot(world, robot, NOISE_PX, episode_seed(SEED, i)),
+                         WallFollowing(wall_id, robot, params), max_time_s=max_time_s)
         single_s += time.perf_counter() - t
         single_steps += ep.steps
         tr = checked.trajectories[i]
@@ -94,3 +106,27 @@ def batch_benchmark(n_episodes: int, n_chunks: int, n_checked: int) -> dict:
                             "max_trajectory_difference": worst},
             "ratio_to_single_path": (steps / seconds) / single_rate,
             "target_met": bool(1.0 / timing.median_s >= TARGET_STEPS_PER_S and same == n_checked and worst <= 1e-9)}
+
+
+def batch_benchmark(n_episodes: int, n_chunks: int, n_checked: int, home: str | None = None) -> dict:
+    """``n_episodes`` Fig. 4 starts timed in ``n_chunks`` chunks, the first ``n_checked`` also run one by one on
+    the single-episode path, timed and compared; with ``home`` (a floor plan file) a tenth as many beside its
+    longest wall too, occlusion against every edge of its plan (``result["home"]``, the same figures)."""
+    robot, sc, params = _setup()
+    result = _scene(sc.world, sc.wall_id, robot, params, fig4_starts(sc, n_episodes), n_chunks, n_checked, 180.0)
+    if home is not None:
+        from pathlib import Path
+
+        from vgnav.floorplan import load_floor_plan
+        from vgnav.sim.world import World
+        from vgnav.strategies.wall_following import WallFollowingParams
+
+        world = World(load_floor_plan(home))
+        wall = max(world.walls, key=lambda w: w.length_m)
+        left = np.array([-wall.direction[1], wall.direction[0]])
+        side = "right" if left @ wall.normal > 0 else "left"
+        starts = beside_wall_starts(world, wall, robot, max(2, n_episodes // 10))
+        result["home"] = {**_scene(world, wall.id, robot, WallFollowingParams.for_robot(robot, side=side), starts,
+                                   n_chunks, max(1, n_checked // 5), 60.0),
+                          "map": Path(home).stem[:8], "wall": wall.id, "edges": len(world.obstacle_edges)}
+    return result

@@ -140,23 +140,32 @@ def _run_full_loop(quick, root, maps_dir):
 
 def _run_batch(quick, root, maps_dir):
     from vgnav.bench.batch import batch_benchmark
+    from vgnav.bench.full_loop import HOME
 
-    return batch_benchmark(500, 5, 10) if quick else batch_benchmark(10_000, 10, 100)
+    home = next((path for name, path in _home_files(maps_dir) if name == HOME), None)
+    return batch_benchmark(500, 5, 10, home) if quick else batch_benchmark(10_000, 10, 100, home)
 
 
 def _batch_lines(r: dict) -> list[str]:
     s, one = r["steps_per_s"], r["single_path"]
-    return [f"4. a batch of {r['episodes']} wall-following episodes on the Fig. 4 wall ({r['noise_px']:g} px noise), "
-            f"one core, in {r['chunks']} chunks", "",
-            "| | robot-steps / s (median [quartiles] over chunks) | episodes | succeeded |", "|---|---|---|---|",
-            f"| vgnav batch | {s['median']:,.0f} [{s['q1']:,.0f}-{s['q3']:,.0f}] | {r['episodes']} | {r['succeeded']} |",
-            f"| vgnav single-episode path | {one['steps_per_s']:,.0f} | {one['episodes']} | - |", "",
-            f"{r['robot_steps']:,} robot-steps in {r['seconds']:.1f} s (CPU time / wall clock "
-            f"{r.get('cpu_per_wall', float('nan')):.2f}: one core): {r['overall_steps_per_s']:,.0f} / s, "
-            f"{r['ratio_to_single_path']:.0f}x the single-episode path (target >= 1,000,000 / s); the first "
-            f"{one['episodes']} episodes equal their single runs: {one['same_outcome']}/{one['episodes']} same outcome "
-            f"and steps, trajectories within {one['max_trajectory_difference']:.1e} (target 1e-9); target "
+    out = [f"4. a batch of {r['episodes']} wall-following episodes on the Fig. 4 wall ({r['noise_px']:g} px noise), "
+           f"one core, in {r['chunks']} chunks", "",
+           "| scene | robot-steps / s (median [quartiles] over chunks) | episodes | succeeded | single-episode path "
+           "steps / s | batch x single | same as single runs |", "|---|---|---|---|---|---|---|"]
+    for name, x in (("Fig. 4 wall", r), (f"home {r['home']['map']}, {r['home']['wall']} ({r['home']['edges']} edges)"
+                                          if "home" in r else None, r.get("home"))):
+        if x is None:
+            continue
+        q, o = x["steps_per_s"], x["single_path"]
+        out.append(f"| {name} | {q['median']:,.0f} [{q['q1']:,.0f}-{q['q3']:,.0f}] | {x['episodes']} | "
+                   f"{x['succeeded']} | {o['steps_per_s']:,.0f} | {x['ratio_to_single_path']:.0f} | "
+                   f"{o['same_outcome']}/{o['episodes']}, within {o['max_trajectory_difference']:.1e} |")
+    out += ["", f"Fig. 4: {r['robot_steps']:,} robot-steps in {r['seconds']:.1f} s (CPU time / wall clock "
+            f"{r.get('cpu_per_wall', float('nan')):.2f}: one core): {r['overall_steps_per_s']:,.0f} / s "
+            f"(median {s['median']:,.0f}; target >= 1,000,000 / s); the first {one['episodes']} episodes equal their "
+            f"single runs to {one['max_trajectory_difference']:.1e} (target 1e-9); target "
             + ("met" if r["target_met"] else "missed")]
+    return out
 
 
 def _run_builds(quick, root, maps_dir):
