@@ -293,6 +293,10 @@ class GoTo(Process):
         self.fix, self.in_sight = fix, in_sight
         self._look_pts = None if look_at is None else np.atleast_2d(np.asarray(look_at, float))
         self._look_normals = list(look_normals) if look_normals is not None else [()] * len(self._look_pts if look_at is not None else ())
+        # the corners' wall normals as arrays: the look point of each and the normal (a corner: in front of both)
+        pairs = [(i, n) for i, normals in enumerate(self._look_normals) for n in normals]
+        self._corner_of = np.array([i for i, _ in pairs], np.int64)
+        self._corner_normal = np.array([np.asarray(n, float) for _, n in pairs], float).reshape(-1, 2)
         n_look = 0 if self._look_pts is None else len(self._look_pts)
         self._look_far = (np.full(n_look, FIX_FAR_M) if look_far_m is None
                           else np.broadcast_to(np.asarray(look_far_m, float), (n_look,)))
@@ -314,9 +318,12 @@ class GoTo(Process):
         dist = np.linalg.norm(pts - xy, axis=1)
         bearing = np.remainder(np.arctan2(pts[:, 1] - xy[1], pts[:, 0] - xy[0]) - th + math.pi, math.tau) - math.pi
         fit = (dist <= self._look_far) & (dist >= LOOK_MIN_M) & (bearing >= self.pan_limits[0]) & (bearing <= self.pan_limits[1])
-        for i, normals in enumerate(self._look_normals):  # a corner: in front of both its walls
-            if fit[i] and any((xy - pts[i]) @ n <= 0 for n in normals):
-                fit[i] = False
+        if len(self._corner_of):  # a corner: in front of both its walls
+            rel = xy - pts[self._corner_of]
+            facing = rel[:, 0] * self._corner_normal[:, 0] + rel[:, 1] * self._corner_normal[:, 1]
+            behind = np.zeros(len(pts), bool)
+            behind[self._corner_of[facing <= 0]] = True
+            fit &= ~behind
         if self.in_sight is not None and fit.any():
             idx = np.flatnonzero(fit)
             fit[idx] = self.in_sight(xy, pts[idx])
