@@ -181,9 +181,9 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
         rows = np.empty((n_max + 2, 5)) if record else np.empty((0, 5))
         rng = np.random.default_rng(episode_seed(seed, first_episode + i))
         st, rs, steps[i], *pose, travel[i], clearance[i], contacts[i], written = _episode(
-            strategy.kernel_params, kernel.new_state(), strategy._search.plan.state.copy(), strategy._search.plan._p,
+            strategy.kernel_params, kernel.new_state(), strategy.search_plan.state.copy(), strategy.search_plan.param_array,
             float(x), float(y), float(th), limits, wall_ends, float(wall.start[0]), float(wall.start[1]), float(wall.direction[0]),
-            float(wall.direction[1]), float(off[0]), float(off[1]), world.obstacle_edges, world._boundary_edges,
+            float(wall.direction[1]), float(off[0]), float(off[1]), world.obstacle_edges, world.boundary_edges,
             bounds, float(sensor.max_range_m), float(sensor.occlusion_step_m), float(sensor.refine_tol_m), K.fx_px,
             K.fy_px, K.cx_px, K.cy_px, float(robot.base.radius_m), float(strategy.tilt_rad), cam, n_max,
             float(noise_px), rng, rows)

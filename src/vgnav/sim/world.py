@@ -171,7 +171,7 @@ class World:
         self.wall_lengths = np.array([w.length_m for w in walls], float)
         self._obstacles = self._build_obstacles()
         self.obstacle_edges = _edges_of(self._obstacles)
-        self._boundary_edges = _edges_of(self.plan.free_space.boundary)
+        self.boundary_edges = _edges_of(self.plan.free_space.boundary)  # the free space's rings (the inside test)
 
     @classmethod
     def for_robot(cls, plan: FloorPlan, robot, landmarks=None, blocked_doors: Iterable[str] = ()) -> "World":
@@ -257,7 +257,7 @@ class World:
 
     def clearance_m(self, x_m: float, y_m: float, radius_m: float = 0.0) -> float:
         """Distance from the robot's disc (centre (x, y), radius) to the nearest wall or panel; negative inside one."""
-        d, inside = distance_and_inside(float(x_m), float(y_m), self.obstacle_edges, self._boundary_edges)
+        d, inside = distance_and_inside(float(x_m), float(y_m), self.obstacle_edges, self.boundary_edges)
         return (d if inside or d == 0.0 else -d) - radius_m  # on the boundary: covered
 
 

@@ -206,7 +206,7 @@ class SearchPlan:
 
     def __init__(self, params: SearchParams, direction: float = 1.0):
         self.params = params
-        self._p = params.as_array()
+        self.param_array = params.as_array()  # the values plan_look takes
         self.state = new_plan(direction)
 
     @property
@@ -241,13 +241,13 @@ class SearchPlan:
     def start(self, t_s: float, pan_rad: float) -> Look:
         """Begin at time ``t_s`` (s) from ``pan_rad``: the set-points from there to the first limit, then to the
         other."""
-        return Look(float(plan_start(self.state, self._p, float(t_s), float(pan_rad))))
+        return Look(float(plan_start(self.state, self.param_array, float(t_s), float(pan_rad))))
 
     def look(self, t_s: float, pan_rad: float, w_rad_s: float) -> Look | None:
         """Where to look at time ``t_s`` (s), the pan at ``pan_rad`` and the base turning at ``w_rad_s`` (measured,
         rad/s): the next set-point once the pan is within tolerance of this one; after the last, the base's turn
         (if the pan cannot see all round) and the set-points back the other way. None: time is up, give up."""
-        going_on, setpoint, w = plan_look(self.state, self._p, float(t_s), float(pan_rad), float(w_rad_s))
+        going_on, setpoint, w = plan_look(self.state, self.param_array, float(t_s), float(pan_rad), float(w_rad_s))
         return Look(setpoint, w) if going_on else None
 
 

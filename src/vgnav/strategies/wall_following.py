@@ -198,6 +198,11 @@ class WallFollowing:
         self._line = np.zeros(kernel.LINE_SIZE)
 
     @property
+    def search_plan(self):
+        """The sweep's :class:`~vgnav.strategies.search.SearchPlan` (its state array is stepped by the tick)."""
+        return self._search.plan
+
+    @property
     def phase(self) -> str:
         """``following`` or ``finishing`` (on odometry to the stop point)."""
         return "finishing" if self.state[kernel.PHASE] == kernel.FINISHING else "following"
@@ -294,7 +299,7 @@ class WallFollowing:
             ln[0], ln[1], ln[2] = 1.0, line.rho, line.theta
             ln[3:7] = line.ends_xy.ravel()
             ln[7:11] = line.ends_uv.ravel()
-        kernel.wall_following_tick(self.kernel_params, S, self._search.plan.state, self._search.plan._p,
+        kernel.wall_following_tick(self.kernel_params, S, self.search_plan.state, self.search_plan.param_array,
                                    _proprio_array(proprio), _proprio_array(cap), ln, bool(self._pending), out)
         return self._step(out, measurement, proprio)
 
