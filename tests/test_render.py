@@ -137,6 +137,27 @@ def test_a_window_of_a_frame_is_the_full_image_there(robot):
     np.testing.assert_array_equal(frame.image(), full)
 
 
+def test_profiles_of_a_frame_are_the_grey_image_there(robot):
+    """Short pixel profiles (columns and rows, touching the image's edge or not) read from a frame that renders only
+    them equal OpenCV's grey of the full image there, and shade far fewer pixels than a window would."""
+    import cv2
+
+    K = CameraIntrinsics.from_fov(320, 240, math.radians(60))
+    renderer = Renderer(World(ROOM), K, RenderOptions(pixel_noise_px=3.0, blur_px=0.8))
+    rng = np.random.default_rng(3)
+    for pose in ((3.0, 2.0, 0.6, 0.1, math.radians(12)), (6.5, 4.5, 2.5, -0.3, math.radians(5))):
+        wTc = world_T_camera(*pose, np.array([0.1, 0.0, 0.5]))
+        grey = cv2.cvtColor(renderer.render(wTc, np.random.default_rng(11)), cv2.COLOR_RGB2GRAY)
+        frame = renderer.frame(wTc, np.random.default_rng(11))
+        for axis, (along, across) in ((0, (320, 240)), (1, (240, 320))):
+            index = np.concatenate([[0, along - 1], rng.integers(0, along, 30)])
+            start = np.concatenate([[0, across - 20], rng.integers(0, across - 20 + 1, 30)])
+            got = frame.profiles(axis, index, start, 20)
+            want = np.array([grey[s:s + 20, i] if axis == 0 else grey[i, s:s + 20] for i, s in zip(index, start)])
+            np.testing.assert_array_equal(got, want)
+        assert frame.pixels_shaded < 0.25 * 320 * 240
+
+
 def test_each_segment_cast_over_its_azimuths_is_every_segment_at_every_azimuth(robot):
     """The azimuth samples cast per segment over the azimuths between its ends give the same nearest wall and
     lintel at every sample as testing every segment at every azimuth (random poses in the office, the camera

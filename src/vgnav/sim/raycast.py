@@ -14,7 +14,8 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["cast_samples", "shade_pixels", "expose", "texture_table", "TEXTURE_TEXEL_M", "TEXTURE_SIZE"]
+__all__ = ["cast_samples", "shade_pixels", "expose", "profile_grey", "claim_boxes", "texture_table", "TEXTURE_TEXEL_M",
+           "TEXTURE_SIZE"]
 
 TEXTURE_SIZE = 512
 TEXTURE_TEXEL_M = 0.01  # the texture repeats every 5.12 m
@@ -245,4 +246,73 @@ def window_indices(width, x0, y0, x1, y1):
         for i in range(x0, x1):
             out[n] = j * width + i
             n += 1
+    return out
+
+
+@njit(cache=True)
+def claim_boxes(done, boxes):
+    """The indices (of an image ``done.shape[1]`` wide) of the pixels of the boxes ``boxes`` (N, 4: x0, y0, x1, y1,
+    half-open, already clipped to the image) not yet ``done``, each once, marked done."""
+    width = done.shape[1]
+    total = 0
+    for k in range(boxes.shape[0]):
+        total += max(0, boxes[k, 2] - boxes[k, 0]) * max(0, boxes[k, 3] - boxes[k, 1])
+    out = np.empty(total, np.int64)
+    n = 0
+    for k in range(boxes.shape[0]):
+        for j in range(boxes[k, 1], boxes[k, 3]):
+            for i in range(boxes[k, 0], boxes[k, 2]):
+                if not done[j, i]:
+                    done[j, i] = True
+                    out[n] = j * width + i
+                    n += 1
+    return out[:n]
+
+
+GREY_R, GREY_G, GREY_B, GREY_SHIFT = 9798, 19235, 3735, 15
+"""OpenCV's fixed-point RGB to grey for 8-bit images: ``(R 9798 + G 19235 + B 3735 + 2^14) >> 15``."""
+
+
+@njit(cache=True)
+def profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_sigma, bank, offset):
+    """Grey levels (N, ``length``) uint8 of N pixel profiles: profile ``k`` runs along image axis ``1 - axis`` from
+    pixel ``start[k]`` at pixel ``index[k]`` of ``axis`` (``axis`` 0: down column ``index[k]``; 1: along row
+    ``index[k]``). Each pixel as the whole image has it: the shaded radiance ``rgb`` (H*W, 3, float32) blurred by
+    the separable ``kernel`` (float32, odd length; the image's border replicated), exposed with its noise draw
+    ``bank[offset + p]`` (:func:`expose`) and turned grey as OpenCV does (``GREY_*``). The blur is OpenCV's
+    Gaussian written out in float32, so a level can differ from the image's by one where OpenCV's own rounding
+    falls the other way (about one pixel in 10^5). The radiance round each pixel must be shaded already."""
+    n = index.shape[0]
+    out = np.empty((n, length), np.uint8)
+    r = kernel.shape[0] // 2
+    acc = np.empty(3, np.float32)
+    row = np.empty(3, np.float32)
+    for k in range(n):
+        for t in range(length):
+            if axis == 0:
+                i, j = index[k], start[k] + t
+            else:
+                i, j = start[k] + t, index[k]
+            for ch in range(3):
+                acc[ch] = np.float32(0.0)
+            for a in range(-r, r + 1):
+                jj = min(max(j + a, 0), height - 1)
+                for ch in range(3):
+                    row[ch] = np.float32(0.0)
+                for b in range(-r, r + 1):
+                    ii = min(max(i + b, 0), width - 1)
+                    q = jj * width + ii
+                    wb = kernel[b + r]
+                    for ch in range(3):
+                        row[ch] += wb * rgb[q, ch]
+                wa = kernel[a + r]
+                for ch in range(3):
+                    acc[ch] += wa * row[ch]
+            d = bank[offset + j * width + i] * noise_sigma
+            g = 0
+            for ch in range(3):
+                v = acc[ch] + d + 0.5
+                c = 255 if v >= 255.0 else (0 if v <= 0.0 else int(v))
+                g += c * (GREY_R if ch == 0 else (GREY_G if ch == 1 else GREY_B))
+            out[k, t] = (g + (1 << (GREY_SHIFT - 1))) >> GREY_SHIFT
     return out

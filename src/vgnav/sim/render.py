@@ -31,7 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.floorplan.door_frame import FRAME_WIDTH_M, frame_walls
-from vgnav.sim.raycast import cast_samples, claim_window, expose, shade_pixels, texture_table, window_indices
+from vgnav.sim.raycast import (cast_samples, claim_boxes, claim_window, expose, profile_grey, shade_pixels, texture_table,
+                               window_indices)
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = ["RenderOptions", "Renderer", "RenderedFrame", "FLOOR", "CEILING", "NOTHING"]
@@ -127,6 +128,7 @@ class Renderer:
                         else np.zeros((0, 2))).reshape(-1, 2)
         self.lambert = 0.75 + 0.25 * np.abs(self.normal @ LIGHT_XY)
         self.texture = texture_table()
+        self.blur_kernel = blur_kernel(self.options.blur_px)
         n = intrinsics.width_px * intrinsics.height_px
         self._noise = np.random.default_rng(12345).standard_normal(n + (1 << 20), dtype=np.float32)  # see raycast.expose
 
@@ -207,7 +209,9 @@ class RenderedFrame:
         self.pixels_shaded = 0
 
     def _shade(self, y0: int, y1: int, x0: int, x1: int) -> None:
-        pix = claim_window(self._done, x0, y0, x1, y1)
+        self._shade_pixels(claim_window(self._done, x0, y0, x1, y1))
+
+    def _shade_pixels(self, pix: np.ndarray) -> None:
         if not len(pix):
             return
         r, o = self.renderer, self.renderer.options
@@ -238,6 +242,25 @@ class RenderedFrame:
         expose(rgb, pix, float(o.pixel_noise_px), self.renderer._noise, self._offset, out)
         return out.reshape(y1 - y0, x1 - x0, 3)
 
+    def profiles(self, axis: int, index, start, length: int) -> np.ndarray:
+        """Grey levels (N, ``length``) uint8 of N short pixel profiles, as the whole image's grey (OpenCV's RGB to
+        grey) has them there (to a level, :func:`~vgnav.sim.raycast.profile_grey`): profile ``k`` runs from pixel
+        ``start[k]`` along the image's other axis at pixel ``index[k]`` of ``axis`` (0: down column ``index[k]``,
+        1: along row ``index[k]``), every pixel inside the image. Only the pixels the profiles and their blur
+        read are shaded: a moving-edge tracker (:mod:`vgnav.vision.moving_edges`) reads a few pixels across each
+        edge it follows, not a window round it."""
+        index = np.ascontiguousarray(index, np.int64)
+        start = np.ascontiguousarray(start, np.int64)
+        H, W, pad = self.H, self.W, self._pad
+        lo, hi = index - pad, index + pad + 1
+        s0, s1 = start - pad, start + length + pad
+        boxes = (np.column_stack([lo, s0, hi, s1]) if axis == 0 else np.column_stack([s0, lo, s1, hi]))
+        np.clip(boxes, 0, np.array([W, H, W, H]), out=boxes)
+        self._shade_pixels(claim_boxes(self._done, boxes))
+        o = self.renderer.options
+        return profile_grey(self._rgb, W, H, int(axis), index, start, int(length), self.renderer.blur_kernel,
+                            float(o.pixel_noise_px), self.renderer._noise, self._offset)
+
     def image(self) -> np.ndarray:
         """The whole image (H, W, 3) uint8."""
         return self.window(0, 0, self.W, self.H)
@@ -254,3 +277,13 @@ def blur_radius_px(sigma_px: float) -> int:
     if sigma_px <= 0:
         return 0
     return (int(round(8.0 * sigma_px + 1.0)) | 1) // 2
+
+
+def blur_kernel(sigma_px: float) -> np.ndarray:
+    """The 1-D Gaussian kernel (float32) OpenCV's blur of ``sigma_px`` applies along each axis of a float image (one
+    tap of 1 for no blur)."""
+    if sigma_px <= 0:
+        return np.ones(1, np.float32)
+    import cv2
+
+    return cv2.getGaussianKernel(2 * blur_radius_px(sigma_px) + 1, sigma_px, cv2.CV_32F).ravel().astype(np.float32)

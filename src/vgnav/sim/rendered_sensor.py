@@ -46,6 +46,7 @@ from vgnav.vision.association import (Gate, PoseUncertainty, associate_line, dep
 from vgnav.vision.attention import MARGIN_PX, Window, box_around, clip_segments, line_windows
 from vgnav.vision.detection import line_segments
 from vgnav.vision.lines import line_through_image_points
+from vgnav.vision.moving_edges import track_line
 
 __all__ = ["RENDERED_POST_HEIGHT_M", "SENSORS", "RenderedSensor", "Recognition", "believed_camera_pose",
            "floor_contact_tilt_rad", "robot_for_sensor", "door_post_height_m", "rendered_camera"]
@@ -245,6 +246,7 @@ class Recognition:
     belief: object = None
     observer: object = None  # observer(t_s, image, measurement) each frame (e.g. viz.camera_view.CameraLog)
     keep_images: bool = False  # whether the measurements handed on keep their image (memory: W x H x 3 each)
+    moving_edges: bool = True  # tracked wall lines followed across their predicted line (vgnav.vision.moving_edges)
     _predictor: GeometricSensor = field(init=False, repr=False)
     _tracks: dict = field(default_factory=dict, init=False, repr=False)
     _frame: int = field(default=0, init=False, repr=False)
@@ -299,8 +301,11 @@ class Recognition:
             floor_w = _floor_points(ln.ends_uv, believed, K)
             gate = self.track_gate if track is not None else gate_from_uncertainty(
                 floor_w, believed, K, sxy, sth, self.uncertainty.k)
-            segs = looks.segments(line_windows(ends, gate.px, gate.px, K.width_px, K.height_px))
-            found, why = associate_line(segs, ends, K, gate)
+            found = (track_line(looks.frame.profiles, ends, K, gate.px, gate.px)
+                     if track is not None and self.moving_edges else None)
+            if found is None:  # not tracked, or the tracker could not confirm it: detected in its gate's windows
+                segs = looks.segments(line_windows(ends, gate.px, gate.px, K.width_px, K.height_px))
+                found, why = associate_line(segs, ends, K, gate)
             if found is None:
                 missing.append((ln.landmark_id, why))
                 continue
@@ -326,6 +331,12 @@ class Recognition:
                 pred["contacts"] = track(untracked)
             gate = self.track_gate if track is not None else gate_from_uncertainty(
                 posts_w, believed, K, sxy, sth, self.uncertainty.k)
+            if track is not None and not _in_image(pred["contacts"], K, -self.track_gate.px):
+                # tracked to the image's edge or beyond it: where it is stays known (the track does not age), and
+                # out of the view it is not looked for (nor acquired afresh in the pose uncertainty's wide gate)
+                self._tracks[door.id] = (self._frame, self._tracks[door.id][1])
+                if not _in_image(pred["contacts"], K, self.track_gate.px):
+                    continue
             if not self._door_in_view(door, posts_w, believed, pred["contacts"], gate):
                 continue
             depth = depth_gate(posts_w, believed, K, sxy, self.uncertainty.k)

@@ -1,0 +1,298 @@
+"""Moving edges: a tracked wall/floor line followed by short profiles across it, not by detecting a window round it.
+
+A line recognised in the last frames is predicted within a few pixels (:class:`~vgnav.sim.rendered_sensor.Recognition`
+moves the map's prediction by the last innovation). As in ViSP's moving-edge tracker (vpMe, vpMeLine), it is
+then found again by looking across the predicted line only: at *sites* along it, a profile of grey levels
+across the line, ``gate_px`` either side of the prediction, gives the edge as the strongest grey-level step,
+of the polarity most sites have (a door frame's dark strip beside a post turns the step round: it is not the wall's
+floor line, and the line ends there, as a line segment detector's does). The line is the least-squares
+fit of the sites' edges, outliers (over ``INLIER_PX`` off) left out.
+
+Sites run along the line's dominant image axis (a profile is a pixel column for a line nearer horizontal, a
+row otherwise), one every ``SPACING_PX`` and one every pixel within ``along_px`` of each predicted end, so
+that the line's ends are found to a pixel: an end is where the run of sites with the edge stops (gaps of up
+to ``GAP_PX`` bridged), on the image's border when the run reaches it.
+
+The tracker only confirms: it returns None, and the caller detects the line afresh (line segments in a window),
+whenever the edge is not clearly there. That is, when fewer than ``MIN_SITES`` sites or less than
+``MIN_INLIER_FRACTION`` of the predicted extent's sites carry it, when the fit is off the prediction by more
+than the gate, or when an end lies in the coarse part (the line ends away from where it was predicted to:
+an occluder, a turn the prediction missed).
+
+``read(axis, index, start, length)`` gives the grey profiles (N, length) uint8: profile ``k`` from pixel
+``start[k]`` along axis ``1 - axis`` at pixel ``index[k]`` of ``axis`` (a rendered frame renders just those
+pixels, :meth:`RenderedFrame.profiles <vgnav.sim.render.RenderedFrame.profiles>`; a camera image is sliced).
+Pixels are vgnav's continuous ones (:mod:`vgnav.vision.camera`): pixel ``i`` spans ``[i, i + 1]``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from vgnav.vision.camera import CameraIntrinsics
+from vgnav.vision.detection import DetectedLine
+from vgnav.vision.lines import line_through_image_points
+
+__all__ = ["track_line", "SPACING_PX", "MIN_STEP", "INLIER_PX", "GAP_PX", "MIN_SITES", "MIN_INLIER_FRACTION"]
+
+SPACING_PX = 8  # a site every this many pixels along the line, between its ends' dense stretches
+MIN_STEP = 8  # grey levels (of 255): the smallest step between neighbouring pixels that is an edge
+INLIER_PX = 1.5  # a site's edge this near the fitted line is on it
+GAP_PX = 2  # sites with the edge this far apart (px) are one run (a site lost to texture or noise)
+MIN_SITES = 6
+MIN_INLIER_FRACTION = 0.7  # of the sites within the predicted extent
+
+
+def _sites(p0_a: float, p1_a: float, along_px: float, limit: int) -> np.ndarray:
+    """Site pixel indices along the dominant axis (sorted) over the predicted extent ``[p0_a, p1_a]`` grown by
+    ``along_px``: every pixel within ``along_px`` of either end, every ``SPACING_PX`` between."""
+    lo, hi = min(p0_a, p1_a), max(p0_a, p1_a)
+    first, last = max(0, math.floor(lo - along_px)), min(limit - 1, math.ceil(hi + along_px))
+    if last < first:
+        return np.zeros(0, np.int64)
+    end_a = (math.floor(lo + along_px), math.ceil(hi - along_px))  # the dense stretches' inner limits
+    dense_lo = np.arange(first, min(last, end_a[0]) + 1)
+    dense_hi = np.arange(max(first, end_a[1]), last + 1)
+    coarse = np.arange(end_a[0] + SPACING_PX, end_a[1] - SPACING_PX // 2, SPACING_PX)
+    coarse = coarse[(coarse > first) & (coarse < last)]
+    return np.unique(np.concatenate([dense_lo, coarse, dense_hi])).astype(np.int64)
+
+
+DECLINED = ("", "too few sites", "edge at too few sites", "too few inliers", "inlier fraction", "first end not found",
+            "last end not found")
+"""The reasons :func:`track_line` declines, by :func:`edge_sites_fit`'s code (0: found)."""
+
+
+def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, along_px: float,
+               min_step: float = MIN_STEP, why: list | None = None) -> DetectedLine | None:
+    """The line predicted at ``predicted_ends_uv`` (2, 2, px) found again across it (module docstring), or None
+    when the tracker cannot confirm it. ``gate_px``: how far either side of the prediction its edge may be;
+    ``along_px``: how far beyond each predicted end it may reach. ``why``, when given, receives the reason it
+    declined (:data:`DECLINED`, or ``off the gate``)."""
+
+    def decline(reason: str):
+        if why is not None:
+            why.append(reason)
+        return None
+
+    p = np.asarray(predicted_ends_uv, float)
+    d = p[1] - p[0]
+    if not (np.all(np.isfinite(p)) and np.hypot(*d) > 0 and math.isfinite(gate_px)):
+        return decline("no line")
+    ax = 0 if abs(d[0]) >= abs(d[1]) else 1
+    bx = 1 - ax
+    limit = (K.width_px, K.height_px)
+    g = math.ceil(gate_px)
+    length = 2 * g + 4
+    if limit[bx] < length:
+        return decline("narrow image")
+    idx = _sites(p[0][ax], p[1][ax], along_px, limit[ax])
+    if len(idx) < MIN_SITES:
+        return decline("too few sites")
+    b_pred = p[0][bx] + (idx + 0.5 - p[0][ax]) * (d[bx] / d[ax])  # the prediction at the sites' pixel centres
+    start = np.clip(np.floor(b_pred).astype(np.int64) - g - 1, 0, limit[bx] - length)
+    grey = read(ax, idx, start, length)
+    lo_p, hi_p = sorted((float(p[0][ax]), float(p[1][ax])))
+    code, first, last, c0, c1 = edge_sites_fit(grey, start, idx, b_pred, float(gate_px), float(min_step), lo_p, hi_p,
+                                               int(limit[ax]), float(2 * along_px + 1))
+    if code:
+        return decline(DECLINED[code])
+    a_lo = 0.0 if first == 0 else float(first)  # the run's outer pixel boundaries
+    a_hi = float(limit[ax]) if last == limit[ax] - 1 else float(last + 1)
+    ends_ab = np.array([[a_lo, c0 + c1 * a_lo], [a_hi, c0 + c1 * a_hi]])
+    ends_uv = ends_ab if ax == 0 else ends_ab[:, ::-1]
+    if p[0][ax] > p[1][ax]:
+        ends_uv = ends_uv[::-1]  # in the prediction's order
+    ends_uv = np.ascontiguousarray(ends_uv)
+    n = np.array([-d[1], d[0]]) / np.hypot(*d)
+    if np.max(np.abs((ends_uv - p[0]) @ n)) > gate_px:  # the fitted line inside the gate round the prediction
+        return decline("off the gate")
+    ends_xy = K.to_normalized(ends_uv)
+    rho, theta = line_through_image_points(ends_xy[0], ends_xy[1])
+    return DetectedLine(rho, theta, ends_uv, ends_xy, float(np.hypot(*(ends_uv[1] - ends_uv[0]))), ends_uv.reshape(1, 4))
+
+
+@njit(cache=True)
+def _fit(s, t, use):
+    """Least squares ``t = c0 + c1 s`` over the sites ``use``: ``(c0, c1)``."""
+    n, sx, sy, sxx, sxy = 0, 0.0, 0.0, 0.0, 0.0
+    for i in range(s.shape[0]):
+        if use[i]:
+            n += 1
+            sx += s[i]
+            sy += t[i]
+            sxx += s[i] * s[i]
+            sxy += s[i] * t[i]
+    den = n * sxx - sx * sx
+    if n == 0:
+        return 0.0, 0.0
+    if abs(den) < 1e-12:
+        return sy / n, 0.0
+    c1 = (n * sxy - sx * sy) / den
+    return (sy - c1 * sx) / n, c1
+
+
+@njit(cache=True)
+def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limit, reach_px):
+    """The core of :func:`track_line`: from the sites' grey profiles ``grey`` (N, L) (site ``k`` at pixel
+    ``idx[k]`` of the line's dominant axis, its profile from pixel ``start[k]`` across, the prediction at
+    ``b_pred[k]``), ``(code, first, last, c0, c1)``: a :data:`DECLINED` code (0: found), the run's end pixels
+    along the axis and the fitted line ``b = c0 + c1 a`` (``a`` the pixel coordinate along the axis, continuous).
+    ``lo_p``, ``hi_p``: the predicted extent along the axis; ``limit``: the image's size along it; ``reach_px``:
+    how far in from an end a corner is looked for (:func:`_corner`)."""
+    n, length = grey.shape
+    s = idx + 0.5
+    t = np.zeros(n)
+    has = np.zeros(n, np.bool_)
+    sign = np.zeros(n)
+    for k in range(n):
+        best, kb = -1.0, -1
+        for q in range(length - 1):
+            bnd = start[k] + q + 1.0
+            if abs(bnd - b_pred[k]) > gate_px:
+                continue
+            m = abs(float(grey[k, q + 1]) - float(grey[k, q]))
+            if m > best:
+                best, kb = m, q
+        if kb < 0 or best < min_step:
+            continue
+        has[k] = True
+        sign[k] = 1.0 if grey[k, kb + 1] > grey[k, kb] else -1.0
+        delta = 0.0  # sub-pixel: a parabola through the step magnitudes either side of the peak
+        if kb >= 1 and kb + 2 < length:
+            ym = abs(float(grey[k, kb]) - float(grey[k, kb - 1]))
+            yp = abs(float(grey[k, kb + 2]) - float(grey[k, kb + 1]))
+            den = ym - 2.0 * best + yp
+            if den < 0.0:
+                delta = min(0.5, max(-0.5, 0.5 * (ym - yp) / den))
+        t[k] = start[k] + kb + 1.0 + delta
+    # one polarity along the line (module docstring)
+    pos = 0
+    neg = 0
+    for k in range(n):
+        if has[k]:
+            if sign[k] > 0:
+                pos += 1
+            else:
+                neg += 1
+    major = 1.0 if pos >= neg else -1.0
+    count = 0
+    for k in range(n):
+        if has[k] and sign[k] != major:
+            has[k] = False
+        if has[k]:
+            count += 1
+    if count < MIN_SITES:
+        return 2, 0, 0, 0.0, 0.0
+    # the fit: from the prediction shifted by the median offset, then least squares on the inliers
+    off = np.empty(count)
+    j = 0
+    for k in range(n):
+        if has[k]:
+            off[j] = t[k] - b_pred[k]
+            j += 1
+    med = np.median(off)
+    inl = np.zeros(n, np.bool_)
+    for k in range(n):
+        inl[k] = has[k] and abs(t[k] - b_pred[k] - med) <= 2 * INLIER_PX
+    c0, c1 = 0.0, 0.0
+    for _ in range(4):
+        if inl.sum() < MIN_SITES:
+            return 3, 0, 0, 0.0, 0.0
+        c0, c1 = _fit(s, t, inl)
+        for k in range(n):
+            inl[k] = has[k] and abs(t[k] - c0 - c1 * s[k]) <= INLIER_PX
+    if inl.sum() < MIN_SITES:
+        return 3, 0, 0, 0.0, 0.0
+    c0, c1 = _fit(s, t, inl)
+    # runs of sites on the line: sites with it more than GAP_PX apart are one run only when no site between them
+    # lacks it (coarse sites are SPACING_PX apart); the run overlapping the predicted extent most
+    best_overlap, run_a, run_b = -np.inf, -1, -1
+    a = -1
+    prev = -1
+    for k in range(n + 1):
+        if k < n and not inl[k]:
+            continue
+        if k < n and prev >= 0 and not (k - prev > 1 and idx[k] - idx[prev] > GAP_PX):
+            prev = k
+            continue
+        if a >= 0:  # the run a..prev ends
+            ov = min(idx[prev] + 1.0, hi_p) - max(float(idx[a]), lo_p)
+            if ov > best_overlap:
+                best_overlap, run_a, run_b = ov, a, prev
+        a = k
+        prev = k
+    first, last = idx[run_a], idx[run_b]
+    inside = 0
+    inside_on = 0
+    for k in range(n):
+        if idx[k] >= math.floor(lo_p) and idx[k] <= math.ceil(hi_p):
+            inside += 1
+            if inl[k] and idx[k] >= first and idx[k] <= last:
+                inside_on += 1
+    if inside_on < MIN_INLIER_FRACTION * max(1, inside):
+        return 4, 0, 0, 0.0, 0.0
+    # each end found to a pixel where it was predicted: at a corner (the next wall's floor line turning off this
+    # one: _corner cuts the run back to it), or where the site a pixel beyond lacks the edge, or on the image's
+    # border
+    keep = np.zeros(n, np.bool_)
+    for k in range(run_a, run_b + 1):
+        keep[k] = inl[k]
+    res = t - (c0 + c1 * s)
+    if last != limit - 1:
+        cut = _corner(idx, res, keep, run_b, -1, reach_px)
+        if cut == last and not (run_b < n - 1 and idx[run_b + 1] == last + 1):
+            return 6, 0, 0, 0.0, 0.0
+        last = cut
+    if first != 0:
+        cut = _corner(idx, res, keep, run_a, 1, reach_px)
+        if cut == first and not (run_a > 0 and idx[run_a - 1] == first - 1):
+            return 5, 0, 0, 0.0, 0.0
+        first = cut
+    for k in range(n):
+        keep[k] = keep[k] and idx[k] >= first and idx[k] <= last
+    if keep.sum() < MIN_SITES:
+        return 3, 0, 0, 0.0, 0.0
+    c0, c1 = _fit(s, t, keep)
+    return 0, first, last, c0, c1
+
+
+CORNER_GAIN_PX2 = 1.0  # the squared residual (px^2) the line past a corner must explain
+
+
+@njit(cache=True)
+def _corner(idx, res, keep, end_k: int, inward: int, reach_px: float) -> int:
+    """The end pixel of a run ending at site ``end_k``, moved inwards (``inward``: +1 from the first end, -1 from the
+    last) to a corner when there is one: of the kept sites within ``reach_px`` of the end, taken from the end
+    inwards, the split after which the outer ``m >= 3`` sites' residuals ``res`` grow from zero at it (another floor
+    line turning off this one) or keep an offset (a thick wall's jamb a pixel or two behind the post), explaining at
+    least ``CORNER_GAIN_PX2`` of their squares, the most of all splits."""
+    end = idx[end_k]
+    order = np.empty(idx.shape[0], np.int64)
+    m_all = 0
+    k = end_k
+    while 0 <= k < idx.shape[0] and abs(idx[k] - end) <= reach_px:
+        if keep[k]:
+            order[m_all] = k
+            m_all += 1
+        k += inward
+    best, cut = CORNER_GAIN_PX2, end
+    for m in range(3, m_all - 2):  # the m outermost sites past the corner
+        x0 = float(idx[order[m]])
+        n, sxx, sxy, sy, syy = 0, 0.0, 0.0, 0.0, 0.0
+        for q in range(m):
+            x = abs(float(idx[order[q]]) - x0)
+            r = res[order[q]]
+            n += 1
+            sxx += x * x
+            sxy += x * r
+            sy += r
+            syy += r * r
+        # a turn (the residual growing from zero at the corner) or a step (a constant offset past it)
+        gain = max(sxy * sxy / sxx if sxx > 0 else 0.0, sy * sy / n)
+        if gain > best:
+            best, cut = gain, idx[order[m]]
+    return cut
