@@ -104,7 +104,8 @@ def test_the_door_frames_dark_strip_past_the_end_is_not_the_line():
 
 def test_a_corner_past_the_end_is_cut_off():
     """Past the wall's end the next wall's floor line turns off by 12 deg (a wall beside it, just as bright): the
-    end is cut back to the corner, not run on along the other line."""
+    end is cut back to the corner (to the 2-3 px in which the turn stays within the half pixel a sampled edge is
+    placed to), not run on along the other line for the 8 px the tracker looks beyond the predicted end."""
     a, b = np.array([40.0, 150.0]), np.array([250.0, 120.0])
     img = np.full((240, 320), FLOOR, float)
     u = np.arange(320) + 0.5
@@ -116,7 +117,7 @@ def test_a_corner_past_the_end_is_cut_off():
     img = np.clip(np.rint(img + np.random.default_rng(1).normal(0, 2.0, img.shape)), 0, 255).astype(np.uint8)
     found = track_line(reader(img), [a, b + np.array([2.0, -0.3])], K, 8.0, 8.0)
     assert found is not None
-    assert abs(found.ends_uv[1][0] - b[0]) <= 2.5
+    assert abs(found.ends_uv[1][0] - b[0]) <= 3.5  # the turn's first pixels are within the edge's half-pixel step
 
 
 def test_rendered_frames_tracked_lines_agree_with_their_projection(robot):

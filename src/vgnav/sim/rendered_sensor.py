@@ -42,7 +42,7 @@ from vgnav.sim.render import RenderedFrame, Renderer, RenderOptions
 from vgnav.sim.sensor import GeometricSensor, LineObservation, Measurement, PointObservation, check_noise
 from vgnav.sim.world import World
 from vgnav.vision.association import (Gate, PoseUncertainty, associate_line, depth_gate, door_pairs, floor_point,
-                                      gate_from_uncertainty, image_of, resolve_doors)
+                                      gate_from_uncertainty, image_of, resolve_doors, tracked_pair)
 from vgnav.vision.attention import MARGIN_PX, Window, box_around, clip_segments, line_windows
 from vgnav.vision.detection import line_segments
 from vgnav.vision.lines import line_through_image_points
@@ -246,7 +246,7 @@ class Recognition:
     belief: object = None
     observer: object = None  # observer(t_s, image, measurement) each frame (e.g. viz.camera_view.CameraLog)
     keep_images: bool = False  # whether the measurements handed on keep their image (memory: W x H x 3 each)
-    moving_edges: bool = True  # tracked wall lines followed across their predicted line (vgnav.vision.moving_edges)
+    moving_edges: bool = True  # tracked wall lines and doorways followed across their edges (vgnav.vision.moving_edges)
     _predictor: GeometricSensor = field(init=False, repr=False)
     _tracks: dict = field(default_factory=dict, init=False, repr=False)
     _frame: int = field(default=0, init=False, repr=False)
@@ -343,10 +343,15 @@ class Recognition:
             gates[door.id] = (pred["contacts"], gate, depth)
             if not (attend is None or door.id in attend or _in_image(pred["contacts"], K, self.track_gate.px)):
                 continue  # an unattended doorway predicted across the image's edge: its gate alone competes
+            predictions[door.id] = untracked
+            pair = (tracked_pair(looks.frame.profiles, pred, believed, K, door.doorway.width_m, gate, depth=depth)
+                    if track is not None and self.moving_edges else None)
+            if pair is not None:  # tracked, and found again across its posts' edges
+                candidates[door.id] = [pair]
+                continue
             segs = looks.segments(_post_windows(pred, gate, K))
             candidates[door.id] = door_pairs(looks.grey, segs, pred, believed, K, door.doorway.width_m, gate,
                                              depth=depth)
-            predictions[door.id] = untracked
         fixed = False
         for door_id, (found, why) in resolve_doors(candidates, gates, believed, K).items():
             if found is not None and np.max(np.linalg.norm(found - predictions[door_id], axis=1)) <= FIX_INNOVATION_PX:

@@ -30,7 +30,7 @@ from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.detection import match_line, post_edges
 
 __all__ = ["NOT_FOUND", "AMBIGUOUS", "PoseUncertainty", "Gate", "gate_from_uncertainty", "associate_line",
-           "associate_door", "door_pairs", "resolve_doors", "same_pair", "floor_point", "image_of", "AMBIGUOUS_FRACTION"]
+           "associate_door", "door_pairs", "tracked_pair", "resolve_doors", "same_pair", "floor_point", "image_of", "AMBIGUOUS_FRACTION"]
 
 NOT_FOUND, AMBIGUOUS = "not_found", "ambiguous"
 AMBIGUOUS_FRACTION = 0.5  # a second line in the gate at least this long (relative to the first) makes it ambiguous
@@ -302,3 +302,32 @@ def associate_door(grey: np.ndarray, segments: np.ndarray, predicted, wTc: np.nd
     """``(contacts_uv (2, 2), None)`` for one doorway alone (:func:`door_pairs`, :func:`resolve_doors`), or
     ``(None, NOT_FOUND | AMBIGUOUS)``."""
     return resolve_doors({"door": door_pairs(grey, segments, predicted, wTc, K, width_m, gate, width_tolerance)})["door"]
+
+
+def tracked_pair(read, predicted, wTc: np.ndarray, K: CameraIntrinsics, width_m: float, gate: Gate,
+                 width_tolerance: float = 0.2, depth: DepthGate | None = None):
+    """A tracked doorway's posts found again by moving edges (:func:`~vgnav.vision.moving_edges.track_post`, each
+    in ``gate``, ``read`` giving the image's grey profiles), as :func:`door_pairs` would keep the pair: each post's
+    frame on its outer side, the wall's floor line at both corners running along the line through the feet, the
+    feet the doorway's width apart on the floor and (given ``depth``) at its distance. The pair (2, 2), or None
+    when the tracker cannot confirm it (the caller then detects the posts afresh)."""
+    from vgnav.vision.moving_edges import track_post
+
+    feet = []
+    for i in range(2):
+        got = track_post(read, predicted["contacts"][i], predicted["tops"][i], predicted["outward"][i],
+                         predicted["floor_out"][i], K, gate.px, gate.deg)
+        if got is None:
+            return None
+        feet.append(got)
+    (ua, floor_a), (ub, floor_b) = feet
+    if (ub - ua) @ np.asarray(predicted["outward"][0], float) >= 0 or (ua - ub) @ np.asarray(predicted["outward"][1], float) >= 0:
+        return None
+    if not (_along_line(floor_a, ua, ub) and _along_line(floor_b, ua, ub)):
+        return None
+    a, b = floor_point(ua, wTc, K), floor_point(ub, wTc, K)
+    if a is None or b is None or abs(float(np.linalg.norm(b - a)) - width_m) > width_tolerance * width_m:
+        return None
+    if depth is not None and not depth.accepts((ua, ub), wTc, K):
+        return None
+    return np.array([ua, ub])

@@ -38,7 +38,7 @@ from vgnav.vision.lines import line_through_image_points
 
 __all__ = ["track_line", "SPACING_PX", "MIN_STEP", "INLIER_PX", "GAP_PX", "MIN_SITES", "MIN_INLIER_FRACTION"]
 
-SPACING_PX = 8  # a site every this many pixels along the line, between its ends' dense stretches
+SPACING_PX = 16  # a site every this many pixels along the line, between its ends' dense stretches
 MIN_STEP = 8  # grey levels (of 255): the smallest step between neighbouring pixels that is an edge
 INLIER_PX = 1.5  # a site's edge this near the fitted line is on it
 GAP_PX = 2  # sites with the edge this far apart (px) are one run (a site lost to texture or noise)
@@ -136,15 +136,12 @@ def _fit(s, t, use):
 
 
 @njit(cache=True)
-def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limit, reach_px):
-    """The core of :func:`track_line`: from the sites' grey profiles ``grey`` (N, L) (site ``k`` at pixel
-    ``idx[k]`` of the line's dominant axis, its profile from pixel ``start[k]`` across, the prediction at
-    ``b_pred[k]``), ``(code, first, last, c0, c1)``: a :data:`DECLINED` code (0: found), the run's end pixels
-    along the axis and the fitted line ``b = c0 + c1 a`` (``a`` the pixel coordinate along the axis, continuous).
-    ``lo_p``, ``hi_p``: the predicted extent along the axis; ``limit``: the image's size along it; ``reach_px``:
-    how far in from an end a corner is looked for (:func:`_corner`)."""
+def site_edges(grey, start, b_pred, gate_px, min_step, polarity):
+    """Per site (row ``k`` of ``grey`` (N, L), a profile from pixel ``start[k]``): the strongest grey-level step
+    between neighbouring pixels whose boundary lies within ``gate_px`` of ``b_pred[k]``, of the sign ``polarity``
+    (+1 brighter onwards, -1 darker, 0 either), at least ``min_step`` grey levels. ``(t, has, sign)``: its
+    position (the boundary, refined by a parabola through the steps either side), whether there is one, its sign."""
     n, length = grey.shape
-    s = idx + 0.5
     t = np.zeros(n)
     has = np.zeros(n, np.bool_)
     sign = np.zeros(n)
@@ -154,7 +151,10 @@ def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limi
             bnd = start[k] + q + 1.0
             if abs(bnd - b_pred[k]) > gate_px:
                 continue
-            m = abs(float(grey[k, q + 1]) - float(grey[k, q]))
+            step = float(grey[k, q + 1]) - float(grey[k, q])
+            if polarity * step < 0.0:
+                continue
+            m = abs(step)
             if m > best:
                 best, kb = m, q
         if kb < 0 or best < min_step:
@@ -169,6 +169,20 @@ def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limi
             if den < 0.0:
                 delta = min(0.5, max(-0.5, 0.5 * (ym - yp) / den))
         t[k] = start[k] + kb + 1.0 + delta
+    return t, has, sign
+
+
+@njit(cache=True)
+def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limit, reach_px):
+    """The core of :func:`track_line`: from the sites' grey profiles ``grey`` (N, L) (site ``k`` at pixel
+    ``idx[k]`` of the line's dominant axis, its profile from pixel ``start[k]`` across, the prediction at
+    ``b_pred[k]``), ``(code, first, last, c0, c1)``: a :data:`DECLINED` code (0: found), the run's end pixels
+    along the axis and the fitted line ``b = c0 + c1 a`` (``a`` the pixel coordinate along the axis, continuous).
+    ``lo_p``, ``hi_p``: the predicted extent along the axis; ``limit``: the image's size along it; ``reach_px``:
+    how far in from an end a corner is looked for (:func:`_corner`)."""
+    n = grey.shape[0]
+    s = idx + 0.5
+    t, has, sign = site_edges(grey, start, b_pred, gate_px, min_step, 0.0)
     # one polarity along the line (module docstring)
     pos = 0
     neg = 0
@@ -226,14 +240,17 @@ def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limi
         a = k
         prev = k
     first, last = idx[run_a], idx[run_b]
-    inside = 0
-    inside_on = 0
+    # the share of the predicted extent on the run's line: each site standing for the pixels half-way to its
+    # neighbours (a coarse site for SPACING_PX, a dense one for one)
+    inside = 0.0
+    inside_on = 0.0
     for k in range(n):
         if idx[k] >= math.floor(lo_p) and idx[k] <= math.ceil(hi_p):
-            inside += 1
+            w = 0.5 * (idx[min(k + 1, n - 1)] - idx[max(k - 1, 0)])
+            inside += w
             if inl[k] and idx[k] >= first and idx[k] <= last:
-                inside_on += 1
-    if inside_on < MIN_INLIER_FRACTION * max(1, inside):
+                inside_on += w
+    if inside_on < MIN_INLIER_FRACTION * max(1.0, inside):
         return 4, 0, 0, 0.0, 0.0
     # each end found to a pixel where it was predicted: at a corner (the next wall's floor line turning off this
     # one: _corner cuts the run back to it), or where the site a pixel beyond lacks the edge, or on the image's
@@ -296,3 +313,106 @@ def _corner(idx, res, keep, end_k: int, inward: int, reach_px: float) -> int:
         if gain > best:
             best, cut = gain, idx[order[m]]
     return cut
+
+
+# --- a doorway's posts ---------------------------------------------------------------------------------------
+
+POST_LOOK_PX = 40.0  # how far (px) up the post, and along the floor line beside it, the sites run from the contact
+POST_CLEAR_PX = 3.0  # ... starting this far from the predicted contact (the corner itself is neither edge's)
+MIN_POST_SITES = 12  # rows on which the post's edge must be found
+MIN_FLOOR_SITES = 6  # columns (or rows) on which the floor line beside it must be
+
+
+def _across(read, K: CameraIntrinsics, a, b, gate_px: float, polarity: float):
+    """Sites at every pixel along the image segment ``a``-``b``'s dominant axis, a profile across it at each:
+    ``(s, t, has, b_pred, ax)``: the sites' pixel centres along the axis, their edges across it (:func:`site_edges`,
+    of ``polarity``), whether found, the predicted position, the axis (0: u)."""
+    d = b - a
+    ax = 0 if abs(d[0]) >= abs(d[1]) else 1
+    bx = 1 - ax
+    limit = (K.width_px, K.height_px)
+    g = math.ceil(gate_px)
+    length = 2 * g + 4
+    lo, hi = sorted((a[ax], b[ax]))
+    idx = np.arange(max(0, math.ceil(lo)), min(limit[ax] - 1, math.floor(hi)) + 1, dtype=np.int64)
+    if not len(idx) or limit[bx] < length:
+        return None
+    s = idx + 0.5
+    b_pred = a[bx] + (s - a[ax]) * (d[bx] / d[ax])
+    start = np.clip(np.floor(b_pred).astype(np.int64) - g - 1, 0, limit[bx] - length)
+    t, has, _ = site_edges(read(ax, idx, start, length), start, b_pred, float(gate_px), float(MIN_STEP), polarity)
+    return s, t, has, b_pred, ax
+
+
+def _robust_line(s, t, has, b_pred):
+    """``(c0, c1, inliers)`` of ``t = c0 + c1 s`` on the sites with an edge: from the prediction shifted by the
+    median offset, then least squares on the sites within ``INLIER_PX``; None with fewer than 3."""
+    if has.sum() < 3:
+        return None
+    off = t - b_pred
+    inl = has & (np.abs(off - np.median(off[has])) <= 2 * INLIER_PX)
+    for _ in range(3):
+        if inl.sum() < 3:
+            return None
+        c0, c1 = _fit(s, t, inl)
+        inl = has & (np.abs(t - c0 - c1 * s) <= INLIER_PX)
+    if inl.sum() < 3:
+        return None
+    c0, c1 = _fit(s, t, inl)
+    return c0, c1, inl
+
+
+def _uv(ax: int, a: float, b: float) -> np.ndarray:
+    return np.array([a, b]) if ax == 0 else np.array([b, a])
+
+
+def track_post(read, contact_uv, top_uv, outward_uv, floor_out_uv, K: CameraIntrinsics, gate_px: float, gate_deg: float):
+    """A tracked door post found again across its two edges (as :func:`~vgnav.vision.detection.post_edges` defines
+    the post: the door frame's inner vertical edge, the dark frame on the outer side, and the wall's floor line
+    beside it): profiles across the predicted post (``contact_uv`` up towards ``top_uv``) on each pixel row from
+    ``POST_CLEAR_PX`` to ``POST_LOOK_PX`` above the contact, the frame's side darker (``outward_uv``), and across the
+    floor line beside it (towards ``floor_out_uv``) as far out; each edge fitted (:func:`_robust_line`). The post's
+    floor contact is where the two lines meet: ``(contact (2,), floor_ends_uv (2, 2))``, or None when either edge is
+    not clearly there (fewer than ``MIN_POST_SITES`` / ``MIN_FLOOR_SITES`` sites on it), the post's direction is off
+    the prediction by more than ``gate_deg`` (plus the angle a pixel makes over its length), or the contact is more
+    than ``gate_px`` from the predicted one."""
+    c = np.asarray(contact_uv, float)
+    parts = []
+    for far, frame_side in ((np.asarray(top_uv, float), True), (np.asarray(floor_out_uv, float), False)):
+        v = far - c
+        n = float(np.hypot(*v))
+        if not n > POST_CLEAR_PX or not np.all(np.isfinite(v)):
+            return None
+        v = v / n
+        a, b = c + POST_CLEAR_PX * v, c + min(n, POST_LOOK_PX) * v
+        polarity = 0.0
+        if frame_side:  # across the post: darker onwards when the frame lies onwards along the profile
+            ax = 0 if abs(v[0]) >= abs(v[1]) else 1
+            polarity = -1.0 if float(np.asarray(outward_uv, float)[1 - ax]) > 0 else 1.0
+        got = _across(read, K, a, b, gate_px, polarity)
+        if got is None:
+            return None
+        s, t, has, b_pred, ax = got
+        line = _robust_line(s, t, has, b_pred)
+        if line is None or line[2].sum() < (MIN_POST_SITES if frame_side else MIN_FLOOR_SITES):
+            return None
+        c0, c1, inl = line
+        ends = np.array([_uv(ax, s[inl].min(), c0 + c1 * s[inl].min()), _uv(ax, s[inl].max(), c0 + c1 * s[inl].max())])
+        if frame_side:
+            d_found = ends[1] - ends[0]
+            length = float(np.hypot(*d_found))
+            cos = abs(float(d_found @ v)) / max(length, 1e-12)
+            if cos < math.cos(math.radians(gate_deg) + math.atan(1.0 / max(length, 1.0))):
+                return None
+        parts.append(ends)
+    (p, q), (r, w) = parts
+    d1, d2 = q - p, w - r
+    den = d1[0] * d2[1] - d1[1] * d2[0]
+    if abs(den) < 1e-9:
+        return None
+    k = ((r[0] - p[0]) * d2[1] - (r[1] - p[1]) * d2[0]) / den
+    foot = p + k * d1
+    if not float(np.hypot(*(foot - c))) <= gate_px:
+        return None
+    floor = parts[1] if float((parts[1][1] - parts[1][0]) @ (np.asarray(floor_out_uv, float) - c)) >= 0 else parts[1][::-1]
+    return foot, np.ascontiguousarray(floor)
