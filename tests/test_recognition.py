@@ -338,3 +338,32 @@ def test_doorways_are_looked_for_only_while_one_is_attended(robot):
         else:
             assert not m.points and not any(k.startswith("door:") for k in rec._tracks)
     assert shaded[1] < shaded[2]
+
+
+def test_a_tracked_doorway_is_found_again_by_moving_edges_on_its_posts(robot):
+    """Door posts predicted 2-3 px off (a tracked doorway): the moving-edge tracker finds both floor contacts within
+    a pixel of their projection from the true pose, reading a small part of the frame."""
+    from vgnav.sim.rendered_sensor import _door_prediction
+    from vgnav.vision.association import Gate, depth_gate, tracked_pair
+
+    world = two_doors_world(robot)
+    camera = Recognition.for_robot(world, robot, seed=1).camera
+    K, tilt = robot.camera.intrinsics, robot.tilt_rad("door_servoing")
+    found = 0
+    for k, pose in enumerate([(-2.5, -0.75, 0.0, 0.0), (-2.0, -0.9, 0.1, 0.0), (-3.0, -1.2, -0.15, 0.1),
+                              (-1.5, 0.75, 0.0, 0.0)]):
+        door_id = "door:D1" if pose[1] < 0 else "door:D2"
+        door = world.landmark(door_id)
+        wTc = world_T_camera(*pose, tilt, robot.camera.offset_m)
+        frame = camera._renderer.frame(wTc, np.random.default_rng(k))
+        posts = door.posts_facing(wTc[:3, 3][:2])
+        pred = _door_prediction(posts, wTc, K)
+        true = truth(robot, world, pose, door_id)
+        pred["contacts"] = pred["contacts"] + np.array([[2.0, -1.5], [-2.5, 1.0]])
+        pair = tracked_pair(frame.profiles, pred, wTc, K, door.doorway.width_m, Gate(8.0, 3.0),
+                            depth=depth_gate(posts, wTc, K, 0.05))
+        assert pair is not None, pose
+        assert np.max(np.linalg.norm(pair - true, axis=1)) <= 1.0
+        assert frame.pixels_shaded < 0.1 * K.width_px * K.height_px
+        found += 1
+    assert found == 4
