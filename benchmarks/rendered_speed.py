@@ -26,15 +26,27 @@ from vgnav.vision.detection import line_segments
 START, GOAL = (3.5, 2.5, 0.0), "15,2.5,90"
 
 
-def _counting(rec):
-    """Wrap ``rec``'s camera so that each captured frame is kept (their ``pixels_shaded``)."""
-    frames, capture = [], rec.camera.capture
+class _Shaded(list):
+    """The pixels shaded in each frame ``rec``'s camera captured (:attr:`RenderedFrame.pixels_shaded`), read when the
+    next frame is captured (or :meth:`flush`), so that no frame is held longer than the sensor holds it."""
 
-    def keep(wTc):
-        frames.append(capture(wTc))
-        return frames[-1]
-    rec.camera.capture = keep
-    return frames
+    def __init__(self, rec):
+        super().__init__()
+        self._held, capture = [], rec.camera.capture
+
+        def keep(wTc):
+            self.flush()
+            self._held.append(capture(wTc))
+            return self._held[-1]
+        rec.camera.capture = keep
+
+    def flush(self):
+        while self._held:
+            self.append(self._held.pop().pixels_shaded)
+
+
+def _counting(rec):
+    return _Shaded(rec)
 
 
 def frame_costs(poses, size, every):
@@ -59,7 +71,8 @@ def frame_costs(poses, size, every):
         t = time.perf_counter()
         rec.measure(0.0, wTc)
         t_recognise.append(time.perf_counter() - t)
-    shaded = np.mean([f.pixels_shaded for f in frames]) / (size[0] * size[1])
+    frames.flush()
+    shaded = np.mean(frames) / (size[0] * size[1])
     return [1000 * float(np.median(v)) for v in (t_render, t_detect, t_recognise)] + [shaded]
 
 
@@ -75,11 +88,15 @@ def route_setup(sensor, size=None):
 def route_time(setup):
     """One run of the demo route on a prebuilt set-up: wall seconds, the result, the share of pixels rendered."""
     nav, frames, size = setup
+    if isinstance(frames, _Shaded):
+        frames.flush()
     frames.clear()
     t = time.perf_counter()
     r = nav.navigate(START, GOAL)
     wall = time.perf_counter() - t
-    shaded = np.mean([f.pixels_shaded for f in frames]) / (size[0] * size[1]) if frames else 1.0
+    if isinstance(frames, _Shaded):
+        frames.flush()
+    shaded = np.mean(frames) / (size[0] * size[1]) if size is not None else 1.0
     return wall, r, shaded
 
 

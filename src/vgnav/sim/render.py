@@ -129,6 +129,7 @@ class Renderer:
         self.lambert = 0.75 + 0.25 * np.abs(self.normal @ LIGHT_XY)
         self.texture = texture_table()
         self.blur_kernel = blur_kernel(self.options.blur_px)
+        self._spare = None  # a dead frame's buffers (RenderedFrame)
         n = intrinsics.width_px * intrinsics.height_px
         self._noise = np.random.default_rng(12345).standard_normal(n + (1 << 20), dtype=np.float32)  # see raycast.expose
 
@@ -202,11 +203,22 @@ class RenderedFrame:
         self._samples = cast_samples(self.e[0], self.e[1], self._heading, lo, step, n, r.a, r.b, near, r.n_walls)
         self._offset = (int((rng or np.random.default_rng(0)).integers(len(r._noise) - self.H * self.W + 1))
                         if o.pixel_noise_px > 0 else 0)
-        self._rgb = np.empty((self.H * self.W, 3), np.float32)  # shaded radiance, before blur and noise
-        self._label = np.empty(self.H * self.W, np.int32)
-        self._done = np.zeros((self.H, self.W), bool)
+        spare, r._spare = r._spare, None  # the buffers of a frame no longer held (see __del__), else new ones
+        if spare is None:
+            spare = (np.empty((self.H * self.W, 3), np.float32), np.empty(self.H * self.W, np.int32),
+                     np.zeros((self.H, self.W), bool))
+        else:
+            spare[2].fill(False)
+        # shaded radiance (before blur and noise), surface labels, and which pixels are shaded: only shaded pixels
+        # are ever read, so a reused buffer needs no clearing but the mask's
+        self._rgb, self._label, self._done = spare
         self._pad = blur_radius_px(o.blur_px)
         self.pixels_shaded = 0
+
+    def __del__(self):
+        r = getattr(self, "renderer", None)
+        if r is not None and getattr(self, "_done", None) is not None and r._spare is None:
+            r._spare = (self._rgb, self._label, self._done)  # a frame each tick: its buffers serve the next one
 
     def _shade(self, y0: int, y1: int, x0: int, x1: int) -> None:
         self._shade_pixels(claim_window(self._done, x0, y0, x1, y1))
