@@ -187,20 +187,18 @@ class Renderer:
 
 
 class RenderedFrame:
-    """One frame of a :class:`Renderer`: the cast from its pose is done once, the pixels are shaded when a window
-    of the image is asked for (:meth:`window`), each pixel once. A window's pixels are exactly those of the whole
-    image at that place (the blur reads a margin round it; the noise of pixel ``p`` is the same draw whichever
-    window exposes it), so a detector looking only where it expects features sees what it would in the full
-    frame at a fraction of the cost."""
+    """One frame of a :class:`Renderer`: the cast from its pose is done once (when first needed), the pixels are shaded
+    when a window of the image is asked for (:meth:`window`, :meth:`profiles`), each pixel once. A window's pixels
+    are exactly those of the whole image at that place (the blur reads a margin round it; the noise of pixel ``p``
+    is the same draw whichever window exposes it), so a detector looking only where it expects features sees what
+    it would in the full frame at a fraction of the cost."""
 
     def __init__(self, renderer: Renderer, wTc: np.ndarray, rng: np.random.Generator | None = None):
         r, o = renderer, renderer.options
         self.renderer, self.wTc = r, np.asarray(wTc, float)
         self.H, self.W = r.K.height_px, r.K.width_px
         self.e = np.ascontiguousarray(self.wTc[:3, 3], dtype=float)
-        (self._q_rel, self._slope, self._sample_of, lo, hi, step, n), self._heading = r._rays(self.wTc)
-        near = r._in_wedge(self.e, self._heading, lo, hi).astype(np.int64)
-        self._samples = cast_samples(self.e[0], self.e[1], self._heading, lo, step, n, r.a, r.b, near, r.n_walls)
+        self._samples = None  # the 2-D cast, done when the first pixel is shaded (_cast)
         self._offset = (int((rng or np.random.default_rng(0)).integers(len(r._noise) - self.H * self.W + 1))
                         if o.pixel_noise_px > 0 else 0)
         spare, r._spare = r._spare, None  # the buffers of a frame no longer held (see __del__), else new ones
@@ -223,9 +221,19 @@ class RenderedFrame:
     def _shade(self, y0: int, y1: int, x0: int, x1: int) -> None:
         self._shade_pixels(claim_window(self._done, x0, y0, x1, y1))
 
+    def _cast(self) -> None:
+        """The frame's rays (per tilt, :meth:`Renderer._rays`) and its azimuth samples cast in the floor plane: once,
+        when the first pixel is shaded (a frame nothing is looked at in costs nothing)."""
+        r = self.renderer
+        (self._q_rel, self._slope, self._sample_of, lo, hi, step, n), self._heading = r._rays(self.wTc)
+        near = r._in_wedge(self.e, self._heading, lo, hi).astype(np.int64)
+        self._samples = cast_samples(self.e[0], self.e[1], self._heading, lo, step, n, r.a, r.b, near, r.n_walls)
+
     def _shade_pixels(self, pix: np.ndarray) -> None:
         if not len(pix):
             return
+        if self._samples is None:
+            self._cast()
         r, o = self.renderer, self.renderer.options
         shade_pixels(pix, self._q_rel, self._slope, self._sample_of, self._heading, self.e, r.a, r.b, r.normal, r.unit,
                      r.lambert,
