@@ -67,11 +67,13 @@ DECLINED = ("", "too few sites", "edge at too few sites", "too few inliers", "in
 
 
 def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, along_px: float,
-               min_step: float = MIN_STEP, why: list | None = None) -> DetectedLine | None:
+               min_step: float = MIN_STEP, why: list | None = None, reach_again: bool = True) -> DetectedLine | None:
     """The line predicted at ``predicted_ends_uv`` (2, 2, px) found again across it (module docstring), or None
     when the tracker cannot confirm it. ``gate_px``: how far either side of the prediction its edge may be;
     ``along_px``: how far beyond each predicted end it may reach. ``why``, when given, receives the reason it
-    declined (:data:`DECLINED`, or ``off the gate``)."""
+    declined (:data:`DECLINED`, or ``off the gate``). An end the edge runs on past (the line's end moved along it
+    by more than ``along_px``: a jamb or a frame seen edge-on beyond a post) is looked for once more with twice
+    the reach (``reach_again``)."""
 
     def decline(reason: str):
         if why is not None:
@@ -98,6 +100,8 @@ def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, alo
     lo_p, hi_p = sorted((float(p[0][ax]), float(p[1][ax])))
     code, first, last, c0, c1 = edge_sites_fit(grey, start, idx, b_pred, float(gate_px), float(min_step), lo_p, hi_p,
                                                int(limit[ax]), float(2 * along_px + 1))
+    if code in (5, 6) and reach_again:  # an end beyond the dense stretch: looked for once more, twice as far
+        return track_line(read, predicted_ends_uv, K, gate_px, 2 * along_px, min_step, why, reach_again=False)
     if code:
         return decline(DECLINED[code])
     a_lo = 0.0 if first == 0 else float(first)  # the run's outer pixel boundaries
