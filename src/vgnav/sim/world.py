@@ -47,6 +47,21 @@ class DoorLandmark:
     faces: np.ndarray | None = None
     sight: np.ndarray | None = None  # (2, 2, 2): per side (front, back) the points sight lines to the posts end at
 
+    def __post_init__(self):
+        # the doorway's frame and, for a thick wall, the face on each side, found once (asked every camera frame)
+        mid, n = self.doorway.midpoint, self.doorway.normal
+        object.__setattr__(self, "_frame", (float(mid[0]), float(mid[1]), float(n[0]), float(n[1])))
+        if self.faces is not None and len(self.faces) >= 2:
+            along = (self.faces[:, :, :2].mean(axis=1) - mid) @ n
+            object.__setattr__(self, "_face_sides", (self.faces[int(np.argmax(along))], self.faces[int(np.argmax(-along))]))
+        else:
+            object.__setattr__(self, "_face_sides", None)
+
+    def _in_front(self, eye_xy) -> bool:
+        """Whether ``eye_xy`` lies on the doorway's front side (its normal's)."""
+        mx, my, nx, ny = self._frame
+        return (float(eye_xy[0]) - mx) * nx + (float(eye_xy[1]) - my) * ny >= 0
+
     def sight_points(self, eye_xy) -> np.ndarray:
         """Where a sight line from ``eye_xy`` to each post of its face ends (2, 2): the post moved
         ``post_inset_m`` into free space on the eye's side, as the door places test it
@@ -54,17 +69,13 @@ class DoorLandmark:
         place it is promised from; the posts themselves without ``sight``."""
         if self.sight is None:
             return self.posts_facing(eye_xy)[:, :2]
-        front = (np.asarray(eye_xy, float) - self.doorway.midpoint) @ self.doorway.normal >= 0
-        return self.sight[0 if front else 1]
+        return self.sight[0 if self._in_front(eye_xy) else 1]
 
     def posts_facing(self, eye_xy) -> np.ndarray:
         """The posts of the face on the side of ``eye_xy`` (the only face of a thin wall)."""
-        if self.faces is None or len(self.faces) < 2:
+        if self._face_sides is None:
             return self.posts
-        n = self.doorway.normal
-        side = 1.0 if (np.asarray(eye_xy, float) - self.doorway.midpoint) @ n >= 0 else -1.0
-        mids = self.faces[:, :, :2].mean(axis=1)
-        return self.faces[int(np.argmax((mids - self.doorway.midpoint) @ (side * n)))]
+        return self._face_sides[0 if self._in_front(eye_xy) else 1]
 
     @property
     def thickness_m(self) -> float:

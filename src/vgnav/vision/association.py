@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.detection import match_line, post_edges
@@ -115,31 +116,64 @@ def gate_from_uncertainty(points_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_
     ``+-k sigma``; the heading about the vertical through the optical centre), the largest displacement of
     the points' images (px) and of the direction between the first two (deg) along each axis, summed over
     the three axes (the errors may come together: 0.3 m off *and* 5 deg turned), added to ``floor``."""
-    P = np.atleast_2d(np.asarray(points_w, float))
-    R, e = wTc[:3, :3], wTc[:3, 3]
-    # the believed pose and the six sigma poses at once: heading turns about the vertical through e, shifts in xy
-    turn = k * sigma_theta_rad * np.array([0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -1.0])
-    shift = k * sigma_xy_m * np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1], [0, 0], [0, 0]], float)
-    c, s = np.cos(turn), np.sin(turn)
-    rel = np.repeat((P - e)[None], 7, axis=0)
-    rel[:, :, :2] -= shift[:, None, :]
-    # camera coordinates: (Rz R)^T rel = R^T Rz^T rel
-    x = c[:, None] * rel[:, :, 0] + s[:, None] * rel[:, :, 1]
-    y = -s[:, None] * rel[:, :, 0] + c[:, None] * rel[:, :, 1]
-    Pc = np.stack([x, y, rel[:, :, 2]], axis=-1) @ R  # (7, N, 3)
-    if np.any(Pc[:, :, 2] <= 1e-6):  # a point behind the camera from one of the poses: no bound
+    P = np.ascontiguousarray(np.atleast_2d(np.asarray(points_w, float)))
+    wTc = np.ascontiguousarray(wTc, float)
+    ok, px, deg = _sigma_displacements(P, wTc, K.fx_px, K.fy_px, K.cx_px, K.cy_px, float(sigma_xy_m),
+                                       float(sigma_theta_rad), float(k))
+    if not ok:  # a point behind the camera from one of the poses: no bound
         return Gate(math.inf, 90.0)
-    uv = np.stack([K.fx_px * Pc[:, :, 0] / Pc[:, :, 2] + K.cx_px, K.fy_px * Pc[:, :, 1] / Pc[:, :, 2] + K.cy_px], axis=-1)
-    moved = np.linalg.norm(uv[1:] - uv[0][None], axis=2).max(axis=1)  # (6,)
-    disp = np.maximum(moved[0::2], moved[1::2])
-    if len(P) > 1:
-        d = uv[:, 1] - uv[:, 0]
-        ang = np.arctan2(d[:, 1], d[:, 0])
-        a = np.degrees(np.abs(np.remainder(ang[1:] - ang[0] + math.pi / 2, math.pi) - math.pi / 2))
-        rot = np.maximum(a[0::2], a[1::2])
-    else:
-        rot = np.zeros(3)
-    return Gate(floor.px + float(disp.sum()), floor.deg + float(rot.sum()))
+    return Gate(floor.px + px, floor.deg + deg)
+
+
+@njit(cache=True)
+def _sigma_displacements(P, wTc, fx, fy, cx, cy, sigma_xy_m, sigma_theta_rad, k):
+    """:func:`gate_from_uncertainty`'s sums: ``(ok, px, deg)``, ``ok`` False when a point is behind the camera from
+    one of the poses. The poses: the believed one, then x, y moved by ``+-k sigma_xy``, then the heading turned by
+    ``+-k sigma_theta`` about the vertical through the optical centre."""
+    n = P.shape[0]
+    uv = np.empty((7, n, 2))
+    ex, ey, ez = wTc[0, 3], wTc[1, 3], wTc[2, 3]
+    for q in range(7):
+        dx = dy = turn = 0.0
+        if q == 1:
+            dx = k * sigma_xy_m
+        elif q == 2:
+            dx = -k * sigma_xy_m
+        elif q == 3:
+            dy = k * sigma_xy_m
+        elif q == 4:
+            dy = -k * sigma_xy_m
+        elif q == 5:
+            turn = k * sigma_theta_rad
+        elif q == 6:
+            turn = -k * sigma_theta_rad
+        c, s = math.cos(turn), math.sin(turn)
+        for i in range(n):
+            rx, ry, rz = P[i, 0] - ex - dx, P[i, 1] - ey - dy, P[i, 2] - ez
+            x, y = c * rx + s * ry, -s * rx + c * ry  # camera coordinates: (Rz R)^T rel = R^T Rz^T rel
+            X = x * wTc[0, 0] + y * wTc[1, 0] + rz * wTc[2, 0]
+            Y = x * wTc[0, 1] + y * wTc[1, 1] + rz * wTc[2, 1]
+            Z = x * wTc[0, 2] + y * wTc[1, 2] + rz * wTc[2, 2]
+            if Z <= 1e-6:
+                return False, 0.0, 0.0
+            uv[q, i, 0] = fx * X / Z + cx
+            uv[q, i, 1] = fy * Y / Z + cy
+    px = 0.0
+    deg = 0.0
+    for axis in range(3):  # per axis the larger of the two sigma poses' displacements, summed over the axes
+        worst = 0.0
+        worst_rot = 0.0
+        for q in (1 + 2 * axis, 2 + 2 * axis):
+            for i in range(n):
+                worst = max(worst, math.hypot(uv[q, i, 0] - uv[0, i, 0], uv[q, i, 1] - uv[0, i, 1]))
+            if n > 1:
+                a0 = math.atan2(uv[0, 1, 1] - uv[0, 0, 1], uv[0, 1, 0] - uv[0, 0, 0])
+                a = math.atan2(uv[q, 1, 1] - uv[q, 0, 1], uv[q, 1, 0] - uv[q, 0, 0])
+                r = (a - a0 + math.pi / 2) % math.pi - math.pi / 2
+                worst_rot = max(worst_rot, math.degrees(abs(r)))
+        px += worst
+        deg += worst_rot
+    return True, px, deg
 
 
 
