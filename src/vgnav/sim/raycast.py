@@ -285,33 +285,51 @@ def profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_s
     n = index.shape[0]
     out = np.empty((n, length), np.uint8)
     r = kernel.shape[0] // 2
-    acc = np.empty(3, np.float32)
-    row = np.empty(3, np.float32)
+    span = 2 * r + 1
+    rows = np.empty((span, length, 3), np.float32)  # per blur row a, per profile pixel: its horizontal sum
+    if axis == 0:
+        runs = np.empty((length + 2 * r, 3), np.float32)  # a column profile: row j's horizontal sum, once per row
     for k in range(n):
+        if axis == 0:
+            i = index[k]
+            for q in range(length + 2 * r):
+                jj = min(max(start[k] + q - r, 0), height - 1)
+                for ch in range(3):
+                    runs[q, ch] = np.float32(0.0)
+                for b in range(-r, r + 1):
+                    ii = min(max(i + b, 0), width - 1)
+                    wb = kernel[b + r]
+                    for ch in range(3):
+                        runs[q, ch] += wb * rgb[jj * width + ii, ch]
+            for t in range(length):
+                for a in range(span):
+                    for ch in range(3):
+                        rows[a, t, ch] = runs[t + a, ch]
+        else:
+            j = index[k]
+            for a in range(span):
+                jj = min(max(j + a - r, 0), height - 1)
+                for t in range(length):
+                    i = start[k] + t
+                    for ch in range(3):
+                        rows[a, t, ch] = np.float32(0.0)
+                    for b in range(-r, r + 1):
+                        ii = min(max(i + b, 0), width - 1)
+                        wb = kernel[b + r]
+                        for ch in range(3):
+                            rows[a, t, ch] += wb * rgb[jj * width + ii, ch]
         for t in range(length):
             if axis == 0:
                 i, j = index[k], start[k] + t
             else:
                 i, j = start[k] + t, index[k]
-            for ch in range(3):
-                acc[ch] = np.float32(0.0)
-            for a in range(-r, r + 1):
-                jj = min(max(j + a, 0), height - 1)
-                for ch in range(3):
-                    row[ch] = np.float32(0.0)
-                for b in range(-r, r + 1):
-                    ii = min(max(i + b, 0), width - 1)
-                    q = jj * width + ii
-                    wb = kernel[b + r]
-                    for ch in range(3):
-                        row[ch] += wb * rgb[q, ch]
-                wa = kernel[a + r]
-                for ch in range(3):
-                    acc[ch] += wa * row[ch]
             d = bank[offset + j * width + i] * noise_sigma
             g = 0
             for ch in range(3):
-                v = acc[ch] + d + 0.5
+                acc = np.float32(0.0)
+                for a in range(span):  # the vertical sum of the rows' horizontal sums, as OpenCV's separable blur
+                    acc += kernel[a] * rows[a, t, ch]
+                v = acc + d + 0.5
                 c = 255 if v >= 255.0 else (0 if v <= 0.0 else int(v))
                 g += c * (GREY_R if ch == 0 else (GREY_G if ch == 1 else GREY_B))
             out[k, t] = (g + (1 << (GREY_SHIFT - 1))) >> GREY_SHIFT
