@@ -15,8 +15,11 @@ image's there, :class:`~vgnav.sim.render.RenderedFrame`), the whole frame when t
 it. Every doorway the prediction has in view competes for the posts found (all doors look alike); one not
 attended whose posts are predicted beyond the image's edge competes by its gate alone. A landmark recognised in the last
 frames is *tracked*: the prediction is moved by the last frame's innovation and the gate is the small
-``track_gate``; one not seen for ``track_frames`` frames is looked for again in the gate its pose
-uncertainty gives. That uncertainty grows with the odometry driven since the last *fix*: a landmark found
+``track_gate``, and it is found again by moving edges (:mod:`vgnav.vision.moving_edges`: short profiles across
+its predicted edges, only their pixels rendered), the windows' detector deciding where the tracker declines; a
+tracked doorway predicted at or beyond the image's edge keeps its track (it is not looked for afresh while
+out of view). One not seen for ``track_frames`` frames is looked for again in the gate its pose uncertainty
+gives. That uncertainty grows with the odometry driven since the last *fix*: a landmark found
 within ``FIX_INNOVATION_PX`` of where it was predicted (a wall line confirms the heading; a doorway, or two
 walls at an angle, the position too). What it looked for and could not name is listed with the reason (``not_found``,
 ``ambiguous``) in the measurement's ``missing``.
