@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["cast_samples", "shade_pixels", "expose", "profile_grey", "claim_boxes", "texture_table", "TEXTURE_TEXEL_M",
+__all__ = ["cast_samples", "shade_pixels", "expose", "profile_grey", "claim_boxes", "claim_profiles", "texture_table", "TEXTURE_TEXEL_M",
            "TEXTURE_SIZE"]
 
 TEXTURE_SIZE = 512
@@ -269,6 +269,26 @@ def claim_boxes(done, boxes):
     return out[:n]
 
 
+@njit(cache=True)
+def claim_profiles(done, axis, index, start, length, pad):
+    """:func:`claim_boxes` for the pixels ``profile_grey``'s profiles read: each profile grown by ``pad`` (the blur's
+    reach) on every side, clipped to the image."""
+    height, width = done.shape
+    boxes = np.empty((index.shape[0], 4), np.int64)
+    for k in range(index.shape[0]):
+        lo, hi = index[k] - pad, index[k] + pad + 1
+        s0, s1 = start[k] - pad, start[k] + length + pad
+        if axis == 0:
+            boxes[k, 0], boxes[k, 1], boxes[k, 2], boxes[k, 3] = lo, s0, hi, s1
+        else:
+            boxes[k, 0], boxes[k, 1], boxes[k, 2], boxes[k, 3] = s0, lo, s1, hi
+        boxes[k, 0] = min(max(boxes[k, 0], 0), width)
+        boxes[k, 2] = min(max(boxes[k, 2], 0), width)
+        boxes[k, 1] = min(max(boxes[k, 1], 0), height)
+        boxes[k, 3] = min(max(boxes[k, 3], 0), height)
+    return claim_boxes(done, boxes)
+
+
 GREY_R, GREY_G, GREY_B, GREY_SHIFT = 9798, 19235, 3735, 15
 """OpenCV's fixed-point RGB to grey for 8-bit images: ``(R 9798 + G 19235 + B 3735 + 2^14) >> 15``."""
 
@@ -289,6 +309,10 @@ def profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_s
     rows = np.empty((span, length, 3), np.float32)  # per blur row a, per profile pixel: its horizontal sum
     if axis == 0:
         runs = np.empty((length + 2 * r, 3), np.float32)  # a column profile: row j's horizontal sum, once per row
+    else:
+        r_lo, c_lo = index.min() - r if n else 0, start.min() if n else 0
+        cache = np.empty((index.max() + r - r_lo + 1 if n else 1, start.max() + length - c_lo if n else 1, 3), np.float32)
+        have = np.zeros(cache.shape[:2], np.bool_)
     for k in range(n):
         if axis == 0:
             i = index[k]
@@ -305,19 +329,25 @@ def profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_s
                 for a in range(span):
                     for ch in range(3):
                         rows[a, t, ch] = runs[t + a, ch]
-        else:
+        else:  # a row profile: neighbouring rows' profiles share their horizontal sums (cache, once each)
             j = index[k]
             for a in range(span):
-                jj = min(max(j + a - r, 0), height - 1)
+                jr = j + a - r
+                jj = min(max(jr, 0), height - 1)
                 for t in range(length):
                     i = start[k] + t
-                    for ch in range(3):
-                        rows[a, t, ch] = np.float32(0.0)
-                    for b in range(-r, r + 1):
-                        ii = min(max(i + b, 0), width - 1)
-                        wb = kernel[b + r]
+                    ci, cj = i - c_lo, jr - r_lo
+                    if not have[cj, ci]:
                         for ch in range(3):
-                            rows[a, t, ch] += wb * rgb[jj * width + ii, ch]
+                            cache[cj, ci, ch] = np.float32(0.0)
+                        for b in range(-r, r + 1):
+                            ii = min(max(i + b, 0), width - 1)
+                            wb = kernel[b + r]
+                            for ch in range(3):
+                                cache[cj, ci, ch] += wb * rgb[jj * width + ii, ch]
+                        have[cj, ci] = True
+                    for ch in range(3):
+                        rows[a, t, ch] = cache[cj, ci, ch]
         for t in range(length):
             if axis == 0:
                 i, j = index[k], start[k] + t

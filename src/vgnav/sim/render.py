@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.floorplan.door_frame import FRAME_WIDTH_M, frame_walls
-from vgnav.sim.raycast import (cast_samples, claim_boxes, claim_window, expose, profile_grey, shade_pixels, texture_table,
+from vgnav.sim.raycast import (cast_samples, claim_profiles, claim_window, expose, profile_grey, shade_pixels, texture_table,
                                window_indices)
 from vgnav.vision.camera import CameraIntrinsics
 
@@ -271,12 +271,8 @@ class RenderedFrame:
         edge it follows, not a window round it."""
         index = np.ascontiguousarray(index, np.int64)
         start = np.ascontiguousarray(start, np.int64)
-        H, W, pad = self.H, self.W, self._pad
-        lo, hi = index - pad, index + pad + 1
-        s0, s1 = start - pad, start + length + pad
-        boxes = (np.column_stack([lo, s0, hi, s1]) if axis == 0 else np.column_stack([s0, lo, s1, hi]))
-        np.clip(boxes, 0, np.array([W, H, W, H]), out=boxes)
-        self._shade_pixels(claim_boxes(self._done, boxes))
+        H, W = self.H, self.W
+        self._shade_pixels(claim_profiles(self._done, int(axis), index, start, int(length), self._pad))
         o = self.renderer.options
         return profile_grey(self._rgb, W, H, int(axis), index, start, int(length), self.renderer.blur_kernel,
                             float(o.pixel_noise_px), self.renderer._noise, self._offset)

@@ -327,47 +327,58 @@ MIN_POST_SITES = 12  # rows on which the post's edge must be found
 MIN_FLOOR_SITES = 6  # columns (or rows) on which the floor line beside it must be
 
 
-def _across(read, K: CameraIntrinsics, a, b, gate_px: float, polarity: float):
-    """Sites at every pixel along the image segment ``a``-``b``'s dominant axis, a profile across it at each:
-    ``(s, t, has, b_pred, ax)``: the sites' pixel centres along the axis, their edges across it (:func:`site_edges`,
-    of ``polarity``), whether found, the predicted position, the axis (0: u)."""
-    d = b - a
-    ax = 0 if abs(d[0]) >= abs(d[1]) else 1
-    bx = 1 - ax
-    limit = (K.width_px, K.height_px)
+def _across(read, K: CameraIntrinsics, a, b, gate_px: float, polarity: float, min_sites: int):
+    """The edge along the image segment ``a``-``b`` (2-tuples of floats): sites at every pixel along its dominant
+    axis, a profile across at each (:func:`site_edges`, of ``polarity``), the line fitted (:func:`edge_line`).
+    ``(ax, c0, c1, s_lo, s_hi)``: the axis (0: u), the line ``b = c0 + c1 a`` across it and the extreme inlier
+    sites' pixel centres along it; None with fewer than ``min_sites`` inliers."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    ax = 0 if abs(dx) >= abs(dy) else 1
+    da, db = (dx, dy) if ax == 0 else (dy, dx)
+    a_a, a_b = (a[0], a[1]) if ax == 0 else (a[1], a[0])
+    limit_a, limit_b = (K.width_px, K.height_px) if ax == 0 else (K.height_px, K.width_px)
     g = math.ceil(gate_px)
     length = 2 * g + 4
-    lo, hi = sorted((a[ax], b[ax]))
-    idx = np.arange(max(0, math.ceil(lo)), min(limit[ax] - 1, math.floor(hi)) + 1, dtype=np.int64)
-    if not len(idx) or limit[bx] < length:
+    lo, hi = (a_a, a_a + da) if da >= 0 else (a_a + da, a_a)
+    first, last = max(0, math.ceil(lo)), min(limit_a - 1, math.floor(hi))
+    if last < first or limit_b < length:
         return None
+    idx = np.arange(first, last + 1, dtype=np.int64)
     s = idx + 0.5
-    b_pred = a[bx] + (s - a[ax]) * (d[bx] / d[ax])
-    start = np.clip(np.floor(b_pred).astype(np.int64) - g - 1, 0, limit[bx] - length)
-    t, has, _ = site_edges(read(ax, idx, start, length), start, b_pred, float(gate_px), float(MIN_STEP), polarity)
-    return s, t, has, b_pred, ax
+    b_pred = a_b + (s - a_a) * (db / da)
+    start = np.clip(np.floor(b_pred).astype(np.int64) - g - 1, 0, limit_b - length)
+    n, c0, c1, s_lo, s_hi = edge_line(read(ax, idx, start, length), start, s, b_pred, float(gate_px), float(MIN_STEP),
+                                      float(polarity))
+    return None if n < min_sites else (ax, c0, c1, s_lo, s_hi)
 
 
-def _robust_line(s, t, has, b_pred):
-    """``(c0, c1, inliers)`` of ``t = c0 + c1 s`` on the sites with an edge: from the prediction shifted by the
-    median offset, then least squares on the sites within ``INLIER_PX``; None with fewer than 3."""
+@njit(cache=True)
+def edge_line(grey, start, s, b_pred, gate_px, min_step, polarity):
+    """:func:`_across`'s core: the sites' edges (:func:`site_edges`) and the line ``t = c0 + c1 s`` through them, from
+    the prediction shifted by the median offset, then least squares on the sites within ``INLIER_PX``, three
+    times. ``(n, c0, c1, s_lo, s_hi)``: the inliers' count (-1 with fewer than 3), the line, the inliers' extreme
+    sites."""
+    t, has, _ = site_edges(grey, start, b_pred, gate_px, min_step, polarity)
     if has.sum() < 3:
-        return None
+        return -1, 0.0, 0.0, 0.0, 0.0
     off = t - b_pred
-    inl = has & (np.abs(off - np.median(off[has])) <= 2 * INLIER_PX)
+    med = np.median(off[has])
+    inl = has & (np.abs(off - med) <= 2 * INLIER_PX)
+    c0, c1 = 0.0, 0.0
     for _ in range(3):
         if inl.sum() < 3:
-            return None
+            return -1, 0.0, 0.0, 0.0, 0.0
         c0, c1 = _fit(s, t, inl)
         inl = has & (np.abs(t - c0 - c1 * s) <= INLIER_PX)
     if inl.sum() < 3:
-        return None
+        return -1, 0.0, 0.0, 0.0, 0.0
     c0, c1 = _fit(s, t, inl)
-    return c0, c1, inl
+    on = s[inl]
+    return int(inl.sum()), c0, c1, on.min(), on.max()
 
 
-def _uv(ax: int, a: float, b: float) -> np.ndarray:
-    return np.array([a, b]) if ax == 0 else np.array([b, a])
+def _uv(ax: int, a: float, b: float) -> tuple[float, float]:
+    return (a, b) if ax == 0 else (b, a)
 
 
 def track_post(read, contact_uv, top_uv, outward_uv, floor_out_uv, K: CameraIntrinsics, gate_px: float, gate_deg: float):
@@ -375,40 +386,37 @@ def track_post(read, contact_uv, top_uv, outward_uv, floor_out_uv, K: CameraIntr
     the post: the door frame's inner vertical edge, the dark frame on the outer side, and the wall's floor line
     beside it): profiles across the predicted post (``contact_uv`` up towards ``top_uv``) on each pixel row from
     ``POST_CLEAR_PX`` to ``POST_LOOK_PX`` above the contact, the frame's side darker (``outward_uv``), and across the
-    floor line beside it (towards ``floor_out_uv``) as far out; each edge fitted (:func:`_robust_line`). The post's
+    floor line beside it (towards ``floor_out_uv``) as far out; each edge fitted (:func:`edge_line`). The post's
     floor contact is where the two lines meet: ``(contact (2,), floor_ends_uv (2, 2))``, or None when either edge is
     not clearly there (fewer than ``MIN_POST_SITES`` / ``MIN_FLOOR_SITES`` sites on it), the post's direction is off
     the prediction by more than ``gate_deg`` (plus the angle a pixel makes over its length), or the contact is more
     than ``gate_px`` from the predicted one."""
-    c = np.asarray(contact_uv, float)
+    cx, cy = float(contact_uv[0]), float(contact_uv[1])
     parts = []
-    for far, frame_side in ((np.asarray(top_uv, float), True), (np.asarray(floor_out_uv, float), False)):
-        v = far - c
-        n = float(np.hypot(*v))
-        if not n > POST_CLEAR_PX or not np.all(np.isfinite(v)):
+    for far, frame_side in ((top_uv, True), (floor_out_uv, False)):
+        vx, vy = float(far[0]) - cx, float(far[1]) - cy
+        n = math.hypot(vx, vy)
+        if not (n > POST_CLEAR_PX and math.isfinite(n)):
             return None
-        v = v / n
-        a, b = c + POST_CLEAR_PX * v, c + min(n, POST_LOOK_PX) * v
+        vx, vy = vx / n, vy / n
+        reach = min(n, POST_LOOK_PX)
+        a, b = (cx + POST_CLEAR_PX * vx, cy + POST_CLEAR_PX * vy), (cx + reach * vx, cy + reach * vy)
         polarity = 0.0
         if frame_side:  # across the post: darker onwards when the frame lies onwards along the profile
-            ax = 0 if abs(v[0]) >= abs(v[1]) else 1
-            polarity = -1.0 if float(np.asarray(outward_uv, float)[1 - ax]) > 0 else 1.0
-        got = _across(read, K, a, b, gate_px, polarity)
+            polarity = -1.0 if float(outward_uv[1 if abs(vx) >= abs(vy) else 0]) > 0 else 1.0
+        got = _across(read, K, a, b, gate_px, polarity, MIN_POST_SITES if frame_side else MIN_FLOOR_SITES)
         if got is None:
             return None
-        s, t, has, b_pred, ax = got
-        line = _robust_line(s, t, has, b_pred)
-        if line is None or line[2].sum() < (MIN_POST_SITES if frame_side else MIN_FLOOR_SITES):
-            return None
-        c0, c1, inl = line
-        ends = np.array([_uv(ax, s[inl].min(), c0 + c1 * s[inl].min()), _uv(ax, s[inl].max(), c0 + c1 * s[inl].max())])
+        ax, c0, c1, s_lo, s_hi = got
+        p0, p1 = _uv(ax, s_lo, c0 + c1 * s_lo), _uv(ax, s_hi, c0 + c1 * s_hi)
         if frame_side:
-            d_found = ends[1] - ends[0]
-            length = float(np.hypot(*d_found))
-            cos = abs(float(d_found @ v)) / max(length, 1e-12)
+            ex, ey = p1[0] - p0[0], p1[1] - p0[1]
+            length = math.hypot(ex, ey)
+            cos = abs(ex * vx + ey * vy) / max(length, 1e-12)
             if cos < math.cos(math.radians(gate_deg) + math.atan(1.0 / max(length, 1.0))):
                 return None
-        parts.append(ends)
+        parts.append(np.array([p0, p1]))
+    c = np.array([cx, cy])
     (p, q), (r, w) = parts
     d1, d2 = q - p, w - r
     den = d1[0] * d2[1] - d1[1] * d2[0]
