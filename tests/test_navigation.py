@@ -102,6 +102,35 @@ def test_odometry_alone_is_limited(robot):
             assert math.dist(run.trajectory[-1, 1:3], goal) < 0.05
 
 
+def test_a_fix_far_off_the_estimate_is_an_outlier(robot):
+    """GoTo blends in fixes near its estimate and leaves out one far off it (a far wall's line giving a pose metres
+    away): fed the true pose plus 1 m every third frame, it arrives as if those frames had given no fix; with every
+    fix 1 m off, it runs on odometry and fails no_fix once the budget is spent, rather than follow the outlier."""
+    from shapely.geometry import box
+
+    from vgnav import FloorPlan
+    from vgnav.navigation.executor import Fix
+
+    world = World(FloorPlan(box(-5, -5, 5, 5)))
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    for every, goal, ok in ((3, (3.0, 0.5), True), (1, (3.0, 0.5), False)):
+        sim = SimulatedRobot(robot, RobotState(0.0, 0.0, 0.0))
+        frames = [0]
+
+        def fix(ctx, estimate=None, sim=sim, every=every):
+            frames[0] += 1
+            s = sim.state
+            off = 1.0 if frames[0] % every == 0 else 0.0
+            return Fix(np.array([s.x_m + off, s.y_m]), s.theta_rad, 1.0)
+
+        go = GoTo(robot, (0.0, 0.0, 0.0), goal, None, max_m=2.0, fix=fix)
+        run = run_process(world, sim, sensor, go, max_time_s=60.0)
+        assert (run.status == "succeeded") is ok and (ok or run.reason == "no_fix"), run.reason
+        assert go.rejected > 0
+        if ok:
+            assert math.dist(run.trajectory[-1, 1:3], goal) < 0.05
+
+
 def test_the_last_stretch_keeps_to_the_robots_limits(robot):
     """GoTo's pan, turn and speed commands stay within the robot configuration's limits (a slower robot
     than the default gets slower commands), and it still arrives."""

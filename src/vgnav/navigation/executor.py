@@ -156,6 +156,11 @@ def door_fix(robot_cfg, world, door_id: str, tilt_rad: float | None = None):
     return fix
 
 
+FIX_GATE_M, FIX_GATE_PER_M = 0.1, 0.1
+"""A fix farther from the estimate than ``FIX_GATE_M`` plus ``FIX_GATE_PER_M`` per metre driven since the last full
+fix (the estimate's own drift), divided by the square root of the fix's weight (its landmarks' distance: 0.1 m
+within FIX_NEAR_M, 0.25 m at 5 m, before any drift), is an outlier and is not blended in: a short far wall line seen
+at a few pixels' precision gives a heading, and so a position, off by metres."""
 FIX_NEAR_M = 2.0
 FIX_FAR_M = 5.0  # fixes from a doorway's posts farther than this are not used (two points: their bearings too close)
 LOOK_MIN_M = 1.0  # the last stretch looks at landmarks not so near that their features fill the image
@@ -259,7 +264,7 @@ class GoTo(Process):
 
     The robot's pose comes from ``fix(ctx, estimate)`` whenever that gives one (a :class:`Fix`: a landmark's
     features fixing it; each fix is blended into the estimate with ``fix_gain`` times its weight, a low-pass
-    against pixel noise; a fix across one wall line only in its heading and along the line's normal), and
+    against pixel noise, unless it lies farther off the estimate than the outlier gate ``FIX_GATE_M``; a fix across one wall line only in its heading and along the line's normal), and
     in between from odometry since the last fix (the first fix: ``origin``, the robot's known pose when
     GoTo starts, itself the end of the last strategy). Odometry since the last full fix has one budget:
     each metre driven with no fix counts ``1 / max_m`` of it, each metre driven while fixes across a wall
@@ -304,6 +309,7 @@ class GoTo(Process):
         self._given_up = np.full(n_look, -math.inf)  # the travel (m) at which each look point last gave no fix
         self._looking, self._look_since_m = None, 0.0
         self.fixes = 0  # frames with a fix (full or across a line)
+        self.rejected = 0  # fixes left out as outliers (FIX_GATE_M)
         self.odometry_m = 0.0  # the longest run on odometry between full fixes
 
     def _look_target(self, xy, th, travel_m):
@@ -360,6 +366,14 @@ class GoTo(Process):
     def tick(self, ctx):
         p = ctx.proprio
         got = self.fix(ctx, self.pose(ctx)) if self.fix is not None else None
+        if got is not None:  # a fix far off the estimate is an outlier (FIX_GATE_M), not blended
+            xy, th = self.pose(ctx)
+            off = np.asarray(got[0], float) - xy
+            n = _normal(got)
+            gate = (FIX_GATE_M + FIX_GATE_PER_M * max(p.travel_m - self.travel_at_fix, 0.0)) / math.sqrt(got[2])
+            if (abs(float(n @ off)) if n is not None else float(np.hypot(*off))) > gate:
+                got = None
+                self.rejected += 1
         if got is not None:  # blend the fix into the estimate (a low-pass against pixel noise)
             fxy, ft, weight = np.asarray(got[0], float), got[1], got[2]
             n = _normal(got)
