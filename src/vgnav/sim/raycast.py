@@ -225,16 +225,9 @@ def expose(rgb, pixels, noise_sigma, bank, offset, out):
 def claim_window(done, x0, y0, x1, y1):
     """The indices (row by row, of an image ``done.shape[1]`` wide) of the pixels of ``[y0, y1) x [x0, x1)`` not yet
     ``done``, marked done."""
-    width = done.shape[1]
-    out = np.empty((y1 - y0) * (x1 - x0), np.int64)
-    n = 0
-    for j in range(y0, y1):
-        for i in range(x0, x1):
-            if not done[j, i]:
-                done[j, i] = True
-                out[n] = j * width + i
-                n += 1
-    return out[:n]
+    box = np.empty((1, 4), np.int64)
+    box[0, 0], box[0, 1], box[0, 2], box[0, 3] = x0, y0, x1, y1
+    return claim_boxes(done, box)
 
 
 @njit(cache=True)

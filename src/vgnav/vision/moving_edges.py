@@ -1,23 +1,29 @@
-"""Moving edges: a tracked wall/floor line followed by short profiles across it, not by detecting a window round it.
+"""Moving edges: a tracked landmark found again by short profiles across its predicted edges, not by detecting a
+window round it.
 
-A line recognised in the last frames is predicted within a few pixels (:class:`~vgnav.sim.rendered_sensor.Recognition`
-moves the map's prediction by the last innovation). As in ViSP's moving-edge tracker (vpMe, vpMeLine), it is
-then found again by looking across the predicted line only: at *sites* along it, a profile of grey levels
-across the line, ``gate_px`` either side of the prediction, gives the edge as the strongest grey-level step,
-of the polarity most sites have (a door frame's dark strip beside a post turns the step round: it is not the wall's
-floor line, and the line ends there, as a line segment detector's does). The line is the least-squares
-fit of the sites' edges, outliers (over ``INLIER_PX`` off) left out.
+A landmark recognised in the last frames is predicted within a few pixels
+(:class:`~vgnav.sim.rendered_sensor.Recognition` moves the map's prediction by the last innovation). As in ViSP's
+moving-edge tracker (vpMe, vpMeLine), it is then found again by looking across its predicted edges only: at
+*sites* along an edge, a profile of grey levels across it, ``gate_px`` either side of the prediction, gives the
+edge as the strongest grey-level step. The edge is the least-squares fit of the sites' steps, outliers (over
+``INLIER_PX`` off) left out.
 
-Sites run along the line's dominant image axis (a profile is a pixel column for a line nearer horizontal, a
-row otherwise), one every ``SPACING_PX`` and one every pixel within ``along_px`` of each predicted end, so
-that the line's ends are found to a pixel: an end is where the run of sites with the edge stops (gaps of up
-to ``GAP_PX`` bridged), on the image's border when the run reaches it.
+A wall/floor line (:func:`track_line`): the steps of the polarity most sites have (a door frame's dark strip
+beside a post turns the step round: it is not the wall's floor line, and the line ends there, as a line segment
+detector's does). Sites run along the line's dominant image axis (a profile is a pixel column for a line nearer
+horizontal, a row otherwise), one every ``SPACING_PX`` and one every pixel within ``along_px`` of each predicted
+end, so that the line's ends are found to a pixel: an end is where the run of sites with the edge stops (gaps of
+up to ``GAP_PX`` bridged), on the image's border when the run reaches it, or at a corner where the next floor
+line turns off (:func:`_corner`).
 
-The tracker only confirms: it returns None, and the caller detects the line afresh (line segments in a window),
-whenever the edge is not clearly there. That is, when fewer than ``MIN_SITES`` sites or less than
-``MIN_INLIER_FRACTION`` of the predicted extent's sites carry it, when the fit is off the prediction by more
-than the gate, or when an end lies in the coarse part (the line ends away from where it was predicted to:
-an occluder, a turn the prediction missed).
+A door post (:func:`track_post`): its inner vertical edge, the frame's side darker, and the wall's floor line
+beside it, meeting at the post's floor contact.
+
+The tracker only confirms: it returns None, and the caller detects the landmark afresh (line segments in a
+window), whenever the edge is not clearly there. For a line: when fewer than ``MIN_SITES`` sites or less than
+``MIN_INLIER_FRACTION`` of the predicted extent carry it, when the fit is off the prediction by more than the
+gate, or when an end is not found where predicted (looked for once more twice as far: an occluder, a turn the
+prediction missed).
 
 ``read(axis, index, start, length)`` gives the grey profiles (N, length) uint8: profile ``k`` from pixel
 ``start[k]`` along axis ``1 - axis`` at pixel ``index[k]`` of ``axis`` (a rendered frame renders just those
@@ -36,7 +42,7 @@ from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.detection import DetectedLine
 from vgnav.vision.lines import line_through_image_points
 
-__all__ = ["track_line", "SPACING_PX", "MIN_STEP", "INLIER_PX", "GAP_PX", "MIN_SITES", "MIN_INLIER_FRACTION"]
+__all__ = ["track_line", "track_post", "SPACING_PX", "MIN_STEP", "INLIER_PX", "GAP_PX", "MIN_SITES", "MIN_INLIER_FRACTION"]
 
 SPACING_PX = 16  # a site every this many pixels along the line, between its ends' dense stretches
 MIN_STEP = 8  # grey levels (of 255): the smallest step between neighbouring pixels that is an edge
