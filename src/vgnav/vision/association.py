@@ -343,10 +343,9 @@ def tracked_pair(read, predicted, wTc: np.ndarray, K: CameraIntrinsics, width_m:
     """A tracked doorway's posts found again by moving edges (:func:`~vgnav.vision.moving_edges.track_post`, each
     in ``gate``, ``read`` giving the image's grey profiles), as :func:`door_pairs` would keep the pair: each post's
     frame on its outer side, the wall's floor line at both corners running along the line through the feet, the
-    feet the doorway's width apart on the floor and (given ``depth``) at its distance; not the floor running on
-    between the feet (:func:`_wall_between`), which the doorway passed when it was acquired and which a pair of
-    tracked posts, each within the 8 px track gate, cannot fail unseen. The pair (2, 2), or None when the tracker
-    cannot confirm it (the caller then detects the posts afresh)."""
+    feet the doorway's width apart on the floor and (given ``depth``) at its distance. The floor running on between
+    the feet (:func:`_wall_between`) was checked when the doorway was acquired and is not checked again here. The
+    pair (2, 2), or None when the tracker cannot confirm it (the caller then detects the posts afresh)."""
     from vgnav.vision.moving_edges import track_post
 
     feet = []
