@@ -304,9 +304,8 @@ class Recognition:
         for ln in predicted.lines:
             track = self._track(ln.landmark_id)
             ends = ln.ends_uv if track is None else track(ln.ends_uv)
-            floor_w = _floor_points(ln.ends_uv, believed, K)
             gate = self.track_gate if track is not None else gate_from_uncertainty(
-                floor_w, believed, K, sxy, sth, self.uncertainty.k)
+                _floor_points(ln.ends_uv, believed, K), believed, K, sxy, sth, self.uncertainty.k)
             found = (track_line(looks.frame.profiles, ends, K, gate.px, gate.px)
                      if track is not None and self.moving_edges else None)
             if found is None:  # not tracked, or the tracker could not confirm it: detected in its gate's windows
