@@ -264,9 +264,9 @@ class GoTo(Process):
 
     The robot's pose comes from ``fix(ctx, estimate)`` whenever that gives one (a :class:`Fix`: a landmark's
     features fixing it; each fix is blended into the estimate with ``fix_gain`` times its weight, a low-pass
-    against pixel noise, unless it lies farther off the estimate than the outlier gate ``FIX_GATE_M``; a fix across one wall line only in its heading and along the line's normal), and
-    in between from odometry since the last fix (the first fix: ``origin``, the robot's known pose when
-    GoTo starts, itself the end of the last strategy). Odometry since the last full fix has one budget:
+    against pixel noise, unless it lies farther off the estimate than the outlier gate ``FIX_GATE_M``; a fix across
+    one wall line only in its heading and along the line's normal), and in between from odometry since the last
+    fix (the first fix: ``origin``, the robot's known pose when GoTo starts, itself the end of the last strategy). Odometry since the last full fix has one budget:
     each metre driven with no fix counts ``1 / max_m`` of it, each metre driven while fixes across a wall
     line come (the last one within ``LOOK_RETRY_M`` of travel) ``1 / max_along_m``; spent, the run fails
     ``no_fix``. The pan looks at one of ``look_at`` (world points of the fixing landmarks: doorways'
@@ -366,18 +366,16 @@ class GoTo(Process):
     def tick(self, ctx):
         p = ctx.proprio
         got = self.fix(ctx, self.pose(ctx)) if self.fix is not None else None
-        if got is not None:  # a fix far off the estimate is an outlier (FIX_GATE_M), not blended
-            xy, th = self.pose(ctx)
-            off = np.asarray(got[0], float) - xy
-            n = _normal(got)
-            gate = (FIX_GATE_M + FIX_GATE_PER_M * max(p.travel_m - self.travel_at_fix, 0.0)) / math.sqrt(got[2])
-            if (abs(float(n @ off)) if n is not None else float(np.hypot(*off))) > gate:
-                got = None
-                self.rejected += 1
-        if got is not None:  # blend the fix into the estimate (a low-pass against pixel noise)
+        if got is not None:
             fxy, ft, weight = np.asarray(got[0], float), got[1], got[2]
             n = _normal(got)
             xy, th = self.pose(ctx)
+            off = fxy - xy
+            gate = (FIX_GATE_M + FIX_GATE_PER_M * max(p.travel_m - self.travel_at_fix, 0.0)) / math.sqrt(weight)
+            if (abs(float(n @ off)) if n is not None else float(np.hypot(*off))) > gate:
+                got = None  # far off the estimate: an outlier (FIX_GATE_M), not blended
+                self.rejected += 1
+        if got is not None:  # blend the fix into the estimate (a low-pass against pixel noise)
             a = self.fix_gain * weight
             est = xy + a * (fxy - xy) if n is None else xy + a * n * (n @ (fxy - xy))
             th = th + a * math.remainder(ft - th, math.tau)

@@ -14,8 +14,8 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["cast_samples", "shade_pixels", "expose", "profile_grey", "claim_boxes", "claim_profiles", "texture_table", "TEXTURE_TEXEL_M",
-           "TEXTURE_SIZE"]
+__all__ = ["cast_samples", "shade_pixels", "expose", "profile_grey", "claim_boxes", "claim_profiles", "texture_table",
+           "TEXTURE_TEXEL_M", "TEXTURE_SIZE"]
 
 TEXTURE_SIZE = 512
 TEXTURE_TEXEL_M = 0.01  # the texture repeats every 5.12 m
@@ -304,7 +304,9 @@ def profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_s
         runs = np.empty((length + 2 * r, 3), np.float32)  # a column profile: row j's horizontal sum, once per row
     else:
         r_lo, c_lo = index.min() - r if n else 0, start.min() if n else 0
-        cache = np.empty((index.max() + r - r_lo + 1 if n else 1, start.max() + length - c_lo if n else 1, 3), np.float32)
+        rows_n = index.max() + r - r_lo + 1 if n else 1
+        cols_n = start.max() + length - c_lo if n else 1
+        cache = np.empty((rows_n, cols_n, 3), np.float32)
         have = np.zeros(cache.shape[:2], np.bool_)
     for k in range(n):
         if axis == 0:

@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.floorplan.door_frame import FRAME_WIDTH_M, frame_walls
-from vgnav.sim.raycast import (cast_samples, claim_profiles, claim_window, expose, profile_grey, shade_pixels, texture_table,
-                               window_indices)
+from vgnav.sim.raycast import (cast_samples, claim_profiles, claim_window, expose, profile_grey, shade_pixels,
+                               texture_table, window_indices)
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = ["RenderOptions", "Renderer", "RenderedFrame", "FLOOR", "CEILING", "NOTHING"]

@@ -205,10 +205,13 @@ class _Grey:
         self.shape = (frame.H, frame.W)
         self._grey = self._done = None  # allocated when first read (a frame followed by moving edges never is)
 
-    def window(self, x0: int, y0: int, x1: int, y1: int) -> np.ndarray:
-        """The grey pixels ``[y0, y1) x [x0, x1)`` (a view), rendered where not yet."""
+    def _allocate(self) -> None:
         if self._grey is None:
             self._grey, self._done = np.zeros(self.shape, np.uint8), np.zeros(self.shape, bool)
+
+    def window(self, x0: int, y0: int, x1: int, y1: int) -> np.ndarray:
+        """The grey pixels ``[y0, y1) x [x0, x1)`` (a view), rendered where not yet."""
+        self._allocate()
         if not self._done[y0:y1, x0:x1].all():
             import cv2
 
@@ -219,8 +222,7 @@ class _Grey:
     def __getitem__(self, index):
         j, i = index
         ja, ia = np.atleast_1d(np.asarray(j)), np.atleast_1d(np.asarray(i))
-        if self._grey is None:
-            self._grey, self._done = np.zeros(self.shape, np.uint8), np.zeros(self.shape, bool)
+        self._allocate()
         if ja.size and not self._done[ja, ia].all():
             columns = np.unique(ia)
             box = (int(ia.max()) - int(ia.min()) + 1) * (int(ja.max()) - int(ja.min()) + 1)

@@ -53,7 +53,8 @@ class DoorLandmark:
         object.__setattr__(self, "_frame", (float(mid[0]), float(mid[1]), float(n[0]), float(n[1])))
         if self.faces is not None and len(self.faces) >= 2:
             along = (self.faces[:, :, :2].mean(axis=1) - mid) @ n
-            object.__setattr__(self, "_face_sides", (self.faces[int(np.argmax(along))], self.faces[int(np.argmax(-along))]))
+            sides = (self.faces[int(np.argmax(along))], self.faces[int(np.argmax(-along))])  # front, back
+            object.__setattr__(self, "_face_sides", sides)
         else:
             object.__setattr__(self, "_face_sides", None)
 

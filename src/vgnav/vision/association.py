@@ -31,7 +31,8 @@ from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.detection import match_line, post_edges
 
 __all__ = ["NOT_FOUND", "AMBIGUOUS", "PoseUncertainty", "Gate", "gate_from_uncertainty", "associate_line",
-           "associate_door", "door_pairs", "tracked_pair", "resolve_doors", "same_pair", "floor_point", "image_of", "AMBIGUOUS_FRACTION"]
+           "associate_door", "door_pairs", "tracked_pair", "resolve_doors", "same_pair", "floor_point", "image_of",
+           "AMBIGUOUS_FRACTION"]
 
 NOT_FOUND, AMBIGUOUS = "not_found", "ambiguous"
 AMBIGUOUS_FRACTION = 0.5  # a second line in the gate at least this long (relative to the first) makes it ambiguous
@@ -356,7 +357,8 @@ def tracked_pair(read, predicted, wTc: np.ndarray, K: CameraIntrinsics, width_m:
             return None
         feet.append(got)
     (ua, floor_a), (ub, floor_b) = feet
-    if (ub - ua) @ np.asarray(predicted["outward"][0], float) >= 0 or (ua - ub) @ np.asarray(predicted["outward"][1], float) >= 0:
+    out_a, out_b = np.asarray(predicted["outward"][0], float), np.asarray(predicted["outward"][1], float)
+    if (ub - ua) @ out_a >= 0 or (ua - ub) @ out_b >= 0:
         return None
     if not (_along_line(floor_a, ua, ub) and _along_line(floor_b, ua, ub)):
         return None

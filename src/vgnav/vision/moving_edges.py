@@ -42,7 +42,8 @@ from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.detection import DetectedLine
 from vgnav.vision.lines import line_through_image_points
 
-__all__ = ["track_line", "track_post", "SPACING_PX", "MIN_STEP", "INLIER_PX", "GAP_PX", "MIN_SITES", "MIN_INLIER_FRACTION"]
+__all__ = ["track_line", "track_post", "SPACING_PX", "MIN_STEP", "INLIER_PX", "GAP_PX", "MIN_SITES",
+           "MIN_INLIER_FRACTION"]
 
 SPACING_PX = 16  # a site every this many pixels along the line, between its ends' dense stretches
 MIN_STEP = 8  # grey levels (of 255): the smallest step between neighbouring pixels that is an edge
@@ -122,7 +123,8 @@ def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, alo
         return decline("off the gate")
     ends_xy = K.to_normalized(ends_uv)
     rho, theta = line_through_image_points(ends_xy[0], ends_xy[1])
-    return DetectedLine(rho, theta, ends_uv, ends_xy, float(np.hypot(*(ends_uv[1] - ends_uv[0]))), ends_uv.reshape(1, 4))
+    length = float(np.hypot(*(ends_uv[1] - ends_uv[0])))
+    return DetectedLine(rho, theta, ends_uv, ends_xy, length, ends_uv.reshape(1, 4))
 
 
 @njit(cache=True)
@@ -183,6 +185,26 @@ def site_edges(grey, start, b_pred, gate_px, min_step, polarity):
 
 
 @njit(cache=True)
+def _robust_fit(s, t, has, b_pred, min_n, rounds):
+    """The line ``t = c0 + c1 s`` through the sites ``has``: from the prediction ``b_pred`` shifted by the sites' median
+    offset (those within ``2 INLIER_PX`` of it), then ``rounds`` times least squares on the sites within ``INLIER_PX``
+    of the last fit, and once more on the final inliers. ``(ok, c0, c1, inliers)``; not ``ok`` when fewer than
+    ``min_n`` sites are left at any step."""
+    off = t - b_pred
+    inl = has & (np.abs(off - np.median(off[has])) <= 2 * INLIER_PX)
+    c0, c1 = 0.0, 0.0
+    for _ in range(rounds):
+        if inl.sum() < min_n:
+            return False, 0.0, 0.0, inl
+        c0, c1 = _fit(s, t, inl)
+        inl = has & (np.abs(t - c0 - c1 * s) <= INLIER_PX)
+    if inl.sum() < min_n:
+        return False, 0.0, 0.0, inl
+    c0, c1 = _fit(s, t, inl)
+    return True, c0, c1, inl
+
+
+@njit(cache=True)
 def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limit, reach_px):
     """The core of :func:`track_line`: from the sites' grey profiles ``grey`` (N, L) (site ``k`` at pixel
     ``idx[k]`` of the line's dominant axis, its profile from pixel ``start[k]`` across, the prediction at
@@ -212,26 +234,9 @@ def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limi
     if count < MIN_SITES:
         return 2, 0, 0, 0.0, 0.0
     # the fit: from the prediction shifted by the median offset, then least squares on the inliers
-    off = np.empty(count)
-    j = 0
-    for k in range(n):
-        if has[k]:
-            off[j] = t[k] - b_pred[k]
-            j += 1
-    med = np.median(off)
-    inl = np.zeros(n, np.bool_)
-    for k in range(n):
-        inl[k] = has[k] and abs(t[k] - b_pred[k] - med) <= 2 * INLIER_PX
-    c0, c1 = 0.0, 0.0
-    for _ in range(4):
-        if inl.sum() < MIN_SITES:
-            return 3, 0, 0, 0.0, 0.0
-        c0, c1 = _fit(s, t, inl)
-        for k in range(n):
-            inl[k] = has[k] and abs(t[k] - c0 - c1 * s[k]) <= INLIER_PX
-    if inl.sum() < MIN_SITES:
+    ok, c0, c1, inl = _robust_fit(s, t, has, b_pred, MIN_SITES, 4)
+    if not ok:
         return 3, 0, 0, 0.0, 0.0
-    c0, c1 = _fit(s, t, inl)
     # runs of sites on the line: sites with it more than GAP_PX apart are one run only when no site between them
     # lacks it (coarse sites are SPACING_PX apart); the run overlapping the predicted extent most
     best_overlap, run_a, run_b = -np.inf, -1, -1
@@ -360,25 +365,15 @@ def _across(read, K: CameraIntrinsics, a, b, gate_px: float, polarity: float, mi
 
 @njit(cache=True)
 def edge_line(grey, start, s, b_pred, gate_px, min_step, polarity):
-    """:func:`_across`'s core: the sites' edges (:func:`site_edges`) and the line ``t = c0 + c1 s`` through them, from
-    the prediction shifted by the median offset, then least squares on the sites within ``INLIER_PX``, three
-    times. ``(n, c0, c1, s_lo, s_hi)``: the inliers' count (-1 with fewer than 3), the line, the inliers' extreme
-    sites."""
+    """:func:`_across`'s core: the sites' edges (:func:`site_edges`) and the line ``t = c0 + c1 s`` through them
+    (:func:`_robust_fit`, three rounds). ``(n, c0, c1, s_lo, s_hi)``: the inliers' count (-1 with fewer than 3),
+    the line, the inliers' extreme sites."""
     t, has, _ = site_edges(grey, start, b_pred, gate_px, min_step, polarity)
     if has.sum() < 3:
         return -1, 0.0, 0.0, 0.0, 0.0
-    off = t - b_pred
-    med = np.median(off[has])
-    inl = has & (np.abs(off - med) <= 2 * INLIER_PX)
-    c0, c1 = 0.0, 0.0
-    for _ in range(3):
-        if inl.sum() < 3:
-            return -1, 0.0, 0.0, 0.0, 0.0
-        c0, c1 = _fit(s, t, inl)
-        inl = has & (np.abs(t - c0 - c1 * s) <= INLIER_PX)
-    if inl.sum() < 3:
+    ok, c0, c1, inl = _robust_fit(s, t, has, b_pred, 3, 3)
+    if not ok:
         return -1, 0.0, 0.0, 0.0, 0.0
-    c0, c1 = _fit(s, t, inl)
     on = s[inl]
     return int(inl.sum()), c0, c1, on.min(), on.max()
 
@@ -387,7 +382,8 @@ def _uv(ax: int, a: float, b: float) -> tuple[float, float]:
     return (a, b) if ax == 0 else (b, a)
 
 
-def track_post(read, contact_uv, top_uv, outward_uv, floor_out_uv, K: CameraIntrinsics, gate_px: float, gate_deg: float):
+def track_post(read, contact_uv, top_uv, outward_uv, floor_out_uv, K: CameraIntrinsics, gate_px: float,
+               gate_deg: float):
     """A tracked door post found again across its two edges (as :func:`~vgnav.vision.detection.post_edges` defines
     the post: the door frame's inner vertical edge, the dark frame on the outer side, and the wall's floor line
     beside it): profiles across the predicted post (``contact_uv`` up towards ``top_uv``) on each pixel row from
@@ -432,5 +428,6 @@ def track_post(read, contact_uv, top_uv, outward_uv, floor_out_uv, K: CameraIntr
     foot = p + k * d1
     if not float(np.hypot(*(foot - c))) <= gate_px:
         return None
-    floor = parts[1] if float((parts[1][1] - parts[1][0]) @ (np.asarray(floor_out_uv, float) - c)) >= 0 else parts[1][::-1]
+    out = np.asarray(floor_out_uv, float) - c
+    floor = parts[1] if float((parts[1][1] - parts[1][0]) @ out) >= 0 else parts[1][::-1]
     return foot, np.ascontiguousarray(floor)
