@@ -175,9 +175,9 @@ def test_each_segment_cast_over_its_azimuths_is_every_segment_at_every_azimuth(r
         if not plan.contains(x, y):
             continue
         wTc = world_T_camera(x, y, rng.uniform(-math.pi, math.pi), 0.0, math.radians(-10), robot.camera.offset_m)
-        (_, _, _, lo, _, step, n), heading = r._rays(wTc)
+        (_, _, _, lo, hi, step, n), heading = r._rays(wTc)
         e = wTc[:3, 3]
-        wall, lintel = cast_samples(e[0], e[1], heading, lo, step, n, r.a, r.b, np.arange(len(r.a)), r.n_walls)
+        wall, lintel = cast_samples(e[0], e[1], heading, lo, hi, step, n, r.a, r.b, r.n_walls)
         az = heading + lo + step * np.arange(n)
         q = np.column_stack([np.cos(az), np.sin(az)])  # every azimuth against every segment, in numpy
         ab = r.b - r.a

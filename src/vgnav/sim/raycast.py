@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["cast_samples", "shade_pixels", "expose", "profile_grey", "claim_boxes", "claim_profiles", "texture_table",
+__all__ = ["cast_samples", "wedge_segments", "claim_samples", "cast_azimuths", "shade_pixels", "expose", "profile_grey", "claim_boxes", "claim_profiles", "texture_table",
            "TEXTURE_TEXEL_M", "TEXTURE_SIZE"]
 
 TEXTURE_SIZE = 512
@@ -72,37 +72,91 @@ def _nearest_candidate(samples, k, ex, ey, qx, qy, a, b):
 
 
 @njit(cache=True)
-def cast_samples(ex, ey, heading, lo, step, n, a, b, candidates, n_walls):
-    """For ``n`` azimuths ``heading + lo + step i``: the nearest wall (index, or -1) and the nearest lintel nearer
-    than it (or -1), among ``candidates`` (indices into the segments, ascending). Each segment is tested on the
-    azimuths between its ends' only (one sample more either side; the whole view when its ends straddle the
-    direction behind the camera), the nearest kept, the lower index on a tie."""
-    wall = np.full(n, -1, np.int64)
-    lintel = np.full(n, -1, np.int64)
-    best = np.full(n, math.inf)
-    best_l = np.full(n, math.inf)
-    qx = np.empty(n)
-    qy = np.empty(n)
-    for i in range(n):
-        az = heading + lo + step * i
-        qx[i], qy[i] = math.cos(az), math.sin(az)
-    for j in candidates:
+def wedge_segments(ex, ey, heading, lo, hi, step, n, a, b):
+    """The segments that may cross the view's azimuths ``heading + [lo, hi]`` (all but those with both ends on the
+    same side beyond them: a segment subtends less than 180 deg, and so does the view), ascending, and per one the
+    azimuth samples ``heading + lo + step i`` it is tested on: ``first`` to ``last``, those between its ends' one
+    sample more either side (the whole view when its ends straddle the direction behind the camera)."""
+    m = a.shape[0]
+    cand = np.empty(m, np.int64)
+    first = np.empty(m, np.int64)
+    last = np.empty(m, np.int64)
+    k = 0
+    for j in range(m):
         ra = _relative_azimuth(a[j, 0] - ex, a[j, 1] - ey, heading)
         rb = _relative_azimuth(b[j, 0] - ex, b[j, 1] - ey, heading)
-        first, last = 0, n - 1
+        if hi - lo < math.pi and ((ra < lo and rb < lo) or (ra > hi and rb > hi)):
+            continue
+        f, la = 0, n - 1
         if abs(ra - rb) < math.pi:
-            first = max(0, int(math.floor((min(ra, rb) - lo) / step)) - 1)
-            last = min(n - 1, int(math.ceil((max(ra, rb) - lo) / step)) + 1)
-        for i in range(first, last + 1):
-            t = _hit(ex, ey, qx[i], qy[i], a[j, 0], a[j, 1], b[j, 0], b[j, 1])
+            f = max(0, int(math.floor((min(ra, rb) - lo) / step)) - 1)
+            la = min(n - 1, int(math.ceil((max(ra, rb) - lo) / step)) + 1)
+        cand[k], first[k], last[k] = j, f, la
+        k += 1
+    return cand[:k], first[:k], last[:k]
+
+
+@njit(cache=True)
+def claim_samples(pixels, sample_of, cast):
+    """The azimuth samples (ascending) the pixels ``pixels`` read (each one's sample ``sample_of[p]`` and its
+    neighbours either side, :func:`shade_pixels`) not yet ``cast``, marked cast."""
+    last = cast.shape[0] - 1
+    new = np.empty(3 * pixels.shape[0], np.int64)
+    m = 0
+    for j in range(pixels.shape[0]):
+        ks = np.int64(sample_of[pixels[j]])
+        for d in range(-1, 2):
+            i = min(max(ks + d, 0), last)
+            if not cast[i]:
+                cast[i] = True
+                new[m] = i
+                m += 1
+    return np.sort(new[:m])
+
+
+@njit(cache=True)
+def cast_azimuths(samples, ex, ey, heading, lo, step, cand, first, last, a, b, n_walls, wall, lintel):
+    """For the azimuth samples ``samples`` (ascending) of ``heading + lo + step i``: the nearest wall (``wall[i]``,
+    index or -1) and the nearest lintel nearer than it (``lintel[i]``, or -1), among the segments ``cand``
+    (ascending) each tested on its samples ``first`` to ``last`` only (:func:`wedge_segments`), the nearest kept,
+    the lower index on a tie. A sample's result does not depend on which others are cast with it, so a frame casts
+    only the samples its shaded pixels read (:func:`claim_samples`)."""
+    m = samples.shape[0]
+    best = np.full(m, math.inf)
+    best_l = np.full(m, math.inf)
+    qx = np.empty(m)
+    qy = np.empty(m)
+    for k in range(m):
+        az = heading + lo + step * samples[k]
+        qx[k], qy[k] = math.cos(az), math.sin(az)
+        wall[samples[k]] = -1
+        lintel[samples[k]] = -1
+    for c in range(cand.shape[0]):
+        j = cand[c]
+        k = np.searchsorted(samples, first[c])
+        while k < m and samples[k] <= last[c]:
+            i = samples[k]
+            t = _hit(ex, ey, qx[k], qy[k], a[j, 0], a[j, 1], b[j, 0], b[j, 1])
             if j < n_walls:
-                if t < best[i]:
-                    best[i], wall[i] = t, j
-            elif t < best_l[i]:
-                best_l[i], lintel[i] = t, j
-    for i in range(n):
-        if lintel[i] >= 0 and not best_l[i] < best[i]:
+                if t < best[k]:
+                    best[k], wall[i] = t, j
+            elif t < best_l[k]:
+                best_l[k], lintel[i] = t, j
+            k += 1
+    for k in range(m):
+        i = samples[k]
+        if lintel[i] >= 0 and not best_l[k] < best[k]:
             lintel[i] = -1
+
+
+@njit(cache=True)
+def cast_samples(ex, ey, heading, lo, hi, step, n, a, b, n_walls):
+    """All ``n`` azimuth samples of the view ``heading + [lo, hi]`` cast (:func:`wedge_segments`,
+    :func:`cast_azimuths`): per sample the nearest wall and the nearest lintel nearer than it (-1 for none)."""
+    cand, first, last = wedge_segments(ex, ey, heading, lo, hi, step, n, a, b)
+    wall = np.full(n, -1, np.int64)
+    lintel = np.full(n, -1, np.int64)
+    cast_azimuths(np.arange(n), ex, ey, heading, lo, step, cand, first, last, a, b, n_walls, wall, lintel)
     return wall, lintel
 
 

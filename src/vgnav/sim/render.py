@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.floorplan.door_frame import FRAME_WIDTH_M, frame_walls
-from vgnav.sim.raycast import (cast_samples, claim_profiles, claim_window, expose, profile_grey, shade_pixels,
-                               texture_table, window_indices)
+from vgnav.sim.raycast import (cast_azimuths, claim_profiles, claim_samples, claim_window, expose, profile_grey,
+                               shade_pixels, texture_table, wedge_segments, window_indices)
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = ["RenderOptions", "Renderer", "RenderedFrame", "FLOOR", "CEILING", "NOTHING"]
@@ -163,16 +163,6 @@ class Renderer:
                 self._tables[key] = table
         return table, heading
 
-    def _in_wedge(self, e, heading, lo, hi) -> np.ndarray:
-        """Indices of the segments that may cross the view's azimuths ``heading + [lo, hi]``: all but those with
-        both ends on the same side beyond them (a segment subtends less than 180 deg, and so does the view)."""
-        rel_a = np.mod(np.arctan2(self.a[:, 1] - e[1], self.a[:, 0] - e[0]) - heading + math.pi, 2 * math.pi) - math.pi
-        rel_b = np.mod(np.arctan2(self.b[:, 1] - e[1], self.b[:, 0] - e[0]) - heading + math.pi, 2 * math.pi) - math.pi
-        if hi - lo >= math.pi:
-            return np.arange(len(self.a))
-        out = ((rel_a < lo) & (rel_b < lo)) | ((rel_a > hi) & (rel_b > hi))
-        return np.flatnonzero(~out)
-
     def frame(self, wTc: np.ndarray, rng: np.random.Generator | None = None) -> "RenderedFrame":
         """The frame seen from camera pose ``wTc`` (4 x 4, world from camera), its pixels rendered when asked for
         (:class:`RenderedFrame`); ``rng`` draws its sensor noise."""
@@ -222,12 +212,13 @@ class RenderedFrame:
         self._shade_pixels(claim_window(self._done, x0, y0, x1, y1))
 
     def _cast(self) -> None:
-        """The frame's rays (per tilt, :meth:`Renderer._rays`) and its azimuth samples cast in the floor plane: once,
-        when the first pixel is shaded (a frame nothing is looked at in costs nothing)."""
+        """The frame's rays (per tilt, :meth:`Renderer._rays`) and the segments its view may meet with the azimuth
+        samples each is tested on: once, when the first pixel is shaded (a frame nothing is looked at in costs
+        nothing). The samples themselves are cast as the pixels shaded read them (:meth:`_shade_pixels`)."""
         r = self.renderer
         (self._q_rel, self._slope, self._sample_of, lo, hi, step, n), self._heading = r._rays(self.wTc)
-        near = r._in_wedge(self.e, self._heading, lo, hi).astype(np.int64)
-        self._samples = cast_samples(self.e[0], self.e[1], self._heading, lo, step, n, r.a, r.b, near, r.n_walls)
+        self._wedge = (lo, step, *wedge_segments(self.e[0], self.e[1], self._heading, lo, hi, step, n, r.a, r.b))
+        self._samples = (np.full(n, -1, np.int64), np.full(n, -1, np.int64), np.zeros(n, bool))  # wall, lintel, cast
 
     def _shade_pixels(self, pix: np.ndarray) -> None:
         if not len(pix):
@@ -235,9 +226,12 @@ class RenderedFrame:
         if self._samples is None:
             self._cast()
         r, o = self.renderer, self.renderer.options
+        wall, lintel, cast = self._samples
+        new = claim_samples(pix, self._sample_of, cast)
+        if len(new):  # the azimuth samples these pixels read, cast now (each sample once a frame)
+            cast_azimuths(new, self.e[0], self.e[1], self._heading, *self._wedge, r.a, r.b, r.n_walls, wall, lintel)
         shade_pixels(pix, self._q_rel, self._slope, self._sample_of, self._heading, self.e, r.a, r.b, r.normal, r.unit,
-                     r.lambert,
-                     r.post_ptr, r.post_xy, r.n_walls, self._samples[0], self._samples[1],
+                     r.lambert, r.post_ptr, r.post_xy, r.n_walls, wall, lintel,
                      float(r.world.wall_height_m), float(o.door_height_m), float(o.frame_width_m), r.texture,
                      float(o.texture), float(o.exposure), COLOURS, self._rgb, self._label)
         self.pixels_shaded += len(pix)
