@@ -405,16 +405,20 @@ class Recognition:
         """Whether a doorway's two posts may be in the image by the prediction: in front of the camera, within
         range, in sight by the map, and inside the image grown by the gate (a post predicted just outside
         may be just inside)."""
-        if not np.all(np.isfinite(contacts_uv)):
+        (u0, v0), (u1, v1) = contacts_uv.tolist()
+        if not (math.isfinite(u0) and math.isfinite(v0) and math.isfinite(u1) and math.isfinite(v1)):
             return False
-        eye = wTc[:3, 3]
-        if np.any(np.linalg.norm(posts[:, :2] - eye[:2], axis=1) > self.max_range_m):
+        ex, ey = float(wTc[0, 3]), float(wTc[1, 3])
+        (ax, ay), (bx, by) = posts[0, :2].tolist(), posts[1, :2].tolist()
+        if math.hypot(ax - ex, ay - ey) > self.max_range_m or math.hypot(bx - ex, by - ey) > self.max_range_m:
             return False
-        K, m = self.intrinsics, min(gate.px, max(self.intrinsics.width_px, self.intrinsics.height_px))
-        if not np.all((contacts_uv[:, 0] >= -m) & (contacts_uv[:, 0] <= K.width_px + m)
-                      & (contacts_uv[:, 1] >= -m) & (contacts_uv[:, 1] <= K.height_px + m)):
+        K = self.intrinsics
+        m = min(gate.px, max(K.width_px, K.height_px))
+        if not (-m <= u0 <= K.width_px + m and -m <= u1 <= K.width_px + m
+                and -m <= v0 <= K.height_px + m and -m <= v1 <= K.height_px + m):
             return False
-        return bool(np.all(self.map_world.line_of_sight(eye[:2], door.sight_points(eye[:2]))))
+        eye = (ex, ey)
+        return bool(np.all(self.map_world.line_of_sight(eye, door.sight_points(eye))))
 
     # --- tracking ------------------------------------------------------------------------------
 
@@ -430,12 +434,18 @@ class Recognition:
             return None
         shift = t[1]
 
+        is_line = landmark_id.startswith("wall:")
+        (s0u, s0v), (s1u, s1v) = shift.tolist() if shift.shape == (2, 2) else ((0.0, 0.0), (0.0, 0.0))
+
         def move(uv):
             uv = np.asarray(uv, float)
-            if uv.shape == (2, 2) and landmark_id.startswith("wall:"):
-                d = uv[1] - uv[0]
-                n = np.array([-d[1], d[0]]) / max(np.linalg.norm(d), 1e-12)
-                return uv + (shift @ n).mean() * n
+            if is_line and uv.shape == (2, 2):
+                (au, av), (bu, bv) = uv.tolist()
+                du, dv = bu - au, bv - av
+                norm = max(math.sqrt(du * du + dv * dv), 1e-12)
+                nu, nv = -dv / norm, du / norm
+                k = ((s0u * nu + s0v * nv) + (s1u * nu + s1v * nv)) / 2.0  # the shifts' mean along the normal
+                return uv + np.array([k * nu, k * nv])
             return uv + shift
         return move
 
@@ -453,9 +463,10 @@ position too)."""
 
 def _off_predicted_line(found_uv, predicted_uv) -> float:
     """The largest distance (px) of the found line's ends from the predicted line (infinite)."""
-    d = predicted_uv[1] - predicted_uv[0]
-    n = np.array([-d[1], d[0]]) / max(float(np.linalg.norm(d)), 1e-12)
-    return float(np.max(np.abs((np.asarray(found_uv) - predicted_uv[0]) @ n)))
+    (px, py), (qx, qy) = np.asarray(predicted_uv, float).tolist()
+    dx, dy = qx - px, qy - py
+    n = max(math.hypot(dx, dy), 1e-12)
+    return max(abs((u - px) * -dy + (v - py) * dx) / n for u, v in np.asarray(found_uv, float).tolist())
 
 
 def _floor_points(ends_uv, wTc, K) -> np.ndarray:
@@ -471,9 +482,8 @@ POST_LOOK_PX = 40.0
 
 def _in_image(uv, K, margin_px: float) -> bool:
     """Whether every image point ``uv`` (N, 2) lies inside the image grown by ``margin_px``."""
-    uv = np.asarray(uv, float)
-    return bool(np.all((uv[:, 0] >= -margin_px) & (uv[:, 0] <= K.width_px + margin_px)
-                       & (uv[:, 1] >= -margin_px) & (uv[:, 1] <= K.height_px + margin_px)))
+    w, h = K.width_px + margin_px, K.height_px + margin_px
+    return all(-margin_px <= u <= w and -margin_px <= v <= h for u, v in np.asarray(uv, float).tolist())
 
 
 def _post_windows(pred: dict, gate, K) -> list:
@@ -495,15 +505,17 @@ def _post_windows(pred: dict, gate, K) -> list:
 
 def _door_prediction(posts_w, wTc, K) -> dict:
     """The image of a doorway's posts (``posts_w``: those of the face towards the eye) from ``wTc`` as
-    :func:`~vgnav.vision.association.associate_door` takes it."""
-    posts = np.asarray(posts_w, float)[:, :2]
-    a, b = posts
-    along = (b - a) / np.linalg.norm(b - a)
-    outs = np.array([-along, along])  # A's frame lies beyond A, away from B; B's beyond B
-    pts = np.zeros((8, 3))
-    pts[0:2, :2], pts[2:4, :2], pts[4:6, :2], pts[6:8, :2] = posts, posts, posts + 0.05 * outs, posts + 0.6 * outs
-    pts[2:4, 2] = 0.5  # a point up each post
+    :func:`~vgnav.vision.association.associate_door` takes it: the floor contacts, a point 0.5 m up each post, the
+    floor 0.05 m beyond each post (``outward``, from the contact) and 0.6 m beyond (``floor_out``), A's frame lying
+    beyond A away from B and B's beyond B."""
+    posts = np.asarray(posts_w, float)
+    a, b = posts[0], posts[1]
+    dx, dy = float(b[0] - a[0]), float(b[1] - a[1])
+    n = math.sqrt(dx * dx + dy * dy)
+    ux, uy = dx / n, dy / n
+    pts = np.array([[a[0], a[1], 0.0], [b[0], b[1], 0.0], [a[0], a[1], 0.5], [b[0], b[1], 0.5],
+                    [a[0] - 0.05 * ux, a[1] - 0.05 * uy, 0.0], [b[0] + 0.05 * ux, b[1] + 0.05 * uy, 0.0],
+                    [a[0] - 0.6 * ux, a[1] - 0.6 * uy, 0.0], [b[0] + 0.6 * ux, b[1] + 0.6 * uy, 0.0]])
     uv = image_of(pts, wTc, K)
-    c, t, o, f = uv[0:2], uv[2:4], uv[4:6], uv[6:8]
-    return {"contacts": c, "tops": t, "outward": o - c, "floor_out": f}
-
+    c = uv[0:2]
+    return {"contacts": c, "tops": uv[2:4], "outward": uv[4:6] - c, "floor_out": uv[6:8]}

@@ -104,10 +104,25 @@ def depth_gate(posts_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_xy_m: float,
 
 def image_of(points_w: np.ndarray, wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray:
     """Pixels (N, 2) of world points (N, 3) seen from ``wTc`` (NaN behind the camera), pinhole."""
-    R, e = wTc[:3, :3], wTc[:3, 3]
-    P = (points_w - e) @ R
-    z = np.where(P[:, 2] > 1e-6, P[:, 2], np.nan)
-    return np.column_stack([K.fx_px * P[:, 0] / z + K.cx_px, K.fy_px * P[:, 1] / z + K.cy_px])
+    P = np.ascontiguousarray(np.atleast_2d(np.asarray(points_w, float)))
+    out = np.empty((P.shape[0], 2))
+    _project(P, np.ascontiguousarray(wTc, float), K.fx_px, K.fy_px, K.cx_px, K.cy_px, out)
+    return out
+
+
+@njit(cache=True)
+def _project(P, wTc, fx, fy, cx, cy, out):
+    """:func:`image_of` into ``out`` (N, 2): ``p_c = wRc^T (p_w - e)``, ``u = fx x / z + cx``, ``v = fy y / z + cy``
+    (NaN for ``z <= 1e-6``)."""
+    for i in range(P.shape[0]):
+        dx, dy, dz = P[i, 0] - wTc[0, 3], P[i, 1] - wTc[1, 3], P[i, 2] - wTc[2, 3]
+        x = dx * wTc[0, 0] + dy * wTc[1, 0] + dz * wTc[2, 0]
+        y = dx * wTc[0, 1] + dy * wTc[1, 1] + dz * wTc[2, 1]
+        z = dx * wTc[0, 2] + dy * wTc[1, 2] + dz * wTc[2, 2]
+        if z > 1e-6:
+            out[i, 0], out[i, 1] = fx * x / z + cx, fy * y / z + cy
+        else:
+            out[i, 0] = out[i, 1] = np.nan
 
 
 def gate_from_uncertainty(points_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_xy_m: float, sigma_theta_rad: float,

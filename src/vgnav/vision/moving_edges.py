@@ -53,6 +53,7 @@ MIN_SITES = 6
 MIN_INLIER_FRACTION = 0.7  # of the sites within the predicted extent
 
 
+@njit(cache=True)
 def _sites(p0_a: float, p1_a: float, along_px: float, limit: int) -> np.ndarray:
     """Site pixel indices along the dominant axis (sorted) over the predicted extent ``[p0_a, p1_a]`` grown by
     ``along_px``: every pixel within ``along_px`` of either end, every ``SPACING_PX`` between."""
@@ -60,12 +61,31 @@ def _sites(p0_a: float, p1_a: float, along_px: float, limit: int) -> np.ndarray:
     first, last = max(0, math.floor(lo - along_px)), min(limit - 1, math.ceil(hi + along_px))
     if last < first:
         return np.zeros(0, np.int64)
-    end_a = (math.floor(lo + along_px), math.ceil(hi - along_px))  # the dense stretches' inner limits
-    dense_lo = np.arange(first, min(last, end_a[0]) + 1)
-    dense_hi = np.arange(max(first, end_a[1]), last + 1)
-    coarse = np.arange(end_a[0] + SPACING_PX, end_a[1] - SPACING_PX // 2, SPACING_PX)
-    coarse = coarse[(coarse > first) & (coarse < last)]
-    return np.unique(np.concatenate([dense_lo, coarse, dense_hi])).astype(np.int64)
+    end_lo, end_hi = math.floor(lo + along_px), math.ceil(hi - along_px)  # the dense stretches' inner limits
+    take = np.zeros(last - first + 1, np.bool_)
+    for i in range(first, min(last, end_lo) + 1):
+        take[i - first] = True
+    for i in range(max(first, end_hi), last + 1):
+        take[i - first] = True
+    for i in range(end_lo + SPACING_PX, end_hi - SPACING_PX // 2, SPACING_PX):
+        if first < i < last:
+            take[i - first] = True
+    return np.flatnonzero(take).astype(np.int64) + first
+
+
+@njit(cache=True)
+def _line_sites(p, ax, along_px, limit_a, limit_b, g, length):
+    """:func:`track_line`'s sites for the prediction ``p`` (2, 2) along image axis ``ax``: their pixels
+    (:func:`_sites`), the prediction across at their pixel centres, and where each profile of ``length`` starts
+    (``g + 1`` before the prediction, inside the image)."""
+    bx = 1 - ax
+    idx = _sites(p[0, ax], p[1, ax], along_px, limit_a)
+    slope = (p[1, bx] - p[0, bx]) / (p[1, ax] - p[0, ax])
+    b_pred = p[0, bx] + (idx + 0.5 - p[0, ax]) * slope
+    start = np.empty(idx.shape[0], np.int64)
+    for k in range(idx.shape[0]):
+        start[k] = min(max(np.int64(math.floor(b_pred[k])) - g - 1, 0), limit_b - length)
+    return idx, b_pred, start
 
 
 DECLINED = ("", "too few sites", "edge at too few sites", "too few inliers", "inlier fraction", "first end not found",
@@ -87,44 +107,46 @@ def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, alo
             why.append(reason)
         return None
 
-    p = np.asarray(predicted_ends_uv, float)
-    d = p[1] - p[0]
-    if not (np.all(np.isfinite(p)) and np.hypot(*d) > 0 and math.isfinite(gate_px)):
+    p = np.ascontiguousarray(predicted_ends_uv, float)
+    (pu0, pv0), (pu1, pv1) = p.tolist()
+    du, dv = pu1 - pu0, pv1 - pv0
+    if not (math.isfinite(pu0 + pv0 + pu1 + pv1) and math.hypot(du, dv) > 0 and math.isfinite(gate_px)):
         return decline("no line")
-    ax = 0 if abs(d[0]) >= abs(d[1]) else 1
-    bx = 1 - ax
-    limit = (K.width_px, K.height_px)
+    ax = 0 if abs(du) >= abs(dv) else 1
+    limit_a, limit_b = (K.width_px, K.height_px) if ax == 0 else (K.height_px, K.width_px)
     g = math.ceil(gate_px)
     length = 2 * g + 4
-    if limit[bx] < length:
+    if limit_b < length:
         return decline("narrow image")
-    idx = _sites(p[0][ax], p[1][ax], along_px, limit[ax])
+    idx, b_pred, start = _line_sites(p, ax, float(along_px), int(limit_a), int(limit_b), g, length)
     if len(idx) < MIN_SITES:
         return decline("too few sites")
-    b_pred = p[0][bx] + (idx + 0.5 - p[0][ax]) * (d[bx] / d[ax])  # the prediction at the sites' pixel centres
-    start = np.clip(np.floor(b_pred).astype(np.int64) - g - 1, 0, limit[bx] - length)
     grey = read(ax, idx, start, length)
-    lo_p, hi_p = sorted((float(p[0][ax]), float(p[1][ax])))
+    pa0, pa1 = (pu0, pu1) if ax == 0 else (pv0, pv1)
+    lo_p, hi_p = min(pa0, pa1), max(pa0, pa1)
     code, first, last, c0, c1 = edge_sites_fit(grey, start, idx, b_pred, float(gate_px), float(min_step), lo_p, hi_p,
-                                               int(limit[ax]), float(2 * along_px + 1))
+                                               int(limit_a), float(2 * along_px + 1))
     if code in (5, 6) and reach_again:  # an end beyond the dense stretch: looked for once more, twice as far
         return track_line(read, predicted_ends_uv, K, gate_px, 2 * along_px, min_step, why, reach_again=False)
     if code:
         return decline(DECLINED[code])
     a_lo = 0.0 if first == 0 else float(first)  # the run's outer pixel boundaries
-    a_hi = float(limit[ax]) if last == limit[ax] - 1 else float(last + 1)
-    ends_ab = np.array([[a_lo, c0 + c1 * a_lo], [a_hi, c0 + c1 * a_hi]])
-    ends_uv = ends_ab if ax == 0 else ends_ab[:, ::-1]
-    if p[0][ax] > p[1][ax]:
-        ends_uv = ends_uv[::-1]  # in the prediction's order
-    ends_uv = np.ascontiguousarray(ends_uv)
-    n = np.array([-d[1], d[0]]) / np.hypot(*d)
-    if np.max(np.abs((ends_uv - p[0]) @ n)) > gate_px:  # the fitted line inside the gate round the prediction
-        return decline("off the gate")
-    ends_xy = K.to_normalized(ends_uv)
-    rho, theta = line_through_image_points(ends_xy[0], ends_xy[1])
-    length = float(np.hypot(*(ends_uv[1] - ends_uv[0])))
-    return DetectedLine(rho, theta, ends_uv, ends_xy, length, ends_uv.reshape(1, 4))
+    a_hi = float(limit_a) if last == limit_a - 1 else float(last + 1)
+    ends = [(a_lo, c0 + c1 * a_lo), (a_hi, c0 + c1 * a_hi)]
+    if ax == 1:
+        ends = [(b, a) for a, b in ends]
+    if pa0 > pa1:
+        ends = ends[::-1]  # in the prediction's order
+    norm = math.hypot(du, dv)
+    if max(abs((u - pu0) * -dv + (v - pv0) * du) / norm for u, v in ends) > gate_px:
+        return decline("off the gate")  # the fitted line outside the gate round the prediction
+    (u0, v0), (u1, v1) = ends
+    x0, y0 = (u0 - K.cx_px) / K.fx_px, (v0 - K.cy_px) / K.fy_px
+    x1, y1 = (u1 - K.cx_px) / K.fx_px, (v1 - K.cy_px) / K.fy_px
+    rho, theta = line_through_image_points((x0, y0), (x1, y1))
+    ends_uv = np.array(ends)
+    return DetectedLine(rho, theta, ends_uv, np.array([[x0, y0], [x1, y1]]), math.hypot(u1 - u0, v1 - v0),
+                        ends_uv.reshape(1, 4))
 
 
 @njit(cache=True)
@@ -354,13 +376,24 @@ def _across(read, K: CameraIntrinsics, a, b, gate_px: float, polarity: float, mi
     first, last = max(0, math.ceil(lo)), min(limit_a - 1, math.floor(hi))
     if last < first or limit_b < length:
         return None
-    idx = np.arange(first, last + 1, dtype=np.int64)
-    s = idx + 0.5
-    b_pred = a_b + (s - a_a) * (db / da)
-    start = np.clip(np.floor(b_pred).astype(np.int64) - g - 1, 0, limit_b - length)
+    idx, s, b_pred, start = _segment_sites(first, last, a_a, a_b, db / da, g, limit_b - length)
     n, c0, c1, s_lo, s_hi = edge_line(read(ax, idx, start, length), start, s, b_pred, float(gate_px), float(MIN_STEP),
                                       float(polarity))
     return None if n < min_sites else (ax, c0, c1, s_lo, s_hi)
+
+
+@njit(cache=True)
+def _segment_sites(first, last, a_a, a_b, slope, g, last_start):
+    """:func:`_across`'s sites, every pixel ``first`` to ``last`` along the axis: their pixels, centres, the
+    segment's prediction across there (through ``(a_a, a_b)`` with ``slope``), and where each profile starts (``g + 1``
+    before the prediction, at most ``last_start``)."""
+    idx = np.arange(first, last + 1)
+    s = idx + 0.5
+    b_pred = a_b + (s - a_a) * slope
+    start = np.empty(idx.shape[0], np.int64)
+    for k in range(idx.shape[0]):
+        start[k] = min(max(np.int64(math.floor(b_pred[k])) - g - 1, 0), last_start)
+    return idx, s, b_pred, start
 
 
 @njit(cache=True)
