@@ -37,6 +37,7 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numba import njit
 
 from vgnav.geometry.se2 import se2_compose
 from vgnav.robot import SENSORS
@@ -293,8 +294,8 @@ class Recognition:
         if self._wall_ids is None:
             self._wall_ids = frozenset(w.id for w in self.map_world.walls)
         # the walls' lines are predicted by projection; the doorways below, each for its own association
-        predicted = self._predictor.true_measurement(t_s, believed, self._wall_ids if attend is None
-                                                     else self._wall_ids.intersection(attend))
+        predicted = self._predictor.visible_lines(believed, self._wall_ids if attend is None
+                                                  else self._wall_ids.intersection(attend))
         # the pose's uncertainty grows with the odometry driven since the last fix (a landmark seen where predicted)
         sxy = self.uncertainty.after(max(travel_m - self._fix_travel[0], 0.0))[0]
         sth = self.uncertainty.after(max(travel_m - self._fix_travel[1], 0.0))[1]
@@ -303,7 +304,7 @@ class Recognition:
         looks = _Looks(frame)
         K = self.intrinsics
         lines, points, missing = [], [], []
-        for ln in predicted.lines:
+        for ln in predicted:
             track = self._track(ln.landmark_id)
             ends = ln.ends_uv if track is None else track(ln.ends_uv)
             gate = self.track_gate if track is not None else gate_from_uncertainty(
@@ -317,7 +318,7 @@ class Recognition:
                 missing.append((ln.landmark_id, why))
                 continue
             uv = self._noisy(found.ends_uv)
-            xy = K.to_normalized(uv)
+            xy = _normalized(uv, K)
             rho, theta = line_through_image_points(xy[0], xy[1])
             lines.append(LineObservation(ln.landmark_id, rho, theta, uv, xy))
             self._remember(ln.landmark_id, ln.ends_uv, found.ends_uv)
@@ -371,8 +372,9 @@ class Recognition:
                 missing.append((door_id, why))
                 continue
             uv = self._noisy(found)
+            xy = _normalized(uv, K)
             for i in range(2):
-                points.append(PointObservation(door_id, i, uv[i], K.to_normalized(uv[i])))
+                points.append(PointObservation(door_id, i, uv[i], xy[i]))
         if confirmed_lines:  # a wall line where predicted: the heading; two at an angle: the position too
             self._fix_travel[1] = travel_m
             if fixed or any(abs(float(a[0] * b[1] - a[1] * b[0])) >= math.sin(math.radians(30.0))
@@ -395,11 +397,8 @@ class Recognition:
         if self._door_mid is None:
             self._door_mid = np.array([d.doorway.midpoint for d in doors], float).reshape(-1, 2)
             self._door_reach = np.array([d.doorway.width_m for d in doors], float) + 0.5
-        eye, axis = wTc[:3, 3][:2], wTc[:3, 2][:2]
-        rel = self._door_mid - eye
-        near = np.hypot(rel[:, 0], rel[:, 1]) <= self.max_range_m + self._door_reach
-        ahead = rel @ axis >= -self._door_reach * max(float(np.hypot(*axis)), 1e-9)
-        return [doors[k] for k in np.flatnonzero(near & ahead)]
+        return [doors[k] for k in _doors_near(self._door_mid, self._door_reach, float(wTc[0, 3]), float(wTc[1, 3]),
+                                              float(wTc[0, 2]), float(wTc[1, 2]), float(self.max_range_m))]
 
     def _door_in_view(self, door, posts, wTc, contacts_uv, gate: Gate) -> bool:
         """Whether a doorway's two posts may be in the image by the prediction: in front of the camera, within
@@ -478,6 +477,28 @@ def _floor_points(ends_uv, wTc, K) -> np.ndarray:
 POST_LOOK_PX = 40.0
 """How far (px) up a post and along the floor line beside it the detector looks from the predicted floor contact
 (the post's edge needs 15 px, the floor line's piece starts within 20 px of the corner)."""
+
+
+@njit(cache=True)
+def _doors_near(mid, reach, ex, ey, ax, ay, max_range_m):
+    """Indices of the doorways (midpoints ``mid`` (D, 2), ``reach`` (D,) m: the width and a margin) within range of
+    the eye ``(ex, ey)`` and not wholly behind it (along the optical axis' horizontal part ``(ax, ay)``)."""
+    behind = max(math.hypot(ax, ay), 1e-9)
+    out = np.empty(mid.shape[0], np.int64)
+    n = 0
+    for k in range(mid.shape[0]):
+        rx, ry = mid[k, 0] - ex, mid[k, 1] - ey
+        if math.hypot(rx, ry) <= max_range_m + reach[k] and rx * ax + ry * ay >= -reach[k] * behind:
+            out[n] = k
+            n += 1
+    return out[:n]
+
+
+def _normalized(uv, K) -> np.ndarray:
+    """Pixels (2, 2) to normalized coordinates, ``x = (u - cx) / fx``, ``y = (v - cy) / fy``."""
+    (u0, v0), (u1, v1) = np.asarray(uv, float).tolist()
+    return np.array([[(u0 - K.cx_px) / K.fx_px, (v0 - K.cy_px) / K.fy_px],
+                     [(u1 - K.cx_px) / K.fx_px, (v1 - K.cy_px) / K.fy_px]])
 
 
 def _in_image(uv, K, margin_px: float) -> bool:

@@ -205,6 +205,13 @@ class GeometricSensor:
                 seen = self.world.line_of_sight(eye[:2], doors.sight[index // 2, side[index // 2], index % 2])
                 for j, x, u in zip(index[seen], xy[seen], uv[seen]):
                     points.append(PointObservation(doors.ids[j // 2], int(j % 2), u, x))
+        return Measurement(t_s, tuple(points), self.visible_lines(wTc, attend, cTw))
+
+    def visible_lines(self, wTc: np.ndarray, attend=None, cTw: np.ndarray | None = None) -> tuple:
+        """The wall/floor lines :meth:`true_measurement` sees from ``wTc`` (of the walls in ``attend``, when given),
+        without the doorways' posts: what a recognition's prediction of the walls needs."""
+        cTw = se3_inverse(wTc) if cTw is None else cTw
+        eye = wTc[:3, 3]
         lines = []
         walls = self.world.walls
         parts = visible_wall_parts(cTw, self.world.wall_starts[:, :2], self.world.wall_ends[:, :2],
@@ -216,7 +223,7 @@ class GeometricSensor:
             obs = self._wall_observation(walls[k], (parts[k, 0], parts[k, 1]), cTw, eye)
             if obs is not None:
                 lines.append(obs)
-        return Measurement(t_s, tuple(points), tuple(lines))
+        return tuple(lines)
 
     def _wall_observation(self, wall: WallLandmark, t, cTw, eye) -> LineObservation | None:
         """The line of a wall's stretch ``t = (t0, t1)`` (m along it: the part imaged and within range,

@@ -84,8 +84,8 @@ class DepthGate:
         feet = [floor_point(uv, wTc, K) for uv in pair_uv]
         if any(f is None for f in feet):
             return False
-        eye = np.asarray(wTc, float)[:2, 3]
-        d = float(np.mean([np.hypot(*(f - eye)) for f in feet]))
+        ex, ey = float(wTc[0, 3]), float(wTc[1, 3])
+        d = sum(math.hypot(float(f[0]) - ex, float(f[1]) - ey) for f in feet) / len(feet)
         return abs(d - self.distance_m) <= self.tol_m
 
 
@@ -215,11 +215,13 @@ def associate_line(segments: np.ndarray, predicted_ends_uv, K: CameraIntrinsics,
 
 def floor_point(uv, wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray | None:
     """Where the ray through pixel ``uv`` meets the floor (x, y), or None when it does not go down."""
-    d = wTc[:3, :3] @ np.array([(uv[0] - K.cx_px) / K.fx_px, (uv[1] - K.cy_px) / K.fy_px, 1.0])
-    e = wTc[:3, 3]
-    if d[2] >= -1e-9:
+    x, y = (float(uv[0]) - K.cx_px) / K.fx_px, (float(uv[1]) - K.cy_px) / K.fy_px
+    (r00, r01, r02, ex), (r10, r11, r12, ey), (r20, r21, r22, ez) = np.asarray(wTc, float)[:3].tolist()
+    dz = r20 * x + r21 * y + r22
+    if dz >= -1e-9:
         return None
-    return (e + d * (-e[2] / d[2]))[:2]
+    t = -ez / dz
+    return np.array([ex + (r00 * x + r01 * y + r02) * t, ey + (r10 * x + r11 * y + r12) * t])
 
 
 def vertical_vanishing_point(wTc: np.ndarray, K: CameraIntrinsics) -> np.ndarray:
@@ -284,12 +286,13 @@ ON_LINE_PX = 3.0  # the end-point precision of a detected floor line (px)
 def _along_line(ends_uv, ua, ub) -> bool:
     """Whether the floor line piece ``ends_uv`` (2, 2) runs along the line through the two feet: its direction
     within the angle its own end-point precision allows (``atan(ON_LINE_PX / length)``) plus 1 deg of it."""
-    d = ends_uv[1] - ends_uv[0]
-    e = np.asarray(ub, float) - np.asarray(ua, float)
-    length = float(np.linalg.norm(d))
-    if length < 1e-9 or not np.linalg.norm(e) > 0:
+    (p0, q0), (p1, q1) = np.asarray(ends_uv, float).tolist()
+    dx, dy = p1 - p0, q1 - q0
+    ex, ey = float(ub[0]) - float(ua[0]), float(ub[1]) - float(ua[1])
+    length = math.hypot(dx, dy)
+    if length < 1e-9 or not math.hypot(ex, ey) > 0:
         return False
-    angle = abs(math.remainder(math.atan2(d[1], d[0]) - math.atan2(e[1], e[0]), math.pi))
+    angle = abs(math.remainder(math.atan2(dy, dx) - math.atan2(ey, ex), math.pi))
     return angle <= math.atan(ON_LINE_PX / length) + math.radians(1.0)
 
 
