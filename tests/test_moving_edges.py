@@ -82,14 +82,38 @@ def test_no_edge_in_the_gate_declines():
     assert why
 
 
-def test_a_line_ending_far_from_its_predicted_end_declines():
-    """The wall ends 40 px before its predicted end (an occluder the map lacks): the end is not where the dense
-    sites look, so the tracker declines rather than report a coarse end."""
-    img = wall_image((40.0, 120.0), (240.0, 145.0))
-    pred = [(40.0, 120.0), (280.0, 150.0)]
+def test_a_line_ending_between_sparse_sites_is_found_to_a_pixel_there():
+    """The wall ends 40 px before its predicted end (the door frame's strip seen from near, an occluder the map
+    lacks): the run of sites stops between two sparse ones, which are looked at again with a site at every pixel
+    between them, so the end comes back within a pixel and a half (not at the sparse site, up to 16 px short)."""
+    for end_u in (240.0, 233.0):
+        b = (end_u, 120.0 + (end_u - 40.0) * 0.125)
+        img = wall_image((40.0, 120.0), b)
+        found = track_line(reader(img), [(40.0, 120.0), (280.0, 150.0)], K, 8.0, 8.0)
+        assert found is not None
+        assert np.linalg.norm(found.ends_uv[1] - b) <= 1.5 and np.linalg.norm(found.ends_uv[0] - (40.0, 120.0)) <= 1.5
+
+
+def test_a_line_far_shorter_than_predicted_declines():
+    """The wall ends after a third of its predicted extent: too little of the prediction is on the line, so the
+    tracker declines (the caller then detects afresh) rather than report a line the prediction does not fit."""
+    img = wall_image((40.0, 120.0), (120.0, 130.0))
     why = []
-    assert track_line(reader(img), pred, K, 8.0, 8.0, why=why) is None
-    assert why == ["last end not found"]
+    assert track_line(reader(img), [(40.0, 120.0), (280.0, 150.0)], K, 8.0, 8.0, why=why) is None
+    assert why == ["inlier fraction"]
+
+
+def test_a_line_running_on_past_twice_the_reach_ends_at_the_last_site():
+    """The edge runs on 60 px past the predicted end (a corner too shallow to see, the next wall collinear): looked
+    for again twice as far, it still runs on, so the line is kept with that end at the last site looked at (the
+    prediction's end plus twice the reach), the line itself on the edge."""
+    a, b = np.array([40.0, 120.0]), np.array([300.0, 152.5])
+    img = wall_image(a, b)
+    found = track_line(reader(img), [a, (240.0, 145.0)], K, 8.0, 8.0)
+    assert found is not None
+    assert abs(found.ends_uv[1][0] - (240.0 + 2 * 8.0 + 1.0)) <= 1.0
+    n = np.array([-(b - a)[1], (b - a)[0]]) / np.linalg.norm(b - a)
+    assert np.max(np.abs((found.ends_uv - a) @ n)) <= 0.5
 
 
 def test_the_door_frames_dark_strip_past_the_end_is_not_the_line():

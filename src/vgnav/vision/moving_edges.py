@@ -22,8 +22,10 @@ beside it, meeting at the post's floor contact.
 The tracker only confirms: it returns None, and the caller detects the landmark afresh (line segments in a
 window), whenever the edge is not clearly there. For a line: when fewer than ``MIN_SITES`` sites or less than
 ``MIN_INLIER_FRACTION`` of the predicted extent carry it, when the fit is off the prediction by more than the
-gate, or when an end is not found where predicted (looked for once more twice as far: an occluder, a turn the
-prediction missed).
+gate, or when an end is not found to a pixel. An end not where predicted is looked for once more: where the run
+stops between two sparse sites (an occluder, the door frame's strip before a post seen from near), at every
+pixel between them; where the edge runs on past the last site (a corner too shallow to see), twice as far, and
+there, when it still runs on, the end is put at the last site (the image shows none nearer).
 
 ``read(axis, index, start, length)`` gives the grey profiles (N, length) uint8: profile ``k`` from pixel
 ``start[k]`` along axis ``1 - axis`` at pixel ``index[k]`` of ``axis`` (a rendered frame renders just those
@@ -74,12 +76,14 @@ def _sites(p0_a: float, p1_a: float, along_px: float, limit: int) -> np.ndarray:
 
 
 @njit(cache=True)
-def _line_sites(p, ax, along_px, limit_a, limit_b, g, length):
+def _line_sites(p, ax, along_px, limit_a, limit_b, g, length, extra):
     """:func:`track_line`'s sites for the prediction ``p`` (2, 2) along image axis ``ax``: their pixels
-    (:func:`_sites`), the prediction across at their pixel centres, and where each profile of ``length`` starts
-    (``g + 1`` before the prediction, inside the image)."""
+    (:func:`_sites`, and the pixels ``extra``), the prediction across at their pixel centres, and where each
+    profile of ``length`` starts (``g + 1`` before the prediction, inside the image)."""
     bx = 1 - ax
     idx = _sites(p[0, ax], p[1, ax], along_px, limit_a)
+    if extra.shape[0]:
+        idx = np.unique(np.concatenate((idx, extra)))
     slope = (p[1, bx] - p[0, bx]) / (p[1, ax] - p[0, ax])
     b_pred = p[0, bx] + (idx + 0.5 - p[0, ax]) * slope
     start = np.empty(idx.shape[0], np.int64)
@@ -94,13 +98,18 @@ DECLINED = ("", "too few sites", "edge at too few sites", "too few inliers", "in
 
 
 def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, along_px: float,
-               min_step: float = MIN_STEP, why: list | None = None, reach_again: bool = True) -> DetectedLine | None:
+               min_step: float = MIN_STEP, why: list | None = None, reach_again: bool = True,
+               extra_sites: np.ndarray | None = None) -> DetectedLine | None:
     """The line predicted at ``predicted_ends_uv`` (2, 2, px) found again across it (module docstring), or None
     when the tracker cannot confirm it. ``gate_px``: how far either side of the prediction its edge may be;
     ``along_px``: how far beyond each predicted end it may reach. ``why``, when given, receives the reason it
-    declined (:data:`DECLINED`, or ``off the gate``). An end the edge runs on past (the line's end moved along it
-    by more than ``along_px``: a jamb or a frame seen edge-on beyond a post) is looked for once more with twice
-    the reach (``reach_again``)."""
+    declined (:data:`DECLINED`, or ``off the gate``). An end not found where predicted is looked for once more
+    (``reach_again``): one the edge runs on past (the line's end moved along it by more than ``along_px``: a jamb,
+    a frame seen edge-on beyond a post, a corner too shallow to see) with twice the reach, and there, when the
+    edge still runs on past the last site, the end is put at it (the image shows no end nearer: as on the
+    image's border); one short of the dense stretch (the run stopping between two sparse sites: the door frame's
+    strip before a post seen from near, an occluder) with a site at every pixel between those two
+    (``extra_sites``)."""
 
     def decline(reason: str):
         if why is not None:
@@ -118,7 +127,8 @@ def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, alo
     length = 2 * g + 4
     if limit_b < length:
         return decline("narrow image")
-    idx, b_pred, start = _line_sites(p, ax, float(along_px), int(limit_a), int(limit_b), g, length)
+    extra = np.zeros(0, np.int64) if extra_sites is None else np.asarray(extra_sites, np.int64)
+    idx, b_pred, start = _line_sites(p, ax, float(along_px), int(limit_a), int(limit_b), g, length, extra)
     if len(idx) < MIN_SITES:
         return decline("too few sites")
     grey = read(ax, idx, start, length)
@@ -126,8 +136,19 @@ def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, alo
     lo_p, hi_p = min(pa0, pa1), max(pa0, pa1)
     code, first, last, c0, c1 = edge_sites_fit(grey, start, idx, b_pred, float(gate_px), float(min_step), lo_p, hi_p,
                                                int(limit_a), float(2 * along_px + 1))
-    if code in (5, 6) and reach_again:  # an end beyond the dense stretch: looked for once more, twice as far
-        return track_line(read, predicted_ends_uv, K, gate_px, 2 * along_px, min_step, why, reach_again=False)
+    if code in (5, 6):
+        end, k = (last, int(np.searchsorted(idx, last))) if code == 6 else (first, int(np.searchsorted(idx, first)))
+        outermost = k == (len(idx) - 1 if code == 6 else 0)
+        if reach_again and outermost:  # the edge runs on past the dense stretch: once more, twice as far
+            return track_line(read, predicted_ends_uv, K, gate_px, 2 * along_px, min_step, why, reach_again=False)
+        if reach_again:  # the run stops between two sparse sites: once more with every pixel between them
+            other = int(idx[k + 1] if code == 6 else idx[k - 1])
+            gap = np.arange(end + 1, other) if code == 6 else np.arange(other + 1, end)
+            return track_line(read, predicted_ends_uv, K, gate_px, along_px, min_step, why, reach_again=False,
+                              extra_sites=np.concatenate([extra, gap]))
+        if outermost:  # the edge runs on past the last site even so: the end is put there
+            code, first, last, c0, c1 = edge_sites_fit(grey, start, idx, b_pred, float(gate_px), float(min_step),
+                                                       lo_p, hi_p, int(limit_a), float(2 * along_px + 1), True)
     if code:
         return decline(DECLINED[code])
     a_lo = 0.0 if first == 0 else float(first)  # the run's outer pixel boundaries
@@ -227,13 +248,14 @@ def _robust_fit(s, t, has, b_pred, min_n, rounds):
 
 
 @njit(cache=True)
-def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limit, reach_px):
+def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limit, reach_px, open_ends=False):
     """The core of :func:`track_line`: from the sites' grey profiles ``grey`` (N, L) (site ``k`` at pixel
     ``idx[k]`` of the line's dominant axis, its profile from pixel ``start[k]`` across, the prediction at
     ``b_pred[k]``), ``(code, first, last, c0, c1)``: a :data:`DECLINED` code (0: found), the run's end pixels
     along the axis and the fitted line ``b = c0 + c1 a`` (``a`` the pixel coordinate along the axis, continuous).
     ``lo_p``, ``hi_p``: the predicted extent along the axis; ``limit``: the image's size along it; ``reach_px``:
-    how far in from an end a corner is looked for (:func:`_corner`)."""
+    how far in from an end a corner is looked for (:func:`_corner`); ``open_ends``: an end whose run reaches the
+    outermost site is found there (as on the image's border), not declined."""
     n = grey.shape[0]
     s = idx + 0.5
     t, has, sign = site_edges(grey, start, b_pred, gate_px, min_step, 0.0)
@@ -298,13 +320,13 @@ def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limi
     res = t - (c0 + c1 * s)
     if last != limit - 1:
         cut = _corner(idx, res, keep, run_b, -1, reach_px)
-        if cut == last and not (run_b < n - 1 and idx[run_b + 1] == last + 1):
-            return 6, 0, 0, 0.0, 0.0
+        if cut == last and not (run_b < n - 1 and idx[run_b + 1] == last + 1) and not (open_ends and run_b == n - 1):
+            return 6, first, last, 0.0, 0.0  # the run's end pixels: where to look again (track_line)
         last = cut
     if first != 0:
         cut = _corner(idx, res, keep, run_a, 1, reach_px)
-        if cut == first and not (run_a > 0 and idx[run_a - 1] == first - 1):
-            return 5, 0, 0, 0.0, 0.0
+        if cut == first and not (run_a > 0 and idx[run_a - 1] == first - 1) and not (open_ends and run_a == 0):
+            return 5, first, last, 0.0, 0.0
         first = cut
     for k in range(n):
         keep[k] = keep[k] and idx[k] >= first and idx[k] <= last

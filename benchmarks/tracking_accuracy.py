@@ -1,0 +1,151 @@
+"""Moving edges against line segments on the same frames, both against the truth (issue 14).
+
+The demo's route (R1 to R3 on the default office) is run with the rendered camera. At every frame where a
+landmark is tracked (:class:`vgnav.sim.rendered_sensor.Recognition` hands it to :mod:`vgnav.vision.moving_edges`),
+the same prediction is also detected by line segments in its gate's windows (what recognition does where the
+tracker declines), and both are compared with the noiseless geometric projection from the true pose: a wall
+line's end points (px) and theta (deg), a doorway's posts' floor contacts (px). The tracker's declines are
+counted by reason (they are handed to the windows' detector in a run). Prints one table per feature.
+
+    python benchmarks/tracking_accuracy.py [--size 320x240] [--noise-px 0]
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import math
+
+import numpy as np
+
+import vgnav.sim.rendered_sensor as rs
+from vgnav.io import default_robot_config
+from vgnav.navigation import navigation_setup
+from vgnav.sim.rendered_sensor import rendered_camera
+from vgnav.sim.sensor import GeometricSensor
+from vgnav.vision.association import associate_line, door_pairs
+from vgnav.vision.attention import line_windows
+
+START, GOAL = (3.5, 2.5, 0.0), "15,2.5,90"
+
+
+def _theta_deg(uv):
+    d = uv[1] - uv[0]
+    return math.degrees(math.atan2(d[1], d[0])) % 180.0
+
+
+def _end_errors(found_uv, true_uv):
+    """Each found end's distance (px) to the true end nearer to it, and theta's error (deg)."""
+    f, t = np.asarray(found_uv, float), np.asarray(true_uv, float)
+    if np.linalg.norm(f[0] - t[0]) + np.linalg.norm(f[1] - t[1]) > np.linalg.norm(f[0] - t[1]) + np.linalg.norm(
+            f[1] - t[0]):
+        t = t[::-1]
+    dth = abs((_theta_deg(f) - _theta_deg(t) + 90.0) % 180.0 - 90.0)
+    return list(np.linalg.norm(f - t, axis=1)), dth
+
+
+class Record:
+    def __init__(self):
+        self.ends = collections.defaultdict(list)
+        self.theta = collections.defaultdict(list)
+        self.posts = collections.defaultdict(list)
+        self.declined = collections.Counter()
+        self.tracked = collections.Counter()
+
+
+def instrument(rec: rs.Recognition, truth: GeometricSensor, out: Record):
+    """Wrap ``rec``'s tracker calls so that each tracked landmark is also detected by the windows and checked."""
+    state = {}
+    measure, track, track_line, tracked_pair = rec.measure, rec._track, rs.track_line, rs.tracked_pair
+
+    def track_(landmark_id):  # recognition asks for a landmark's track just before following it
+        state["id"] = landmark_id
+        return track(landmark_id)
+
+    def measure_(t_s, wTc, attend=None):
+        state["truth"] = truth.true_measurement(t_s, wTc)
+        return measure(t_s, wTc, attend)
+
+    def track_line_(read, ends, K, gate_px, along_px, *a, **k):
+        why = []
+        found = track_line(read, ends, K, gate_px, along_px, why=why)
+        true = next((ln.ends_uv for ln in state["truth"].lines if ln.landmark_id == state["id"]), None)
+        out.tracked["lines"] += 1
+        if found is None:
+            out.declined[why[0] if why else "?"] += 1
+        if true is None:
+            return found
+        looks = rs._Looks(read.__self__)
+        lsd, _ = associate_line(looks.segments(line_windows(ends, gate_px, gate_px, K.width_px, K.height_px)), ends,
+                                K, rs.Gate(gate_px, 3.0))
+        for name, got in (("tracker", found), ("windows", lsd)):
+            if got is not None:
+                e, dth = _end_errors(got.ends_uv, true)
+                out.ends[name] += e
+                out.theta[name].append(dth)
+        return found
+
+    def tracked_pair_(read, pred, wTc, K, width_m, gate, depth=None):
+        found = tracked_pair(read, pred, wTc, K, width_m, gate, depth=depth)
+        out.tracked["doorways"] += 1
+        if found is None:
+            out.declined["doorway"] += 1
+        uv = {p.index: p.uv for p in state["truth"].points if p.landmark_id == state["id"]}
+        true = np.array([uv[0], uv[1]]) if len(uv) == 2 else None
+        if true is None:
+            return found
+        looks = rs._Looks(read.__self__)
+        segs = looks.segments(rs._post_windows(pred, gate, K))
+        lsd = door_pairs(looks.grey, segs, pred, wTc, K, width_m, gate, depth=depth)
+        for name, got in (("tracker", found), ("windows", lsd[0] if len(lsd) == 1 else None)):
+            if got is not None:
+                out.posts[name] += list(np.linalg.norm(np.asarray(got) - true, axis=1))
+        return found
+
+    rec.measure, rec._track = measure_, track_
+    rs.track_line, rs.tracked_pair = track_line_, tracked_pair_
+    return lambda: setattr(rs, "track_line", track_line) or setattr(rs, "tracked_pair", tracked_pair)
+
+
+def _row(name, v):
+    v = np.asarray(v, float)
+    if not len(v):
+        return f"| {name} | 0 | - | - | - | - |"
+    return (f"| {name} | {len(v)} | {np.median(v):.2f} | {np.percentile(v, 95):.2f} | {v.max():.2f} | "
+            f"{100 * np.mean(v > 3.0):.1f} % |")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--size", default="320x240", help="the camera's image WxH (default 320x240)")
+    ap.add_argument("--noise-px", type=float, default=0.0, help="the robot's feature noise (default 0)")
+    args = ap.parse_args()
+    w, h = (int(v) for v in args.size.lower().split("x"))
+    robot = rendered_camera(default_robot_config(), w, h)
+    nav = navigation_setup("default", robot, sensor="rendered", noise_px=args.noise_px)
+    rec = nav.sensor
+    # the truth: the rendered world's own geometry (posts at their floor contacts) projected from the true pose
+    truth = GeometricSensor(rec.camera.world, rec.intrinsics, rec.max_range_m)
+    out = Record()
+    restore = instrument(rec, truth, out)
+    try:
+        r = nav.navigate(START, GOAL)
+    finally:
+        restore()
+    print(f"demo route, rendered {w}x{h}: {r.status.value}, {len(r.trajectory)} frames; tracked {out.tracked['lines']} "
+          f"lines and {out.tracked['doorways']} doorways; declined: "
+          + (", ".join(f"{k} {v}" for k, v in out.declined.most_common()) or "none") + "\n")
+    print("| errors against the geometric projection | n | median px | p95 px | max px | over 3 px |")
+    print("|---|---|---|---|---|---|")
+    for name in ("tracker", "windows"):
+        print(_row(f"line ends, {name}", out.ends[name]))
+    for name in ("tracker", "windows"):
+        print(_row(f"door posts, {name}", out.posts[name]))
+    for name in ("tracker", "windows"):
+        v = np.asarray(out.theta[name])
+        if len(v):
+            print(f"\ntheta, {name}: median {np.median(v):.3f} deg, p95 {np.percentile(v, 95):.3f} deg")
+
+
+if __name__ == "__main__":
+    main()
