@@ -76,8 +76,8 @@ def instrument(rec: rs.Recognition, truth: GeometricSensor, out: Record):
         if true is None:
             return found
         looks = rs._Looks(read.__self__)
-        lsd, _ = associate_line(looks.segments(line_windows(ends, gate_px, gate_px, K.width_px, K.height_px)), ends,
-                                K, rs.Gate(gate_px, 3.0))
+        g = rec.track_gate  # where the tracker declines, recognition detects in the track gate's windows
+        lsd, _ = associate_line(looks.segments(line_windows(ends, g.px, g.px, K.width_px, K.height_px)), ends, K, g)
         for name, got in (("tracker", found), ("windows", lsd)):
             if got is not None:
                 e, dth = _end_errors(got.ends_uv, true)
@@ -95,8 +95,8 @@ def instrument(rec: rs.Recognition, truth: GeometricSensor, out: Record):
         if true is None:
             return found
         looks = rs._Looks(read.__self__)
-        segs = looks.segments(rs._post_windows(pred, gate, K))
-        lsd = door_pairs(looks.grey, segs, pred, wTc, K, width_m, gate, depth=depth)
+        segs = looks.segments(rs._post_windows(pred, rec.track_gate, K))
+        lsd = door_pairs(looks.grey, segs, pred, wTc, K, width_m, rec.track_gate, depth=depth)
         for name, got in (("tracker", found), ("windows", lsd[0] if len(lsd) == 1 else None)):
             if got is not None:
                 out.posts[name] += list(np.linalg.norm(np.asarray(got) - true, axis=1))

@@ -16,7 +16,8 @@ it. Every doorway the prediction has in view competes for the posts found (all d
 attended whose posts are predicted beyond the image's edge competes by its gate alone. A landmark recognised in the last
 frames is *tracked*: the prediction is moved by the last frame's innovation and the gate is the small
 ``track_gate``, and it is found again by moving edges (:mod:`vgnav.vision.moving_edges`: short profiles across
-its predicted edges, only their pixels rendered), the windows' detector deciding where the tracker declines; a
+its predicted edges, ``track_search`` either side, only their pixels rendered), the windows' detector deciding in
+``track_gate`` where the tracker declines; a
 tracked doorway predicted at or beyond the image's edge keeps its track (it is not looked for afresh while
 out of view). One not seen for ``track_frames`` frames is looked for again in the gate its pose uncertainty
 gives. That uncertainty grows with the odometry driven since the last *fix*: a landmark found
@@ -249,6 +250,9 @@ class Recognition:
     max_range_m: float
     uncertainty: PoseUncertainty = field(default_factory=PoseUncertainty)
     track_gate: Gate = Gate(8.0, 3.0)
+    # the moving edges' search either side of a tracked prediction: frame-to-frame innovations on the demo's routes
+    # at 320 x 240 are 1 px (lines, 99.9 %) and 2.2 px (posts, the largest); a wider one declines to the windows
+    track_search: Gate = Gate(4.0, 3.0)
     track_frames: int = 5
     noise_px: float = 0.0
     rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
@@ -309,7 +313,7 @@ class Recognition:
             ends = ln.ends_uv if track is None else track(ln.ends_uv)
             gate = self.track_gate if track is not None else gate_from_uncertainty(
                 _floor_points(ln.ends_uv, believed, K), believed, K, sxy, sth, self.uncertainty.k)
-            found = (track_line(looks.frame.profiles, ends, K, gate.px, gate.px)
+            found = (track_line(looks.frame.profiles, ends, K, self.track_search.px, gate.px)
                      if track is not None and self.moving_edges else None)
             if found is None:  # not tracked, or the tracker could not confirm it: detected in its gate's windows
                 segs = looks.segments(line_windows(ends, gate.px, gate.px, K.width_px, K.height_px))
@@ -352,7 +356,8 @@ class Recognition:
             if not (attend is None or door.id in attend or _in_image(pred["contacts"], K, self.track_gate.px)):
                 continue  # an unattended doorway predicted across the image's edge: its gate alone competes
             predictions[door.id] = untracked
-            pair = (tracked_pair(looks.frame.profiles, pred, believed, K, door.doorway.width_m, gate, depth=depth)
+            pair = (tracked_pair(looks.frame.profiles, pred, believed, K, door.doorway.width_m, self.track_search,
+                                 depth=depth)
                     if track is not None and self.moving_edges else None)
             if pair is not None:  # tracked, and found again across its posts' edges
                 candidates[door.id] = [pair]
