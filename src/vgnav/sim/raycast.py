@@ -97,14 +97,18 @@ def wedge_segments(ex, ey, heading, lo, hi, step, n, a, b):
 
 
 @njit(cache=True)
-def claim_samples(pixels, sample_of, cast):
+def claim_samples(pixels, sample_of, cast, read):
     """The azimuth samples (ascending) the pixels ``pixels`` read (each one's sample ``sample_of[p]`` and its
-    neighbours either side, :func:`shade_pixels`) not yet ``cast``, marked cast."""
+    neighbours either side, :func:`shade_pixels`) not yet ``cast``, marked cast; ``read`` marks the samples whose
+    neighbourhood is claimed already (most pixels share their sample with many others)."""
     last = cast.shape[0] - 1
     new = np.empty(3 * pixels.shape[0], np.int64)
     m = 0
     for j in range(pixels.shape[0]):
         ks = np.int64(sample_of[pixels[j]])
+        if read[ks]:
+            continue
+        read[ks] = True
         for d in range(-1, 2):
             i = min(max(ks + d, 0), last)
             if not cast[i]:

@@ -218,7 +218,8 @@ class RenderedFrame:
         r = self.renderer
         (self._q_rel, self._slope, self._sample_of, lo, hi, step, n), self._heading = r._rays(self.wTc)
         self._wedge = (lo, step, *wedge_segments(self.e[0], self.e[1], self._heading, lo, hi, step, n, r.a, r.b))
-        self._samples = (np.full(n, -1, np.int64), np.full(n, -1, np.int64), np.zeros(n, bool))  # wall, lintel, cast
+        # per sample: wall, lintel, whether cast, whether its pixels' neighbourhood is claimed
+        self._samples = (np.full(n, -1, np.int64), np.full(n, -1, np.int64), np.zeros(n, bool), np.zeros(n, bool))
 
     def _shade_pixels(self, pix: np.ndarray) -> None:
         if not len(pix):
@@ -226,8 +227,8 @@ class RenderedFrame:
         if self._samples is None:
             self._cast()
         r, o = self.renderer, self.renderer.options
-        wall, lintel, cast = self._samples
-        new = claim_samples(pix, self._sample_of, cast)
+        wall, lintel, cast, read = self._samples
+        new = claim_samples(pix, self._sample_of, cast, read)
         if len(new):  # the azimuth samples these pixels read, cast now (each sample once a frame)
             cast_azimuths(new, self.e[0], self.e[1], self._heading, *self._wedge, r.a, r.b, r.n_walls, wall, lintel)
         shade_pixels(pix, self._q_rel, self._slope, self._sample_of, self._heading, self.e, r.a, r.b, r.normal, r.unit,
