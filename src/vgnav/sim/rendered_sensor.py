@@ -40,7 +40,6 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numba import njit
 
-from vgnav.geometry.se2 import se2_compose
 from vgnav.robot import SENSORS
 from vgnav.platform.frames import world_T_camera
 from vgnav.sim.render import RenderedFrame, Renderer, RenderOptions
@@ -64,7 +63,10 @@ DEFAULT_RENDER = RenderOptions(pixel_noise_px=2.0, blur_px=0.5)  # a little sens
 def believed_camera_pose(start, proprio, config, tilt_rad: float) -> np.ndarray:
     """``wTc`` the robot believes: its known ``start`` ``(x, y, theta)`` composed with the odometry since
     (``proprio``), at its pan encoder's angle and the strategy's tilt."""
-    x, y, th = se2_compose(start, (proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad))
+    x0, y0, th0 = (float(v) for v in start[:3])
+    c, s = math.cos(th0), math.sin(th0)
+    qx, qy = float(proprio.odom_x_m), float(proprio.odom_y_m)  # se2_compose, in scalars: once every frame
+    x, y, th = qx * c + qy * -s + x0, qx * s + qy * c + y0, th0 + float(proprio.odom_theta_rad)
     return world_T_camera(x, y, th, proprio.pan_rad, tilt_rad, config.camera.offset_m)
 
 
