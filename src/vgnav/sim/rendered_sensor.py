@@ -45,10 +45,10 @@ from vgnav.platform.frames import world_T_camera
 from vgnav.sim.render import RenderedFrame, Renderer, RenderOptions
 from vgnav.sim.sensor import GeometricSensor, LineObservation, Measurement, PointObservation, check_noise
 from vgnav.sim.world import World
-from vgnav.vision.association import (Gate, PoseUncertainty, associate_line, depth_gate, door_pairs, floor_point,
-                                      gate_from_uncertainty, image_of, resolve_doors, tracked_pair)
+from vgnav.vision.association import (NOT_FOUND, Gate, PoseUncertainty, associate_line, depth_gate, door_pairs,
+                                      floor_point, gate_from_uncertainty, image_of, resolve_doors, tracked_pair)
 from vgnav.vision.attention import MARGIN_PX, Window, box_around, clip_segments, line_windows
-from vgnav.vision.detection import line_segments
+from vgnav.vision.detection import MIN_SEGMENT_PX, line_segments
 from vgnav.vision.lines import line_through_image_points
 from vgnav.vision.moving_edges import track_line
 
@@ -312,6 +312,9 @@ class Recognition:
         lines, points, missing = [], [], []
         for ln in predicted:
             track = self._track(ln.landmark_id)
+            if track is None and math.dist(*ln.ends_uv.tolist()) < MIN_SEGMENT_PX:
+                missing.append((ln.landmark_id, NOT_FOUND))  # imaged too short for the detector to find
+                continue
             ends = ln.ends_uv if track is None else track(ln.ends_uv)
             gate = self.track_gate if track is not None else gate_from_uncertainty(
                 _floor_points(ln.ends_uv, believed, K), believed, K, sxy, sth, self.uncertainty.k)

@@ -38,7 +38,11 @@ class DetectedLine:
     segments: np.ndarray
 
 
-def line_segments(image: np.ndarray, min_length_px: float = 10.0) -> np.ndarray:
+MIN_SEGMENT_PX = 10.0
+"""The shortest line segment the detector reports (px): a line imaged shorter cannot be found."""
+
+
+def line_segments(image: np.ndarray, min_length_px: float = MIN_SEGMENT_PX) -> np.ndarray:
     """The straight edges of ``image`` (H, W, 3 RGB or H, W grey, uint8) by OpenCV's line segment detector:
     (N, 4) rows ``u0, v0, u1, v1`` in vgnav pixels, those shorter than ``min_length_px`` left out."""
     import cv2
