@@ -357,63 +357,76 @@ def profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_s
     out = np.empty((n, length), np.uint8)
     r = kernel.shape[0] // 2
     span = 2 * r + 1
-    rows = np.empty((span, length, 3), np.float32)  # per blur row a, per profile pixel: its horizontal sum
-    if axis == 0:
-        runs = np.empty((length + 2 * r, 3), np.float32)  # a column profile: row j's horizontal sum, once per row
-    else:
-        r_lo, c_lo = index.min() - r if n else 0, start.min() if n else 0
-        rows_n = index.max() + r - r_lo + 1 if n else 1
-        cols_n = start.max() + length - c_lo if n else 1
-        cache = np.empty((rows_n, cols_n, 3), np.float32)
-        have = np.zeros(cache.shape[:2], np.bool_)
-    for k in range(n):
-        if axis == 0:
+    if axis == 0:  # a column profile: its rows' horizontal sums, once each
+        runs = np.empty((length + 2 * r, 3), np.float32)
+        for k in range(n):
             i = index[k]
             for q in range(length + 2 * r):
                 jj = min(max(start[k] + q - r, 0), height - 1)
-                for ch in range(3):
-                    runs[q, ch] = np.float32(0.0)
+                s0 = s1 = s2 = np.float32(0.0)
                 for b in range(-r, r + 1):
-                    ii = min(max(i + b, 0), width - 1)
+                    p = jj * width + min(max(i + b, 0), width - 1)
                     wb = kernel[b + r]
-                    for ch in range(3):
-                        runs[q, ch] += wb * rgb[jj * width + ii, ch]
+                    s0 += wb * rgb[p, 0]
+                    s1 += wb * rgb[p, 1]
+                    s2 += wb * rgb[p, 2]
+                runs[q, 0], runs[q, 1], runs[q, 2] = s0, s1, s2
             for t in range(length):
-                for a in range(span):
-                    for ch in range(3):
-                        rows[a, t, ch] = runs[t + a, ch]
-        else:  # a row profile: neighbouring rows' profiles share their horizontal sums (cache, once each)
-            j = index[k]
-            for a in range(span):
-                jr = j + a - r
-                jj = min(max(jr, 0), height - 1)
-                for t in range(length):
-                    i = start[k] + t
-                    ci, cj = i - c_lo, jr - r_lo
-                    if not have[cj, ci]:
-                        for ch in range(3):
-                            cache[cj, ci, ch] = np.float32(0.0)
-                        for b in range(-r, r + 1):
-                            ii = min(max(i + b, 0), width - 1)
-                            wb = kernel[b + r]
-                            for ch in range(3):
-                                cache[cj, ci, ch] += wb * rgb[jj * width + ii, ch]
-                        have[cj, ci] = True
-                    for ch in range(3):
-                        rows[a, t, ch] = cache[cj, ci, ch]
-        for t in range(length):
-            if axis == 0:
-                i, j = index[k], start[k] + t
-            else:
-                i, j = start[k] + t, index[k]
-            d = bank[offset + j * width + i] * noise_sigma
-            g = 0
-            for ch in range(3):
-                acc = np.float32(0.0)
+                j = start[k] + t
+                a0 = a1 = a2 = np.float32(0.0)
                 for a in range(span):  # the vertical sum of the rows' horizontal sums, as OpenCV's separable blur
-                    acc += kernel[a] * rows[a, t, ch]
-                v = acc + d + 0.5
-                c = 255 if v >= 255.0 else (0 if v <= 0.0 else int(v))
-                g += c * (GREY_R if ch == 0 else (GREY_G if ch == 1 else GREY_B))
-            out[k, t] = (g + (1 << (GREY_SHIFT - 1))) >> GREY_SHIFT
+                    ka = kernel[a]
+                    a0 += ka * runs[t + a, 0]
+                    a1 += ka * runs[t + a, 1]
+                    a2 += ka * runs[t + a, 2]
+                out[k, t] = _exposed_grey(a0, a1, a2, bank[offset + j * width + i] * noise_sigma)
+        return out
+    # row profiles: neighbouring rows' profiles share their horizontal sums (cache, once each)
+    r_lo, c_lo = (index.min() - r, start.min()) if n else (0, 0)
+    rows_n = index.max() + r - r_lo + 1 if n else 1
+    cols_n = start.max() + length - c_lo if n else 1
+    cache = np.empty((rows_n, cols_n, 3), np.float32)
+    have = np.zeros((rows_n, cols_n), np.bool_)
+    for k in range(n):
+        j = index[k]
+        for a in range(span):
+            jr = j + a - r
+            jj = min(max(jr, 0), height - 1)
+            cj = jr - r_lo
+            for t in range(length):
+                i = start[k] + t
+                ci = i - c_lo
+                if not have[cj, ci]:
+                    s0 = s1 = s2 = np.float32(0.0)
+                    for b in range(-r, r + 1):
+                        p = jj * width + min(max(i + b, 0), width - 1)
+                        wb = kernel[b + r]
+                        s0 += wb * rgb[p, 0]
+                        s1 += wb * rgb[p, 1]
+                        s2 += wb * rgb[p, 2]
+                    cache[cj, ci, 0], cache[cj, ci, 1], cache[cj, ci, 2] = s0, s1, s2
+                    have[cj, ci] = True
+        for t in range(length):
+            i = start[k] + t
+            ci = i - c_lo
+            a0 = a1 = a2 = np.float32(0.0)
+            for a in range(span):
+                ka = kernel[a]
+                cj = j + a - r - r_lo
+                a0 += ka * cache[cj, ci, 0]
+                a1 += ka * cache[cj, ci, 1]
+                a2 += ka * cache[cj, ci, 2]
+            out[k, t] = _exposed_grey(a0, a1, a2, bank[offset + j * width + i] * noise_sigma)
     return out
+
+
+@njit(cache=True, inline="always")
+def _exposed_grey(r, g, b, d):
+    """A blurred radiance ``(r, g, b)`` (0-255) exposed with the noise ``d`` (:func:`expose`: rounded, clipped) and
+    turned grey by OpenCV's fixed-point weights."""
+    out = 0
+    for ch in range(3):
+        v = (r if ch == 0 else (g if ch == 1 else b)) + d + 0.5
+        c = 255 if v >= 255.0 else (0 if v <= 0.0 else int(v))
+        out += c * (GREY_R if ch == 0 else (GREY_G if ch == 1 else GREY_B))
+    return (out + (1 << (GREY_SHIFT - 1))) >> GREY_SHIFT
