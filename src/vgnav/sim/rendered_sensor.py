@@ -354,10 +354,7 @@ class Recognition:
                 self._tracks[door.id] = (self._frame, self._tracks[door.id][1])
                 if not _in_image(pred["contacts"], K, self.track_gate.px):
                     continue
-            # a tracked doorway may be just outside by its gate; one looked for afresh, by a sigma of its gate (a third:
-            # a post predicted further out is most likely out of view, and the whole frame would be searched for it)
-            if not self._door_in_view(door, posts_w, believed, pred["contacts"],
-                                      gate.px if track is not None else gate.px / self.uncertainty.k):
+            if not self._door_in_view(door, posts_w, believed, pred["contacts"], gate):
                 continue
             depth = depth_gate(posts_w, believed, K, sxy, self.uncertainty.k)
             gates[door.id] = (pred["contacts"], gate, depth)
@@ -413,9 +410,9 @@ class Recognition:
         return [doors[k] for k in _doors_near(self._door_mid, self._door_reach, float(wTc[0, 3]), float(wTc[1, 3]),
                                               float(wTc[0, 2]), float(wTc[1, 2]), float(self.max_range_m))]
 
-    def _door_in_view(self, door, posts, wTc, contacts_uv, margin_px: float) -> bool:
+    def _door_in_view(self, door, posts, wTc, contacts_uv, gate: Gate) -> bool:
         """Whether a doorway's two posts may be in the image by the prediction: in front of the camera, within
-        range, in sight by the map, and inside the image grown by ``margin_px`` (a post predicted just outside
+        range, in sight by the map, and inside the image grown by the gate (a post predicted just outside
         may be just inside)."""
         (u0, v0), (u1, v1) = contacts_uv.tolist()
         if not (math.isfinite(u0) and math.isfinite(v0) and math.isfinite(u1) and math.isfinite(v1)):
@@ -425,7 +422,7 @@ class Recognition:
         if math.hypot(ax - ex, ay - ey) > self.max_range_m or math.hypot(bx - ex, by - ey) > self.max_range_m:
             return False
         K = self.intrinsics
-        m = min(margin_px, max(K.width_px, K.height_px))
+        m = min(gate.px, max(K.width_px, K.height_px))
         if not (-m <= u0 <= K.width_px + m and -m <= u1 <= K.width_px + m
                 and -m <= v0 <= K.height_px + m and -m <= v1 <= K.height_px + m):
             return False
