@@ -14,8 +14,9 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["cast_samples", "wedge_segments", "claim_samples", "cast_azimuths", "shade_pixels", "expose", "profile_grey", "claim_boxes", "claim_profiles", "texture_table",
-           "TEXTURE_TEXEL_M", "TEXTURE_SIZE"]
+__all__ = ["shade_claimed", "frame_profiles", "cast_samples", "wedge_segments", "claim_samples", "cast_azimuths",
+           "shade_pixels", "expose", "profile_grey", "claim_boxes", "claim_profiles", "texture_table", "TEXTURE_TEXEL_M",
+           "TEXTURE_SIZE"]
 
 TEXTURE_SIZE = 512
 TEXTURE_TEXEL_M = 0.01  # the texture repeats every 5.12 m
@@ -262,6 +263,35 @@ def _sample(texture, u_m, v_m, size):
     top = texture[j0, i0] * (1.0 - fu) + texture[j0, i1] * fu
     bottom = texture[j1, i0] * (1.0 - fu) + texture[j1, i1] * fu
     return top * (1.0 - fv) + bottom * fv
+
+
+@njit(cache=True)
+def shade_claimed(pixels, sample_of, cast, read, heading, lo, step, cand, first, last, n_walls, wall, lintel, q_rel, slope,
+                  e, a, b, normal, unit, lambert, post_ptr, post_xy, wall_h, door_h, frame_w, texture, tex_contrast,
+                  exposure, colours, rgb, label):
+    """The pixels ``pixels`` shaded (:func:`shade_pixels`), the azimuth samples they read cast first where they are
+    not yet (:func:`claim_samples`, :func:`cast_azimuths`): one call a batch of a frame's pixels."""
+    new = claim_samples(pixels, sample_of, cast, read)
+    if new.shape[0]:
+        cast_azimuths(new, e[0], e[1], heading, lo, step, cand, first, last, a, b, n_walls, wall, lintel)
+    shade_pixels(pixels, q_rel, slope, sample_of, heading, e, a, b, normal, unit, lambert, post_ptr, post_xy, n_walls,
+                 wall, lintel, wall_h, door_h, frame_w, texture, tex_contrast, exposure, colours, rgb, label)
+
+
+@njit(cache=True)
+def frame_profiles(done, axis, index, start, length, pad, width, height, kernel, noise_sigma, bank, offset, sample_of,
+                   cast, read, heading, lo, step, cand, first, last, n_walls, wall, lintel, q_rel, slope, e, a, b,
+                   normal, unit, lambert, post_ptr, post_xy, wall_h, door_h, frame_w, texture, tex_contrast, exposure,
+                   colours, rgb, label):
+    """:meth:`RenderedFrame.profiles <vgnav.sim.render.RenderedFrame.profiles>` in one call: the pixels the profiles
+    and their blur read claimed (:func:`claim_profiles`) and shaded (:func:`shade_claimed`), then the profiles' grey
+    levels (:func:`profile_grey`). ``(grey, pixels shaded)``."""
+    pix = claim_profiles(done, axis, index, start, length, pad)
+    if pix.shape[0]:
+        shade_claimed(pix, sample_of, cast, read, heading, lo, step, cand, first, last, n_walls, wall, lintel, q_rel,
+                      slope, e, a, b, normal, unit, lambert, post_ptr, post_xy, wall_h, door_h, frame_w, texture,
+                      tex_contrast, exposure, colours, rgb, label)
+    return profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_sigma, bank, offset), pix.shape[0]
 
 
 @njit(cache=True)

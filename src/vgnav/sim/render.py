@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.floorplan.door_frame import FRAME_WIDTH_M, frame_walls
-from vgnav.sim.raycast import (cast_azimuths, claim_profiles, claim_samples, claim_window, expose, profile_grey,
-                               shade_pixels, texture_table, wedge_segments, window_indices)
+from vgnav.sim.raycast import (claim_window, expose, frame_profiles, shade_claimed, texture_table, wedge_segments,
+                               window_indices)
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = ["RenderOptions", "Renderer", "RenderedFrame", "FLOOR", "CEILING", "NOTHING"]
@@ -188,7 +188,7 @@ class RenderedFrame:
         self.renderer, self.wTc = r, np.asarray(wTc, float)
         self.H, self.W = r.K.height_px, r.K.width_px
         self.e = np.ascontiguousarray(self.wTc[:3, 3], dtype=float)
-        self._samples = None  # the 2-D cast, done when the first pixel is shaded (_cast)
+        self._scene = None  # the 2-D cast's set-up, done when the first pixel is shaded (_cast)
         self._offset = (int((rng or np.random.default_rng(0)).integers(len(r._noise) - self.H * self.W + 1))
                         if o.pixel_noise_px > 0 else 0)
         spare, r._spare = r._spare, None  # the buffers of a frame no longer held (see __del__), else new ones
@@ -201,6 +201,7 @@ class RenderedFrame:
         # are ever read, so a reused buffer needs no clearing but the mask's
         self._rgb, self._label, self._done = spare
         self._pad = blur_radius_px(o.blur_px)
+        self._noise_sigma = float(o.pixel_noise_px)
         self.pixels_shaded = 0
 
     def __del__(self):
@@ -214,27 +215,25 @@ class RenderedFrame:
     def _cast(self) -> None:
         """The frame's rays (per tilt, :meth:`Renderer._rays`) and the segments its view may meet with the azimuth
         samples each is tested on: once, when the first pixel is shaded (a frame nothing is looked at in costs
-        nothing). The samples themselves are cast as the pixels shaded read them (:meth:`_shade_pixels`)."""
-        r = self.renderer
-        (self._q_rel, self._slope, self._sample_of, lo, hi, step, n), self._heading = r._rays(self.wTc)
-        self._wedge = (lo, step, *wedge_segments(self.e[0], self.e[1], self._heading, lo, hi, step, n, r.a, r.b))
-        # per sample: wall, lintel, whether cast, whether its pixels' neighbourhood is claimed
-        self._samples = (np.full(n, -1, np.int64), np.full(n, -1, np.int64), np.zeros(n, bool), np.zeros(n, bool))
+        nothing). The samples themselves are cast as the pixels shaded read them (:func:`~vgnav.sim.raycast.
+        shade_claimed`): per sample the nearest wall and lintel, whether it is cast, whether its pixels'
+        neighbourhood is claimed. ``_scene``: what shading a pixel of this frame reads, in
+        :func:`~vgnav.sim.raycast.shade_claimed`'s order."""
+        r, o = self.renderer, self.renderer.options
+        (q_rel, slope, sample_of, lo, hi, step, n), heading = r._rays(self.wTc)
+        cand, first, last = wedge_segments(self.e[0], self.e[1], heading, lo, hi, step, n, r.a, r.b)
+        self._scene = (sample_of, np.zeros(n, bool), np.zeros(n, bool), heading, lo, step, cand, first, last, r.n_walls,
+                       np.full(n, -1, np.int64), np.full(n, -1, np.int64), q_rel, slope, self.e, r.a, r.b, r.normal,
+                       r.unit, r.lambert, r.post_ptr, r.post_xy, float(r.world.wall_height_m), float(o.door_height_m),
+                       float(o.frame_width_m), r.texture, float(o.texture), float(o.exposure), COLOURS, self._rgb,
+                       self._label)
 
     def _shade_pixels(self, pix: np.ndarray) -> None:
         if not len(pix):
             return
-        if self._samples is None:
+        if self._scene is None:
             self._cast()
-        r, o = self.renderer, self.renderer.options
-        wall, lintel, cast, read = self._samples
-        new = claim_samples(pix, self._sample_of, cast, read)
-        if len(new):  # the azimuth samples these pixels read, cast now (each sample once a frame)
-            cast_azimuths(new, self.e[0], self.e[1], self._heading, *self._wedge, r.a, r.b, r.n_walls, wall, lintel)
-        shade_pixels(pix, self._q_rel, self._slope, self._sample_of, self._heading, self.e, r.a, r.b, r.normal, r.unit,
-                     r.lambert, r.post_ptr, r.post_xy, r.n_walls, wall, lintel,
-                     float(r.world.wall_height_m), float(o.door_height_m), float(o.frame_width_m), r.texture,
-                     float(o.texture), float(o.exposure), COLOURS, self._rgb, self._label)
+        shade_claimed(pix, *self._scene)
         self.pixels_shaded += len(pix)
 
     def window(self, x0: int, y0: int, x1: int, y1: int) -> np.ndarray:
@@ -264,13 +263,14 @@ class RenderedFrame:
         1: along row ``index[k]``), every pixel inside the image. Only the pixels the profiles and their blur
         read are shaded: a moving-edge tracker (:mod:`vgnav.vision.moving_edges`) reads a few pixels across each
         edge it follows, not a window round it."""
-        index = np.ascontiguousarray(index, np.int64)
-        start = np.ascontiguousarray(start, np.int64)
-        H, W = self.H, self.W
-        self._shade_pixels(claim_profiles(self._done, int(axis), index, start, int(length), self._pad))
-        o = self.renderer.options
-        return profile_grey(self._rgb, W, H, int(axis), index, start, int(length), self.renderer.blur_kernel,
-                            float(o.pixel_noise_px), self.renderer._noise, self._offset)
+        if self._scene is None:
+            self._cast()
+        r = self.renderer
+        grey, shaded = frame_profiles(self._done, int(axis), np.ascontiguousarray(index, np.int64),
+                                      np.ascontiguousarray(start, np.int64), int(length), self._pad, self.W, self.H,
+                                      r.blur_kernel, self._noise_sigma, r._noise, self._offset, *self._scene)
+        self.pixels_shaded += shaded
+        return grey
 
     def image(self) -> np.ndarray:
         """The whole image (H, W, 3) uint8."""
