@@ -81,7 +81,11 @@ class DepthGate:
     tol_m: float
 
     def accepts(self, pair_uv, wTc: np.ndarray, K: CameraIntrinsics) -> bool:
-        feet = [floor_point(uv, wTc, K) for uv in pair_uv]
+        return self.accepts_feet([floor_point(uv, wTc, K) for uv in pair_uv], wTc)
+
+    def accepts_feet(self, feet, wTc: np.ndarray) -> bool:
+        """:meth:`accepts` for the feet already back-projected on the floor (x, y each; None for a ray not going
+        down)."""
         if any(f is None for f in feet):
             return False
         ex, ey = float(wTc[0, 3]), float(wTc[1, 3])
@@ -375,14 +379,15 @@ def tracked_pair(read, predicted, wTc: np.ndarray, K: CameraIntrinsics, width_m:
             return None
         feet.append(got)
     (ua, floor_a), (ub, floor_b) = feet
-    out_a, out_b = np.asarray(predicted["outward"][0], float), np.asarray(predicted["outward"][1], float)
-    if (ub - ua) @ out_a >= 0 or (ua - ub) @ out_b >= 0:
+    (oax, oay), (obx, oby) = np.asarray(predicted["outward"], float).tolist()
+    dx, dy = float(ub[0] - ua[0]), float(ub[1] - ua[1])
+    if dx * oax + dy * oay >= 0 or -dx * obx - dy * oby >= 0:  # each post's frame on its outer side
         return None
     if not (_along_line(floor_a, ua, ub) and _along_line(floor_b, ua, ub)):
         return None
     a, b = floor_point(ua, wTc, K), floor_point(ub, wTc, K)
-    if a is None or b is None or abs(float(np.linalg.norm(b - a)) - width_m) > width_tolerance * width_m:
+    if a is None or b is None or abs(math.hypot(*(b - a).tolist()) - width_m) > width_tolerance * width_m:
         return None
-    if depth is not None and not depth.accepts((ua, ub), wTc, K):
+    if depth is not None and not depth.accepts_feet((a, b), wTc):
         return None
     return np.array([ua, ub])

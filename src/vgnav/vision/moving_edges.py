@@ -448,10 +448,11 @@ def track_post(read, contact_uv, top_uv, outward_uv, floor_out_uv, K: CameraIntr
     not clearly there (fewer than ``MIN_POST_SITES`` / ``MIN_FLOOR_SITES`` sites on it), the post's direction is off
     the prediction by more than ``gate_deg`` (plus the angle a pixel makes over its length), or the contact is more
     than ``gate_px`` from the predicted one."""
-    cx, cy = float(contact_uv[0]), float(contact_uv[1])
+    cx, cy = (float(v) for v in contact_uv)
     parts = []
     for far, frame_side in ((top_uv, True), (floor_out_uv, False)):
-        vx, vy = float(far[0]) - cx, float(far[1]) - cy
+        fx, fy = (float(v) for v in far)
+        vx, vy = fx - cx, fy - cy
         n = math.hypot(vx, vy)
         if not (n > POST_CLEAR_PX and math.isfinite(n)):
             return None
@@ -472,17 +473,16 @@ def track_post(read, contact_uv, top_uv, outward_uv, floor_out_uv, K: CameraIntr
             cos = abs(ex * vx + ey * vy) / max(length, 1e-12)
             if cos < math.cos(math.radians(gate_deg) + math.atan(1.0 / max(length, 1.0))):
                 return None
-        parts.append(np.array([p0, p1]))
-    c = np.array([cx, cy])
-    (p, q), (r, w) = parts
-    d1, d2 = q - p, w - r
-    den = d1[0] * d2[1] - d1[1] * d2[0]
+        parts.append((p0, p1))
+    ((px, py), (qx, qy)), ((rx, ry), (wx, wy)) = parts  # the post's edge, the floor line
+    d1x, d1y, d2x, d2y = qx - px, qy - py, wx - rx, wy - ry
+    den = d1x * d2y - d1y * d2x
     if abs(den) < 1e-9:
         return None
-    k = ((r[0] - p[0]) * d2[1] - (r[1] - p[1]) * d2[0]) / den
-    foot = p + k * d1
-    if not float(np.hypot(*(foot - c))) <= gate_px:
+    k = ((rx - px) * d2y - (ry - py) * d2x) / den
+    foot = (px + k * d1x, py + k * d1y)
+    if not math.hypot(foot[0] - cx, foot[1] - cy) <= gate_px:
         return None
-    out = np.asarray(floor_out_uv, float) - c
-    floor = parts[1] if float((parts[1][1] - parts[1][0]) @ out) >= 0 else parts[1][::-1]
-    return foot, np.ascontiguousarray(floor)
+    ox, oy = float(floor_out_uv[0]) - cx, float(floor_out_uv[1]) - cy
+    floor = parts[1] if d2x * ox + d2y * oy >= 0 else parts[1][::-1]
+    return np.array(foot), np.array(floor)
