@@ -208,9 +208,9 @@ def shade_pixels(pixels, q_rel, slope, sample_of, heading, e, a, b, normal, unit
         else:  # near a corner or an occlusion: each candidate
             seg, r_wall = _nearest_candidate(sample_wall, ks, ex, ey, qx, qy, a, b)
         seg_l, r_l = -1, math.inf
-        if any_lintel:
-            seg_l, r_l = _nearest_candidate(sample_lintel, ks, ex, ey, qx, qy, a, b)
         sl = slope[p]
+        if any_lintel and (sl > 0.0 or ez >= door_h):  # a ray not going up from below the lintel never meets it
+            seg_l, r_l = _nearest_candidate(sample_lintel, ks, ex, ey, qx, qy, a, b)
         r_floor = -ez / sl if sl < 0.0 else math.inf
         kind, r, sid = -2, math.inf, -1  # the ceiling
         if r_floor <= r_wall:
