@@ -270,8 +270,14 @@ def shade_claimed(pixels, sample_of, cast, read, heading, lo, step, cand, first,
                   e, a, b, normal, unit, lambert, post_ptr, post_xy, wall_h, door_h, frame_w, texture, tex_contrast,
                   exposure, colours, rgb, label):
     """The pixels ``pixels`` shaded (:func:`shade_pixels`), the azimuth samples they read cast first where they are
-    not yet (:func:`claim_samples`, :func:`cast_azimuths`): one call a batch of a frame's pixels."""
-    new = claim_samples(pixels, sample_of, cast, read)
+    not yet (:func:`claim_samples`, :func:`cast_azimuths`): one call a batch of a frame's pixels. A batch of every
+    pixel casts every sample not yet cast (a sample's result does not depend on which others are cast)."""
+    if pixels.shape[0] == sample_of.shape[0]:
+        new = np.flatnonzero(~cast)
+        cast[:] = True
+        read[:] = True
+    else:
+        new = claim_samples(pixels, sample_of, cast, read)
     if new.shape[0]:
         cast_azimuths(new, e[0], e[1], heading, lo, step, cand, first, last, a, b, n_walls, wall, lintel)
     shade_pixels(pixels, q_rel, slope, sample_of, heading, e, a, b, normal, unit, lambert, post_ptr, post_xy, n_walls,

@@ -130,6 +130,7 @@ class Renderer:
         self.texture = texture_table()
         self.blur_kernel = blur_kernel(self.options.blur_px)
         self._spare = None  # a dead frame's buffers (RenderedFrame)
+        self._every_pixel = np.arange(intrinsics.width_px * intrinsics.height_px, dtype=np.int64)
         n = intrinsics.width_px * intrinsics.height_px
         self._noise = np.random.default_rng(12345).standard_normal(n + (1 << 20), dtype=np.float32)  # see raycast.expose
 
@@ -210,7 +211,11 @@ class RenderedFrame:
             r._spare = (self._rgb, self._label, self._done)  # a frame each tick: its buffers serve the next one
 
     def _shade(self, y0: int, y1: int, x0: int, x1: int) -> None:
-        self._shade_pixels(claim_window(self._done, x0, y0, x1, y1))
+        if self.pixels_shaded == 0 and (x0, y0, x1, y1) == (0, 0, self.W, self.H):  # the whole frame, none yet
+            self._done.fill(True)
+            self._shade_pixels(self.renderer._every_pixel)
+        else:
+            self._shade_pixels(claim_window(self._done, x0, y0, x1, y1))
 
     def _cast(self) -> None:
         """The frame's rays (per tilt, :meth:`Renderer._rays`) and the segments its view may meet with the azimuth
