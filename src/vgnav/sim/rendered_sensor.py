@@ -46,7 +46,8 @@ from vgnav.sim.render import RenderedFrame, Renderer, RenderOptions
 from vgnav.sim.sensor import GeometricSensor, LineObservation, Measurement, PointObservation, check_noise
 from vgnav.sim.world import World
 from vgnav.vision.association import (NOT_FOUND, Gate, PoseUncertainty, associate_line, depth_gate, door_pairs,
-                                      floor_point, gate_from_uncertainty, image_of, resolve_doors, tracked_pair)
+                                      floor_point, gate_from_uncertainty, pinhole_project, resolve_doors,
+                                      tracked_pair)
 from vgnav.vision.attention import MARGIN_PX, Window, box_around, clip_segments, line_windows
 from vgnav.vision.detection import MIN_SEGMENT_PX, line_segments
 from vgnav.vision.lines import line_through_image_points
@@ -539,14 +540,23 @@ def _door_prediction(posts_w, wTc, K) -> dict:
     :func:`~vgnav.vision.association.associate_door` takes it: the floor contacts, a point 0.5 m up each post, the
     floor 0.05 m beyond each post (``outward``, from the contact) and 0.6 m beyond (``floor_out``), A's frame lying
     beyond A away from B and B's beyond B."""
-    posts = np.asarray(posts_w, float)
-    a, b = posts[0], posts[1]
-    dx, dy = float(b[0] - a[0]), float(b[1] - a[1])
-    n = math.sqrt(dx * dx + dy * dy)
-    ux, uy = dx / n, dy / n
-    pts = np.array([[a[0], a[1], 0.0], [b[0], b[1], 0.0], [a[0], a[1], 0.5], [b[0], b[1], 0.5],
-                    [a[0] - 0.05 * ux, a[1] - 0.05 * uy, 0.0], [b[0] + 0.05 * ux, b[1] + 0.05 * uy, 0.0],
-                    [a[0] - 0.6 * ux, a[1] - 0.6 * uy, 0.0], [b[0] + 0.6 * ux, b[1] + 0.6 * uy, 0.0]])
-    uv = image_of(pts, wTc, K)
+    uv = _door_points_image(np.asarray(posts_w, float), np.ascontiguousarray(wTc, float), K.fx_px, K.fy_px, K.cx_px,
+                            K.cy_px)
     c = uv[0:2]
     return {"contacts": c, "tops": uv[2:4], "outward": uv[4:6] - c, "floor_out": uv[6:8]}
+
+
+@njit(cache=True)
+def _door_points_image(posts, wTc, fx, fy, cx, cy):
+    """:func:`_door_prediction`'s eight points (contacts, tops, 0.05 m and 0.6 m out along the doorway) imaged
+    (:func:`~vgnav.vision.association.image_of`'s pinhole, NaN behind the camera), (8, 2)."""
+    ax, ay, bx, by = posts[0, 0], posts[0, 1], posts[1, 0], posts[1, 1]
+    dx, dy = bx - ax, by - ay
+    n = math.sqrt(dx * dx + dy * dy)
+    ux, uy = dx / n, dy / n
+    pts = np.array([[ax, ay, 0.0], [bx, by, 0.0], [ax, ay, 0.5], [bx, by, 0.5],
+                    [ax - 0.05 * ux, ay - 0.05 * uy, 0.0], [bx + 0.05 * ux, by + 0.05 * uy, 0.0],
+                    [ax - 0.6 * ux, ay - 0.6 * uy, 0.0], [bx + 0.6 * ux, by + 0.6 * uy, 0.0]])
+    out = np.empty((8, 2))
+    pinhole_project(pts, wTc, fx, fy, cx, cy, out)
+    return out

@@ -32,7 +32,7 @@ from vgnav.vision.detection import match_line, post_edges
 
 __all__ = ["NOT_FOUND", "AMBIGUOUS", "PoseUncertainty", "Gate", "gate_from_uncertainty", "associate_line",
            "associate_door", "door_pairs", "tracked_pair", "resolve_doors", "same_pair", "floor_point", "image_of",
-           "AMBIGUOUS_FRACTION"]
+           "pinhole_project", "AMBIGUOUS_FRACTION"]
 
 NOT_FOUND, AMBIGUOUS = "not_found", "ambiguous"
 AMBIGUOUS_FRACTION = 0.5  # a second line in the gate at least this long (relative to the first) makes it ambiguous
@@ -110,12 +110,12 @@ def image_of(points_w: np.ndarray, wTc: np.ndarray, K: CameraIntrinsics) -> np.n
     """Pixels (N, 2) of world points (N, 3) seen from ``wTc`` (NaN behind the camera), pinhole."""
     P = np.ascontiguousarray(np.atleast_2d(np.asarray(points_w, float)))
     out = np.empty((P.shape[0], 2))
-    _project(P, np.ascontiguousarray(wTc, float), K.fx_px, K.fy_px, K.cx_px, K.cy_px, out)
+    pinhole_project(P, np.ascontiguousarray(wTc, float), K.fx_px, K.fy_px, K.cx_px, K.cy_px, out)
     return out
 
 
 @njit(cache=True)
-def _project(P, wTc, fx, fy, cx, cy, out):
+def pinhole_project(P, wTc, fx, fy, cx, cy, out):
     """:func:`image_of` into ``out`` (N, 2): ``p_c = wRc^T (p_w - e)``, ``u = fx x / z + cx``, ``v = fy y / z + cy``
     (NaN for ``z <= 1e-6``)."""
     for i in range(P.shape[0]):
