@@ -127,7 +127,7 @@ class Renderer:
         self.post_xy = (self.posts[np.concatenate(self.near_posts).astype(int)] if len(self.posts)
                         else np.zeros((0, 2))).reshape(-1, 2)
         self.lambert = 0.75 + 0.25 * np.abs(self.normal @ LIGHT_XY)
-        self.texture = texture_table()
+        self.texture = texture_table().astype(np.float64)  # read as float64 (the same values, no conversions)
         self.blur_kernel = blur_kernel(self.options.blur_px)
         self._spare = None  # a dead frame's buffers (RenderedFrame)
         self._every_pixel = np.arange(intrinsics.width_px * intrinsics.height_px, dtype=np.int64)
