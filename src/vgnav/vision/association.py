@@ -99,10 +99,10 @@ def depth_gate(posts_w, wTc: np.ndarray, K: CameraIntrinsics, sigma_xy_m: float,
     predicted distance ``d`` (the posts' mean horizontal distance), tolerance ``2 k sigma_xy`` (x and y summed, as
     :func:`gate_from_uncertainty` sums them) ``+ d^2 detector_px / (f_y h)`` (the depth of a floor point moved
     ``detector_px`` in the image, ``h`` the camera's height) ``+ DEPTH_SLACK_M``."""
-    eye = np.asarray(wTc, float)[:3, 3]
-    P = np.asarray(posts_w, float)[:, :2]
-    d = float(np.mean(np.hypot(P[:, 0] - eye[0], P[:, 1] - eye[1])))
-    h = max(float(eye[2]), 1e-3)
+    ex, ey, ez = (float(v) for v in np.asarray(wTc, float)[:3, 3])
+    P = np.asarray(posts_w, float)[:, :2].tolist()
+    d = sum(math.hypot(x - ex, y - ey) for x, y in P) / len(P)
+    h = max(ez, 1e-3)
     return DepthGate(d, 2.0 * k * sigma_xy_m + d * d * detector_px / (K.fy_px * h) + DEPTH_SLACK_M)
 
 
