@@ -328,8 +328,11 @@ class Recognition:
                 missing.append((ln.landmark_id, why))
                 continue
             uv = self._noisy(found.ends_uv)
-            xy = _normalized(uv, K)
-            rho, theta = line_through_image_points(xy[0], xy[1])
+            if uv is found.ends_uv:  # no noise added: the line as found
+                xy, rho, theta = found.ends_xy, found.rho, found.theta
+            else:
+                xy = _normalized(uv, K)
+                rho, theta = line_through_image_points(xy[0], xy[1])
             lines.append(LineObservation(ln.landmark_id, rho, theta, uv, xy))
             self._remember(ln.landmark_id, ln.ends_uv, found.ends_uv)
             if _off_predicted_line(found.ends_uv, ln.ends_uv) <= FIX_INNOVATION_PX:

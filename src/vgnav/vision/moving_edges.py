@@ -42,7 +42,7 @@ from numba import njit
 
 from vgnav.vision.camera import CameraIntrinsics
 from vgnav.vision.detection import DetectedLine
-from vgnav.vision.lines import line_through_image_points
+from vgnav.vision.lines import _line_scalar
 
 __all__ = ["track_line", "track_post", "SPACING_PX", "MIN_STEP", "INLIER_PX", "GAP_PX", "MIN_SITES",
            "MIN_INLIER_FRACTION"]
@@ -92,6 +92,8 @@ def _line_sites(p, ax, along_px, limit_a, limit_b, g, length, extra):
     return idx, b_pred, start
 
 
+_NO_SITES = np.zeros(0, np.int64)
+
 DECLINED = ("", "too few sites", "edge at too few sites", "too few inliers", "inlier fraction", "first end not found",
             "last end not found")
 """The reasons :func:`track_line` declines, by :func:`edge_sites_fit`'s code (0: found)."""
@@ -127,7 +129,7 @@ def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, alo
     length = 2 * g + 4
     if limit_b < length:
         return decline("narrow image")
-    extra = np.zeros(0, np.int64) if extra_sites is None else np.asarray(extra_sites, np.int64)
+    extra = _NO_SITES if extra_sites is None else np.asarray(extra_sites, np.int64)
     idx, b_pred, start = _line_sites(p, ax, float(along_px), int(limit_a), int(limit_b), g, length, extra)
     if len(idx) < MIN_SITES:
         return decline("too few sites")
@@ -164,7 +166,7 @@ def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, alo
     (u0, v0), (u1, v1) = ends
     x0, y0 = (u0 - K.cx_px) / K.fx_px, (v0 - K.cy_px) / K.fy_px
     x1, y1 = (u1 - K.cx_px) / K.fx_px, (v1 - K.cy_px) / K.fy_px
-    rho, theta = line_through_image_points((x0, y0), (x1, y1))
+    rho, theta = _line_scalar(y0 - y1, x1 - x0, x0 * y1 - y0 * x1)  # line_through_image_points, in floats
     ends_uv = np.array(ends)
     return DetectedLine(rho, theta, ends_uv, np.array([[x0, y0], [x1, y1]]), math.hypot(u1 - u0, v1 - v0),
                         ends_uv.reshape(1, 4))
