@@ -367,3 +367,29 @@ def test_a_tracked_doorway_is_found_again_by_moving_edges_on_its_posts(robot):
         assert frame.pixels_shaded < 0.1 * K.width_px * K.height_px
         found += 1
     assert found == 4
+
+
+def test_a_doorway_missed_in_the_whole_frame_is_searched_for_again_a_few_frames_later(robot):
+    """The belief has the doorway in view close up, its gate covering the image, but the camera looks away from it:
+    the whole frame is searched in vain (``not_found``), then for ``FULL_SEARCH_EVERY - 1`` frames it is not
+    searched again (still ``not_found``, nothing detected), then it is; the camera turned to it, the next search
+    finds it."""
+    from vgnav.sim.rendered_sensor import FULL_SEARCH_EVERY
+
+    sc = door_world(robot, 0.9)
+    tilt = robot.tilt_rad("door_servoing")
+    rec = Recognition.for_robot(sc.world, robot, seed=3)
+    rec.uncertainty = OFF
+    belief = world_T_camera(-1.2, 0.0, 0.0, 0.0, tilt, robot.camera.offset_m)
+    rec.follow(lambda: (belief, 0.0))
+    away = world_T_camera(-1.2, 0.0, math.radians(70.0), 0.0, tilt, robot.camera.offset_m)
+    searched = []
+    for _ in range(2 * FULL_SEARCH_EVERY):
+        m = rec.measure(0.0, away, {sc.door_id})
+        assert m.why_missing(sc.door_id) == "not_found"
+        searched.append(len(m.segments) > 0)
+    assert searched == [k % FULL_SEARCH_EVERY == 0 for k in range(2 * FULL_SEARCH_EVERY)]
+    m = rec.measure(0.0, belief, {sc.door_id})  # looking at it, in a frame the search is due: found
+    assert m.why_missing(sc.door_id) is None
+    assert np.max(np.linalg.norm(np.array([m.point(sc.door_id, i).uv for i in range(2)])
+                                 - truth(robot, sc.world, (-1.2, 0.0, 0.0, 0.0), sc.door_id), axis=1)) < 2.0

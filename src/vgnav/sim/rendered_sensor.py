@@ -20,7 +20,8 @@ its predicted edges, ``track_search`` either side, only their pixels rendered), 
 ``track_gate`` where the tracker declines; a
 tracked doorway predicted at or beyond the image's edge keeps its track (it is not looked for afresh while
 out of view). One not seen for ``track_frames`` frames is looked for again in the gate its pose uncertainty
-gives. That uncertainty grows with the odometry driven since the last *fix*: a landmark found
+gives; a doorway whose gate covers the image and which the whole frame did not show is searched for again
+``FULL_SEARCH_EVERY`` frames later, not every frame. That uncertainty grows with the odometry driven since the last *fix*: a landmark found
 within ``FIX_INNOVATION_PX`` of where it was predicted (a wall line confirms the heading; a doorway, or two
 walls at an angle, the position too). What it looked for and could not name is listed with the reason (``not_found``,
 ``ambiguous``) in the measurement's ``missing``.
@@ -157,6 +158,11 @@ class RenderedSensor:
 FULL_FRAME_FRACTION = 0.5
 """Windows covering this much of the image or more are not worth cutting: the whole frame is detected once."""
 
+FULL_SEARCH_EVERY = 3
+"""A doorway searched for in the whole frame (its gate covering the image) and not found there is searched for
+again this many frames later, not every frame: a whole frame costs as much as some 25 tracked ones, and from one
+frame to the next the view moves a few pixels (``not_found`` meanwhile)."""
+
 
 class _Looks:
     """The line segments of one frame where recognition looks (:mod:`vgnav.vision.attention`): each window's
@@ -181,9 +187,13 @@ class _Looks:
             self._full = self._detect(Window(0, 0, self.W, self.H))
         return self._full
 
+    def covers_frame(self, windows: list) -> bool:
+        """Whether detecting in ``windows`` means detecting in the whole frame (:data:`FULL_FRAME_FRACTION`)."""
+        return sum(w.area for w in windows) >= FULL_FRAME_FRACTION * self.W * self.H
+
     def segments(self, windows: list) -> np.ndarray:
         """The segments found in ``windows`` (N, 4, image pixels)."""
-        if self._full is not None or sum(w.area for w in windows) >= FULL_FRAME_FRACTION * self.W * self.H:
+        if self._full is not None or self.covers_frame(windows):
             return self.full()
         found = [self._detect(w) for w in windows]
         return np.vstack(found) if found else np.zeros((0, 4))
@@ -270,6 +280,7 @@ class Recognition:
     _wall_ids: frozenset | None = field(default=None, init=False, repr=False)
     _door_reach: np.ndarray | None = field(default=None, init=False, repr=False)
     _fix_travel: list = field(default_factory=lambda: [0.0, 0.0], init=False, repr=False)  # (xy, heading) at the last fix
+    _whole_misses: dict = field(default_factory=dict, init=False, repr=False)  # doorway: frame it was last missed in
 
     def __post_init__(self):
         # the prediction only places the gates (the detections give the ends): occlusion to 5 cm is enough
@@ -290,7 +301,7 @@ class Recognition:
     def follow(self, belief) -> None:
         """Take the believed pose from ``belief()`` -> ``(wTc, travel_m)`` from now on; tracks start afresh, and the
         pose's uncertainty from its initial value (the start is known)."""
-        self.belief, self._tracks = belief, {}
+        self.belief, self._tracks, self._whole_misses = belief, {}, {}
         self._fix_travel = [0.0, 0.0]
 
     def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
@@ -371,9 +382,15 @@ class Recognition:
             if pair is not None:  # tracked, and found again across its posts' edges
                 candidates[door.id] = [pair]
                 continue
-            segs = looks.segments(_post_windows(pred, gate, K))
-            candidates[door.id] = door_pairs(looks.grey, segs, pred, believed, K, door.doorway.width_m, gate,
-                                             depth=depth)
+            windows = _post_windows(pred, gate, K)
+            whole = looks.covers_frame(windows)
+            if whole and self._frame - self._whole_misses.get(door.id, -FULL_SEARCH_EVERY) < FULL_SEARCH_EVERY:
+                candidates[door.id] = []  # searched for in the whole frame lately, in vain: not again yet
+                continue
+            candidates[door.id] = door_pairs(looks.grey, looks.segments(windows), pred, believed, K,
+                                             door.doorway.width_m, gate, depth=depth)
+            if whole and not candidates[door.id]:
+                self._whole_misses[door.id] = self._frame
         fixed = False
         for door_id, (found, why) in resolve_doors(candidates, gates, believed, K).items():
             if found is not None and np.max(np.linalg.norm(found - predictions[door_id], axis=1)) <= FIX_INNOVATION_PX:
