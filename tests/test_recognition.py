@@ -57,8 +57,8 @@ def truth(robot, world, pose, door_id):
 def test_the_rendered_robot_looks_down_for_the_posts_feet_and_says_so_in_its_configuration():
     base = default_robot_config()
     r = robot_for_sensor(base, "rendered")
-    assert math.degrees(floor_contact_tilt_rad(base)) == pytest.approx(11.0)
-    assert r.tilt_rad("door_servoing") == pytest.approx(math.radians(11.0))
+    assert math.degrees(floor_contact_tilt_rad(base)) == pytest.approx(18.0)
+    assert r.tilt_rad("door_servoing") == pytest.approx(math.radians(18.0))
     assert r.tilt_rad("wall_following") == base.tilt_rad("wall_following")
     assert door_post_height_m(r) == 0.0 and door_post_height_m(base) == pytest.approx(0.75)
     mapping = robot_config_to_mapping(r)

@@ -58,7 +58,7 @@ __all__ = ["RENDERED_POST_HEIGHT_M", "SENSORS", "RenderedSensor", "Recognition",
            "floor_contact_tilt_rad", "robot_for_sensor", "door_post_height_m", "rendered_camera"]
 
 RENDERED_POST_HEIGHT_M = 0.0  # a rendered doorway's posts are seen where they meet the floor
-STANDARD_DOOR_M = 0.9  # the doorway width the floor-contact tilt is derived for
+NARROW_DOOR_M = 0.7  # the doorway the floor-contact tilt is derived for (the narrowest: the nearest setpoint)
 DEFAULT_RENDER = RenderOptions(pixel_noise_px=2.0, blur_px=0.5)  # a little sensor noise and lens blur
 
 
@@ -75,17 +75,19 @@ def believed_camera_pose(start, proprio, config, tilt_rad: float) -> np.ndarray:
 def floor_contact_tilt_rad(robot, margin: float | None = None) -> float:
     """The door-servoing tilt (rad, down) at which a post's floor contact stays in the image down to door
     servoing's setpoint: the image's bottom edge must meet the floor no farther ahead than the setpoint of a
-    standard doorway (0.9 m wide) divided by ``margin`` (default the post guard's,
-    :attr:`DoorServoingParams.post_distance_margin <vgnav.strategies.door_servoing.DoorServoingParams>`),
-    rounded up to a whole degree. At least the robot file's own tilt; 11 deg for the default camera (0.5 m
-    high, 46.8 deg vertical field of view, setpoint 0.97 m)."""
+    narrow doorway (``NARROW_DOOR_M``, 0.7 m: the narrower the door, the nearer its setpoint) divided by ``margin``
+    (default the post guard's, :attr:`DoorServoingParams.post_distance_margin
+    <vgnav.strategies.door_servoing.DoorServoingParams>`), rounded up to a whole degree. At least the robot file's
+    own tilt; 18 deg for the default camera (0.5 m high, 46.8 deg vertical field of view, setpoint 0.75 m). Derived
+    for a 0.9 m door (11 deg), an approach to a 0.7 m door from beside it lost the near post's foot below the
+    image 0.7 m from it and reached the setpoint on odometry 10 cm off."""
     from vgnav.places.horopter import door_visual_angles, setpoint_distance
     from vgnav.strategies.door_servoing import DoorServoingParams
 
     if margin is None:
         margin = DoorServoingParams.__dataclass_fields__["post_distance_margin"].default
     K, h = robot.camera.intrinsics, float(robot.camera.offset_m[2])
-    near = setpoint_distance(STANDARD_DOOR_M, door_visual_angles(robot)[1]) / margin
+    near = setpoint_distance(NARROW_DOOR_M, door_visual_angles(robot)[1]) / margin
     below = math.atan((K.height_px - K.cy_px) / K.fy_px)  # the bottom edge below the optical axis
     need = math.atan(h / near) - below
     step = math.radians(1.0)
