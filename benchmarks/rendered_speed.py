@@ -86,10 +86,13 @@ def route_setup(sensor, size=None):
 
 
 def route_time(setup):
-    """One run of the demo route on a prebuilt set-up: wall seconds, the result, the share of pixels rendered."""
+    """One run of the demo route on a prebuilt set-up: wall seconds, the result, the share of pixels rendered. The
+    rendered camera's generator is seeded afresh, so that every run is the same run (the same images, the same
+    route)."""
     nav, frames, size = setup
     if isinstance(frames, _Shaded):
         frames.flush()
+        nav.sensor.rng = nav.sensor.camera.rng = np.random.default_rng(0)
     frames.clear()
     t = time.perf_counter()
     r = nav.navigate(START, GOAL)
