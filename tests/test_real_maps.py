@@ -169,3 +169,20 @@ def test_fast_subset_two_pairs_on_five_homes_all_reach_the_goal_without_contact(
     for r in results:
         assert r["error"] <= 0.10 and r["shortest"] is not None and r["ratio"] > 0.9
         assert sum(s["m"] for s in r["steps"]) == pytest.approx(r["path"], rel=1e-9)
+
+
+def test_fast_subset_with_the_rendered_camera_all_reach_the_goal_without_contact():
+    """The same ten trials with the rendered camera at 320 x 240 (issue 14): every landmark recognised in rendered
+    images, none named by the map; each reaches its goal within 0.10 m without contact."""
+    from vgnav.io import default_robot_config
+    from vgnav.sim.rendered_sensor import rendered_camera, robot_for_sensor
+
+    robot = rendered_camera(robot_for_sensor(default_robot_config(), "rendered"), 320, 240)
+    results = []
+    for prefix in FIVE:
+        setup = map_setup(home(prefix), robot)
+        results += [run_map_trial(setup, 0, k) for k in (0, 1)]
+    failed = [line for line in summary_lines(results) if "FAILED" in line]
+    assert not failed, "\n".join(failed)
+    assert sum(r["contacts"] for r in results) == 0
+    assert all(r["error"] <= 0.10 for r in results)
