@@ -399,14 +399,7 @@ def profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_s
             i = index[k]
             for q in range(length + 2 * r):
                 jj = min(max(start[k] + q - r, 0), height - 1)
-                s0 = s1 = s2 = np.float32(0.0)
-                for b in range(-r, r + 1):
-                    p = jj * width + min(max(i + b, 0), width - 1)
-                    wb = kernel[b + r]
-                    s0 += wb * rgb[p, 0]
-                    s1 += wb * rgb[p, 1]
-                    s2 += wb * rgb[p, 2]
-                runs[q, 0], runs[q, 1], runs[q, 2] = s0, s1, s2
+                runs[q, 0], runs[q, 1], runs[q, 2] = _row_sum(rgb, width, jj, i, kernel, r)
             for t in range(length):
                 j = start[k] + t
                 a0 = a1 = a2 = np.float32(0.0)
@@ -433,14 +426,7 @@ def profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_s
                 i = start[k] + t
                 ci = i - c_lo
                 if not have[cj, ci]:
-                    s0 = s1 = s2 = np.float32(0.0)
-                    for b in range(-r, r + 1):
-                        p = jj * width + min(max(i + b, 0), width - 1)
-                        wb = kernel[b + r]
-                        s0 += wb * rgb[p, 0]
-                        s1 += wb * rgb[p, 1]
-                        s2 += wb * rgb[p, 2]
-                    cache[cj, ci, 0], cache[cj, ci, 1], cache[cj, ci, 2] = s0, s1, s2
+                    cache[cj, ci, 0], cache[cj, ci, 1], cache[cj, ci, 2] = _row_sum(rgb, width, jj, i, kernel, r)
                     have[cj, ci] = True
         for t in range(length):
             i = start[k] + t
@@ -454,6 +440,20 @@ def profile_grey(rgb, width, height, axis, index, start, length, kernel, noise_s
                 a2 += ka * cache[cj, ci, 2]
             out[k, t] = _exposed_grey(a0, a1, a2, bank[offset + j * width + i] * noise_sigma)
     return out
+
+
+@njit(cache=True, inline="always")
+def _row_sum(rgb, width, j, i, kernel, r):
+    """The blur's horizontal sum at pixel ``(i, j)`` (float32 each channel, the row's border replicated): the first
+    pass of OpenCV's separable Gaussian."""
+    s0 = s1 = s2 = np.float32(0.0)
+    for b in range(-r, r + 1):
+        p = j * width + min(max(i + b, 0), width - 1)
+        wb = kernel[b + r]
+        s0 += wb * rgb[p, 0]
+        s1 += wb * rgb[p, 1]
+        s2 += wb * rgb[p, 2]
+    return s0, s1, s2
 
 
 @njit(cache=True, inline="always")
