@@ -15,8 +15,8 @@ import numpy as np
 from numba import njit
 
 __all__ = ["shade_claimed", "frame_profiles", "cast_samples", "wedge_segments", "claim_samples", "cast_azimuths",
-           "shade_pixels", "expose", "profile_grey", "claim_boxes", "claim_profiles", "texture_table", "TEXTURE_TEXEL_M",
-           "TEXTURE_SIZE"]
+           "shade_pixels", "expose", "profile_grey", "claim_boxes", "claim_profiles", "texture_table",
+           "TEXTURE_TEXEL_M", "TEXTURE_SIZE"]
 
 TEXTURE_SIZE = 512
 TEXTURE_TEXEL_M = 0.01  # the texture repeats every 5.12 m
@@ -266,9 +266,9 @@ def _sample(texture, u_m, v_m, size):
 
 
 @njit(cache=True)
-def shade_claimed(pixels, sample_of, cast, read, heading, lo, step, cand, first, last, n_walls, wall, lintel, q_rel, slope,
-                  e, a, b, normal, unit, lambert, post_ptr, post_xy, wall_h, door_h, frame_w, texture, tex_contrast,
-                  exposure, colours, rgb, label):
+def shade_claimed(pixels, sample_of, cast, read, heading, lo, step, cand, first, last, n_walls, wall, lintel, q_rel,
+                  slope, e, a, b, normal, unit, lambert, post_ptr, post_xy, wall_h, door_h, frame_w, texture,
+                  tex_contrast, exposure, colours, rgb, label):
     """The pixels ``pixels`` shaded (:func:`shade_pixels`), the azimuth samples they read cast first where they are
     not yet (:func:`claim_samples`, :func:`cast_azimuths`): one call a batch of a frame's pixels. A batch of every
     pixel casts every sample not yet cast (a sample's result does not depend on which others are cast)."""

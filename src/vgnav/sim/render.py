@@ -130,8 +130,8 @@ class Renderer:
         self.texture = texture_table().astype(np.float64)  # read as float64 (the same values, no conversions)
         self.blur_kernel = blur_kernel(self.options.blur_px)
         self._spare = None  # a dead frame's buffers (RenderedFrame)
-        self._every_pixel = np.arange(intrinsics.width_px * intrinsics.height_px, dtype=np.int64)
         n = intrinsics.width_px * intrinsics.height_px
+        self._every_pixel = np.arange(n, dtype=np.int64)  # the whole frame's pixels, shaded at once (RenderedFrame)
         self._noise = np.random.default_rng(12345).standard_normal(n + (1 << 20), dtype=np.float32)  # see raycast.expose
 
     def _rays(self, wTc: np.ndarray):

@@ -21,9 +21,9 @@ its predicted edges, ``track_search`` either side, only their pixels rendered), 
 tracked doorway predicted at or beyond the image's edge keeps its track (it is not looked for afresh while
 out of view). One not seen for ``track_frames`` frames is looked for again in the gate its pose uncertainty
 gives; a doorway whose gate covers the image and which the whole frame did not show is searched for again
-``FULL_SEARCH_EVERY`` frames later, not every frame. That uncertainty grows with the odometry driven since the last *fix*: a landmark found
-within ``FIX_INNOVATION_PX`` of where it was predicted (a wall line confirms the heading; a doorway, or two
-walls at an angle, the position too). What it looked for and could not name is listed with the reason (``not_found``,
+``FULL_SEARCH_EVERY`` frames later, not every frame. That uncertainty grows with the odometry driven since the
+last *fix*: a landmark found within ``FIX_INNOVATION_PX`` of where it was predicted (a wall line confirms the
+heading; a doorway, or two walls at an angle, the position too). What it looked for and could not name is listed with the reason (``not_found``,
 ``ambiguous``) in the measurement's ``missing``.
 
 The door posts: a rendered doorway's posts are the inner vertical edges of its frame, and their depth comes
