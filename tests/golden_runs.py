@@ -15,7 +15,11 @@ The cases:
 - ``real``: ten real-map pairs (the first two pairs of seed 0 on the five smallest homes of
   ``tests/data/maps``) with each sensor (geometric, and rendered at 320 x 240);
 - ``places``: the place models' JSON (``vgnav places MAP --json``) and the saved place graph (``--save``) of
-  the default office and those five homes, for each sensor.
+  the default office and those five homes, for each sensor;
+- ``failures``: what the cases above never do (every one of them succeeds without a replan), through
+  ``navigation_setup`` as ``vgnav run`` runs it: blocked doorways on the test map of two doors (the safety
+  monitor's ``too_close``, the back-off, replans, no plan left), the goals of each kind, and the demo's route
+  (R1 to R3) with each camera, and with D1 or D3 blocked.
 
 Each record holds a run's status, reason, steps (texts, statuses, reasons, durations), plans and figures as
 the run gave them, its trajectory's digest, row count and every ``SAMPLE_EVERY``-th row (to see where two runs
@@ -43,7 +47,7 @@ GOLDEN = HERE / "data" / "golden"
 MAPS = HERE / "data" / "maps"
 FIVE = ["616b8b90", "9ce9ab50", "1ee1491a", "604846b5", "51891573"]  # the five smallest homes (tests/test_real_maps.py)
 SAMPLE_EVERY = 250
-CASES = ("rooms", "fig4", "door", "real", "places")
+CASES = ("rooms", "fig4", "door", "real", "places", "failures")
 
 
 # --- records ------------------------------------------------------------------------------------------------
@@ -260,8 +264,47 @@ def _without_polygons(value):
     return value
 
 
+TWO_DOORS = MAPS / "two_doors.yaml"
+DEMO = ("default", (3.5, 2.5, 0.0), "15,2.5,90")  # the demo's route: figures.DEMO_START to DEMO_GOAL
+
+
+def failures_jobs() -> list[tuple]:
+    """``(name, map, start (x, y, theta_deg), goal, blocked doors, camera)``."""
+    two = str(TWO_DOORS)
+    m, start, goal = DEMO
+    return [("two doors open", two, (2.0, 2.0, 0.0), "8,2,0", (), "geometric"),
+            ("two doors D1 blocked", two, (2.0, 2.0, 0.0), "8,2,0", ("door:D1",), "geometric"),
+            ("two doors D2 blocked", two, (2.0, 2.0, 0.0), "8,2,0", ("door:D2",), "geometric"),
+            ("two doors both blocked", two, (2.0, 2.0, 0.0), "8,2", ("door:D1", "door:D2"), "geometric"),
+            ("two doors landmark goal", two, (2.0, 1.2, 0.0), "door:D1", (), "geometric"),
+            ("two doors pose goal with heading", two, (2.0, 1.2, 0.0), "7.5,3,-90", (), "geometric"),
+            ("two doors place goal", two, (2.0, 1.2, 0.0), "door:D2:back", (), "geometric"),
+            ("demo", m, start, goal, (), "geometric"),
+            ("demo rendered 320x240", m, start, goal, (), "rendered"),
+            ("demo D1 blocked", m, start, goal, ("door:D1",), "geometric"),
+            ("demo D3 blocked", m, start, goal, ("door:D3",), "geometric"),
+            ("demo D3 blocked rendered 320x240", m, start, goal, ("door:D3",), "rendered")]
+
+
+def failures_run(job) -> tuple[str, dict]:
+    """One of :func:`failures_jobs` as ``vgnav run`` runs it (``navigation_setup``, then its ``navigate``), with 0.5 px
+    of pixel noise seeded 1; a goal with no plan at the start is recorded as that error."""
+    from vgnav import navigation_setup
+    from vgnav.errors import VgnavError
+
+    name, source, start, goal, blocked, camera = job
+    robot = _real_robot(camera)
+    nav = navigation_setup(source, robot, blocked_doors=blocked, noise_px=0.5, seed=1)
+    try:
+        r = nav.navigate((start[0], start[1], math.radians(start[2])), goal)
+    except VgnavError as err:
+        return name, {"error": str(err)}
+    return name, navigation_record(r)
+
+
 RUNNERS = {"rooms": (room_jobs, room_run), "fig4": (fig4_jobs, fig4_run), "door": (door_jobs, door_run),
-           "real": (real_jobs, real_run), "places": (places_jobs, places_run)}
+           "real": (real_jobs, real_run), "places": (places_jobs, places_run),
+           "failures": (failures_jobs, failures_run)}
 
 
 # --- recording and checking ---------------------------------------------------------------------------------
