@@ -31,9 +31,10 @@ from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.io import default_robot_config
 from vgnav.platform.frames import world_T_camera
 from vgnav.sim.experiments import door_servoing_run, door_world, wall_following_run
-from vgnav.sim.rendered_sensor import Recognition, rendered_camera, robot_for_sensor
+from vgnav.perception.recognition import Recognition
+from vgnav.perception.camera_models import rendered_camera, robot_for_sensor
 from vgnav.sim.scenarios import sample_door_starts
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
 from vgnav.vision.association import PoseUncertainty
 

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vgnav.navigation.handover import MEASURED_STRATEGIES
+from vgnav.sim.handover import MEASURED_STRATEGIES
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent / "shared" / "maps" / "houseexpo"
@@ -88,7 +88,7 @@ def _error_record(setup, edge, k: int, pose, err: BaseException) -> dict:
 
 def run_job(job) -> list[dict]:
     """One run set in a worker: ``(map name, edge index, poses)`` -> its records."""
-    from vgnav.navigation.handover import run_edge, sample_poses
+    from vgnav.sim.handover import run_edge, sample_poses
 
     name, index, n = job
     setup, sets = _SETUPS[name]
@@ -145,8 +145,7 @@ def main():
     ap.add_argument("--worst", type=int, default=10, help="how many of the worst edges to list (default 10)")
     args = ap.parse_args()
     from vgnav.io.place_graph_file import save_place_graph
-    from vgnav.navigation.handover import (annotate_graph, edge_run_sets, handover_setup, pose_kind_lines,
-                                           summary_lines)
+    from vgnav.sim.handover import annotate_graph, edge_run_sets, handover_setup, pose_kind_lines, summary_lines
 
     sources = resolve(args.maps)
     t0 = time.perf_counter()

@@ -27,7 +27,7 @@ _SETUP = None
 
 def _trial(job):
     global _SETUP
-    from vgnav.navigation.evaluation import run_trial, trial_setup
+    from vgnav.sim.evaluation import run_trial, trial_setup
 
     if _SETUP is None:
         _SETUP = trial_setup()
@@ -53,8 +53,8 @@ def main():
     args = ap.parse_args()
     global _SETUP
     from vgnav.io import default_robot_config
-    from vgnav.navigation.evaluation import trial_setup
-    from vgnav.sim.rendered_sensor import rendered_camera, robot_for_sensor
+    from vgnav.sim.evaluation import trial_setup
+    from vgnav.perception.camera_models import rendered_camera, robot_for_sensor
 
     t0 = time.perf_counter()
     robot = robot_for_sensor(default_robot_config(), args.sensor)

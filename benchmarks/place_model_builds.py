@@ -42,7 +42,8 @@ from vgnav.geometry.roadmap import VisibilityRoadmap
 from vgnav.io import default_robot_config
 from vgnav.places.build import build_place_model
 from vgnav.places.planning import plan_route
-from vgnav.navigation.executor import NavigationParams, fix_sight
+from vgnav.navigation.params import NavigationParams
+from vgnav.navigation.planner import fix_sight
 from vgnav.sim.world import World
 source, k = sys.argv[1], int(sys.argv[2])
 robot = default_robot_config()

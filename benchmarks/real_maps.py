@@ -56,7 +56,7 @@ ROBOT = None  # the robot with the run's sensor and image size, set in main (for
 def evaluate_map(job) -> tuple[str, float | None, list[dict]]:
     """One map's trials in a worker: ``(name, build seconds or None, records)``; a map whose model does not
     build gives error records, and so does a trial that raises."""
-    from vgnav.navigation.evaluation import error_record, map_name, map_setup, run_map_trial
+    from vgnav.sim.evaluation import error_record, map_name, map_setup, run_map_trial
 
     source, seed, n = job
     name = map_name(source)
@@ -89,8 +89,8 @@ def main():
     args = ap.parse_args()
     global ROBOT
     from vgnav.io import default_robot_config
-    from vgnav.navigation.evaluation import summary_lines, table_lines
-    from vgnav.sim.rendered_sensor import rendered_camera, robot_for_sensor
+    from vgnav.sim.evaluation import summary_lines, table_lines
+    from vgnav.perception.camera_models import rendered_camera, robot_for_sensor
 
     ROBOT = robot_for_sensor(default_robot_config(), args.sensor)
     if args.image_size:

@@ -18,9 +18,9 @@ import time
 
 import numpy as np
 
-from vgnav.navigation import navigation_setup
+from vgnav.sim.setup import navigation_setup
 from vgnav.platform.frames import world_T_camera
-from vgnav.sim.rendered_sensor import rendered_camera
+from vgnav.perception.camera_models import rendered_camera
 from vgnav.vision.detection import line_segments
 
 START, GOAL = (3.5, 2.5, 0.0), "15,2.5,90"

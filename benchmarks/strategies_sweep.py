@@ -68,7 +68,7 @@ def main():
     global ROBOT
     from vgnav.io import default_robot_config
     from vgnav.sim.experiments import door_world
-    from vgnav.sim.rendered_sensor import rendered_camera, robot_for_sensor
+    from vgnav.perception.camera_models import rendered_camera, robot_for_sensor
     from vgnav.sim.scenarios import sample_door_starts
 
     ROBOT = robot_for_sensor(default_robot_config(), args.sensor)

@@ -20,9 +20,9 @@ import numpy as np
 
 import vgnav.sim.rendered_sensor as rs
 from vgnav.io import default_robot_config
-from vgnav.navigation import navigation_setup
-from vgnav.sim.rendered_sensor import rendered_camera
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.setup import navigation_setup
+from vgnav.perception.camera_models import rendered_camera
+from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.vision.association import associate_line, door_pairs
 from vgnav.vision.attention import line_windows
 

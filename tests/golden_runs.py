@@ -106,7 +106,7 @@ _ROOMS = None
 def _rooms_setup():
     global _ROOMS
     if _ROOMS is None:
-        from vgnav.navigation.evaluation import trial_setup
+        from vgnav.sim.evaluation import trial_setup
 
         _ROOMS = trial_setup("default")
     return _ROOMS
@@ -120,8 +120,8 @@ def room_jobs() -> list[tuple]:
 def room_run(job) -> tuple[str, dict]:
     """Trial ``(k, k)`` from room ``i`` to room ``j``, as :func:`vgnav.navigation.evaluation.run_trial` runs it."""
     from vgnav import navigate
-    from vgnav.navigation.evaluation import trial_poses
-    from vgnav.sim.experiments import make_sensor
+    from vgnav.sim.evaluation import trial_poses
+    from vgnav.sim.sensors import make_sensor
     from vgnav.sim.world import World
 
     i, j, k, noise = job
@@ -186,7 +186,7 @@ _REAL = {}
 
 def _real_robot(sensor: str):
     from vgnav.io import default_robot_config
-    from vgnav.sim.rendered_sensor import rendered_camera, robot_for_sensor
+    from vgnav.perception.camera_models import rendered_camera, robot_for_sensor
 
     robot = default_robot_config()
     return robot if sensor == "geometric" else rendered_camera(robot_for_sensor(robot, "rendered"), 320, 240)
@@ -194,7 +194,7 @@ def _real_robot(sensor: str):
 
 def _real_setup(prefix: str, sensor: str):
     if (prefix, sensor) not in _REAL:
-        from vgnav.navigation.evaluation import map_setup
+        from vgnav.sim.evaluation import map_setup
 
         _REAL[prefix, sensor] = map_setup(next(MAPS.glob(f"{prefix}*.json")), _real_robot(sensor))
     return _REAL[prefix, sensor]
@@ -209,8 +209,8 @@ def real_run(job) -> tuple[str, dict]:
     import zlib
 
     from vgnav import navigate
-    from vgnav.navigation.evaluation import PAIR_NOISE_PX, draw_pairs
-    from vgnav.sim.experiments import make_sensor
+    from vgnav.sim.evaluation import PAIR_NOISE_PX, draw_pairs
+    from vgnav.sim.sensors import make_sensor
     from vgnav.sim.world import World
 
     prefix, sensor, k = job

@@ -10,8 +10,8 @@ from vgnav.sim.batch import episode_seed, run_wall_following_batch
 from vgnav.sim.episode import run_episode
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import wall_scenario
-from vgnav.sim.sensor import GeometricSensor, SensorNoise
-from vgnav.sim.wall_view import longest_unoccluded, visible_wall_parts
+from vgnav.sim.geometric_sensor import GeometricSensor, SensorNoise
+from vgnav.perception.sight_kernel import longest_unoccluded, visible_wall_parts
 from vgnav.sim.world import World
 from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
 

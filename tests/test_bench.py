@@ -84,7 +84,7 @@ def test_planning_queries_are_timed_after_the_build_with_the_roadmap_apart():
 
 def test_the_first_plan_builds_the_roadmap_and_the_next_reuses_it():
     from vgnav.io import default_robot_config
-    from vgnav.navigation.executor import stretch_roadmap
+    from vgnav.navigation.planner import stretch_roadmap
     from vgnav.sim.world import World
     from vgnav.floorplan import load_floor_plan
 

@@ -9,7 +9,7 @@ import pytest
 from vgnav.platform.frames import world_T_camera
 from vgnav.sim.experiments import wall_following_run
 from vgnav.sim.render import Renderer
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.vision.detection import fit_line, line_segments, match_line
 
 

@@ -24,7 +24,7 @@ from vgnav.places.odometry import add_odometry_moves
 from vgnav.places.planning import plan_route
 from vgnav.places.wall_place import following_distance
 from vgnav.platform import world_T_camera
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
 from vgnav.strategies.door_servoing import DoorServoing
 from vgnav.vision.camera import project_points

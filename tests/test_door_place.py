@@ -163,7 +163,7 @@ def test_a_corridor_meeting_the_opening_square_on_offers_no_rendered_place(robot
     door places keep the room side only; the geometric sensor's fiducials keep both."""
     from vgnav.floorplan import Doorway, FloorPlan
     from vgnav.floorplan.door_frame import posts_framed
-    from vgnav.sim.rendered_sensor import robot_for_sensor
+    from vgnav.perception.camera_models import robot_for_sensor
 
     door = Doorway("D", (1.8, 3.1), (3.0, 3.1))  # normal +y: the front side is the room
     plan = FloorPlan.from_rings([(0, 3.1), (1.8, 3.1), (1.8, 0), (3.0, 0), (3.0, 3.1), (5, 3.1), (5, 6), (0, 6)],

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M as POST_ABOVE_M
+from vgnav.sim.world import FIDUCIAL_ABOVE_CAMERA_M as POST_ABOVE_M
 from vgnav.sim.experiments import door_servoing_run
 from vgnav.sim.faults import Blackout
 from vgnav.sim.scenarios import door_scenario, in_door_place, sample_door_starts
@@ -96,7 +96,7 @@ def test_posts_lost_for_good_is_a_failure(robot):
 
 
 def test_latency_and_dropped_frames(robot):
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.sim.geometric_sensor import GeometricSensor, SensorNoise
 
     def faulty(sensor):
         return GeometricSensor(sensor.world, robot.camera.intrinsics, robot.camera.max_range_m,

@@ -9,7 +9,7 @@ from shapely.geometry import LineString
 
 from vgnav.floorplan.loaders import load_floor_plan
 from vgnav.platform import world_T_camera
-from vgnav.sim.wall_view import visible_wall_parts
+from vgnav.perception.sight_kernel import visible_wall_parts
 from vgnav.sim.world import World
 from vgnav.vision.lines import project_segments
 
@@ -127,7 +127,7 @@ def test_the_doors_posts_projected_together_are_each_doors_own(path, robot):
     """The sensor's door posts (all doors at once, :meth:`World.door_sides`) against each door projected alone
     from its face on the eye's side, seen within range and in sight (thick walls' faces included)."""
     from vgnav.floorplan.landmarks import extract_landmarks
-    from vgnav.sim.sensor import GeometricSensor
+    from vgnav.sim.geometric_sensor import GeometricSensor
     from vgnav.vision.camera import project_points
 
     plan = load_floor_plan(path)
@@ -199,7 +199,7 @@ def test_a_star_to_a_pose_goal_plans_what_dijkstra_plans(robot, monkeypatch):
     import networkx as nx
 
     import vgnav.places.planning as planning
-    from vgnav.navigation.setup import navigation_setup
+    from vgnav.sim.setup import navigation_setup
 
     from vgnav.bench.builds import planning_queries
 

@@ -5,7 +5,7 @@ import pytest
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import (ActuatorConflict, Context, ParallelNode, Process, SequenceNode, TaskError,
                                     instantiate, run_until_done)
-from vgnav.strategies.base import Status
+from vgnav.interfaces import Status
 
 
 class Timed(Process):

@@ -152,7 +152,7 @@ def test_rendered_frames_tracked_lines_agree_with_their_projection(robot):
     from vgnav.floorplan import FloorPlan
     from vgnav.platform.frames import world_T_camera
     from vgnav.sim.render import Renderer, RenderOptions
-    from vgnav.sim.sensor import GeometricSensor
+    from vgnav.sim.geometric_sensor import GeometricSensor
     from vgnav.sim.world import World
 
     world = World(FloorPlan.from_rings([(0, 0), (8, 0), (8, 6), (0, 6)], name="room"))

@@ -11,12 +11,13 @@ import pytest
 from vgnav.cli import main
 from vgnav.floorplan import load_floor_plan
 from vgnav.language.runtime import Context
-from vgnav.navigation import GoTo, navigate
+from vgnav.navigation import GoTo
+from vgnav.sim.navigation import navigate
 from vgnav.places.build import build_place_model
-from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
-from vgnav.sim.process_loop import run_process
+from vgnav.sim.world import FIDUCIAL_ABOVE_CAMERA_M
+from vgnav.processes.loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
 
 TWO_DOORS = Path(__file__).parent / "data" / "maps" / "two_doors.yaml"
@@ -29,7 +30,7 @@ def two_doors(robot):
 
 
 def world_for(robot, plan, model, blocked=()):
-    world = World(plan, post_height_m=robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M, landmarks=model.landmarks)
+    world = World(plan, post_height_m=robot.camera.height_m + FIDUCIAL_ABOVE_CAMERA_M, landmarks=model.landmarks)
     for d in blocked:
         world = world.block_door(d)
     return world
@@ -64,7 +65,7 @@ def test_a_blocked_doorway_is_learnt_by_the_monitor_and_the_robot_goes_round(rob
 
 def test_no_way_left_is_a_clear_failure(robot, two_doors):
     plan, model = two_doors
-    from vgnav.strategies.base import Status
+    from vgnav.interfaces import Status
 
     r = go(robot, plan, model, (2.0, 2.0, 0.0), "8,2", blocked=["door:D1", "door:D2"])
     assert r.status == "failed" and r.reason.startswith("no_plan:") and "unreachable" in r.reason
@@ -109,7 +110,7 @@ def test_a_fix_far_off_the_estimate_is_an_outlier(robot):
     from shapely.geometry import box
 
     from vgnav import FloorPlan
-    from vgnav.navigation.executor import Fix
+    from vgnav.interfaces import Fix
 
     world = World(FloorPlan(box(-5, -5, 5, 5)))
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
@@ -161,7 +162,7 @@ def test_the_safety_monitor_stops_before_contact(robot):
 
     from vgnav import FloorPlan
     from vgnav.language.runtime import Process
-    from vgnav.strategies.base import Status
+    from vgnav.interfaces import Status
 
     class Ram(Process):
         actuators = frozenset({"base"})
@@ -185,7 +186,7 @@ def test_backoff_gets_clear_in_a_corridor_narrower_than_its_clearance(robot, wid
     from shapely.geometry import box
 
     from vgnav import FloorPlan
-    from vgnav.navigation.executor import BackOff
+    from vgnav.navigation.backoff import BackOff
 
     world = World(FloorPlan(box(0, 0, 6, width)))
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
@@ -206,7 +207,7 @@ def test_backoff_turns_away_from_a_wall_it_was_stopped_alongside(robot):
     from shapely.geometry import box
 
     from vgnav import FloorPlan
-    from vgnav.navigation.executor import BackOff
+    from vgnav.navigation.backoff import BackOff
 
     world = World(FloorPlan(box(0, 0, 6, 3)))
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
@@ -254,7 +255,9 @@ def test_two_wall_lines_fix_the_pose(robot):
     """A corner's two wall lines in view give the robot's pose exactly (noiseless, a full fix); one line fixes
     the heading and the position across it exactly and leaves the position along it as the estimate had it."""
     from vgnav.floorplan.landmarks import extract_landmarks
-    from vgnav.navigation.executor import _fixing_walls, map_sight, walls_fix
+    from vgnav.navigation.executor import _fixing_walls
+    from vgnav.navigation.goto import map_sight
+    from vgnav.perception.fixes import walls_fix
 
     plan = load_floor_plan("default")
     world = World(plan, post_height_m=0.75, landmarks=extract_landmarks(plan))
@@ -311,7 +314,7 @@ def test_the_last_stretch_goes_round_an_obstacle():
 def test_a_doorways_posts_fix_the_pose_exactly(robot, two_doors):
     """Noiseless, door_fix gives the true pose from either side of a thick wall's doorway (the face in view);
     with the posts out of the image, none."""
-    from vgnav.navigation.executor import door_fix
+    from vgnav.perception.fixes import door_fix
 
     plan, model = two_doors
     world = world_for(robot, plan, model)
@@ -337,7 +340,8 @@ def test_the_planner_learns_from_failed_edges(robot, two_doors):
     """A failed edge is dearer (the next plan takes the other doorway), gone after its second failure; with
     both doorways gone no plan is left; past max_replans replanning ends; the caller's graph is untouched."""
     from vgnav.geometry.roadmap import VisibilityRoadmap
-    from vgnav.navigation.executor import NavigationParams, Planner
+    from vgnav.navigation.params import NavigationParams
+    from vgnav.navigation.planner import Planner
 
     plan, model = two_doors
     roadmap = VisibilityRoadmap(plan.free_space.buffer(-0.35))
@@ -385,7 +389,9 @@ def test_a_wall_line_in_view_stretches_the_odometry_budget_along_it(robot, goal_
     from vgnav import FloorPlan
     from vgnav.floorplan.landmarks import extract_landmarks
     from vgnav.geometry.roadmap import VisibilityRoadmap
-    from vgnav.navigation.executor import NavigationParams, Runs, go_to
+    from vgnav.navigation.params import NavigationParams
+    from vgnav.navigation.runs import Runs
+    from vgnav.navigation.goto import go_to
 
     plan = FloorPlan(box(0, 0, 3, 40))
     world = World(plan, landmarks=extract_landmarks(plan))

@@ -13,7 +13,7 @@ import sys
 
 import pytest
 
-from vgnav.navigation.evaluation import run_trial, trial_setup
+from vgnav.sim.evaluation import run_trial, trial_setup
 
 _SETUP = None
 

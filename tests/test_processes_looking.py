@@ -10,10 +10,10 @@ from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import instantiate
 from vgnav.processes import LandmarkGeometry, LookingParams, Search, ServoC, Track, features_of
-from vgnav.sim.experiments import DOOR_POST_ABOVE_CAMERA_M
-from vgnav.sim.process_loop import run_process
+from vgnav.sim.world import FIDUCIAL_ABOVE_CAMERA_M
+from vgnav.processes.loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
 
 
@@ -24,7 +24,7 @@ def office(robot):
 
 
 def geometry(robot):
-    return LandmarkGeometry(robot, lambda door: robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M)
+    return LandmarkGeometry(robot, lambda door: robot.camera.height_m + FIDUCIAL_ABOVE_CAMERA_M)
 
 
 def registry(robot, params):
@@ -48,7 +48,7 @@ class Hold:
 
     def __new__(cls, seconds):
         from vgnav.language.runtime import Process
-        from vgnav.strategies.base import Status
+        from vgnav.interfaces import Status
 
         class _Hold(Process):
             actuators = frozenset({"base"})
@@ -118,7 +118,7 @@ def test_search_gives_up_when_the_door_cannot_be_seen(office, robot):
 def test_servo_c_holds_the_door_while_the_base_turns(office, robot):
     """ServoC with the features Track refreshes: the base turns on the spot, the door stays centred."""
     from vgnav.language.runtime import ParallelNode, Process
-    from vgnav.strategies.base import Status
+    from vgnav.interfaces import Status
 
     params = LookingParams.for_robot(robot)
 
@@ -143,11 +143,11 @@ def test_servo_c_is_door_servoings_pan_law(robot):
     """On 200 random states (post images, pan, the base's rates and its command this tick) ServoC commands the
     same pan rate as door servoing's approach, to 1e-12: one law (eq. 7 through the task function)."""
     from vgnav.language.runtime import Context
-    from vgnav.strategies.base import Proprioception
+    from vgnav.interfaces import Proprioception
     from vgnav.strategies.door_servoing import DoorServoing
 
     params = LookingParams.for_robot(robot)
-    post_h = robot.camera.height_m + DOOR_POST_ABOVE_CAMERA_M
+    post_h = robot.camera.height_m + FIDUCIAL_ABOVE_CAMERA_M
     door = DoorServoing("door:D1", 0.9, post_h, robot)
     servo_c = ServoC(params, geometry(robot))
     rng = np.random.default_rng(7)
@@ -156,12 +156,12 @@ def test_servo_c_is_door_servoings_pan_law(robot):
         # posts 1-6 m ahead within the view, 0.25 m above the camera; any pan; base rates within the limits
         Z = rng.uniform(1.0, 6.0, 2)
         x = rng.uniform(-0.5, 0.5, 2)
-        y = -DOOR_POST_ABOVE_CAMERA_M / Z
+        y = -FIDUCIAL_ABOVE_CAMERA_M / Z
         xy = np.column_stack([x, y])
         pan = rng.uniform(-1.5, 1.5)
         prop = Proprioception(0.0, 0.0, 0.0, 0.0, pan, rng.uniform(-0.3, 0.3), rng.uniform(-0.8, 0.8), 0.0)
         v_cmd, w_cmd = rng.uniform(-0.4, 0.4), rng.uniform(-1.0, 1.0)
-        from vgnav.strategies.base import applied_base_rates
+        from vgnav.interfaces import applied_base_rates
 
         v, w = applied_base_rates(v_cmd, w_cmd, prop, robot.base, robot.camera.frame_period_s)
         door_rate = door._pan_rate(xy[0], xy[1], door._depths(xy[0], xy[1]), pan, v, w)

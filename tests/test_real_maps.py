@@ -16,9 +16,7 @@ import pytest
 from shapely.geometry import Point, box
 
 from vgnav.floorplan import load_floor_plan
-from vgnav.navigation.evaluation import (LAST_STRETCH, _step_strategies, draw_pairs, error_record, failure_kind, map_name,
-                                         map_setup, pair_space, run_map_trial, step_lengths, summarize, summary_lines,
-                                         table_lines)
+from vgnav.sim.evaluation import (LAST_STRETCH, _step_strategies, draw_pairs, error_record, failure_kind, map_name, map_setup, pair_space, run_map_trial, step_lengths, summarize, summary_lines, table_lines)
 
 MAPS = Path(__file__).parent / "data" / "maps"
 FIVE = ["616b8b90", "9ce9ab50", "1ee1491a", "604846b5", "51891573"]  # 40, 51, 53, 76, 91 vertices
@@ -175,7 +173,7 @@ def test_fast_subset_with_the_rendered_camera_all_reach_the_goal_without_contact
     """The same ten trials with the rendered camera at 320 x 240 (issue 14): every landmark recognised in rendered
     images, none named by the map; each reaches its goal within 0.10 m without contact."""
     from vgnav.io import default_robot_config
-    from vgnav.sim.rendered_sensor import rendered_camera, robot_for_sensor
+    from vgnav.perception.camera_models import rendered_camera, robot_for_sensor
 
     robot = rendered_camera(robot_for_sensor(default_robot_config(), "rendered"), 320, 240)
     results = []

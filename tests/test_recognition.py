@@ -14,11 +14,12 @@ from vgnav.io import default_robot_config
 from vgnav.platform.frames import world_T_camera
 from vgnav.robot import robot_config_from_mapping, robot_config_to_mapping
 from vgnav.sim.experiments import door_servoing_run, door_world, wall_following_run
-from vgnav.sim.rendered_sensor import (Recognition, door_post_height_m, floor_contact_tilt_rad, rendered_camera,
-                                       robot_for_sensor)
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.perception.recognition import Recognition
+from vgnav.sim.rendered_sensor import door_post_height_m
+from vgnav.perception.camera_models import floor_contact_tilt_rad, rendered_camera, robot_for_sensor
+from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
-from vgnav.strategies.base import Reason
+from vgnav.interfaces import Reason
 from vgnav.vision.association import PoseUncertainty
 
 OFF = PoseUncertainty(sigma_xy_m=0.1, sigma_theta_rad=math.radians(5.0 / 3.0), xy_per_m=0.0, theta_per_m=0.0)
@@ -374,7 +375,7 @@ def test_a_doorway_missed_in_the_whole_frame_is_searched_for_again_a_few_frames_
     the whole frame is searched in vain (``not_found``), then for ``FULL_SEARCH_EVERY - 1`` frames it is not
     searched again (still ``not_found``, nothing detected), then it is; the camera turned to it, the next search
     finds it."""
-    from vgnav.sim.rendered_sensor import FULL_SEARCH_EVERY
+    from vgnav.perception.recognition import FULL_SEARCH_EVERY
 
     sc = door_world(robot, 0.9)
     tilt = robot.tilt_rad("door_servoing")

@@ -163,7 +163,7 @@ def test_each_segment_cast_over_its_azimuths_is_every_segment_at_every_azimuth(r
     lintel at every sample as testing every segment at every azimuth (random poses in the office, the camera
     turned every way)."""
     from vgnav.floorplan import load_floor_plan
-    from vgnav.sim.raycast import cast_samples
+    from vgnav.sim.raycast_kernel import cast_samples
 
     plan = load_floor_plan("default")
     r = Renderer(World(plan), CameraIntrinsics(160, 120, 140.0, 140.0, 80.0, 60.0))

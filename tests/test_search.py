@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from vgnav.processes import LookingParams
-from vgnav.strategies.base import Proprioception, Status
+from vgnav.interfaces import Proprioception, Status
 from vgnav.strategies.search import PanSearch, SearchParams, SearchPlan, pan_rate_towards
 
 

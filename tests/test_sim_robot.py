@@ -5,7 +5,7 @@ import math
 import pytest
 
 from vgnav.sim.robot import RobotState, SimulatedRobot
-from vgnav.strategies.base import Command
+from vgnav.interfaces import Command
 
 
 def test_speed_and_acceleration_limits(robot):

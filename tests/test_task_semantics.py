@@ -14,9 +14,9 @@ from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import TaskError, instantiate
 from vgnav.processes.registry import check_task, standard_registry
-from vgnav.sim.process_loop import run_process
+from vgnav.processes.loop import run_process
 from vgnav.sim.robot import RobotState, SimulatedRobot
-from vgnav.sim.sensor import GeometricSensor
+from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
 
 

@@ -145,7 +145,7 @@ def test_wall_out_of_range_is_a_failure(scenario, robot):
 
 def test_latency_and_dropped_frames(scenario, robot):
     """Three frames of latency and 30 % dropped frames: frames are read with their capture-time pan."""
-    from vgnav.sim.sensor import GeometricSensor, SensorNoise
+    from vgnav.sim.geometric_sensor import GeometricSensor, SensorNoise
 
     def faulty(_):
         return GeometricSensor(scenario.world, robot.camera.intrinsics, robot.camera.max_range_m,

@@ -13,7 +13,7 @@ from vgnav.platform import world_T_camera
 from vgnav.platform.floor import image_line_of_floor_line
 from vgnav.sim.scenarios import door_scenario, wall_scenario
 from vgnav.sim.world import World
-from vgnav.sim.sensor import GeometricSensor, SensorNoise
+from vgnav.sim.geometric_sensor import GeometricSensor, SensorNoise
 from vgnav.vision.lines import nearest_line_representation
 
 

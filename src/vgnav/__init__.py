@@ -1,63 +1,56 @@
 """vgnav: visually guided navigation of indoor mobile robots.
 
-Closed-loop visual servoing for local moves and a place graph for global ones, after J. Kosecka,
-"Visually guided navigation" (1997). The package is layered: the math (``vgnav.vision``: camera and
-features; ``vgnav.servo``: the task function; ``vgnav.platform``: the mobile platform's kinematics;
-``vgnav.geometry``) does no I/O and no plotting; the floor plan and its places (``vgnav.floorplan``,
-``vgnav.places``: shapely and networkx), the strategies and processes, the simulator (``vgnav.sim``) and the
-executor (``vgnav.navigation``) build on it; files (``vgnav.io``), plots (``vgnav.viz``, matplotlib
-imported only when drawing) and the command line (``vgnav.cli``) sit on top.
+Closed-loop visual servoing for local moves and a place graph for global ones, after J. Kosecka, "Visually guided
+navigation" (1997). The package is a house of layers: the robot's interfaces at the bottom (``vgnav.interfaces``:
+status, commands, measurements, the body and localization ports), the math (``vgnav.geometry``, ``vgnav.vision``,
+``vgnav.servo``, ``vgnav.platform``) with no I/O and no plotting, the floor plan and its places (``vgnav.floorplan``,
+``vgnav.places``), the robot (``vgnav.strategies``, ``vgnav.perception``, ``vgnav.language``, ``vgnav.processes``,
+``vgnav.navigation``), which talks to the world only through its ports; files (``vgnav.io``), plots (``vgnav.viz``),
+the simulator (``vgnav.sim``: one adapter of the ports, and what composes a simulated run), the benchmarks
+(``vgnav.bench``) and the command line (``vgnav.cli``) on top.
 
-What the README's examples use is here at the top level::
+What the README's examples use is here at the top level, each name loaded on first use (PEP 562: ``import vgnav``
+or ``import vgnav.vision`` loads neither the simulator, nor navigation, nor matplotlib, nor numba)::
 
     import math, vgnav
-    nav = vgnav.navigation_setup("default")          # the default robot, the office's place graph, world, sensor
+    nav = vgnav.navigation_setup("default")          # the default robot, the office's place graph, world, camera
     result = nav.navigate((3.5, 2.5, math.radians(90)), "door:D1")
 """
 
-from vgnav.errors import (
-    ArgumentError,
-    ConfigError,
-    MapError,
-    UnderconstrainedTaskError,
-    VgnavError,
-)
-from vgnav.floorplan import Doorway, FloorPlan, extract_landmarks, load_floor_plan
-from vgnav.io import default_robot_config, load_place_graph, load_robot_config, save_place_graph
-from vgnav.language import parse_expression, to_text
-from vgnav.navigation import NavigationParams, NavigationResult, NavigationSetup, navigate, navigation_setup
-from vgnav.places import PlaceModel, build_place_model, plan_route, visibility_polygon
-from vgnav.platform import camera_screw, inputs_from_screw, platform_jacobian
-from vgnav.robot import RobotConfig
-from vgnav.servo import AdaptiveGain, ConstantGain, ServoTask, check_rank
-from vgnav.sim import GeometricSensor, SensorNoise, World
-from vgnav.strategies import DoorServoing, WallFollowing
-from vgnav.vision import (
-    CameraIntrinsics,
-    LineFeature,
-    PointFeature,
-    line_interaction_matrix,
-    point_interaction_matrix,
-    project_points,
-    project_segments,
-)
-from vgnav.viz import animate_navigation, plot_navigation, plot_place_graph, plot_places
+import importlib
 
-__version__ = "0.1.0"
+from vgnav._version import __version__
 
-__all__ = [
-    "VgnavError", "ArgumentError", "ConfigError", "MapError", "UnderconstrainedTaskError",
-    "Doorway", "FloorPlan", "load_floor_plan", "extract_landmarks",
-    "RobotConfig", "default_robot_config", "load_robot_config",
-    "PlaceModel", "build_place_model", "plan_route", "visibility_polygon", "load_place_graph", "save_place_graph",
-    "parse_expression", "to_text",
-    "World", "GeometricSensor", "SensorNoise",
-    "DoorServoing", "WallFollowing",
-    "NavigationParams", "NavigationResult", "NavigationSetup", "navigate", "navigation_setup",
-    "plot_navigation", "animate_navigation", "plot_places", "plot_place_graph",
-    "CameraIntrinsics", "PointFeature", "LineFeature", "point_interaction_matrix", "line_interaction_matrix",
-    "project_points", "project_segments",
-    "ServoTask", "ConstantGain", "AdaptiveGain", "check_rank",
-    "camera_screw", "platform_jacobian", "inputs_from_screw",
-    "__version__",
-]
+_NAMES = {
+    "VgnavError": "errors", "ArgumentError": "errors", "ConfigError": "errors", "MapError": "errors",
+    "UnderconstrainedTaskError": "errors",
+    "Doorway": "floorplan", "FloorPlan": "floorplan", "load_floor_plan": "floorplan", "extract_landmarks": "floorplan",
+    "RobotConfig": "robot",
+    "default_robot_config": "io", "load_robot_config": "io", "load_place_graph": "io", "save_place_graph": "io",
+    "PlaceModel": "places", "build_place_model": "places", "plan_route": "places", "visibility_polygon": "places",
+    "parse_expression": "language", "to_text": "language",
+    "World": "sim", "GeometricSensor": "sim", "SensorNoise": "sim", "NavigationResult": "sim", "NavigationSetup": "sim",
+    "navigate": "sim", "navigation_setup": "sim",
+    "NavigationParams": "navigation",
+    "DoorServoing": "strategies", "WallFollowing": "strategies",
+    "plot_navigation": "viz", "animate_navigation": "viz", "plot_places": "viz", "plot_place_graph": "viz",
+    "CameraIntrinsics": "vision", "PointFeature": "vision", "LineFeature": "vision",
+    "point_interaction_matrix": "vision", "line_interaction_matrix": "vision", "project_points": "vision",
+    "project_segments": "vision",
+    "ServoTask": "servo", "ConstantGain": "servo", "AdaptiveGain": "servo", "check_rank": "servo",
+    "camera_screw": "platform", "platform_jacobian": "platform", "inputs_from_screw": "platform",
+}
+
+__all__ = [*_NAMES, "__version__"]
+
+
+def __getattr__(name):
+    if name in _NAMES:
+        value = getattr(importlib.import_module(f"vgnav.{_NAMES[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'vgnav' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_NAMES))

@@ -21,7 +21,7 @@ from typing import Sequence
 
 import numpy as np
 
-from vgnav import __version__
+from vgnav._version import __version__
 from vgnav.errors import ArgumentError, VgnavError, brief
 from vgnav.figures import DEMO_GOAL, DEMO_START, FIGURE4_STARTS  # the demo's route; the paper's Fig. 4 starts
 
@@ -117,11 +117,11 @@ def _load_robot(args):
 
     cfg = load_robot_config(args.robot, _limits(args))
     if getattr(args, "sensor", None) is not None:
-        from vgnav.sim.rendered_sensor import robot_for_sensor
+        from vgnav.perception.camera_models import robot_for_sensor
 
         cfg = robot_for_sensor(cfg, args.sensor)
     if getattr(args, "image_size", None) is not None:
-        from vgnav.sim.rendered_sensor import rendered_camera
+        from vgnav.perception.camera_models import rendered_camera
 
         w, h = _image_size(args.image_size)
         cfg = rendered_camera(cfg, w, h)
@@ -196,7 +196,7 @@ def cmd_robot(args) -> int:
 def cmd_servo_ibvs(args) -> int:
     from vgnav.geometry.se3 import se3_inverse
     from vgnav.servo import AdaptiveGain, ConstantGain, ServoTask
-    from vgnav.sim.experiments import check_noise
+    from vgnav.sim.geometric_sensor import check_noise
     from vgnav.sim.free_camera import (
         StartOffset,
         check_ibvs_setup,
@@ -316,7 +316,8 @@ def _modes_text(modes: dict) -> str:
 
 
 def cmd_servo_wall(args) -> int:
-    from vgnav.sim.experiments import check_noise, check_wall_setup, wall_following_run
+    from vgnav.sim.geometric_sensor import check_noise
+    from vgnav.sim.experiments import check_wall_setup, wall_following_run
     from vgnav.sim.scenarios import wall_scenario
 
     plot = _plot_path(args.plot)
@@ -406,7 +407,8 @@ def cmd_servo_wall(args) -> int:
 
 
 def cmd_servo_door(args) -> int:
-    from vgnav.sim.experiments import check_door_setup, check_noise, door_servoing_run, door_world
+    from vgnav.sim.experiments import check_door_setup, door_servoing_run, door_world
+    from vgnav.sim.geometric_sensor import check_noise
     from vgnav.sim.scenarios import in_door_place, sample_door_starts
     from vgnav.places.horopter import door_visual_angles
 
@@ -535,7 +537,7 @@ def _map_argument(args) -> str:
 
 def _setup(args, cfg, **world):
     """The navigation set-up (:func:`~vgnav.navigation.navigation_setup`) of a command's MAP and --graph."""
-    from vgnav.navigation import navigation_setup
+    from vgnav.sim.setup import navigation_setup
 
     graph = getattr(args, "graph", None)
     plan = _load_map(args) if args.map is not None or graph is None else None
@@ -908,7 +910,7 @@ def _choose_servo_task(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from vgnav.navigation.executor import NavigationParams
+    from vgnav.navigation.params import NavigationParams
     parser = _Parser(
         prog="vgnav",
         description="Visually guided navigation: visual servoing for local moves, a place graph for global ones.",

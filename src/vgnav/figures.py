@@ -135,7 +135,7 @@ class PaperFigures:
     def nav(self):
         """The navigation set-up on the office (:func:`~vgnav.navigation.navigation_setup`), built once."""
         if self._nav is None:
-            from vgnav.navigation import navigation_setup
+            from vgnav.sim.setup import navigation_setup
 
             self._nav = navigation_setup("default", self.robot, build_progress=self._progress)
         return self._nav

@@ -1,4 +1,4 @@
-"""The robot configuration: base, camera, pan head and per-strategy tilt.
+"""The robot configuration: base, camera, pan head, per-strategy tilt, strategies and perception.
 
 One immutable :class:`RobotConfig`, read by places, strategies and the
 simulator alike (nothing hard-codes a camera). Values are SI inside
@@ -24,7 +24,10 @@ __all__ = [
     "PanConfig",
     "TiltConfig",
     "StrategyConfig",
+    "PerceptionConfig",
+    "perception_config",
     "RobotConfig",
+    "SENSORS",
     "STRATEGIES",
     "robot_config_from_mapping",
     "robot_config_to_mapping",
@@ -144,6 +147,46 @@ class StrategyConfig:
         return self.min_line_fraction * intrinsics.width_px
 
 
+SENSORS = ("geometric", "rendered")
+"""The cameras a robot can have: ``geometric``, the simulator's fast oracle (each landmark's features projected from
+the map and named by its id: a fiducial on every doorway), and ``rendered``, a camera's images (the landmarks
+recognised in them without ids: a real camera's view, rendered in simulation)."""
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    """What the robot's perception is and assumes of the landmarks (the robot file's ``perception:`` section).
+
+    ``sensor``: its camera (:data:`SENSORS`). How it sees a doorway's posts follows from the camera
+    (:func:`perception_config`, the one place a camera's name decides anything): the geometric camera sees
+    fiducials ``fiducial_above_camera_m`` above its optical centre, so that their elevation gives their depth; a
+    camera sees the door frame's inner edges, their depth from where they meet the floor, at
+    ``post_foot_height_m``. ``door_post_height_m`` is the height in effect; ``posts_framed`` whether a post is its
+    door frame's edge (a door place then needs the frame); ``images`` whether the camera gives images.
+    """
+
+    sensor: str
+    door_post_height_m: float
+    posts_framed: bool
+    images: bool
+    fiducial_above_camera_m: float = 0.25
+    post_foot_height_m: float = 0.0
+
+
+def perception_config(sensor: str, camera_height_m: float, fiducial_above_camera_m: float = 0.25,
+                      post_foot_height_m: float = 0.0, source: str | None = None) -> PerceptionConfig:
+    """The perception of a robot with camera ``sensor`` whose optical centre is ``camera_height_m`` above the
+    floor (:class:`PerceptionConfig`); an unknown camera is a :class:`~vgnav.errors.ConfigError`."""
+    if sensor == "geometric":
+        height, framed, images = camera_height_m + fiducial_above_camera_m, False, False
+    elif sensor == "rendered":
+        height, framed, images = post_foot_height_m, True, True
+    else:
+        raise ConfigError(f"perception.sensor: must be one of {', '.join(SENSORS)}, got {brief(sensor)}", source)
+    return PerceptionConfig(sensor, float(height), framed, images, float(fiducial_above_camera_m),
+                            float(post_foot_height_m))
+
+
 @dataclass(frozen=True)
 class RobotConfig:
     """The whole robot. ``source`` names where it came from (a file, or ``"default"``)."""
@@ -153,8 +196,19 @@ class RobotConfig:
     pan: PanConfig
     tilt: TiltConfig
     strategies: StrategyConfig
+    perception: PerceptionConfig
     source: str = "default"
-    sensor: str = "geometric"  # the camera model: "geometric" (features by projection) or "rendered" (images)
+
+    @property
+    def sensor(self) -> str:
+        """The camera: ``geometric`` (features by projection) or ``rendered`` (images)."""
+        return self.perception.sensor
+
+    @property
+    def door_post_height_m(self) -> float:
+        """The height (m) at which the robot's camera sees a doorway's posts (:class:`PerceptionConfig`): the door
+        places, the robot's landmark map and door servoing all take it from here."""
+        return self.perception.door_post_height_m
 
     def tilt_rad(self, strategy: str) -> float:
         """The tilt used by ``strategy`` (``"wall_following"`` or ``"door_servoing"``)."""
@@ -358,7 +412,7 @@ def robot_config_from_mapping(
         data = {}
     if not isinstance(data, Mapping):
         raise ConfigError(f"must be a mapping with sections {', '.join(_SCHEMA)}, got {type(data).__name__}", source)
-    sensor = _perception(data.get("perception"), source)
+    perception = _perception(data.get("perception"), source)
     data = {k: v for k, v in data.items() if k != "perception"}
     for key in data:
         if key not in _SCHEMA:
@@ -423,24 +477,35 @@ def robot_config_from_mapping(
         pan=PanConfig(p["min"], p["max"], p["max_rate"]),
         tilt=TiltConfig(t["wall_following"], t["door_servoing"]),
         strategies=strategies,
+        perception=perception_config(perception["sensor"], c["offset"][2], perception["fiducial_above_camera"],
+                                     perception["post_foot_height"], source),
         source=source or "default",
-        sensor=sensor,
     )
 
 
-SENSORS = ("geometric", "rendered")
+_PERCEPTION_KEYS = {"sensor": None, "fiducial_above_camera_m": (0.0, 2.0), "post_foot_height_m": (0.0, 2.0)}
+_PERCEPTION_DEFAULTS = {"sensor": "geometric", "fiducial_above_camera": 0.25, "post_foot_height": 0.0}
 
 
-def _perception(raw: Any, source: str | None) -> str:
-    """The ``perception:`` section: ``sensor: geometric | rendered`` (default geometric)."""
+def _perception(raw: Any, source: str | None) -> dict:
+    """The ``perception:`` section: ``sensor: geometric | rendered`` (default geometric), and the posts' heights
+    the robot assumes, ``fiducial_above_camera_m`` (0.25) and ``post_foot_height_m`` (0)."""
+    out = dict(_PERCEPTION_DEFAULTS)
     if raw is None:
-        return "geometric"
-    if not isinstance(raw, Mapping) or set(raw) - {"sensor"}:
-        raise ConfigError("perception: must be a mapping with the one key sensor (geometric or rendered)", source)
+        return out
+    if not isinstance(raw, Mapping) or set(raw) - set(_PERCEPTION_KEYS):
+        raise ConfigError(f"perception: must be a mapping of {', '.join(_PERCEPTION_KEYS)}", source)
     sensor = raw.get("sensor", "geometric")
     if sensor not in SENSORS:
         raise ConfigError(f"perception.sensor: must be one of {', '.join(SENSORS)}, got {brief(sensor)}", source)
-    return sensor
+    out["sensor"] = sensor
+    for key, (lo, hi) in ((k, b) for k, b in _PERCEPTION_KEYS.items() if b is not None):
+        if key in raw:
+            value = _number(raw[key], f"perception.{key}", source)
+            if not lo <= value <= hi:
+                raise ConfigError(f"perception.{key}: must be between {lo:g} and {hi:g} m, got {value:.4g}", source)
+            out[key.removesuffix("_m")] = value
+    return out
 
 
 def _strategy_config(section: Mapping[str, float], source: str | None) -> StrategyConfig:
@@ -483,7 +548,11 @@ def robot_config_to_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
     """The configuration as a nested mapping in file form (angles in degrees), loadable again."""
     deg = math.degrees
     K = cfg.camera.intrinsics
-    perception = {"perception": {"sensor": cfg.sensor}} if cfg.sensor != "geometric" else {}
+    per = cfg.perception
+    given = {"sensor": per.sensor, "fiducial_above_camera_m": per.fiducial_above_camera_m,
+             "post_foot_height_m": per.post_foot_height_m}
+    given = {k: v for k, v in given.items() if v != _PERCEPTION_DEFAULTS[k.removesuffix("_m")]}
+    perception = {"perception": given} if given else {}
     return {
         "base": {
             "radius_m": cfg.base.radius_m,

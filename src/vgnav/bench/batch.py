@@ -63,7 +63,7 @@ def _scene(world, wall_id, robot, params, starts, n_chunks: int, n_checked: int,
     from vgnav.sim.batch import episode_seed, run_wall_following_batch
     from vgnav.sim.episode import run_episode
     from vgnav.sim.robot import RobotState, SimulatedRobot
-    from vgnav.sim.sensor import GeometricSensor
+    from vgnav.sim.geometric_sensor import GeometricSensor
     from vgnav.strategies.wall_following import WallFollowing
 
     def batch(chunk, record=False, first=0):

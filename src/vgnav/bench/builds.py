@@ -53,8 +53,8 @@ out = {"seconds": seconds, "peak_mb": (peak - before) / 1024, "vertices": vertic
        "places": len(model.places), "nodes": model.graph.number_of_nodes()}
 queries = int(sys.argv[3])
 if queries:  # planning on the model: the roadmap (the map's preprocessing) once, then seeded queries
-    from vgnav.navigation.executor import stretch_roadmap
-    from vgnav.navigation.setup import navigation_setup
+    from vgnav.navigation.planner import stretch_roadmap
+    from vgnav.sim.setup import navigation_setup
     nav = navigation_setup(plan, robot, graph=model.graph)
     t = time.perf_counter()
     stretch_roadmap(nav.world, nav.robot)

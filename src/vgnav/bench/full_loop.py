@@ -30,7 +30,7 @@ __all__ = ["full_loop_benchmark"]
 def _vgnav_fig4(starts) -> tuple[list[float], list[int], dict]:
     from vgnav.io import default_robot_config
     from vgnav.sim.episode import run_episode
-    from vgnav.sim.experiments import make_sensor
+    from vgnav.sim.sensors import make_sensor
     from vgnav.sim.robot import RobotState, SimulatedRobot
     from vgnav.sim.scenarios import wall_scenario
     from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
@@ -86,7 +86,7 @@ def _vgnav_home(path: str, n_runs: int) -> tuple[list[float], list[int], dict]:
     from vgnav.places.build import build_place_model
     from vgnav.processes.strategies import wall_following_factory
     from vgnav.sim.episode import run_episode
-    from vgnav.sim.experiments import make_sensor
+    from vgnav.sim.sensors import make_sensor
     from vgnav.sim.robot import RobotState, SimulatedRobot
     from vgnav.sim.world import World
 
@@ -123,7 +123,7 @@ def navigate_benchmark(n_pairs: int) -> dict:
     """``navigate()`` on the default office's prebuilt place model (geometric sensor, no noise), one run per
     ordered pair of rooms (the first ``n_pairs`` of the 30; start and goal as the room-to-room suite draws its
     trial (0, 0)), after one untimed warm-up run: the wall clock of each run, imports and the build excluded."""
-    from vgnav.navigation.evaluation import run_trial, trial_setup
+    from vgnav.sim.evaluation import run_trial, trial_setup
 
     setup = trial_setup()
     n = len(setup.rooms)

@@ -5,14 +5,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 __all__ = ["wrap_angle", "wrap_scalar"]
 
 
-@njit(cache=True)
 def wrap_scalar(angle_rad: float) -> float:
-    """:func:`wrap_angle` of one float, compiled (numba): the formula the array path and the kernels share."""
+    """:func:`wrap_angle` of one float: the formula the array path and the kernels share (compiled for them by
+    :mod:`vgnav.geometry.kernels`)."""
     return angle_rad - 2.0 * math.pi * math.ceil((angle_rad - math.pi) / (2.0 * math.pi))
 
 
@@ -23,7 +22,7 @@ def wrap_angle(angle_rad):
     arrays and returns a float for a scalar.
     """
     if isinstance(angle_rad, float):  # a python or numpy float: the same formula in floats
-        return wrap_scalar(angle_rad)
+        return float(wrap_scalar(angle_rad))
     a = np.asarray(angle_rad, dtype=float)
     wrapped = a - 2.0 * np.pi * np.ceil((a - np.pi) / (2.0 * np.pi))
     return float(wrapped) if wrapped.ndim == 0 else wrapped

@@ -53,7 +53,7 @@ def _is_graphml(path: Path) -> bool:
 def _plan_fields(G: nx.DiGraph) -> dict:
     """What the graph was built from, as file fields: the floor plan's mapping and digest, the robot's
     mapping, the vgnav version (each only where the graph has it)."""
-    from vgnav import __version__
+    from vgnav._version import __version__
 
     plan = G.graph.get("floor_plan")
     out = {} if plan is None else {"floor_plan": plan.to_mapping(), "floor_plan_sha256": plan.digest}
@@ -246,7 +246,7 @@ def check_graph_robot(G: nx.DiGraph, robot, graph_source: str = "the place graph
     """Refuse a place graph built for another robot configuration than ``robot`` (places, costs and task
     texts follow from the robot's radius, camera and strategy configuration) or by another vgnav; the
     :class:`~vgnav.errors.MapError` names the values that differ."""
-    from vgnav import __version__
+    from vgnav._version import __version__
     from vgnav.robot import robot_config_to_mapping
 
     built_by = G.graph.get("vgnav_version")

@@ -44,7 +44,7 @@ from typing import Any, Callable, Iterable, Mapping
 
 from vgnav.errors import VgnavError
 from vgnav.language.syntax import Call, Definition, Landmark, Name, Number, Parallel, Sequence, to_text
-from vgnav.strategies.base import Status
+from vgnav.interfaces import Status
 
 __all__ = ["Context", "Process", "SequenceNode", "ParallelNode", "ActuatorConflict", "TaskError", "instantiate",
            "check_actuators", "run_until_done", "tick_process"]

@@ -16,8 +16,8 @@ import math
 import numpy as np
 from numba import njit
 
-from vgnav.sim.occlusion import segments_blocked, triangle_blocked
-from vgnav.vision.lines import _line_scalar
+from vgnav.geometry.occlusion_kernel import segments_blocked, triangle_blocked
+from vgnav.vision.lines_kernel import line_scalar
 
 __all__ = ["visible_wall_parts", "visible_wall_part", "visible_posts", "longest_unoccluded", "floor_stretch_image", "line_of_pixels"]
 
@@ -258,7 +258,7 @@ def floor_stretch_image(cTw, sx, sy, dx, dy, t0, t1, fx, fy, cx, cy, uv, xy):
         xy[j, 0], xy[j, 1] = X / Z, Y / Z
         uv[j, 0], uv[j, 1] = fx * xy[j, 0] + cx, fy * xy[j, 1] + cy
     x1, y1, x2, y2 = xy[0, 0], xy[0, 1], xy[1, 0], xy[1, 1]
-    return _line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)
+    return line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)
 
 
 @njit(cache=True)
@@ -268,4 +268,4 @@ def line_of_pixels(uv, fx, fy, cx, cy, xy):
     for j in range(2):
         xy[j, 0], xy[j, 1] = (uv[j, 0] - cx) / fx, (uv[j, 1] - cy) / fy
     x1, y1, x2, y2 = xy[0, 0], xy[0, 1], xy[1, 0], xy[1, 1]
-    return _line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)
+    return line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)

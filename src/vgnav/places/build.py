@@ -155,7 +155,7 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
     graph = build_place_graph(places, gateways, lm.doorways, lm.walls, gp, lm.corners, plan.free_space,
                               shrunk if math.isclose(gp.clearance_m, clearance) else None)
     # what the graph was built from, saved with it (vgnav.io.place_graph_file)
-    from vgnav import __version__
+    from vgnav._version import __version__
     from vgnav.robot import robot_config_to_mapping
 
     graph.graph.update(floor_plan=plan, robot=robot_config_to_mapping(robot), vgnav_version=__version__)

@@ -72,16 +72,14 @@ class DoorPlaceParams:
         rendered sensor sees a post as its door frame's edge: its places then need the frames
         (``frame_width_m``, :func:`~vgnav.floorplan.door_frame.posts_framed`); the geometric one's fiducials
         need nothing."""
-        from vgnav.sim.rendered_sensor import door_post_height_m
-
-        if post_height_m is None:  # where the robot's sensor sees the posts
-            post_height_m = door_post_height_m(robot)
+        if post_height_m is None:  # where the robot's camera sees the posts (its perception section)
+            post_height_m = robot.door_post_height_m
         largest, setpoint = door_visual_angles(robot)
         return cls(clearance_m=robot.base.clearance_m, alpha_min_rad=robot.strategies.min_visual_angle_rad,
                    alpha_max_rad=largest, range_m=robot.camera.max_range_m,
                    near_m=min_post_distance(robot, post_height_m) + NEAR_MARGIN_M, setpoint_angle_rad=setpoint,
                    pass_m=robot.strategies.pass_m,
-                   frame_width_m=None if robot.sensor == "geometric" else FRAME_WIDTH_M)
+                   frame_width_m=FRAME_WIDTH_M if robot.perception.posts_framed else None)
 
 
 def post_eye(plan: FloorPlan, door: Doorway, side: float, which: int, inset_m: float = POST_INSET_M) -> np.ndarray:

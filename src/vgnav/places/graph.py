@@ -40,7 +40,7 @@ from vgnav.places.horopter import door_visual_angles
 from vgnav.places.odometry import add_odometry_moves
 from vgnav.places.wall_place import following_distance, following_setpoints
 
-__all__ = ["GraphParams", "build_place_graph", "places_at", "parse_goal", "goal_nodes", "goal_edges",
+__all__ = ["GraphParams", "build_place_graph", "places_at", "Goal", "parse_goal", "goal_nodes", "goal_edges",
            "place_samples", "door_path_length", "wall_path_length", "following_distance"]
 
 
@@ -111,7 +111,7 @@ def wall_path_length(p: np.ndarray, end: np.ndarray) -> np.ndarray:
     return np.linalg.norm(p - end, axis=-1)
 
 
-def build_place_graph(places, gateways, doorways, walls, params: GraphParams | None = None,
+def build_place_graph(places, gateways, doorways, walls, params: GraphParams,
                       corners=(), free_space=None, drive_region=None) -> nx.DiGraph:
     """``places``/``gateways`` from :mod:`vgnav.places.cover`; ``doorways`` ExtractedDoorway items (or
     Doorways); ``walls`` :class:`~vgnav.floorplan.landmarks.Wall` items (free space on their left);
@@ -119,18 +119,14 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams | N
     corner reaches it: ``corner`` on the edge, ``Stop(corner:C<i>)`` in its text). With ``free_space``
     a wall is followed at :func:`following_distance` (half a narrow corridor's width), else at
     ``params.wall_distance_m``; wall edges carry it as ``distance_m``; and odometry moves bridge what no
-    strategy does (:func:`~vgnav.places.odometry.add_odometry_moves`). ``params`` default to those of the
-    packaged default robot (:meth:`GraphParams.for_robot`). ``drive_region``: ``free_space`` shrunk by
+    strategy does (:func:`~vgnav.places.odometry.add_odometry_moves`). ``params``: the robot's
+    (:meth:`GraphParams.for_robot`). ``drive_region``: ``free_space`` shrunk by
     ``params.clearance_m``, when the caller has it already (it is computed otherwise).
 
     Each edge's ``cost`` is its expected path length (m) over start positions spread evenly over the
     place it leaves. A place node's ``anchor`` is a point beside its landmark (for drawing). Each node carries ``visible`` (the landmarks whose places hold it), ``approachable``
     (the doors and corners a strategy from it reaches) and ``landmarks`` (both).
     """
-    if params is None:
-        from vgnav.io.robot_file import default_robot_config
-
-        params = GraphParams.for_robot(default_robot_config())
     G = nx.DiGraph()
     # where the robot's centre may be: radius + safety margin off walls
     if drive_region is None and free_space is not None:
@@ -219,11 +215,31 @@ def _landmark_sets(G: nx.DiGraph) -> None:
         d["landmarks"] = sorted(set(visible) | reach)
 
 
-def parse_goal(text: str):
+@dataclass(frozen=True)
+class Goal:
+    """A navigation goal, parsed once (:func:`parse_goal`): ``text`` as written; a landmark or place id ``node``,
+    met by completing its strategy or arriving in the place; or a pose ``xy`` (m), with ``theta_rad`` when a
+    heading is given."""
+
+    text: str
+    node: str | None = None
+    xy: tuple[float, float] | None = None
+    theta_rad: float | None = None
+
+    @property
+    def kind(self) -> str:
+        """``node`` or ``pose``."""
+        return "pose" if self.xy is not None else "node"
+
+
+def parse_goal(text) -> Goal:
     """A goal as written on the command line: a landmark id (``door:D1``, ``wall:W3``), a place id
-    (``door:D1:front``), or a pose ``X,Y`` / ``X,Y,THETA_DEG``. Returns ``("node", id)`` or ``("pose", (x, y))``."""
+    (``door:D1:front``), or a pose ``X,Y`` / ``X,Y,THETA_DEG`` (a :class:`Goal` is returned as it is). Anything else
+    is an :class:`~vgnav.errors.ArgumentError` naming ``goal``."""
     from vgnav.errors import ArgumentError
 
+    if isinstance(text, Goal):
+        return text
     parts = text.split(",")
     if len(parts) in (2, 3):
         try:
@@ -232,15 +248,15 @@ def parse_goal(text: str):
             values = None
         if values is not None:
             if not all(np.isfinite(values)):
-                raise ArgumentError(f"goal pose must be finite, got {text!r}", "--goal")
-            return "pose", (values[0], values[1])
+                raise ArgumentError(f"goal pose must be finite, got {text!r}", "goal")
+            return Goal(text, xy=(values[0], values[1]), theta_rad=math.radians(values[2]) if len(values) == 3 else None)
     if ":" in text and not any(c.isspace() for c in text):
-        return "node", text
+        return Goal(text, node=text)
     raise ArgumentError(f"expected a landmark id (door:D1), a place id (door:D1:front) or X,Y[,THETA_DEG], got {text!r}",
-                        "--goal")
+                        "goal")
 
 
-def goal_nodes(G: nx.DiGraph, goal) -> list[str]:
+def goal_nodes(G: nx.DiGraph, goal: Goal) -> list[str]:
     """The place nodes that satisfy a parsed goal: the place itself, or the places at a pose.
 
     A landmark goal is met by completing its strategy, not by arriving somewhere: see
@@ -248,17 +264,17 @@ def goal_nodes(G: nx.DiGraph, goal) -> list[str]:
     """
     from vgnav.errors import ArgumentError
 
-    kind, value = goal
-    if kind == "pose":
-        nodes = places_at(G, value)
+    if goal.kind == "pose":
+        nodes = places_at(G, goal.xy)
         if not nodes:
-            raise ArgumentError(f"no place holds the goal ({value[0]:g}, {value[1]:g})", "--goal")
+            raise ArgumentError(f"no place holds the goal ({goal.xy[0]:g}, {goal.xy[1]:g})", "goal")
         return nodes
+    value = goal.node
     if value in G.nodes and G.nodes[value]["kind"] == "place":
         return [value]
     nodes = sorted({u for u, _, e in goal_edges(G, value)})
     if not nodes:
-        raise ArgumentError(f"no landmark or place {value!r} in the place graph", "--goal")
+        raise ArgumentError(f"no landmark or place {value!r} in the place graph", "goal")
     return nodes
 
 

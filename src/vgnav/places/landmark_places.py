@@ -39,7 +39,7 @@ def landmark_ids(landmarks) -> list[str]:
     return [d.id for d in landmarks.doorways] + [w.id for w in landmarks.walls] + [c.id for c in landmarks.corners]
 
 
-def resolve_landmark(landmarks, text: str, map_name: str, source: str = "--landmark") -> str:
+def resolve_landmark(landmarks, text: str, map_name: str, source: str = "landmark") -> str:
     """The landmark id ``text`` names: an id (``door:D1``) or a bare name (``D1``, any case). Anything else is
     an :class:`~vgnav.errors.ArgumentError` of ``source`` naming ``text`` and the map and listing a few valid ids."""
     ids = landmark_ids(landmarks)

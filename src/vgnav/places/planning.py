@@ -18,8 +18,7 @@ is where following it that way locks on and has room to run
 (:mod:`~vgnav.places.wall_place`), a door's where servoing on it starts.
 The wall edges carry ``approach_rad`` as the graph was built for the
 robot (:class:`~vgnav.robot.StrategyConfig`); an edge without it (a
-hand-made edge) takes the ``strategies`` given, else the packaged default
-robot's. The edges' own ``cost`` (the mean over the place) is used only
+hand-made edge) takes the ``strategies`` given (the robot's). The edges' own ``cost`` (the mean over the place) is used only
 for edges without a setpoint or travel direction. An edge that carries a
 measured ``p_success`` (the fraction of its runs from sampled hand-over
 poses that succeeded, :mod:`vgnav.navigation.handover`) costs its length
@@ -48,17 +47,18 @@ plan hands over where the way is clear when it can.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from dataclasses import dataclass
 
 import networkx as nx
 import numpy as np
 import shapely
 
-from vgnav.places.graph import goal_edges, goal_nodes, parse_goal, places_at
+from vgnav.errors import ArgumentError, VgnavError
+from vgnav.places.graph import Goal, goal_edges, goal_nodes, parse_goal, places_at
 from vgnav.places.odometry import ODOMETRY_WEIGHT, odometry_targets, odometry_text
 
-__all__ = ["LAST_STRETCH_WEIGHT", "UNFIXED_M", "OBSTRUCTED_M", "BLOCKED_CLEARANCE_M", "GOAL", "handover_graph", "plan_route", "place_region", "strategy_cost",
-           "wall_entry", "wall_value"]
+__all__ = ["LAST_STRETCH_WEIGHT", "UNFIXED_M", "OBSTRUCTED_M", "BLOCKED_CLEARANCE_M", "GOAL", "PlanStep", "handover_graph",
+           "plan_route", "place_region", "strategy_cost", "wall_entry", "wall_value"]
 
 LAST_STRETCH_WEIGHT = 10.0  # each metre of the last stretch beyond the odometry limit counts this much (it needs fixes)
 UNFIXED_M = 100.0  # what a last stretch costs more where the map's fixes do not keep it within the odometry budget
@@ -73,18 +73,46 @@ def place_region(G: nx.DiGraph):
     return shapely.union_all([d["polygon"] for _, d in G.nodes(data=True) if d["kind"] == "place"])
 
 
-@lru_cache(maxsize=1)
-def _default_strategies():
-    from vgnav.io.robot_file import default_robot_config
+@dataclass(frozen=True)
+class PlanStep:
+    """One step of a plan (:func:`plan_route`): the strategy edge of the place graph that leaves place ``source``
+    for ``to``, its kind ``strategy`` (``door``, ``wall`` or ``odometry``) on ``landmark`` (None for a move on
+    odometry), its task ``text``; ``cost_m`` from the position the step starts at, ``length_m`` the path it drives,
+    ``end`` where it leaves the robot (m)."""
 
-    return default_robot_config().strategies
+    strategy: str
+    landmark: str | None
+    source: str
+    to: str
+    text: str
+    cost_m: float
+    length_m: float
+    end: tuple[float, float]
+
+    @property
+    def tilt_strategy(self) -> str:
+        """Whose camera tilt the step runs with (:meth:`~vgnav.robot.RobotConfig.tilt_rad`): wall following's for a
+        wall, door servoing's otherwise (a move on odometry looks at the landmarks that fix it as door servoing
+        does)."""
+        return "wall_following" if self.strategy == "wall" else "door_servoing"
+
+    def to_dict(self) -> dict:
+        """As ``vgnav plan --json`` writes it: ``{strategy, landmark, from, to, text, cost_m, length_m, end}``."""
+        return {"strategy": self.strategy, "landmark": self.landmark, "from": self.source, "to": self.to,
+                "text": self.text, "cost_m": self.cost_m, "length_m": self.length_m, "end": list(self.end)}
 
 
 def wall_value(edge: dict, name: str, strategies=None) -> float:
     """A wall edge's ``name`` (``stop_before_m``, ``approach_rad``: the :class:`~vgnav.robot.StrategyConfig`
-    field it was built with), else ``strategies``' (default: the packaged default robot's)."""
+    field it was built with), else ``strategies``' (the robot's): an edge that lacks it with no ``strategies``
+    given is an :class:`~vgnav.errors.ArgumentError` naming ``strategies``."""
     value = edge.get(name)
-    return float(value) if value is not None else float(getattr(strategies or _default_strategies(), name))
+    if value is not None:
+        return float(value)
+    if strategies is None:
+        raise ArgumentError(f"the wall edge {edge.get('text', '')!r} carries no {name}: give the robot's strategies",
+                            "strategies")
+    return float(getattr(strategies, name))
 
 
 def wall_entry(p, end, along, approach_rad: float) -> np.ndarray:
@@ -153,11 +181,10 @@ def _last_stretch_cost(d_m: float, max_odometry_m: float) -> float:
     return d_m if d_m <= max_odometry_m else max_odometry_m + LAST_STRETCH_WEIGHT * (d_m - max_odometry_m)
 
 
-def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odometry_m: float = 2.0,
-               strategies=None, blocked=(), fix_sight=None, max_along_m: float = 8.0):
-    """From a start position to a goal: ``(cost_m, steps)``, each step ``{strategy, landmark, from, to,
-    text, cost_m, length_m, end}`` (``cost_m`` from the position the step starts at, ``length_m`` the path
-    it drives, ``end`` where it leaves the robot). For a pose goal the cost includes
+def plan_route(G: nx.DiGraph, start_xy, goal: str | Goal, roadmap=None, max_odometry_m: float = 2.0,
+               strategies=None, blocked=(), fix_sight=None, max_along_m: float = 8.0) -> tuple[float, list[PlanStep]]:
+    """From a start position to a goal (its text or its :class:`~vgnav.places.graph.Goal`): ``(cost_m, steps)``,
+    each step a :class:`PlanStep`. For a pose goal the cost includes
     the last stretch's (see the module's text); ``roadmap`` (a :class:`~vgnav.geometry.roadmap.VisibilityRoadmap`
     of the region the robot may drive in) measures it and tells whether a straight way is clear, by default
     over the graph's ``drive_region`` (free space shrunk by the robot's radius, set when it was built from a
@@ -181,29 +208,28 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     :func:`strategy_cost` from each position.
 
     An unreachable goal is a :class:`~vgnav.errors.VgnavError` naming what the start reaches and where the
-    goal lies; a goal or start in no place an :class:`~vgnav.errors.ArgumentError`.
+    goal lies; a goal or start in no place an :class:`~vgnav.errors.ArgumentError` naming ``goal`` or ``start``.
     """
-    from vgnav.errors import ArgumentError, VgnavError
-
     start = np.asarray(start_xy, float)
     sources = set(places_at(G, start))
-    goal = parse_goal(goal_text)
-    if goal[0] == "pose":
+    goal = parse_goal(goal)
+    goal_text = goal.text
+    if goal.kind == "pose":
         # the plan ends with the last stretch: from where a strategy leaves the robot in the goal's places, or
         # from any such end within the odometry limit of the goal (a goal in no place has only those)
-        targets = set(places_at(G, goal[1]))
-        here = shapely.Point(goal[1])
+        targets = set(places_at(G, goal.xy))
+        here = shapely.Point(goal.xy)
         reach_m = max_odometry_m + (max_along_m if fix_sight is not None else 0.0)
         if not targets and not any(d["kind"] in ("place", "fix") and d["polygon"].distance(here) <= reach_m
                                    for _, d in G.nodes(data=True)):
-            raise ArgumentError(f"no place holds the goal ({goal[1][0]:g}, {goal[1][1]:g}) or lies within "
-                                f"{reach_m:g} m of it", "--goal")
+            raise ArgumentError(f"no place holds the goal ({goal.xy[0]:g}, {goal.xy[1]:g}) or lies within "
+                                f"{reach_m:g} m of it", "goal")
     else:
         targets = set(goal_nodes(G, goal))
     completes = set()
-    if goal[0] == "node" and not (goal[1] in G.nodes and G.nodes[goal[1]]["kind"] == "place"):
-        completes = {(u, e["text"]) for u, _, e in goal_edges(G, goal[1])}
-    elif goal[0] == "node" and sources & targets:
+    if goal.kind == "node" and not (goal.node in G.nodes and G.nodes[goal.node]["kind"] == "place"):
+        completes = {(u, e["text"]) for u, _, e in goal_edges(G, goal.node)}
+    elif goal.kind == "node" and sources & targets:
         return 0.0, []
 
     if roadmap is None:
@@ -231,13 +257,13 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
     # from the start (its pose is given: a fix) a move on odometry into the places it is not in
     places = [(n, d["polygon"]) for n, d in G.nodes(data=True) if d["kind"] == "place"]
     moves = odometry_targets(places, start, max_odometry_m, clear, exclude=sources)
-    if not sources and not moves and not (goal[0] == "pose" and fix_sight is not None):  # (else: straight to the goal?)
+    if not sources and not moves and not (goal.kind == "pose" and fix_sight is not None):  # (else: straight to the goal?)
         raise ArgumentError(f"no place holds the start ({start[0]:g}, {start[1]:g}) or lies within "
-                            f"{max_odometry_m:g} m of it in the clear", "--start")
+                            f"{max_odometry_m:g} m of it in the clear", "start")
     H = handover_graph(G, start, sources, moves, max_odometry_m)
     ends = {k: d for k, d in H.nodes(data=True) if k != "start"}
-    if goal[0] == "pose":  # the last stretch's cost from each position that may end the plan
-        gxy = np.asarray(goal[1], float)
+    if goal.kind == "pose":  # the last stretch's cost from each position that may end the plan
+        gxy = np.asarray(goal.xy, float)
         # from where a strategy ends in the goal's places or within the odometry limit of it; and from any end
         # whose way to the goal is within reach, where the map's fixes carry it there
         near = [k for k, d in H.nodes(data=True) if not _on_odometry(H, k)
@@ -279,7 +305,7 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         return strategy_cost(H.nodes[v]["edge"], H.nodes[u]["position"], clear, strategies)
 
     try:
-        if goal[0] == "pose":  # A*: a strategy costs at least the way it displaces the robot, the last stretch too
+        if goal.kind == "pose":  # A*: a strategy costs at least the way it displaces the robot, the last stretch too
             def to_goal(n, _=None) -> float:
                 return 0.0 if n == GOAL else float(np.hypot(*(H.nodes[n]["position"] - gxy)))
             path = nx.astar_path(H, "start", GOAL, heuristic=to_goal, weight=weight)
@@ -302,9 +328,8 @@ def plan_route(G: nx.DiGraph, start_xy, goal_text: str, roadmap=None, max_odomet
         here = H.nodes[u]["position"]
         length = (float(np.linalg.norm(np.asarray(e["end"], float) - here)) if e["strategy"] == "odometry"
                   else strategy_cost({**e, "penalty_m": 0.0, "p_success": None}, here, None, strategies))
-        steps.append({"strategy": e["strategy"], "landmark": e["landmark"], "from": d["from"], "to": d["to"],
-                      "text": e["text"], "cost_m": weight(u, v, None), "length_m": length,
-                      "end": [float(x) for x in e["end"]]})
+        steps.append(PlanStep(e["strategy"], e["landmark"], d["from"], d["to"], e["text"], weight(u, v, None), length,
+                              tuple(float(x) for x in e["end"])))
     return float(cost), steps
 
 

@@ -14,13 +14,13 @@ from vgnav.platform.floor import (
     image_of_floor_points,
     virtual_pan_rotation,
 )
-from vgnav.platform.perception import (
+from vgnav.platform.landmark_geometry import (
     doorway_frame,
     elevated_point_depths,
     elevated_points_in_base,
     pose_from_point_pair,
 )
-from vgnav.platform.unicycle import unicycle_step
+from vgnav.platform.kernels import unicycle_step
 
 __all__ = [
     "base_R_camera",

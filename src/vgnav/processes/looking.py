@@ -43,8 +43,9 @@ from typing import Callable
 import numpy as np
 
 from vgnav.language.runtime import Context, Process
-from vgnav.platform.perception import elevated_point_depths
-from vgnav.strategies.base import Reason, SearchOutcome, Status, applied_base_rates
+from vgnav.platform.landmark_geometry import elevated_point_depths
+from vgnav.interfaces import Reason, Status, applied_base_rates
+from vgnav.strategies.base import SearchOutcome
 from vgnav.strategies.centring import centring_pan_rate
 from vgnav.strategies.search import SearchParams, SearchPlan, pan_rate_towards
 

@@ -12,17 +12,19 @@ from vgnav.processes.strategies import (FollowWall, Pass, ServoM, Stop, door_ser
 __all__ = ["standard_registry", "check_task"]
 
 
-def standard_registry(robot, world, looking: LookingParams | None = None) -> dict:
+def standard_registry(robot, landmark_map, looking: LookingParams | None = None) -> dict:
     """``Search(s)`` (the landmark: the enclosing ``door_i``), ``ServoC``, ``Track(s_d, s)``, ``ServoM``,
-    ``Pass(door)``, ``FollowWall(wall, side)``, ``Stop(where)`` for this robot in this world. The wall
-    distance, stop-before and pass lengths are the robot's (``robot.strategies``), as the place graph's."""
+    ``Pass(door)``, ``FollowWall(wall, side)``, ``Stop(where)`` for this robot on its map (``landmark_map``, a
+    :class:`~vgnav.perception.landmark_map.LandmarkMap`). The wall distance, stop-before and pass lengths are the
+    robot's (``robot.strategies``), as the place graph's."""
     lp = looking or LookingParams.for_robot(robot)
-    geometry = LandmarkGeometry(robot, lambda door_id: float(world.landmark(door_id).posts[0, 2]))
-    make_door = door_servoing_factory(robot, world)
-    make_wall = wall_following_factory(robot, world)
+    geometry = LandmarkGeometry(robot, lambda door_id: float(landmark_map.landmark(door_id).posts[0, 2]))
+    make_door = door_servoing_factory(robot, landmark_map)
+    make_wall = wall_following_factory(robot, landmark_map)
+    landmarks = landmark_map.landmarks
 
     def chain_of(wall_id, side, corner_id):
-        return wall_chain(world.landmarks, wall_id, side, corner_id) if world.landmarks is not None else None
+        return wall_chain(landmarks, wall_id, side, corner_id) if landmarks is not None else None
 
     def search(s, env):
         landmark = env.get("door_i")

@@ -25,7 +25,7 @@ import math
 
 from vgnav.language.runtime import Context, Process
 from vgnav.processes.looking import Features, features_of
-from vgnav.strategies.base import Reason, Status
+from vgnav.interfaces import Reason, Status
 from vgnav.strategies.door_servoing import DoorServoing, DoorServoingParams
 from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
 
@@ -199,9 +199,9 @@ class Stop(_StrategyPiece):
         return Status.RUNNING
 
 
-def door_servoing_factory(robot, world):
-    """``make_door(door_id)``: door servoing for the world's doorway (its width and post height: the landmark
-    model), passing ``robot.strategies.pass_m`` beyond the far face of a thick wall, to the setpoint
+def door_servoing_factory(robot, landmark_map):
+    """``make_door(door_id)``: door servoing for a doorway of the robot's map (its width and post height: the
+    landmark model, a :class:`~vgnav.perception.landmark_map.LandmarkMap`), passing ``robot.strategies.pass_m`` beyond the far face of a thick wall, to the setpoint
     :func:`~vgnav.places.door_place.door_pass` finds room for on each side in the map (as the place graph's
     door edges assume)."""
     from vgnav.places.door_place import door_pass
@@ -209,28 +209,28 @@ def door_servoing_factory(robot, world):
 
     pass_m = robot.strategies.pass_m
     angle = door_visual_angles(robot)[1]
-    extracted = {item.id: item for item in getattr(getattr(world, "landmarks", None), "doorways", ())}
+    extracted = {item.id: item for item in getattr(landmark_map.landmarks, "doorways", ())}
     drive = {}
 
     def make(door_id: str) -> DoorServoing:
-        d = world.landmark(door_id)
+        d = landmark_map.landmark(door_id)
         posts = d.posts
         width = float(((posts[1, :2] - posts[0, :2]) ** 2).sum() ** 0.5)
         params = DoorServoingParams.for_robot(robot, pass_m=pass_m + d.thickness_m)
         setpoint_for_side = None
         if door_id in extracted:
             def setpoint_for_side(side: str) -> float | None:
-                if "region" not in drive:  # free space shrunk by the clearance, once per world
-                    drive["region"] = world.plan.free_space.buffer(-robot.base.clearance_m)
+                if "region" not in drive:  # free space shrunk by the clearance, once per map
+                    drive["region"] = landmark_map.plan.free_space.buffer(-robot.base.clearance_m)
                 way = door_pass(extracted[door_id], 1.0 if side == "front" else -1.0, angle, pass_m, drive["region"])
                 return None if way is None else way.setpoint_distance_m
         return DoorServoing(door_id, width, float(posts[0, 2]), robot, params, setpoint_for_side)
     return make
 
 
-def wall_following_factory(robot, world=None):
+def wall_following_factory(robot, landmark_map=None):
     """``make_wall(wall_id, side)``: wall following at ``robot.strategies.wall_distance_m``, stopping
-    ``robot.strategies.stop_before_m`` before the end; with ``world`` (the map) each wall is followed at its
+    ``robot.strategies.stop_before_m`` before the end; with ``landmark_map`` (the robot's) each wall is followed at its
     :func:`~vgnav.places.wall_place.following_setpoints`: its distance and stop (as the place graph's edges
     assume), and knows a corridor's width (:func:`~vgnav.places.wall_place.corridor_width`)."""
     from vgnav.places.wall_place import corridor_width, following_setpoints
@@ -239,12 +239,12 @@ def wall_following_factory(robot, world=None):
 
     def make(wall_id: str, side: str) -> WallFollowing:
         d, stop, across = distance_m, stop_before_m, math.inf
-        if world is not None:
-            w = world.landmark(wall_id)
-            d, stop = following_setpoints(world.plan.free_space, w.start, w.end, side, distance_m, stop_before_m,
-                                          robot.base.clearance_m)
+        if landmark_map is not None:
+            w = landmark_map.landmark(wall_id)
+            free = landmark_map.plan.free_space
+            d, stop = following_setpoints(free, w.start, w.end, side, distance_m, stop_before_m, robot.base.clearance_m)
             stop = stop_before_m if stop is None else stop
-            across = corridor_width(world.plan.free_space, w.start, w.end, 2.0 * distance_m + 1.0)
+            across = corridor_width(free, w.start, w.end, 2.0 * distance_m + 1.0)
         return WallFollowing(wall_id, robot, WallFollowingParams.for_robot(robot, distance_m=d, side=side,
                                                                              stop_before_m=stop, across_m=across))
     return make

@@ -1,47 +1,49 @@
-"""Simulation: the camera in the loop.
+"""The simulator: one adapter of the robot's ports (:class:`~vgnav.sim.body.SimulatedBody`), and what composes a
+simulated run.
 
-The world (a floor plan extruded, its landmarks with ids), the geometric sensor and its noise, the robot
-under its limits, the episode loop, the paper's set-ups (the Fig. 4 wall, the door) and their runs, a
-free-flying camera for IBVS. The rendered camera and its recognition are :mod:`vgnav.sim.rendered_sensor`
-(with :mod:`vgnav.sim.render` and its compiled loops, :mod:`vgnav.sim.raycast`), imported on their own so
-that ``import vgnav`` does not load OpenCV (numba it does: the visibility kernel, the geometric sensor's wall
-view and its occlusion tests are compiled, :mod:`vgnav.sim.wall_view`, :mod:`vgnav.sim.occlusion`).
+The world (the true floor plan extruded, its landmarks, the run-time panels: :mod:`~vgnav.sim.world`), the simulated
+cameras (the geometric oracle, :mod:`~vgnav.sim.geometric_sensor`; the rendered one, :mod:`~vgnav.sim.rendered_sensor`
+with :mod:`~vgnav.sim.render` and its compiled loops) and their factory (:mod:`~vgnav.sim.sensors`), the robot under
+its limits (:mod:`~vgnav.sim.robot`), the body with the safety monitor (:mod:`~vgnav.sim.body`); a navigation run judged
+by the truth (:mod:`~vgnav.sim.navigation`), what it needs in one call (:mod:`~vgnav.sim.setup`), the studies over
+many runs (:mod:`~vgnav.sim.evaluation`, :mod:`~vgnav.sim.handover`); a strategy's episode (:mod:`~vgnav.sim.episode`)
+on the paper's set-ups (:mod:`~vgnav.sim.scenarios`, :mod:`~vgnav.sim.experiments`), the wall-following batch
+(:mod:`~vgnav.sim.batch`), a free-flying camera for IBVS (:mod:`~vgnav.sim.free_camera`). The names here load on first
+use (PEP 562).
 """
 
-from vgnav.sim.episode import Episode, run_episode
-from vgnav.sim.experiments import (
-    DoorRun,
-    WallRun,
-    check_door_setup,
-    check_noise,
-    check_wall_setup,
-    door_servoing_run,
-    door_world,
-    wall_following_run,
-)
-from vgnav.sim.free_camera import (
-    FreeCameraRun,
-    StartOffset,
-    desired_pose_facing,
-    perturbed_pose,
-    point_features,
-    run_free_camera_ibvs,
-    sample_start_offsets,
-    square_target,
-)
-from vgnav.sim.robot import RobotState, SimulatedRobot
-from vgnav.sim.scenarios import DoorScenario, WallScenario, door_scenario, wall_scenario
-from vgnav.sim.sensor import GeometricSensor, Measurement, Sensor, SensorNoise
-from vgnav.sim.world import DOOR_POST_ABOVE_CAMERA_M, World
+import importlib
 
-__all__ = [
-    "Episode", "run_episode",
-    "DoorRun", "WallRun", "check_door_setup", "check_noise", "check_wall_setup", "door_servoing_run", "door_world",
-    "wall_following_run",
-    "FreeCameraRun", "StartOffset", "desired_pose_facing", "perturbed_pose", "point_features", "run_free_camera_ibvs",
-    "sample_start_offsets", "square_target",
-    "RobotState", "SimulatedRobot",
-    "DoorScenario", "WallScenario", "door_scenario", "wall_scenario",
-    "GeometricSensor", "Measurement", "Sensor", "SensorNoise",
-    "DOOR_POST_ABOVE_CAMERA_M", "World",
-]
+_NAMES = {
+    "Episode": "episode", "run_episode": "episode",
+    "DoorRun": "experiments", "WallRun": "experiments", "check_door_setup": "experiments",
+    "check_wall_setup": "experiments", "door_servoing_run": "experiments", "door_world": "experiments",
+    "wall_following_run": "experiments",
+    "FreeCameraRun": "free_camera", "StartOffset": "free_camera", "desired_pose_facing": "free_camera",
+    "perturbed_pose": "free_camera", "point_features": "free_camera", "run_free_camera_ibvs": "free_camera",
+    "sample_start_offsets": "free_camera", "square_target": "free_camera",
+    "RobotState": "robot", "SimulatedRobot": "robot",
+    "DoorScenario": "scenarios", "WallScenario": "scenarios", "door_scenario": "scenarios", "wall_scenario": "scenarios",
+    "CameraModel": "geometric_sensor", "GeometricSensor": "geometric_sensor", "SensorNoise": "geometric_sensor",
+    "check_noise": "geometric_sensor",
+    "RenderedSensor": "rendered_sensor",
+    "SimulatedCamera": "sensors", "make_sensor": "sensors", "true_post_height_m": "sensors",
+    "World": "world", "FIDUCIAL_ABOVE_CAMERA_M": "world",
+    "SimulatedBody": "body",
+    "NavigationResult": "navigation", "navigate": "navigation",
+    "NavigationSetup": "setup", "navigation_setup": "setup",
+}
+
+__all__ = sorted(_NAMES)
+
+
+def __getattr__(name):
+    if name in _NAMES:
+        value = getattr(importlib.import_module(f"vgnav.sim.{_NAMES[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'vgnav.sim' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_NAMES))

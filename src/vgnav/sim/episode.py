@@ -1,4 +1,9 @@
-"""Run one strategy in closed loop: sensor -> strategy -> robot, at the camera's frame rate."""
+"""Run one strategy in closed loop: camera -> perception -> strategy -> robot, at the camera's frame rate.
+
+The experiments' harness (:mod:`vgnav.sim.experiments`): the strategy ticked directly, without the task language or
+the safety monitor. The robot's belief is its dead reckoning from the start pose it is told
+(:class:`~vgnav.navigation.localization.OdometryLocalization`), which a recognising camera predicts from.
+"""
 
 from __future__ import annotations
 
@@ -6,25 +11,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vgnav.sim.robot import SimulatedRobot
-from vgnav.sim.sensor import Sensor
-from vgnav.sim.world import World
+from vgnav.interfaces import Measurement, Reason, Status
+from vgnav.navigation.localization import OdometryLocalization
 from vgnav.sim.contacts import ContactLog
-from vgnav.strategies.base import Reason, Status
+from vgnav.sim.robot import SimulatedRobot
+from vgnav.sim.sensors import SimulatedCamera
+from vgnav.sim.world import World
 
-__all__ = ["Episode", "run_episode", "follow"]
-
-
-def follow(sensor, robot: SimulatedRobot, start=None) -> None:
-    """Give a recognising sensor (one with ``follow``) the robot's belief: its camera pose by dead reckoning
-    from ``start`` (default the robot's own starting pose, which the run is told) and the odometry driven."""
-    if not hasattr(sensor, "follow"):
-        return
-    from vgnav.sim.rendered_sensor import believed_camera_pose
-
-    origin = robot.start_pose if start is None else start
-    sensor.follow(lambda: (believed_camera_pose(origin, p := robot.proprioception(), robot.config, robot.tilt_rad),
-                           p.travel_m))
+__all__ = ["Episode", "run_episode"]
 
 
 def _attended(strategy):
@@ -58,21 +52,33 @@ class Episode:
         return float(self.trajectory[-1, 0] - self.trajectory[0, 0]) if len(self.trajectory) else 0.0
 
 
-def run_episode(world: World, robot: SimulatedRobot, sensor: Sensor, strategy, max_time_s: float = 120.0) -> Episode:
-    """Tick until the strategy succeeds or fails, or ``max_time_s`` runs out (``timeout``)."""
+def run_episode(world: World, robot: SimulatedRobot, sensor, strategy, max_time_s: float = 120.0) -> Episode:
+    """Tick until the strategy succeeds or fails, or ``max_time_s`` runs out (``timeout``). ``sensor``: a
+    :class:`~vgnav.sim.sensors.SimulatedCamera` (or a camera model whose features come named)."""
+    camera = sensor if isinstance(sensor, SimulatedCamera) else SimulatedCamera(sensor)
     dt = robot.config.camera.frame_period_s
     robot.tilt_rad = strategy.tilt_rad
     radius = robot.config.base.radius_m
     rows, commands, infos, measurements = [], [], [], []
     status, reason = Status.FAILED, Reason.TIMEOUT
     log = ContactLog()
-    follow(sensor, robot)
+    belief = OdometryLocalization(robot.start_pose)
+    perception = camera.perception
+    if perception is not None:
+        offset = robot.config.camera.offset_m
+        perception.follow(belief, lambda: belief.camera_pose(robot.tilt_rad, offset))
     n_max = int(round(max_time_s / dt))
     for _ in range(n_max + 1):
         s = robot.state
         rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
         log.record(world.clearance_m(s.x_m, s.y_m, radius))
-        m = sensor.measure(s.t_s, robot.camera_pose(), _attended(strategy))
+        attend = _attended(strategy)
+        seen = camera.model.observe(s.t_s, robot.camera_pose(), attend)
+        if perception is None or seen is None or isinstance(seen, Measurement):
+            m = seen
+        else:
+            belief.predict(robot.proprioception())
+            m = perception.recognise(s.t_s, seen, attend)
         measurements.append(m)
         step = strategy.update(m, robot.proprioception())
         infos.append(step.info)

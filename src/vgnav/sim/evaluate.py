@@ -7,15 +7,10 @@ import math
 import numpy as np
 
 from vgnav.geometry.angles import wrap_angle
+from vgnav.geometry.paths import travel_along
 from vgnav.sim.episode import Episode
 
 __all__ = ["travel_along", "mode_distance", "wall_following_metrics", "door_servoing_metrics"]
-
-
-def travel_along(trajectory: np.ndarray) -> np.ndarray:
-    """Cumulative path length (m) at each row of a ``[t, x, y, theta, pan]`` trajectory."""
-    steps = np.hypot(np.diff(trajectory[:, 1]), np.diff(trajectory[:, 2]))
-    return np.concatenate([[0.0], np.cumsum(steps)])
 
 
 def mode_distance(ep: Episode) -> dict[str, float]:

@@ -9,18 +9,20 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from vgnav.errors import ArgumentError
+from vgnav.perception.camera_models import robot_for_sensor
+from vgnav.perception.landmark_map import LandmarkMap
 from vgnav.robot import RobotConfig
 from vgnav.sim.episode import Episode, run_episode
 from vgnav.sim.evaluate import door_servoing_metrics, wall_following_metrics
+from vgnav.sim.geometric_sensor import check_noise
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import DoorScenario, WallScenario, door_scenario, wall_scenario
-from vgnav.sim.sensor import GeometricSensor, check_noise
+from vgnav.sim.sensors import make_sensor, true_post_height_m
 from vgnav.strategies.door_servoing import DoorServoing
-from vgnav.sim.world import DOOR_POST_ABOVE_CAMERA_M
 from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
 
-__all__ = ["DOOR_POST_ABOVE_CAMERA_M", "WallRun", "DoorRun", "wall_following_run", "door_servoing_run",
-           "door_world", "make_sensor", "check_wall_setup", "check_door_setup", "check_noise"]
+__all__ = ["WallRun", "DoorRun", "wall_following_run", "door_servoing_run", "door_world", "check_wall_setup",
+           "check_door_setup"]
 
 
 @dataclass
@@ -77,26 +79,13 @@ def check_door_setup(robot: RobotConfig, width_m: float, start=None) -> None:
             raise ArgumentError(f"the robot's disc at ({x:g}, {y:g}) overlaps a wall or leaves the floor", "start")
 
 
-def make_sensor(world, robot: RobotConfig, noise_px: float = 0.0, seed=0, fault=None, observer=None):
-    """``robot``'s sensor in ``world`` (its ``sensor``: ``geometric``, a :class:`~vgnav.sim.sensor.GeometricSensor`;
-    ``rendered``, the rendered camera and its :class:`~vgnav.sim.rendered_sensor.Recognition`, which calls
-    ``observer(t_s, image, measurement)`` each frame); ``fault`` wraps it."""
-    from vgnav.sim.rendered_sensor import Recognition
-
-    if robot.sensor == "geometric":
-        made = GeometricSensor.for_robot(world, robot, noise_px, seed)
-    else:
-        made = Recognition.for_robot(world, robot, noise_px, seed)
-        made.observer = observer
-    return fault(made) if fault is not None else made
-
-
 def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, distance_m: float | None = None,
                        stop_before_m: float | None = None, noise_px: float = 0.0, seed=0, fault=None,
                        max_time_s: float = 180.0, scenario: WallScenario | None = None,
                        sensor: str | None = None, observer=None) -> WallRun:
     """Wall following from ``(offset, heading)`` on the Fig. 4 wall; ``fault`` wraps the sensor (e.g. a blackout);
-    ``sensor``: ``geometric`` or ``rendered`` (default: the robot's own, :func:`make_sensor`); ``observer`` sees
+    ``sensor``: ``geometric`` or ``rendered`` (default: the robot's own, :func:`~vgnav.sim.sensors.make_sensor`);
+    ``observer`` sees
     each rendered frame.
     The distance and stop-before default to the robot's strategy configuration."""
     distance_m = robot.strategies.wall_distance_m if distance_m is None else distance_m
@@ -110,43 +99,41 @@ def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, 
     params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side)
     strategy = WallFollowing(sc.wall_id, robot, params)
     ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)),
-                     make_sensor(sc.world, robot, noise_px, seed, fault, observer), strategy, max_time_s=max_time_s)
+                     make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=_map_of(sc, robot)),
+                     strategy, max_time_s=max_time_s)
     return WallRun(ep, sc, strategy, wall_following_metrics(ep, sc, stop_before_m=stop_before_m))
 
 
 def _robot_for(robot: RobotConfig, sensor: str | None) -> RobotConfig:
-    """``robot`` with the camera model ``sensor`` (None: its own)."""
-    from vgnav.robot import SENSORS
-    from vgnav.sim.rendered_sensor import robot_for_sensor
+    """``robot`` with the camera ``sensor`` (None: its own; :func:`~vgnav.perception.camera_models.robot_for_sensor`)."""
+    return robot if sensor is None else robot_for_sensor(robot, sensor)
 
-    if sensor is None:
-        return robot
-    if sensor not in SENSORS:
-        raise ArgumentError(f"must be one of {', '.join(SENSORS)}, got {sensor!r}", "sensor")
-    return robot_for_sensor(robot, sensor)
+
+def _map_of(scenario, robot: RobotConfig) -> LandmarkMap:
+    """The robot's map of a set-up: its floor plan, the doorways' posts where the robot's perception sees them."""
+    return LandmarkMap.for_robot(scenario.world.plan, robot, scenario.world.landmarks)
 
 
 def door_world(robot: RobotConfig, width_m: float) -> DoorScenario:
-    """The door set-up for this robot: its posts where its sensor sees them
-    (:func:`~vgnav.sim.rendered_sensor.door_post_height_m`: fiducials ``DOOR_POST_ABOVE_CAMERA_M`` above its
-    camera, or their floor contacts)."""
-    from vgnav.sim.rendered_sensor import door_post_height_m
-
-    return door_scenario(width_m, post_height_m=door_post_height_m(robot))
+    """The door set-up for this robot: its posts where its camera shows them
+    (:func:`~vgnav.sim.sensors.true_post_height_m`: the geometric camera's fiducials above its optical centre, or
+    the rendered door frames' floor contacts)."""
+    return door_scenario(width_m, post_height_m=true_post_height_m(robot))
 
 
 def door_servoing_run(robot: RobotConfig, start, width_m: float = 0.9, noise_px: float = 0.0, seed=0, fault=None,
                       max_time_s: float = 180.0, sensor: str | None = None, observer=None) -> DoorRun:
     """Door servoing from ``start = (x, y, theta_rad)`` in the door's frame, through the doorway
-    (the values checked by :func:`check_door_setup` and :func:`check_noise`). With ``sensor="rendered"`` the
-    robot is :func:`~vgnav.sim.rendered_sensor.robot_for_sensor`'s (door servoing tilted to see the posts' feet;
+    (the values checked by :func:`check_door_setup` and :func:`~vgnav.sim.geometric_sensor.check_noise`). With
+    ``sensor="rendered"`` the robot is :func:`~vgnav.perception.camera_models.robot_for_sensor`'s (door servoing tilted to see the posts' feet;
     default: the robot's own sensor)."""
     check_door_setup(robot, width_m, start)
     check_noise(noise_px, seed)
     robot = _robot_for(robot, sensor)
     sc = door_world(robot, width_m)
-    strategy = DoorServoing(sc.door_id, width_m, float(sc.world.post_height_m), robot)
+    strategy = DoorServoing(sc.door_id, width_m, float(robot.door_post_height_m), robot)
     ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(*start)),
-                     make_sensor(sc.world, robot, noise_px, seed, fault, observer), strategy, max_time_s=max_time_s)
+                     make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=_map_of(sc, robot)),
+                     strategy, max_time_s=max_time_s)
     setpoint = (-strategy.setpoint_distance_m, 0.0)
     return DoorRun(ep, sc, strategy, door_servoing_metrics(ep, sc, setpoint), setpoint)

@@ -1,4 +1,5 @@
-"""Sensor faults beyond per-frame noise: wrappers around any :class:`~vgnav.sim.sensor.Sensor`."""
+"""Camera faults beyond per-frame noise: wrappers around any simulated camera
+(:class:`~vgnav.sim.geometric_sensor.CameraModel`)."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vgnav.sim.sensor import Measurement, Sensor
+from vgnav.sim.geometric_sensor import CameraModel
 
 __all__ = ["Blackout"]
 
@@ -15,8 +16,8 @@ __all__ = ["Blackout"]
 class Blackout:
     """The camera goes dark for good at ``t_off_s`` (simulated seconds): every later frame is ``None``."""
 
-    sensor: Sensor
+    sensor: CameraModel
     t_off_s: float
 
-    def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
-        return self.sensor.measure(t_s, wTc, attend) if t_s < self.t_off_s else None
+    def observe(self, t_s: float, wTc: np.ndarray, attend=None):
+        return self.sensor.observe(t_s, wTc, attend) if t_s < self.t_off_s else None

@@ -20,7 +20,7 @@ import numpy as np
 from vgnav.errors import UnderconstrainedTaskError
 from vgnav.geometry.se3 import rot_x, rot_y, rot_z, se3_exp, se3_inverse, transform_points
 from vgnav.servo.task import ServoTask
-from vgnav.strategies.base import Status
+from vgnav.interfaces import Status
 from vgnav.vision.camera import CameraIntrinsics, project_points
 from vgnav.vision.features import PointFeature
 

@@ -1,16 +1,15 @@
-"""The camera as a sensor: image features of the visible landmarks, with noise and faults.
+"""The simulator's geometric camera: the true scene's landmark features by projection, named by their ids, with
+noise and faults.
 
-Each frame a :class:`Sensor` turns the camera pose (known only to the
-simulator) into a :class:`Measurement`: the pixel and normalized image
-coordinates of every visible landmark feature, tagged with the landmark's
-id (as fiducial markers would be). Strategies consume measurements and the
-landmark model only. :class:`GeometricSensor` projects the world's
-landmarks; a later sensor may render images and detect features behind the
-same interface.
+Each frame the :class:`GeometricSensor` turns the camera's true pose (known only to the simulator) into a
+:class:`~vgnav.interfaces.Measurement`: the pixel and normalized image coordinates of every visible landmark feature
+(:class:`~vgnav.perception.sight.Sight` of the world's scene), tagged with the landmark's id (as fiducial markers would
+be): the fast oracle. The rendered camera (:mod:`vgnav.sim.rendered_sensor`) gives images instead, in which the
+robot recognises its landmarks itself.
 
-Visible means: in front of the camera, inside the image, within range and
-not occluded by walls. A wall/floor line may be partly visible: the
-measurement is its visible part, with its two end points in the image.
+A :class:`CameraModel` is what the simulator's body asks each frame: ``measure(t_s, wTc, attend)``, ``wTc`` the
+camera's true pose, ``attend`` (a set of landmark ids, or None for all) the region of interest of the running task
+(a camera may leave out the other landmarks: the geometric one does, to save time).
 """
 
 from __future__ import annotations
@@ -23,77 +22,13 @@ from typing import Protocol
 import numpy as np
 
 from vgnav.geometry.se3 import se3_inverse
-from vgnav.sim.world import WallLandmark, World
+from vgnav.interfaces import LineObservation, Measurement, PointObservation
+from vgnav.perception.sight import Sight
+from vgnav.perception.sight_kernel import line_of_pixels
+from vgnav.sim.world import World
 from vgnav.vision.camera import CameraIntrinsics
-from vgnav.sim.wall_view import floor_stretch_image, line_of_pixels, longest_unoccluded, visible_posts, visible_wall_parts
 
-__all__ = [
-    "PointObservation",
-    "LineObservation",
-    "Measurement",
-    "SensorNoise",
-    "Sensor",
-    "GeometricSensor",
-]
-
-
-@dataclass(frozen=True)
-class PointObservation:
-    """Feature ``index`` (0 = post A, 1 = post B) of landmark ``landmark_id``: pixels ``uv`` and normalized ``xy``."""
-
-    landmark_id: str
-    index: int
-    uv: np.ndarray
-    xy: np.ndarray
-
-
-@dataclass(frozen=True)
-class LineObservation:
-    """The visible part of a line landmark: ``(rho, theta)`` (normalized) and its end points (pixels and normalized)."""
-
-    landmark_id: str
-    rho: float
-    theta: float
-    ends_uv: np.ndarray  # (2, 2)
-    ends_xy: np.ndarray  # (2, 2)
-
-
-@dataclass(frozen=True)
-class Measurement:
-    """What one camera frame saw, captured at ``t_s`` (simulated seconds).
-
-    A labelling sensor (:class:`GeometricSensor`) fills ``points`` and ``lines`` with landmark ids; a camera
-    (:class:`~vgnav.sim.rendered_sensor.RenderedSensor`) gives only what it detected: the image's line
-    ``segments`` (N, 4, pixels ``u0, v0, u1, v1``) and the ``image`` itself; recognition
-    (:class:`~vgnav.sim.rendered_sensor.Recognition`) then names the landmarks it can, and lists in
-    ``missing`` the ``(landmark_id, reason)`` of those it looked for and could not: ``not_found``, ``ambiguous``.
-    """
-
-    t_s: float
-    points: tuple[PointObservation, ...] = ()
-    lines: tuple[LineObservation, ...] = ()
-    segments: np.ndarray | None = None
-    image: np.ndarray | None = None
-    missing: tuple[tuple[str, str], ...] = ()
-
-    def why_missing(self, landmark_id: str) -> str | None:
-        """The reason recognition gave for not naming ``landmark_id`` in this frame (None: not looked for)."""
-        for lid, reason in self.missing:
-            if lid == landmark_id:
-                return reason
-        return None
-
-    def point(self, landmark_id: str, index: int) -> PointObservation | None:
-        for p in self.points:
-            if p.landmark_id == landmark_id and p.index == index:
-                return p
-        return None
-
-    def line(self, landmark_id: str) -> LineObservation | None:
-        for ln in self.lines:
-            if ln.landmark_id == landmark_id:
-                return ln
-        return None
+__all__ = ["CameraModel", "SensorNoise", "MAX_NOISE_PX", "check_noise", "GeometricSensor"]
 
 
 @dataclass(frozen=True)
@@ -114,6 +49,14 @@ class SensorNoise:
             raise ValueError("drop_probability must be in [0, 1)")
 
 
+class CameraModel(Protocol):
+    """A simulated camera: one frame from the camera's true pose ``wTc`` (a labelling camera's
+    :class:`~vgnav.interfaces.Measurement`, an image camera's :class:`~vgnav.interfaces.ports.CameraFrame`, or
+    ``None`` when the frame is dropped or not yet delivered); ``attend`` the region of interest (module docstring)."""
+
+    def observe(self, t_s: float, wTc: np.ndarray, attend=None): ...
+
+
 MAX_NOISE_PX = 20.0  # the largest pixel noise (sigma) a run takes: beyond, no feature is worth servoing on
 
 
@@ -128,16 +71,6 @@ def check_noise(noise_px, seed=0) -> None:
     values = np.asarray(seed, dtype=object).ravel()
     if not all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= 0 for v in values):
         raise ArgumentError(f"must be a non-negative integer, got {seed!r}", "seed")
-
-
-class Sensor(Protocol):
-    """One frame from a camera pose; ``None`` when the frame is dropped (or not yet delivered).
-
-    ``attend`` (a set of landmark ids, or None for all) is the region of interest of the running task:
-    a sensor may leave out the other landmarks (the simulated one does, to save time).
-    """
-
-    def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None: ...
 
 
 @dataclass
@@ -166,6 +99,10 @@ class GeometricSensor:
     refine_tol_m: float = 1e-3  # a partly occluded wall's visible ends are bisected to this
     _queue: deque = field(default_factory=deque, init=False, repr=False)
 
+    def __post_init__(self):
+        self._sight = Sight(self.world.scene, self.intrinsics, self.max_range_m, self.occlusion_step_m,
+                            self.wall_inset_m, self.refine_tol_m)
+
     @classmethod
     def for_robot(cls, world: World, robot, noise_px: float = 0.0, seed=0) -> "GeometricSensor":
         """The sensor of ``robot``'s camera (its intrinsics and range) in ``world``, with Gaussian pixel
@@ -175,7 +112,12 @@ class GeometricSensor:
         return cls(world, robot.camera.intrinsics, robot.camera.max_range_m, SensorNoise(pixel_sigma_px=float(noise_px)),
                    np.random.default_rng(seed))
 
+    def observe(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
+        """This frame's measurement (:meth:`measure`): the :class:`CameraModel`'s call."""
+        return self.measure(t_s, wTc, attend)
+
     def measure(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:
+        """The noisy, delayed measurement of this frame (None while the latency fills, or dropped)."""
         m = self._noisy(self.true_measurement(t_s, wTc, attend))
         self._queue.append(m)
         if len(self._queue) <= self.noise.latency_frames:
@@ -190,59 +132,7 @@ class GeometricSensor:
     def true_measurement(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement:
         """Every visible feature (of the landmarks in ``attend``, when given) without noise or faults."""
         cTw = se3_inverse(wTc)
-        eye = wTc[:3, 3]
-        points = []
-        doors = self.world.door_sides()
-        if len(doors.ids):
-            K = self.intrinsics
-            index, side, xy, uv = visible_posts(cTw, eye, doors.midpoints, doors.normals, doors.posts, K.fx_px, K.fy_px,
-                                                K.cx_px, K.cy_px, float(K.width_px), float(K.height_px),
-                                                float(self.max_range_m))
-            if attend is not None:
-                keep = [doors.ids[j // 2] in attend for j in index]
-                index, xy, uv = index[keep], xy[keep], uv[keep]
-            if len(index):
-                seen = self.world.line_of_sight(eye[:2], doors.sight[index // 2, side[index // 2], index % 2])
-                for j, x, u in zip(index[seen], xy[seen], uv[seen]):
-                    points.append(PointObservation(doors.ids[j // 2], int(j % 2), u, x))
-        return Measurement(t_s, tuple(points), self.visible_lines(wTc, attend, cTw))
-
-    def visible_lines(self, wTc: np.ndarray, attend=None, cTw: np.ndarray | None = None) -> tuple:
-        """The wall/floor lines :meth:`true_measurement` sees from ``wTc`` (of the walls in ``attend``, when given),
-        without the doorways' posts: what a recognition's prediction of the walls needs."""
-        cTw = se3_inverse(wTc) if cTw is None else cTw
-        eye = wTc[:3, 3]
-        lines = []
-        walls = self.world.walls
-        parts = visible_wall_parts(cTw, self.world.wall_starts[:, :2], self.world.wall_ends[:, :2],
-                                   self.world.wall_lengths, eye, np.asarray(self.intrinsics.normalized_bounds),
-                                   1e-3, float(self.max_range_m))
-        for k in np.flatnonzero(~np.isnan(parts[:, 0])):
-            if attend is not None and walls[k].id not in attend:
-                continue
-            obs = self._wall_observation(walls[k], (parts[k, 0], parts[k, 1]), cTw, eye)
-            if obs is not None:
-                lines.append(obs)
-        return tuple(lines)
-
-    def _wall_observation(self, wall: WallLandmark, t, cTw, eye) -> LineObservation | None:
-        """The line of a wall's stretch ``t = (t0, t1)`` (m along it: the part imaged and within range,
-        :func:`~vgnav.sim.wall_view.visible_wall_parts`), cut to its longest unoccluded run (sight lines to
-        points ``wall_inset_m`` off it into the room, its ends bisected to ``refine_tol_m``:
-        :func:`~vgnav.sim.wall_view.longest_unoccluded`)."""
-        (sx, sy), (dx, dy) = wall.start, wall.direction
-        off = self.wall_inset_m * wall.normal
-        ok, t0, t1 = longest_unoccluded(float(eye[0]), float(eye[1]), float(sx), float(sy), float(dx), float(dy),
-                                        float(off[0]), float(off[1]), float(t[0]), float(t[1]),
-                                        self.world.obstacle_edges, float(self.occlusion_step_m),
-                                        float(self.refine_tol_m))
-        if not ok:
-            return None
-        K = self.intrinsics
-        uv, xy = np.empty((2, 2)), np.empty((2, 2))
-        rho, theta = floor_stretch_image(cTw, float(sx), float(sy), float(dx), float(dy), t0, t1, K.fx_px, K.fy_px,
-                                         K.cx_px, K.cy_px, uv, xy)
-        return LineObservation(wall.id, rho, theta, uv, xy)
+        return Measurement(t_s, self._sight.posts(wTc, attend, cTw), self._sight.lines(wTc, attend, cTw))
 
     # --- noise ----------------------------------------------------------------------------
 

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.floorplan.door_frame import FRAME_WIDTH_M, frame_walls
-from vgnav.sim.raycast import (claim_window, expose, frame_profiles, shade_claimed, texture_table, wedge_segments,
+from vgnav.sim.raycast_kernel import (claim_window, expose, frame_profiles, shade_claimed, texture_table, wedge_segments,
                                window_indices)
 from vgnav.vision.camera import CameraIntrinsics
 
@@ -220,10 +220,10 @@ class RenderedFrame:
     def _cast(self) -> None:
         """The frame's rays (per tilt, :meth:`Renderer._rays`) and the segments its view may meet with the azimuth
         samples each is tested on: once, when the first pixel is shaded (a frame nothing is looked at in costs
-        nothing). The samples themselves are cast as the pixels shaded read them (:func:`~vgnav.sim.raycast.
+        nothing). The samples themselves are cast as the pixels shaded read them (:func:`~vgnav.sim.raycast_kernel.
         shade_claimed`): per sample the nearest wall and lintel, whether it is cast, whether its pixels'
         neighbourhood is claimed. ``_scene``: what shading a pixel of this frame reads, in
-        :func:`~vgnav.sim.raycast.shade_claimed`'s order."""
+        :func:`~vgnav.sim.raycast_kernel.shade_claimed`'s order."""
         r, o = self.renderer, self.renderer.options
         (q_rel, slope, sample_of, lo, hi, step, n), heading = r._rays(self.wTc)
         cand, first, last = wedge_segments(self.e[0], self.e[1], heading, lo, hi, step, n, r.a, r.b)
@@ -263,7 +263,7 @@ class RenderedFrame:
 
     def profiles(self, axis: int, index, start, length: int) -> np.ndarray:
         """Grey levels (N, ``length``) uint8 of N short pixel profiles, as the whole image's grey (OpenCV's RGB to
-        grey) has them there (to a level, :func:`~vgnav.sim.raycast.profile_grey`): profile ``k`` runs from pixel
+        grey) has them there (to a level, :func:`~vgnav.sim.raycast_kernel.profile_grey`): profile ``k`` runs from pixel
         ``start[k]`` along the image's other axis at pixel ``index[k]`` of ``axis`` (0: down column ``index[k]``,
         1: along row ``index[k]``), every pixel inside the image. Only the pixels the profiles and their blur
         read are shaded: a moving-edge tracker (:mod:`vgnav.vision.moving_edges`) reads a few pixels across each

@@ -2,24 +2,21 @@
 
 Each control period the commanded ``(v, w, pan rate)`` is limited (speed
 and turn rate, their accelerations, the pan's rate and angle) and held
-for ``dt``; the base moves on the exact arc (:func:`vgnav.platform.unicycle_step`).
+for ``dt``; the base moves on the exact arc (:func:`vgnav.platform.kernels.unicycle_step`).
 What the robot knows of itself (odometry, pan encoder, the speeds it
-applied) is its :class:`~vgnav.strategies.base.Proprioception`.
+applied) is its :class:`~vgnav.interfaces.motion.Proprioception`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import math
-
 import numpy as np
-from numba import njit
 
+from vgnav.interfaces import Command, Proprioception
 from vgnav.platform.frames import camera_pose
-from vgnav.platform.unicycle import unicycle_step
 from vgnav.robot import RobotConfig
-from vgnav.strategies.base import Command, Proprioception, limited_rates
+from vgnav.sim.robot_kernel import base_step, odometry
 
 __all__ = ["RobotState", "SimulatedRobot", "limits_of", "base_step", "odometry"]
 
@@ -30,26 +27,6 @@ def limits_of(config: RobotConfig) -> np.ndarray:
     b, p = config.base, config.pan
     return np.array([b.max_speed_m_s, b.max_turn_rate_rad_s, b.max_accel_m_s2, b.max_turn_accel_rad_s2,
                      p.min_rad, p.max_rad, p.max_rate_rad_s])
-
-
-@njit(cache=True)
-def base_step(x, y, theta, pan, v_now, w_now, v_cmd, w_cmd, pan_rate_cmd, limits, dt_s):
-    """One control period (compiled: the simulated robot's and the batch's): the command limited (speed and
-    turn rate, their accelerations from the applied ``v_now, w_now``, the pan's rate and angle) and held for
-    ``dt_s`` on the exact arc. Returns ``(x, y, theta, pan, pan_rate, v, w)``."""
-    v, w = limited_rates(v_now, w_now, v_cmd, w_cmd, limits[0], limits[1], limits[2], limits[3], dt_s)
-    rate = min(max(pan_rate_cmd, -limits[6]), limits[6])
-    new_pan = min(max(pan + rate * dt_s, limits[4]), limits[5])
-    x, y, theta = unicycle_step(x, y, theta, v, w, dt_s)
-    return x, y, theta, new_pan, (new_pan - pan) / dt_s, v, w
-
-
-@njit(cache=True)
-def odometry(x0, y0, theta0, x, y):
-    """The position ``(x, y)`` in the frame of the start ``(x0, y0, theta0)``: ``R(theta0)^T (q - t)``."""
-    dx, dy = x - x0, y - y0
-    c, s = math.cos(theta0), math.sin(theta0)
-    return c * dx + s * dy, -s * dx + c * dy
 
 
 @dataclass

@@ -18,7 +18,7 @@ doorway's width). Pan and base are decoupled:
 
 Depth: a post ``dh`` above the optical centre images at
 ``y = -dh / Z`` (tilt 0), so ``Z = -dh / y``; its bearing gives the rest
-(:func:`~vgnav.platform.perception.elevated_points_in_base`).
+(:func:`~vgnav.platform.landmark_geometry.elevated_points_in_base`).
 The door's pose is low-passed in the odometry frame (it does not move),
 which also carries the pass through the door once the posts leave the
 view. A *near* setpoint, nearer than where both posts still fit the image
@@ -51,17 +51,10 @@ from vgnav.geometry.angles import wrap_angle
 from vgnav.geometry.se2 import se2_apply, se2_apply_inverse
 from vgnav.places.horopter import (door_visual_angles, largest_visual_angle, min_post_distance, setpoint_distance,
                                    visual_angle)
-from vgnav.platform.perception import elevated_point_depths, elevated_points_in_base
+from vgnav.platform.landmark_geometry import elevated_point_depths, elevated_points_in_base
 from vgnav.robot import RobotConfig
-from vgnav.strategies.base import (
-    Command,
-    Proprioception,
-    ProprioceptionHistory,
-    Reason,
-    Status,
-    StrategyStep,
-    applied_base_rates,
-)
+from vgnav.interfaces import Command, Proprioception, Reason, Status, StrategyStep, applied_base_rates
+from vgnav.strategies.base import ProprioceptionHistory
 from vgnav.strategies.centring import centring_pan_rate
 from vgnav.strategies.search import PanSearch, SearchParams
 
@@ -171,7 +164,7 @@ class DoorServoing:
 
     def posts_in_base(self, xy_a, xy_b, pan_rad: float):
         """Base-frame floor positions of posts A and B from their normalized images (depth from the elevation);
-        None when either has no depth (:func:`~vgnav.platform.perception.elevated_points_in_base`)."""
+        None when either has no depth (:func:`~vgnav.platform.landmark_geometry.elevated_points_in_base`)."""
         found = elevated_points_in_base([xy_a, xy_b], self.dh_m, pan_rad, self.tilt_rad, self.offset_m)
         return None if found is None else list(found[0])
 
@@ -331,7 +324,7 @@ class DoorServoing:
         return {"mode": "image", "CLJ": float(c.CLJ[0, 0]), "positive": c.positive}
 
     def _depths(self, xy_a, xy_b):
-        """Camera-frame depths of the posts (``Z = dh / (u . [x, y, 1])``, :func:`~vgnav.platform.perception.elevated_point_depths`)."""
+        """Camera-frame depths of the posts (``Z = dh / (u . [x, y, 1])``, :func:`~vgnav.platform.landmark_geometry.elevated_point_depths`)."""
         return elevated_point_depths([xy_a, xy_b], self.dh_m, self.tilt_rad)
 
     def _align_and_pass(self, proprio, both, obs_a, obs_b, posts, info) -> StrategyStep:

@@ -81,14 +81,8 @@ from vgnav.platform.frames import base_R_camera
 from vgnav.platform.kinematics import platform_jacobian
 from vgnav.robot import RobotConfig
 from vgnav.servo import ConstantGain, ServoTask
-from vgnav.strategies.base import (
-    Command,
-    Proprioception,
-    ProprioceptionHistory,
-    Reason,
-    Status,
-    StrategyStep,
-)
+from vgnav.interfaces import Command, Proprioception, Reason, Status, StrategyStep
+from vgnav.strategies.base import ProprioceptionHistory
 from vgnav.strategies import wall_following_kernel as kernel
 from vgnav.strategies.search import PanSearch, SearchParams
 from vgnav.vision.features import LineFeature
@@ -159,7 +153,7 @@ def desired_wall_line(robot: RobotConfig, params: WallFollowingParams):
 
 
 class WallFollowing:
-    """Follow ``wall_id`` on its ``side`` at ``distance_m`` to its end; a :class:`~vgnav.strategies.base.Strategy`.
+    """Follow ``wall_id`` on its ``side`` at ``distance_m`` to its end; a :class:`~vgnav.interfaces.ports.Strategy`.
 
     Each :meth:`update` steps the compiled tick (:func:`~vgnav.strategies.wall_following_kernel.wall_following_tick`)
     on this strategy's ``state`` array, the one a batch of episodes (:mod:`vgnav.sim.batch`) steps per episode;

@@ -12,7 +12,7 @@ The arrays (float64, the indices below):
 - ``state`` (``S_SIZE``): the phase, the last sighting, the odometry-frame wall line ``(alpha, c)``, the
   end's coordinate, the last command, the low-passed image line; the search's plan is its own array
   (:func:`~vgnav.strategies.search.new_plan`);
-- ``proprio`` and ``capture`` (``PRO_SIZE``): :class:`~vgnav.strategies.base.Proprioception` now and at the
+- ``proprio`` and ``capture`` (``PRO_SIZE``): :class:`~vgnav.interfaces.motion.Proprioception` now and at the
   frame's capture, in its field order;
 - ``line`` (``LINE_SIZE``): whether the wall's line was measured, ``rho, theta``, its ends ``x0 y0 x1 y1``
   (normalized) and ``u0 v0 u1 v1`` (pixels);
@@ -26,11 +26,11 @@ import math
 import numpy as np
 from numba import njit
 
-from vgnav.geometry.angles import wrap_scalar
-from vgnav.platform.frames import base_R_camera_rows
-from vgnav.strategies.base import limited_rates
-from vgnav.strategies.search import DIRECTION, GAIN, RATE, STARTED, plan_look, pan_rate_towards
-from vgnav.vision.lines import _line_scalar, nearest_line_scalar
+from vgnav.geometry.kernels import wrap_scalar
+from vgnav.platform.kernels import base_R_camera_rows
+from vgnav.platform.kernels import limited_rates
+from vgnav.strategies.search_kernel import DIRECTION, GAIN, RATE, STARTED, pan_rate_towards, plan_look
+from vgnav.vision.lines_kernel import line_scalar, nearest_line_scalar
 
 __all__ = ["wall_following_tick", "wall_following_params", "new_state", "relative_pose", "virtual_line",
            "speed", "room_speed", "odometry_turn_rate", "errors_from_odometry", "image_law_w", "pan_rate",
@@ -163,7 +163,7 @@ def virtual_line(P, rho, theta, pan_rad):
     b1 = R[3] * c_t + R[4] * s_t + R[5] * m
     b2 = R[6] * c_t + R[7] * s_t + R[8] * m
     # in the virtual camera: vRc l = R0^T (R l)
-    rho0, theta0 = _line_scalar(R0[0] * b0 + R0[3] * b1 + R0[6] * b2, R0[1] * b0 + R0[4] * b1 + R0[7] * b2,
+    rho0, theta0 = line_scalar(R0[0] * b0 + R0[3] * b1 + R0[6] * b2, R0[1] * b0 + R0[4] * b1 + R0[7] * b2,
                                 R0[2] * b0 + R0[5] * b1 + R0[8] * b2)
     return nearest_line_scalar(rho0, theta0, P[RHO_D], P[THETA_D])
 
@@ -232,7 +232,7 @@ def pan_rate(P, target_rad, pan_rad, feedforward):
 
 @njit(cache=True)
 def applied_rates(P, v_cmd, w_cmd, pro):
-    """The ``(v, w)`` the base will apply next period (:func:`~vgnav.strategies.base.limited_rates`)."""
+    """The ``(v, w)`` the base will apply next period (:func:`~vgnav.interfaces.motion.limited_rates`)."""
     return limited_rates(pro[V_NOW], pro[W_NOW], v_cmd, w_cmd, P[MAX_V], P[MAX_W], P[MAX_ACC], P[MAX_TACC], P[DT])
 
 

@@ -18,9 +18,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
-
-from vgnav.geometry.angles import wrap_angle, wrap_scalar
+from vgnav.geometry.angles import wrap_angle
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = [
@@ -36,6 +34,13 @@ __all__ = [
 ]
 
 
+def _kernel():
+    """:mod:`vgnav.vision.lines_kernel`, imported on first use (``import vgnav.vision`` loads no numba)."""
+    from vgnav.vision import lines_kernel
+
+    return lines_kernel
+
+
 def normalize_line(rho, theta):
     """Canonical ``(rho, theta)``: ``rho >= 0``, ``theta`` in ``(-pi, pi]``.
 
@@ -44,7 +49,7 @@ def normalize_line(rho, theta):
     Element-wise on arrays.
     """
     if isinstance(rho, float) and isinstance(theta, float):  # a scalar (python float or numpy float64)
-        return _normalize_scalar(rho, theta)
+        return _kernel().normalize_scalar(rho, theta)
     rho = np.asarray(rho, dtype=float)
     theta = np.asarray(theta, dtype=float)
     flip = rho < 0
@@ -58,27 +63,6 @@ def normalize_line(rho, theta):
     return rho_n, theta_n
 
 
-@njit(cache=True)
-def _normalize_scalar(rho: float, theta: float) -> tuple[float, float]:
-    """:func:`normalize_line` of one line, in floats (the same values as the array path), compiled."""
-    if rho < 0:
-        rho, theta = -rho, theta + math.pi
-    rho = rho + 0.0
-    theta = wrap_scalar(theta)
-    if rho == 0:
-        theta = wrap_scalar(2.0 * theta) / 2.0
-    return rho, theta
-
-
-@njit(cache=True)
-def _line_scalar(nx: float, ny: float, nz: float) -> tuple[float, float]:
-    """:func:`_line_from_homogeneous` of one row, in floats: canonical ``(rho, theta)``, NaN when degenerate."""
-    k = math.hypot(nx, ny)
-    if not k > 1e-12 * max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-300):
-        return math.nan, math.nan
-    return _normalize_scalar(-nz / k, math.atan2(ny, nx))
-
-
 def nearest_line_representation(rho, theta, rho_ref, theta_ref):
     """The representation of the line ``(rho, theta)`` closest to ``(rho_ref, theta_ref)``.
 
@@ -88,7 +72,7 @@ def nearest_line_representation(rho, theta, rho_ref, theta_ref):
     line crossing the principal point keeps a continuous error.
     """
     if all(isinstance(v, float) for v in (rho, theta, rho_ref, theta_ref)):
-        return nearest_line_scalar(float(rho), float(theta), float(rho_ref), float(theta_ref))
+        return _kernel().nearest_line_scalar(float(rho), float(theta), float(rho_ref), float(theta_ref))
     d_theta_same = wrap_angle(np.asarray(theta, float) - theta_ref)
     d_theta_flip = wrap_angle(np.asarray(theta, float) + np.pi - theta_ref)
     cost_same = (np.asarray(rho, float) - rho_ref) ** 2 + d_theta_same**2
@@ -99,15 +83,6 @@ def nearest_line_representation(rho, theta, rho_ref, theta_ref):
     if np.ndim(rho_out) == 0:
         return float(rho_out), float(theta_out)
     return rho_out, theta_out
-
-
-@njit(cache=True)
-def nearest_line_scalar(rho: float, theta: float, rho_ref: float, theta_ref: float) -> tuple[float, float]:
-    """:func:`nearest_line_representation` of one line, in floats, compiled (the kernels' and the scalar path's)."""
-    same, flip = wrap_scalar(theta - theta_ref), wrap_scalar(theta + math.pi - theta_ref)
-    if (-rho - rho_ref) ** 2 + flip**2 < (rho - rho_ref) ** 2 + same**2:
-        return -rho, theta_ref + flip
-    return rho, theta_ref + same
 
 
 def _line_from_homogeneous(n):
@@ -132,7 +107,7 @@ def line_through_image_points(xy1, xy2):
     if np.ndim(xy1) == 1 and np.ndim(xy2) == 1:
         x1, y1 = float(xy1[0]), float(xy1[1])
         x2, y2 = float(xy2[0]), float(xy2[1])
-        return _line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)
+        return _kernel().line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)
     a = np.atleast_2d(np.asarray(xy1, float))
     b = np.atleast_2d(np.asarray(xy2, float))
     ha = np.column_stack([a, np.ones(len(a))])
@@ -152,7 +127,7 @@ def rotate_line(rho, theta, R):
     """
     c, s, m = math.cos(theta), math.sin(theta), -float(rho)
     R = np.asarray(R, float)
-    return _line_scalar(R[0, 0] * c + R[0, 1] * s + R[0, 2] * m, R[1, 0] * c + R[1, 1] * s + R[1, 2] * m,
+    return _kernel().line_scalar(R[0, 0] * c + R[0, 1] * s + R[0, 2] * m, R[1, 0] * c + R[1, 1] * s + R[1, 2] * m,
                         R[2, 0] * c + R[2, 1] * s + R[2, 2] * m)
 
 

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from vgnav.sim.evaluate import travel_along
+from vgnav.geometry.paths import travel_along
 
 __all__ = ["draw_floor", "draw_view_cone", "plot_wall_run", "plot_wall_runs", "plot_door_run", "plot_landmarks"]
 

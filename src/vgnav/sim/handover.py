@@ -14,10 +14,10 @@ end in are one run set: they run the same task from the same place):
   :func:`edge_run_sets` (sorted by place, then text), so a subset of edges
   runs exactly the poses the full run does.
 * from each pose the edge's task runs as the executor runs a plan step
-  (:class:`~vgnav.navigation.executor.Runs` and
-  :class:`~vgnav.navigation.executor.EdgeRunner` on a fresh simulated
-  robot, :class:`~vgnav.sim.sensor.GeometricSensor` on the
-  :class:`~vgnav.sim.world.World` of the model's landmarks,
+  (:class:`~vgnav.navigation.runs.Runs` and
+  :class:`~vgnav.navigation.runs.EdgeRunner` on a fresh simulated
+  body, :class:`~vgnav.sim.geometric_sensor.GeometricSensor` on the
+  :class:`~vgnav.sim.world.World` of the model's landmarks, the robot's map of the same,
   :class:`~vgnav.navigation.executor.NavigationParams` defaults: 240 s of
   simulated time per strategy, 0.05 m safety margin), with ``RUN_NOISE_PX``
   of pixel noise on the odd-numbered poses and none on the even ones, the
@@ -54,6 +54,20 @@ import numpy as np
 import shapely
 from shapely.geometry import Point
 
+from vgnav.floorplan import load_floor_plan
+from vgnav.geometry.roadmap import VisibilityRoadmap
+from vgnav.io import default_robot_config
+from vgnav.navigation.params import NavigationParams
+from vgnav.navigation.planner import Planner
+from vgnav.navigation.runs import EdgeRunner, Runs
+from vgnav.perception.landmark_map import LandmarkMap
+from vgnav.places.build import build_place_model
+from vgnav.places.planning import PlanStep
+from vgnav.sim.body import SimulatedBody
+from vgnav.sim.geometric_sensor import GeometricSensor
+from vgnav.sim.robot import RobotState, SimulatedRobot
+from vgnav.sim.world import World
+
 __all__ = ["MEASURED_STRATEGIES", "RUN_NOISE_PX", "EdgeRunSet", "HandoverSetup", "handover_setup", "edge_run_sets",
            "sample_poses", "pose_features", "run_edge", "run_edge_set", "measured_p_success", "annotate_graph",
            "summarize_runs", "summary_lines", "pose_kind_lines"]
@@ -67,15 +81,15 @@ FIX_TOLERANCE_M = 0.25  # an edge that ends at a fix (in no place) arrived when 
 @dataclass(frozen=True)
 class EdgeRunSet:
     """One strategy of one place: ``index`` (its position in :func:`edge_run_sets`), the source ``place``, the
-    task ``text``, its ``strategy`` and ``landmark``, the ``step`` the executor runs (as plan_route's steps:
-    ``strategy, landmark, from, to, text, end``), ``targets`` (the places of the gateways it may end in)."""
+    task ``text``, its ``strategy`` and ``landmark``, the ``step`` the executor runs (a
+    :class:`~vgnav.places.planning.PlanStep`), ``targets`` (the places of the gateways it may end in)."""
 
     index: int
     place: str
     text: str
     strategy: str
     landmark: str
-    step: dict
+    step: PlanStep
     targets: tuple[str, ...]
 
 
@@ -93,8 +107,8 @@ def edge_run_sets(G: nx.DiGraph, strategies=MEASURED_STRATEGIES) -> list[EdgeRun
         targets = set()
         for w, _ in edges:
             targets |= set(G.nodes[w].get("places", ())) if G.nodes[w].get("kind") == "gateway" else {w}
-        step = {"strategy": d["strategy"], "landmark": d["landmark"], "from": place, "to": v, "text": text,
-                "end": [float(x) for x in d["end"]]}
+        step = PlanStep(d["strategy"], d["landmark"], place, v, text, float(d.get("cost", 0.0)), float(d.get("cost", 0.0)),
+                        tuple(float(x) for x in d["end"]))
         out.append(EdgeRunSet(i, place, text, d["strategy"], d["landmark"], step, tuple(sorted(targets))))
     return out
 
@@ -128,6 +142,7 @@ class HandoverSetup:
     plan: object       # FloorPlan
     model: object      # PlaceModel
     world: object      # World with the model's landmarks
+    robot_map: object  # the robot's LandmarkMap of the same plan and landmarks
     roadmap: object    # VisibilityRoadmap of the executor's drive region (for an EdgeRunner's odometry moves)
     params: object     # NavigationParams
     build_s: float     # seconds to build the place model
@@ -139,13 +154,6 @@ def handover_setup(source, robot=None, model=None, name: str | None = None) -> H
     poses are seeded and reported by (default the file's stem)."""
     from pathlib import Path
 
-    from vgnav.floorplan import load_floor_plan
-    from vgnav.geometry.roadmap import VisibilityRoadmap
-    from vgnav.io import default_robot_config
-    from vgnav.navigation.executor import NavigationParams
-    from vgnav.places.build import build_place_model
-    from vgnav.sim.world import World
-
     robot = robot or default_robot_config()
     plan = load_floor_plan(source)
     t = time.perf_counter()
@@ -153,8 +161,10 @@ def handover_setup(source, robot=None, model=None, name: str | None = None) -> H
     build_s = time.perf_counter() - t
     params = NavigationParams()
     world = World.for_robot(plan, robot, model.landmarks)
+    robot_map = LandmarkMap.for_robot(plan, robot, model.landmarks)
     roadmap = VisibilityRoadmap(plan.free_space.buffer(-(robot.base.clearance_m + 0.1)))
-    return HandoverSetup(name or Path(str(source)).stem, robot, plan, model, world, roadmap, params, build_s)
+    return HandoverSetup(name or Path(str(source)).stem, robot, plan, model, world, robot_map, roadmap, params,
+                         build_s)
 
 
 def _landmark_point(setup: HandoverSetup, edge: EdgeRunSet, xy) -> np.ndarray:
@@ -194,10 +204,10 @@ def pose_features(setup: HandoverSetup, edge: EdgeRunSet, pose) -> dict:
         out["half_vfov_deg"] = math.degrees(math.atan2(0.5 * cam.intrinsics.height_px, cam.intrinsics.fy_px))
         out["posts_in_sight"] = int(np.sum(setup.world.line_of_sight(xy, posts[:, :2])))
     if edge.strategy == "wall":
-        d = setup.model.graph.edges[edge.place, edge.step["to"]]
+        d = setup.model.graph.edges[edge.place, edge.step.to]
         if d.get("along") is not None:
             along = np.asarray(d["along"], float)
-            out["ahead_m"] = float((np.asarray(edge.step["end"]) - xy) @ along)
+            out["ahead_m"] = float((np.asarray(edge.step.end) - xy) @ along)
             out["along_deg"] = math.degrees(math.remainder(float(pose[2]) - math.atan2(along[1], along[0]), math.tau))
         if d.get("distance_m") is not None:
             out["offset_m"] = out["landmark_m"] - float(d["distance_m"])
@@ -211,32 +221,30 @@ def run_edge(setup: HandoverSetup, edge: EdgeRunSet, pose, k: int) -> dict:
     succeeded but the disc touched a wall), ``contacts, sim_s`` (simulated seconds), ``wall_s``, ``end_error_m``
     (true final position to the edge's ``end``), ``in_target`` (the final position in one of the edge's
     target places, within 1 cm), and :func:`pose_features`."""
-    from vgnav.navigation.executor import EdgeRunner, Planner, Runs
-    from vgnav.sim.sensor import GeometricSensor
-
     robot, world, params, G = setup.robot, setup.world, setup.params, setup.model.graph
     noise = RUN_NOISE_PX if k % 2 else 0.0
     seed = [zlib.crc32(setup.name.encode()), int(edge.index), int(k), 1]
     sensor = GeometricSensor.for_robot(world, robot, noise, seed)
     start = (float(pose[0]), float(pose[1]), float(pose[2]))
-    runs = Runs(world, robot, start, sensor, params, lambda message: None)
-    planner = Planner(G, setup.roadmap, edge.place, params)  # (its marks of a failure are thrown away)
+    body = SimulatedBody(world, SimulatedRobot(robot, RobotState(*start)), sensor)
+    runs = Runs(body, robot, start, None, params, lambda message: None)
+    planner = Planner(G, setup.roadmap, edge.place, params, strategies=robot.strategies)  # (its marks are thrown away)
     t = time.perf_counter()
-    outcome = EdgeRunner(runs, planner, robot, world, params, setup.roadmap)(dict(edge.step))
+    outcome = EdgeRunner(runs, planner, robot, setup.robot_map, params, setup.roadmap)(edge.step)
     wall_s = time.perf_counter() - t
     first = runs.executed[0]  # the edge's own run (a BackOff after too_close follows it)
-    rows = np.asarray(runs.rows, float)  # [t, x, y, theta, pan]; the edge's own rows end at its duration
+    rows = body.trajectory  # [t, x, y, theta, pan]; the edge's own rows end at its duration
     final = rows[np.searchsorted(rows[:, 0], rows[0, 0] + first["duration_s"] + 1e-6) - 1, 1:3]
     status = str(getattr(first["status"], "value", first["status"]))
     succeeded = outcome.failure is None
-    reason = first["reason"] if not succeeded else ("contact" if runs.contacts else None)
-    end = np.asarray(edge.step["end"], float)
+    reason = first["reason"] if not succeeded else ("contact" if body.contacts else None)
+    end = np.asarray(edge.step.end, float)
     # in a target place, or within FIX_TOLERANCE_M of a fix (a point)
     in_target = any(G.nodes[p]["polygon"].distance(Point(final)) <= (FIX_TOLERANCE_M if G.nodes[p]["kind"] == "fix"
                                                                      else 0.01) for p in edge.targets if p in G.nodes)
     return dict(map=setup.name, index=edge.index, place=edge.place, text=edge.text, strategy=edge.strategy, k=int(k),
-                noise=noise, pose=(start[0], start[1], math.degrees(start[2])), success=succeeded and not runs.contacts,
-                status=status, reason=reason, contacts=int(runs.contacts), sim_s=float(first["duration_s"]),
+                noise=noise, pose=(start[0], start[1], math.degrees(start[2])), success=succeeded and not body.contacts,
+                status=status, reason=reason, contacts=int(body.contacts), sim_s=float(first["duration_s"]),
                 wall_s=wall_s, end_error_m=float(np.linalg.norm(final - end)), in_target=bool(in_target),
                 **pose_features(setup, edge, pose))
 

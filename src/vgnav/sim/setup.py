@@ -1,5 +1,5 @@
-"""What a navigation run needs, in one call: the robot, the floor plan, its landmarks, the place graph, the
-simulated world and the camera in it.
+"""What a simulated navigation run needs, in one call: the robot, the floor plan, its landmarks, the place graph,
+the robot's map, the simulated world and the camera in it.
 
 :func:`navigation_setup` is what ``vgnav run`` and ``vgnav plan`` do before they plan: the place graph is
 built from the floor plan (:func:`~vgnav.places.build.build_place_model`) or loaded from a file saved by
@@ -20,11 +20,18 @@ import networkx as nx
 from vgnav.errors import ArgumentError
 from vgnav.floorplan import FloorPlan, load_floor_plan
 from vgnav.floorplan.landmarks import ExtractionParams, Landmarks, extract_landmarks
-from vgnav.navigation.executor import NavigationParams, NavigationResult, fix_sight, navigate, stretch_roadmap
+from vgnav.io import default_robot_config
+from vgnav.io.place_graph_file import check_graph_robot, graph_floor_plan, load_place_graph
+from vgnav.navigation.params import NavigationParams
+from vgnav.navigation.planner import fix_sight, stretch_roadmap
+from vgnav.perception.camera_models import robot_for_sensor
+from vgnav.perception.landmark_map import LandmarkMap
 from vgnav.places.build import PlaceModel, build_place_model
 from vgnav.places.planning import plan_route
 from vgnav.robot import RobotConfig
-from vgnav.sim.sensor import Sensor, check_noise
+from vgnav.sim.geometric_sensor import check_noise
+from vgnav.sim.navigation import NavigationResult, navigate
+from vgnav.sim.sensors import SimulatedCamera, make_sensor
 from vgnav.sim.world import World
 
 __all__ = ["NavigationSetup", "navigation_setup"]
@@ -32,7 +39,8 @@ __all__ = ["NavigationSetup", "navigation_setup"]
 
 @dataclass
 class NavigationSetup:
-    """A robot in a world with its place graph: plan on ``graph``, run with ``sensor`` in ``world``.
+    """A robot in a world with its place graph: plan on ``graph`` by the robot's map ``robot_map`` (its floor plan
+    ``plan`` and ``landmarks``), run with ``sensor`` in ``world`` (the simulated truth, today of the same plan).
 
     ``model`` is the place model when the graph was built here (None when it was loaded from
     ``graph_source``)."""
@@ -42,15 +50,16 @@ class NavigationSetup:
     landmarks: Landmarks
     graph: nx.DiGraph
     world: World
-    sensor: Sensor
+    sensor: SimulatedCamera
+    robot_map: LandmarkMap
     model: PlaceModel | None = None
     graph_source: str | None = None
 
     def navigate(self, start, goal: str, params: NavigationParams | None = None, progress=None) -> NavigationResult:
         """Plan from ``start = (x_m, y_m, theta_rad)`` to ``goal`` (a landmark id, a place id, ``X,Y`` or
-        ``X,Y,THETA_DEG``) and run it (:func:`~vgnav.navigation.executor.navigate`)."""
+        ``X,Y,THETA_DEG``) and run it (:func:`~vgnav.sim.navigation.navigate`)."""
         return navigate(self.graph, self.world, self.robot, _start_pose(start), goal, self.sensor, params,
-                        progress=progress)
+                        progress=progress, robot_map=self.robot_map)
 
     def plot(self, result: NavigationResult, path, goal_xy=None, title: str | None = None) -> None:
         """Draw the floor, the places, the plans and the executed path with view cones to ``path`` (.png, .pdf,
@@ -68,11 +77,11 @@ class NavigationSetup:
 
     def plan_route(self, start_xy, goal: str, params: NavigationParams | None = None):
         """``(cost_m, steps)``: the plan ``navigate`` starts with, from ``start_xy`` (the last stretch
-        planned on the fixes the map offers, :func:`~vgnav.navigation.executor.fix_sight`)."""
+        planned on the fixes the map offers, :func:`~vgnav.navigation.planner.fix_sight`)."""
         params = params or NavigationParams()
         x, y, _ = _start_pose((*start_xy[:2], 0.0))
-        return plan_route(self.graph, (x, y), goal, stretch_roadmap(self.world, self.robot), params.max_odometry_m,
-                          strategies=self.robot.strategies, fix_sight=fix_sight(self.world, self.robot),
+        return plan_route(self.graph, (x, y), goal, stretch_roadmap(self.robot_map, self.robot), params.max_odometry_m,
+                          strategies=self.robot.strategies, fix_sight=fix_sight(self.robot_map, self.robot),
                           max_along_m=params.max_odometry_along_m)
 
 
@@ -102,21 +111,12 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
     ``graph_source``: the file ``graph`` was read from, when it is given as a graph (for messages).
     ``sensor``: the camera model, ``geometric`` (features projected, the fast oracle) or ``rendered`` (images
     rendered and detected, landmarks recognised without ids); default the robot's own. A rendered robot
-    tilts its camera for door servoing (:func:`~vgnav.sim.rendered_sensor.robot_for_sensor`), so its places
+    tilts its camera for door servoing (:func:`~vgnav.perception.camera_models.robot_for_sensor`), so its places
     and graph are its own.
     """
-    from vgnav.io import default_robot_config
-    from vgnav.io.place_graph_file import check_graph_robot, graph_floor_plan, load_place_graph
-
-    from vgnav.robot import SENSORS
-    from vgnav.sim.experiments import make_sensor
-    from vgnav.sim.rendered_sensor import robot_for_sensor
-
     check_noise(noise_px, seed)  # before the places build
     robot = robot or default_robot_config()
     if sensor is not None:
-        if sensor not in SENSORS:
-            raise ArgumentError(f"must be one of {', '.join(SENSORS)}, got {sensor!r}", "sensor")
         robot = robot_for_sensor(robot, sensor)
     plan = load_floor_plan(floor_plan) if isinstance(floor_plan, (str, Path)) else floor_plan
     model = None
@@ -134,5 +134,7 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
         plan = graph_floor_plan(G, plan, graph_source or "the place graph",
                                 None if plan is None else (plan.source or str(floor_plan)))
         landmarks = extract_landmarks(plan, ExtractionParams.for_robot(robot))
+    robot_map = LandmarkMap.for_robot(plan, robot, landmarks)
     world = World.for_robot(plan, robot, landmarks, blocked_doors)
-    return NavigationSetup(robot, plan, landmarks, G, world, make_sensor(world, robot, noise_px, seed), model, graph_source)
+    camera = make_sensor(world, robot, noise_px, seed, robot_map=robot_map)
+    return NavigationSetup(robot, plan, landmarks, G, world, camera, robot_map, model, graph_source)

@@ -10,7 +10,7 @@ start ``s`` is the first pose drawn from a generator seeded ``(i, j, s)``
 obstacle; so a sweep over an ``n x n`` grid of starts and goals holds the
 ``n`` trials ``(k, k)`` of smaller sweeps, and the same trial is the same
 run everywhere. It runs
-:func:`~vgnav.navigation.executor.navigate` with the simulated world and
+:func:`~vgnav.sim.navigation.navigate` with the simulated world and
 sensor (``noise_px`` of pixel noise, its own seed) and returns a plain
 record. Used by the suite's every-pair test and by
 ``benchmarks/navigation_sweep.py``.
@@ -46,6 +46,16 @@ import numpy as np
 import shapely
 from shapely.geometry import Point
 
+from vgnav.errors import VgnavError
+from vgnav.floorplan import load_floor_plan
+from vgnav.floorplan.rooms import rooms
+from vgnav.geometry.roadmap import VisibilityRoadmap
+from vgnav.io import default_robot_config
+from vgnav.places.build import build_place_model
+from vgnav.sim.navigation import navigate
+from vgnav.sim.sensors import make_sensor
+from vgnav.sim.world import World
+
 __all__ = ["TrialSetup", "trial_setup", "draw_pose", "trial_poses", "run_trial",
            "LAST_STRETCH", "map_name", "PairSpace", "pair_space", "draw_pairs", "MapSetup", "map_setup", "step_lengths",
            "run_map_trial", "error_record", "failure_kind", "summarize", "per_map", "summary_lines", "table_lines"]
@@ -61,12 +71,7 @@ class TrialSetup:
 
 def trial_setup(map_name: str = "default", robot=None) -> TrialSetup:
     """Load the map, build its places for ``robot`` (default: the packaged robot; its ``sensor`` is the run's
-    camera model, :func:`~vgnav.sim.rendered_sensor.robot_for_sensor`), cut its rooms."""
-    from vgnav.floorplan import load_floor_plan
-    from vgnav.floorplan.rooms import rooms
-    from vgnav.io import default_robot_config
-    from vgnav.places.build import build_place_model
-
+    camera, :func:`~vgnav.perception.camera_models.robot_for_sensor`), cut its rooms."""
     robot = robot or default_robot_config()
     plan = load_floor_plan(map_name)
     model = build_place_model(plan, robot)
@@ -100,10 +105,6 @@ def run_trial(setup: TrialSetup, i: int, j: int, s: int, g: int, noise_px: float
     contacts, replans, error, path, sim, steps, wall, failed_steps}`` (``error`` the final position error,
     m; ``sim`` simulated and ``wall`` wall-clock seconds; ``failed_steps`` each failed strategy's text and
     reason)."""
-    from vgnav.navigation import navigate
-    from vgnav.sim.experiments import make_sensor
-    from vgnav.sim.world import World
-
     robot, plan, model = setup.robot, setup.plan, setup.model
     start, goal = trial_poses(setup, i, j, s, g, clearance_m)
     world = World.for_robot(plan, robot, model.landmarks)
@@ -214,11 +215,6 @@ def map_setup(source, robot=None, clearance_m: float = 0.5) -> MapSetup:
     """Load the map at ``source`` (a path, or ``"default"``), build its place model for ``robot`` (default: the
     packaged robot) with :func:`vgnav.places.build.build_place_model`, and the roadmap the shortest paths are
     measured on."""
-    from vgnav.floorplan import load_floor_plan
-    from vgnav.geometry.roadmap import VisibilityRoadmap
-    from vgnav.io import default_robot_config
-    from vgnav.places.build import build_place_model
-
     robot = robot or default_robot_config()
     plan = load_floor_plan(source)
     t = time.perf_counter()
@@ -266,7 +262,7 @@ def _step_strategies(executed: list[dict], strategies: dict, goal_xy) -> list[st
 
 def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
     """Pair ``index`` of :func:`draw_pairs` for ``(setup's map, seed)``, navigated to the pose goal ``X,Y``
-    (:func:`~vgnav.navigation.navigate`, as :func:`run_trial` does) with ``PAIR_NOISE_PX`` of pixel noise where
+    (:func:`~vgnav.sim.navigation.navigate`, as :func:`run_trial` does) with ``PAIR_NOISE_PX`` of pixel noise where
     ``index`` is odd, none where it is even; the sensor's generator seeded ``[seed, crc32(name), index, 1]``.
 
     Returns a plain record: ``map, seed, index, noise, start (x, y, theta_deg), goal (x, y), success`` (the
@@ -279,11 +275,6 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
     ``odometry_share`` (of ``path``), ``last_stretch_m`` (driven by the last stretch to the goal), ``plan``
     (the first plan's texts), ``sim`` (simulated s), ``wall`` (s). A plan that cannot be made at the start
     (the goal unreachable, no place holds the start or the goal) is a failed trial with that reason."""
-    from vgnav.errors import VgnavError
-    from vgnav.navigation import navigate
-    from vgnav.sim.experiments import make_sensor
-    from vgnav.sim.world import World
-
     robot, model, name = setup.robot, setup.model, setup.name
     start, goal = draw_pairs(setup.space, name, seed, index + 1)[index]
     noise = PAIR_NOISE_PX if index % 2 else 0.0

@@ -1,0 +1,451 @@
+"""Recognition: the robot's landmarks found in its camera's frames by prediction, without ids.
+
+:class:`Recognition` is the robot's :class:`~vgnav.interfaces.ports.Perception` for an image camera. It predicts,
+from the robot's *believed* camera pose (its localization, :class:`~vgnav.interfaces.ports.Localization`: never the
+world's pose) and its map (:class:`~vgnav.perception.landmark_map.LandmarkMap`: the floor plan it was given, the
+doors' posts at their floor contacts), which landmarks are in view and where (:class:`~vgnav.perception.sight.Sight`
+of the map from the believed pose), then associates detections with them inside gates
+(:mod:`vgnav.vision.association`). The frame is rendered and its segments detected only in windows round those
+gates (:mod:`vgnav.vision.attention`; a window's pixels are the whole image's there, the camera's
+:class:`~vgnav.interfaces.ports.CameraFrame`), the whole frame when the windows would cover half of it. Every
+doorway the prediction has in view competes for the posts found (all doors look alike); one not attended whose
+posts are predicted beyond the image's edge competes by its gate alone. A landmark recognised in the last frames is
+*tracked*: the prediction is moved by the last frame's innovation and the gate is the small ``track_gate``, and it is
+found again by moving edges (:mod:`vgnav.vision.moving_edges`: short profiles across its predicted edges,
+``track_search`` either side, only their pixels read), the windows' detector deciding in ``track_gate`` where the
+tracker declines; a tracked doorway predicted at or beyond the image's edge keeps its track (it is not looked for
+afresh while out of view). One not seen for ``track_frames`` frames is looked for again in the gate its pose
+uncertainty gives (the localization's covariance, ``gate_sigmas`` wide); a doorway whose gate covers the image and
+which the whole frame did not show is searched for again ``FULL_SEARCH_EVERY`` frames later, not every frame. A
+landmark found within ``FIX_INNOVATION_PX`` of where it was predicted confirms the believed pose: an update of the
+localization (a wall line confirms the heading; a doorway, or two walls at an angle, the position too). What it
+looked for and could not name is listed with the reason (``not_found``, ``ambiguous``) in the measurement's
+``missing``.
+
+The door posts: a camera's doorway posts are the inner vertical edges of its frame, and their depth comes from where
+they meet the floor (back-projected; a post's image alone, two bearings and the width, would leave the robot anywhere
+on a horopter). So the robot's map of a camera's doorways has their posts at height 0 (its perception section) and
+door servoing looks down by :func:`~vgnav.perception.camera_models.floor_contact_tilt_rad` to keep them in view down
+to its setpoint.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from vgnav.interfaces import (CameraFrame, LineObservation, Localization, Measurement, PointObservation, PoseFix,
+                              Sensing)
+from vgnav.perception.landmark_map import LandmarkMap
+from vgnav.perception.recognition_kernel import door_points_image, doors_near
+from vgnav.perception.sight import Sight
+from vgnav.vision.association import (NOT_FOUND, Gate, associate_line, depth_gate, door_pairs, floor_point,
+                                      gate_from_uncertainty, resolve_doors, tracked_pair)
+from vgnav.vision.attention import MARGIN_PX, Window, box_around, clip_segments, line_windows
+from vgnav.vision.detection import MIN_SEGMENT_PX, line_segments
+from vgnav.vision.lines import line_through_image_points
+from vgnav.vision.moving_edges import track_line
+
+__all__ = ["Recognition", "FULL_FRAME_FRACTION", "FULL_SEARCH_EVERY", "FIX_INNOVATION_PX", "PREDICTION_STEP_M"]
+
+
+FULL_FRAME_FRACTION = 0.5
+"""Windows covering this much of the image or more are not worth cutting: the whole frame is detected once."""
+
+FULL_SEARCH_EVERY = 3
+"""A doorway searched for in the whole frame (its gate covering the image) and not found there is searched for
+again this many frames later, not every frame: a whole frame costs as much as some 25 tracked ones, and from one
+frame to the next the view moves a few pixels (``not_found`` meanwhile)."""
+
+
+class _Looks:
+    """The line segments of one frame where recognition looks (:mod:`vgnav.vision.attention`): each window's
+    pixels rendered and detected once; ``grey`` reads the grey levels anywhere (:class:`_Grey`)."""
+
+    def __init__(self, frame: CameraFrame):
+        self.frame, self.W, self.H = frame, frame.W, frame.H
+        self.grey = _Grey(frame)
+        self._found = {}
+        self._full = None
+
+    def _detect(self, w: Window) -> np.ndarray:
+        key = (w.x0, w.y0, w.x1, w.y1)
+        if key not in self._found:
+            grey = self.grey.window(w.x0, w.y0, w.x1, w.y1)
+            segs = line_segments(grey)
+            self._found[key] = segs + np.array([w.x0, w.y0, w.x0, w.y0], float) if len(segs) else segs
+        return clip_segments(self._found[key], w)
+
+    def full(self) -> np.ndarray:
+        if self._full is None:
+            self._full = self._detect(Window(0, 0, self.W, self.H))
+        return self._full
+
+    def covers_frame(self, windows: list) -> bool:
+        """Whether detecting in ``windows`` means detecting in the whole frame (:data:`FULL_FRAME_FRACTION`)."""
+        return sum(w.area for w in windows) >= FULL_FRAME_FRACTION * self.W * self.H
+
+    def segments(self, windows: list) -> np.ndarray:
+        """The segments found in ``windows`` (N, 4, image pixels)."""
+        if self._full is not None or self.covers_frame(windows):
+            return self.full()
+        found = [self._detect(w) for w in windows]
+        return np.vstack(found) if found else np.zeros((0, 4))
+
+    def all_segments(self) -> np.ndarray:
+        """Every segment detected this frame (as each window found it)."""
+        if self._full is not None:
+            return self._full
+        return np.vstack(list(self._found.values())) if self._found else np.zeros((0, 4))
+
+
+BOX_READ_PX = 4096
+"""Pixels read scattered within a box this small (px) are rendered as the box at once (a window's cost is mostly
+its fixed part); else a column's run of rows at a time, unless more than 16 columns are read."""
+
+
+class _Grey:
+    """A frame's grey levels (uint8, OpenCV's RGB to grey), read like an (H, W) array: the pixels read are
+    rendered on first reading (their box when it is small or many columns are read, else a column's run of rows
+    at a time)."""
+
+    def __init__(self, frame: CameraFrame):
+        self.frame = frame
+        self.shape = (frame.H, frame.W)
+        self._grey = self._done = None  # allocated when first read (a frame followed by moving edges never is)
+
+    def _allocate(self) -> None:
+        if self._grey is None:
+            self._grey, self._done = np.zeros(self.shape, np.uint8), np.zeros(self.shape, bool)
+
+    def window(self, x0: int, y0: int, x1: int, y1: int) -> np.ndarray:
+        """The grey pixels ``[y0, y1) x [x0, x1)`` (a view), rendered where not yet."""
+        self._allocate()
+        if not self._done[y0:y1, x0:x1].all():
+            import cv2
+
+            self._grey[y0:y1, x0:x1] = cv2.cvtColor(self.frame.window(x0, y0, x1, y1), cv2.COLOR_RGB2GRAY)
+            self._done[y0:y1, x0:x1] = True
+        return self._grey[y0:y1, x0:x1]
+
+    def __getitem__(self, index):
+        j, i = index
+        ja, ia = np.atleast_1d(np.asarray(j)), np.atleast_1d(np.asarray(i))
+        self._allocate()
+        if ja.size and not self._done[ja, ia].all():
+            columns = np.unique(ia)
+            box = (int(ia.max()) - int(ia.min()) + 1) * (int(ja.max()) - int(ja.min()) + 1)
+            if len(columns) > 16 or box <= BOX_READ_PX:
+                self.window(int(ia.min()), int(ja.min()), int(ia.max()) + 1, int(ja.max()) + 1)
+            else:
+                for c in columns:
+                    rows = ja[ia == c]
+                    self.window(int(c), int(rows.min()), int(c) + 1, int(rows.max()) + 1)
+        return self._grey[j, i]
+
+
+@dataclass
+class Recognition:
+    """The robot's perception for an image camera (module docstring): detections in each frame named after the
+    landmarks of ``landmark_map`` they are recognised as. The believed pose comes from the run (:meth:`follow`): its
+    ``localization`` (the pose's uncertainty, for the gates; the fixes the recognised landmarks confirm) and its
+    ``camera_pose()`` (the believed camera pose now); ``noise_px``: Gaussian noise (sigma, px) added to the named
+    features' image points, drawn from ``rng``; ``gate_sigmas``: a gate's half-width in sigmas of the pose's
+    uncertainty."""
+
+    landmark_map: LandmarkMap
+    intrinsics: object
+    max_range_m: float
+    gate_sigmas: float = 3.0
+    track_gate: Gate = Gate(8.0, 3.0)
+    # the moving edges' search either side of a tracked prediction: frame-to-frame innovations on the demo's routes
+    # at 320 x 240 are 1 px (lines, 99.9 %) and 2.2 px (posts, the largest); a wider one declines to the windows
+    track_search: Gate = Gate(4.0, 3.0)
+    track_frames: int = 5
+    noise_px: float = 0.0
+    rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+    observer: object = None  # observer(t_s, image, measurement) each frame (e.g. viz.camera_view.CameraLog)
+    keep_images: bool = False  # whether the measurements handed on keep their image (memory: W x H x 3 each)
+    moving_edges: bool = True  # tracked wall lines and doorways followed across their edges (vgnav.vision.moving_edges)
+    localization: Localization | None = field(default=None, init=False, repr=False)
+    camera_pose: Callable[[], np.ndarray] | None = field(default=None, init=False, repr=False)
+    _predictor: Sight = field(init=False, repr=False)
+    _tracks: dict = field(default_factory=dict, init=False, repr=False)
+    _frame: int = field(default=0, init=False, repr=False)
+    _door_mid: np.ndarray | None = field(default=None, init=False, repr=False)
+    _wall_ids: frozenset | None = field(default=None, init=False, repr=False)
+    _door_reach: np.ndarray | None = field(default=None, init=False, repr=False)
+    _whole_misses: dict = field(default_factory=dict, init=False, repr=False)  # doorway: frame it was last missed in
+
+    def __post_init__(self):
+        # the prediction only places the gates (the detections give the ends): occlusion to 5 cm is enough
+        self._predictor = Sight(self.landmark_map, self.intrinsics, self.max_range_m,
+                                occlusion_step_m=PREDICTION_STEP_M, refine_tol_m=PREDICTION_STEP_M / 4)
+
+    def follow(self, localization: Localization, camera_pose: Callable[[], np.ndarray]) -> None:
+        """Take the believed pose from the run's ``localization`` and ``camera_pose()`` from now on; tracks start
+        afresh."""
+        self.localization, self.camera_pose = localization, camera_pose
+        self._tracks, self._whole_misses = {}, {}
+
+    def perceive(self, sensing: Sensing, attend=None) -> Measurement | None:
+        """The landmarks recognised in the frame the body sensed (None when it gave none)."""
+        if sensing.frame is None:
+            return None
+        return self.recognise(sensing.t_s, sensing.frame, attend)
+
+    def recognise(self, t_s: float, frame, attend=None) -> Measurement:
+        """The landmarks (of ``attend``, when given) recognised in ``frame``, captured at ``t_s``."""
+        if self.localization is None:
+            raise RuntimeError("Recognition needs the robot's belief: call follow() first")
+        self._frame += 1
+        believed = self.camera_pose()
+        if self._wall_ids is None:
+            self._wall_ids = frozenset(w.id for w in self.landmark_map.walls)
+        # the walls' lines are predicted by projection; the doorways below, each for its own association
+        predicted = self._predictor.lines(believed, self._wall_ids if attend is None
+                                          else self._wall_ids.intersection(attend))
+        # the pose's uncertainty (one sigma), grown with the odometry driven since the last fixes
+        cov = self.localization.covariance
+        sxy, sth = math.sqrt(cov[0, 0]), math.sqrt(cov[2, 2])
+        confirmed_lines = []
+        looks = _Looks(frame)
+        K = self.intrinsics
+        lines, points, missing = [], [], []
+        for ln in predicted:
+            track = self._track(ln.landmark_id)
+            if track is None and math.dist(*ln.ends_uv.tolist()) < MIN_SEGMENT_PX:
+                missing.append((ln.landmark_id, NOT_FOUND))  # imaged too short for the detector to find
+                continue
+            ends = ln.ends_uv if track is None else track(ln.ends_uv)
+            gate = self.track_gate if track is not None else gate_from_uncertainty(
+                _floor_points(ln.ends_uv, believed, K), believed, K, sxy, sth, self.gate_sigmas)
+            found = (track_line(looks.frame.profiles, ends, K, self.track_search.px, gate.px)
+                     if track is not None and self.moving_edges else None)
+            if found is None:  # not tracked, or the tracker could not confirm it: detected in its gate's windows
+                segs = looks.segments(line_windows(ends, gate.px, gate.px, K.width_px, K.height_px))
+                found, why = associate_line(segs, ends, K, gate)
+            if found is None:
+                missing.append((ln.landmark_id, why))
+                continue
+            uv = self._noisy(found.ends_uv)
+            if uv is found.ends_uv:  # no noise added: the line as found
+                xy, rho, theta = found.ends_xy, found.rho, found.theta
+            else:
+                xy = _normalized(uv, K)
+                rho, theta = line_through_image_points(xy[0], xy[1])
+            lines.append(LineObservation(ln.landmark_id, rho, theta, uv, xy))
+            self._remember(ln.landmark_id, ln.ends_uv, found.ends_uv)
+            if _off_predicted_line(found.ends_uv, ln.ends_uv) <= FIX_INNOVATION_PX:
+                wall = self.landmark_map.landmark(ln.landmark_id)
+                confirmed_lines.append((wall.direction, wall.normal))
+        # every doorway the prediction has in view competes for the detected posts (all doors look alike), the
+        # attended ones are reported; while no doorway is attended (following a wall), none is looked for
+        candidates, predictions, gates = {}, {}, {}
+        ahead = self._doors_ahead(believed)
+        if attend is not None and not any(door.id in attend for door in ahead):
+            ahead = []
+        for door in ahead:
+            posts_w = door.posts_facing(believed[:3, 3][:2])
+            pred = _door_prediction(posts_w, believed, K)
+            untracked = pred["contacts"]
+            track = self._track(door.id)
+            if track is not None:
+                pred["contacts"] = track(untracked)
+            gate = self.track_gate if track is not None else gate_from_uncertainty(
+                posts_w, believed, K, sxy, sth, self.gate_sigmas)
+            if track is not None and not _in_image(pred["contacts"], K, -self.track_gate.px):
+                # tracked to the image's edge or beyond it: where it is stays known (the track does not age), and
+                # out of the view it is not looked for (nor acquired afresh in the pose uncertainty's wide gate)
+                self._tracks[door.id] = (self._frame, self._tracks[door.id][1])
+                if not _in_image(pred["contacts"], K, self.track_gate.px):
+                    continue
+            if not self._door_in_view(door, posts_w, believed, pred["contacts"], gate):
+                continue
+            depth = depth_gate(posts_w, believed, K, sxy, self.gate_sigmas)
+            gates[door.id] = (pred["contacts"], gate, depth)
+            if not (attend is None or door.id in attend or _in_image(pred["contacts"], K, self.track_gate.px)):
+                continue  # an unattended doorway predicted across the image's edge: its gate alone competes
+            predictions[door.id] = untracked
+            pair = (tracked_pair(looks.frame.profiles, pred, believed, K, door.doorway.width_m, self.track_search,
+                                 depth=depth)
+                    if track is not None and self.moving_edges else None)
+            if pair is not None:  # tracked, and found again across its posts' edges
+                candidates[door.id] = [pair]
+                continue
+            windows = _post_windows(pred, gate, K)
+            whole = looks.covers_frame(windows)
+            if whole and self._frame - self._whole_misses.get(door.id, -FULL_SEARCH_EVERY) < FULL_SEARCH_EVERY:
+                candidates[door.id] = []  # searched for in the whole frame lately, in vain: not again yet
+                continue
+            candidates[door.id] = door_pairs(looks.grey, looks.segments(windows), pred, believed, K,
+                                             door.doorway.width_m, gate, depth=depth)
+            if whole and not candidates[door.id]:
+                self._whole_misses[door.id] = self._frame
+        fixed = False
+        for door_id, (found, why) in resolve_doors(candidates, gates, believed, K).items():
+            if found is not None and np.max(np.linalg.norm(found - predictions[door_id], axis=1)) <= FIX_INNOVATION_PX:
+                fixed = True  # a doorway where predicted: the whole pose confirmed
+            if found is not None:  # named: tracked from now on, attended or not (its gate shrinks)
+                self._remember(door_id, predictions[door_id], found)
+            if attend is not None and door_id not in attend:
+                continue
+            if found is None:
+                missing.append((door_id, why))
+                continue
+            uv = self._noisy(found)
+            xy = _normalized(uv, K)
+            for i in range(2):
+                points.append(PointObservation(door_id, i, uv[i], xy[i]))
+        self._confirm(fixed, confirmed_lines)
+        image = frame.image() if self.observer is not None or self.keep_images else None
+        out = Measurement(t_s, tuple(points), tuple(lines), looks.all_segments(), image, tuple(missing))
+        if self.observer is not None:
+            self.observer(t_s, image, out)
+        return out
+
+    def _confirm(self, fixed: bool, confirmed_lines: list) -> None:
+        """The believed pose confirmed by landmarks found where they were predicted: a doorway, or two wall lines at
+        30 deg or more, fix the position and the heading; a wall line the heading (a fix across it, ``normal``)."""
+        if not fixed and not confirmed_lines:
+            return
+        full = fixed or any(abs(float(a[0] * b[1] - a[1] * b[0])) >= math.sin(math.radians(30.0))
+                            for a, _ in confirmed_lines for b, _ in confirmed_lines)
+        x, y, theta = self.localization.pose  # the belief confirmed as it is (weight 0: nothing to correct)
+        self.localization.update(PoseFix(np.array([x, y]), theta, 0.0, None if full else confirmed_lines[0][1]))
+
+    def _doors_ahead(self, wTc) -> list:
+        """The map's doorways that may be in view from ``wTc``: within range (and a doorway's width) and not wholly
+        behind the camera (a cheap first cut; :meth:`_door_in_view` decides)."""
+        doors = self.landmark_map.doors
+        if not doors:
+            return []
+        if self._door_mid is None:
+            self._door_mid = np.array([d.doorway.midpoint for d in doors], float).reshape(-1, 2)
+            self._door_reach = np.array([d.doorway.width_m for d in doors], float) + 0.5
+        return [doors[k] for k in doors_near(self._door_mid, self._door_reach, float(wTc[0, 3]), float(wTc[1, 3]),
+                                              float(wTc[0, 2]), float(wTc[1, 2]), float(self.max_range_m))]
+
+    def _door_in_view(self, door, posts, wTc, contacts_uv, gate: Gate) -> bool:
+        """Whether a doorway's two posts may be in the image by the prediction: in front of the camera, within
+        range, in sight by the map, and inside the image grown by the gate (a post predicted just outside
+        may be just inside)."""
+        (u0, v0), (u1, v1) = contacts_uv.tolist()
+        if not (math.isfinite(u0) and math.isfinite(v0) and math.isfinite(u1) and math.isfinite(v1)):
+            return False
+        ex, ey = float(wTc[0, 3]), float(wTc[1, 3])
+        (ax, ay), (bx, by) = posts[0, :2].tolist(), posts[1, :2].tolist()
+        if math.hypot(ax - ex, ay - ey) > self.max_range_m or math.hypot(bx - ex, by - ey) > self.max_range_m:
+            return False
+        K = self.intrinsics
+        m = min(gate.px, max(K.width_px, K.height_px))
+        if not (-m <= u0 <= K.width_px + m and -m <= u1 <= K.width_px + m
+                and -m <= v0 <= K.height_px + m and -m <= v1 <= K.height_px + m):
+            return False
+        eye = (ex, ey)
+        return bool(np.all(self.landmark_map.line_of_sight(eye, door.sight_points(eye))))
+
+    # --- tracking ------------------------------------------------------------------------------
+
+    def _remember(self, landmark_id, predicted_uv, found_uv) -> None:
+        self._tracks[landmark_id] = (self._frame, np.asarray(found_uv, float) - np.asarray(predicted_uv, float))
+
+    def _track(self, landmark_id):
+        """A function moving a prediction by the landmark's last innovation, or None when it is not tracked.
+        For a line the innovation is taken at its predicted ends' nearest points (their shift along the
+        line's normal), so a line whose visible part changed is moved only across itself."""
+        t = self._tracks.get(landmark_id)
+        if t is None or self._frame - t[0] > self.track_frames:
+            return None
+        shift = t[1]
+
+        is_line = landmark_id.startswith("wall:")
+        (s0u, s0v), (s1u, s1v) = shift.tolist() if shift.shape == (2, 2) else ((0.0, 0.0), (0.0, 0.0))
+
+        def move(uv):
+            uv = np.asarray(uv, float)
+            if is_line and uv.shape == (2, 2):
+                (au, av), (bu, bv) = uv.tolist()
+                du, dv = bu - au, bv - av
+                norm = max(math.sqrt(du * du + dv * dv), 1e-12)
+                nu, nv = -dv / norm, du / norm
+                k = ((s0u * nu + s0v * nv) + (s1u * nu + s1v * nv)) / 2.0  # the shifts' mean along the normal
+                return uv + np.array([k * nu, k * nv])
+            return uv + shift
+        return move
+
+    def _noisy(self, uv: np.ndarray) -> np.ndarray:
+        return uv + self.rng.normal(0.0, self.noise_px, uv.shape) if self.noise_px > 0 else uv
+
+
+PREDICTION_STEP_M = 0.2  # the predictor's occlusion sampling along a wall (its ends bisected to a quarter of it)
+
+FIX_INNOVATION_PX = 4.0
+"""A landmark found this near (px) its untracked prediction confirms the believed pose: the uncertainty's growth
+with odometry starts again from there (a wall line: the heading; a doorway, or two walls at 30 deg or more: the
+position too)."""
+
+
+def _off_predicted_line(found_uv, predicted_uv) -> float:
+    """The largest distance (px) of the found line's ends from the predicted line (infinite)."""
+    (px, py), (qx, qy) = np.asarray(predicted_uv, float).tolist()
+    dx, dy = qx - px, qy - py
+    n = max(math.hypot(dx, dy), 1e-12)
+    return max(abs((u - px) * -dy + (v - py) * dx) / n for u, v in np.asarray(found_uv, float).tolist())
+
+
+def _floor_points(ends_uv, wTc, K) -> np.ndarray:
+    """The floor points (N, 3) imaged at ``ends_uv`` from ``wTc``."""
+    pts = [floor_point(uv, wTc, K) for uv in ends_uv]
+    return np.array([[*p, 0.0] for p in pts if p is not None]).reshape(-1, 3)
+
+
+POST_LOOK_PX = 40.0
+"""How far (px) up a post and along the floor line beside it the detector looks from the predicted floor contact
+(the post's edge needs 15 px, the floor line's piece starts within 20 px of the corner)."""
+
+
+def _normalized(uv, K) -> np.ndarray:
+    """Pixels (2, 2) to normalized coordinates, ``x = (u - cx) / fx``, ``y = (v - cy) / fy``."""
+    (u0, v0), (u1, v1) = np.asarray(uv, float).tolist()
+    return np.array([[(u0 - K.cx_px) / K.fx_px, (v0 - K.cy_px) / K.fy_px],
+                     [(u1 - K.cx_px) / K.fx_px, (v1 - K.cy_px) / K.fy_px]])
+
+
+def _in_image(uv, K, margin_px: float) -> bool:
+    """Whether every image point ``uv`` (N, 2) lies inside the image grown by ``margin_px``."""
+    w, h = K.width_px + margin_px, K.height_px + margin_px
+    return all(-margin_px <= u <= w and -margin_px <= v <= h for u, v in np.asarray(uv, float).tolist())
+
+
+def _post_windows(pred: dict, gate, K) -> list:
+    """A window round each of a doorway's predicted posts: from the floor contact up the post and along the floor
+    line beyond it, ``POST_LOOK_PX`` at most, grown by the gate."""
+    out = []
+    for i in range(2):
+        c = pred["contacts"][i]
+        pts = [c]
+        for q in (pred["tops"][i], pred["floor_out"][i]):
+            v = q - c
+            n = float(np.hypot(*v))
+            pts.append(c + v * min(1.0, POST_LOOK_PX / n) if n > 0 else c)
+        box = box_around(np.array(pts), gate.px + MARGIN_PX, K.width_px, K.height_px)
+        if box is not None:
+            out.append(box)
+    return out
+
+
+def _door_prediction(posts_w, wTc, K) -> dict:
+    """The image of a doorway's posts (``posts_w``: those of the face towards the eye) from ``wTc`` as
+    :func:`~vgnav.vision.association.associate_door` takes it: the floor contacts, a point 0.5 m up each post, the
+    floor 0.05 m beyond each post (``outward``, from the contact) and 0.6 m beyond (``floor_out``), A's frame lying
+    beyond A away from B and B's beyond B."""
+    uv = door_points_image(np.asarray(posts_w, float), np.ascontiguousarray(wTc, float), K.fx_px, K.fy_px, K.cx_px,
+                            K.cy_px)
+    c = uv[0:2]
+    return {"contacts": c, "tops": uv[2:4], "outward": uv[4:6] - c, "floor_out": uv[6:8]}
+
+

@@ -1,0 +1,139 @@
+"""The simulated robot's body: the :class:`~vgnav.interfaces.ports.Body` port's adapter, with the safety monitor.
+
+Each frame :meth:`SimulatedBody.sense` records the robot's true state, checks its disc against the walls (and
+panels) of the world, reads the camera from its true pose and the robot's proprioception; :meth:`act` applies a
+command to the simulated robot for one frame period. The safety monitor: closer to a wall than the run's
+``safety_margin_m``, the robot is stopped and the sensing says ``too_close``. Before that, it holds the base: a
+forward (or backward) speed command that would bring the disc within the margin before the robot could brake
+(:func:`held_speed`: the disc one frame and a full braking distance ahead, on the commanded turn) is set to zero,
+the turn rate left as commanded, so that a strategy that turns as it drives (towards its line, its door) turns in
+place near a wall rather than run into the stop; held for ``HOLD_MAX_S`` on end (commanded on into the wall), the
+command is refused with ``too_close`` as well. Contacts (the disc overlapping a wall) are counted; with the monitor
+on there should be none. The body keeps the true trajectory (rows ``[t, x, y, theta, pan]``) of all its runs: what
+the evaluation of a run judges it by.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vgnav.interfaces import Command, Measurement, Reason, Sensing
+from vgnav.sim.contacts import ContactLog
+from vgnav.sim.geometric_sensor import CameraModel
+from vgnav.sim.robot import SimulatedRobot
+
+__all__ = ["SimulatedBody", "held_speed", "HOLD_MAX_S", "HOLD_SLACK_M"]
+
+HOLD_MAX_S = 3.0  # the base held this long on end: the task drives into the wall, the run fails too_close
+HOLD_SLACK_M = 0.01  # the disc is predicted this much beyond its braking distance
+
+
+def held_speed(world, state, config, v_cmd: float, w_cmd: float, dt_s: float, clearance_m: float,
+               margin_m: float) -> float:
+    """The forward speed command the safety monitor lets through (m/s): ``v_cmd``, or 0 when the disc,
+    carried one frame at the speed it will have and then its braking distance ``v^2 / (2 a_max)`` (plus
+    ``HOLD_SLACK_M``) along the commanded turn, would be nearer a wall than ``margin_m`` and nearer than it
+    is now (``clearance_m``): where the monitor would stop it before it could brake."""
+    b = config.base
+    if v_cmd == 0.0:
+        return 0.0
+    v = min(max(v_cmd, -b.max_speed_m_s), b.max_speed_m_s)
+    v = min(max(v, state.v_m_s - b.max_accel_m_s2 * dt_s), state.v_m_s + b.max_accel_m_s2 * dt_s)
+    reach = abs(v) * dt_s + v * v / (2.0 * b.max_accel_m_s2) + HOLD_SLACK_M
+    if clearance_m - reach >= margin_m:  # no wall within reach: nothing to check
+        return v_cmd
+    heading = state.theta_rad + 0.5 * w_cmd * reach / max(abs(v), 1e-3) + (0.0 if v >= 0 else np.pi)
+    ahead = world.clearance_m(state.x_m + reach * np.cos(heading), state.y_m + reach * np.sin(heading), b.radius_m)
+    return 0.0 if ahead < margin_m and ahead < clearance_m else v_cmd
+
+
+class SimulatedBody:
+    """``robot`` (a :class:`~vgnav.sim.robot.SimulatedRobot`) in ``world`` with ``camera`` (module docstring).
+
+    ``rows``: the true trajectory of every run on it, ``[t, x, y, theta, pan]``, from the robot's state when the
+    body was made; ``contacts``: the contacts of all its runs. Of the run under way (or the last): ``run_rows``, its
+    trajectory from the state it began in, ``run_contacts`` and ``run_min_clearance_m``.
+    """
+
+    def __init__(self, world, robot: SimulatedRobot, camera: CameraModel):
+        self.world, self.robot, self.camera = world, robot, camera
+        self.frame_period_s = robot.config.camera.frame_period_s
+        self._radius = robot.config.base.radius_m
+        s = robot.state
+        self.rows = [[s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad]]
+        self.contacts = 0
+        self._log = ContactLog()
+        self._run_start = 0
+        self._margin = robot.config.base.safety_margin_m
+        self._clear = np.inf
+        self._held_s = 0.0
+
+    # --- the port ---------------------------------------------------------------------------------------------
+
+    def point_camera(self, tilt_rad: float) -> None:
+        self.robot.tilt_rad = tilt_rad
+
+    def begin(self, safety_margin_m: float) -> None:
+        self._log, self._margin, self._held_s = ContactLog(), float(safety_margin_m), 0.0
+        self._run_start = len(self.rows) - 1
+
+    def sense(self, attend=None) -> Sensing:
+        s = self.robot.state
+        self._record()
+        clear = self._log.record(self.world.clearance_m(s.x_m, s.y_m, self._radius))
+        self._clear = clear
+        if clear < self._margin:  # the safety monitor: an emergency stop
+            return Sensing(s.t_s, stop=Reason.TOO_CLOSE)
+        proximity = {"clearance_m": clear,  # the safety monitor's proximity readings, for recovery behaviours
+                     "clearance_ahead_m": self.world.clearance_m(s.x_m + 0.05 * np.cos(s.theta_rad),
+                                                                 s.y_m + 0.05 * np.sin(s.theta_rad), self._radius)}
+        seen = self.camera.observe(s.t_s, self.robot.camera_pose(), attend)
+        proprio = self.robot.proprioception()
+        if seen is None or isinstance(seen, Measurement):
+            return Sensing(s.t_s, proprio, measurement=seen, proximity=proximity)
+        return Sensing(s.t_s, proprio, frame=seen, proximity=proximity)
+
+    def act(self, command: Command) -> Reason | None:
+        s, dt = self.robot.state, self.frame_period_s
+        v, w = float(command.v_m_s), float(command.w_rad_s)
+        v_held = held_speed(self.world, s, self.robot.config, v, w, dt, self._clear, self._margin)
+        self._held_s = self._held_s + dt if v_held != v else 0.0
+        if self._held_s > HOLD_MAX_S:
+            return Reason.TOO_CLOSE
+        self.robot.apply(Command(v_held, w, float(command.pan_rate_rad_s)), dt)
+        return None
+
+    def halt(self) -> None:
+        s = self.robot.state
+        s.v_m_s = s.w_rad_s = s.pan_rate_rad_s = 0.0
+
+    def end(self) -> None:
+        self._record()  # where the last command left the robot
+        self.contacts += self._log.contacts
+
+    def proprioception(self):
+        return self.robot.proprioception()
+
+    # --- the truth of the runs ----------------------------------------------------------------------------------
+
+    def _record(self) -> None:
+        """The robot's state as the next row, unless it is the last row's (no time has passed since)."""
+        s = self.robot.state
+        if s.t_s != self.rows[-1][0]:
+            self.rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
+
+    @property
+    def trajectory(self) -> np.ndarray:
+        return np.array(self.rows)
+
+    @property
+    def run_rows(self) -> np.ndarray:
+        return np.array(self.rows[self._run_start:])
+
+    @property
+    def run_contacts(self) -> int:
+        return self._log.contacts
+
+    @property
+    def run_min_clearance_m(self) -> float:
+        return self._log.min_clearance_m

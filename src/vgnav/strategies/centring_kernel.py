@@ -1,0 +1,56 @@
+"""ServoC's law in numbers, compiled (numba): :mod:`vgnav.strategies.centring`'s (paper 2.3, eq. 7)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["centring_law"]
+
+
+@njit(cache=True)
+def centring_law(xy, depths_m, pan_rad, tilt_rad, dx, dy, v_m_s, w_rad_s, gain_per_s):
+    """The law's numbers (compiled): ``(w_c, e, L_m J_c, L_m* J_c)`` for the points ``xy`` (N, 2) at depths
+    ``depths_m`` (N,), ``e = x_m - x_m*`` against the same points shifted to a zero mean, ``L_m`` the mean of
+    the points' ``L_x`` rows (``[-1/Z, 0, x/Z, x y, -(1 + x^2), y]``) and ``J`` the platform Jacobian
+    (:func:`~vgnav.platform.kinematics.platform_jacobian`, camera offset ``(dx, dy)``)."""
+    n = xy.shape[0]
+    sx = 0.0
+    for i in range(n):
+        sx += xy[i, 0]
+    x_m = sx / n
+    sd = 0.0
+    for i in range(n):
+        sd += xy[i, 0] - x_m
+    e = x_m - sd / n
+    cur = np.zeros(6)
+    des = np.zeros(6)
+    for i in range(n):
+        x, y, iz = xy[i, 0], xy[i, 1], 1.0 / depths_m[i]
+        xd = x - x_m
+        cur[0] += -iz
+        cur[2] += x * iz
+        cur[3] += x * y
+        cur[4] += -(1.0 + x * x)
+        cur[5] += y
+        des[0] += -iz
+        des[2] += xd * iz
+        des[3] += xd * y
+        des[4] += -(1.0 + xd * xd)
+        des[5] += y
+    for j in range(6):
+        cur[j] /= n
+        des[j] /= n
+    cp, sp = math.cos(pan_rad), math.sin(pan_rad)
+    ct, st = math.cos(tilt_rad), math.sin(tilt_rad)
+    a_w = -cp * dy + sp * dx
+    b_w = sp * dy + cp * dx
+    # the camera screw of the base's (v, w): J[:, :2] [v, w]; the pan's column J_c = (0, 0, 0, 0, -ct, -st)
+    T0, T1, T2 = sp * v_m_s - b_w * w_rad_s, -cp * st * v_m_s - a_w * st * w_rad_s, cp * ct * v_m_s + a_w * ct * w_rad_s
+    T4, T5 = -ct * w_rad_s, -st * w_rad_s
+    ff = cur[0] * T0 + cur[1] * T1 + cur[2] * T2 + cur[4] * T4 + cur[5] * T5
+    lj = -ct * cur[4] - st * cur[5]
+    lj_desired = -ct * des[4] - st * des[5]
+    return (-gain_per_s * e - ff) / lj, e, lj, lj_desired
