@@ -83,15 +83,16 @@ def test_planning_queries_are_timed_after_the_build_with_the_roadmap_apart():
 
 
 def test_the_first_plan_builds_the_roadmap_and_the_next_reuses_it():
+    from vgnav.floorplan import load_floor_plan
     from vgnav.io import default_robot_config
     from vgnav.navigation.planner import stretch_roadmap
-    from vgnav.sim.world import World
-    from vgnav.floorplan import load_floor_plan
+    from vgnav.perception.landmark_map import LandmarkMap
 
-    world, robot = World(load_floor_plan("default")), default_robot_config()
-    first = stretch_roadmap(world, robot)
-    assert stretch_roadmap(world, robot) is first and len(first.vertices) > 0
-    assert stretch_roadmap(World(world.plan), robot) is not first  # per world (a new world builds its own)
+    robot = default_robot_config()
+    robot_map = LandmarkMap.for_robot(load_floor_plan("default"), robot)
+    first = stretch_roadmap(robot_map, robot)
+    assert stretch_roadmap(robot_map, robot) is first and len(first.vertices) > 0
+    assert stretch_roadmap(LandmarkMap.for_robot(robot_map.plan, robot), robot) is not first  # per map
 
 
 def test_the_batch_benchmark_counts_robot_steps_and_checks_itself_against_single_runs():

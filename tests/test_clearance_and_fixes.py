@@ -281,4 +281,4 @@ def test_a_pose_goal_in_no_place_is_planned_from_a_strategy_end_within_the_odome
         assert np.linalg.norm(start - goal) > 2.0
         cost, steps = plan_route(G, start, f"{goal[0]},{goal[1]}")
         assert steps and np.isfinite(cost)
-        assert np.linalg.norm(np.asarray(steps[-1]["end"]) - goal) <= 2.0 + 1e-9, (goal, steps[-1])
+        assert np.linalg.norm(np.asarray(steps[-1].end) - goal) <= 2.0 + 1e-9, (goal, steps[-1])

@@ -290,12 +290,12 @@ def _unfixed_tail(start, goal, steps):
     """(length of the last step if it is an odometry move, its straight stretch to the goal, the whole
     distance driven on odometry since the last strategy's end (or the start): trailing moves + stretch),
     each measured from where the plan really is (the start or the previous step's end)."""
-    ends = [np.asarray(start, float)] + [np.asarray(s["end"], float) for s in steps]
+    ends = [np.asarray(start, float)] + [np.asarray(s.end, float) for s in steps]
     stretch = float(np.linalg.norm(ends[-1] - np.asarray(goal, float)))
-    last = float(np.linalg.norm(ends[-1] - ends[-2])) if steps and steps[-1]["strategy"] == "odometry" else 0.0
+    last = float(np.linalg.norm(ends[-1] - ends[-2])) if steps and steps[-1].strategy == "odometry" else 0.0
     run = stretch
     for k in range(len(steps) - 1, -1, -1):
-        if steps[k]["strategy"] != "odometry":
+        if steps[k].strategy != "odometry":
             break
         run += float(np.linalg.norm(ends[k + 1] - ends[k]))
     return last, stretch, run
@@ -311,13 +311,13 @@ def test_no_plan_ends_with_an_odometry_move_and_a_stretch_beyond_the_limit(goal,
     start = (1.0, 1.0)
     _, steps = _plan(G, start, goal, rm)
     _, _, run = _unfixed_tail(start, goal, steps)
-    assert steps[-1]["strategy"] != "odometry" and run <= MAX_ODO, steps
+    assert steps[-1].strategy != "odometry" and run <= MAX_ODO, steps
     # the case matters: were moves not marked as such, the cheapest plan is T_A, the move into C and a
     # stretch from there, beyond the limit
     monkeypatch.setattr(planning, "_on_odometry", lambda H, key: False)
     _, unchecked = _plan(G, start, goal, rm)
     last, stretch, _ = _unfixed_tail(start, goal, unchecked)
-    assert unchecked[-1]["strategy"] == "odometry" and last + stretch > MAX_ODO
+    assert unchecked[-1].strategy == "odometry" and last + stretch > MAX_ODO
 
 
 def test_the_last_stretch_leaves_from_a_fix_even_where_odometry_is_cheap(monkeypatch):
@@ -329,7 +329,7 @@ def test_the_last_stretch_leaves_from_a_fix_even_where_odometry_is_cheap(monkeyp
     for goal in ((6.1, 1.0), (7.5, 1.0)):
         _, steps = _plan(G, start, goal, rm)
         _, _, run = _unfixed_tail(start, goal, steps)
-        assert steps[-1]["strategy"] != "odometry" and run <= MAX_ODO, steps
+        assert steps[-1].strategy != "odometry" and run <= MAX_ODO, steps
 
 
 def test_an_odometry_edge_taken_from_elsewhere_in_its_place_keeps_the_limit():
@@ -337,7 +337,7 @@ def test_an_odometry_edge_taken_from_elsewhere_in_its_place_keeps_the_limit():
     start, goal = (3.7, 1.0), (6.1, 1.0)
     _, steps = _plan(G, start, goal, rm)
     last, stretch, _ = _unfixed_tail(start, goal, steps)
-    assert not (steps[-1]["strategy"] == "odometry" and last + stretch > MAX_ODO), (steps, last, stretch)
+    assert not (steps[-1].strategy == "odometry" and last + stretch > MAX_ODO), (steps, last, stretch)
 
 
 @pytest.mark.parametrize("start", [(2.74, 4.50), (4.57, 4.42)])
@@ -345,8 +345,8 @@ def test_a_real_homes_plans_keep_the_last_stretch_after_a_move_within_the_limit(
     goal = (2.28, 2.14)
     _, steps = plan_route(home.graph, start, f"{goal[0]},{goal[1]}", max_odometry_m=MAX_ODO)
     last, stretch, _ = _unfixed_tail(start, goal, steps)
-    assert not (steps[-1]["strategy"] == "odometry" and last + stretch > MAX_ODO), (
-        [s["text"] for s in steps], last, stretch)
+    assert not (steps[-1].strategy == "odometry" and last + stretch > MAX_ODO), (
+        [s.text for s in steps], last, stretch)
 
 
 def test_a_real_homes_plans_drive_no_more_than_the_limit_on_odometry_since_a_fix(home):
@@ -354,5 +354,5 @@ def test_a_real_homes_plans_drive_no_more_than_the_limit_on_odometry_since_a_fix
     _, steps = plan_route(home.graph, start, f"{goal[0]},{goal[1]}", max_odometry_m=MAX_ODO)
     last, stretch, run = _unfixed_tail(start, goal, steps)
     assert last + stretch <= MAX_ODO
-    assert run <= MAX_ODO, ([s["text"] for s in steps], run)
-    assert not any(a["strategy"] == b["strategy"] == "odometry" for a, b in zip(steps, steps[1:])), steps
+    assert run <= MAX_ODO, ([s.text for s in steps], run)
+    assert not any(a.strategy == b.strategy == "odometry" for a, b in zip(steps, steps[1:])), steps

@@ -39,15 +39,20 @@ def test_sight_lines_and_triangles_agree_with_shapely(path):
         dist = np.linalg.norm(d, axis=1)
         pulled = targets + d * (np.minimum(1e-3, 0.5 * dist) / dist)[:, None]
         lines = shapely.linestrings(np.stack([np.broadcast_to(eye, targets.shape), pulled], axis=1))
-        expected = ~shapely.intersects(lines, world._obstacles)
+        expected = ~shapely.intersects(lines, _obstacles(world))
         np.testing.assert_array_equal(world.line_of_sight(eye, targets), expected)
         blocked_lines += int((~expected).sum())
         for a, b in zip(targets[::2], targets[1::2]):
             tri = shapely.polygons([eye, a, b, eye])
-            expected_clear = not shapely.intersects(tri, world._obstacles)
+            expected_clear = not shapely.intersects(tri, _obstacles(world))
             assert world.sees_whole_segment(eye, a, b) == expected_clear
             blocked_triangles += not expected_clear
     assert 0 < blocked_lines < 25 * 40 and 0 < blocked_triangles < 25 * 20  # both answers occur
+
+
+def _obstacles(world):
+    """The world's obstacles as one shapely geometry: the free space's boundary and the panels."""
+    return shapely.union_all([world.plan.free_space.boundary, *world.blocks])
 
 
 def test_a_pillar_inside_the_sight_triangle_blocks_it():
@@ -108,7 +113,7 @@ def test_clearance_agrees_with_shapely_inside_and_out_and_with_a_panel(path):
     for w in (world, blocked):
         for p in rng.uniform([x0 - 1, y0 - 1], [x1 + 1, y1 + 1], (300, 2)):
             q = shapely.Point(p)
-            d = w._obstacles.distance(q)
+            d = _obstacles(w).distance(q)
             expected = (d if w.plan.free_space.covers(q) else -d) - 0.2
             assert w.clearance_m(p[0], p[1], 0.2) == pytest.approx(expected, abs=1e-12)
             outside += expected < -0.2
@@ -210,7 +215,7 @@ def test_a_star_to_a_pose_goal_plans_what_dijkstra_plans(robot, monkeypatch):
         out = []
         for s, g in queries:
             cost, steps = nav.plan_route(s, f"{g[0]:.3f},{g[1]:.3f}")
-            out.append((cost, [x["text"] for x in steps]))
+            out.append((cost, [x.text for x in steps]))
         return out
     with_a_star = plans()
 

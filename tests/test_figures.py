@@ -198,7 +198,7 @@ def test_corner_view_runs_its_two_walls_towards_it(paper):
 def test_route_handovers_are_gateways_of_the_next_place_holding_the_pose(paper):
     G = paper.model.graph
     for steps, hands in zip(paper.plans().values(), paper.route_handovers().values()):
-        assert [h.place for h in hands] == [s["from"] for s in steps]
+        assert [h.place for h in hands] == [s.source for s in steps]
         for h in hands[:-1]:
             assert h.gateway is not None
             d = G.nodes[h.gateway]

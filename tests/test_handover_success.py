@@ -14,6 +14,8 @@ from pathlib import Path
 import networkx as nx
 import numpy as np
 import pytest
+
+from vgnav.io import default_robot_config
 import shapely
 from shapely.geometry import box
 
@@ -39,10 +41,11 @@ def test_an_edge_that_succeeds_with_probability_p_costs_its_length_over_p():
     assert strategy_cost({**door, "p_success": 0.5, "penalty_m": 10.0}, (0.0, 2.0)) == pytest.approx(
         2.0 * length + 10.0)
     wall = {"strategy": "wall", "end": [10.0, 1.5], "along": [1.0, 0.0], "cost": 0.0}
-    assert strategy_cost({**wall, "p_success": 0.25}, (2.0, 1.5)) == pytest.approx(4.0 * 8.0)
+    strategies = default_robot_config().strategies  # (what the hand-made wall edge does not carry)
+    assert strategy_cost({**wall, "p_success": 0.25}, (2.0, 1.5), strategies=strategies) == pytest.approx(4.0 * 8.0)
     # an edge that never worked is not offered
     assert strategy_cost({**door, "p_success": 0.0}, (0.0, 2.0)) is None
-    assert strategy_cost({**wall, "p_success": 0.0}, (2.0, 1.5)) is None
+    assert strategy_cost({**wall, "p_success": 0.0}, (2.0, 1.5), strategies=strategies) is None
 
 
 def _two_ways():
@@ -67,17 +70,17 @@ def test_plans_prefer_an_edge_that_works_to_a_shorter_one_that_does_not():
     t1 = 2.5 + 1.0
     t2 = float(np.hypot(2.0, 0.5) + 2.0)
     cost, steps = plan_route(G, start, "door:B:front")
-    assert [s["text"] for s in steps] == ["T1"] and cost == pytest.approx(t1)
+    assert [s.text for s in steps] == ["T1"] and cost == pytest.approx(t1)
     G.edges["door:A:front", "gw:1"]["p_success"] = 0.5  # T1 now expects 7 m
     cost, steps = plan_route(G, start, "door:B:front")
-    assert [s["text"] for s in steps] == ["T2"] and cost == pytest.approx(t2)
+    assert [s.text for s in steps] == ["T2"] and cost == pytest.approx(t2)
     G.edges["door:A:front", "gw:2"]["p_success"] = 0.5  # T2 now expects 8.1 m
     cost, steps = plan_route(G, start, "door:B:front")
-    assert [s["text"] for s in steps] == ["T1"] and cost == pytest.approx(t1 / 0.5)
-    assert steps[0]["length_m"] == pytest.approx(t1)  # the path it drives, not what it is expected to cost
+    assert [s.text for s in steps] == ["T1"] and cost == pytest.approx(t1 / 0.5)
+    assert steps[0].length_m == pytest.approx(t1)  # the path it drives, not what it is expected to cost
     G.edges["door:A:front", "gw:1"]["p_success"] = 0.0
     _, steps = plan_route(G, start, "door:B:front")
-    assert [s["text"] for s in steps] == ["T2"]
+    assert [s.text for s in steps] == ["T2"]
 
 
 # --- the benchmark's sampling and runs -----------------------------------------------------------------------
@@ -96,18 +99,18 @@ def test_run_sets_are_the_door_and_wall_strategies_of_each_place(smallest):
     assert [e.index for e in sets] == list(range(len(sets)))
     assert {e.strategy for e in sets} == {"door", "wall"}
     for e in sets:
-        assert e.step["from"] == e.place and G.nodes[e.place]["kind"] == "place"
+        assert e.step.source == e.place and G.nodes[e.place]["kind"] == "place"
         ends = [d["end"] for u, _, d in G.out_edges(e.place, data=True) if d.get("text") == e.text]
-        assert e.step["end"] in ends
+        assert list(e.step.end) in ends
         assert e.targets and all(t in G.nodes and G.nodes[t]["kind"] == "place" for t in e.targets)
 
 
 def test_a_wall_pose_is_described_against_its_travel_direction(smallest):
     setup, sets = smallest
     e = next(e for e in sets if e.strategy == "wall")
-    d = setup.model.graph.edges[e.place, e.step["to"]]
+    d = setup.model.graph.edges[e.place, e.step.to]
     along = np.asarray(d["along"], float)
-    end = np.asarray(e.step["end"], float)
+    end = np.asarray(e.step.end, float)
     pose = [*(end - 2.0 * along + 0.1 * np.array([-along[1], along[0]])), math.atan2(-along[1], -along[0])]
     f = pose_features(setup, e, pose)
     assert f["ahead_m"] == pytest.approx(2.0)

@@ -15,7 +15,7 @@ from vgnav.navigation import GoTo
 from vgnav.sim.navigation import navigate
 from vgnav.places.build import build_place_model
 from vgnav.sim.world import FIDUCIAL_ABOVE_CAMERA_M
-from vgnav.processes.loop import run_process
+from vgnav.sim.body import run_simulated
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
@@ -97,7 +97,7 @@ def test_odometry_alone_is_limited(robot):
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
     for goal, ok in (((3.0, 0.0), False), ((1.5, 0.5), True)):
         sim = SimulatedRobot(robot, RobotState(0.0, 0.0, 0.0))
-        run = run_process(world, sim, sensor, GoTo(robot, (0.0, 0.0, 0.0), goal, None, max_m=2.0), max_time_s=30.0)
+        run = run_simulated(world, sim, sensor, GoTo(robot, (0.0, 0.0, 0.0), goal, None, max_m=2.0), max_time_s=30.0)
         assert (run.status == "succeeded") is ok and (ok or run.reason == "no_fix")
         if ok:
             assert math.dist(run.trajectory[-1, 1:3], goal) < 0.05
@@ -110,7 +110,7 @@ def test_a_fix_far_off_the_estimate_is_an_outlier(robot):
     from shapely.geometry import box
 
     from vgnav import FloorPlan
-    from vgnav.interfaces import Fix
+    from vgnav.interfaces import PoseFix
 
     world = World(FloorPlan(box(-5, -5, 5, 5)))
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
@@ -122,10 +122,10 @@ def test_a_fix_far_off_the_estimate_is_an_outlier(robot):
             frames[0] += 1
             s = sim.state
             off = 1.0 if frames[0] % every == 0 else 0.0
-            return Fix(np.array([s.x_m + off, s.y_m]), s.theta_rad, 1.0)
+            return PoseFix(np.array([s.x_m + off, s.y_m]), s.theta_rad, 1.0)
 
         go = GoTo(robot, (0.0, 0.0, 0.0), goal, None, max_m=2.0, fix=fix)
-        run = run_process(world, sim, sensor, go, max_time_s=60.0)
+        run = run_simulated(world, sim, sensor, go, max_time_s=60.0)
         assert (run.status == "succeeded") is ok and (ok or run.reason == "no_fix"), run.reason
         assert go.rejected > 0
         if ok:
@@ -149,7 +149,7 @@ def test_the_last_stretch_keeps_to_the_robots_limits(robot):
         commands = []
         sim = SimulatedRobot(cfg, RobotState(0.0, 0.0, 0.0))
         go = GoTo(cfg, (0.0, 0.0, 0.0), (1.5, 0.5), math.pi, max_m=2.0, look_at=[(0.0, 3.0)])  # the pan swings left
-        run = run_process(world, sim, sensor, go, max_time_s=60.0,
+        run = run_simulated(world, sim, sensor, go, max_time_s=60.0,
                           on_tick=lambda ctx: commands.append([*ctx.commands.get("base", (0.0, 0.0)), ctx.commands.get("pan", 0.0)]))
         assert run.status == "succeeded", run.reason
         v, w, pan = np.abs(np.array(commands)).max(axis=0)
@@ -173,7 +173,7 @@ def test_the_safety_monitor_stops_before_contact(robot):
     world = World(FloorPlan(box(0, 0, 4, 4)))
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
     sim = SimulatedRobot(robot, RobotState(1.0, 2.0, 0.0))
-    run = run_process(world, sim, sensor, Ram(), safety_margin_m=0.05)
+    run = run_simulated(world, sim, sensor, Ram(), safety_margin_m=0.05)
     assert run.status == "failed" and run.reason == "too_close" and run.contacts == 0
     assert 0.0 < world.clearance_m(sim.state.x_m, sim.state.y_m, robot.base.radius_m) < 0.05 + 0.4 / 30 + 1e-9
 
@@ -193,7 +193,7 @@ def test_backoff_gets_clear_in_a_corridor_narrower_than_its_clearance(robot, wid
     # 3 cm from the lower wall, heading 40 deg into it
     sim = SimulatedRobot(robot, RobotState(3.0, robot.base.radius_m + 0.03, math.radians(-40.0)))
     margin = robot.base.safety_margin_m
-    run = run_process(world, sim, sensor, BackOff(clear_m=margin + 0.25, max_m=1.0, min_clear_m=2 * margin),
+    run = run_simulated(world, sim, sensor, BackOff(clear_m=margin + 0.25, max_m=1.0, min_clear_m=2 * margin),
                       safety_margin_m=-1.0)
     clear = world.clearance_m(sim.state.x_m, sim.state.y_m, robot.base.radius_m)
     assert run.status == "succeeded", run.reason
@@ -213,7 +213,7 @@ def test_backoff_turns_away_from_a_wall_it_was_stopped_alongside(robot):
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
     sim = SimulatedRobot(robot, RobotState(3.0, robot.base.radius_m + 0.03, 0.0))
     margin = robot.base.safety_margin_m
-    run = run_process(world, sim, sensor, BackOff(clear_m=margin + 0.25, max_m=1.0, min_clear_m=2 * margin),
+    run = run_simulated(world, sim, sensor, BackOff(clear_m=margin + 0.25, max_m=1.0, min_clear_m=2 * margin),
                       safety_margin_m=-1.0)
     assert run.status == "succeeded", run.reason
     assert world.clearance_m(sim.state.x_m, sim.state.y_m, robot.base.radius_m) >= margin + 0.25
@@ -255,14 +255,15 @@ def test_two_wall_lines_fix_the_pose(robot):
     """A corner's two wall lines in view give the robot's pose exactly (noiseless, a full fix); one line fixes
     the heading and the position across it exactly and leaves the position along it as the estimate had it."""
     from vgnav.floorplan.landmarks import extract_landmarks
-    from vgnav.navigation.executor import _fixing_walls
-    from vgnav.navigation.goto import map_sight
+    from vgnav.navigation.goto import fixing_walls, map_sight
     from vgnav.perception.fixes import walls_fix
+    from vgnav.perception.landmark_map import LandmarkMap
 
     plan = load_floor_plan("default")
     world = World(plan, post_height_m=0.75, landmarks=extract_landmarks(plan))
-    walls = _fixing_walls(world, [np.array([2.0, 1.5])], 10.0, map_sight(plan.free_space))
-    fix = walls_fix(robot, world, walls)
+    robot_map = LandmarkMap.for_robot(plan, robot, world.landmarks)
+    walls = fixing_walls(robot_map, [np.array([2.0, 1.5])], 10.0, map_sight(plan.free_space))
+    fix = walls_fix(robot, robot_map, walls)
     for pose, full in (((3.0, 2.0, math.radians(-135)), True), ((4.0, 3.0, math.radians(-100)), False)):
         sim = SimulatedRobot(robot, RobotState(*pose), tilt_rad=robot.tilt_rad("door_servoing"))
         sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
@@ -351,19 +352,19 @@ def test_the_planner_learns_from_failed_edges(robot, two_doors):
     no_moves = NavigationParams(max_odometry_m=0.0)
     planner = Planner(G, roadmap, "8,2", no_moves)
     first = planner.plan((2.0, 2.0))[0]
-    used = first["landmark"]
+    used = first.landmark
     planner.mark_failed(first)
-    marked = [d for u, v, d in planner.graph.edges(data=True) if u == first["from"] and d.get("text") == first["text"]]
+    marked = [d for u, v, d in planner.graph.edges(data=True) if u == first.source and d.get("text") == first.text]
     assert marked and all(d["penalty_m"] == 10.0 for d in marked)
     assert all("penalty_m" not in d for _, _, d in G.edges(data=True))
     steps, why = planner.replan((2.0, 2.0), "x failed")
-    assert why is None and steps[0]["landmark"] != used  # round by the other doorway
+    assert why is None and steps[0].landmark != used  # round by the other doorway
     other = steps[0]
     planner.mark_failed(other)
     planner.mark_failed(other)  # its second failure: gone
-    assert not any(u == other["from"] and d.get("text") == other["text"] for u, _, d in planner.graph.edges(data=True))
+    assert not any(u == other.source and d.get("text") == other.text for u, _, d in planner.graph.edges(data=True))
     steps, why = planner.replan((2.0, 2.0), "x failed")
-    assert why is None and steps[0]["text"] == first["text"]  # the dearer way is all that is left
+    assert why is None and steps[0].text == first.text  # the dearer way is all that is left
     planner.mark_failed(steps[0])
     steps, why = planner.replan((2.0, 2.0), "y failed")
     assert steps == [] and why.startswith("no_plan: y failed; ")
@@ -389,20 +390,25 @@ def test_a_wall_line_in_view_stretches_the_odometry_budget_along_it(robot, goal_
     from vgnav import FloorPlan
     from vgnav.floorplan.landmarks import extract_landmarks
     from vgnav.geometry.roadmap import VisibilityRoadmap
+    from vgnav.navigation.goto import go_to
     from vgnav.navigation.params import NavigationParams
     from vgnav.navigation.runs import Runs
-    from vgnav.navigation.goto import go_to
+    from vgnav.perception.landmark_map import LandmarkMap
+    from vgnav.sim.body import SimulatedBody
 
     plan = FloorPlan(box(0, 0, 3, 40))
     world = World(plan, landmarks=extract_landmarks(plan))
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
     params = NavigationParams() if along_m is None else dataclasses.replace(NavigationParams(), max_odometry_along_m=along_m)
-    runs = Runs(world, robot, (1.5, 1.0, math.pi / 2), sensor, params, lambda message: None)
+    start = (1.5, 1.0, math.pi / 2)
+    sim = SimulatedRobot(robot, RobotState(*start))
+    runs = Runs(SimulatedBody(world, sim, sensor), robot, start, None, params, lambda message: None)
     roadmap = VisibilityRoadmap(plan.free_space.buffer(-(robot.base.clearance_m + 0.1)))
-    r, go, fixed_on = go_to(runs, world, robot, roadmap, (1.5, goal_y), None, params)
+    r, go, fixed_on = go_to(runs, LandmarkMap.for_robot(plan, robot, world.landmarks), robot, roadmap, (1.5, goal_y),
+                            None, params)
     assert fixed_on == ["walls"]
     assert (r.status == "succeeded") is ok, r.reason
-    s = runs.robot.state
+    s = sim.state
     if ok:
         assert math.dist((s.x_m, s.y_m), (1.5, goal_y)) < 0.10
         assert go.odometry_m > 2.0  # beyond the plain limit since the last full fix

@@ -49,9 +49,9 @@ def test_moves_join_what_no_strategy_does():
     # the wall's strategy end (1.9, 1) is 1.25 m from B; the planner weighs the move's metres
     hall = VisibilityRoadmap(box(0, 0, 7, 2))
     cost, steps = plan_route(G, (1.0, 1.0), "door:Z", hall, max_odometry_m=2.0)
-    assert [s["text"] for s in steps] == ["T_A", "GoTo(3.15, 1.00)", "T_Z"]
-    assert steps[1]["strategy"] == "odometry" and steps[1]["cost_m"] == pytest.approx(ODOMETRY_WEIGHT * 1.25)
-    assert steps[1]["length_m"] == pytest.approx(1.25)  # what it drives (the plan's odometry share counts it)
+    assert [s.text for s in steps] == ["T_A", "GoTo(3.15, 1.00)", "T_Z"]
+    assert steps[1].strategy == "odometry" and steps[1].cost_m == pytest.approx(ODOMETRY_WEIGHT * 1.25)
+    assert steps[1].length_m == pytest.approx(1.25)  # what it drives (the plan's odometry share counts it)
     walled = box(0, 0, 7, 2).difference(box(2.4, 0, 2.5, 2))
     H = _graph()
     add_odometry_moves(H, walled, 2.0)
@@ -63,8 +63,8 @@ def test_a_start_in_no_place_moves_into_one_and_the_limit_holds():
     start = (2.5, 1.0)  # between A and B, in neither
     hall = VisibilityRoadmap(box(0, 0, 7, 2))
     cost, steps = plan_route(G, start, "door:Z", hall, max_odometry_m=2.0)
-    assert steps[0]["strategy"] == "odometry" and steps[0]["from"] == "<start>"
-    assert np.linalg.norm(np.subtract(steps[0]["end"], start)) <= 2.0
-    assert steps[-1]["text"] == "T_Z"
+    assert steps[0].strategy == "odometry" and steps[0].source == "<start>"
+    assert np.linalg.norm(np.subtract(steps[0].end, start)) <= 2.0
+    assert steps[-1].text == "T_Z"
     with pytest.raises(VgnavError, match="no place holds the start"):
         plan_route(G, (2.5, 1.0), "door:Z", hall, max_odometry_m=0.3)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from shapely.geometry import Point, box
 
+from vgnav.errors import ArgumentError
 from vgnav.floorplan import load_floor_plan
 from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.floorplan.rooms import room_of, rooms
@@ -76,7 +77,7 @@ def test_planning_agrees_with_brute_force(seed):
             continue
         cost, steps = plan_route(G, start, goal, max_odometry_m=0.0)
         assert cost == pytest.approx(expected)
-        assert sum(s["cost_m"] for s in steps) == pytest.approx(cost)
+        assert sum(s.cost_m for s in steps) == pytest.approx(cost)
 
 
 @pytest.fixture(scope="module")
@@ -113,7 +114,7 @@ def test_plan_from_one_room_to_another(office_graph):
     plan, G, _ = office_graph
     start, goal = (3.5, 2.5), (15.0, 2.5)  # room R1 to room R3
     cost, steps = plan_route(G, start, f"{goal[0]:g},{goal[1]:g}")
-    texts = [s["text"] for s in steps]
+    texts = [s.text for s in steps]
     assert any("door:D1" in t for t in texts) and any("door:D3" in t for t in texts)
     # R1 (3.5, 2.5) to R3 (15, 2.5) is 11.5 m as the crow flies; the plan goes out of R1, along the corridor, into R3
     assert 11.5 < cost < 40.0
@@ -125,7 +126,7 @@ def test_goals_of_every_kind(office_graph):
     _, G, _ = office_graph
     for goal in ("door:D3", "door:D3:front", "15,2.5", "15,2.5,90"):
         cost, steps = plan_route(G, (3.5, 2.5), goal)
-        assert steps and steps[0]["from"].startswith(("door:", "wall:")) and cost > 0
+        assert steps and steps[0].source.startswith(("door:", "wall:")) and cost > 0
     cost, steps = plan_route(G, (3.5, 2.5), "3.6,2.4")  # already there: only the last stretch
     assert steps == [] and cost == pytest.approx(np.hypot(0.1, 0.1))
 
@@ -198,8 +199,8 @@ def test_corners_are_approached_by_their_walls(office_graph):
     # a corner as a goal: the plan's last step follows one of its walls to it
     target = next(c for c in corners if goal_edges(G, c.id))
     cost, steps = plan_route(G, (3.5, 2.5), target.id)
-    assert steps and steps[-1]["strategy"] == "wall" and steps[-1]["landmark"] in target.walls
-    assert f"Stop({target.id})" in steps[-1]["text"]
+    assert steps and steps[-1].strategy == "wall" and steps[-1].landmark in target.walls
+    assert f"Stop({target.id})" in steps[-1].text
     # and nodes list it as approachable
     assert any(target.id in d["approachable"] for _, d in G.nodes(data=True))
 
@@ -213,7 +214,7 @@ def test_landmark_goals_need_the_strategy_done(office_graph):
     assert here, "the start lies in a door place of R1"
     door = G.nodes[here[0]]["landmark"]
     cost, steps = plan_route(G, start, door)  # in the door's place already, yet the door must be passed
-    assert len(steps) == 1 and steps[0]["landmark"] == door and steps[0]["strategy"] == "door"
+    assert len(steps) == 1 and steps[0].landmark == door and steps[0].strategy == "door"
     for n, d in G.nodes(data=True):
         assert set(d["visible"]) | set(d["approachable"]) == set(d["landmarks"])
         if d["kind"] == "place":
@@ -263,9 +264,9 @@ def test_costs_run_from_the_hand_over_pose(office_graph):
     p = np.array([3.5, 2.5])
     total = 0.0
     for s in steps:
-        e = next(d for u, _, d in G.out_edges(s["from"], data=True) if d["text"] == s["text"])
-        assert s["cost_m"] == pytest.approx(strategy_cost(e, p))
-        total += s["cost_m"]
+        e = next(d for u, _, d in G.out_edges(s.source, data=True) if d["text"] == s.text)
+        assert s.cost_m == pytest.approx(strategy_cost(e, p))
+        total += s.cost_m
         p = np.asarray(e["end"])
     assert cost == pytest.approx(total)
     door = next(d for _, _, d in G.edges(data=True) if d.get("strategy") == "door")
@@ -283,11 +284,11 @@ def test_pose_goals_prefer_strategies_that_end_near_the_goal(office_graph):
     start, goal = (16.9, 5.6), (6.4, 5.6)
     cost, steps = plan_route(G, start, f"{goal[0]},{goal[1]}")
     assert steps, "the goal is in a place the start is in, yet the plan does not drive 10 m on fixes"
-    last_end = np.asarray(next(d for u, _, d in G.out_edges(steps[-1]["from"], data=True)
-                               if d["text"] == steps[-1]["text"])["end"])
+    last_end = np.asarray(next(d for u, _, d in G.out_edges(steps[-1].source, data=True)
+                               if d["text"] == steps[-1].text)["end"])
     d = VisibilityRoadmap(place_region(G)).lengths_to(goal, [last_end])[0]
     assert d <= 2.0 + 1e-6
-    assert cost == pytest.approx(sum(s["cost_m"] for s in steps) + d)
+    assert cost == pytest.approx(sum(s.cost_m for s in steps) + d)
 
 
 def test_obstructed_first_legs_cost_more_and_wall_entry():
@@ -299,12 +300,16 @@ def test_obstructed_first_legs_cost_more_and_wall_entry():
     assert approach == pytest.approx(np.radians(50.0))
     entry = wall_entry((2.0, 4.0), (10.0, 1.5), (1.0, 0.0), approach)
     assert entry == pytest.approx([2.0 + 2.5 / np.tan(approach), 1.5])
-    wall = {"strategy": "wall", "end": [10.0, 1.5], "along": [1.0, 0.0], "cost": 0.0}
-    free = strategy_cost(wall, (2.0, 4.0), clear=lambda a, b: True)
+    wall = {"strategy": "wall", "end": [10.0, 1.5], "along": [1.0, 0.0], "cost": 0.0}  # (hand-made: no approach_rad)
+    free = strategy_cost(wall, (2.0, 4.0), clear=lambda a, b: True, strategies=STRATEGIES)
     assert free == pytest.approx(np.hypot(*(entry - [2.0, 4.0])) + (10.0 - entry[0]))
-    assert strategy_cost(wall, (2.0, 4.0), clear=lambda a, b: False) == pytest.approx(free + OBSTRUCTED_M)
+    assert strategy_cost({**wall, "approach_rad": approach}, (2.0, 4.0), clear=lambda a, b: True) == pytest.approx(free)
+    assert strategy_cost(wall, (2.0, 4.0), clear=lambda a, b: False, strategies=STRATEGIES) == pytest.approx(
+        free + OBSTRUCTED_M)
+    with pytest.raises(ArgumentError, match="strategies: .*carries no approach_rad"):  # the caller gives the robot's
+        strategy_cost(wall, (2.0, 4.0))
     # a failed one carries its penalty
-    assert strategy_cost({**wall, "penalty_m": 10.0}, (2.0, 1.5)) == pytest.approx(8.0 + 10.0)
+    assert strategy_cost({**wall, "penalty_m": 10.0}, (2.0, 1.5), strategies=STRATEGIES) == pytest.approx(8.0 + 10.0)
     door = {"strategy": "door", "end": [0.0, -0.5], "setpoint": [0.0, 1.0], "cost": 0.0}
     blocked = lambda a, b: not (a[0] > 1.0 and b[0] < 1.0)  # an obstacle along x = 1
     assert strategy_cost(door, (0.5, 2.0), blocked) == pytest.approx(np.hypot(0.5, 1.0) + 1.5)

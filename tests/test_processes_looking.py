@@ -11,7 +11,7 @@ from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expressio
 from vgnav.language.runtime import instantiate
 from vgnav.processes import LandmarkGeometry, LookingParams, Search, ServoC, Track, features_of
 from vgnav.sim.world import FIDUCIAL_ABOVE_CAMERA_M
-from vgnav.processes.loop import run_process
+from vgnav.sim.body import run_simulated
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
@@ -39,7 +39,7 @@ def run_init_servo(world, robot, start, params, max_time_s=60.0):
                        parse_definitions(PAPER_DEFINITIONS))
     sim = SimulatedRobot(robot, RobotState(*start), tilt_rad=robot.tilt_rad("door_servoing"))
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
-    run = run_process(world, sim, sensor, root, max_time_s=max_time_s)
+    run = run_simulated(world, sim, sensor, root, max_time_s=max_time_s)
     return run, sim, sensor
 
 
@@ -77,7 +77,7 @@ def test_search_finds_the_door_from_any_heading_and_servo_c_centres_it(office, r
     sim = SimulatedRobot(robot, RobotState(*start), tilt_rad=robot.tilt_rad("door_servoing"))
     sensor = GeometricSensor(office, robot.camera.intrinsics, robot.camera.max_range_m)
     centres = []
-    run = run_process(office, sim, sensor, SequenceNode([init, hold]), max_time_s=60.0,
+    run = run_simulated(office, sim, sensor, SequenceNode([init, hold]), max_time_s=60.0,
                       on_tick=lambda ctx: centres.append(getattr(features_of(ctx.measurement, "door:D1"), "centre_x",
                                                                  None)))
     assert run.status == "succeeded", run.reason
@@ -132,7 +132,7 @@ def test_servo_c_holds_the_door_while_the_base_turns(office, robot):
     sim = SimulatedRobot(robot, RobotState(3.5, 2.5, math.radians(90)), tilt_rad=robot.tilt_rad("door_servoing"))
     sensor = GeometricSensor(office, robot.camera.intrinsics, robot.camera.max_range_m)
     centres = []
-    run = run_process(office, sim, sensor, root, max_time_s=10.0,
+    run = run_simulated(office, sim, sensor, root, max_time_s=10.0,
                       on_tick=lambda ctx: centres.append(getattr(features_of(ctx.measurement, "door:D1"), "centre_x", None)))
     assert run.status == "succeeded", run.reason
     assert all(c is not None for c in centres) and max(abs(c) for c in centres[30:]) < 0.05

@@ -1,4 +1,4 @@
-"""Recognition without ids (vgnav.sim.rendered_sensor, vgnav.vision.association): rendered images, detected
+"""Recognition without ids (vgnav.perception.recognition, vgnav.vision.association): rendered images, detected
 features, landmarks named by prediction and gating, and the strategies closing the loop on them."""
 
 import json
@@ -14,13 +14,12 @@ from vgnav.io import default_robot_config
 from vgnav.platform.frames import world_T_camera
 from vgnav.robot import robot_config_from_mapping, robot_config_to_mapping
 from vgnav.sim.experiments import door_servoing_run, door_world, wall_following_run
-from vgnav.perception.recognition import Recognition
-from vgnav.sim.rendered_sensor import door_post_height_m
+from vgnav.interfaces import Proprioception, Reason
+from vgnav.navigation.localization import OdometryLocalization, PoseUncertainty
 from vgnav.perception.camera_models import floor_contact_tilt_rad, rendered_camera, robot_for_sensor
 from vgnav.sim.geometric_sensor import GeometricSensor
+from vgnav.sim.sensors import rendered_recognition, true_post_height_m
 from vgnav.sim.world import World
-from vgnav.interfaces import Reason
-from vgnav.vision.association import PoseUncertainty
 
 OFF = PoseUncertainty(sigma_xy_m=0.1, sigma_theta_rad=math.radians(5.0 / 3.0), xy_per_m=0.0, theta_per_m=0.0)
 
@@ -30,22 +29,39 @@ def robot():
     return rendered_camera(robot_for_sensor(default_robot_config(), "rendered"), 320, 240)
 
 
+class Recogniser:
+    """The rendered camera of ``world`` and the robot's recognition of it, as a run has them: :meth:`follow` gives it
+    a believed camera pose ``bTc`` held fixed and the odometry driven (``travel_m``, from which the pose's
+    uncertainty grows), :meth:`measure` recognises the frame rendered from the true camera pose ``wTc``."""
+
+    def __init__(self, world, robot, seed=0, uncertainty=None):
+        made = rendered_recognition(world, robot, seed=seed)
+        self.camera, self.rec = made.model, made.perception
+        self.uncertainty = uncertainty
+
+    def follow(self, bTc, travel_m=0.0):
+        self.bTc, self.travel_m = bTc, travel_m
+        self.localization = OdometryLocalization((0.0, 0.0, 0.0), uncertainty=self.uncertainty)
+        self.rec.follow(self.localization, lambda: self.bTc)
+
+    def measure(self, wTc, attend=None):
+        self.localization.predict(Proprioception(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self.travel_m))
+        return self.rec.recognise(0.0, self.camera.capture(wTc), attend)
+
+
 def two_doors_world(robot):
     near, far = box(-6.0, -4.0, 0.0, 4.0), box(0.1, -4.0, 6.1, 4.0)
     free = near.union(box(0.0, -1.2, 0.1, -0.3)).union(box(0.0, 0.3, 0.1, 1.2)).union(far)
     plan = FloorPlan(free, (Doorway("D1", (0.0, -1.2), (0.0, -0.3)), Doorway("D2", (0.0, 0.3), (0.0, 1.2))),
                      name="two doors")
-    return World(plan, post_height_m=door_post_height_m(robot))
+    return World(plan, post_height_m=true_post_height_m(robot))
 
 
 def recognise(robot, world, pose, belief, attend=None, uncertainty=None):
     tilt = robot.tilt_rad("door_servoing")
-    rec = Recognition.for_robot(world, robot, seed=3)
-    if uncertainty is not None:
-        rec.uncertainty = uncertainty
-    bTc = world_T_camera(*belief, tilt, robot.camera.offset_m)
-    rec.follow(lambda: (bTc, 0.0))
-    return rec.measure(0.0, world_T_camera(*pose, tilt, robot.camera.offset_m), attend)
+    rec = Recogniser(world, robot, seed=3, uncertainty=uncertainty)
+    rec.follow(world_T_camera(*belief, tilt, robot.camera.offset_m))
+    return rec.measure(world_T_camera(*pose, tilt, robot.camera.offset_m), attend)
 
 
 def truth(robot, world, pose, door_id):
@@ -61,7 +77,8 @@ def test_the_rendered_robot_looks_down_for_the_posts_feet_and_says_so_in_its_con
     assert math.degrees(floor_contact_tilt_rad(base)) == pytest.approx(18.0)
     assert r.tilt_rad("door_servoing") == pytest.approx(math.radians(18.0))
     assert r.tilt_rad("wall_following") == base.tilt_rad("wall_following")
-    assert door_post_height_m(r) == 0.0 and door_post_height_m(base) == pytest.approx(0.75)
+    assert r.door_post_height_m == 0.0 and base.door_post_height_m == pytest.approx(0.75)
+    assert r.perception.posts_framed and not base.perception.posts_framed
     mapping = robot_config_to_mapping(r)
     assert mapping["perception"] == {"sensor": "rendered"} and "perception" not in robot_config_to_mapping(base)
     assert robot_config_from_mapping(mapping, "x.yaml").sensor == "rendered"
@@ -127,12 +144,9 @@ def test_the_wall_line_is_recognised_within_a_pixel_even_from_a_belief_off_by_a_
     wTc = world_T_camera(*pose, tilt, robot.camera.offset_m)
     want = GeometricSensor(sc.world, robot.camera.intrinsics, 10.0).true_measurement(0.0, wTc).line(sc.wall_id)
     for belief, unc in ((pose, None), ((3.2, -0.2, math.radians(-15.0), 0.0), OFF)):
-        rec = Recognition.for_robot(sc.world, robot, seed=1)
-        if unc is not None:
-            rec.uncertainty = unc
-        bTc = world_T_camera(*belief, tilt, robot.camera.offset_m)
-        rec.follow(lambda bTc=bTc: (bTc, 0.0))
-        got = rec.measure(0.0, wTc, {sc.wall_id}).line(sc.wall_id)
+        rec = Recogniser(sc.world, robot, seed=1, uncertainty=unc)
+        rec.follow(world_T_camera(*belief, tilt, robot.camera.offset_m))
+        got = rec.measure(wTc, {sc.wall_id}).line(sc.wall_id)
         assert got is not None
         assert max(min(np.linalg.norm(e - q) for q in got.ends_uv) for e in want.ends_uv) < 1.5
         assert abs(math.degrees(math.remainder(got.theta - want.theta, math.pi))) < 0.3
@@ -164,8 +178,8 @@ def test_a_search_for_a_door_the_camera_cannot_find_fails_not_found(robot):
 
     sc = door_world(robot, 0.9)
     world = sc.world.block_door(sc.door_id)
-    rec = Recognition.for_robot(world, robot)
-    strategy = DoorServoing(sc.door_id, 0.9, float(world.post_height_m), robot)
+    rec = rendered_recognition(world, robot)  # the robot's map knows no panel
+    strategy = DoorServoing(sc.door_id, 0.9, float(robot.door_post_height_m), robot)
     ep = run_episode(world, SimulatedRobot(robot, RobotState(-2.5, 0.3, 0.0)), rec, strategy, max_time_s=60.0)
     assert ep.status == "failed" and ep.reason == Reason.NOT_FOUND
 
@@ -241,16 +255,15 @@ def test_landmarks_seen_where_predicted_keep_the_pose_uncertainty_from_growing_w
     world = two_doors_world(robot)
     tilt = robot.tilt_rad("door_servoing")
     wTc = world_T_camera(-3.6, 0.1, math.radians(2.0), 0.0, tilt, robot.camera.offset_m)
-    stale = Recognition.for_robot(world, robot, seed=3)
-    stale.follow(lambda: (wTc, 40.0))
-    m = stale.measure(0.0, wTc)
+    stale = Recogniser(world, robot, seed=3)
+    stale.follow(wTc, 40.0)
+    m = stale.measure(wTc)
     assert m.why_missing("door:D1") == "ambiguous" and m.why_missing("door:D2") == "ambiguous"
-    rec = Recognition.for_robot(world, robot, seed=3)
-    travel = [0.0]
-    rec.follow(lambda: (wTc, travel[0]))
+    rec = Recogniser(world, robot, seed=3)
+    rec.follow(wTc)
     for k in range(41):
-        travel[0] = float(k)
-        m = rec.measure(0.0, wTc)
+        rec.travel_m = float(k)
+        m = rec.measure(wTc)
     assert m.point("door:D1", 0) is not None and m.point("door:D2", 0) is not None
 
 
@@ -301,7 +314,7 @@ def test_a_doorway_seen_through_a_nearer_ones_opening_does_not_make_the_nearer_o
             .union(box(2.7, -4.0, 6.0, 4.0)))
     plan = FloorPlan(free, (Doorway("D1", (0.0, -0.45), (0.0, 0.45)), Doorway("D2", (2.6, -0.45), (2.6, 0.45))),
                      name="doors in line")
-    world = World(plan, post_height_m=door_post_height_m(robot))
+    world = World(plan, post_height_m=true_post_height_m(robot))
     pose = (-2.2, 0.05, 0.0, 0.0)
     m = recognise(robot, world, pose, pose, {"door:D1"})
     assert m.why_missing("door:D1") is None
@@ -326,29 +339,29 @@ def test_doorways_are_looked_for_only_while_one_is_attended(robot):
     wall = next(w.id for w in world.walls if abs(w.start[0]) < 1e-6 or abs(w.end[0]) < 1e-6)
     shaded = {}
     for attend in ({wall}, {wall, "door:D1"}):
-        rec = Recognition.for_robot(world, robot, seed=3)
+        rec = Recogniser(world, robot, seed=3)
         frames = []
         capture = rec.camera.capture
         rec.camera.capture = lambda wTc: frames.append(capture(wTc)) or frames[-1]
         bTc = world_T_camera(*pose, tilt, robot.camera.offset_m)
-        rec.follow(lambda bTc=bTc: (bTc, 0.0))
-        m = rec.measure(0.0, bTc, frozenset(attend))
+        rec.follow(bTc)
+        m = rec.measure(bTc, frozenset(attend))
         shaded[len(attend)] = frames[0].pixels_shaded
         if "door:D1" in attend:
-            assert m.why_missing("door:D1") is None and "door:D1" in rec._tracks
+            assert m.why_missing("door:D1") is None and "door:D1" in rec.rec._tracks
         else:
-            assert not m.points and not any(k.startswith("door:") for k in rec._tracks)
+            assert not m.points and not any(k.startswith("door:") for k in rec.rec._tracks)
     assert shaded[1] < shaded[2]
 
 
 def test_a_tracked_doorway_is_found_again_by_moving_edges_on_its_posts(robot):
     """Door posts predicted 2-3 px off (a tracked doorway): the moving-edge tracker finds both floor contacts within
     a pixel of their projection from the true pose, reading a small part of the frame."""
-    from vgnav.sim.rendered_sensor import _door_prediction
+    from vgnav.perception.recognition import _door_prediction
     from vgnav.vision.association import Gate, depth_gate, tracked_pair
 
     world = two_doors_world(robot)
-    camera = Recognition.for_robot(world, robot, seed=1).camera
+    camera = Recogniser(world, robot, seed=1).camera
     K, tilt = robot.camera.intrinsics, robot.tilt_rad("door_servoing")
     found = 0
     for k, pose in enumerate([(-2.5, -0.75, 0.0, 0.0), (-2.0, -0.9, 0.1, 0.0), (-3.0, -1.2, -0.15, 0.1),
@@ -379,18 +392,17 @@ def test_a_doorway_missed_in_the_whole_frame_is_searched_for_again_a_few_frames_
 
     sc = door_world(robot, 0.9)
     tilt = robot.tilt_rad("door_servoing")
-    rec = Recognition.for_robot(sc.world, robot, seed=3)
-    rec.uncertainty = OFF
+    rec = Recogniser(sc.world, robot, seed=3, uncertainty=OFF)
     belief = world_T_camera(-1.2, 0.0, 0.0, 0.0, tilt, robot.camera.offset_m)
-    rec.follow(lambda: (belief, 0.0))
+    rec.follow(belief)
     away = world_T_camera(-1.2, 0.0, math.radians(70.0), 0.0, tilt, robot.camera.offset_m)
     searched = []
     for _ in range(2 * FULL_SEARCH_EVERY):
-        m = rec.measure(0.0, away, {sc.door_id})
+        m = rec.measure(away, {sc.door_id})
         assert m.why_missing(sc.door_id) == "not_found"
         searched.append(len(m.segments) > 0)
     assert searched == [k % FULL_SEARCH_EVERY == 0 for k in range(2 * FULL_SEARCH_EVERY)]
-    m = rec.measure(0.0, belief, {sc.door_id})  # looking at it, in a frame the search is due: found
+    m = rec.measure(belief, {sc.door_id})  # looking at it, in a frame the search is due: found
     assert m.why_missing(sc.door_id) is None
     assert np.max(np.linalg.norm(np.array([m.point(sc.door_id, i).uv for i in range(2)])
                                  - truth(robot, sc.world, (-1.2, 0.0, 0.0, 0.0), sc.door_id), axis=1)) < 2.0

@@ -14,7 +14,7 @@ from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import TaskError, instantiate
 from vgnav.processes.registry import check_task, standard_registry
-from vgnav.processes.loop import run_process
+from vgnav.sim.body import run_simulated
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
@@ -32,7 +32,7 @@ def run_text(world, robot, text, start, strategy="door_servoing", max_time_s=120
     root = instantiate(expr, standard_registry(robot, world), parse_definitions(PAPER_DEFINITIONS))
     sim = SimulatedRobot(robot, RobotState(*start), tilt_rad=robot.tilt_rad(strategy))
     sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
-    return run_process(world, sim, sensor, root, max_time_s=max_time_s)
+    return run_simulated(world, sim, sensor, root, max_time_s=max_time_s)
 
 
 # D1 joins R1 (below, y < 4.9: the doorway's back, its normal points up into the corridor) and the corridor

@@ -665,18 +665,19 @@ def cmd_plan(args) -> int:
     x, y, _ = _floats(args.start, 3, "--start")
     nav = _setup(args, _place_robot(args))
     cost, steps = nav.plan_route((x, y), args.goal, NavigationParams())
-    driven = sum(s["length_m"] for s in steps)
-    odometry = sum(s["length_m"] for s in steps if s["strategy"] == "odometry")
+    driven = sum(s.length_m for s in steps)
+    odometry = sum(s.length_m for s in steps if s.strategy == "odometry")
     share = odometry / driven if driven > 0 else 0.0
     if args.json:
-        _print_json({"map": nav.plan.name, "map_sha256": nav.plan.digest, "steps": steps, "cost_m": cost,
+        _print_json({"map": nav.plan.name, "map_sha256": nav.plan.digest, "steps": [s.to_dict() for s in steps],
+                     "cost_m": cost,
                      "path_m": driven, "odometry_m": odometry, "odometry_share": share})
     else:
         recorded = _recorded_map_line(nav)
         if recorded:
             print(recorded)
         for s in steps:
-            print(s["text"])
+            print(s.text)
         print(f"# cost {cost:.2f} m, {len(steps)} strategies, {driven:.2f} m"
               + (f" ({odometry:.2f} m, {100 * share:.0f} %, on odometry moves)" if odometry else ""))
     return 0
@@ -745,7 +746,7 @@ def _goal_xy(goal_text: str):
     from vgnav.places.graph import parse_goal
 
     goal = parse_goal(goal_text)
-    return goal[1] if goal[0] == "pose" else None
+    return goal.xy
 
 
 def _write_run_outputs(result, nav, start, goal_xy, plot=None, gif=None, trajectory=None, camera=None):

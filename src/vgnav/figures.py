@@ -187,7 +187,7 @@ class PaperFigures:
 
             result = self.nav.navigate(self._pose(FIG8_START), FIG8_GOAL)
             steps = self.plans()["fig8"]
-            by_text = {s["text"]: s for s in steps}
+            by_text = {s.text: s for s in steps}
             tr = result.trajectory
             t_end = np.cumsum([e["duration_s"] for e in result.executed]) + tr[0, 0]
             ran = [(by_text[e["text"]], t) for e, t in zip(result.executed, t_end)

@@ -57,7 +57,7 @@ if queries:  # planning on the model: the roadmap (the map's preprocessing) once
     from vgnav.sim.setup import navigation_setup
     nav = navigation_setup(plan, robot, graph=model.graph)
     t = time.perf_counter()
-    stretch_roadmap(nav.world, nav.robot)
+    stretch_roadmap(nav.robot_map, nav.robot)
     out["roadmap_s"] = time.perf_counter() - t
     from vgnav.bench.builds import planning_queries
     times, planned = [], 0

@@ -88,12 +88,13 @@ def _vgnav_home(path: str, n_runs: int) -> tuple[list[float], list[int], dict]:
     from vgnav.sim.episode import run_episode
     from vgnav.sim.sensors import make_sensor
     from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.perception.landmark_map import LandmarkMap
     from vgnav.sim.world import World
 
     plan, robot = load_floor_plan(path), default_robot_config()
     model = build_place_model(plan, robot)
     world = World.for_robot(plan, robot, model.landmarks)
-    make = wall_following_factory(robot, world)
+    make = wall_following_factory(robot, LandmarkMap.for_robot(plan, robot, model.landmarks))
     G, edges, seen = model.graph, [], set()
     for u, _, e in G.edges(data=True):
         if e.get("strategy") == "wall" and e.get("along") is not None and G.nodes[u]["kind"] == "place" \

@@ -51,19 +51,19 @@ def handover_gateway(G: nx.DiGraph, xy, next_place: str | None = None) -> str | 
 
 
 def route_handovers(G: nx.DiGraph, steps, poses=None) -> list[Handover]:
-    """The :class:`Handover` after each of ``steps`` (plan steps: dicts with ``from``, ``text`` and ``end``, as
+    """The :class:`Handover` after each of ``steps`` (:class:`~vgnav.places.planning.PlanStep`, as
     :func:`~vgnav.places.planning.plan_route` gives them); ``poses``, when given, are where each step really
     ended (an executed run's), used in place of the planned ``end`` (which serves where no gateway holds the
     real one)."""
     out = []
     for k, step in enumerate(steps):
-        nxt = steps[k + 1]["from"] if k + 1 < len(steps) else None
-        planned = tuple(float(v) for v in step["end"])
+        nxt = steps[k + 1].source if k + 1 < len(steps) else None
+        planned = tuple(float(v) for v in step.end)
         pose = planned if poses is None or poses[k] is None else (float(poses[k][0]), float(poses[k][1]))
         gw = handover_gateway(G, pose, nxt)
         if gw is None and pose != planned:
             gw = handover_gateway(G, planned, nxt)
-        out.append(Handover(step["text"], step["from"], pose, nxt, gw))
+        out.append(Handover(step.text, step.source, pose, nxt, gw))
     return out
 
 

@@ -15,14 +15,16 @@ the evaluation of a run judges it by.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from vgnav.interfaces import Command, Measurement, Reason, Sensing
+from vgnav.interfaces import Command, Measurement, Reason, Sensing, Status
 from vgnav.sim.contacts import ContactLog
 from vgnav.sim.geometric_sensor import CameraModel
 from vgnav.sim.robot import SimulatedRobot
 
-__all__ = ["SimulatedBody", "held_speed", "HOLD_MAX_S", "HOLD_SLACK_M"]
+__all__ = ["SimulatedBody", "SimulatedRun", "run_simulated", "held_speed", "HOLD_MAX_S", "HOLD_SLACK_M"]
 
 HOLD_MAX_S = 3.0  # the base held this long on end: the task drives into the wall, the run fails too_close
 HOLD_SLACK_M = 0.01  # the disc is predicted this much beyond its braking distance
@@ -137,3 +139,43 @@ class SimulatedBody:
     @property
     def run_min_clearance_m(self) -> float:
         return self._log.min_clearance_m
+
+
+@dataclass
+class SimulatedRun:
+    """A process tree's run on a simulated body (:func:`run_simulated`): how it ended (``status``, ``reason``), its
+    ``ctx``, and by the truth its ``trajectory`` (rows ``[t, x, y, theta, pan]`` from the state it began in), the
+    disc's smallest clearance and its contacts."""
+
+    status: Status
+    reason: str | None
+    ctx: object
+    trajectory: np.ndarray
+    min_clearance_m: float = float("inf")
+    contacts: int = 0
+
+    @property
+    def time_s(self) -> float:
+        return float(self.trajectory[-1, 0] - self.trajectory[0, 0]) if len(self.trajectory) > 1 else 0.0
+
+
+def run_simulated(world, robot: SimulatedRobot, sensor, root, max_time_s: float = 120.0,
+                  safety_margin_m: float | None = None, ctx=None, on_tick=None) -> SimulatedRun:
+    """Run the process tree ``root`` on ``robot`` in ``world`` with ``sensor`` (a
+    :class:`~vgnav.sim.sensors.SimulatedCamera`, or a camera model whose features come named) until it ends, the
+    safety monitor (at ``safety_margin_m``, default the robot's ``base.safety_margin_m``) stops it, or
+    ``max_time_s`` runs out (:func:`~vgnav.processes.loop.run_process`), the robot's belief its dead reckoning from
+    its start; the run as the truth has it."""
+    from vgnav.navigation.localization import OdometryLocalization
+    from vgnav.processes.loop import run_process
+    from vgnav.sim.sensors import SimulatedCamera
+
+    camera = sensor if isinstance(sensor, SimulatedCamera) else SimulatedCamera(sensor)
+    belief = OdometryLocalization(robot.start_pose)
+    if camera.perception is not None:
+        offset = robot.config.camera.offset_m
+        camera.perception.follow(belief, lambda: belief.camera_pose(robot.tilt_rad, offset))
+    body = SimulatedBody(world, robot, camera.model)
+    margin = robot.config.base.safety_margin_m if safety_margin_m is None else safety_margin_m
+    r = run_process(body, root, margin, camera.perception, belief, max_time_s, ctx, on_tick)
+    return SimulatedRun(r.status, r.reason, r.ctx, body.run_rows, body.run_min_clearance_m, body.run_contacts)
