@@ -21,7 +21,7 @@ from vgnav.io.place_graph_file import load_place_graph, save_place_graph
 from vgnav.places.build import build_place_model
 from vgnav.places.graph import places_at
 from vgnav.places.planning import plan_route
-from vgnav.places.wall_place import following_distance, following_stop_before
+from vgnav.places.wall_setpoints import following_distance, following_stop_before
 
 ROOT = Path(__file__).resolve().parents[1]
 MAPS = ROOT / "tests" / "data" / "maps"

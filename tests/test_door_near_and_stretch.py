@@ -22,7 +22,7 @@ from vgnav.places.door_place import DoorPlaceParams, door_place_region, face_for
 from vgnav.places.horopter import min_post_distance
 from vgnav.places.odometry import add_odometry_moves
 from vgnav.places.planning import plan_route
-from vgnav.places.wall_place import following_distance
+from vgnav.places.wall_setpoints import following_distance
 from vgnav.platform import world_T_camera
 from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World

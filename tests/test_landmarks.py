@@ -113,7 +113,8 @@ def test_cut_areas_and_chords_agree_with_shapely(name):
     """The cut's parts from its ring chains equal shapely's split of the cut; the chords from crossing the
     boundary's segments equal the piece of ``poly & line`` that holds the probe (the grid's staircases put
     probes on vertices and along edges)."""
-    from vgnav.floorplan.landmarks import _chord, _chord_geos, _cut_areas, _DoorTests, _split_areas
+    from vgnav.floorplan.door_cuts import DoorTests as _DoorTests
+    from vgnav.floorplan.door_cuts import _chord, _chord_geos, _cut_areas, _split_areas
 
     params = ExtractionParams()
     outline = simplify_outline(load_floor_plan(DATA / name).free_space, params)

@@ -16,7 +16,8 @@ from vgnav.io import default_robot_config
 from vgnav.places.cover import find_gateways, split_place
 from vgnav.places.door_place import DoorPlaceParams, door_places
 from vgnav.places.graph import GraphParams, build_place_graph, places_at
-from vgnav.places.wall_place import WALL_SIDES, WallPlaceParams, wall_band, wall_place_region
+from vgnav.places.wall_frame import WALL_SIDES, WallPlaceParams
+from vgnav.places.wall_place import wall_band, wall_place_region
 
 STRATEGIES = default_robot_config().strategies
 

@@ -8,7 +8,8 @@ from shapely.geometry import Point, box
 
 from vgnav.floorplan import FloorPlan, load_floor_plan
 from vgnav.floorplan.landmarks import extract_landmarks
-from vgnav.places.wall_place import WallPlaceParams, camera_near_distance, in_wall_place, wall_band, wall_place_region
+from vgnav.places.wall_frame import WallPlaceParams, camera_near_distance
+from vgnav.places.wall_place import in_wall_place, wall_band, wall_place_region
 
 
 def test_near_distance_of_the_default_camera(robot):

@@ -13,7 +13,8 @@ from vgnav.places.graph import GraphParams, build_place_graph, parse_goal, place
 from vgnav.places.horopter import horopter, largest_visual_angle, setpoint_distance, visual_angle
 from vgnav.places.planning import plan_route
 from vgnav.places.visibility import boundary_edges, visibility_polygon
-from vgnav.places.wall_place import WallPlaceParams, in_wall_place, wall_place_region
+from vgnav.places.wall_frame import WallPlaceParams
+from vgnav.places.wall_place import in_wall_place, wall_place_region
 
 __all__ = ["PlaceModel", "build_place_model", "place_params", "place_robot", "with_overrides", "Gateway", "Place",
            "find_gateways", "uncovered", "DoorPlaceParams", "door_place_region", "door_places", "in_door_place",

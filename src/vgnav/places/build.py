@@ -14,7 +14,9 @@ from vgnav.floorplan.rooms import room_of, rooms
 from vgnav.places.cover import Gateway, Place, find_gateways, split_place, uncovered
 from vgnav.places.door_place import DoorPlaceParams, door_places
 from vgnav.places.graph import GraphParams, build_place_graph
-from vgnav.places.wall_place import WALL_SIDES, WallPlaceParams, following_distance, wall_band, wall_place_region
+from vgnav.places.wall_frame import WALL_SIDES, WallPlaceParams
+from vgnav.places.wall_setpoints import following_distance
+from vgnav.places.wall_place import wall_band, wall_place_region
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = ["PlaceModel", "build_place_model", "place_params", "place_robot", "with_overrides"]

@@ -19,7 +19,9 @@ import shapely
 from shapely.geometry import LineString, Point
 
 from vgnav.places.door_place import door_place_region, face_for_side, in_door_place
-from vgnav.places.wall_place import WALL_SIDES, following_distance, in_wall_place, wall_place_region
+from vgnav.places.wall_frame import WALL_SIDES
+from vgnav.places.wall_setpoints import following_distance
+from vgnav.places.wall_place import in_wall_place, wall_place_region
 
 __all__ = ["Agreement", "disagreement", "door_definition", "wall_definition", "place_definitions"]
 

@@ -38,7 +38,7 @@ from shapely.geometry import Point
 from vgnav.places.door_place import door_pass
 from vgnav.places.horopter import door_visual_angles
 from vgnav.places.odometry import add_odometry_moves
-from vgnav.places.wall_place import following_distance, following_setpoints
+from vgnav.places.wall_setpoints import following_distance, following_setpoints
 
 __all__ = ["GraphParams", "build_place_graph", "places_at", "Goal", "parse_goal", "goal_nodes", "goal_edges",
            "place_samples", "door_path_length", "wall_path_length", "following_distance"]

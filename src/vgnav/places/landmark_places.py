@@ -198,7 +198,8 @@ class WallView:
 
 
 def _wall_run(model, wall, side: str) -> WallRun:
-    from vgnav.places.wall_place import approach_directions, following_setpoints
+    from vgnav.places.wall_approach import approach_directions
+    from vgnav.places.wall_setpoints import following_setpoints
 
     wp = model.wall_params
     a, b = np.asarray(wall.start, float), np.asarray(wall.end, float)
@@ -227,7 +228,7 @@ def _band(model, wall):
 def wall_view(model, wall_id: str) -> WallView:
     """The :class:`WallView` of wall ``wall_id`` in ``model``: its band built again (it is not kept in the model),
     its places and both ways of following it."""
-    from vgnav.places.wall_place import WALL_SIDES
+    from vgnav.places.wall_frame import WALL_SIDES
 
     wall = next(w for w in model.landmarks.walls if w.id == wall_id)
     return WallView(wall_id, np.asarray(wall.start, float), np.asarray(wall.end, float), _band(model, wall),

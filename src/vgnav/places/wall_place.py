@@ -46,186 +46,27 @@ cut to a convex window round the wall (exact there: for a convex window
 of a piece the intersection of its samples' polygons (built up from shorter
 pieces), each piece's region that intersected with its horopter disc and
 range discs less its near buffer, united over pieces.
+
+Wall following's setpoints along a wall are :mod:`~vgnav.places.wall_setpoints`, its approach to the line
+:mod:`~vgnav.places.wall_approach`, the parameters :mod:`~vgnav.places.wall_frame`.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import shapely
 import shapely.ops
 from shapely.geometry import LineString, Point, Polygon, box
-from shapely.geometry.polygon import orient
 
 from vgnav.floorplan.model import FloorPlan
 from vgnav.places.visibility import visibility_polygon
+from vgnav.places.wall_approach import approach_blocked, approach_directions, cones, direction_region
+from vgnav.places.wall_frame import WallPlaceParams, wall_frame
+from vgnav.places.wall_setpoints import (wall_stop_before)
 
-__all__ = ["WallPlaceParams", "WALL_SIDES", "camera_near_distance", "corridor_width", "following_distance", "piece_lengths",
-           "wall_band", "direction_region", "wall_place_region", "in_wall_place", "following_stop_before",
-           "following_setpoints", "wall_stop_before", "approach_directions", "approach_blocked"]
-
-WALL_SIDES = ("right", "left")  # right: travel from the wall's start to its end (wall on the right); left: back
-
-
-@dataclass(frozen=True)
-class WallPlaceParams:
-    """Lengths in metres, angles in radians; :meth:`for_robot` takes them from a robot and its strategy
-    configuration (:class:`~vgnav.robot.StrategyConfig`), the numbers wall following runs with."""
-
-    clearance_m: float = 0.25
-    min_length_m: float = 1.0
-    min_angle_rad: float = math.radians(12.4)
-    range_m: float = 10.0
-    near_m: float = 0.53
-    wall_distance_m: float = 1.5
-    stop_before_m: float = 1.0
-    min_run_m: float = 1.0
-    approach_rad: float = math.radians(50.0)
-    step_m: float = 0.2
-    inset_m: float = 0.04
-    approach_margin_m: float = 0.1  # the way to the line keeps this beyond the clearance (it bends where it joins)
-
-    @classmethod
-    def for_robot(cls, robot) -> "WallPlaceParams":
-        """``robot``'s clearance (radius + safety margin), range and :func:`camera_near_distance`; the shortest usable image line's angle
-        (``strategies.min_line_fraction`` of the width) and wall following's distance, stop-before, run and
-        approach angle from its strategy configuration."""
-        cfg, K = robot.strategies, robot.camera.intrinsics
-        return cls(clearance_m=robot.base.clearance_m, range_m=robot.camera.max_range_m,
-                   near_m=camera_near_distance(robot),
-                   min_angle_rad=2.0 * math.atan(cfg.min_line_px(K) / (2.0 * K.fx_px)),
-                   wall_distance_m=cfg.wall_distance_m, stop_before_m=cfg.stop_before_m,
-                   min_run_m=cfg.min_run_m, approach_rad=cfg.approach_rad)
-
-
-def camera_near_distance(robot) -> float:
-    """Floor distance from the optical centre's foot to the image's bottom edge, with the wall-following tilt."""
-    K = robot.camera.intrinsics
-    below = robot.tilt_rad("wall_following") + math.atan((K.height_px - K.cy_px) / K.fy_px)
-    if below >= math.pi / 2:
-        return 0.0
-    return robot.camera.height_m / math.tan(below)
-
-
-def corridor_width(free_space, start, end, reach_m: float, samples: int = 5, slack_m: float = 0.05,
-                   max_skew_deg: float = 20.0) -> float:
-    """The free width across the wall ``start``-``end`` (free space on its left) where an opposite wall runs
-    with it (a corridor), in metres; ``inf`` where none does within ``reach_m``. The shortest of ``samples``
-    rays cast along the inward normal from points spread over the wall's middle 60 %: the stretch of free
-    space the ray crosses first, from ``slack_m`` behind the line on (the landmark line is the outline
-    simplified, and the real wall can lie a centimetre or two inside it), to an opposite wall within
-    ``max_skew_deg`` of parallel (a wall that meets this one at an acute corner does not make a corridor)."""
-    a, b = np.asarray(start, float), np.asarray(end, float)
-    edges = _boundary_edges(free_space)
-    d = (b - a) / np.linalg.norm(b - a)
-    n = np.array([-d[1], d[0]])
-    width = math.inf
-    for t in np.linspace(0.2, 0.8, samples):
-        o = a + t * (b - a)
-        inside = LineString([o - slack_m * n, o + reach_m * n]).intersection(free_space)
-        spans = sorted(sorted(float((q - o) @ n) for q in shapely.get_coordinates(g))
-                       for g in getattr(inside, "geoms", [inside]) if not g.is_empty and g.length > 0)
-        # the free stretch that begins at the wall (not one behind a thin wall, which ends before the line)
-        first = next((s for s in spans if s[0] <= slack_m and s[-1] > slack_m), None)
-        if first is None or first[-1] >= reach_m - 1e-9:
-            continue
-        hit = o + first[-1] * n  # a corridor's opposite wall runs with this one, an acute corner's does not
-        k = int(np.argmin(_segment_distances(edges, hit)))
-        e = edges[k, 1] - edges[k, 0]
-        if abs(e[0] * d[1] - e[1] * d[0]) <= math.sin(math.radians(max_skew_deg)) * np.linalg.norm(e):
-            width = min(width, max(0.0, first[-1]))
-    return width
-
-
-def following_distance(free_space, start, end, desired_m: float, samples: int = 5, slack_m: float = 0.05,
-                       max_skew_deg: float = 20.0, clearance_m: float | None = None, step_m: float = 0.05,
-                       stop_before_m: float | None = None, side: str | None = None) -> float:
-    """Wall following's desired distance for the wall ``start``-``end`` (free space on its left): the
-    desired one ``desired_m`` (the robot's ``strategies.wall_distance_m``), or half the free width across
-    the wall where that is narrower (a corridor, :func:`corridor_width` within ``2 desired_m + 1``), so that
-    the robot keeps to the middle rather than brushing the opposite wall. With ``clearance_m`` (the robot's radius
-    plus safety margin) the line followed, the wall's line offset by the distance, must keep that clear of
-    every obstacle along the wall (pillars, a protruding corner) up to the stop point, ``stop_before_m``
-    before the end it runs to (``side`` ``right``: the wall's end, ``left``: its start; without ``side`` up
-    to both), and from ``clearance_m + slack_m`` after the other end: else the distance shrinks by
-    ``step_m`` until it does (not below ``clearance_m + step_m``)."""
-    a, b = np.asarray(start, float), np.asarray(end, float)
-    d = (b - a) / np.linalg.norm(b - a)
-    n = np.array([-d[1], d[0]])
-    dist = float(min(desired_m, 0.5 * corridor_width(free_space, start, end, 2.0 * desired_m + 1.0, samples,
-                                                     slack_m, max_skew_deg)))
-    if clearance_m is None:
-        return dist
-    length = float(np.linalg.norm(b - a))
-    far = clearance_m + slack_m
-    stop = far if stop_before_m is None else stop_before_m
-    s0, s1 = (far, length - stop) if side == "right" else (stop, length - far) if side == "left" else (stop, length - stop)
-    if s1 - s0 < 1e-6:
-        s0 = s1 = 0.5 * (s0 + s1)
-    boundary = free_space.boundary
-    while dist > clearance_m + step_m + 1e-9:
-        path = LineString([a + s0 * d + dist * n, a + max(s1, s0 + 1e-6) * d + dist * n])
-        if free_space.covers(path) and boundary.distance(path) >= clearance_m - 1e-9:
-            break
-        dist -= step_m
-    return dist
-
-
-def following_stop_before(free_space, start, end, side: str, distance_m: float, stop_before_m: float,
-                          clearance_m: float, min_run_m: float = 0.0, step_m: float = 0.1) -> float | None:
-    """How far before the end it runs to (``side`` ``right``: the wall's end, ``left``: its start) wall
-    following stops: ``stop_before_m`` (the robot's ``strategies.stop_before_m``), or more, in ``step_m``
-    steps, where the stop point (``distance_m`` off the wall) would lie nearer than ``clearance_m`` to a
-    wall (a wall's end in an acute corner, or a passage that narrows). None when no stop point with at
-    least ``min_run_m`` of the wall behind it is clear: the wall cannot be followed that way."""
-    a, b = np.asarray(start, float), np.asarray(end, float)
-    length = float(np.linalg.norm(b - a))
-    d = (b - a) / length
-    n = np.array([-d[1], d[0]])
-    tip, back = (b, -d) if side == "right" else (a, d)
-    boundary = free_space.boundary
-    s = stop_before_m
-    while s <= length - min_run_m + 1e-9:
-        q = Point(*(tip + s * back + distance_m * n))
-        if free_space.covers(q) and boundary.distance(q) >= clearance_m:
-            return float(s)
-        s += step_m
-    return None
-
-
-def following_setpoints(free_space, start, end, side: str, desired_m: float, stop_before_m: float,
-                        clearance_m: float) -> tuple[float, float | None]:
-    """``(distance_m, stop_before_m)`` wall following runs the wall ``start``-``end`` with on ``side``:
-    :func:`following_distance` (its line clear up to that side's stop) and :func:`following_stop_before` at
-    that distance (None: no clear stop point). What the place graph's edges and the strategy both use."""
-    distance = following_distance(free_space, start, end, desired_m, clearance_m=clearance_m,
-                                  stop_before_m=stop_before_m, side=side)
-    return distance, following_stop_before(free_space, start, end, side, distance, stop_before_m, clearance_m)
-
-
-def wall_stop_before(free_space, start, end, side: str, params: WallPlaceParams,
-                     distance_m: float | None = None) -> float | None:
-    """:func:`following_stop_before` with ``params``' stop-before, clearance and run (``distance_m`` default
-    the params' wall distance): what places, graph edges and the strategy stop at."""
-    return following_stop_before(free_space, start, end, side,
-                                 params.wall_distance_m if distance_m is None else distance_m,
-                                 params.stop_before_m, params.clearance_m, params.min_run_m)
-
-
-def _boundary_edges(polygon) -> np.ndarray:
-    """The boundary's segments, (M, 2, 2)."""
-    rings = [polygon.exterior, *polygon.interiors] if polygon.geom_type == "Polygon" else \
-        [r for g in polygon.geoms for r in (g.exterior, *g.interiors)]
-    return np.concatenate([np.stack([np.asarray(r.coords)[:-1], np.asarray(r.coords)[1:]], axis=1) for r in rings])
-
-
-def _segment_distances(edges: np.ndarray, p: np.ndarray) -> np.ndarray:
-    a, b = edges[:, 0], edges[:, 1]
-    ab = b - a
-    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-18), 0.0, 1.0)
-    return np.linalg.norm(a + t[:, None] * ab - p, axis=1)
+__all__ = ["piece_lengths", "wall_band", "wall_place_region", "in_wall_place"]
 
 
 def piece_lengths(length_m: float, params: WallPlaceParams) -> list[float]:
@@ -240,15 +81,8 @@ def piece_lengths(length_m: float, params: WallPlaceParams) -> list[float]:
     return out + [length_m]
 
 
-def _frame(start, end):
-    a, b = np.asarray(start, float), np.asarray(end, float)
-    length = float(np.linalg.norm(b - a))
-    d = (b - a) / length
-    return a, b, d, length
-
-
 def _inward_normal(plan: FloorPlan, start, end) -> np.ndarray:
-    a, b, d, _ = _frame(start, end)
+    a, b, d, _ = wall_frame(start, end)
     n = np.array([-d[1], d[0]])
     mid = 0.5 * (a + b)
     F = plan.free_space
@@ -263,7 +97,7 @@ def _points_at(plan: FloorPlan, start, end, s, inset, normal):
     the raw free space; a point that falls outside goes to the nearest point of free space and ``inset``
     further in along the normal. ``inside`` is False where even that fails (no piece through it counts).
     """
-    a, _, u, _ = _frame(start, end)
+    a, _, u, _ = wall_frame(start, end)
     normal = np.asarray(normal, float)
     pts = a + np.asarray(s, float)[:, None] * u + inset * normal
     F = plan.free_space
@@ -341,7 +175,7 @@ def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None
     at v between the directions ``v - q_a`` and ``v - q_b``; and a triangle with p in the piece's horopter
     disc lies in that disc. So the piece's region is ``V(q_a) n V(q_b) n disc`` less the cones of the
     boundary vertices in the disc."""
-    a, b, d, length = _frame(start, end)
+    a, b, d, length = wall_frame(start, end)
     lengths = piece_lengths(length, params)
     if not lengths:
         return Polygon()
@@ -379,7 +213,7 @@ def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None
             continue
         inner = corners[(np.hypot(*(corners - centre).T) < radius) & ((corners - qa) @ n > 1e-9)]
         if len(inner):
-            region = region.difference(shapely.union_all(_cones(inner, qa, qb, 2.0 * radius)))
+            region = region.difference(shapely.union_all(cones(inner, qa, qb, 2.0 * radius)))
         if not far:
             region = region.intersection(_disc(qa, params.range_m)).intersection(_disc(qb, params.range_m))
         region = region.difference(LineString([qa, qb]).buffer(params.near_m, 4))
@@ -396,110 +230,6 @@ def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None
     else:
         shrunk = shapely.clip_by_rect(shrunk, *band.bounds)
     return band.intersection(shrunk)
-
-
-def _cones(vertices: np.ndarray, qa, qb, reach_m: float) -> list[Polygon]:
-    """For each vertex v, the cone at v between the directions ``v - qa`` and ``v - qb`` (where v lies inside
-    the triangle ``p qa qb``), as a fan ``reach_m`` deep (four sub-angles, so the chords stay beyond it)."""
-    ua = vertices - qa
-    ub = vertices - qb
-    ta, tb = np.arctan2(ua[:, 1], ua[:, 0]), np.arctan2(ub[:, 1], ub[:, 0])
-    sweep = np.remainder(tb - ta + np.pi, 2 * np.pi) - np.pi
-    t = ta[:, None] + sweep[:, None] * np.linspace(0.0, 1.0, 5)[None, :]
-    r = reach_m / np.cos(np.abs(sweep) / 8.0)
-    fan = vertices[:, None, :] + r[:, None, None] * np.stack([np.cos(t), np.sin(t)], axis=2)
-    rings = np.concatenate([vertices[:, None, :], fan], axis=1)
-    return list(shapely.polygons(rings))
-
-
-def direction_region(start, end, normal, side: str, params: WallPlaceParams, distance_m: float | None = None,
-                     reach_m: float = 100.0, stop_before_m: float | None = None) -> Polygon:
-    """Where following the wall ``start``-``end`` on ``side`` has room to run (the module's text): in the
-    wall's frame (``s`` along it from ``start``, ``t`` off it along ``normal``), ``t >= 0`` and the stop point
-    (``stop_before_m`` before the end, default the params') at least ``min_run_m + |t - distance_m|
-    cot(approach_rad)`` ahead. A convex polygon ``reach_m`` deep."""
-    a, _, d, length = _frame(start, end)
-    n = np.asarray(normal, float)
-    dist = params.wall_distance_m if distance_m is None else distance_m
-    stop = params.stop_before_m if stop_before_m is None else stop_before_m
-    c = 1.0 / math.tan(params.approach_rad)
-    last = length - stop - params.min_run_m  # on the line: the farthest start, travelling right
-    back = min(last - dist * c, last - (reach_m - dist) * c) - reach_m  # well behind, so the polygon stays convex
-    st = [(last - dist * c, 0.0), (last, dist), (last - (reach_m - dist) * c, reach_m), (back, reach_m), (back, 0.0)]
-    if side == "left":  # mirrored about the wall's middle
-        st = [(length - s_, t_) for s_, t_ in st]
-    return Polygon([a + s_ * d + t_ * n for s_, t_ in st])
-
-
-def approach_directions(start, end, normal, side: str, angle_rad: float) -> tuple[np.ndarray, np.ndarray]:
-    """The ways wall following heads for its line at ``angle_rad`` off the travel direction (``side``:
-    right, from ``start`` to ``end``): ``(down, up)``, unit vectors from beyond the line (``t >
-    distance_m``) and from between it and the wall."""
-    _, _, d, _ = _frame(start, end)
-    d = d if side == "right" else -d
-    n = np.asarray(normal, float)
-    c, s = math.cos(angle_rad), math.sin(angle_rad)
-    return c * d - s * n, c * d + s * n
-
-
-def approach_blocked(kept, start, end, normal, side: str, distance_m: float, approach_rad: float,
-                     depth_m: float, within=None, margin_m: float = 0.0, back_m: float | None = None) -> Polygon:
-    """Where the way to the line is not clear: the poses ``p`` (``t`` off the wall, up to ``depth_m``) whose
-    straight approach, heading for the line ``t = distance_m`` at ``approach_rad``
-    (:func:`approach_directions`), runs out of ``kept`` (the free space the approach must keep to) before it
-    comes within ``margin_m`` of the line (nearer the line, the line's own clearance is what counts): a
-    pillar or a protruding corner between the robot and the line.
-
-    From beyond the line the approach runs down (``t`` falls towards ``distance_m``), so it is blocked
-    exactly where it crosses a piece of ``kept``'s boundary that faces it (outward normal against the
-    approach: it runs out through it) at ``t >= distance_m + margin_m``: the blocked poses are those pieces
-    swept back against the approach direction, a parallelogram per boundary segment (and from between the
-    line and the wall, the facing segments at ``t <= distance_m - margin_m`` swept back against the way up).
-    ``within``: the region asked about (only segments within reach of its bounds are swept); ``back_m``: how
-    far back they are swept (default: beyond any approach from within ``depth_m``).
-
-    (The image law's critically damped approach from within a metre or so of the line comes in shallower
-    than ``approach_rad``; sweeping a wedge down to half that angle took so much of the places, near every
-    wall's far end, that fewer runs arrived: 178 of 210 on the shared maps against 186.)"""
-    a = np.asarray(start, float)
-    n = np.asarray(normal, float)
-    down, up = approach_directions(start, end, n, side, approach_rad)
-    if back_m is None:
-        back_m = depth_m / math.sin(approach_rad) + 1.0  # longer than any approach from within depth_m
-    edges = _boundary_edges(_oriented(kept))
-    if within is not None:  # only segments an approach from ``within`` can reach
-        x0, y0, x1, y1 = within.bounds
-        lo, hi = edges.min(axis=1), edges.max(axis=1)
-        edges = edges[(hi[:, 0] >= x0 - back_m) & (lo[:, 0] <= x1 + back_m) & (hi[:, 1] >= y0 - back_m)
-                      & (lo[:, 1] <= y1 + back_m)]
-    if not len(edges):
-        return Polygon()
-    step = edges[:, 1] - edges[:, 0]
-    outward = np.stack([step[:, 1], -step[:, 0]], axis=1)  # free space on each segment's left (oriented rings)
-    t = (edges - a) @ n - distance_m  # each end's height above the line
-    parts = []
-    for u, sign in ((down, 1.0), (up, -1.0)):  # beyond the line: segments above it; between: below
-        h = sign * t - margin_m
-        pick = ((h[:, 0] > 0) | (h[:, 1] > 0)) & (outward @ u > 0)
-        seg, hs = edges[pick], h[pick]
-        if not len(seg):
-            continue
-        # clip each segment to h >= 0
-        f = np.clip(hs[:, 0] / np.where(hs[:, 0] != hs[:, 1], hs[:, 0] - hs[:, 1], 1.0), 0.0, 1.0)
-        cut = seg[:, 0] + f[:, None] * (seg[:, 1] - seg[:, 0])
-        p0 = np.where((hs[:, 0] >= 0)[:, None], seg[:, 0], cut)
-        p1 = np.where((hs[:, 1] >= 0)[:, None], seg[:, 1], cut)
-        w = back_m * u
-        polys = shapely.polygons(np.stack([p0, p1, p1 - w, p0 - w, p0], axis=1))
-        parts.extend(polys[shapely.area(polys) > 1e-9].tolist())
-    return shapely.union_all(parts) if parts else Polygon()
-
-
-def _oriented(geom):
-    """``geom``'s polygons with their exteriors counter-clockwise and holes clockwise (free space on the
-    left of every boundary segment)."""
-    polys = [g for g in getattr(geom, "geoms", [geom]) if g.geom_type == "Polygon" and not g.is_empty]
-    return shapely.MultiPolygon([orient(g, 1.0) for g in polys])
 
 
 def wall_place_region(plan: FloorPlan, start, end, params: WallPlaceParams, room=None, side: str = "right",
@@ -569,7 +299,7 @@ def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side:
     F = plan.free_space
     if not F.covers(Point(p)) or F.boundary.distance(Point(p)) < params.clearance_m:
         return False
-    a, b, d, length = _frame(start, end)
+    a, b, d, length = wall_frame(start, end)
     n = _inward_normal(plan, start, end)
     if side is not None:
         dist = params.wall_distance_m if distance_m is None else distance_m

@@ -233,7 +233,7 @@ def wall_following_factory(robot, landmark_map=None):
     ``robot.strategies.stop_before_m`` before the end; with ``landmark_map`` (the robot's) each wall is followed at its
     :func:`~vgnav.places.wall_place.following_setpoints`: its distance and stop (as the place graph's edges
     assume), and knows a corridor's width (:func:`~vgnav.places.wall_place.corridor_width`)."""
-    from vgnav.places.wall_place import corridor_width, following_setpoints
+    from vgnav.places.wall_setpoints import corridor_width, following_setpoints
 
     distance_m, stop_before_m = robot.strategies.wall_distance_m, robot.strategies.stop_before_m
 
