@@ -131,7 +131,29 @@ def test_packaged_default_file_is_valid_yaml():
     from importlib import resources
 
     data = yaml.safe_load(resources.files("vgnav.data").joinpath("robot_default.yaml").read_text())
-    assert set(data) == {"base", "camera", "pan", "tilt", "strategies"}
+    assert set(data) == {"base", "camera", "pan", "tilt", "strategies", "perception"}
+
+
+def test_the_perception_section_says_where_the_robot_sees_a_doorways_posts(tmp_path):
+    """The geometric camera's fiducials sit ``fiducial_above_camera_m`` above the optical centre (so they follow the
+    camera's height); a camera's posts are their frame's feet at ``post_foot_height_m``; a file names only what
+    differs from the packaged robot, and writes back only that."""
+    from vgnav.robot import robot_config_to_mapping
+
+    base = load_robot_config(None)
+    assert base.sensor == "geometric" and base.door_post_height_m == pytest.approx(0.75)
+    f = tmp_path / "r.yaml"
+    f.write_text("camera:\n  offset_m: [0.0, 0.0, 0.6]\nperception:\n  fiducial_above_camera_m: 0.3\n")
+    high = load_robot_config(f)
+    assert high.door_post_height_m == pytest.approx(0.9) and not high.perception.posts_framed
+    assert robot_config_to_mapping(high)["perception"] == {"fiducial_above_camera_m": 0.3}
+    f.write_text("perception:\n  sensor: rendered\n  post_foot_height_m: 0.02\n")
+    cam = load_robot_config(f)
+    assert cam.door_post_height_m == pytest.approx(0.02) and cam.perception.posts_framed and cam.perception.images
+    for bad in ("perception:\n  fiducial_above_camera_m: -1\n", "perception:\n  colour: red\n", "perception: 3\n"):
+        f.write_text(bad)
+        with pytest.raises(ConfigError, match="perception"):
+            load_robot_config(f)
 
 
 def test_strategies_section_read_and_checked(tmp_path):

@@ -39,3 +39,8 @@ strategies:                   # what the strategies do: read alike by places, pl
   max_visual_angle_deg: 60    # ... and at most this (capped by what fits the image at the door tilt)
   pass_m: 0.5                 # door servoing's pass ends this far beyond the far face
   centring_gain_per_s: 3.0    # the pan's task-function gain centring a landmark's features (ServoC, eq. 7)
+perception:                   # the camera, and what the robot assumes of the landmarks it sees in it
+  sensor: geometric           # geometric: the fast oracle (features projected from the map, named by their ids);
+                              # rendered: a camera's images (landmarks recognised without ids; vgnav run --sensor)
+  fiducial_above_camera_m: 0.25  # geometric: a doorway's posts are fiducials this far above the optical centre
+  post_foot_height_m: 0.0     # rendered: a doorway's posts are its frame's inner edges, seen where they meet the floor

@@ -180,7 +180,7 @@ def _merge(defaults: Mapping[str, Mapping[str, Any]], data: Mapping[str, Mapping
 
     Giving any of hfov / fx / fy / cx / cy replaces all of the default intrinsics.
     """
-    merged = {name: dict(defaults.get(name, {})) for name in _SCHEMA}
+    merged = {name: dict(defaults.get(name, {})) for name in _SCHEMA}  # (the perception section is merged apart)
     for name, user in data.items():
         lookup = _key_lookup(name)
         stems = {lookup[k][0] for k in user}
@@ -210,7 +210,10 @@ def robot_config_from_mapping(
         data = {}
     if not isinstance(data, Mapping):
         raise ConfigError(f"must be a mapping with sections {', '.join(_SCHEMA)}, got {type(data).__name__}", source)
-    perception = _perception(data.get("perception"), source)
+    given = data.get("perception")
+    base = (defaults or {}).get("perception") or {}
+    perception = _perception({**base, **given} if isinstance(given, Mapping) else base if given is None else given,
+                             source)
     data = {k: v for k, v in data.items() if k != "perception"}
     for key in data:
         if key not in _SCHEMA:

@@ -131,7 +131,7 @@ def door_servoing_run(robot: RobotConfig, start, width_m: float = 0.9, noise_px:
     check_noise(noise_px, seed)
     robot = _robot_for(robot, sensor)
     sc = door_world(robot, width_m)
-    strategy = DoorServoing(sc.door_id, width_m, float(robot.door_post_height_m), robot)
+    strategy = DoorServoing.on_robot(sc.door_id, width_m, robot)
     ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(*start)),
                      make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=_map_of(sc, robot)),
                      strategy, max_time_s=max_time_s)

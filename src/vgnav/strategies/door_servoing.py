@@ -97,6 +97,12 @@ class DoorServoingParams:
 class DoorServoing:
     """Servo on ``door_id`` (posts A, B of ``width_m`` at ``post_height_m``), then pass through it."""
 
+    @classmethod
+    def on_robot(cls, door_id: str, width_m: float, robot: RobotConfig, params: DoorServoingParams | None = None):
+        """Door servoing on a doorway of ``width_m`` whose posts are where ``robot``'s camera sees them
+        (:attr:`~vgnav.robot.RobotConfig.door_post_height_m`)."""
+        return cls(door_id, width_m, float(robot.door_post_height_m), robot, params)
+
     def __init__(self, door_id: str, width_m: float, post_height_m: float, robot: RobotConfig,
                  params: DoorServoingParams | None = None, setpoint_for_side=None):
         self.door_id = door_id
