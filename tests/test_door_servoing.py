@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from vgnav.sim.world import FIDUCIAL_ABOVE_CAMERA_M as POST_ABOVE_M
+from vgnav.sim.sensors import FIDUCIAL_ABOVE_CAMERA_M as POST_ABOVE_M
 from vgnav.sim.experiments import door_servoing_run
 from vgnav.sim.faults import Blackout
 from vgnav.sim.scenarios import door_scenario, in_door_place, sample_door_starts

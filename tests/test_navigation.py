@@ -14,7 +14,7 @@ from vgnav.language.runtime import Context
 from vgnav.navigation import GoTo
 from vgnav.sim.navigation import navigate
 from vgnav.places.build import build_place_model
-from vgnav.sim.world import FIDUCIAL_ABOVE_CAMERA_M
+from vgnav.sim.sensors import FIDUCIAL_ABOVE_CAMERA_M
 from vgnav.sim.body import run_simulated
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.geometric_sensor import GeometricSensor

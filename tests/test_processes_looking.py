@@ -10,7 +10,7 @@ from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
 from vgnav.language.runtime import instantiate
 from vgnav.processes import LandmarkGeometry, LookingParams, Search, ServoC, Track, features_of
-from vgnav.sim.world import FIDUCIAL_ABOVE_CAMERA_M
+from vgnav.sim.sensors import FIDUCIAL_ABOVE_CAMERA_M
 from vgnav.sim.body import run_simulated
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.geometric_sensor import GeometricSensor

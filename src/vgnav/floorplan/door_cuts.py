@@ -6,15 +6,14 @@ most ``max_door_m`` apart (a k-d tree); :class:`DoorTests` keeps a cut that lies
 at both ends, is locally minimal (the chords parallel to it ``probe_m`` away on either side clearly longer) and
 divides free space into two parts of at least ``min_part_m2``; :func:`openings` groups the parallel cuts of one
 opening into its faces. :func:`slivers` and :func:`without_slivers`: free space too narrow for a robot that touches
-two or more wall ends, made wall for the doorways' tests.
+two or more wall ends, made wall for the doorways' tests. ``params`` are the extraction's
+(:class:`~vgnav.floorplan.landmarks.ExtractionParams`).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
 import numpy as np
 import shapely
 from scipy.spatial import cKDTree
@@ -22,9 +21,6 @@ from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import split
 
 from vgnav.floorplan.model import Doorway
-
-if TYPE_CHECKING:
-    from vgnav.floorplan.landmarks import ExtractionParams
 
 __all__ = ["DoorTests", "openings", "other_face", "slivers", "without_slivers", "parts"]
 
@@ -190,7 +186,7 @@ class DoorTests:
         return [_Cut(float(np.linalg.norm(bk - ak)), ak, bk, int(i), int(j), float(o))
                 for ak, bk, (i, j), o in zip(a[keep], b[keep], pairs[keep], off)]
 
-    def is_door(self, cut: _Cut, params: ExtractionParams) -> bool:
+    def is_door(self, cut: _Cut, params) -> bool:
         """Free space widens on both sides of the cut (the point ``probe_m`` off its midpoint is in free space,
         the chord there along the cut ``widen_factor`` times as long), and the cut divides free space into two
         parts of at least ``min_part_m2``."""
@@ -208,7 +204,7 @@ class DoorTests:
         return len(areas) >= 2 and areas[-2] >= params.min_part_m2
 
 
-def other_face(outline: Polygon, door: Doorway, params: ExtractionParams) -> list:
+def other_face(outline: Polygon, door: Doorway, params) -> list:
     """The face across the wall from a given doorway's posts: outline vertices reached from both posts by the
     same step along the doorway's normal (the wall's thickness, at most ``merge_m``), within 3 cm."""
     verts = np.vstack([np.asarray(r.coords)[:-1] for r in [outline.exterior, *outline.interiors]])
@@ -307,7 +303,7 @@ def parts(geom, min_area_m2: float) -> list[Polygon]:
     return [g for g in getattr(geom, "geoms", [geom]) if g.geom_type == "Polygon" and g.area >= min_area_m2]
 
 
-def openings(cuts, params: ExtractionParams, free=None) -> list[tuple]:
+def openings(cuts, params, free=None) -> list[tuple]:
     """Door cuts (by width) gathered into openings, each its faces (one per face of a thick wall), narrowest
     first. Two cuts are of one opening when they run within ``_PARALLEL_DEG`` of each other and share an end (a
     diagonal and a face), have midpoints within ``merge_m`` (the faces of a thick wall), or, with midpoints

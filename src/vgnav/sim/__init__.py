@@ -28,7 +28,7 @@ _NAMES = {
     "check_noise": "geometric_sensor",
     "RenderedSensor": "rendered_sensor",
     "SimulatedCamera": "sensors", "make_sensor": "sensors", "true_post_height_m": "sensors",
-    "World": "world", "FIDUCIAL_ABOVE_CAMERA_M": "world",
+    "FIDUCIAL_ABOVE_CAMERA_M": "sensors", "World": "world",
     "SimulatedBody": "body",
     "NavigationResult": "navigation", "navigate": "navigation",
     "NavigationSetup": "setup", "navigation_setup": "setup",

@@ -25,7 +25,6 @@ from vgnav.geometry.se3 import se3_inverse
 from vgnav.interfaces import LineObservation, Measurement, PointObservation
 from vgnav.perception.sight import Sight
 from vgnav.perception.sight_kernel import line_of_pixels
-from vgnav.sim.world import World
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = ["CameraModel", "SensorNoise", "MAX_NOISE_PX", "check_noise", "GeometricSensor"]
@@ -89,7 +88,7 @@ class GeometricSensor:
     places are built with (:class:`~vgnav.places.wall_place.WallPlaceParams`).
     """
 
-    world: World
+    world: object  # the World (vgnav.sim.world) the camera is in
     intrinsics: CameraIntrinsics
     max_range_m: float
     noise: SensorNoise = field(default_factory=SensorNoise)
@@ -104,7 +103,7 @@ class GeometricSensor:
                             self.wall_inset_m, self.refine_tol_m)
 
     @classmethod
-    def for_robot(cls, world: World, robot, noise_px: float = 0.0, seed=0) -> "GeometricSensor":
+    def for_robot(cls, world, robot, noise_px: float = 0.0, seed=0) -> "GeometricSensor":
         """The sensor of ``robot``'s camera (its intrinsics and range) in ``world``, with Gaussian pixel
         noise of ``noise_px`` (sigma, px) drawn from a generator seeded with ``seed`` (an int or a sequence
         of ints, as :func:`numpy.random.default_rng` takes), both checked by :func:`check_noise`."""

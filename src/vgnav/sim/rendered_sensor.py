@@ -16,7 +16,6 @@ import numpy as np
 
 from vgnav.interfaces import Measurement
 from vgnav.sim.render import RenderedFrame, Renderer, RenderOptions
-from vgnav.sim.world import World
 from vgnav.vision.detection import line_segments
 
 __all__ = ["DEFAULT_RENDER", "RenderedSensor"]
@@ -29,7 +28,7 @@ class RenderedSensor:
     """Renders ``world`` from the true camera pose and detects its line segments: a measurement with
     ``segments`` and the ``image``, no landmark ids. ``rng`` drives the image noise."""
 
-    world: World
+    world: object  # the World (vgnav.sim.world) the camera renders
     intrinsics: object
     options: RenderOptions = DEFAULT_RENDER
     rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))

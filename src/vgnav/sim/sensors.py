@@ -21,9 +21,15 @@ from vgnav.robot import SENSORS
 from vgnav.sim.geometric_sensor import CameraModel, GeometricSensor, check_noise
 from vgnav.sim.rendered_sensor import DEFAULT_RENDER, RenderedSensor
 from vgnav.sim.render import RenderOptions
-from vgnav.sim.world import FIDUCIAL_ABOVE_CAMERA_M, FRAME_POST_HEIGHT_M
 
-__all__ = ["SENSORS", "SimulatedCamera", "true_post_height_m", "make_sensor", "rendered_recognition"]
+__all__ = ["SENSORS", "FIDUCIAL_ABOVE_CAMERA_M", "FRAME_POST_HEIGHT_M", "SimulatedCamera", "true_post_height_m",
+           "make_sensor", "rendered_recognition"]
+
+FIDUCIAL_ABOVE_CAMERA_M = 0.25
+"""The geometric camera's door fiducials (its doorways' posts, seen as points) sit this far above the robot's optical
+centre, so that their elevation in the image gives their depth (:mod:`vgnav.platform.landmark_geometry`)."""
+FRAME_POST_HEIGHT_M = 0.0
+"""A rendered doorway's posts (its frame's inner edges) are seen where they meet the floor."""
 
 
 def _kind(robot, sensor: str | None) -> str:

@@ -6,10 +6,9 @@ Both are built from a :class:`~vgnav.floorplan.FloorPlan` (today the same one), 
 the map. The world's scene is built as a map is (its walls' floor lines, its doorways' posts, the obstacles'
 edges), from the true plan and the true landmark geometry:
 
-- ``post_height_m``: where the doorways' posts are seen: the geometric camera's fiducials,
-  ``FIDUCIAL_ABOVE_CAMERA_M`` above the robot's optical centre (so their elevation gives their depth), or the
-  rendered door frames' inner edges at the floor (``FRAME_POST_HEIGHT_M``), as the sensor's factory sets it
-  (:func:`vgnav.sim.sensors.true_post_height_m`);
+- ``post_height_m``: where the doorways' posts are seen: the geometric camera's fiducials above the robot's optical
+  centre (so their elevation gives their depth), or the rendered door frames' inner edges at the floor, as the
+  cameras' factory sets it (:func:`vgnav.sim.sensors.true_post_height_m`);
 - ``landmarks``: the extracted landmarks whose ids the geometric camera labels its features with;
 - ``blocks``: panels across door openings, placed at run time; they occlude and obstruct like walls, and the
   robot's map does not know of them.
@@ -26,15 +25,9 @@ from shapely.geometry import LineString
 from vgnav.floorplan import FloorPlan
 from vgnav.geometry.occlusion_kernel import distance_and_inside
 from vgnav.perception.landmark_map import LandmarkMap, edges_of
+from vgnav.sim.sensors import FIDUCIAL_ABOVE_CAMERA_M, true_post_height_m
 
-__all__ = ["FIDUCIAL_ABOVE_CAMERA_M", "FRAME_POST_HEIGHT_M", "World"]
-
-FIDUCIAL_ABOVE_CAMERA_M = 0.25
-"""The geometric camera's door fiducials (its doorways' posts, seen as points) sit this far above the robot's optical
-centre, so that their elevation in the image gives their depth (:mod:`vgnav.platform.landmark_geometry`)."""
-FRAME_POST_HEIGHT_M = 0.0
-"""A rendered doorway's posts (its frame's inner edges) are seen where they meet the floor."""
-
+__all__ = ["World"]
 
 @dataclass
 class World:
@@ -65,7 +58,6 @@ class World:
         each doorway in ``blocked_doors`` (``door:D1``; the robot's map does not know of them). An unknown door id
         is an :class:`~vgnav.errors.ArgumentError` naming ``blocked_doors``."""
         from vgnav.errors import ArgumentError
-        from vgnav.sim.sensors import true_post_height_m
 
         world = cls(plan, post_height_m=true_post_height_m(robot, sensor), landmarks=landmarks)
         known = {d.id for d in world.doors}
