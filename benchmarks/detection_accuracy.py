@@ -2,7 +2,7 @@
 
 Poses: every STEP-th frame of the paper's Fig. 4 runs (wall following) and of door servoing from the door
 sweep's starts (N starts for each of the widths 0.7, 0.9, 1.2 m), all run with the geometric sensor. At each
-pose the rendered camera's image is recognised (:class:`vgnav.sim.rendered_sensor.Recognition`, from scratch:
+pose the rendered camera's image is recognised (:class:`vgnav.perception.recognition.Recognition`, from scratch:
 no tracking) from a believed pose that is
 
 - ``exact``: the true pose (the gate of the default pose uncertainty), or
@@ -31,12 +31,12 @@ from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.io import default_robot_config
 from vgnav.platform.frames import world_T_camera
 from vgnav.sim.experiments import door_servoing_run, door_world, wall_following_run
-from vgnav.perception.recognition import Recognition
+from vgnav.sim.sensors import RecognitionProbe, true_post_height_m
 from vgnav.perception.camera_models import rendered_camera, robot_for_sensor
 from vgnav.sim.scenarios import sample_door_starts
 from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.world import World
-from vgnav.vision.association import PoseUncertainty
+from vgnav.navigation.localization import PoseUncertainty
 
 FIGURE4 = ((-30.0, 1.0), (-120.0, 0.5), (0.0, -1.0), (-90.0, 1.0))
 GEOMETRIC = default_robot_config()
@@ -56,10 +56,9 @@ def believed(rng, x, y, th, mode):
 def recognise(rec, robot, pose, belief, tilt, attend):
     K_off = robot.camera.offset_m
     wTc = world_T_camera(*pose, tilt, K_off)
-    bTc = world_T_camera(*belief, tilt, K_off)
-    rec.follow(lambda: (bTc, 0.0))  # from scratch each frame: no track
+    rec.follow(world_T_camera(*belief, tilt, K_off))  # from scratch each frame: no track
     t = time.perf_counter()
-    m = rec.measure(0.0, wTc, attend)
+    m = rec.measure(wTc, attend)
     return m, wTc, time.perf_counter() - t
 
 
@@ -85,8 +84,7 @@ def wall_frames(robot, args, mode, rng):
         run = wall_following_run(default_robot_config(), h, o)  # the poses: a geometric run
         sc = run.scenario
         world = sc.world
-        rec = Recognition.for_robot(world, robot)
-        rec.uncertainty = EXACT if mode == "exact" else OFF
+        rec = RecognitionProbe(world, robot, uncertainty=EXACT if mode == "exact" else OFF)
         truth_sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
         for _, x, y, th, pan in run.episode.trajectory[::args.step]:  # seen at the rendered robot's tilt
             truth = truth_sensor.true_measurement(0.0, world_T_camera(x, y, th, pan, tilt, robot.camera.offset_m),
@@ -116,8 +114,7 @@ def door_frames(robot, args, mode, rng):
     for width in (0.7, 0.9, 1.2):
         sc = door_world(robot, width)
         starts = sample_door_starts(sc, robot, np.random.default_rng(int(width * 100)), args.door_starts)
-        rec = Recognition.for_robot(sc.world, robot)
-        rec.uncertainty = EXACT if mode == "exact" else OFF
+        rec = RecognitionProbe(sc.world, robot, uncertainty=EXACT if mode == "exact" else OFF)
         truth_sensor = GeometricSensor(sc.world, K, robot.camera.max_range_m)
         for start in starts:
             run = door_servoing_run(GEOMETRIC, start, width, max_time_s=60.0)  # the poses: a geometric run
@@ -150,11 +147,8 @@ def two_doors(robot, n, rng):
     free = near.union(box(0.0, -1.2, 0.1, -0.3)).union(box(0.0, 0.3, 0.1, 1.2)).union(far)
     plan = FloorPlan(free, (Doorway("D1", (0.0, -1.2), (0.0, -0.3)),
                                                       Doorway("D2", (0.0, 0.3), (0.0, 1.2))), name="two doors")
-    from vgnav.sim.rendered_sensor import door_post_height_m
-
-    world = World(plan, post_height_m=door_post_height_m(robot))
-    rec = Recognition.for_robot(world, robot)
-    rec.uncertainty = OFF
+    world = World(plan, post_height_m=true_post_height_m(robot))
+    rec = RecognitionProbe(world, robot, uncertainty=OFF)
     K, tilt = robot.camera.intrinsics, robot.tilt_rad("door_servoing")
     truth_sensor = GeometricSensor(world, K, robot.camera.max_range_m)
     counts = {"right": 0, "ambiguous": 0, "not_found": 0, "wrong": 0}

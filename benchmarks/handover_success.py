@@ -3,10 +3,10 @@ sampled hand-over poses in its source place.
 
 For each map (default: the shared homes 0a1b29db, a13f74d4 and 49a664d9, from ``../shared/maps/houseexpo``
 or, where that is absent, their copies in ``tests/data/maps``) the place model is built once
-(:func:`vgnav.navigation.handover.handover_setup`), and every run set of its door and wall edges (one per
-``(place, task text)``, :func:`~vgnav.navigation.handover.edge_run_sets`) runs from ``--poses`` hand-over
+(:func:`vgnav.sim.handover.handover_setup`), and every run set of its door and wall edges (one per
+``(place, task text)``, :func:`~vgnav.sim.handover.edge_run_sets`) runs from ``--poses`` hand-over
 poses: positions uniform in the source place, heading uniform, seeded ``[crc32(map name), edge index]``,
-1 px of pixel noise on the odd-numbered poses (:func:`~vgnav.navigation.handover.run_edge`). A run succeeds
+1 px of pixel noise on the odd-numbered poses (:func:`~vgnav.sim.handover.run_edge`). A run succeeds
 when the strategy succeeds without contact. ``--max-edges K`` runs a seeded subset of K run sets per map
 (``default_rng(crc32(map name))``; the same edges, and the same poses, as in the full run); ``--strategies``
 keeps only the edges of those strategies (of that subset).

@@ -1,7 +1,7 @@
 """Room-to-room navigation on the default office (issue 5's sweep).
 
 For every ordered pair of rooms (free space cut at every doorway), the trials of
-:mod:`vgnav.navigation.evaluation`: with ``--grid N`` every start ``s`` and goal ``g`` of an N x N grid
+:mod:`vgnav.sim.evaluation`: with ``--grid N`` every start ``s`` and goal ``g`` of an N x N grid
 (N starts in the first room, N goal poses in the second, at least 0.5 m from obstacles), 1 px of pixel
 noise where ``s + g`` is odd; with ``--diagonal N`` (the suite's form) the N trials ``(k, k)``, 1 px of
 noise where ``k`` is odd. Prints per pair the successes, and overall: success rate (noiseless and noisy),

@@ -2,10 +2,10 @@
 
 Over every map of ``../shared/maps/houseexpo`` (the HouseExpo homes) and the TurtleBot3 sandbox
 (``../shared/maps/map_server/tb3_sandbox.yaml``), when ``../shared/maps`` is there (skipped with a message
-otherwise): the first ``--pairs`` start/goal pairs of :func:`vgnav.navigation.evaluation.draw_pairs` for
+otherwise): the first ``--pairs`` start/goal pairs of :func:`vgnav.sim.evaluation.draw_pairs` for
 ``--seed`` (start and goal uniform in the free space shrunk by 0.5 m, at least 3 m apart, in one connected
 part of the free space shrunk by the robot's radius; 1 px of pixel noise on the odd pairs), each navigated
-to its goal ``X,Y`` (:func:`~vgnav.navigation.evaluation.run_map_trial`). The maps run in a process pool
+to its goal ``X,Y`` (:func:`~vgnav.sim.evaluation.run_map_trial`). The maps run in a process pool
 (``--workers``, default 2), the largest first; each worker builds its map's place model once. Prints a
 line per map as it finishes, then the per-map table and the summary (success rate, failure reasons,
 contacts, the odometry-move share, path against the shortest path, wall time) with every failed trial

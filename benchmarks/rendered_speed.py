@@ -3,7 +3,7 @@
 Per frame, over the frames of a navigation (the demo's route, R1 to R3 on the default office, run once with
 the geometric sensor for the poses), every pose seen at the wall-following tilt, at 320 x 240 and
 640 x 480: the median time of rendering the whole image and of line segment detection on it (what a whole
-camera frame costs), and of recognition as a run does it (:class:`~vgnav.sim.rendered_sensor.Recognition`:
+camera frame costs), and of recognition as a run does it (:class:`~vgnav.perception.recognition.Recognition`:
 the frame rendered and detected only in the windows round the predicted features' gates, then associated),
 with the share of the image's pixels it rendered. Then the demo route's wall-clock time with each sensor (the
 rendered one at both sizes), its time per control tick, and the ratios to the geometric run.
@@ -20,7 +20,8 @@ import numpy as np
 
 from vgnav.sim.setup import navigation_setup
 from vgnav.platform.frames import world_T_camera
-from vgnav.perception.camera_models import rendered_camera
+from vgnav.perception.camera_models import rendered_camera, robot_for_sensor
+from vgnav.sim.sensors import RecognitionProbe
 from vgnav.vision.detection import line_segments
 
 START, GOAL = (3.5, 2.5, 0.0), "15,2.5,90"
@@ -30,36 +31,33 @@ class _Shaded(list):
     """The pixels shaded in each frame ``rec``'s camera captured (:attr:`RenderedFrame.pixels_shaded`), read when the
     next frame is captured (or :meth:`flush`), so that no frame is held longer than the sensor holds it."""
 
-    def __init__(self, rec):
+    def __init__(self, camera):
         super().__init__()
-        self._held, capture = [], rec.camera.capture
+        self._held, capture = [], camera.capture
 
         def keep(wTc):
             self.flush()
             self._held.append(capture(wTc))
             return self._held[-1]
-        rec.camera.capture = keep
+        camera.capture = keep
 
     def flush(self):
         while self._held:
             self.append(self._held.pop().pixels_shaded)
 
 
-def _counting(rec):
-    return _Shaded(rec)
-
-
 def frame_costs(poses, size, every):
     from vgnav.io import default_robot_config
 
-    nav = navigation_setup("default", rendered_camera(default_robot_config(), *size), sensor="rendered")
-    rec, robot = nav.sensor, nav.robot
-    renderer = rec.camera._renderer
-    frames = _counting(rec)
+    robot = rendered_camera(robot_for_sensor(default_robot_config(), "rendered"), *size)
+    nav = navigation_setup("default", robot)
+    probe = RecognitionProbe(nav.world, robot, robot_map=nav.robot_map)
+    renderer = probe.camera._renderer
+    frames = _Shaded(probe.camera)
     rng = np.random.default_rng(0)
     t_render, t_detect, t_recognise = [], [], []
     tilt = robot.tilt_rad("wall_following")
-    rec.follow(lambda: (wTc, 0.0))
+    probe.follow(np.eye(4))
     for x, y, th, pan in poses[::every]:
         wTc = world_T_camera(x, y, th, pan, tilt, robot.camera.offset_m)
         t = time.perf_counter()
@@ -68,8 +66,9 @@ def frame_costs(poses, size, every):
         t = time.perf_counter()
         line_segments(img)
         t_detect.append(time.perf_counter() - t)
+        probe.bTc = wTc  # believed where it is (the tracks kept from frame to frame)
         t = time.perf_counter()
-        rec.measure(0.0, wTc)
+        probe.measure(wTc)
         t_recognise.append(time.perf_counter() - t)
     frames.flush()
     shaded = np.mean(frames) / (size[0] * size[1])
@@ -81,7 +80,7 @@ def route_setup(sensor, size=None):
 
     robot = default_robot_config() if size is None else rendered_camera(default_robot_config(), *size)
     nav = navigation_setup("default", robot, sensor=sensor)
-    frames = _counting(nav.sensor) if sensor == "rendered" else []
+    frames = _Shaded(nav.sensor.model) if sensor == "rendered" else []
     return nav, frames, size
 
 
@@ -92,7 +91,7 @@ def route_time(setup):
     nav, frames, size = setup
     if isinstance(frames, _Shaded):
         frames.flush()
-        nav.sensor.rng = nav.sensor.camera.rng = np.random.default_rng(0)
+        nav.sensor.perception.rng = nav.sensor.model.rng = np.random.default_rng(0)
     frames.clear()
     t = time.perf_counter()
     r = nav.navigate(START, GOAL)

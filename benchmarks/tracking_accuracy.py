@@ -1,7 +1,7 @@
 """Moving edges against line segments on the same frames, both against the truth (issue 14).
 
 The demo's route (R1 to R3 on the default office) is run with the rendered camera. At every frame where a
-landmark is tracked (:class:`vgnav.sim.rendered_sensor.Recognition` hands it to :mod:`vgnav.vision.moving_edges`),
+landmark is tracked (:class:`vgnav.perception.recognition.Recognition` hands it to :mod:`vgnav.vision.moving_edges`),
 the same prediction is also detected by line segments in its gate's windows (what recognition does where the
 tracker declines), and both are compared with the noiseless geometric projection from the true pose: a wall
 line's end points (px) and theta (deg), a doorway's posts' floor contacts (px). The tracker's declines are
@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-import vgnav.sim.rendered_sensor as rs
+import vgnav.perception.recognition as rs
 from vgnav.io import default_robot_config
 from vgnav.sim.setup import navigation_setup
 from vgnav.perception.camera_models import rendered_camera
@@ -53,18 +53,19 @@ class Record:
         self.tracked = collections.Counter()
 
 
-def instrument(rec: rs.Recognition, truth: GeometricSensor, out: Record):
-    """Wrap ``rec``'s tracker calls so that each tracked landmark is also detected by the windows and checked."""
+def instrument(camera, rec: rs.Recognition, truth: GeometricSensor, out: Record):
+    """Wrap ``rec``'s tracker calls so that each tracked landmark is also detected by the windows and checked against
+    the ``truth`` of each frame ``camera`` captures (from the true camera pose)."""
     state = {}
-    measure, track, track_line, tracked_pair = rec.measure, rec._track, rs.track_line, rs.tracked_pair
+    capture, track, track_line, tracked_pair = camera.capture, rec._track, rs.track_line, rs.tracked_pair
 
     def track_(landmark_id):  # recognition asks for a landmark's track just before following it
         state["id"] = landmark_id
         return track(landmark_id)
 
-    def measure_(t_s, wTc, attend=None):
-        state["truth"] = truth.true_measurement(t_s, wTc)
-        return measure(t_s, wTc, attend)
+    def capture_(wTc):
+        state["truth"] = truth.true_measurement(0.0, wTc)
+        return capture(wTc)
 
     def track_line_(read, ends, K, gate_px, along_px, *a, **k):
         why = []
@@ -102,7 +103,7 @@ def instrument(rec: rs.Recognition, truth: GeometricSensor, out: Record):
                 out.posts[name] += list(np.linalg.norm(np.asarray(got) - true, axis=1))
         return found
 
-    rec.measure, rec._track = measure_, track_
+    camera.capture, rec._track = capture_, track_
     rs.track_line, rs.tracked_pair = track_line_, tracked_pair_
     return lambda: setattr(rs, "track_line", track_line) or setattr(rs, "tracked_pair", tracked_pair)
 
@@ -123,11 +124,11 @@ def main() -> None:
     w, h = (int(v) for v in args.size.lower().split("x"))
     robot = rendered_camera(default_robot_config(), w, h)
     nav = navigation_setup("default", robot, sensor="rendered", noise_px=args.noise_px)
-    rec = nav.sensor
+    rec = nav.sensor.perception
     # the truth: the rendered world's own geometry (posts at their floor contacts) projected from the true pose
-    truth = GeometricSensor(rec.camera.world, rec.intrinsics, rec.max_range_m)
+    truth = GeometricSensor(nav.world, rec.intrinsics, rec.max_range_m)
     out = Record()
-    restore = instrument(rec, truth, out)
+    restore = instrument(nav.sensor.model, rec, truth, out)
     try:
         r = nav.navigate(START, GOAL)
     finally:

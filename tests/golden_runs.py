@@ -118,7 +118,7 @@ def room_jobs() -> list[tuple]:
 
 
 def room_run(job) -> tuple[str, dict]:
-    """Trial ``(k, k)`` from room ``i`` to room ``j``, as :func:`vgnav.navigation.evaluation.run_trial` runs it."""
+    """Trial ``(k, k)`` from room ``i`` to room ``j``, as :func:`vgnav.sim.evaluation.run_trial` runs it."""
     from vgnav import navigate
     from vgnav.sim.evaluation import trial_poses
     from vgnav.sim.sensors import make_sensor
@@ -205,7 +205,7 @@ def real_jobs() -> list[tuple]:
 
 
 def real_run(job) -> tuple[str, dict]:
-    """Pair ``k`` of seed 0 on a home, as :func:`vgnav.navigation.evaluation.run_map_trial` runs it."""
+    """Pair ``k`` of seed 0 on a home, as :func:`vgnav.sim.evaluation.run_map_trial` runs it."""
     import zlib
 
     from vgnav import navigate

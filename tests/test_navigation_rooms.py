@@ -2,7 +2,7 @@
 
 Rooms are the free space cut at every doorway. Each run starts at a seeded random pose in the first room
 and ends at a seeded random goal pose in the second, both at least 0.5 m from obstacles
-(:mod:`vgnav.navigation.evaluation`, trials (0, 0) without noise and (1, 1) with 1 px); each must
+(:mod:`vgnav.sim.evaluation`, trials (0, 0) without noise and (1, 1) with 1 px); each must
 succeed (within 0.10 m and 5 deg of the goal) with no contact. The 60 runs share the two CI cores (forked
 workers). The larger sweep, 5 x 5 per pair, is ``benchmarks/navigation_sweep.py --grid 5``.
 """

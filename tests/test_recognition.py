@@ -14,11 +14,11 @@ from vgnav.io import default_robot_config
 from vgnav.platform.frames import world_T_camera
 from vgnav.robot import robot_config_from_mapping, robot_config_to_mapping
 from vgnav.sim.experiments import door_servoing_run, door_world, wall_following_run
-from vgnav.interfaces import Proprioception, Reason
-from vgnav.navigation.localization import OdometryLocalization, PoseUncertainty
+from vgnav.interfaces import Reason
+from vgnav.navigation.localization import PoseUncertainty
 from vgnav.perception.camera_models import floor_contact_tilt_rad, rendered_camera, robot_for_sensor
 from vgnav.sim.geometric_sensor import GeometricSensor
-from vgnav.sim.sensors import rendered_recognition, true_post_height_m
+from vgnav.sim.sensors import RecognitionProbe, rendered_recognition, true_post_height_m
 from vgnav.sim.world import World
 
 OFF = PoseUncertainty(sigma_xy_m=0.1, sigma_theta_rad=math.radians(5.0 / 3.0), xy_per_m=0.0, theta_per_m=0.0)
@@ -27,26 +27,6 @@ OFF = PoseUncertainty(sigma_xy_m=0.1, sigma_theta_rad=math.radians(5.0 / 3.0), x
 @pytest.fixture(scope="module")
 def robot():
     return rendered_camera(robot_for_sensor(default_robot_config(), "rendered"), 320, 240)
-
-
-class Recogniser:
-    """The rendered camera of ``world`` and the robot's recognition of it, as a run has them: :meth:`follow` gives it
-    a believed camera pose ``bTc`` held fixed and the odometry driven (``travel_m``, from which the pose's
-    uncertainty grows), :meth:`measure` recognises the frame rendered from the true camera pose ``wTc``."""
-
-    def __init__(self, world, robot, seed=0, uncertainty=None):
-        made = rendered_recognition(world, robot, seed=seed)
-        self.camera, self.rec = made.model, made.perception
-        self.uncertainty = uncertainty
-
-    def follow(self, bTc, travel_m=0.0):
-        self.bTc, self.travel_m = bTc, travel_m
-        self.localization = OdometryLocalization((0.0, 0.0, 0.0), uncertainty=self.uncertainty)
-        self.rec.follow(self.localization, lambda: self.bTc)
-
-    def measure(self, wTc, attend=None):
-        self.localization.predict(Proprioception(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self.travel_m))
-        return self.rec.recognise(0.0, self.camera.capture(wTc), attend)
 
 
 def two_doors_world(robot):
@@ -59,7 +39,7 @@ def two_doors_world(robot):
 
 def recognise(robot, world, pose, belief, attend=None, uncertainty=None):
     tilt = robot.tilt_rad("door_servoing")
-    rec = Recogniser(world, robot, seed=3, uncertainty=uncertainty)
+    rec = RecognitionProbe(world, robot, seed=3, uncertainty=uncertainty)
     rec.follow(world_T_camera(*belief, tilt, robot.camera.offset_m))
     return rec.measure(world_T_camera(*pose, tilt, robot.camera.offset_m), attend)
 
@@ -144,7 +124,7 @@ def test_the_wall_line_is_recognised_within_a_pixel_even_from_a_belief_off_by_a_
     wTc = world_T_camera(*pose, tilt, robot.camera.offset_m)
     want = GeometricSensor(sc.world, robot.camera.intrinsics, 10.0).true_measurement(0.0, wTc).line(sc.wall_id)
     for belief, unc in ((pose, None), ((3.2, -0.2, math.radians(-15.0), 0.0), OFF)):
-        rec = Recogniser(sc.world, robot, seed=1, uncertainty=unc)
+        rec = RecognitionProbe(sc.world, robot, seed=1, uncertainty=unc)
         rec.follow(world_T_camera(*belief, tilt, robot.camera.offset_m))
         got = rec.measure(wTc, {sc.wall_id}).line(sc.wall_id)
         assert got is not None
@@ -255,11 +235,11 @@ def test_landmarks_seen_where_predicted_keep_the_pose_uncertainty_from_growing_w
     world = two_doors_world(robot)
     tilt = robot.tilt_rad("door_servoing")
     wTc = world_T_camera(-3.6, 0.1, math.radians(2.0), 0.0, tilt, robot.camera.offset_m)
-    stale = Recogniser(world, robot, seed=3)
+    stale = RecognitionProbe(world, robot, seed=3)
     stale.follow(wTc, 40.0)
     m = stale.measure(wTc)
     assert m.why_missing("door:D1") == "ambiguous" and m.why_missing("door:D2") == "ambiguous"
-    rec = Recogniser(world, robot, seed=3)
+    rec = RecognitionProbe(world, robot, seed=3)
     rec.follow(wTc)
     for k in range(41):
         rec.travel_m = float(k)
@@ -339,7 +319,7 @@ def test_doorways_are_looked_for_only_while_one_is_attended(robot):
     wall = next(w.id for w in world.walls if abs(w.start[0]) < 1e-6 or abs(w.end[0]) < 1e-6)
     shaded = {}
     for attend in ({wall}, {wall, "door:D1"}):
-        rec = Recogniser(world, robot, seed=3)
+        rec = RecognitionProbe(world, robot, seed=3)
         frames = []
         capture = rec.camera.capture
         rec.camera.capture = lambda wTc: frames.append(capture(wTc)) or frames[-1]
@@ -348,9 +328,9 @@ def test_doorways_are_looked_for_only_while_one_is_attended(robot):
         m = rec.measure(bTc, frozenset(attend))
         shaded[len(attend)] = frames[0].pixels_shaded
         if "door:D1" in attend:
-            assert m.why_missing("door:D1") is None and "door:D1" in rec.rec._tracks
+            assert m.why_missing("door:D1") is None and "door:D1" in rec.recognition._tracks
         else:
-            assert not m.points and not any(k.startswith("door:") for k in rec.rec._tracks)
+            assert not m.points and not any(k.startswith("door:") for k in rec.recognition._tracks)
     assert shaded[1] < shaded[2]
 
 
@@ -361,7 +341,7 @@ def test_a_tracked_doorway_is_found_again_by_moving_edges_on_its_posts(robot):
     from vgnav.vision.association import Gate, depth_gate, tracked_pair
 
     world = two_doors_world(robot)
-    camera = Recogniser(world, robot, seed=1).camera
+    camera = RecognitionProbe(world, robot, seed=1).camera
     K, tilt = robot.camera.intrinsics, robot.tilt_rad("door_servoing")
     found = 0
     for k, pose in enumerate([(-2.5, -0.75, 0.0, 0.0), (-2.0, -0.9, 0.1, 0.0), (-3.0, -1.2, -0.15, 0.1),
@@ -392,7 +372,7 @@ def test_a_doorway_missed_in_the_whole_frame_is_searched_for_again_a_few_frames_
 
     sc = door_world(robot, 0.9)
     tilt = robot.tilt_rad("door_servoing")
-    rec = Recogniser(sc.world, robot, seed=3, uncertainty=OFF)
+    rec = RecognitionProbe(sc.world, robot, seed=3, uncertainty=OFF)
     belief = world_T_camera(-1.2, 0.0, 0.0, 0.0, tilt, robot.camera.offset_m)
     rec.follow(belief)
     away = world_T_camera(-1.2, 0.0, math.radians(70.0), 0.0, tilt, robot.camera.offset_m)

@@ -1,6 +1,6 @@
 """Where landmark fixes are to be had: the last stretch's odometry budget, predicted from the map.
 
-The last stretch to a pose (:class:`~vgnav.navigation.executor.GoTo`)
+The last stretch to a pose (:class:`~vgnav.navigation.goto.GoTo`)
 runs on pose fixes and odometry in between: a doorway's posts within
 ``door_range_m`` give a full fix, as do two wall lines at an angle of at
 least ``min_angle_rad``; one wall line (or parallel ones) fixes the

@@ -2,7 +2,7 @@
 
 A batch is a Monte Carlo study's inner loop: N starts ``(x, y, theta)`` against one wall of one world, each run
 to its end as :func:`~vgnav.sim.episode.run_episode` runs :class:`~vgnav.strategies.wall_following.WallFollowing`
-with a :class:`~vgnav.sim.sensor.GeometricSensor` and a :class:`~vgnav.sim.robot.SimulatedRobot`. It is the same
+with a :class:`~vgnav.sim.geometric_sensor.GeometricSensor` and a :class:`~vgnav.sim.robot.SimulatedRobot`. It is the same
 computation, not a second model of it: each tick calls the functions those classes call,
 
 - the sensor's frame for the attended wall: :func:`~vgnav.perception.sight_kernel.visible_wall_part`, its longest run
@@ -68,7 +68,7 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
                              first_episode: int = 0) -> BatchResult:
     """Follow ``wall_id`` of ``world`` from each start ``(x, y, theta_rad)`` (N, 3), as N single runs would
     (module docstring). ``params``: the strategy's (default the robot's); ``noise_px``: the pixel noise's sigma;
-    ``sensor``: a :class:`~vgnav.sim.sensor.GeometricSensor` whose geometry to use (default the robot's, as
+    ``sensor``: a :class:`~vgnav.sim.geometric_sensor.GeometricSensor` whose geometry to use (default the robot's, as
     :func:`~vgnav.sim.experiments.make_sensor` makes it); ``record``: keep each trajectory; ``first_episode``: the
     index of the first start among a study's episodes (its noise seed, :func:`episode_seed`), for a study run in
     chunks."""

@@ -18,7 +18,7 @@ end in are one run set: they run the same task from the same place):
   :class:`~vgnav.navigation.runs.EdgeRunner` on a fresh simulated
   body, :class:`~vgnav.sim.geometric_sensor.GeometricSensor` on the
   :class:`~vgnav.sim.world.World` of the model's landmarks, the robot's map of the same,
-  :class:`~vgnav.navigation.executor.NavigationParams` defaults: 240 s of
+  :class:`~vgnav.navigation.params.NavigationParams` defaults: 240 s of
   simulated time per strategy, 0.05 m safety margin), with ``RUN_NOISE_PX``
   of pixel noise on the odd-numbered poses and none on the even ones, the
   sensor seeded ``[crc32(map name), edge index, pose index, 1]``.

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.errors import ArgumentError
+from vgnav.interfaces import Measurement, Proprioception
+from vgnav.navigation.localization import OdometryLocalization, PoseUncertainty
 from vgnav.perception.landmark_map import LandmarkMap
 from vgnav.perception.recognition import Recognition
 from vgnav.robot import SENSORS
@@ -23,7 +25,7 @@ from vgnav.sim.rendered_sensor import DEFAULT_RENDER, RenderedSensor
 from vgnav.sim.render import RenderOptions
 
 __all__ = ["SENSORS", "FIDUCIAL_ABOVE_CAMERA_M", "FRAME_POST_HEIGHT_M", "SimulatedCamera", "true_post_height_m",
-           "make_sensor", "rendered_recognition"]
+           "make_sensor", "rendered_recognition", "RecognitionProbe"]
 
 FIDUCIAL_ABOVE_CAMERA_M = 0.25
 """The geometric camera's door fiducials (its doorways' posts, seen as points) sit this far above the robot's optical
@@ -97,3 +99,32 @@ def make_sensor(world, robot, noise_px: float = 0.0, seed=0, fault=None, observe
     if fault is not None:
         made.model = fault(made.model)
     return made
+
+
+class RecognitionProbe:
+    """The rendered camera of ``world`` and the robot's recognition of it, frame by frame from a believed camera pose
+    the caller sets, as a run would have it (for studies of recognition: its accuracy, its speed; its tests).
+
+    :meth:`follow` sets the believed camera pose ``bTc`` (held fixed) and the odometry driven ``travel_m``, from which
+    the pose's uncertainty (``uncertainty``, a :class:`~vgnav.navigation.localization.PoseUncertainty`) grows; it
+    starts the recognition's tracks afresh. :meth:`measure` recognises the frame rendered from the true camera pose
+    ``wTc``. ``camera`` is the :class:`~vgnav.sim.rendered_sensor.RenderedSensor`, ``recognition`` the
+    :class:`~vgnav.perception.recognition.Recognition`; both draw from one generator seeded ``seed``."""
+
+    def __init__(self, world, robot, seed=0, uncertainty: PoseUncertainty | None = None,
+                 options: RenderOptions | None = None, robot_map: LandmarkMap | None = None):
+        made = rendered_recognition(world, robot, seed=seed, options=options, robot_map=robot_map)
+        self.camera, self.recognition = made.model, made.perception
+        self.uncertainty = uncertainty
+        self.follow(np.eye(4))
+
+    def follow(self, bTc: np.ndarray, travel_m: float = 0.0) -> None:
+        self.bTc, self.travel_m = bTc, float(travel_m)
+        self.localization = OdometryLocalization((0.0, 0.0, 0.0), uncertainty=self.uncertainty)
+        self.recognition.follow(self.localization, lambda: self.bTc)
+
+    def measure(self, wTc: np.ndarray, attend=None, t_s: float = 0.0) -> Measurement:
+        """The landmarks (of ``attend``, when given) recognised in the frame from ``wTc``, after ``travel_m`` of
+        odometry."""
+        self.localization.predict(Proprioception(t_s, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, self.travel_m))
+        return self.recognition.recognise(t_s, self.camera.capture(wTc), attend)

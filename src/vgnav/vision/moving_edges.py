@@ -2,7 +2,7 @@
 window round it.
 
 A landmark recognised in the last frames is predicted within a few pixels
-(:class:`~vgnav.sim.rendered_sensor.Recognition` moves the map's prediction by the last innovation). As in ViSP's
+(:class:`~vgnav.perception.recognition.Recognition` moves the map's prediction by the last innovation). As in ViSP's
 moving-edge tracker (vpMe, vpMeLine), it is then found again by looking across its predicted edges only: at
 *sites* along an edge, a profile of grey levels across it, ``gate_px`` either side of the prediction, gives the
 edge as the strongest grey-level step. The edge is the least-squares fit of the sites' steps, outliers (over

@@ -4,7 +4,7 @@
 recognised as a landmark thick (green, with its id), each door post's floor contact (red cross, with the
 doorway's id), and the landmarks looked for and not named with the reason (``not_found``, ``ambiguous``).
 :class:`CameraLog` keeps marked thumbnails at a stride in time for the run's GIF; :class:`FrameWriter`
-writes every camera image as a PNG. Both are observers a :class:`~vgnav.sim.rendered_sensor.Recognition`
+writes every camera image as a PNG. Both are observers a :class:`~vgnav.perception.recognition.Recognition`
 calls each frame.
 """
 
