@@ -19,6 +19,7 @@ import numpy as np
 
 from vgnav.errors import UnderconstrainedTaskError
 from vgnav.geometry.se3 import rot_x, rot_y, rot_z, se3_exp, se3_inverse, transform_points
+from vgnav.servo.gain import AdaptiveGain
 from vgnav.servo.task import ServoTask
 from vgnav.interfaces import Status
 from vgnav.vision.camera import CameraIntrinsics, project_points
@@ -34,6 +35,8 @@ __all__ = [
     "point_features",
     "FreeCameraRun",
     "run_free_camera_ibvs",
+    "largest_gain",
+    "free_camera_summary",
 ]
 
 
@@ -247,3 +250,48 @@ def run_free_camera_ibvs(
         desired_xy=np.array([f.s for f in task.desired]),
         min_margin_px=min_margin,
     )
+
+
+def largest_gain(gain) -> float:
+    """The largest lambda (1/s) a gain gives, at zero error: a constant gain's ``lambda_``, an adaptive
+    one's ``lambda_0``; ``lambda dt`` must stay below 1 (:func:`check_ibvs_setup`)."""
+    return gain.lambda_0 if isinstance(gain, AdaptiveGain) else gain.lambda_
+
+
+def _gain_record(gain):
+    """A constant gain as its lambda, an adaptive one as its three parameters."""
+    if isinstance(gain, AdaptiveGain):
+        return {"lambda_0": gain.lambda_0, "lambda_inf": gain.lambda_inf, "slope_0": gain.slope_0}
+    return gain.lambda_
+
+
+def _rotation_angle_deg(R: np.ndarray) -> float:
+    """The angle of the rotation ``R`` (deg): ``cos(angle) = (trace R - 1) / 2``."""
+    return math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(R) - 1.0) / 2.0))))
+
+
+def free_camera_summary(run: FreeCameraRun, task: ServoTask, offset: StartOffset, wTc_desired: np.ndarray) -> dict:
+    """What ``vgnav servo ibvs`` reports of ``run`` (servoed with ``task`` from ``offset`` off ``wTc_desired``):
+    status and reason, the task's set-up, the error's first and last norm, the median per-step error ratio
+    once the error is below 1e-3 of its start (None unless the run succeeded) beside the ``1 - lambda dt``
+    the discrete law predicts there, and the final pose's error in the desired camera frame."""
+    dcTc = se3_inverse(wTc_desired) @ run.poses[-1]  # the final camera pose in the desired camera frame
+    ratios = run.error_ratios()
+    near_goal = ratios[run.error_norms[1:] < 1e-3 * run.error_norms[0]] if run.succeeded else ratios[:0]
+    return {
+        "status": run.status,
+        "reason": run.reason,
+        "interaction": task.interaction.value,
+        "gain": _gain_record(task.gain),
+        "start": dict(zip(["tx_m", "ty_m", "dz_m", "rx_deg", "ry_deg", "rz_deg"], offset.as_list())),
+        "steps": run.steps,
+        "time_s": run.time_s,
+        "dt_s": run.dt_s,
+        "initial_error": float(run.error_norms[0]),
+        "final_error": float(run.error_norms[-1]),
+        "error_ratio_near_goal": float(np.median(near_goal)) if near_goal.size else None,
+        "expected_ratio": 1.0 - largest_gain(task.gain) * run.dt_s,
+        "min_margin_px": run.min_margin_px,
+        "final_position_error_m": float(np.linalg.norm(dcTc[:3, 3])),
+        "final_rotation_error_deg": _rotation_angle_deg(dcTc[:3, :3]),
+    }

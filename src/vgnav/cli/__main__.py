@@ -1,0 +1,7 @@
+"""``python -m vgnav.cli``: the ``vgnav`` command."""
+
+import sys
+
+from vgnav.cli import main
+
+sys.exit(main())
