@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from vgnav.cli.common import floats, load_robot, output_folder
-from vgnav.cli.flags import add_sensor_flags
+from vgnav.cli.flags import add_noise_flags, add_sensor_flags
 from vgnav.cli.place_setup import build_progress
 from vgnav.cli.simulated_run import goal_xy, run_navigation, summary_lines, write_run_outputs
 from vgnav.figures import DEMO_GOAL, DEMO_START
@@ -20,8 +20,7 @@ def add_parser(subparsers, parents) -> None:
                                           "doorways and a wall following), print a summary and write pictures and "
                                           "data.")
     p.add_argument("--out", default="vgnav-demo", metavar="DIR", help="where to write (default ./vgnav-demo)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    add_noise_flags(p)
     add_sensor_flags(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=run)

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from vgnav.cli.common import Parser
 
-__all__ = ["robot_file_flags", "add_sensor_flags", "add_limit_flags", "add_place_flags"]
+__all__ = ["robot_file_flags", "add_sensor_flags", "add_noise_flags", "add_output_flags", "add_limit_flags",
+           "add_place_flags"]
 
 
 def robot_file_flags() -> Parser:
@@ -25,6 +26,18 @@ def add_sensor_flags(p, frames: bool = True) -> None:
                                                        "640x480); 320x240 renders four times faster")
     if frames:
         p.add_argument("--frames", metavar="DIR", help="write every camera image into DIR as PNG (--sensor rendered)")
+
+
+def add_noise_flags(p, seed_help: str = "seed of the sensor noise (default 0)") -> None:
+    """``--seed`` and ``--noise-px`` (the simulated camera's Gaussian pixel noise), then the sensor flags."""
+    p.add_argument("--seed", type=int, default=0, help=seed_help)
+    p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+
+
+def add_output_flags(p, plot_help: str = "write a picture of the run (.png, .pdf or .svg)") -> None:
+    """``--json`` (one JSON object on stdout) and ``--plot FILE``."""
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--plot", metavar="FILE", help=plot_help)
 
 
 def add_limit_flags(p) -> None:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from vgnav.cli.common import floats, output_path, plot_path, print_json
-from vgnav.cli.flags import add_place_flags, add_sensor_flags
+from vgnav.cli.flags import add_noise_flags, add_output_flags, add_place_flags, add_sensor_flags
 from vgnav.cli.place_setup import navigation_for, place_robot, recorded_map_line
 from vgnav.cli.simulated_run import goal_xy, run_navigation, summary_lines, write_run_outputs
 
@@ -24,8 +24,7 @@ def add_parser(subparsers, parents) -> None:
     p.add_argument("--start", required=True, metavar="X,Y,THETA_DEG")
     p.add_argument("--goal", required=True, help="a landmark id, a place id, or X,Y / X,Y,THETA_DEG")
     p.add_argument("--graph", metavar="FILE", help="a place graph saved by 'vgnav places --save' (JSON or GraphML)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
-    p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    add_noise_flags(p)
     p.add_argument("--block", nargs="+", metavar="DOOR_ID", default=[],
                    help="put a panel across these doorways at run time (the plan does not know)")
     p.add_argument("--max-odometry-m", type=float, default=2.0, metavar="M",
@@ -33,8 +32,7 @@ def add_parser(subparsers, parents) -> None:
     p.add_argument("--max-odometry-along-m", type=float, default=None, metavar="M",
                    help="the longest run on odometry along a wall line in view, which holds the heading and the "
                         f"position across it (default {NavigationParams.max_odometry_along_m:g} m)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--plot", metavar="FILE", help="draw floor, places, plan and executed path")
+    add_output_flags(p, "draw floor, places, plan and executed path")
     p.add_argument("--gif", metavar="FILE", help="animate the run with the camera's view cone (and, rendered, "
                                                   "the camera's images with the features it found)")
     add_sensor_flags(p)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from vgnav.cli.common import camera_outputs, floats, load_robot, modes_text, plot_path, print_json
-from vgnav.cli.flags import add_sensor_flags
+from vgnav.cli.flags import add_noise_flags, add_output_flags, add_sensor_flags
 from vgnav.errors import ArgumentError
 
 __all__ = ["add_parser", "run"]
@@ -24,11 +24,9 @@ def add_parser(subparsers, parents) -> None:
                    help="start pose (default: drawn in the doorway's place with --seed); "
                         "write --start=-2,0.5,10 for a negative x")
     p.add_argument("--width", type=float, default=0.9, metavar="M", help="door width (default 0.9 m)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the start draw and the sensor noise (default 0)")
-    p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    add_noise_flags(p, "seed of the start draw and the sensor noise (default 0)")
     add_sensor_flags(p)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
+    add_output_flags(p)
     p.set_defaults(func=run)
 
 

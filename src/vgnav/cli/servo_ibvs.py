@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from vgnav.cli.common import floats, load_robot, plot_path, print_json
+from vgnav.cli.flags import add_output_flags
 from vgnav.errors import ArgumentError, VgnavError
 
 __all__ = ["add_parser", "run"]
@@ -28,8 +29,7 @@ def add_parser(subparsers, parents) -> None:
     p.add_argument("--depth", type=float, default=1.0, help="desired depth of the target in m (default 1)")
     p.add_argument("--side", type=float, default=0.3, help="side of the square target in m (default 0.3)")
     p.add_argument("--max-steps", type=int, default=3000, help="step budget (default 3000)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
+    add_output_flags(p)
     p.set_defaults(func=run)
 
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from vgnav.cli.common import camera_outputs, load_robot, modes_text, plot_path, print_json
-from vgnav.cli.flags import add_sensor_flags
+from vgnav.cli.flags import add_noise_flags, add_output_flags, add_sensor_flags
 from vgnav.errors import ArgumentError
 from vgnav.figures import FIGURE4_STARTS
 
@@ -26,12 +26,10 @@ def add_parser(subparsers, parents) -> None:
                    help="desired distance (default: the robot file's strategies.wall_distance_m)")
     p.add_argument("--stop-before", type=float, metavar="M",
                    help="stop this far before the end (default: the robot file's strategies.stop_before_m)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise (default 0)")
-    p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+    add_noise_flags(p)
     add_sensor_flags(p)
     p.add_argument("--figure4", action="store_true", help="the four runs of the paper's Fig. 4 on one page (with --plot)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--plot", metavar="FILE", help="write a picture of the run (.png, .pdf or .svg)")
+    add_output_flags(p)
     p.set_defaults(func=run)
 
 

@@ -79,13 +79,8 @@ class GeometricSensor:
     ``rng`` (a seeded ``numpy.random.Generator``) drives the noise and the
     dropped frames, so the same seed gives the same measurements.
 
-    A wall's visible part is found by sight lines to points ``wall_inset_m``
-    off its line into the room: the landmark walls are the floor plan's
-    outline simplified at 3 cm (:mod:`~vgnav.floorplan.landmarks`), which may
-    pass up to that far outside the plan's own free space (a slanted or
-    stepped wall), so points just off the line can lie inside the real wall
-    and every sight line to them would be cut. 4 cm is the inset the wall
-    places are built with (:class:`~vgnav.places.wall_place.WallPlaceParams`).
+    What is in view, and the visible part of each wall, is :class:`~vgnav.perception.sight.Sight`'s
+    (``occlusion_step_m``, ``wall_inset_m`` and ``refine_tol_m`` are its).
     """
 
     world: object  # the World (vgnav.sim.world) the camera is in
