@@ -17,8 +17,7 @@ or ``import vgnav.vision`` loads neither the simulator, nor navigation, nor matp
     result = nav.navigate((3.5, 2.5, math.radians(90)), "door:D1")
 """
 
-import importlib
-
+from vgnav._lazy import lazy_names
 from vgnav._version import __version__
 
 _NAMES = {
@@ -44,13 +43,4 @@ _NAMES = {
 __all__ = [*_NAMES, "__version__"]
 
 
-def __getattr__(name):
-    if name in _NAMES:
-        value = getattr(importlib.import_module(f"vgnav.{_NAMES[name]}"), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'vgnav' has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_NAMES))
+__getattr__, __dir__ = lazy_names("vgnav", _NAMES, globals())

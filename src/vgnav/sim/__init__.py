@@ -12,7 +12,7 @@ on the paper's set-ups (:mod:`~vgnav.sim.scenarios`, :mod:`~vgnav.sim.experiment
 use (PEP 562).
 """
 
-import importlib
+from vgnav._lazy import lazy_names
 
 _NAMES = {
     "Episode": "episode", "run_episode": "episode",
@@ -37,13 +37,4 @@ _NAMES = {
 __all__ = sorted(_NAMES)
 
 
-def __getattr__(name):
-    if name in _NAMES:
-        value = getattr(importlib.import_module(f"vgnav.sim.{_NAMES[name]}"), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'vgnav.sim' has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_NAMES))
+__getattr__, __dir__ = lazy_names("vgnav.sim", _NAMES, globals())
