@@ -164,25 +164,21 @@ def _layered(R):
             for n, d in R.nodes(data=True)}
 
 
-def plot_figure10(G, R, labels, path, title: str, goals=()):
-    """The paper's Fig. 10: the route graph ``R`` (:func:`~vgnav.places.route_gateways.route_graph`) as a diagram,
-    each node named by its places (:func:`node_name`), each edge labelled with its strategy's task expression;
-    door servoing orange, wall following blue. ``goals``: ``(node, text)`` pairs, a dashed edge from a node to a
-    goal the plan reaches on a last stretch (its ``text``)."""
-    from matplotlib.patches import FancyArrowPatch
-
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=FIGURE_SIZES["fig10"])
-    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.03, top=0.92)
+def _route_positions(R, goals):
+    """:func:`_layered`'s positions, and one a column to the right of each goal's node (key ``goal:<text>``)."""
     pos = _layered(R)
     for node, text in goals:
         if node in pos:
             gx, gy = pos[node]
             pos[f"goal:{text}"] = (gx + 1.0, gy)
-    xs = [p[0] for p in pos.values()]
-    ys = [p[1] for p in pos.values()]
-    ax.set_xlim(min(xs) - 0.6, max(xs) + 0.6)
-    ax.set_ylim(min(ys) - 0.6, max(ys) + 0.4)
+    return pos
+
+
+def _draw_strategy_edges(ax, R, pos) -> None:
+    """``R``'s edges as arrows coloured by strategy (door servoing orange, wall following blue), each strategy's
+    task expression written once (one strategy to several gateways: beside its node, between the arrows)."""
+    from matplotlib.patches import FancyArrowPatch
+
     colour = {"door": "tab:orange", "wall": "tab:blue"}
     fans: dict[tuple, list] = {}  # one strategy to several gateways (its end lies in them all): one label
     for u, v, d in R.edges(data=True):
@@ -201,6 +197,12 @@ def plot_figure10(G, R, labels, path, title: str, goals=()):
             at, ha, va = (0.5 * (x0 + x1), 0.5 * (y0 + y1) + 0.1), "center", "bottom"
         ax.text(*at, text.replace(" : ", "\n: "), fontsize=9, ha=ha, va=va, color=c, zorder=4,
                 bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor="none", alpha=0.9))
+
+
+def _draw_goal_edges(ax, goals, pos) -> None:
+    """A dashed arrow from each goal's node to the goal (a box with its text): the last stretch on pose fixes."""
+    from matplotlib.patches import FancyArrowPatch
+
     for node, text in goals:
         key = f"goal:{text}"
         if key not in pos:
@@ -212,6 +214,10 @@ def plot_figure10(G, R, labels, path, title: str, goals=()):
                 ha="center", va="bottom", color="0.35")
         ax.text(x1, y1, wrap(text, 14), fontsize=9, ha="center", va="center", zorder=5,
                 bbox=dict(boxstyle="round,pad=0.4", facecolor="tab:red", alpha=0.25, edgecolor="k"))
+
+
+def _draw_route_nodes(ax, G, R, labels, pos) -> None:
+    """``R``'s nodes named by their places (:func:`node_name`): places in bold squares, gateways in rounded boxes."""
     for n, d in R.nodes(data=True):
         x, y = pos[n]
         kind = d["kind"]
@@ -220,6 +226,24 @@ def plot_figure10(G, R, labels, path, title: str, goals=()):
                 fontweight="bold" if kind == "place" else "normal",
                 bbox=dict(boxstyle="round,pad=0.45" if kind == "gateway" else "square,pad=0.45", facecolor=face,
                           edgecolor="k", lw=1.0))
+
+
+def plot_figure10(G, R, labels, path, title: str, goals=()):
+    """The paper's Fig. 10: the route graph ``R`` (:func:`~vgnav.places.route_gateways.route_graph`) as a diagram,
+    each node named by its places (:func:`node_name`), each edge labelled with its strategy's task expression;
+    door servoing orange, wall following blue. ``goals``: ``(node, text)`` pairs, a dashed edge from a node to a
+    goal the plan reaches on a last stretch (its ``text``)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=FIGURE_SIZES["fig10"])
+    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.03, top=0.92)
+    pos = _route_positions(R, goals)
+    xs = [p[0] for p in pos.values()]
+    ys = [p[1] for p in pos.values()]
+    ax.set_xlim(min(xs) - 0.6, max(xs) + 0.6)
+    ax.set_ylim(min(ys) - 0.6, max(ys) + 0.4)
+    _draw_strategy_edges(ax, R, pos)
+    _draw_goal_edges(ax, goals, pos)
+    _draw_route_nodes(ax, G, R, labels, pos)
     ax.plot([], [], color="tab:orange", lw=2.2, label="door servoing: RelPosition(door, side) : Pass(door)")
     ax.plot([], [], color="tab:blue", lw=2.2, label="wall following: FollowWall(wall, side) : Stop(corner or end)")
     ax.plot([], [], "s", mfc="#fde7c8", mec="k", ms=10, lw=0, label="a place the robot starts or ends in")
