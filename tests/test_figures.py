@@ -9,7 +9,7 @@ import pytest
 from shapely.geometry import Point
 
 from vgnav.cli import main
-from vgnav.figures import FIGURE_NAMES, PaperFigures
+from vgnav.figures import FIG5_DOOR_WIDTH_M, FIGURE_NAMES, PaperFigures, distance_to_line_px, floor_line_uv
 from vgnav.places.horopter import visual_angle
 from vgnav.places.landmark_places import corner_view, door_view, horopter_arc, resolve_landmark, wall_view
 from vgnav.places.route_gateways import route_graph
@@ -67,15 +67,16 @@ def test_help_lists_the_figure_command(capsys):
     assert re.search(r"^    figure\s+the paper's figures", capsys.readouterr().out, flags=re.M)
 
 
-def test_figure_one_name_writes_that_picture_only(tmp_path, capsys):
-    assert main(["figure", "fig4", "--out", str(tmp_path)]) == 0
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig4.png"]
-    assert "fig4.png" in capsys.readouterr().out
-    picture(tmp_path / "fig4.png", FIGURE_SIZES["fig4"], FIGURE_DPI)
+@pytest.mark.parametrize("name", ["fig4", "fig5"])
+def test_figure_one_name_writes_that_picture_only(tmp_path, capsys, name):
+    assert main(["figure", name, "--out", str(tmp_path)]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == [f"{name}.png"]
+    assert f"{name}.png" in capsys.readouterr().out
+    picture(tmp_path / f"{name}.png", FIGURE_SIZES[name], FIGURE_DPI)
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["figure", "fig5"], "invalid choice: 'fig5'"),
+    (["figure", "fig2"], "invalid choice: 'fig2'"),
     (["figure", "all", "--out", "{file}"], "is a file, not a folder"),
     (["places", "default", "--landmark", "D1"], "--landmark: needs --plot FILE"),
     (["places", "default", "--gateways"], "--gateways: needs --plot FILE"),
@@ -217,3 +218,75 @@ def test_route_graph_joins_the_plans_at_their_start_and_labels_each_edge(paper):
         assert d["place"] in R.nodes[u]["places"]  # the strategy leaves one of the node's places
     texts = [d["text"] for *_, d in R.edges(data=True)]
     assert "FollowWall(wall:W34, left) : Stop(corner:C24)" in texts
+
+
+def true_view(world, robot, pair, view):
+    """The geometric camera's exact projection of the world from the view's pose (pan 0, the pair's tilt)."""
+    from vgnav.platform.frames import world_T_camera
+    from vgnav.sim.geometric_sensor import GeometricSensor
+
+    wTc = world_T_camera(*view.pose, 0.0, pair.tilt_rad, robot.camera.offset_m)
+    return GeometricSensor(world, pair.intrinsics, 10.0).true_measurement(0.0, wTc)
+
+
+def test_fig3_the_line_recognised_in_the_desired_view_lies_on_s_d_and_initially_off_it(paper):
+    from vgnav.sim.scenarios import wall_scenario
+
+    robot, pair = paper.camera_robot, paper.figure3_pair()
+    sc = wall_scenario(distance_m=robot.strategies.wall_distance_m, post_height_m=robot.camera.height_m)
+    assert pair.landmark_id == sc.wall_id
+    # s_d drawn where the wall/floor line is imaged from the desired pose
+    exact = true_view(sc.world, robot, pair, pair.desired).line(sc.wall_id)
+    assert distance_to_line_px(exact.ends_uv, pair.desired_uv).max() < 0.01
+    initial, desired = (v.measurement.line(sc.wall_id) for v in (pair.initial, pair.desired))
+    assert initial is not None and desired is not None
+    assert distance_to_line_px(desired.ends_uv, pair.desired_uv).max() < 1.5
+    assert distance_to_line_px(initial.ends_uv, pair.desired_uv).max() > 30.0  # the initial view differs
+    exact0 = true_view(sc.world, robot, pair, pair.initial).line(sc.wall_id)
+    assert distance_to_line_px(initial.ends_uv, exact0.ends_uv).max() < 1.5  # and is recognised right
+    for view, ln in ((pair.initial, initial), (pair.desired, desired)):
+        # the detector's whole-image segments hold one along the recognised line
+        along = [distance_to_line_px(seg.reshape(2, 2), ln.ends_uv).max() for seg in view.segments]
+        assert min(along) < 1.5
+        assert view.measurement.image.shape == (pair.intrinsics.height_px, pair.intrinsics.width_px, 3)
+    d = distance_to_line_px(desired.ends_uv, pair.desired_uv).max()
+    assert f"within {d:.2f} px of s_d" in paper.caption("fig3").vgnav
+
+
+def test_fig5_both_posts_are_recognised_in_both_views_and_on_s_d_at_the_setpoint(paper):
+    from vgnav.places.horopter import door_visual_angles
+    from vgnav.sim.experiments import door_world
+    from vgnav.sim.scenarios import in_door_place
+    from vgnav.strategies.door_servoing import DoorServoing
+
+    robot, pair = paper.camera_robot, paper.figure5_pair()
+    sc = door_world(robot, FIG5_DOOR_WIDTH_M)
+    x, y, _ = pair.initial.pose
+    assert in_door_place(sc, x, y, robot.strategies.min_visual_angle_rad, door_visual_angles(robot)[0])
+    for view in (pair.initial, pair.desired):
+        posts = [view.measurement.point(sc.door_id, i) for i in range(2)]
+        assert None not in posts
+        found = np.array([p.uv for p in posts])
+        exact = true_view(sc.world, robot, pair, view)
+        want = np.array([exact.point(sc.door_id, i).uv for i in range(2)])
+        assert np.linalg.norm(found - want, axis=1).max() < 1.5
+        off = np.linalg.norm(found - pair.desired_uv, axis=1)
+        assert off.max() < 1.5 if view is pair.desired else off.min() > 50.0
+    setpoint = DoorServoing.on_robot(sc.door_id, FIG5_DOOR_WIDTH_M, robot).setpoint_distance_m
+    assert pair.desired.pose == (-setpoint, 0.0, 0.0)
+    d = np.linalg.norm(np.array([p.uv for p in pair.desired.measurement.points]) - pair.desired_uv, axis=1).max()
+    assert f"within {d:.2f} px of s_d" in paper.caption("fig5").vgnav
+
+
+def test_floor_line_uv_clips_the_line_to_the_image_below_the_horizon():
+    from vgnav.vision.camera import CameraIntrinsics
+
+    K = CameraIntrinsics(640, 480, 500.0, 500.0, 320.0, 240.0)
+    tilt = math.atan(0.2)  # the horizon at v = 240 - 500 * 0.2 = 140
+    c, s = math.cos(math.radians(-60.0)), math.sin(math.radians(-60.0))
+    ends = floor_line_uv(0.1, math.radians(-60.0), K, tilt)
+    np.testing.assert_allclose(K.to_normalized(ends) @ [c, s], 0.1, atol=1e-12)  # on the line
+    # it meets the horizon at x = (0.1 + 0.2 s) / c and the right edge (x = 0.64) at y = (0.1 - 0.64 c) / s
+    want = K.to_pixels(np.array([[(0.1 + 0.2 * s) / c, -0.2], [0.64, (0.1 - 0.64 * c) / s]]))
+    np.testing.assert_allclose(ends[np.argsort(ends[:, 0])], want, atol=1e-9)
+    assert np.isnan(floor_line_uv(-0.5, math.pi / 2, K, tilt)).all()  # a row above the horizon: no floor

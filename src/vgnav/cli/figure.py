@@ -1,5 +1,6 @@
-"""``vgnav figure``: the paper's figures (4, 6-10) drawn on the default office, each as the paper lays it
-out (:class:`~vgnav.figures.PaperFigures`), and with ``all`` an index page with their captions."""
+"""``vgnav figure``: the paper's figures (3-10) drawn as the paper lays them out (:class:`~vgnav.figures.PaperFigures`):
+the rendered camera's views (3, 5), wall following (4), the default office's places, run and place graph (6-10);
+with ``all`` an index page with their captions."""
 
 from __future__ import annotations
 
@@ -11,15 +12,19 @@ __all__ = ["add_parser", "run"]
 
 def add_parser(subparsers, parents) -> None:
     """``parents`` unused: the figures are the packaged robot's."""
-    p = subparsers.add_parser("figure", help="the paper's figures (4, 6-10) on the default office, each as the paper "
+    from vgnav.figures import FIGURE_NAMES
+
+    p = subparsers.add_parser("figure", help="the paper's figures (3-10) on the default office, each as the paper "
                                              "lays it out",
-                              description="Draw one of the paper's figures on the embedded office (fig4: wall following "
-                                          "from four headings; fig6: a doorway's places; fig7: a corner's; fig8: a run, "
-                                          "door then wall to a corner; fig9: the gateways; fig10: the place graph) into "
-                                          "DIR/NAME.png; 'all' draws them all and writes DIR/index.html with their "
-                                          "captions.")
-    p.add_argument("name", metavar="NAME", choices=["fig4", "fig6", "fig7", "fig8", "fig9", "fig10", "all"],
-                   help="fig4, fig6, fig7, fig8, fig9, fig10 or all")
+                              description="Draw one of the paper's figures into DIR/NAME.png (fig3: the rendered "
+                                          "camera's initial and desired view of the wall/floor line; fig4: wall "
+                                          "following from four headings; fig5: the initial and desired view of a "
+                                          "doorway; on the embedded office, fig6: a doorway's places; fig7: a "
+                                          "corner's; fig8: a run, door then wall to a corner; fig9: the gateways; "
+                                          "fig10: the place graph); 'all' draws them all and writes DIR/index.html "
+                                          "with their captions.")
+    p.add_argument("name", metavar="NAME", choices=[*FIGURE_NAMES, "all"],
+                   help=f"{', '.join(FIGURE_NAMES)} or all")
     p.add_argument("--out", default="vgnav-figures", metavar="DIR",
                    help="where to write (default ./vgnav-figures, made if missing)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar on stderr while the places build")

@@ -28,8 +28,9 @@ def index_html(entries, title: str = "vgnav: the paper's figures") -> str:
         "</head><body>",
         f"<h1>{e(title)}</h1>",
         "<p>J. Kosecka, <i>Visually guided navigation</i>, Robotics and Autonomous Systems 21 (1997) 37-50: its "
-        "figures made by <code>vgnav figure NAME</code> on vgnav's embedded office floor plan "
-        "(<code>vgnav figure all</code> writes this page).</p>",
+        "figures made by <code>vgnav figure NAME</code>: the rendered camera's views (Figs. 3 and 5) and wall "
+        "following (Fig. 4) on the paper's set-ups, the places, a run and the place graph (Figs. 6-10) on vgnav's "
+        "embedded office floor plan (<code>vgnav figure all</code> writes this page).</p>",
         "<ul>" + "".join(f'<li><a href="#{e(name.rsplit(".", 1)[0])}">{e(c.title)}</a></li>' for name, c in entries)
         + "</ul>",
     ]

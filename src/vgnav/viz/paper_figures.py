@@ -1,4 +1,5 @@
-"""The paper's figures as it lays them out (Figs. 4, 6-10), drawn from what :mod:`vgnav.figures` computes.
+"""The paper's figures as it lays them out (Figs. 3-10), drawn from what :mod:`vgnav.figures` computes (Figs. 3 and
+5, camera views, by :mod:`vgnav.viz.camera_figures`).
 
 Each picture has a fixed size (``FIGURE_SIZES``, inches, at ``DPI``), so a
 figure's PNG is always the same number of pixels.
@@ -12,14 +13,26 @@ import numpy as np
 
 from vgnav.viz.landmark_plots import (DOOR_COLOURS, WALL_COLOURS, draw_gateways, draw_plan, draw_region, finish,
                                       map_axes, place_name, plot_landmark, wrap)
+from vgnav.viz.camera_figures import plot_camera_views
 from vgnav.viz.run_plots import _plt, draw_view_cone
 
-__all__ = ["FIGURE_SIZES", "DPI", "plot_figure4", "plot_figure6", "plot_figure7", "plot_figure8", "plot_figure9",
-           "plot_figure10", "node_name"]
+__all__ = ["FIGURE_SIZES", "DPI", "plot_figure3", "plot_figure4", "plot_figure5", "plot_figure6", "plot_figure7",
+           "plot_figure8", "plot_figure9", "plot_figure10", "node_name"]
 
 DPI = 100
-FIGURE_SIZES = {"fig4": (12.0, 8.0), "fig6": (12.0, 8.0), "fig7": (12.0, 8.0), "fig8": (12.0, 8.0),
-                "fig9": (16.0, 9.0), "fig10": (16.0, 6.0)}
+FIGURE_SIZES = {"fig3": (14.0, 6.4), "fig4": (12.0, 8.0), "fig5": (14.0, 6.4), "fig6": (12.0, 8.0),
+                "fig7": (12.0, 8.0), "fig8": (12.0, 8.0), "fig9": (16.0, 9.0), "fig10": (16.0, 6.0)}
+
+
+def plot_figure3(panels, path, title: str):
+    """The paper's Fig. 3: the initial and desired views of the wall/floor line (``panels``, two
+    :class:`~vgnav.viz.camera_figures.CameraPanel`), side by side."""
+    plot_camera_views(panels, path, title, FIGURE_SIZES["fig3"], DPI)
+
+
+def plot_figure5(panels, path, title: str):
+    """The paper's Fig. 5: the initial and desired views of a doorway (``panels``), side by side."""
+    plot_camera_views(panels, path, title, FIGURE_SIZES["fig5"], DPI)
 
 
 def plot_figure4(runs, path, title: str | None = None):
