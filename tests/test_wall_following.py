@@ -236,7 +236,7 @@ def test_positivity_holds_on_every_image_law_tick_of_the_figure4_runs(robot):
 
 @pytest.mark.parametrize("side", ["right", "left"])
 def test_the_compiled_tick_law_is_the_servo_task(robot, side):
-    """The tick's written-out law (wall_following_kernel.image_law_w) gives ServoTask's command: ``w``, the task
+    """The tick's law (wall_following_tick.image_law, compiled) gives ServoTask's command: ``w``, the task
     error, ``C L(s) J_w`` and the positivity, on lines far from and near the desired one, both sides; and the
     compiled relative pose agrees with the back-projection of the platform's floor functions."""
     from vgnav.platform.floor import floor_line_from_image_line, floor_points_from_image
@@ -250,7 +250,7 @@ def test_the_compiled_tick_law_is_the_servo_task(robot, side):
         s = st.s_d + rng.normal(0, [0.2, 0.6])
         v = float(rng.uniform(0.0, 0.3))
         want = st.image_law(s, v)
-        w, e, clj, positive = kernel.image_law_w(st.kernel_params, float(s[0]), float(s[1]), v)
+        w, e, clj, positive = kernel.image_law(st.constants, float(s[0]), float(s[1]), v)
         assert w == pytest.approx(float(want.u[0]), rel=1e-12, abs=1e-12)
         assert e == pytest.approx(float(want.task_error[0]), rel=1e-12, abs=1e-12)
         assert clj == pytest.approx(float(want.CLJ[0, 0]), rel=1e-12, abs=1e-12) and positive == want.positive
@@ -294,3 +294,34 @@ def _line_through(xy):
     from vgnav.vision.lines import line_through_image_points
 
     return line_through_image_points(xy[0], xy[1])
+
+
+def test_the_compiled_tick_is_the_plain_tick(robot, monkeypatch):
+    """The compiled tick (wall_following_kernel) and the plain one (wall_following_tick, run from Python on the same
+    records) give the same state, search plan and step, tick by tick, over a Fig. 4 run with pixel noise through
+    every mode (search, image, pose, odometry, the finish)."""
+    from vgnav.sim.experiments import wall_following_run
+    from vgnav.sim.faults import Blackout
+    from vgnav.strategies import wall_following as wf
+    from vgnav.strategies import wall_following_tick as plain
+
+    compiled_tick, compared, kinds = wf.kernel.wall_following_tick, [], set()
+
+    def both(P, S, plan, search, pro, cap, line, pending, out):
+        S2, plan2, out2 = S.copy(), plan.copy(), out.copy()
+        compiled_tick(P, S, plan, search, pro, cap, line, pending, out)
+        plain.wall_following_tick(P, S2, plan2, search, pro, cap, line, pending, out2)
+        for name in S.dtype.names:
+            assert S2[name] == pytest.approx(S[name], rel=1e-12, abs=1e-12, nan_ok=True), name
+        for name in out.dtype.names:
+            assert out2[name] == pytest.approx(out[name], rel=1e-12, abs=1e-12, nan_ok=True), name
+        assert np.allclose(plan2.setpoints, plan.setpoints) and plan2.k == plan.k
+        compared.append(1)
+        kinds.add(int(out.kind))
+
+    monkeypatch.setattr(wf.kernel, "wall_following_tick", both)
+    r = wall_following_run(robot, -120.0, 0.5, noise_px=1.0, seed=3)
+    assert r.episode.status == "succeeded" and len(compared) == r.episode.steps + 1
+    dark = wall_following_run(robot, -30.0, 1.0, fault=lambda camera: Blackout(camera, 10.0))  # coast, then search
+    assert dark.episode.status == "failed" and dark.episode.reason == "features_lost"
+    assert kinds == {0, 1, 2, 3}  # following, finishing, coasting and search ticks compared

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import astuple, dataclass, fields
 
-__all__ = ["Command", "STOP", "Proprioception", "limited_rates", "applied_base_rates"]
+import numpy as np
+
+__all__ = ["Command", "STOP", "Proprioception", "PROPRIOCEPTION", "limited_rates", "applied_base_rates"]
 
 
 @dataclass(frozen=True)
@@ -31,6 +33,16 @@ class Proprioception:
     v_m_s: float
     w_rad_s: float
     travel_m: float
+
+    def record(self):
+        """This proprioception as a :data:`PROPRIOCEPTION` record (the compiled ticks' form: fields by name)."""
+        r = np.zeros(1, PROPRIOCEPTION).view(np.recarray)[0]
+        r.t_s, r.odom_x_m, r.odom_y_m, r.odom_theta_rad, r.pan_rad, r.v_m_s, r.w_rad_s, r.travel_m = astuple(self)
+        return r
+
+
+PROPRIOCEPTION = np.dtype([(f.name, "f8") for f in fields(Proprioception)])
+""":class:`Proprioception` as a record's fields, the same names in the same order."""
 
 
 def limited_rates(v_now, w_now, v_cmd, w_cmd, max_v, max_w, max_accel, max_turn_accel, dt_s):

@@ -7,7 +7,8 @@
   ``v dt sinc(d / 2)`` (``sinc(x) = sin(x) / x``) and direction ``theta + d / 2``: ``theta' = theta + d``,
   ``x' = x + v dt sinc(d/2) cos(theta + d/2)``, ``y' = y + v dt sinc(d/2) sin(theta + d/2)``. This equals
   ``x + v (sin(theta') - sin(theta)) / w`` etc., and stays exact and well conditioned down to ``w = 0``.
-- The base's limit law, :func:`vgnav.interfaces.motion.limited_rates`, compiled.
+- The base's limit law, :func:`vgnav.interfaces.motion.limited_rates`, and the pan head's,
+  :func:`vgnav.platform.pan_head.pan_rate_towards`, compiled.
 """
 
 from __future__ import annotations
@@ -17,22 +18,19 @@ import math
 import numpy as np
 from numba import njit
 
+from vgnav.geometry.kernels import compiled
 from vgnav.interfaces import motion
+from vgnav.platform import camera_axes, kinematics, pan_head
 
-__all__ = ["base_R_camera_rows", "base_R_camera", "camera_pose", "camera_pose_into", "unicycle_step", "limited_rates"]
+__all__ = ["base_R_camera_rows", "base_R_camera", "camera_pose", "camera_pose_into", "unicycle_step", "limited_rates",
+           "pan_rate_towards", "platform_jacobian_columns"]
 
-limited_rates = njit(cache=True)(motion.limited_rates)
+limited_rates = compiled(motion.limited_rates)
 """:func:`vgnav.interfaces.motion.limited_rates`, compiled (the simulated robot's and the kernels')."""
 
 
-@njit(cache=True)
-def base_R_camera_rows(pan_rad: float, tilt_rad: float):
-    """``bRc`` as nine floats, row by row (the kernels' form: no array to allocate)."""
-    cp, sp = math.cos(pan_rad), math.sin(pan_rad)
-    ct, st = math.cos(tilt_rad), math.sin(tilt_rad)
-    return (sp, -st * cp, ct * cp,  # columns x_c, y_c, z_c
-            -cp, -st * sp, ct * sp,
-            0.0, -ct, -st)
+base_R_camera_rows = compiled(camera_axes.base_R_camera_rows)
+""":func:`vgnav.platform.camera_axes.base_R_camera_rows`, compiled."""
 
 
 @njit(cache=True)
@@ -74,3 +72,11 @@ def unicycle_step(x_m: float, y_m: float, theta_rad: float, v_m_s: float, w_rad_
     chord = v_m_s * dt_s * (math.sin(half) / half if half != 0.0 else 1.0)  # v dt sinc(d / 2)
     mid = theta_rad + 0.5 * d
     return x_m + chord * math.cos(mid), y_m + chord * math.sin(mid), theta_rad + d
+
+
+pan_rate_towards = compiled(pan_head.pan_rate_towards)
+""":func:`vgnav.platform.pan_head.pan_rate_towards`, compiled."""
+
+
+platform_jacobian_columns = compiled(kinematics.platform_jacobian_columns)
+""":func:`vgnav.platform.kinematics.platform_jacobian_columns`, compiled."""

@@ -19,11 +19,13 @@ it. Image-space laws reach the inputs through the task function
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
+import numpy as np
 
 __all__ = [
     "PLATFORM_INPUTS",
+    "platform_jacobian_columns",
     "camera_screw",
     "platform_jacobian",
     "inputs_from_screw",
@@ -32,29 +34,28 @@ __all__ = [
 PLATFORM_INPUTS = ("v", "w", "pan_rate")
 
 
-def platform_jacobian(pan_rad: float, tilt_rad: float, offset_m) -> np.ndarray:
-    """``J`` (6 x 3) with ``T_cam = J [v, w, w_c]^T``.
+def platform_jacobian_columns(pan_rad: float, tilt_rad: float, dx_m: float, dy_m: float):
+    """The columns ``(J_v, J_w, J_c)`` of the platform Jacobian (each six floats of the camera screw per unit
+    input), the law every user of ``J`` calls (compiled for the kernels by :mod:`vgnav.platform.kernels`):
 
-    Columns: ``dT/dv = [sin psi, -cos psi sin phi, cos psi cos phi, 0, 0, 0]``,
+    ``dT/dv = [sin psi, -cos psi sin phi, cos psi cos phi, 0, 0, 0]``,
     ``dT/dw = [-b_w, -a_w sin phi, a_w cos phi, 0, -cos phi, -sin phi]`` with
     ``a_w = -cos(psi) dy + sin(psi) dx``, ``b_w = sin(psi) dy + cos(psi) dx``,
     ``dT/dw_c = [0, 0, 0, 0, -cos phi, -sin phi]``.
     """
-    dx, dy = float(offset_m[0]), float(offset_m[1])
-    cp, sp = np.cos(pan_rad), np.sin(pan_rad)
-    ct, st = np.cos(tilt_rad), np.sin(tilt_rad)
-    a_w = -cp * dy + sp * dx
-    b_w = sp * dy + cp * dx
-    return np.array(
-        [
-            [sp, -b_w, 0.0],
-            [-cp * st, -a_w * st, 0.0],
-            [cp * ct, a_w * ct, 0.0],
-            [0.0, 0.0, 0.0],
-            [0.0, -ct, -ct],
-            [0.0, -st, -st],
-        ]
-    )
+    cp, sp = math.cos(pan_rad), math.sin(pan_rad)
+    ct, st = math.cos(tilt_rad), math.sin(tilt_rad)
+    a_w = -cp * dy_m + sp * dx_m
+    b_w = sp * dy_m + cp * dx_m
+    return ((sp, -cp * st, cp * ct, 0.0, 0.0, 0.0),
+            (-b_w, -a_w * st, a_w * ct, 0.0, -ct, -st),
+            (0.0, 0.0, 0.0, 0.0, -ct, -st))
+
+
+def platform_jacobian(pan_rad: float, tilt_rad: float, offset_m) -> np.ndarray:
+    """``J`` (6 x 3) with ``T_cam = J [v, w, w_c]^T``: :func:`platform_jacobian_columns` as a matrix."""
+    return np.array(platform_jacobian_columns(float(pan_rad), float(tilt_rad), float(offset_m[0]),
+                                              float(offset_m[1]))).T.copy()
 
 
 def camera_screw(v_m_s, w_rad_s, pan_rate_rad_s, pan_rad, tilt_rad, offset_m) -> np.ndarray:

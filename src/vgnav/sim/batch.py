@@ -26,9 +26,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.interfaces import Reason, Status
-from vgnav.sim.batch_kernel import TIMEOUT, episode
+from vgnav.sim.batch_kernel import OUTCOME, SCENE, TIMEOUT, episode
 from vgnav.sim.robot import limits_of
-from vgnav.strategies import wall_following_kernel as kernel
+from vgnav.interfaces.motion import PROPRIOCEPTION
+from vgnav.strategies import wall_records
+from vgnav.strategies.wall_records import LINE, REASON_OF, STATUS_OF, STEP, new_state
 
 __all__ = ["BatchResult", "episode_seed", "run_wall_following_batch"]
 
@@ -69,7 +71,7 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
     """Follow ``wall_id`` of ``world`` from each start ``(x, y, theta_rad)`` (N, 3), as N single runs would
     (module docstring). ``params``: the strategy's (default the robot's); ``noise_px``: the pixel noise's sigma;
     ``sensor``: a :class:`~vgnav.sim.geometric_sensor.GeometricSensor` whose geometry to use (default the robot's, as
-    :func:`~vgnav.sim.experiments.make_sensor` makes it); ``record``: keep each trajectory; ``first_episode``: the
+    :func:`~vgnav.sim.sensors.make_sensor` makes it); ``record``: keep each trajectory; ``first_episode``: the
     index of the first start among a study's episodes (its noise seed, :func:`episode_seed`), for a study run in
     chunks."""
     from vgnav.sim.geometric_sensor import GeometricSensor, check_noise
@@ -81,41 +83,41 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
     if sensor.noise.latency_frames or sensor.noise.drop_probability:
         raise ValueError("the batch takes a sensor without latency or dropped frames")
     strategy = WallFollowing(wall_id, robot, params or WallFollowingParams.for_robot(robot))
+    scene = _scene(world, robot, wall_id, sensor, strategy.tilt_rad, max_time_s)
+    scratch = (wall_records.record(LINE), wall_records.record(PROPRIOCEPTION), wall_records.record(STEP))
+    n = len(starts)
+    outcomes = np.zeros(n, OUTCOME).view(np.recarray)
+    trajectories = [] if record else None
+    plan = strategy.search_plan
+    for i, start in enumerate(starts):
+        rows = np.empty((scene.max_ticks + 2, 5)) if record else np.empty((0, 5))
+        rng = np.random.default_rng(episode_seed(seed, first_episode + i))
+        records = (strategy.constants, new_state(), plan.state.copy(), plan.params_record)
+        episode(records, scene, world.obstacle_edges, world.boundary_edges, tuple(float(v) for v in start),
+                float(noise_px), rng, rows, scratch, outcomes[i])
+        if record:
+            trajectories.append(rows[:outcomes[i].rows].copy())
+    status = [STATUS_OF[c] for c in outcomes.status]
+    reasons = [Reason.TIMEOUT if c == TIMEOUT else REASON_OF[c] for c in outcomes.reason]
+    final = np.column_stack([outcomes.x_m, outcomes.y_m, outcomes.theta_rad])
+    return BatchResult(status, reasons, outcomes.steps.copy(), final, outcomes.travel_m.copy(),
+                       outcomes.min_clearance_m.copy(), outcomes.contacts.copy(), trajectories)
+
+
+def _scene(world, robot, wall_id: str, sensor, tilt_rad: float, max_time_s: float):
+    """The :data:`~vgnav.sim.batch_kernel.SCENE` record of ``wall_id`` in ``world`` seen by ``sensor`` at
+    ``tilt_rad``, for ``robot`` and ``max_time_s``."""
     k = next((i for i, wall in enumerate(world.walls) if wall.id == wall_id), None)
     if k is None:
         raise ValueError(f"no wall {wall_id!r} in the world")
-    wall = world.walls[k]
-    off = sensor.wall_inset_m * wall.normal
-    wall_ends = np.array([*world.wall_starts[k, :2], *world.wall_ends[k, :2], world.wall_lengths[k]])
-    K = sensor.intrinsics
-    dt = robot.camera.frame_period_s
-    n_max = int(round(max_time_s / dt))
-    limits = limits_of(robot)
-    cam = np.array([float(v) for v in robot.camera.offset_m])
-    bounds = np.asarray(K.normalized_bounds, float)
-    n = len(starts)
-    codes = np.empty((n, 2))
-    steps = np.empty(n, np.int64)
-    final = np.empty((n, 3))
-    travel, clearance, contacts = np.empty(n), np.empty(n), np.empty(n, np.int64)
-    trajectories = [] if record else None
-    for i, (x, y, th) in enumerate(starts):
-        rows = np.empty((n_max + 2, 5)) if record else np.empty((0, 5))
-        rng = np.random.default_rng(episode_seed(seed, first_episode + i))
-        st, rs, steps[i], *pose, travel[i], clearance[i], contacts[i], written = episode(
-            strategy.kernel_params, kernel.new_state(), strategy.search_plan.state.copy(), strategy.search_plan.param_array,
-            float(x), float(y), float(th), limits, wall_ends, float(wall.start[0]), float(wall.start[1]), float(wall.direction[0]),
-            float(wall.direction[1]), float(off[0]), float(off[1]), world.obstacle_edges, world.boundary_edges,
-            bounds, float(sensor.max_range_m), float(sensor.occlusion_step_m), float(sensor.refine_tol_m), K.fx_px,
-            K.fy_px, K.cx_px, K.cy_px, float(robot.base.radius_m), float(strategy.tilt_rad), cam, n_max,
-            float(noise_px), rng, rows)
-        codes[i] = st, rs
-        final[i] = pose
-        if record:
-            trajectories.append(rows[:written].copy())
-    status = [Status.SUCCEEDED if c == kernel.SUCCEEDED else Status.FAILED for c in codes[:, 0]]
-    reasons = {kernel.NO_REASON: None, kernel.SEARCH_GAVE_UP: Reason.FEATURES_LOST,
-               kernel.NOT_CONVERGING: Reason.NOT_CONVERGING, kernel.STOP_POINT_PASSED: Reason.STOP_POINT_PASSED,
-               TIMEOUT: Reason.TIMEOUT}
-    return BatchResult(status, [reasons[c] for c in codes[:, 1]], steps, final, travel, clearance, contacts,
-                       trajectories)
+    wall, K, sc = world.walls[k], sensor.intrinsics, wall_records.record(SCENE)
+    sc.wall_start, sc.wall_end, sc.wall_length_m = world.wall_starts[k, :2], world.wall_ends[k, :2], \
+        world.wall_lengths[k]
+    sc.wall_direction, sc.wall_inset = wall.direction, sensor.wall_inset_m * wall.normal
+    sc.bounds, sc.fx_px, sc.fy_px, sc.cx_px, sc.cy_px = K.normalized_bounds, K.fx_px, K.fy_px, K.cx_px, K.cy_px
+    sc.max_range_m, sc.occlusion_step_m, sc.refine_tol_m = sensor.max_range_m, sensor.occlusion_step_m, \
+        sensor.refine_tol_m
+    sc.tilt_rad, sc.offset_m, sc.radius_m = tilt_rad, [float(v) for v in robot.camera.offset_m], robot.base.radius_m
+    sc.limits, sc.frame_period_s = limits_of(robot), robot.camera.frame_period_s
+    sc.max_ticks = int(round(max_time_s / sc.frame_period_s))
+    return sc

@@ -1,4 +1,9 @@
-"""One episode of a wall-following batch, compiled (numba): :mod:`vgnav.sim.batch`'s closed loop."""
+"""One episode of a wall-following batch, compiled (numba): :mod:`vgnav.sim.batch`'s closed loop.
+
+Its arguments are records (numpy structured scalars, their fields by name): the strategy's (its constants, state,
+search plan and search parameters: :mod:`vgnav.strategies.wall_records`), the :data:`SCENE` (the attended wall, the
+camera, the robot's disc and limits), the obstacles' edges, the start, the noise, and the :data:`OUTCOME` it fills.
+"""
 
 from __future__ import annotations
 
@@ -10,80 +15,128 @@ from numba import njit
 from vgnav.geometry.occlusion_kernel import distance_and_inside
 from vgnav.perception.sight_kernel import floor_stretch_image, line_of_pixels, longest_unoccluded, visible_wall_part
 from vgnav.platform.kernels import camera_pose_into
+from vgnav.sim.robot import LIMITS
 from vgnav.sim.robot_kernel import base_step, odometry
-from vgnav.strategies import wall_following_kernel as kernel
+from vgnav.strategies.wall_following_kernel import wall_following_tick
+from vgnav.strategies.wall_records import StepStatus
 
-__all__ = ["TIMEOUT", "episode"]
+__all__ = ["SCENE", "OUTCOME", "TIMEOUT", "episode"]
 
-TIMEOUT = 4.0  # the batch's status code beyond the strategy's reasons: max_time_s ran out
+TIMEOUT = 4  # the batch's reason code beyond the strategy's (StepReason): max_time_s ran out
+
+SCENE = np.dtype([
+    # the attended wall: its ends, length, direction, and the inset of the sight lines off it into the room
+    ("wall_start", "f8", (2,)), ("wall_end", "f8", (2,)), ("wall_length_m", "f8"), ("wall_direction", "f8", (2,)),
+    ("wall_inset", "f8", (2,)),
+    # the camera: the image's normalized bounds, the intrinsics, its range, the sight's occlusion sampling
+    ("bounds", "f8", (4,)), ("fx_px", "f8"), ("fy_px", "f8"), ("cx_px", "f8"), ("cy_px", "f8"),
+    ("max_range_m", "f8"), ("occlusion_step_m", "f8"), ("refine_tol_m", "f8"),
+    ("tilt_rad", "f8"), ("offset_m", "f8", (3,)),
+    # the robot
+    ("radius_m", "f8"), ("limits", LIMITS), ("frame_period_s", "f8"), ("max_ticks", "i8"),
+])
+"""What an episode sees of its world (:func:`~vgnav.sim.batch.run_wall_following_batch` fills it)."""
+
+OUTCOME = np.dtype([
+    ("status", "i8"), ("reason", "i8"),  # StepStatus and StepReason (or TIMEOUT)
+    ("steps", "i8"),                     # control ticks that commanded the robot
+    ("x_m", "f8"), ("y_m", "f8"), ("theta_rad", "f8"), ("travel_m", "f8"),
+    ("min_clearance_m", "f8"), ("contacts", "i8"), ("rows", "i8"),
+])
+"""How an episode ended, and the rows of its trajectory it wrote."""
 
 
 @njit(cache=True)
-def episode(P, S, plan, plan_params, x, y, theta, limits, wall, sx, sy, dx, dy, ox, oy, edges,
-             boundary, bounds, max_range, step_m, tol_m, fx, fy, cx, cy, radius, tilt, cam, n_max, sigma, rng,
-             rows):
-    """One episode to its end (run_episode's loop); ``rows`` (n_max + 2, 5) filled when it has rows. Returns
-    ``(status, reason, steps, x, y, theta, travel, min_clearance, contacts, rows_written)``."""
-    dt = P[kernel.DT]
+def _clearance(x, y, edges, boundary, radius):
+    """The disc's clearance from the walls (m; negative inside a wall), as the contact log records it."""
+    d, inside = distance_and_inside(x, y, edges, boundary)
+    return (d if inside or d == 0.0 else -d) - radius
+
+
+@njit(cache=True)
+def _camera_frames(scene, x, y, theta, pan, wTc, cTw):
+    """``wTc`` and its inverse ``cTw`` (written in place) of the camera at the base pose and pan."""
+    o = scene.offset_m
+    camera_pose_into(wTc, x, y, theta, pan, scene.tilt_rad, o[0], o[1], o[2])
+    for i in range(3):
+        for j in range(3):
+            cTw[i, j] = wTc[j, i]
+    for i in range(3):
+        cTw[i, 3] = -(wTc[0, i] * wTc[0, 3] + wTc[1, i] * wTc[1, 3] + wTc[2, i] * wTc[2, 3])
+    cTw[3, 0], cTw[3, 1], cTw[3, 2], cTw[3, 3] = 0.0, 0.0, 0.0, 1.0
+
+
+@njit(cache=True)
+def _see_wall(scene, edges, wTc, cTw, sigma, rng, line):
+    """The geometric sensor's frame of the attended wall into the ``line`` record: its visible part, the longest
+    run of it clear of the obstacles, its image, pixel noise on its ends (in the single sensor's order of draws)
+    and the line through them."""
+    line.seen = False
+    s, e, u, n = scene.wall_start, scene.wall_end, scene.wall_direction, scene.wall_inset
+    t0, t1 = visible_wall_part(cTw, s[0], s[1], e[0], e[1], scene.wall_length_m, wTc[0, 3], wTc[1, 3], wTc[2, 3],
+                               scene.bounds, 1e-3, scene.max_range_m)
+    if math.isnan(t0):
+        return
+    ok, t0, t1 = longest_unoccluded(wTc[0, 3], wTc[1, 3], s[0], s[1], u[0], u[1], n[0], n[1], t0, t1, edges,
+                                    scene.occlusion_step_m, scene.refine_tol_m)
+    if not ok:
+        return
+    uv, xy = line.ends_uv, line.ends_xy
+    rho, theta = floor_stretch_image(cTw, s[0], s[1], u[0], u[1], t0, t1, scene.fx_px, scene.fy_px, scene.cx_px,
+                                     scene.cy_px, uv, xy)
+    if sigma > 0:  # the four ends' noise in the order of the single sensor's (2, 2) draw
+        for i in range(2):
+            for j in range(2):
+                uv[i, j] += rng.normal(0.0, sigma)
+        rho, theta = line_of_pixels(uv, scene.fx_px, scene.fy_px, scene.cx_px, scene.cy_px, xy)
+    line.seen, line.rho, line.theta_rad = True, rho, theta
+
+
+@njit(cache=True)
+def _write_row(rows, outcome, t, x, y, theta, pan):
+    if rows.shape[0] > 0:
+        k = outcome.rows
+        rows[k, 0], rows[k, 1], rows[k, 2], rows[k, 3], rows[k, 4] = t, x, y, theta, pan
+        outcome.rows = k + 1
+
+
+@njit(cache=True)
+def episode(strategy, scene, edges, boundary, start, sigma, rng, rows, scratch, outcome):
+    """One episode to its end (run_episode's loop) from ``start = (x, y, theta)``: ``strategy`` the records
+    ``(constants, state, plan, search)``, ``scratch`` the records ``(line, proprio, step)`` it writes each tick,
+    ``rows`` (max_ticks + 2, 5) filled when it has rows, ``outcome`` filled."""
+    P, S, plan, search = strategy
+    line, pro, out = scratch
+    dt = scene.frame_period_s
+    x, y, theta = start
     x0, y0, th0 = x, y, theta
     pan, v, w, t, travel = 0.0, 0.0, 0.0, 0.0, 0.0
-    min_clear, contacts, touching = math.inf, 0, False
-    line = np.zeros(kernel.LINE_SIZE)
-    pro = np.empty(kernel.PRO_SIZE)
-    out = np.zeros(kernel.O_SIZE)
-    uv, xy = np.empty((2, 2)), np.empty((2, 2))
+    touching = False
     wTc, cTw = np.empty((4, 4)), np.empty((4, 4))
-    record = rows.shape[0] > 0
-    status, reason, steps, written = kernel.FAILED, TIMEOUT, 0, 0
-    for _ in range(n_max + 1):
-        if record:
-            rows[written, 0], rows[written, 1], rows[written, 2], rows[written, 3], rows[written, 4] = t, x, y, theta, pan
-            written += 1
-        # the contact log: the disc's clearance (negative inside a wall)
-        d, inside = distance_and_inside(x, y, edges, boundary)
-        clearance = (d if inside or d == 0.0 else -d) - radius
-        min_clear = min(min_clear, clearance)
+    outcome.status, outcome.reason, outcome.steps, outcome.rows = StepStatus.FAILED, TIMEOUT, 0, 0
+    outcome.min_clearance_m, outcome.contacts = math.inf, 0
+    for _ in range(scene.max_ticks + 1):
+        _write_row(rows, outcome, t, x, y, theta, pan)
+        clearance = _clearance(x, y, edges, boundary, scene.radius_m)  # the contact log
+        outcome.min_clearance_m = min(outcome.min_clearance_m, clearance)
         if clearance < 0 and not touching:
-            contacts += 1
+            outcome.contacts += 1
         touching = clearance < 0
-        # the sensor's frame of the wall
-        camera_pose_into(wTc, x, y, theta, pan, tilt, cam[0], cam[1], cam[2])
-        for i in range(3):
-            for j in range(3):
-                cTw[i, j] = wTc[j, i]
-        for i in range(3):
-            cTw[i, 3] = -(wTc[0, i] * wTc[0, 3] + wTc[1, i] * wTc[1, 3] + wTc[2, i] * wTc[2, 3])
-        cTw[3, 0], cTw[3, 1], cTw[3, 2], cTw[3, 3] = 0.0, 0.0, 0.0, 1.0
-        line[0] = 0.0
-        t0, t1 = visible_wall_part(cTw, wall[0], wall[1], wall[2], wall[3], wall[4], wTc[0, 3], wTc[1, 3], wTc[2, 3],
-                                   bounds, 1e-3, max_range)
-        if not math.isnan(t0):
-            ok, t0, t1 = longest_unoccluded(wTc[0, 3], wTc[1, 3], sx, sy, dx, dy, ox, oy, t0, t1, edges, step_m, tol_m)
-            if ok:
-                rho, th_line = floor_stretch_image(cTw, sx, sy, dx, dy, t0, t1, fx, fy, cx, cy, uv, xy)
-                if sigma > 0:  # the four ends' noise in the order of the single sensor's (2, 2) draw
-                    for i in range(2):
-                        for j in range(2):
-                            uv[i, j] += rng.normal(0.0, sigma)
-                    rho, th_line = line_of_pixels(uv, fx, fy, cx, cy, xy)
-                line[0], line[1], line[2] = 1.0, rho, th_line
-                line[3], line[4], line[5], line[6] = xy[0, 0], xy[0, 1], xy[1, 0], xy[1, 1]
-                line[7], line[8], line[9], line[10] = uv[0, 0], uv[0, 1], uv[1, 0], uv[1, 1]
+        _camera_frames(scene, x, y, theta, pan, wTc, cTw)
+        _see_wall(scene, edges, wTc, cTw, sigma, rng, line)
         # proprioception: odometry from the start, the pan encoder, the applied speeds
-        odom_x, odom_y = odometry(x0, y0, th0, x, y)
-        pro[0], pro[1], pro[2], pro[3], pro[4], pro[5], pro[6], pro[7] = t, odom_x, odom_y, theta - th0, pan, v, w, \
+        pro.odom_x_m, pro.odom_y_m = odometry(x0, y0, th0, x, y)
+        pro.t_s, pro.odom_theta_rad, pro.pan_rad, pro.v_m_s, pro.w_rad_s, pro.travel_m = t, theta - th0, pan, v, w, \
             travel
-        kernel.wall_following_tick(P, S, plan, plan_params, pro, pro, line, False, out)
-        if out[kernel.O_STATUS] != kernel.RUNNING:
-            status, reason = out[kernel.O_STATUS], out[kernel.O_REASON]
+        wall_following_tick(P, S, plan, search, pro, pro, line, False, out)
+        if out.status != StepStatus.RUNNING:
+            outcome.status, outcome.reason = out.status, out.reason
             break
-        steps += 1
-        x, y, theta, pan, _, v, w = base_step(x, y, theta, pan, v, w, out[kernel.O_V], out[kernel.O_W],
-                                              out[kernel.O_PAN], limits, dt)
+        outcome.steps += 1
+        x, y, theta, pan, _, v, w = base_step(x, y, theta, pan, v, w, out.v_m_s, out.w_rad_s, out.pan_rate_rad_s,
+                                              scene.limits, dt)
         t += dt
         travel += abs(v) * dt
     else:
-        if record:
-            rows[written, 0], rows[written, 1], rows[written, 2], rows[written, 3], rows[written, 4] = t, x, y, theta, pan
-            written += 1
-    return status, reason, steps, x, y, theta, travel, min_clear, contacts, written
+        _write_row(rows, outcome, t, x, y, theta, pan)
+    outcome.x_m, outcome.y_m, outcome.theta_rad, outcome.travel_m = x, y, theta, travel

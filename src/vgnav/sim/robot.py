@@ -18,15 +18,24 @@ from vgnav.platform.frames import camera_pose
 from vgnav.robot import RobotConfig
 from vgnav.sim.robot_kernel import base_step, odometry
 
-__all__ = ["RobotState", "SimulatedRobot", "limits_of", "base_step", "odometry"]
+__all__ = ["RobotState", "SimulatedRobot", "LIMITS", "limits_of", "base_step", "odometry"]
 
 
-def limits_of(config: RobotConfig) -> np.ndarray:
-    """The robot's limits as :func:`base_step` takes them: max speed, turn rate, acceleration, turn
-    acceleration, pan min, pan max, pan rate (SI)."""
+LIMITS = np.dtype([("max_speed_m_s", "f8"), ("max_turn_rate_rad_s", "f8"), ("max_accel_m_s2", "f8"),
+                   ("max_turn_accel_rad_s2", "f8"), ("pan_min_rad", "f8"), ("pan_max_rad", "f8"),
+                   ("pan_max_rate_rad_s", "f8")])
+"""The robot's limits as :func:`base_step` takes them (SI)."""
+
+
+def limits_of(config: RobotConfig):
+    """The robot's :data:`LIMITS` record: the base's speed, turn rate and their accelerations, the pan's range and
+    rate."""
     b, p = config.base, config.pan
-    return np.array([b.max_speed_m_s, b.max_turn_rate_rad_s, b.max_accel_m_s2, b.max_turn_accel_rad_s2,
-                     p.min_rad, p.max_rad, p.max_rate_rad_s])
+    r = np.zeros(1, LIMITS).view(np.recarray)[0]
+    r.max_speed_m_s, r.max_turn_rate_rad_s, r.max_accel_m_s2, r.max_turn_accel_rad_s2 = (
+        b.max_speed_m_s, b.max_turn_rate_rad_s, b.max_accel_m_s2, b.max_turn_accel_rad_s2)
+    r.pan_min_rad, r.pan_max_rad, r.pan_max_rate_rad_s = p.min_rad, p.max_rad, p.max_rate_rad_s
+    return r
 
 
 @dataclass

@@ -37,8 +37,9 @@ import numpy as np
 
 from vgnav.interfaces import Command, Proprioception, Status, StrategyStep
 from vgnav.strategies.base import SearchOutcome
-from vgnav.strategies.search_kernel import (DIRECTION, N_SET, SETPOINTS, STARTED, STARTED_T, TURNING, new_plan,
-                                            pan_rate_towards, plan_look, plan_start)
+from vgnav.platform.kernels import pan_rate_towards
+from vgnav.strategies.search_kernel import plan_look, plan_start
+from vgnav.strategies.search_plan import SEARCH, new_plan
 
 __all__ = ["Look", "PanSearch", "SearchParams", "SearchPlan", "pan_rate_towards", "plan_look", "plan_start", "new_plan"]
 
@@ -72,12 +73,17 @@ class SearchParams:
         """What the pan cannot see (rad): the full turn less the pan's range widened by the field of view."""
         return max(0.0, 2.0 * math.pi - ((self.pan_max_rad - self.pan_min_rad) + self.hfov_rad))
 
-    def as_array(self) -> np.ndarray:
-        """The values :func:`plan_look` takes (``step_fov`` NaN for None, ``base_turn_rad`` last)."""
-        return np.array([self.pan_min_rad, self.pan_max_rad, self.hfov_rad,
-                         math.nan if self.step_fov is None else self.step_fov, self.timeout_s,
-                         self.base_turn_rate_rad_s, self.setpoint_tolerance_rad, self.pan_gain_per_s,
-                         self.pan_rate_rad_s, self.base_turn_rad])
+    def record(self):
+        """These parameters as the :data:`~vgnav.strategies.search_plan.SEARCH` record :func:`plan_look` takes
+        (``step_fov`` NaN for None)."""
+        r = np.zeros(1, SEARCH).view(np.recarray)[0]
+        r.pan_min_rad, r.pan_max_rad, r.hfov_rad = self.pan_min_rad, self.pan_max_rad, self.hfov_rad
+        r.step_fov = math.nan if self.step_fov is None else self.step_fov
+        r.timeout_s, r.base_turn_rate_rad_s = self.timeout_s, self.base_turn_rate_rad_s
+        r.setpoint_tolerance_rad, r.pan_gain_per_s, r.pan_rate_rad_s = (self.setpoint_tolerance_rad,
+                                                                       self.pan_gain_per_s, self.pan_rate_rad_s)
+        r.base_turn_rad = self.base_turn_rad
+        return r
 
     @classmethod
     def sweep(cls, robot, rate_rad_s: float, **kw) -> "SearchParams":
@@ -108,53 +114,49 @@ class Look:
 class SearchPlan:
     """Where to look next until the landmark is seen (:mod:`module docstring <vgnav.strategies.search>`);
     ``direction`` (+1: towards ``pan_max_rad``, left; -1: right) is where it looks first, and the way the base
-    turns. Its state is an array (:func:`new_plan`) stepped by the compiled :func:`plan_look`, the one the
+    turns. Its state is a record (:func:`new_plan`) stepped by the compiled :func:`plan_look`, the one the
     strategies' kernels step too."""
 
     def __init__(self, params: SearchParams, direction: float = 1.0):
         self.params = params
-        self.param_array = params.as_array()  # the values plan_look takes
+        self.params_record = params.record()  # the values plan_look takes
         self.state = new_plan(direction)
 
     @property
     def direction(self) -> float:
-        return float(self.state[DIRECTION])
+        return float(self.state.direction)
 
     @direction.setter
     def direction(self, value: float) -> None:
-        self.state[DIRECTION] = value
+        self.state.direction = value
 
     def reset(self) -> None:
         """The landmark was seen: the next look starts afresh (from the pan of then, with a new timeout)."""
-        self.state[STARTED] = 0.0
+        self.state.started = False
 
     @property
     def started(self) -> bool:
-        return bool(self.state[STARTED])
-
-    @property
-    def started_t_s(self) -> float | None:
-        return float(self.state[STARTED_T]) if self.started else None
+        return bool(self.state.started)
 
     @property
     def setpoints(self) -> list[float]:
         """The set-points of the look under way, in order."""
-        return [float(v) for v in self.state[SETPOINTS:SETPOINTS + int(self.state[N_SET])]]
+        return [float(v) for v in self.state.setpoints[:self.state.n_setpoints]]
 
     @property
     def turning(self) -> bool:
-        return bool(self.state[TURNING])
+        return bool(self.state.turning)
 
     def start(self, t_s: float, pan_rad: float) -> Look:
         """Begin at time ``t_s`` (s) from ``pan_rad``: the set-points from there to the first limit, then to the
         other."""
-        return Look(float(plan_start(self.state, self.param_array, float(t_s), float(pan_rad))))
+        return Look(float(plan_start(self.state, self.params_record, float(t_s), float(pan_rad))))
 
     def look(self, t_s: float, pan_rad: float, w_rad_s: float) -> Look | None:
         """Where to look at time ``t_s`` (s), the pan at ``pan_rad`` and the base turning at ``w_rad_s`` (measured,
         rad/s): the next set-point once the pan is within tolerance of this one; after the last, the base's turn
         (if the pan cannot see all round) and the set-points back the other way. None: time is up, give up."""
-        going_on, setpoint, w = plan_look(self.state, self.param_array, float(t_s), float(pan_rad), float(w_rad_s))
+        going_on, setpoint, w = plan_look(self.state, self.params_record, float(t_s), float(pan_rad), float(w_rad_s))
         return Look(setpoint, w) if going_on else None
 
 

@@ -73,22 +73,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.geometry.se2 import rot2
-from vgnav.platform.floor import (
-    floor_plane_in_camera,
-    image_line_of_floor_line,
-)
+from vgnav.interfaces import Command, Proprioception, Reason, Status, StrategyStep
+from vgnav.platform.floor import floor_plane_in_camera, image_line_of_floor_line
 from vgnav.platform.frames import base_R_camera
 from vgnav.platform.kinematics import platform_jacobian
 from vgnav.robot import RobotConfig
 from vgnav.servo import ConstantGain, ServoTask
-from vgnav.interfaces import Command, Proprioception, Reason, Status, StrategyStep
-from vgnav.strategies.base import ProprioceptionHistory
 from vgnav.strategies import wall_following_kernel as kernel
+from vgnav.strategies.base import ProprioceptionHistory
 from vgnav.strategies.search import PanSearch, SearchParams
+from vgnav.strategies.wall_records import (CONSTANTS, LINE, REASON_OF, STATUS_OF, STEER_NAMES, STEP, Phase,
+                                           StepKind, new_state, record)
 from vgnav.vision.features import LineFeature
 
 __all__ = ["WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired_wall_line"]
-
 
 
 @dataclass(frozen=True)
@@ -155,9 +153,13 @@ def desired_wall_line(robot: RobotConfig, params: WallFollowingParams):
 class WallFollowing:
     """Follow ``wall_id`` on its ``side`` at ``distance_m`` to its end; a :class:`~vgnav.interfaces.ports.Strategy`.
 
-    Each :meth:`update` steps the compiled tick (:func:`~vgnav.strategies.wall_following_kernel.wall_following_tick`)
-    on this strategy's ``state`` array, the one a batch of episodes (:mod:`vgnav.sim.batch`) steps per episode;
-    the frame's latency (the capture's proprioception) and the bridge across a doorway gap are read here."""
+    The image law is :attr:`task`, a :class:`~vgnav.servo.ServoTask` on the wall line (a
+    :class:`~vgnav.vision.features.LineFeature` of the virtual pan-0 camera) over the turn rate, its numbers the
+    :attr:`constants` record's. Each :meth:`update` steps the tick
+    (:func:`~vgnav.strategies.wall_following_tick.wall_following_tick`, compiled) on this strategy's records
+    (:mod:`~vgnav.strategies.wall_records`: ``constants``, ``state``, the search's plan); the frame's latency (the
+    capture's proprioception) and the bridge across a doorway gap are read here.
+    """
 
     def __init__(self, wall_id: str, robot: RobotConfig, params: WallFollowingParams | None = None):
         self.wall_id = wall_id
@@ -185,27 +187,26 @@ class WallFollowing:
         self._history = ProprioceptionHistory()
         self._pending: list[str] = []  # walls in line beyond this one (across doorway gaps) to follow on to
         self._bridge_from_m = None      # travel where the last gap was entered (the next wall not yet seen)
-        # the tick is compiled (:mod:`~vgnav.strategies.wall_following_kernel`): its constants, state and output
-        self.kernel_params = kernel.wall_following_params(self)
-        self.state = kernel.new_state()
-        self._out = np.zeros(kernel.O_SIZE)
-        self._line = np.zeros(kernel.LINE_SIZE)
+        self.constants = wall_constants(self)
+        self.state = new_state()
+        self._step_record = record(STEP)
+        self._line = record(LINE)
 
     @property
     def search_plan(self):
-        """The sweep's :class:`~vgnav.strategies.search.SearchPlan` (its state array is stepped by the tick)."""
+        """The sweep's :class:`~vgnav.strategies.search.SearchPlan` (its state record is stepped by the tick)."""
         return self._search.plan
 
     @property
     def phase(self) -> str:
         """``following`` or ``finishing`` (on odometry to the stop point)."""
-        return "finishing" if self.state[kernel.PHASE] == kernel.FINISHING else "following"
+        return "finishing" if self.state.phase == Phase.FINISHING else "following"
 
     @phase.setter
     def phase(self, value: str) -> None:
         if value not in ("following", "finishing"):
             raise ValueError(f"phase must be 'following' or 'finishing', got {value!r}")
-        self.state[kernel.PHASE] = kernel.FINISHING if value == "finishing" else kernel.FOLLOWING
+        self.state.phase = Phase.FINISHING if value == "finishing" else Phase.FOLLOWING
 
     # --- geometry from one measurement ---------------------------------------------------
 
@@ -236,9 +237,9 @@ class WallFollowing:
         the visible part's ends on the floor, base frame, in travel order.
         None when only the line's horizon is in view.
         """
-        (x0, y0), (x1, y1) = line.ends_xy
-        ok, y_e, psi_e, *q = kernel.relative_pose(self.kernel_params, float(line.rho), float(line.theta), float(x0),
-                                                  float(y0), float(x1), float(y1), float(pan_rad))
+        ends = np.ascontiguousarray(line.ends_xy, float)
+        ok, y_e, psi_e, *q = kernel.relative_pose(self.constants, float(line.rho), float(line.theta), ends,
+                                                  float(pan_rad))
         return (y_e, psi_e, np.array(q).reshape(2, 2)) if ok else None
 
     # --- the control law ------------------------------------------------------------------
@@ -246,36 +247,37 @@ class WallFollowing:
     def virtual_line(self, rho: float, theta: float, pan_rad: float) -> np.ndarray:
         """The line ``(rho, theta)`` seen at ``pan_rad`` as the virtual pan-0 camera sees it
         (:func:`~vgnav.platform.floor.virtual_pan_rotation`), in the representation nearest ``s_d``."""
-        return np.array(kernel.virtual_line(self.kernel_params, float(rho), float(theta), float(pan_rad)))
+        return np.array(kernel.virtual_line(self.constants, float(rho), float(theta), float(pan_rad)))
 
     def image_law(self, s, v_m_s: float):
-        """The task-function command for the virtual-camera line ``s = (rho, theta)`` at forward speed
-        ``v_m_s`` (fed forward): a :class:`~vgnav.servo.ServoCommand` whose ``u[0]`` is ``w``. The tick uses
-        the same law written out (:func:`~vgnav.strategies.wall_following_kernel.image_law_w`, tested equal)."""
+        """The task-function command of :attr:`task` for the virtual-camera line ``s = (rho, theta)`` at forward
+        speed ``v_m_s`` (fed forward): a :class:`~vgnav.servo.ServoCommand` whose ``u[0]`` is ``w``. The tick
+        computes the same law on its records (:func:`~vgnav.strategies.wall_following_tick.image_law`, tested
+        equal)."""
         feature = LineFeature(float(s[0]), float(s[1]), self.floor_plane)
         return self.task.command([feature], feedforward_screw=self.J_vw[:, 0] * v_m_s)
 
     def speed(self, heading_error_rad: float) -> float:
         """Set speed below 45 deg of heading error, linearly to 0 at 90 deg, 0 beyond."""
-        return kernel.speed(self.kernel_params, float(heading_error_rad))
+        return kernel.speed(self.constants, float(heading_error_rad))
 
     def room_speed(self, v_m_s: float, w_rad_s: float, y_e: float, psi_e: float) -> float:
         """``v`` capped so that the robot, heading towards the wall, turns parallel to it before it comes within
         its clearance (radius + safety margin) of it: turning at ``|w|`` from ``psi`` off the wall's direction,
         it closes ``(v / |w|) (1 - cos psi)`` on the wall, so ``v <= room |w| / (1 - cos psi)``, ``room`` the
         robot's distance from the wall (``distance_m + y_e``) less the clearance and ``ROOM_BUFFER_M``
-        (:mod:`~vgnav.strategies.wall_following_kernel`). Re-evaluated every frame, the cap falls to 0 as the
+        (:mod:`~vgnav.strategies.wall_following_tick`). Re-evaluated every frame, the cap falls to 0 as the
         room does: in a narrow corridor, facing a wall, the robot turns in place. Heading away from the wall,
         the room is to a corridor's other side (``across_m`` less the robot's distance from the wall); in an
         open room that is not capped."""
-        return kernel.room_speed(self.kernel_params, float(v_m_s), float(w_rad_s), float(y_e), float(psi_e))
+        return kernel.room_speed(self.constants, float(v_m_s), float(w_rad_s), float(y_e), float(psi_e))
 
     # --- update ---------------------------------------------------------------------------
 
     def update(self, measurement, proprio: Proprioception) -> StrategyStep:
         p, S = self.params, self.state
-        if np.isnan(S[kernel.START_TRAVEL]):
-            S[kernel.START_TRAVEL] = proprio.travel_m
+        if math.isnan(S.start_travel_m):
+            S.start_travel_m = proprio.travel_m
         self._history.record(proprio)
         line = measurement.line(self.wall_id) if measurement is not None else None
         # a frame is read with the pan and odometry of its capture (latency)
@@ -283,56 +285,62 @@ class WallFollowing:
         if self.phase != "finishing" and self._bridge_from_m is not None:
             if line is not None and np.linalg.norm(line.ends_uv[1] - line.ends_uv[0]) >= p.min_image_length_px:
                 self._bridge_from_m = None  # the next wall in line is in view: follow it
-                S[kernel.LAST_SEEN] = S[kernel.SEEN_SINCE] = proprio.t_s
+                S.last_seen_s = S.seen_since_s = proprio.t_s
             else:
                 return self._bridge(proprio)
-        out, ln = self._out, self._line
-        if line is None:
-            ln[0] = 0.0
-        else:
-            ln[0], ln[1], ln[2] = 1.0, line.rho, line.theta
-            ln[3:7] = line.ends_xy.ravel()
-            ln[7:11] = line.ends_uv.ravel()
-        kernel.wall_following_tick(self.kernel_params, S, self.search_plan.state, self.search_plan.param_array,
-                                   _proprio_array(proprio), _proprio_array(cap), ln, bool(self._pending), out)
-        return self._step(out, measurement, proprio)
+        plan = self.search_plan
+        kernel.wall_following_tick(self.constants, S, plan.state, plan.params_record, proprio.record(),
+                                   cap.record(), self._line_record(line), bool(self._pending), self._step_record)
+        return self._step(self._step_record, measurement, proprio)
+
+    def _line_record(self, line):
+        """The frame's wall line as the tick's :data:`~vgnav.strategies.wall_records.LINE` record."""
+        ln = self._line
+        ln.seen = line is not None
+        if line is not None:
+            ln.rho, ln.theta_rad = line.rho, line.theta
+            ln.ends_xy[:] = line.ends_xy
+            ln.ends_uv[:] = line.ends_uv
+        return ln
 
     def _step(self, out, measurement, proprio) -> StrategyStep:
-        """The tick's ``out`` as a :class:`StrategyStep` with its info (the values logs, plots and tests read)."""
-        kind = out[kernel.O_KIND]
-        if out[kernel.O_SEEN]:
+        """The tick's step record as a :class:`StrategyStep` with its info (the values logs, plots and tests
+        read)."""
+        if out.seen:
             self._search.outcome.reset()
-        command = Command(float(out[kernel.O_V]), float(out[kernel.O_W]), float(out[kernel.O_PAN]))
-        if kind == kernel.KIND_COASTING:
+        command = Command(float(out.v_m_s), float(out.w_rad_s), float(out.pan_rate_rad_s))
+        if out.kind == StepKind.COASTING:
             return StrategyStep(command, info={"phase": "coasting", "mode": "coasting"})
-        if kind == kernel.KIND_SEARCH:
+        if out.kind == StepKind.SEARCH:
             self._search.outcome.note(measurement, self.wall_id)
             info = {"mode": "search", "phase": "search"}
-            if out[kernel.O_STATUS] == kernel.FAILED:
+            if STATUS_OF[out.status] is Status.FAILED:
                 return StrategyStep(Command(), Status.FAILED, self._search.outcome.reason(), info)
             return StrategyStep(command, info=info)
-        info = {}
-        if kind == kernel.KIND_FOLLOWING or out[kernel.O_FROM_FOLLOWING]:
-            steer = _STEER[int(out[kernel.O_STEER])]
-            info = {"phase": "following", "mode": steer, "y_e": float(out[kernel.O_Y]),
-                    "psi_e": float(out[kernel.O_PSI]), "e_rho": float(out[kernel.O_ERHO]),
-                    "e_theta": float(out[kernel.O_ETH]), "image_length_px": float(out[kernel.O_LEN]), "steer": steer}
-            if out[kernel.O_SERVO]:
-                info.update(task_error=float(out[kernel.O_TASK_E]), CLJ=float(out[kernel.O_CLJ]),
-                            positive=bool(out[kernel.O_POS]))
-            if out[kernel.O_END_DET]:
-                info["wall_end_detected"] = True
-        if kind == kernel.KIND_FINISHING:
-            info.update(phase="finishing", mode="odometry", y_e=float(out[kernel.O_Y]), psi_e=float(out[kernel.O_PSI]),
-                        remaining_m=float(out[kernel.O_REMAIN]))
-        elif out[kernel.O_END_PASSED]:
+        info = self._following_info(out) if out.kind == StepKind.FOLLOWING or out.from_following else {}
+        if out.kind == StepKind.FINISHING:
+            info.update(phase="finishing", mode="odometry", y_e=float(out.y_e_m), psi_e=float(out.psi_e_rad),
+                        remaining_m=float(out.remaining_m))
+        elif out.end_passed:
             info["wall_end_passed"] = self.wall_id
             self._next_wall(proprio)
-        elif out[kernel.O_END_DET]:
-            info["remaining_m"] = float(out[kernel.O_REMAIN])
-        status = _STATUS[int(out[kernel.O_STATUS])]
-        reason = _REASON[int(out[kernel.O_REASON])]
+        elif out.end_detected:
+            info["remaining_m"] = float(out.remaining_m)
+        status, reason = STATUS_OF[out.status], REASON_OF[out.reason]
         return StrategyStep(command if status is Status.RUNNING else Command(), status, reason, info)
+
+    @staticmethod
+    def _following_info(out) -> dict:
+        """A following tick's info: its mode (how it steered), the errors, the line's length, the task's values."""
+        steer = STEER_NAMES[out.steer]
+        info = {"phase": "following", "mode": steer, "y_e": float(out.y_e_m), "psi_e": float(out.psi_e_rad),
+                "e_rho": float(out.e_rho), "e_theta": float(out.e_theta_rad),
+                "image_length_px": float(out.image_length_px), "steer": steer}
+        if out.servoed:
+            info.update(task_error=float(out.task_error), CLJ=float(out.clj), positive=bool(out.positive))
+        if out.end_detected:
+            info["wall_end_detected"] = True
+        return info
 
     def continue_along(self, walls, proprio: Proprioception) -> None:
         """Follow on past the end just seen, along ``walls`` (the walls in line beyond it, across doorway gaps,
@@ -340,7 +348,7 @@ class WallFollowing:
         self._pending = list(walls)
         if self._pending:
             self.phase = "following"
-            self.state[kernel.END_S] = np.nan
+            self.state.end_along_m = np.nan
             self._next_wall(proprio)
 
     def _next_wall(self, proprio: Proprioception) -> None:
@@ -349,8 +357,8 @@ class WallFollowing:
 
     def _bridge(self, proprio: Proprioception) -> StrategyStep:
         """Across a doorway gap: hold the wall line estimated in the odometry frame until the next wall is seen."""
-        P, S = self.kernel_params, self.state
-        pro = _proprio_array(proprio)
+        P, S = self.constants, self.state
+        pro = proprio.record()
         y_o, psi_o, _, _, _ = kernel.errors_from_odometry(P, S, pro)
         info = {"phase": "following", "mode": "odometry", "bridging": True, "y_e": y_o, "psi_e": psi_o}
         if proprio.travel_m - self._bridge_from_m > self.params.bridge_max_m:
@@ -359,16 +367,38 @@ class WallFollowing:
         w = min(max(kernel.odometry_turn_rate(P, y_o, psi_o), -limit), limit)
         v = kernel.speed(P, psi_o)
         _, w_applied = kernel.applied_rates(P, v, w, pro)
-        rate = kernel.pan_rate(P, -psi_o, proprio.pan_rad, -w_applied)
-        S[kernel.CMD_V], S[kernel.CMD_W], S[kernel.CMD_PAN] = v, w, rate
+        rate = kernel.pan_rate(P, -psi_o, proprio.pan_rad, w_applied)
+        S.command_v_m_s, S.command_w_rad_s, S.command_pan_rad_s = v, w, rate
         return StrategyStep(Command(v, w, rate), info=info)
 
 
-_STEER = ("image", "pose", "odometry")
-_STATUS = (Status.RUNNING, Status.SUCCEEDED, Status.FAILED)
-_REASON = (None, Reason.FEATURES_LOST, Reason.NOT_CONVERGING, Reason.STOP_POINT_PASSED)
-
-
-def _proprio_array(p: Proprioception) -> np.ndarray:
-    """:class:`Proprioception` in the kernel's order (``PRO_SIZE``)."""
-    return np.array([p.t_s, p.odom_x_m, p.odom_y_m, p.odom_theta_rad, p.pan_rad, p.v_m_s, p.w_rad_s, p.travel_m])
+def wall_constants(strategy: WallFollowing):
+    """The :data:`~vgnav.strategies.wall_records.CONSTANTS` record of ``strategy``: its tuning, its robot's camera
+    and limits, its task's numbers (``s_d``, ``C``, ``lambda``, ``C L(s_d) J_w`` and ``C L(s_d) J_v``, the floor
+    plane, ``J_w``) and the pose law's gains."""
+    p, robot, P = strategy.params, strategy.robot, record(CONSTANTS)
+    b, pan, cam = robot.base, robot.pan, robot.camera
+    P.distance_m, P.speed_m_s, P.stop_before_m, P.rate_per_m = p.distance_m, p.speed_m_s, p.stop_before_m, \
+        p.spatial_rate_per_m
+    P.approach_rad, P.end_length_m, P.min_image_length_px = p.approach_rad, p.end_length_m, p.min_image_length_px
+    P.side_sign = 1.0 if p.side == "right" else -1.0
+    P.pan_gain_per_s, P.lost_after_s, P.filter_time_s = p.pan_gain_per_s, p.lost_after_s, p.filter_time_s
+    P.not_converging_after_m, P.converged_m, P.error_filter_s = p.not_converging_after_m, p.converged_m, \
+        p.error_filter_s
+    P.image_heading_limit_rad, P.max_back_m, P.across_m = p.image_heading_limit_rad, p.max_back_m, p.across_m
+    P.tilt_rad, P.hfov_rad, P.offset_m = strategy.tilt_rad, cam.intrinsics.hfov_rad, [float(v) for v in cam.offset_m]
+    P.width_px, P.height_px, P.max_range_m = cam.intrinsics.width_px, cam.intrinsics.height_px, cam.max_range_m
+    P.frame_period_s = cam.frame_period_s
+    P.rho_d, P.theta_d = strategy.s_d
+    P.combination = strategy.C[0]
+    P.gain_per_s = strategy.task.gain(0.0)
+    L_d = strategy.desired_interaction_matrix()
+    P.clj_desired = float((strategy.C @ L_d @ strategy.J_vw[:, 1])[0])
+    P.clj_v = float((strategy.C @ L_d @ strategy.J_vw[:, 0])[0])
+    P.floor_plane, P.j_w = strategy.floor_plane, strategy.J_vw[:, 1]
+    P.k_y, P.k_psi = strategy.k_y, strategy.k_psi
+    P.max_speed_m_s, P.max_turn_rate_rad_s, P.max_accel_m_s2, P.max_turn_accel_rad_s2 = \
+        b.max_speed_m_s, b.max_turn_rate_rad_s, b.max_accel_m_s2, b.max_turn_accel_rad_s2
+    P.clearance_m = b.clearance_m
+    P.pan_min_rad, P.pan_max_rad, P.pan_max_rate_rad_s = pan.min_rad, pan.max_rad, pan.max_rate_rad_s
+    return P

@@ -1,45 +1,13 @@
-"""The image lines' laws in floats, compiled (numba): the kernels' and the scalar paths of :mod:`vgnav.vision.lines`.
-
-:mod:`vgnav.vision.lines` calls them for one line (imported there on first use, so that ``import vgnav.vision``
-loads no numba).
-"""
+"""The image lines' laws compiled (numba): :mod:`vgnav.vision.line_laws`, the kernels' and the scalar paths of
+:mod:`vgnav.vision.lines` (imported there on first use, so that ``import vgnav.vision`` loads no numba)."""
 
 from __future__ import annotations
 
-import math
-
-from numba import njit
-
-from vgnav.geometry.kernels import wrap_scalar
+from vgnav.geometry.kernels import compiled
+from vgnav.vision import line_laws
 
 __all__ = ["normalize_scalar", "line_scalar", "nearest_line_scalar"]
 
-
-@njit(cache=True)
-def normalize_scalar(rho: float, theta: float) -> tuple[float, float]:
-    """:func:`normalize_line` of one line, in floats (the same values as the array path), compiled."""
-    if rho < 0:
-        rho, theta = -rho, theta + math.pi
-    rho = rho + 0.0
-    theta = wrap_scalar(theta)
-    if rho == 0:
-        theta = wrap_scalar(2.0 * theta) / 2.0
-    return rho, theta
-
-
-@njit(cache=True)
-def line_scalar(nx: float, ny: float, nz: float) -> tuple[float, float]:
-    """:func:`_line_from_homogeneous` of one row, in floats: canonical ``(rho, theta)``, NaN when degenerate."""
-    k = math.hypot(nx, ny)
-    if not k > 1e-12 * max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-300):
-        return math.nan, math.nan
-    return normalize_scalar(-nz / k, math.atan2(ny, nx))
-
-
-@njit(cache=True)
-def nearest_line_scalar(rho: float, theta: float, rho_ref: float, theta_ref: float) -> tuple[float, float]:
-    """:func:`nearest_line_representation` of one line, in floats, compiled (the kernels' and the scalar path's)."""
-    same, flip = wrap_scalar(theta - theta_ref), wrap_scalar(theta + math.pi - theta_ref)
-    if (-rho - rho_ref) ** 2 + flip**2 < (rho - rho_ref) ** 2 + same**2:
-        return -rho, theta_ref + flip
-    return rho, theta_ref + same
+normalize_scalar = compiled(line_laws.normalize_scalar)
+line_scalar = compiled(line_laws.line_scalar)
+nearest_line_scalar = compiled(line_laws.nearest_line_scalar)
