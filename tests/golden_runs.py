@@ -355,6 +355,8 @@ def main(argv=None) -> int:
     ap.add_argument("action", choices=["record", "check"])
     ap.add_argument("--only", nargs="+", choices=CASES, default=list(CASES))
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--outcomes", action="store_true",
+                    help="with check: compare outcomes (status, reason, steps, final pose within 1e-6 m), not bits")
     args = ap.parse_args(argv)
     failed = 0
     for case in args.only:
@@ -368,6 +370,9 @@ def main(argv=None) -> int:
             print(f"{case}: {len(records)} runs recorded")
             continue
         golden = load_golden(case)["runs"]
+        if args.outcomes:
+            failed += report_outcomes(case, golden, records)
+            continue
         diffs = differences(golden, records)
         bad = sorted({d.split("/")[1] for d in diffs})
         print(f"{case}: {len(golden) - len(bad)}/{len(golden)} runs the same bit for bit")
@@ -375,6 +380,43 @@ def main(argv=None) -> int:
             print("   ", d)
         failed += len(bad)
     return 1 if failed else 0
+
+
+OUTCOME_POSE_TOL_M = 1e-6
+
+
+def outcome(record: dict) -> dict:
+    """What a run came to, as issue 31 compares runs: its status and reason, its steps (an episode's count, a
+    navigation's executed strategies: text, status, reason), and its final pose (the trajectory's last row)."""
+    steps = record.get("steps")
+    if isinstance(steps, list):
+        steps = [(e.get("text"), e.get("status"), e.get("reason")) for e in steps]
+    sample = record.get("trajectory_sample") or [[math.nan] * 5]
+    return {"status": record.get("status"), "reason": record.get("reason"), "steps": steps,
+            "error": record.get("error"), "final": sample[-1][1:4]}
+
+
+def outcome_differences(golden: dict, now: dict) -> list[str]:
+    """How ``now``'s outcome differs from ``golden``'s: status, reason, steps, or the final position farther than
+    ``OUTCOME_POSE_TOL_M`` (the heading within 1e-6 rad)."""
+    a, b = outcome(golden), outcome(now)
+    out = [f"{k}: {b[k]!r}, golden {a[k]!r}" for k in ("status", "reason", "steps", "error") if a[k] != b[k]]
+    if not out and a["error"] is None:
+        d = math.hypot(b["final"][0] - a["final"][0], b["final"][1] - a["final"][1])
+        if not d <= OUTCOME_POSE_TOL_M or not abs(b["final"][2] - a["final"][2]) <= 1e-6:
+            out.append(f"final pose {b['final']}, golden {a['final']} ({d:.2e} m apart)")
+    return out
+
+
+def report_outcomes(case: str, golden: dict, now: dict) -> int:
+    """Print, for ``case``, how many runs keep their outcome, and each one that does not; the count that do not."""
+    bad = {name: outcome_differences(golden[name], now.get(name, {})) for name in golden}
+    bad = {name: d for name, d in bad.items() if d}
+    print(f"{case}: {len(golden) - len(bad)}/{len(golden)} runs keep their outcome "
+          f"(status, reason, steps, final pose within {OUTCOME_POSE_TOL_M:g} m)")
+    for name, d in bad.items():
+        print(f"    {name}: {'; '.join(d)}")
+    return len(bad)
 
 
 if __name__ == "__main__":

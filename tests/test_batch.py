@@ -7,7 +7,7 @@ import pytest
 
 from vgnav.floorplan.loaders import load_floor_plan
 from vgnav.sim.batch import episode_seed, run_wall_following_batch
-from vgnav.sim.episode import run_episode
+from vgnav.sim.experiments import wall_following_episode
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import wall_scenario
 from vgnav.sim.geometric_sensor import GeometricSensor, SensorNoise
@@ -19,9 +19,8 @@ HOME = Path(__file__).parent / "data" / "maps" / "0a1b29dba355df2ab02630133187bf
 
 
 def single_runs(world, robot, wall_id, starts, params, noise_px, seed, max_time_s=180.0):
-    return [run_episode(world, SimulatedRobot(robot, RobotState(*start)),
-                        GeometricSensor.for_robot(world, robot, noise_px, episode_seed(seed, i)),
-                        WallFollowing(wall_id, robot, params), max_time_s=max_time_s)
+    return [wall_following_episode(world, robot, wall_id, start, params,
+                                   GeometricSensor.for_robot(world, robot, noise_px, episode_seed(seed, i)), max_time_s)
             for i, start in enumerate(starts)]
 
 

@@ -141,7 +141,8 @@ def test_servo_c_holds_the_door_while_the_base_turns(office, robot):
 
 def test_servo_c_is_door_servoings_pan_law(robot):
     """On 200 random states (post images, pan, the base's rates and its command this tick) ServoC commands the
-    same pan rate as door servoing's approach, to 1e-12: one law (eq. 7 through the task function)."""
+    same pan rate as door servoing's Pass while it sees the posts, to 1e-12: one law (eq. 7 through the task
+    function)."""
     from vgnav.language.runtime import Context
     from vgnav.interfaces import Proprioception
     from vgnav.strategies.door_servoing import DoorServoing
@@ -161,15 +162,15 @@ def test_servo_c_is_door_servoings_pan_law(robot):
         pan = rng.uniform(-1.5, 1.5)
         prop = Proprioception(0.0, 0.0, 0.0, 0.0, pan, rng.uniform(-0.3, 0.3), rng.uniform(-0.8, 0.8), 0.0)
         v_cmd, w_cmd = rng.uniform(-0.4, 0.4), rng.uniform(-1.0, 1.0)
-        from vgnav.interfaces import applied_base_rates
-
-        v, w = applied_base_rates(v_cmd, w_cmd, prop, robot.base, robot.camera.frame_period_s)
-        door_rate = door._pan_rate(xy[0], xy[1], door._depths(xy[0], xy[1]), pan, v, w)
-
         class Obs:
             def __init__(self, p):
                 self.xy = p
         from vgnav.processes.looking import Features
+        from vgnav.strategies.door_servoing import DoorSighting
+
+        # Pass's pan while it sees the posts (the base's command this tick fed forward as it will be applied)
+        door_rate = door._pass_pan_rate(DoorSighting(Obs(xy[0]), Obs(xy[1]), posts=[xy[0], xy[1]]), prop, v_cmd, w_cmd,
+                                        {})
 
         ctx = Context(t_s=0.0, proprio=prop, values={"s": Features("door:D1", 0.0, float(x.mean()), (Obs(xy[0]), Obs(xy[1])))})
         ctx.commands["base"] = (v_cmd, w_cmd)

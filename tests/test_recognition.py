@@ -152,16 +152,20 @@ def test_a_rendered_wall_following_run_meets_the_fig4_tolerances(robot):
 def test_a_search_for_a_door_the_camera_cannot_find_fails_not_found(robot):
     """The map's doorway is panelled over: the images never show it; the search ends not_found (the labelling
     sensor would say features_lost)."""
-    from vgnav.sim.episode import run_episode
+    from vgnav.perception.landmark_map import LandmarkMap
+    from vgnav.processes.registry import standard_registry
+    from vgnav.sim.episode import run_task
     from vgnav.sim.robot import RobotState, SimulatedRobot
-    from vgnav.strategies.door_servoing import DoorServoing
 
     sc = door_world(robot, 0.9)
     world = sc.world.block_door(sc.door_id)
-    rec = rendered_recognition(world, robot)  # the robot's map knows no panel
-    strategy = DoorServoing(sc.door_id, 0.9, float(robot.door_post_height_m), robot)
-    ep = run_episode(world, SimulatedRobot(robot, RobotState(-2.5, 0.3, 0.0)), rec, strategy, max_time_s=60.0)
+    robot_map = LandmarkMap.for_robot(sc.world.plan, robot, sc.world.landmarks)  # the robot's map knows no panel
+    rec = rendered_recognition(world, robot, robot_map=robot_map)
+    ep = run_task(world, SimulatedRobot(robot, RobotState(-2.5, 0.3, 0.0)), rec,
+                  f"RelPosition({sc.door_id}, 1.0) : Pass({sc.door_id})", standard_registry(robot, robot_map),
+                  robot.tilt_rad("door_servoing"), {sc.door_id}, max_time_s=60.0)
     assert ep.status == "failed" and ep.reason == Reason.NOT_FOUND
+    assert {i.get("mode") for i in ep.infos} == {"search"}  # it never saw the doorway
 
 
 def test_servo_door_with_the_rendered_camera_writes_every_frame_it_saw(tmp_path, capsys):

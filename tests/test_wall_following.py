@@ -321,7 +321,8 @@ def test_the_compiled_tick_is_the_plain_tick(robot, monkeypatch):
 
     monkeypatch.setattr(wf.kernel, "wall_following_tick", both)
     r = wall_following_run(robot, -120.0, 0.5, noise_px=1.0, seed=3)
-    assert r.episode.status == "succeeded" and len(compared) == r.episode.steps + 1
+    # every tick once, and the one in which FollowWall hands over to Stop twice (the sequence starts Stop in it)
+    assert r.episode.status == "succeeded" and len(compared) == r.episode.steps + 2
     dark = wall_following_run(robot, -30.0, 1.0, fault=lambda camera: Blackout(camera, 10.0))  # coast, then search
     assert dark.episode.status == "failed" and dark.episode.reason == "features_lost"
     assert kinds == {0, 1, 2, 3}  # following, finishing, coasting and search ticks compared

@@ -8,7 +8,7 @@ inputs per repetition); a chunk's rate is its robot-steps (ticks that moved the 
 tick and a step each) over its wall clock, and the median and quartiles are over the chunks. The loop runs on one
 core and calls no BLAS (numba kernels, one thread): the process's CPU time over the wall clock (``cpu_per_wall``)
 shows it, about 1. Beside it: the single-episode path
-(:func:`~vgnav.sim.episode.run_episode` with the strategy and sensor objects) on the first starts, and the check
+(:func:`~vgnav.sim.experiments.wall_following_episode`, the one closed loop of every run) on the first starts, and the check
 that the batch's trajectories equal those single runs to 1e-9, noise included.
 """
 
@@ -61,10 +61,8 @@ def beside_wall_starts(world, wall, robot, n: int, seed: int = SEED) -> np.ndarr
 def _scene(world, wall_id, robot, params, starts, n_chunks: int, n_checked: int, max_time_s: float) -> dict:
     """The starts timed in chunks, and the first ``n_checked`` on the single-episode path (module docstring)."""
     from vgnav.sim.batch import episode_seed, run_wall_following_batch
-    from vgnav.sim.episode import run_episode
-    from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.sim.experiments import wall_following_episode
     from vgnav.sim.geometric_sensor import GeometricSensor
-    from vgnav.strategies.wall_following import WallFollowing
 
     def batch(chunk, record=False, first=0):
         return run_wall_following_batch(world, robot, wall_id, chunk, params, NOISE_PX, SEED, max_time_s=max_time_s,
@@ -87,9 +85,8 @@ def _scene(world, wall_id, robot, params, starts, n_chunks: int, n_checked: int,
     worst, same, single_steps, single_s = 0.0, 0, 0, 0.0
     for i, start in enumerate(starts[:n_checked]):
         t = time.perf_counter()
-        ep = run_episode(world, SimulatedRobot(robot, RobotState(*start)),
-                         GeometricSensor.for_robot(world, robot, NOISE_PX, episode_seed(SEED, i)),
-                         WallFollowing(wall_id, robot, params), max_time_s=max_time_s)
+        ep = wall_following_episode(world, robot, wall_id, start, params,
+                                    GeometricSensor.for_robot(world, robot, NOISE_PX, episode_seed(SEED, i)), max_time_s)
         single_s += time.perf_counter() - t
         single_steps += ep.steps
         tr = checked.trajectories[i]

@@ -1,8 +1,8 @@
 """Benchmark 3: a full-loop step, vgnav against ir-sim (issue 15).
 
 One control period of vgnav: a geometric-sensor frame (visibility of the wall with occlusion against every edge
-of the map), the wall-following strategy, the safety monitor and the kinematics (:func:`~vgnav.sim.episode.
-run_episode`); of ir-sim: ``env.step()`` of one differential-drive robot with a 200-beam 2-D lidar over the
+of the map), the wall-following strategy in its task's processes, the safety monitor and the kinematics: the
+loop ``vgnav servo wall`` runs (:func:`~vgnav.sim.experiments.wall_following_episode`); of ir-sim: ``env.step()`` of one differential-drive robot with a 200-beam 2-D lidar over the
 same map's boundary, display off. On the paper's Fig. 4 wall (a 12 m wall in a 28 x 18 m box), from the Fig. 4
 starts, and on home 15ded3a1: a step's time is a run's wall clock over its steps (the fastest of ``REPEATS``
 runs, on both sides), the median over the runs. The ratio is ir-sim's
@@ -29,11 +29,10 @@ __all__ = ["full_loop_benchmark"]
 
 def _vgnav_fig4(starts) -> tuple[list[float], list[int], dict]:
     from vgnav.io import default_robot_config
-    from vgnav.sim.episode import run_episode
-    from vgnav.sim.sensors import make_sensor
-    from vgnav.sim.robot import RobotState, SimulatedRobot
+    from vgnav.sim.experiments import wall_following_episode
     from vgnav.sim.scenarios import wall_scenario
-    from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
+    from vgnav.sim.sensors import make_sensor
+    from vgnav.strategies.wall_following import WallFollowingParams
 
     robot = default_robot_config()
     sc = wall_scenario(distance_m=robot.strategies.wall_distance_m, post_height_m=robot.camera.height_m)
@@ -42,8 +41,7 @@ def _vgnav_fig4(starts) -> tuple[list[float], list[int], dict]:
     def run(heading, offset):
         x, y, th = sc.start_pose(offset, heading)
         sensor = make_sensor(sc.world, robot, 0.0, 0, None, None)
-        return lambda: run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)), sensor,
-                                   WallFollowing(sc.wall_id, robot, params), max_time_s=180.0)
+        return lambda: wall_following_episode(sc.world, robot, sc.wall_id, (x, y, th), params, sensor, 180.0)
     run(*starts[0])()  # warm-up
     per_step, steps = [], []
     for heading, offset in starts:
@@ -85,16 +83,16 @@ def _vgnav_home(path: str, n_runs: int) -> tuple[list[float], list[int], dict]:
     from vgnav.io import default_robot_config
     from vgnav.places.build import build_place_model
     from vgnav.processes.strategies import wall_following_factory
-    from vgnav.sim.episode import run_episode
-    from vgnav.sim.sensors import make_sensor
-    from vgnav.sim.robot import RobotState, SimulatedRobot
     from vgnav.perception.landmark_map import LandmarkMap
+    from vgnav.sim.experiments import wall_following_episode
+    from vgnav.sim.sensors import make_sensor
     from vgnav.sim.world import World
 
     plan, robot = load_floor_plan(path), default_robot_config()
     model = build_place_model(plan, robot)
     world = World.for_robot(plan, robot, model.landmarks)
-    make = wall_following_factory(robot, LandmarkMap.for_robot(plan, robot, model.landmarks))
+    robot_map = LandmarkMap.for_robot(plan, robot, model.landmarks)
+    make = wall_following_factory(robot, robot_map)
     G, edges, seen = model.graph, [], set()
     for u, _, e in G.edges(data=True):
         if e.get("strategy") == "wall" and e.get("along") is not None and G.nodes[u]["kind"] == "place" \
@@ -106,9 +104,10 @@ def _vgnav_home(path: str, n_runs: int) -> tuple[list[float], list[int], dict]:
         x, y = G.nodes[u]["anchor"]
         th = math.atan2(e["along"][1], e["along"][0])
         side = u.split(":")[2].split("#")[0]
-        return (x, y, th), lambda: run_episode(world, SimulatedRobot(robot, RobotState(x, y, th)),
-                                               make_sensor(world, robot, 0.0, 0, None, None),
-                                               make(e["landmark"], side), max_time_s=180.0)
+        params = make(e["landmark"], side).params  # the wall's own distance and stop, as the executor's
+        return (x, y, th), lambda: wall_following_episode(world, robot, e["landmark"], (x, y, th), params,
+                                                          make_sensor(world, robot, 0.0, 0, None, None), 180.0,
+                                                          robot_map)
     episode(*edges[0])[1]()  # warm-up
     per_step, steps, runs = [], [], []
     for u, e in edges:

@@ -49,7 +49,17 @@ from vgnav.strategies.base import SearchOutcome
 from vgnav.strategies.centring import centring_pan_rate
 from vgnav.strategies.search import SearchParams, SearchPlan, pan_rate_towards
 
-__all__ = ["Features", "LandmarkGeometry", "LookingParams", "Setpoint", "features_of", "Search", "ServoC", "Track"]
+__all__ = ["Features", "LandmarkGeometry", "LookingParams", "Setpoint", "features_of", "Search", "ServoC", "Track",
+           "STEP_INFO", "note_step"]
+
+STEP_INFO = "step_info"  # ctx.values[STEP_INFO]: what the processes did this tick (their steps' infos, merged)
+
+
+def note_step(ctx: Context, info: dict | None) -> None:
+    """Add a process's step info to this tick's (``ctx.values[STEP_INFO]``; a later process's keys win, so a part
+    that started within the tick, ServoM's successor Pass, adds to what its predecessor said)."""
+    if info:
+        ctx.values.setdefault(STEP_INFO, {}).update(info)
 
 
 @dataclass(frozen=True)
@@ -167,6 +177,7 @@ class Search(Process):
             ctx.command("base", (0.0, 0.0))
             return Status.SUCCEEDED
         self.outcome.note(ctx.measurement, self.landmark)
+        note_step(ctx, {"phase": "search", "mode": "search"})
         pan = ctx.proprio.pan_rad if ctx.proprio is not None else 0.0
         w = ctx.proprio.w_rad_s if ctx.proprio is not None else 0.0
         look = self.plan.look(ctx.t_s, pan, w)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 from vgnav.interfaces import Body, Command, Localization, Perception, Reason, Status
 from vgnav.language.runtime import Context, tick_process
+from vgnav.processes.looking import STEP_INFO
 
 __all__ = ["ProcessRun", "run_process"]
 
@@ -63,6 +64,7 @@ def run_process(body: Body, root, safety_margin_m: float, perception: Perception
         ctx.measurement = sensing.measurement if perception is None else perception.perceive(sensing, attend)
         ctx.proprio = sensing.proprio
         ctx.commands = {}
+        ctx.values.pop(STEP_INFO, None)  # what the processes say of this tick (note_step)
         if not started:
             root.start(ctx)
             started = True

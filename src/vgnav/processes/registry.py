@@ -12,15 +12,19 @@ from vgnav.processes.strategies import (FollowWall, Pass, ServoM, Stop, door_ser
 __all__ = ["standard_registry", "check_task"]
 
 
-def standard_registry(robot, landmark_map, looking: LookingParams | None = None) -> dict:
+def standard_registry(robot, landmark_map, looking: LookingParams | None = None, make_door=None,
+                      make_wall=None) -> dict:
     """``Search(s)`` (the landmark: the enclosing ``door_i``), ``ServoC``, ``Track(s_d, s)``, ``ServoM``,
     ``Pass(door)``, ``FollowWall(wall, side)``, ``Stop(where)`` for this robot on its map (``landmark_map``, a
     :class:`~vgnav.perception.landmark_map.LandmarkMap`). The wall distance, stop-before and pass lengths are the
-    robot's (``robot.strategies``), as the place graph's."""
+    robot's (``robot.strategies``), at each landmark's setpoints in the map, as the place graph's; an experiment
+    may give its own strategies instead: ``make_door(door_id)`` (a
+    :class:`~vgnav.strategies.door_servoing.DoorServoing`) and ``make_wall(wall_id, side)`` (a
+    :class:`~vgnav.strategies.wall_following.WallFollowing`)."""
     lp = looking or LookingParams.for_robot(robot)
     geometry = LandmarkGeometry(robot, lambda door_id: float(landmark_map.landmark(door_id).posts[0, 2]))
-    make_door = door_servoing_factory(robot, landmark_map)
-    make_wall = wall_following_factory(robot, landmark_map)
+    make_door = make_door or door_servoing_factory(robot, landmark_map)
+    make_wall = make_wall or wall_following_factory(robot, landmark_map)
     landmarks = landmark_map.landmarks
 
     def chain_of(wall_id, side, corner_id):

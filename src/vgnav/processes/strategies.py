@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 
 from vgnav.language.runtime import Context, Process
-from vgnav.processes.looking import Features, features_of
+from vgnav.processes.looking import Features, features_of, note_step
 from vgnav.interfaces import Reason, Status
 from vgnav.strategies.door_servoing import DoorServoing, DoorServoingParams
 from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
@@ -57,12 +57,15 @@ class _StrategyPiece(Process):
             ctx.command("base", (c.v_m_s, c.w_rad_s))
         if "pan" in self.actuators:
             ctx.command("pan", c.pan_rate_rad_s)
+        note_step(ctx, step.info)
         return step
 
 
-class ServoM(_StrategyPiece):
-    """Door servoing's approach: the base to the setpoint on the door's axis (the door: what ``s`` found; the
-    setpoint: the ``s_d`` that Track holds, a side's setpoint or one at a given distance).
+class ServoM(Process):
+    """Door servoing's approach, the base alone (:meth:`DoorServoing.approach
+    <vgnav.strategies.door_servoing.DoorServoing.approach>`) to the setpoint on the door's axis (the door: what
+    ``s`` found; the setpoint: the ``s_d`` that Track holds, a side's setpoint or one at a given distance); the
+    pan is ServoC's.
 
     While the approach to a near setpoint runs on the door estimate (the posts out of view), it says so
     under ``ctx.values[ON_ESTIMATE, door]`` (Track does not fail on the features' loss then).
@@ -96,9 +99,12 @@ class ServoM(_StrategyPiece):
             bearing = ctx.proprio.pan_rad - math.atan(seen.centre_x) if seen is not None else ctx.proprio.pan_rad
             if abs(bearing) > self.face_rad:
                 ctx.command("base", (0.0, max(-1.0, min(1.0, self.k * bearing))))
+                note_step(ctx, {"phase": "approach", "mode": "facing"})
                 return Status.RUNNING
             self.facing = True
-        step = self._step(ctx, self.strategy)
+        step = self.strategy.approach(self.strategy.observe(ctx.measurement, ctx.proprio), ctx.proprio)
+        ctx.command("base", (step.command.v_m_s, step.command.w_rad_s))
+        note_step(ctx, step.info)
         # a near setpoint's approach goes on on the door estimate without the posts: Track is not to fail then
         ctx.values[ON_ESTIMATE, self.door] = bool(step.info and step.info.get("near_setpoint"))
         if step.status is Status.FAILED:
@@ -106,8 +112,10 @@ class ServoM(_StrategyPiece):
         return Status.SUCCEEDED if self.strategy.phase in ("align", "pass") else Status.RUNNING
 
 
-class Pass(_StrategyPiece):
-    """Align with the door's axis and drive through it (the same door servoing as ServoM's)."""
+class Pass(Process):
+    """Align with the door's axis and drive through it (:meth:`DoorServoing.align_and_pass
+    <vgnav.strategies.door_servoing.DoorServoing.align_and_pass>`, the same door servoing as ServoM's), base and
+    pan."""
 
     actuators = frozenset({"base", "pan"})
 
@@ -121,7 +129,10 @@ class Pass(_StrategyPiece):
             self.strategy.phase = "align"  # Pass without RelPosition: align on what it last estimated
 
     def tick(self, ctx):
-        step = self._step(ctx, self.strategy)
+        step = self.strategy.align_and_pass(self.strategy.observe(ctx.measurement, ctx.proprio), ctx.proprio)
+        ctx.command("base", (step.command.v_m_s, step.command.w_rad_s))
+        ctx.command("pan", step.command.pan_rate_rad_s)
+        note_step(ctx, step.info)
         if step.status is Status.FAILED:
             return self.fail(step.reason)
         if step.status is Status.SUCCEEDED:

@@ -15,10 +15,10 @@ use (PEP 562).
 from vgnav._lazy import lazy_names
 
 _NAMES = {
-    "Episode": "episode", "run_episode": "episode",
+    "Episode": "episode", "run_task": "episode",
     "DoorRun": "experiments", "WallRun": "experiments", "check_door_setup": "experiments",
     "check_wall_setup": "experiments", "door_servoing_run": "experiments", "door_world": "experiments",
-    "wall_following_run": "experiments",
+    "wall_following_run": "experiments", "wall_following_episode": "experiments",
     "FreeCameraRun": "free_camera", "StartOffset": "free_camera", "desired_pose_facing": "free_camera",
     "perturbed_pose": "free_camera", "point_features": "free_camera", "run_free_camera_ibvs": "free_camera",
     "sample_start_offsets": "free_camera", "square_target": "free_camera",

@@ -1,21 +1,23 @@
 """Many episodes of wall following at once: the starts in arrays, the closed loop compiled (issue 15, item 4).
 
 A batch is a Monte Carlo study's inner loop: N starts ``(x, y, theta)`` against one wall of one world, each run
-to its end as :func:`~vgnav.sim.episode.run_episode` runs :class:`~vgnav.strategies.wall_following.WallFollowing`
-with a :class:`~vgnav.sim.geometric_sensor.GeometricSensor` and a :class:`~vgnav.sim.robot.SimulatedRobot`. It is the same
-computation, not a second model of it: each tick calls the functions those classes call,
+to its end as a single run runs ``FollowWall(wall, side) : Stop(end)`` (:func:`~vgnav.sim.episode.run_task`:
+:class:`~vgnav.strategies.wall_following.WallFollowing` in the process loop on a
+:class:`~vgnav.sim.body.SimulatedBody` with a :class:`~vgnav.sim.geometric_sensor.GeometricSensor`, the safety
+monitor on). It is the same computation, not a second model of it: each tick calls the functions those call,
 
+- the contact log's clearance and the safety monitor's stop and hold (:mod:`vgnav.sim.safety`);
 - the sensor's frame for the attended wall: :func:`~vgnav.perception.sight_kernel.visible_wall_part`, its longest run
   clear of the obstacles (:func:`~vgnav.perception.sight_kernel.longest_unoccluded`), its image
   (:func:`~vgnav.perception.sight_kernel.floor_stretch_image`), pixel noise drawn from the episode's own generator and
   the line through the noisy ends (:func:`~vgnav.perception.sight_kernel.line_of_pixels`);
-- the strategy's tick, :func:`~vgnav.strategies.wall_following_kernel.wall_following_tick`, on a fresh copy of
-  the strategy's state;
-- the robot's limited step :func:`~vgnav.sim.robot.base_step` and its odometry, and the contact log's clearance,
+- the strategy's tick, :func:`~vgnav.strategies.wall_following_kernel.wall_following_tick`, on fresh copies of
+  the strategy's records;
+- the robot's limited step :func:`~vgnav.sim.robot.base_step` and its odometry,
 
 so one episode of a batch equals one single run (``tests/test_batch.py``: 100 starts, noise on, to 1e-9).
 Episode ``i`` draws its noise from ``numpy.random.default_rng(episode_seed(seed, i))``; the single run made with
-that seed (:func:`~vgnav.sim.experiments.make_sensor`) draws the same numbers in the same order. The batch
+that seed (:func:`~vgnav.sim.sensors.make_sensor`) draws the same numbers in the same order. The batch
 takes a sensor without latency or dropped frames (those are the single path's).
 """
 
@@ -26,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.interfaces import Reason, Status
-from vgnav.sim.batch_kernel import OUTCOME, SCENE, TIMEOUT, episode
+from vgnav.sim.batch_kernel import OUTCOME, SCENE, TIMEOUT, TOO_CLOSE, episode
 from vgnav.sim.robot import limits_of
 from vgnav.interfaces.motion import PROPRIOCEPTION
 from vgnav.strategies import wall_records
@@ -98,7 +100,8 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
         if record:
             trajectories.append(rows[:outcomes[i].rows].copy())
     status = [STATUS_OF[c] for c in outcomes.status]
-    reasons = [Reason.TIMEOUT if c == TIMEOUT else REASON_OF[c] for c in outcomes.reason]
+    extra = {TIMEOUT: Reason.TIMEOUT, TOO_CLOSE: Reason.TOO_CLOSE}
+    reasons = [extra[c] if c in extra else REASON_OF[c] for c in outcomes.reason]
     final = np.column_stack([outcomes.x_m, outcomes.y_m, outcomes.theta_rad])
     return BatchResult(status, reasons, outcomes.steps.copy(), final, outcomes.travel_m.copy(),
                        outcomes.min_clearance_m.copy(), outcomes.contacts.copy(), trajectories)
@@ -120,4 +123,5 @@ def _scene(world, robot, wall_id: str, sensor, tilt_rad: float, max_time_s: floa
     sc.tilt_rad, sc.offset_m, sc.radius_m = tilt_rad, [float(v) for v in robot.camera.offset_m], robot.base.radius_m
     sc.limits, sc.frame_period_s = limits_of(robot), robot.camera.frame_period_s
     sc.max_ticks = int(round(max_time_s / sc.frame_period_s))
+    sc.safety_margin_m = robot.base.safety_margin_m
     return sc

@@ -1,6 +1,9 @@
 """One episode of a wall-following batch, compiled (numba): :mod:`vgnav.sim.batch`'s closed loop.
 
-Its arguments are records (numpy structured scalars, their fields by name): the strategy's (its constants, state,
+Each tick as the one closed loop of a single run (:func:`~vgnav.processes.loop.run_process` on the simulated body:
+:mod:`vgnav.sim.body`): the true state recorded, the disc's clearance logged and the safety monitor's stop
+(``too_close``), the camera's frame of the attended wall, the proprioception, the strategy's tick, then the command
+held by the safety monitor (:mod:`vgnav.sim.safety`, compiled) and applied for a frame. Its arguments are records (numpy structured scalars, their fields by name): the strategy's (its constants, state,
 search plan and search parameters: :mod:`vgnav.strategies.wall_records`), the :data:`SCENE` (the attended wall, the
 camera, the robot's disc and limits), the obstacles' edges, the start, the noise, and the :data:`OUTCOME` it fills.
 """
@@ -17,12 +20,15 @@ from vgnav.perception.sight_kernel import floor_stretch_image, line_of_pixels, l
 from vgnav.platform.kernels import camera_pose_into
 from vgnav.sim.robot import LIMITS
 from vgnav.sim.robot_kernel import base_step, odometry
+from vgnav.sim.safety import HOLD_MAX_S
+from vgnav.sim.safety_kernel import braking_reach, held, probe_point
 from vgnav.strategies.wall_following_kernel import wall_following_tick
 from vgnav.strategies.wall_records import StepStatus
 
-__all__ = ["SCENE", "OUTCOME", "TIMEOUT", "episode"]
+__all__ = ["SCENE", "OUTCOME", "TIMEOUT", "TOO_CLOSE", "episode"]
 
-TIMEOUT = 4  # the batch's reason code beyond the strategy's (StepReason): max_time_s ran out
+TIMEOUT = 4  # the batch's reason codes beyond the strategy's (StepReason): max_time_s ran out,
+TOO_CLOSE = 5  # the safety monitor stopped the robot, or held it too long
 
 SCENE = np.dtype([
     # the attended wall: its ends, length, direction, and the inset of the sight lines off it into the room
@@ -34,6 +40,7 @@ SCENE = np.dtype([
     ("tilt_rad", "f8"), ("offset_m", "f8", (3,)),
     # the robot
     ("radius_m", "f8"), ("limits", LIMITS), ("frame_period_s", "f8"), ("max_ticks", "i8"),
+    ("safety_margin_m", "f8"),           # the safety monitor's margin
 ])
 """What an episode sees of its world (:func:`~vgnav.sim.batch.run_wall_following_batch` fills it)."""
 
@@ -101,16 +108,29 @@ def _write_row(rows, outcome, t, x, y, theta, pan):
 
 
 @njit(cache=True)
+def _held_speed(scene, edges, boundary, x, y, theta, v_now, v_cmd, w_cmd, clearance):
+    """The safety monitor's speed command (:func:`~vgnav.sim.body.held_speed`, its laws compiled)."""
+    if v_cmd == 0.0:
+        return 0.0
+    lim = scene.limits
+    v, reach = braking_reach(v_cmd, v_now, lim.max_speed_m_s, lim.max_accel_m_s2, scene.frame_period_s)
+    if clearance - reach >= scene.safety_margin_m:  # no wall within reach: nothing to check
+        return v_cmd
+    px, py = probe_point(x, y, theta, v, w_cmd, reach)
+    return held(v_cmd, _clearance(px, py, edges, boundary, scene.radius_m), clearance, scene.safety_margin_m)
+
+
+@njit(cache=True)
 def episode(strategy, scene, edges, boundary, start, sigma, rng, rows, scratch, outcome):
-    """One episode to its end (run_episode's loop) from ``start = (x, y, theta)``: ``strategy`` the records
-    ``(constants, state, plan, search)``, ``scratch`` the records ``(line, proprio, step)`` it writes each tick,
-    ``rows`` (max_ticks + 2, 5) filled when it has rows, ``outcome`` filled."""
+    """One episode to its end (the single run's loop, module docstring) from ``start = (x, y, theta)``:
+    ``strategy`` the records ``(constants, state, plan, search)``, ``scratch`` the records ``(line, proprio,
+    step)`` it writes each tick, ``rows`` (max_ticks + 2, 5) filled when it has rows, ``outcome`` filled."""
     P, S, plan, search = strategy
     line, pro, out = scratch
     dt = scene.frame_period_s
     x, y, theta = start
     x0, y0, th0 = x, y, theta
-    pan, v, w, t, travel = 0.0, 0.0, 0.0, 0.0, 0.0
+    pan, v, w, t, travel, held_s = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     touching = False
     wTc, cTw = np.empty((4, 4)), np.empty((4, 4))
     outcome.status, outcome.reason, outcome.steps, outcome.rows = StepStatus.FAILED, TIMEOUT, 0, 0
@@ -122,6 +142,9 @@ def episode(strategy, scene, edges, boundary, start, sigma, rng, rows, scratch, 
         if clearance < 0 and not touching:
             outcome.contacts += 1
         touching = clearance < 0
+        if clearance < scene.safety_margin_m:  # the safety monitor's stop
+            outcome.reason = TOO_CLOSE
+            break
         _camera_frames(scene, x, y, theta, pan, wTc, cTw)
         _see_wall(scene, edges, wTc, cTw, sigma, rng, line)
         # proprioception: odometry from the start, the pan encoder, the applied speeds
@@ -133,7 +156,12 @@ def episode(strategy, scene, edges, boundary, start, sigma, rng, rows, scratch, 
             outcome.status, outcome.reason = out.status, out.reason
             break
         outcome.steps += 1
-        x, y, theta, pan, _, v, w = base_step(x, y, theta, pan, v, w, out.v_m_s, out.w_rad_s, out.pan_rate_rad_s,
+        v_held = _held_speed(scene, edges, boundary, x, y, theta, v, out.v_m_s, out.w_rad_s, clearance)
+        held_s = held_s + dt if v_held != out.v_m_s else 0.0
+        if held_s > HOLD_MAX_S:  # commanded on into the wall: refused
+            outcome.reason = TOO_CLOSE
+            break
+        x, y, theta, pan, _, v, w = base_step(x, y, theta, pan, v, w, v_held, out.w_rad_s, out.pan_rate_rad_s,
                                               scene.limits, dt)
         t += dt
         travel += abs(v) * dt

@@ -23,30 +23,24 @@ from vgnav.interfaces import Command, Measurement, Reason, Sensing, Status
 from vgnav.sim.contacts import ContactLog
 from vgnav.sim.geometric_sensor import CameraModel
 from vgnav.sim.robot import SimulatedRobot
+from vgnav.sim.safety import HOLD_MAX_S, HOLD_SLACK_M, braking_reach, held, probe_point
 
 __all__ = ["SimulatedBody", "SimulatedRun", "run_simulated", "held_speed", "HOLD_MAX_S", "HOLD_SLACK_M"]
-
-HOLD_MAX_S = 3.0  # the base held this long on end: the task drives into the wall, the run fails too_close
-HOLD_SLACK_M = 0.01  # the disc is predicted this much beyond its braking distance
-
 
 def held_speed(world, state, config, v_cmd: float, w_cmd: float, dt_s: float, clearance_m: float,
                margin_m: float) -> float:
     """The forward speed command the safety monitor lets through (m/s): ``v_cmd``, or 0 when the disc,
     carried one frame at the speed it will have and then its braking distance ``v^2 / (2 a_max)`` (plus
     ``HOLD_SLACK_M``) along the commanded turn, would be nearer a wall than ``margin_m`` and nearer than it
-    is now (``clearance_m``): where the monitor would stop it before it could brake."""
+    is now (``clearance_m``): where the monitor would stop it before it could brake (:mod:`vgnav.sim.safety`)."""
     b = config.base
     if v_cmd == 0.0:
         return 0.0
-    v = min(max(v_cmd, -b.max_speed_m_s), b.max_speed_m_s)
-    v = min(max(v, state.v_m_s - b.max_accel_m_s2 * dt_s), state.v_m_s + b.max_accel_m_s2 * dt_s)
-    reach = abs(v) * dt_s + v * v / (2.0 * b.max_accel_m_s2) + HOLD_SLACK_M
+    v, reach = braking_reach(v_cmd, state.v_m_s, b.max_speed_m_s, b.max_accel_m_s2, dt_s)
     if clearance_m - reach >= margin_m:  # no wall within reach: nothing to check
         return v_cmd
-    heading = state.theta_rad + 0.5 * w_cmd * reach / max(abs(v), 1e-3) + (0.0 if v >= 0 else np.pi)
-    ahead = world.clearance_m(state.x_m + reach * np.cos(heading), state.y_m + reach * np.sin(heading), b.radius_m)
-    return 0.0 if ahead < margin_m and ahead < clearance_m else v_cmd
+    x, y = probe_point(state.x_m, state.y_m, state.theta_rad, v, w_cmd, reach)
+    return held(v_cmd, world.clearance_m(x, y, b.radius_m), clearance_m, margin_m)
 
 
 class SimulatedBody:

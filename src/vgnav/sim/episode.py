@@ -1,8 +1,11 @@
-"""Run one strategy in closed loop: camera -> perception -> strategy -> robot, at the camera's frame rate.
+"""One strategy's task run on a simulated body, and its record: camera -> perception -> processes -> robot.
 
-The experiments' harness (:mod:`vgnav.sim.experiments`): the strategy ticked directly, without the task language or
-the safety monitor. The robot's belief is its dead reckoning from the start pose it is told
-(:class:`~vgnav.navigation.localization.OdometryLocalization`), which a recognising camera predicts from.
+The experiments' harness (:mod:`vgnav.sim.experiments`): a task-language expression (``FollowWall(wall, side) :
+Stop(end)``, ``RelPosition(door, s_d) : Pass(door)``) run by the one closed loop every run goes through
+(:func:`~vgnav.processes.loop.run_process` on a :class:`~vgnav.sim.body.SimulatedBody`, the safety monitor on:
+:func:`~vgnav.sim.body.run_simulated`), recorded tick by tick into an :class:`Episode`: the true trajectory, the
+commands, each tick's step info and measurement. The robot's belief is its dead reckoning from the start pose it
+is told, which a recognising camera predicts from.
 """
 
 from __future__ import annotations
@@ -11,21 +14,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vgnav.interfaces import Measurement, Reason, Status
-from vgnav.navigation.localization import OdometryLocalization
-from vgnav.sim.contacts import ContactLog
+from vgnav.interfaces import Status
+from vgnav.language import PAPER_DEFINITIONS, parse_definitions, parse_expression
+from vgnav.language.runtime import Context, instantiate
+from vgnav.processes.looking import STEP_INFO
+from vgnav.sim.body import run_simulated
 from vgnav.sim.robot import SimulatedRobot
-from vgnav.sim.sensors import SimulatedCamera
-from vgnav.sim.world import World
 
-__all__ = ["Episode", "run_episode"]
-
-
-def _attended(strategy):
-    """The landmarks the strategy works on now (its region of interest; wall following moves on to the next wall
-    past a doorway's gap), or None for all."""
-    ids = frozenset(x for x in (getattr(strategy, "wall_id", None), getattr(strategy, "door_id", None)) if x)
-    return ids or None
+__all__ = ["Episode", "EpisodeRecorder", "run_task"]
 
 
 @dataclass
@@ -42,6 +38,7 @@ class Episode:
     min_clearance_m: float = float("inf")
     contacts: int = 0
     travel_m: float = 0.0
+    sessions: dict = field(default_factory=dict)  # the strategies the processes shared, by ("door"|"wall", id)
 
     @property
     def steps(self) -> int:
@@ -52,53 +49,38 @@ class Episode:
         return float(self.trajectory[-1, 0] - self.trajectory[0, 0]) if len(self.trajectory) else 0.0
 
 
-def run_episode(world: World, robot: SimulatedRobot, sensor, strategy, max_time_s: float = 120.0) -> Episode:
-    """Tick until the strategy succeeds or fails, or ``max_time_s`` runs out (``timeout``). ``sensor``: a
-    :class:`~vgnav.sim.sensors.SimulatedCamera` (or a camera model whose features come named)."""
-    camera = sensor if isinstance(sensor, SimulatedCamera) else SimulatedCamera(sensor)
-    dt = robot.config.camera.frame_period_s
-    robot.tilt_rad = strategy.tilt_rad
-    radius = robot.config.base.radius_m
-    rows, commands, infos, measurements = [], [], [], []
-    status, reason = Status.FAILED, Reason.TIMEOUT
-    log = ContactLog()
-    belief = OdometryLocalization(robot.start_pose)
-    perception = camera.perception
-    if perception is not None:
-        offset = robot.config.camera.offset_m
-        perception.follow(belief, lambda: belief.camera_pose(robot.tilt_rad, offset))
-    n_max = int(round(max_time_s / dt))
-    for _ in range(n_max + 1):
-        s = robot.state
-        rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
-        log.record(world.clearance_m(s.x_m, s.y_m, radius))
-        attend = _attended(strategy)
-        seen = camera.model.observe(s.t_s, robot.camera_pose(), attend)
-        if perception is None or seen is None or isinstance(seen, Measurement):
-            m = seen
-        else:
-            belief.predict(robot.proprioception())
-            m = perception.recognise(s.t_s, seen, attend)
-        measurements.append(m)
-        step = strategy.update(m, robot.proprioception())
-        infos.append(step.info)
-        if step.status is not Status.RUNNING:
-            status, reason = step.status, step.reason
-            break
-        commands.append([step.command.v_m_s, step.command.w_rad_s, step.command.pan_rate_rad_s])
-        robot.apply(step.command, dt)
-    else:  # timed out: record where the last command left the robot
-        s = robot.state
-        rows.append([s.t_s, s.x_m, s.y_m, s.theta_rad, s.pan_rad])
-    return Episode(
-        status=status,
-        reason=reason,
-        dt_s=dt,
-        trajectory=np.array(rows),
-        commands=np.array(commands).reshape(-1, 3),
-        infos=infos,
-        measurements=measurements,
-        min_clearance_m=log.min_clearance_m,
-        contacts=log.contacts,
-        travel_m=robot.travel_m,
-    )
+class EpisodeRecorder:
+    """``on_tick(ctx)`` of :func:`~vgnav.processes.loop.run_process`: each tick's measurement, the step info the
+    processes left (``ctx.values[STEP_INFO]``), the commands of the ticks that went on, and the strategies the
+    processes share (their last state)."""
+
+    def __init__(self, root):
+        self.root = root
+        self.infos, self.measurements, self.commands, self.sessions = [], [], [], {}
+
+    def __call__(self, ctx: Context) -> None:
+        self.measurements.append(ctx.measurement)
+        self.infos.append(dict(ctx.values.get(STEP_INFO) or {}))
+        for key, value in ctx.values.items():
+            if isinstance(key, tuple) and len(key) == 2 and key[0] in ("door", "wall"):
+                self.sessions[key] = value
+        if self.root.status is Status.RUNNING:
+            v, w = ctx.commands.get("base", (0.0, 0.0))
+            self.commands.append([v, w, ctx.commands.get("pan", 0.0)])
+
+
+def run_task(world, robot: SimulatedRobot, sensor, text: str, registry: dict, tilt_rad: float, attend,
+             max_time_s: float = 120.0) -> Episode:
+    """Run the task ``text`` (the processes of ``registry``) on ``robot`` in ``world`` with ``sensor`` (a
+    :class:`~vgnav.sim.sensors.SimulatedCamera`, or a camera model whose features come named) at camera tilt
+    ``tilt_rad``, attending to the landmarks ``attend``, until it ends, the safety monitor stops it, or
+    ``max_time_s`` runs out (``timeout``)."""
+    root = instantiate(parse_expression(text), registry, parse_definitions(PAPER_DEFINITIONS))
+    robot.tilt_rad = tilt_rad
+    recorder = EpisodeRecorder(root)
+    run = run_simulated(world, robot, sensor, root, max_time_s, ctx=Context(values={"attend": frozenset(attend)}),
+                        on_tick=recorder)
+    return Episode(status=run.status, reason=run.reason, dt_s=robot.config.camera.frame_period_s,
+                   trajectory=run.trajectory, commands=np.array(recorder.commands).reshape(-1, 3),
+                   infos=recorder.infos, measurements=recorder.measurements, min_clearance_m=run.min_clearance_m,
+                   contacts=run.contacts, travel_m=robot.travel_m, sessions=recorder.sessions)

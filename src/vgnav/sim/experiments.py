@@ -1,7 +1,9 @@
-"""One closed-loop run of a strategy on the paper's set-ups: world, robot, sensor, strategy, figures.
+"""One closed-loop run of a strategy on the paper's set-ups: world, robot, sensor, the strategy's task, figures.
 
-The command line, the tests and the evaluation scripts all build their
-runs here, so a run means the same everywhere.
+The command line, the tests and the evaluation scripts all build their runs here, so a run means the same
+everywhere: the strategy's task as the task language writes it (``FollowWall(wall, side) : Stop(end)``,
+``RelPosition(door, s_d) : Pass(door)``), its processes those ``vgnav run`` runs (given this set-up's strategy
+parameters), in the one closed loop with the safety monitor (:func:`~vgnav.sim.episode.run_task`).
 """
 
 from __future__ import annotations
@@ -12,7 +14,8 @@ from vgnav.errors import ArgumentError
 from vgnav.perception.camera_models import robot_for_sensor
 from vgnav.perception.landmark_map import LandmarkMap
 from vgnav.robot import RobotConfig
-from vgnav.sim.episode import Episode, run_episode
+from vgnav.processes.registry import standard_registry
+from vgnav.sim.episode import Episode, run_task
 from vgnav.sim.evaluate import door_servoing_metrics, wall_following_metrics
 from vgnav.sim.geometric_sensor import check_noise
 from vgnav.sim.robot import RobotState, SimulatedRobot
@@ -21,7 +24,8 @@ from vgnav.sim.sensors import make_sensor, true_post_height_m
 from vgnav.strategies.door_servoing import DoorServoing
 from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
 
-__all__ = ["WallRun", "DoorRun", "wall_following_run", "door_servoing_run", "door_world", "check_wall_setup",
+__all__ = ["WallRun", "DoorRun", "wall_following_run", "wall_following_episode", "door_servoing_run", "door_world",
+           "check_wall_setup",
            "check_door_setup"]
 
 
@@ -97,11 +101,24 @@ def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, 
     sc = scenario or wall_scenario(distance_m=distance_m, post_height_m=robot.camera.height_m)
     x, y, th = sc.start_pose(offset_m, heading_deg)
     params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side)
-    strategy = WallFollowing(sc.wall_id, robot, params)
-    ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(x, y, th)),
-                     make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=_map_of(sc, robot)),
-                     strategy, max_time_s=max_time_s)
+    robot_map = _map_of(sc, robot)
+    ep = wall_following_episode(sc.world, robot, sc.wall_id, (x, y, th), params,
+                                make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=robot_map),
+                                max_time_s, robot_map)
+    strategy = ep.sessions[("wall", sc.wall_id)]
     return WallRun(ep, sc, strategy, wall_following_metrics(ep, sc, stop_before_m=stop_before_m))
+
+
+def wall_following_episode(world, robot: RobotConfig, wall_id: str, start, params: WallFollowingParams, sensor,
+                           max_time_s: float = 180.0, robot_map: LandmarkMap | None = None) -> Episode:
+    """``FollowWall(wall_id, side) : Stop(end)`` from ``start = (x, y, theta_rad)`` in ``world`` with ``sensor``, the
+    strategy's ``params`` given (its side the task's), on the robot's map ``robot_map`` (default: the world's plan
+    and landmarks, :func:`_map_of`): the run every wall-following experiment makes (the batch equals it)."""
+    robot_map = robot_map or LandmarkMap.for_robot(world.plan, robot, world.landmarks)
+    registry = standard_registry(robot, robot_map, make_wall=lambda wall, side: WallFollowing(wall, robot, params))
+    return run_task(world, SimulatedRobot(robot, RobotState(*start)), sensor,
+                    f"FollowWall({wall_id}, {params.side}) : Stop(end)", registry, robot.tilt_rad("wall_following"),
+                    {wall_id}, max_time_s)
 
 
 def _robot_for(robot: RobotConfig, sensor: str | None) -> RobotConfig:
@@ -131,9 +148,14 @@ def door_servoing_run(robot: RobotConfig, start, width_m: float = 0.9, noise_px:
     check_noise(noise_px, seed)
     robot = _robot_for(robot, sensor)
     sc = door_world(robot, width_m)
-    strategy = DoorServoing.on_robot(sc.door_id, width_m, robot)
-    ep = run_episode(sc.world, SimulatedRobot(robot, RobotState(*start)),
-                     make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=_map_of(sc, robot)),
-                     strategy, max_time_s=max_time_s)
+    robot_map = _map_of(sc, robot)
+    setpoint_m = DoorServoing.on_robot(sc.door_id, width_m, robot).setpoint_distance_m
+    registry = standard_registry(robot, robot_map,
+                                 make_door=lambda door_id: DoorServoing.on_robot(door_id, width_m, robot))
+    ep = run_task(sc.world, SimulatedRobot(robot, RobotState(*start)),
+                  make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=robot_map),
+                  f"RelPosition({sc.door_id}, {setpoint_m!r}) : Pass({sc.door_id})", registry,
+                  robot.tilt_rad("door_servoing"), {sc.door_id}, max_time_s)
+    strategy = ep.sessions.get(("door", sc.door_id)) or DoorServoing.on_robot(sc.door_id, width_m, robot)
     setpoint = (-strategy.setpoint_distance_m, 0.0)
     return DoorRun(ep, sc, strategy, door_servoing_metrics(ep, sc, setpoint), setpoint)

@@ -31,6 +31,13 @@ the odometry-frame door estimate. Phases: search (sweep the pan until both posts
 align (turn to the door's axis), pass, done once the centre is
 ``pass_m`` beyond the near face.
 
+Door servoing is run as the paper composes it (MODEL.md 7): ``RelPosition(door, s_d) : Pass(door)``, that is
+``(Search(s) || ServoC) : (Track(s_d, s) || ServoM || ServoC) : Pass(door)`` (:mod:`vgnav.processes`), under
+``vgnav servo door`` as under ``vgnav run``. :class:`DoorServoing` is what ServoM and Pass share of one doorway: its
+geometry, its :class:`DoorState` (the door estimate, the phase) and their laws, :meth:`DoorServoing.approach` for
+ServoM (the base only) and :meth:`DoorServoing.align_and_pass` for Pass (base and pan); the pan's law while the
+posts are centred is ServoC's (:func:`~vgnav.strategies.centring.centring_pan_rate`).
+
 Modes (each tick's ``mode``; the run's metres per mode are
 ``mode_distance_m`` in the JSON of ``vgnav servo door``): ``image`` while
 both posts are in view (the pan on the image law, the base on the posts'
@@ -43,7 +50,7 @@ on the odometry-frame door estimate; ``search`` while sweeping for them.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -54,11 +61,12 @@ from vgnav.places.horopter import (door_visual_angles, largest_visual_angle, min
 from vgnav.platform.landmark_geometry import elevated_point_depths, elevated_points_in_base
 from vgnav.robot import RobotConfig
 from vgnav.interfaces import Command, Proprioception, Reason, Status, StrategyStep, applied_base_rates
+from vgnav.platform.pan_head import pan_rate_towards
 from vgnav.strategies.base import ProprioceptionHistory
 from vgnav.strategies.centring import centring_pan_rate
-from vgnav.strategies.search import PanSearch, SearchParams
 
-__all__ = ["DoorServoingParams", "DoorServoing", "largest_visual_angle", "setpoint_distance", "visual_angle"]
+__all__ = ["DoorServoingParams", "DoorServoing", "DoorState", "DoorSighting", "largest_visual_angle",
+           "setpoint_distance", "visual_angle"]
 
 NEAR_ESTIMATE_FRAMES = 10  # a near setpoint's approach goes on without the posts once seen this often (filter: 0.3 s)
 
@@ -78,10 +86,9 @@ class DoorServoingParams:
     position_tolerance_m: float = 0.03   # the approach ends this close to the (estimated) setpoint
     align_tolerance_rad: float = math.radians(1.5)
     filter_time_s: float = 0.3           # time constant of the odometry-frame door estimate
-    search_rate_rad_s: float = 1.0
     post_distance_margin: float = 1.3     # keep posts this many times their vertical-view limit away
     post_guard_gain_per_s: float = 2.0
-    relook_s: float = 3.0                # posts lost: look where the door estimate says for this long, then sweep
+    relook_s: float = 3.0                # posts lost this long or less: ServoM backs off a post too close
     approach_timeout_s: float = 90.0
     min_setpoint_m: float = 0.1          # a near setpoint (posts out of view there) no nearer than this
     pass_timeout_s: float = 30.0         # align and pass must be done within this
@@ -94,8 +101,46 @@ class DoorServoingParams:
         return cls(**values)
 
 
+@dataclass
+class DoorState:
+    """What door servoing remembers of one doorway between ticks (its fields by name).
+
+    ``phase``: ``search`` (the posts not yet seen), ``approach`` (ServoM), ``align`` and ``pass`` (Pass);
+    ``door_odom``: the posts' estimate ``(A, B)`` in the odometry frame, low-passed (None before the first
+    sighting); ``front_sign``: which side of the door the robot servoes on, fixed at the first frame; the last
+    sighting's time, the frames the estimate was updated from, when the approach and the alignment began; the
+    odometry pose at which the setpoint was ``reached``.
+    """
+
+    phase: str = "search"
+    door_odom: tuple | None = None
+    front_sign: float | None = None
+    last_seen_t_s: float = -math.inf
+    seen_frames: int = 0
+    approach_started_t_s: float | None = None
+    align_started_t_s: float | None = None
+    reached: tuple | None = None
+    history: ProprioceptionHistory = field(default_factory=ProprioceptionHistory, repr=False)
+
+
+@dataclass(frozen=True)
+class DoorSighting:
+    """One frame of the doorway: the posts' observations ``a``, ``b`` (None when out of view), and their
+    base-frame floor positions ``posts`` (None unless both were seen with a depth)."""
+
+    a: object = None
+    b: object = None
+    posts: list | None = None
+
+    @property
+    def both(self) -> bool:
+        return self.a is not None and self.b is not None
+
+
 class DoorServoing:
-    """Servo on ``door_id`` (posts A, B of ``width_m`` at ``post_height_m``), then pass through it."""
+    """Door servoing on ``door_id`` (posts A, B of ``width_m`` at ``post_height_m``): what ServoM and Pass share
+    (module docstring). Each tick the running process :meth:`observe` s the frame, then runs its law:
+    :meth:`approach` (ServoM) or :meth:`align_and_pass` (Pass)."""
 
     @classmethod
     def on_robot(cls, door_id: str, width_m: float, robot: RobotConfig, params: DoorServoingParams | None = None):
@@ -116,19 +161,25 @@ class DoorServoing:
         # a post dh above the camera leaves the image's top edge closer than dh / tan(vfov_top)
         self.min_post_distance_m = min_post_distance(robot, post_height_m)
         self.setpoint_distance_m = setpoint_distance(width_m, self.alpha_setpoint)
-        self.phase = "search"
-        self._door_odom = None  # filtered (A, B) in the odometry frame
-        self._front_sign = None
-        self._last_seen_t = -math.inf
-        self._search = PanSearch(SearchParams.sweep(robot, self.params.search_rate_rad_s))
-        self._approach_started_t = None
-        self._align_started_t = None
-        self._history = ProprioceptionHistory()
+        self.state = DoorState()
         self.required_side = None  # "front" / "back": the side the robot must servo on (RelPosition's s_d)
-        self.reached = None  # odometry pose when the setpoint was reached
-        self.last_centring = None  # the last ServoCommand of the pan's task (eq. 7)
+        self.last_centring = None  # the last ServoCommand of the pan's task (eq. 7), while Pass centres the posts
         self._setpoint_for_side = setpoint_for_side  # side -> setpoint distance (m) the map leaves room for
-        self._seen_frames = 0  # frames the door estimate has been updated from
+
+    @property
+    def phase(self) -> str:
+        return self.state.phase
+
+    @phase.setter
+    def phase(self, value: str) -> None:
+        if value not in ("search", "approach", "align", "pass"):
+            raise ValueError(f"phase must be search, approach, align or pass, got {value!r}")
+        self.state.phase = value
+
+    @property
+    def reached(self):
+        """The odometry pose at which the setpoint was reached (None before)."""
+        return self.state.reached
 
     @property
     def near_setpoint(self) -> bool:
@@ -174,6 +225,22 @@ class DoorServoing:
         found = elevated_points_in_base([xy_a, xy_b], self.dh_m, pan_rad, self.tilt_rad, self.offset_m)
         return None if found is None else list(found[0])
 
+    def observe(self, measurement, proprio: Proprioception) -> DoorSighting:
+        """This frame's posts (read with the pan and odometry of the frame's capture: latency), the door
+        estimate updated from them when both were seen with a depth."""
+        S = self.state
+        obs_a = measurement.point(self.door_id, 0) if measurement is not None else None
+        obs_b = measurement.point(self.door_id, 1) if measurement is not None else None
+        S.history.record(proprio)
+        cap = S.history.at(measurement.t_s) if measurement is not None else proprio  # capture-time pan, odometry
+        both = obs_a is not None and obs_b is not None
+        posts = self.posts_in_base(obs_a.xy, obs_b.xy, cap.pan_rad) if both else None
+        if posts is not None:
+            self._update_door(*posts, cap)
+            S.last_seen_t_s = proprio.t_s
+            S.seen_frames += 1
+        return DoorSighting(obs_a, obs_b, posts)
+
     def _to_odom(self, p_b, proprio: Proprioception):
         return se2_apply((proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad), p_b)
 
@@ -181,31 +248,86 @@ class DoorServoing:
         return se2_apply_inverse((proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad), p_o)
 
     def _update_door(self, a_b, b_b, proprio: Proprioception):
+        S = self.state
         a_o, b_o = self._to_odom(a_b, proprio), self._to_odom(b_b, proprio)
-        if self._door_odom is None:
-            self._door_odom = (a_o, b_o)
+        if S.door_odom is None:
+            S.door_odom = (a_o, b_o)
             return
         k = min(1.0, self.robot.camera.frame_period_s / self.params.filter_time_s)
-        a0, b0 = self._door_odom
-        self._door_odom = (a0 + k * (a_o - a0), b0 + k * (b_o - b0))
+        a0, b0 = S.door_odom
+        S.door_odom = (a0 + k * (a_o - a0), b0 + k * (b_o - b0))
 
     def door_frame(self, proprio: Proprioception):
         """Door midpoint ``M``, unit normal ``n`` towards the robot's side, axis through the door ``-n`` (base frame)."""
-        a, b = (self._to_base(p, proprio) for p in self._door_odom)
+        S = self.state
+        a, b = (self._to_base(p, proprio) for p in S.door_odom)
         m = 0.5 * (a + b)
         d = (b - a) / np.linalg.norm(b - a)
         n = np.array([-d[1], d[0]])
-        if self._front_sign is None:  # fixed while the robot is in front of the door, kept after it passes
-            self._front_sign = 1.0 if n @ (-m) >= 0 else -1.0
-        return a, b, m, self._front_sign * n
+        if S.front_sign is None:  # fixed while the robot is in front of the door, kept after it passes
+            S.front_sign = 1.0 if n @ (-m) >= 0 else -1.0
+        return a, b, m, S.front_sign * n
 
-    # --- the laws ---------------------------------------------------------------------------
+    # --- ServoM: the base to the setpoint -------------------------------------------------------
 
-    def _pan_rate(self, xy_a, xy_b, depths, pan_rad, v, w) -> float:
-        """ServoC: the pan rate that centres the image midpoint, with the base's motion fed forward (eq. 7)."""
-        rate, self.last_centring = centring_pan_rate([xy_a, xy_b], depths, pan_rad, self.tilt_rad, self.offset_m, v, w,
-                                                     self.params.pan_gain_per_s, self.robot.pan.max_rate_rad_s)
-        return rate
+    def approach(self, sighting: DoorSighting, proprio: Proprioception) -> StrategyStep:
+        """ServoM's law (the base only; the pan is ServoC's): the holonomic velocity towards the setpoint on the
+        door's axis, guarded to keep the posts in view, projected on the heading; on to a near setpoint on the
+        door estimate once the posts have left the view; a post too close backed off from while the posts are
+        briefly lost. Done (the phase ``align``) within ``position_tolerance_m`` of the setpoint."""
+        p, S = self.params, self.state
+        info = {"phase": S.phase}
+        if sighting.posts is None:
+            if S.phase == "approach" and self.near_setpoint and S.seen_frames >= NEAR_ESTIMATE_FRAMES:
+                return self._approach_on_odometry(proprio, info)
+            if S.door_odom is not None and proprio.t_s - S.last_seen_t_s < p.relook_s:
+                a, b, _, _ = self.door_frame(proprio)  # a post too close to be in view: back off from it
+                v, w = self._base_towards(self._post_guard(a, b))
+                return StrategyStep(Command(v, w), info={**info, "lost": True, "mode": "odometry"})
+            return StrategyStep(Command(), info={**info, "mode": "search"})  # nothing estimated yet: hold still
+        if S.phase == "search":
+            S.phase, S.approach_started_t_s = "approach", proprio.t_s
+        a, b, m, n = self.door_frame(proprio)
+        if self.required_side is not None and (S.front_sign > 0) != (self.required_side == "front"):
+            return StrategyStep(Command(), Status.FAILED, Reason.WRONG_SIDE, {**info, "side": self.required_side})
+        near = self.near_setpoint
+        if near and self.setpoint_distance_m < p.min_setpoint_m:
+            return StrategyStep(Command(), Status.FAILED, Reason.SETPOINT_OUT_OF_VIEW, info)
+        target = m + n * self.setpoint_distance_m
+        V = p.approach_gain_per_s * target
+        alpha = visual_angle(np.zeros(2), a, b)
+        if not near:  # keep both posts in the image on the way: back away from the door, and from a post
+            if alpha > self.alpha_max - p.guard_margin_rad:
+                V = V + 0.3 * (-m / np.linalg.norm(m))
+            V = V + self._post_guard(a, b)
+        v, w = self._base_towards(V, math.atan2(m[1], m[0]), alpha)
+        v, w = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
+        info.update(distance_to_setpoint_m=float(np.linalg.norm(target)), visual_angle_deg=math.degrees(alpha),
+                    x_m=float(0.5 * (sighting.a.xy[0] + sighting.b.xy[0])), mode="image")
+        return self._approach_step(target, Command(v, w), proprio, info)
+
+    def _approach_step(self, target, command: Command, proprio: Proprioception, info: dict) -> StrategyStep:
+        """The approach's end: the setpoint reached (on to ``align``), the approach's timeout, or on."""
+        p, S = self.params, self.state
+        if np.linalg.norm(target) < p.position_tolerance_m:
+            S.phase = "align"
+            S.reached = (proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad)
+            info["setpoint_reached"] = True
+            return StrategyStep(Command(), info=info)
+        if proprio.t_s - S.approach_started_t_s > p.approach_timeout_s:
+            return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
+        return StrategyStep(command, info=info)
+
+    def _approach_on_odometry(self, proprio: Proprioception, info: dict) -> StrategyStep:
+        """A near setpoint's approach once the posts have left the view: on to the setpoint on the
+        odometry-frame door estimate, then align and pass as usual."""
+        p = self.params
+        a, b, m, n = self.door_frame(proprio)
+        target = m + n * self.setpoint_distance_m
+        v, w = self._base_towards(p.approach_gain_per_s * target)
+        v, w = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
+        info.update(mode="odometry", near_setpoint=True, distance_to_setpoint_m=float(np.linalg.norm(target)))
+        return self._approach_step(target, Command(v, w), proprio, info)
 
     def _post_guard(self, a, b) -> np.ndarray:
         """Push away from a post closer than its vertical-view limit (with a margin), so it stays in the image."""
@@ -218,7 +340,7 @@ class DoorServoing:
         return V
 
     def _base_towards(self, V, door_bearing_rad: float | None = None, visual_angle_rad: float = 0.0):
-        """ServoM: project the holonomic velocity on the heading, turn the base towards its line.
+        """Project the holonomic velocity on the heading, turn the base towards its line.
 
         Reversing is allowed (the back turns towards ``V``) when the pan can
         still hold the door in view from the heading that results, i.e. the
@@ -241,141 +363,55 @@ class DoorServoing:
                 bearing = back
         return float(V[0]), self._clip_w(self.params.turn_gain_per_s * bearing)
 
-    def update(self, measurement, proprio: Proprioception) -> StrategyStep:
-        p = self.params
-        obs_a = measurement.point(self.door_id, 0) if measurement is not None else None
-        obs_b = measurement.point(self.door_id, 1) if measurement is not None else None
-        both = obs_a is not None and obs_b is not None
-        self._history.record(proprio)
-        cap = self._history.at(measurement.t_s) if measurement is not None else proprio  # capture-time pan, odometry
-        posts = self.posts_in_base(obs_a.xy, obs_b.xy, cap.pan_rad) if both else None
-        if posts is not None:
-            self._update_door(*posts, cap)
-            self._last_seen_t = proprio.t_s
-            self._seen_frames += 1
-        info = {"phase": self.phase}
+    # --- Pass: align with the door's axis, drive through ----------------------------------------
 
-        if self.phase in ("align", "pass"):
-            return self._align_and_pass(proprio, both, obs_a, obs_b, posts, info)
-
-        if posts is None:
-            if (self.phase == "approach" and self.near_setpoint and self._seen_frames >= NEAR_ESTIMATE_FRAMES):
-                return self._approach_on_odometry(proprio, info)
-            if self._door_odom is not None and proprio.t_s - self._last_seen_t < p.relook_s:
-                # Search proposes where to look: stop the base, point the pan at the estimated door
-                a, b, m, _ = self.door_frame(proprio)
-                target = self.robot.pan.clip(math.atan2(m[1], m[0]))
-                rate = float(np.clip(p.pan_gain_per_s * (target - proprio.pan_rad) - proprio.w_rad_s,
-                                     -self.robot.pan.max_rate_rad_s, self.robot.pan.max_rate_rad_s))
-                # a post too close to be in view: back off from it while looking
-                v, w = self._base_towards(self._post_guard(a, b))
-                return StrategyStep(Command(v, w, rate), info={**info, "lost": True, "mode": "odometry"})
-            return self._search.step(proprio, {**info, "mode": "search"}, measurement, self.door_id)
-        self._search.reset()
-        if self.phase == "search":
-            self.phase = "approach"
-            self._approach_started_t = proprio.t_s
-        a, b, m, n = self.door_frame(proprio)
-        if self.required_side is not None and (self._front_sign > 0) != (self.required_side == "front"):
-            return StrategyStep(Command(), Status.FAILED, Reason.WRONG_SIDE, {**info, "side": self.required_side})
-        near = self.near_setpoint
-        if near and self.setpoint_distance_m < p.min_setpoint_m:
-            return StrategyStep(Command(), Status.FAILED, Reason.SETPOINT_OUT_OF_VIEW, info)
-        target = m + n * self.setpoint_distance_m
-        V = p.approach_gain_per_s * target
-        alpha = visual_angle(np.zeros(2), a, b)
-        if not near:  # keep both posts in the image on the way: back away from the door, and from a post
-            if alpha > self.alpha_max - p.guard_margin_rad:
-                V = V + 0.3 * (-m / np.linalg.norm(m))
-            V = V + self._post_guard(a, b)
-        v, w = self._base_towards(V, math.atan2(m[1], m[0]), alpha)
-        v, w = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
-        depths = self._depths(obs_a.xy, obs_b.xy)
-        pan_rate = self._pan_rate(obs_a.xy, obs_b.xy, depths, proprio.pan_rad, v, w)
-        info.update(distance_to_setpoint_m=float(np.linalg.norm(target)), visual_angle_deg=math.degrees(alpha),
-                    x_m=float(0.5 * (obs_a.xy[0] + obs_b.xy[0])), **self._centring_info())
-        if np.linalg.norm(target) < p.position_tolerance_m:
-            self.phase = "align"
-            self.reached = (proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad)
-            info["setpoint_reached"] = True
-            return StrategyStep(Command(0.0, 0.0, pan_rate), info=info)
-        if proprio.t_s - self._approach_started_t > p.approach_timeout_s:
-            return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
-        return StrategyStep(Command(v, w, pan_rate), info=info)
-
-    def _approach_on_odometry(self, proprio: Proprioception, info: dict) -> StrategyStep:
-        """A near setpoint's approach once the posts have left the view: on to the setpoint on the
-        odometry-frame door estimate (the pan back to the door's middle), then align and pass as usual."""
-        p = self.params
-        a, b, m, n = self.door_frame(proprio)
-        target = m + n * self.setpoint_distance_m
-        v, w = self._base_towards(p.approach_gain_per_s * target)
-        v, w = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
-        look = self.robot.pan.clip(math.atan2(m[1], m[0]))
-        rate = float(np.clip(p.pan_gain_per_s * (look - proprio.pan_rad) - w, -self.robot.pan.max_rate_rad_s,
-                             self.robot.pan.max_rate_rad_s))
-        info.update(mode="odometry", near_setpoint=True, distance_to_setpoint_m=float(np.linalg.norm(target)))
-        if np.linalg.norm(target) < p.position_tolerance_m:
-            self.phase = "align"
-            self.reached = (proprio.odom_x_m, proprio.odom_y_m, proprio.odom_theta_rad)
-            info["setpoint_reached"] = True
-            return StrategyStep(Command(0.0, 0.0, rate), info=info)
-        if proprio.t_s - self._approach_started_t > p.approach_timeout_s:
-            return StrategyStep(Command(), Status.FAILED, Reason.NOT_CONVERGING, info)
-        return StrategyStep(Command(v, w, rate), info=info)
-
-    def _centring_info(self) -> dict:
-        """The last pan command's mode and positivity (``L_m J_c > 0``, eq. 7) for the step's info."""
-        c = self.last_centring
-        return {"mode": "image", "CLJ": float(c.CLJ[0, 0]), "positive": c.positive}
-
-    def _depths(self, xy_a, xy_b):
-        """Camera-frame depths of the posts (``Z = dh / (u . [x, y, 1])``, :func:`~vgnav.platform.landmark_geometry.elevated_point_depths`)."""
-        return elevated_point_depths([xy_a, xy_b], self.dh_m, self.tilt_rad)
-
-    def _align_and_pass(self, proprio, both, obs_a, obs_b, posts, info) -> StrategyStep:
-        """Turn to the door's axis, then drive through it on the odometry-frame door estimate."""
-        p = self.params
+    def align_and_pass(self, sighting: DoorSighting, proprio: Proprioception) -> StrategyStep:
+        """Pass's law: turn to the door's axis, then drive through it on the odometry-frame door estimate,
+        the pan centring the posts while they are seen (ServoC's law), else turned back to 0."""
+        p, S = self.params, self.state
+        info = {"phase": S.phase}
         a, b, m, n = self.door_frame(proprio)
         axis = -n
         heading_err = math.atan2(axis[1], axis[0])  # robot heading is +x in its own frame
         lateral = float(axis[0] * -m[1] - axis[1] * -m[0])  # signed offset of the robot from the door's axis (left positive)
         along = float(-(m @ axis))  # robot position along the axis, relative to the near face (negative before it)
         info.update(heading_error_deg=math.degrees(heading_err), lateral_m=lateral, along_m=along)
-        dt = self.robot.camera.frame_period_s
-
-        def pan_rate_for(v, w):
-            """Centre the posts while they are seen (the base's applied motion fed forward), else back to 0."""
-            v, w = applied_base_rates(v, w, proprio, self.robot.base, dt)
-            if both and posts is not None:
-                rate = self._pan_rate(obs_a.xy, obs_b.xy, self._depths(obs_a.xy, obs_b.xy), proprio.pan_rad, v, w)
-                info.update(self._centring_info())
-                return rate
-            info["mode"] = "odometry"
-            return float(np.clip(-p.pan_gain_per_s * proprio.pan_rad - w, -self.robot.pan.max_rate_rad_s,
-                                 self.robot.pan.max_rate_rad_s))
-
-        if self._align_started_t is None:
-            self._align_started_t = proprio.t_s
-        if proprio.t_s - self._align_started_t > p.pass_timeout_s:
+        if S.align_started_t_s is None:
+            S.align_started_t_s = proprio.t_s
+        if proprio.t_s - S.align_started_t_s > p.pass_timeout_s:
             return StrategyStep(Command(), Status.FAILED, Reason.TIMEOUT, info)
-        if self.phase == "align":
+        if S.phase == "align":
             if abs(heading_err) < p.align_tolerance_rad and abs(proprio.w_rad_s) < 0.05:
-                self.phase = "pass"
+                S.phase = "pass"
             else:
                 w = self._clip_w(p.turn_gain_per_s * heading_err)
-                return StrategyStep(Command(0.0, w, pan_rate_for(0.0, w)), info=info)
+                return StrategyStep(Command(0.0, w, self._pass_pan_rate(sighting, proprio, 0.0, w, info)), info=info)
         if along >= p.pass_m:
             if abs(proprio.v_m_s) < 1e-6:
                 return StrategyStep(Command(), Status.SUCCEEDED, None, {**info, "passed": True})
-            return StrategyStep(Command(0.0, 0.0, pan_rate_for(0.0, 0.0)), info=info)
+            return StrategyStep(Command(0.0, 0.0, self._pass_pan_rate(sighting, proprio, 0.0, 0.0, info)), info=info)
         # line following along the door's axis: w = -k_y y - k_psi psi (heading error is -psi)
         a_rate = 2.0
         v = p.pass_speed_m_s
         decel = 0.8 * self.robot.base.max_accel_m_s2
         v = min(v, math.sqrt(2 * decel * max(p.pass_m - along, 0.0)) + 0.02)
         w = self._clip_w(a_rate * a_rate * v * (-lateral) + 2 * a_rate * v * heading_err)
-        return StrategyStep(Command(v, w, pan_rate_for(v, w)), info=info)
+        return StrategyStep(Command(v, w, self._pass_pan_rate(sighting, proprio, v, w, info)), info=info)
+
+    def _pass_pan_rate(self, sighting: DoorSighting, proprio: Proprioception, v: float, w: float, info: dict) -> float:
+        """Pass's pan: the posts centred while they are seen (ServoC's law, the base's applied motion fed
+        forward), else turned back to 0 (the pan head's law)."""
+        v, w = applied_base_rates(v, w, proprio, self.robot.base, self.robot.camera.frame_period_s)
+        if sighting.both and sighting.posts is not None:
+            xy_a, xy_b = sighting.a.xy, sighting.b.xy
+            rate, self.last_centring = centring_pan_rate(
+                [xy_a, xy_b], elevated_point_depths([xy_a, xy_b], self.dh_m, self.tilt_rad), proprio.pan_rad,
+                self.tilt_rad, self.offset_m, v, w, self.params.pan_gain_per_s, self.robot.pan.max_rate_rad_s)
+            c = self.last_centring
+            info.update(mode="image", CLJ=float(c.CLJ[0, 0]), positive=c.positive)
+            return rate
+        info["mode"] = "odometry"
+        return pan_rate_towards(0.0, proprio.pan_rad, w, self.params.pan_gain_per_s, self.robot.pan.max_rate_rad_s)
 
     def _clip_w(self, w: float) -> float:
         limit = self.robot.base.max_turn_rate_rad_s
