@@ -130,52 +130,7 @@ def load_place_graph(path: str | Path, limits: InputLimits = DEFAULT_LIMITS) -> 
     path = Path(path)
     text = read_input_text(path, str(path), MapError, limits)
     try:
-        if _is_graphml(path):
-            if "<!DOCTYPE" in text or "<!ENTITY" in text:
-                raise ValueError("a GraphML file with a DOCTYPE or entities (not one vgnav wrote)")
-            H = nx.parse_graphml(text)
-            if int(H.graph.get("vgnav_place_graph", 0)) != FORMAT_VERSION:
-                raise ValueError("not a vgnav place graph")
-            G = nx.DiGraph()
-            for n, d in H.nodes(data=True):
-                G.add_node(n, **{k: (wkt.loads(v) if k == "polygon" else json.loads(v) if k in _LISTS
-                                     else list(wkt.loads(v).coords[0]) if k in _POINTS else v) for k, v in d.items()})
-            for u, v, d in H.edges(data=True):
-                attrs = dict(d)
-                for k in ("strategy", "landmark"):
-                    attrs[k] = attrs.get(k) or None
-                for k in ("end", "along", "setpoint", "from_position"):
-                    if attrs.get(k):
-                        attrs[k] = list(wkt.loads(attrs[k]).coords[0])
-                    else:
-                        attrs.pop(k, None)
-                attrs["cost"] = float(attrs["cost"])
-                G.add_edge(u, v, **attrs)
-            for key in _GEOMETRIES:
-                if H.graph.get(key):
-                    G.graph[key] = wkt.loads(H.graph[key])
-            recorded = H.graph.get("floor_plan")
-            _read_plan(G, None if recorded is None else json.loads(recorded), H.graph.get("floor_plan_sha256"),
-                       str(path))
-            if H.graph.get("robot"):
-                G.graph["robot"] = json.loads(H.graph["robot"])
-            if H.graph.get("vgnav_version"):
-                G.graph["vgnav_version"] = str(H.graph["vgnav_version"])
-        else:
-            data = parse_json(text, str(path), MapError)
-            if not isinstance(data, dict) or data.get("vgnav_place_graph") != FORMAT_VERSION:
-                raise ValueError("not a vgnav place graph")
-            if not isinstance(data.get("nodes"), list) or not isinstance(data.get("edges"), list):
-                raise ValueError("nodes and edges must be lists")
-            for node in data["nodes"]:
-                if not isinstance(node, dict) or not isinstance(node.get("polygon"), str):
-                    raise ValueError(f"a node must be an object with a WKT polygon, got {brief(node)}")
-                node["polygon"] = wkt.loads(node["polygon"])
-            G = nx.node_link_graph(data, edges="edges")
-            for key in _GEOMETRIES:
-                if isinstance(G.graph.get(key), str):
-                    G.graph[key] = wkt.loads(G.graph[key])
-            _read_plan(G, G.graph.get("floor_plan"), G.graph.get("floor_plan_sha256"), str(path))
+        G = _graph_from_graphml(text, str(path)) if _is_graphml(path) else _graph_from_json(text, str(path))
         check_place_graph(G, str(path))
         return G
     except VgnavError:
@@ -190,6 +145,63 @@ def load_place_graph(path: str | Path, limits: InputLimits = DEFAULT_LIMITS) -> 
         raise MapError(f"cannot read the place graph: {clip(str(err), 200)}", str(path)) from None
     except Exception as err:  # shapely's WKT reader and the XML parser raise their own types
         raise MapError(f"cannot read the place graph: {type(err).__name__}: {clip(str(err), 200)}", str(path)) from None
+
+
+def _graph_from_graphml(text: str, source: str) -> nx.DiGraph:
+    """The place graph of a GraphML file's ``text`` (as :func:`save_place_graph` writes it): polygons and points
+    from WKT, lists of ids from JSON text, an empty value as missing; the graph's geometry, floor plan
+    (:func:`_read_plan`), robot and vgnav version back on ``G.graph``. Not one vgnav wrote: a ``ValueError``."""
+    if "<!DOCTYPE" in text or "<!ENTITY" in text:
+        raise ValueError("a GraphML file with a DOCTYPE or entities (not one vgnav wrote)")
+    H = nx.parse_graphml(text)
+    if int(H.graph.get("vgnav_place_graph", 0)) != FORMAT_VERSION:
+        raise ValueError("not a vgnav place graph")
+    G = nx.DiGraph()
+    for n, d in H.nodes(data=True):
+        G.add_node(n, **{k: (wkt.loads(v) if k == "polygon" else json.loads(v) if k in _LISTS
+                             else list(wkt.loads(v).coords[0]) if k in _POINTS else v) for k, v in d.items()})
+    for u, v, d in H.edges(data=True):
+        attrs = dict(d)
+        for k in ("strategy", "landmark"):
+            attrs[k] = attrs.get(k) or None
+        for k in ("end", "along", "setpoint", "from_position"):
+            if attrs.get(k):
+                attrs[k] = list(wkt.loads(attrs[k]).coords[0])
+            else:
+                attrs.pop(k, None)
+        attrs["cost"] = float(attrs["cost"])
+        G.add_edge(u, v, **attrs)
+    for key in _GEOMETRIES:
+        if H.graph.get(key):
+            G.graph[key] = wkt.loads(H.graph[key])
+    recorded = H.graph.get("floor_plan")
+    _read_plan(G, None if recorded is None else json.loads(recorded), H.graph.get("floor_plan_sha256"), source)
+    if H.graph.get("robot"):
+        G.graph["robot"] = json.loads(H.graph["robot"])
+    if H.graph.get("vgnav_version"):
+        G.graph["vgnav_version"] = str(H.graph["vgnav_version"])
+    return G
+
+
+def _graph_from_json(text: str, source: str) -> nx.DiGraph:
+    """The place graph of a node-link JSON file's ``text`` (``{"vgnav_place_graph": 1, ...}``): polygons and the
+    graph's geometry from WKT, its floor plan back on ``G.graph`` (:func:`_read_plan`). A file that is not one
+    (nodes and edges not lists, a node without a WKT polygon): a ``ValueError``."""
+    data = parse_json(text, source, MapError)
+    if not isinstance(data, dict) or data.get("vgnav_place_graph") != FORMAT_VERSION:
+        raise ValueError("not a vgnav place graph")
+    if not isinstance(data.get("nodes"), list) or not isinstance(data.get("edges"), list):
+        raise ValueError("nodes and edges must be lists")
+    for node in data["nodes"]:
+        if not isinstance(node, dict) or not isinstance(node.get("polygon"), str):
+            raise ValueError(f"a node must be an object with a WKT polygon, got {brief(node)}")
+        node["polygon"] = wkt.loads(node["polygon"])
+    G = nx.node_link_graph(data, edges="edges")
+    for key in _GEOMETRIES:
+        if isinstance(G.graph.get(key), str):
+            G.graph[key] = wkt.loads(G.graph[key])
+    _read_plan(G, G.graph.get("floor_plan"), G.graph.get("floor_plan_sha256"), source)
+    return G
 
 
 def check_place_graph(G: nx.DiGraph, source: str = "the place graph") -> None:

@@ -210,40 +210,74 @@ class Recognition:
                                           else self._wall_ids.intersection(attend))
         # the pose's uncertainty (one sigma), grown with the odometry driven since the last fixes
         cov = self.localization.covariance
-        sxy, sth = math.sqrt(cov[0, 0]), math.sqrt(cov[2, 2])
-        confirmed_lines = []
+        sigmas = (math.sqrt(cov[0, 0]), math.sqrt(cov[2, 2]))
         looks = _Looks(frame)
-        K = self.intrinsics
-        lines, points, missing = [], [], []
+        lines, confirmed_lines, missing = self._recognise_lines(predicted, looks, believed, sigmas)
+        candidates, predictions, gates = self._door_candidates(looks, believed, sigmas, attend)
+        points, missing_doors, fixed = self._name_doors(candidates, predictions, gates, believed, attend)
+        self._confirm(fixed, confirmed_lines)
+        image = frame.image() if self.observer is not None or self.keep_images else None
+        out = Measurement(t_s, tuple(points), tuple(lines), looks.all_segments(), image, tuple(missing + missing_doors))
+        if self.observer is not None:
+            self.observer(t_s, image, out)
+        return out
+
+    def _recognise_lines(self, predicted: list, looks: _Looks, believed, sigmas) -> tuple[list, list, list]:
+        """``(lines, confirmed, missing)``: the wall lines ``predicted`` found in the frame (:meth:`_find_line`) as
+        noisy :class:`LineObservation`; the ``(direction, normal)`` of those within ``FIX_INNOVATION_PX`` of their
+        prediction (they confirm the heading); the ``(id, reason)`` of those not found. Those found are tracked."""
+        lines, confirmed, missing = [], [], []
         for ln in predicted:
-            track = self._track(ln.landmark_id)
-            if track is None and math.dist(*ln.ends_uv.tolist()) < MIN_SEGMENT_PX:
-                missing.append((ln.landmark_id, NOT_FOUND))  # imaged too short for the detector to find
-                continue
-            ends = ln.ends_uv if track is None else track(ln.ends_uv)
-            gate = self.track_gate if track is not None else gate_from_uncertainty(
-                _floor_points(ln.ends_uv, believed, K), believed, K, sxy, sth, self.gate_sigmas)
-            found = (track_line(looks.frame.profiles, ends, K, self.track_search.px, gate.px)
-                     if track is not None and self.moving_edges else None)
-            if found is None:  # not tracked, or the tracker could not confirm it: detected in its gate's windows
-                segs = looks.segments(line_windows(ends, gate.px, gate.px, K.width_px, K.height_px))
-                found, why = associate_line(segs, ends, K, gate)
+            found, why = self._find_line(ln, looks, believed, sigmas)
             if found is None:
                 missing.append((ln.landmark_id, why))
                 continue
-            uv = self._noisy(found.ends_uv)
-            if uv is found.ends_uv:  # no noise added: the line as found
-                xy, rho, theta = found.ends_xy, found.rho, found.theta
-            else:
-                xy = _normalized(uv, K)
-                rho, theta = line_through_image_points(xy[0], xy[1])
-            lines.append(LineObservation(ln.landmark_id, rho, theta, uv, xy))
+            lines.append(self._line_observation(ln.landmark_id, found))
             self._remember(ln.landmark_id, ln.ends_uv, found.ends_uv)
             if _off_predicted_line(found.ends_uv, ln.ends_uv) <= FIX_INNOVATION_PX:
                 wall = self.landmark_map.landmark(ln.landmark_id)
-                confirmed_lines.append((wall.direction, wall.normal))
-        # every doorway the prediction has in view competes for the detected posts (all doors look alike), the
-        # attended ones are reported; while no doorway is attended (following a wall), none is looked for
+                confirmed.append((wall.direction, wall.normal))
+        return lines, confirmed, missing
+
+    def _find_line(self, ln, looks: _Looks, believed, sigmas) -> tuple:
+        """``(found, why)``: the predicted wall line ``ln`` found in the frame, or None and the reason. A tracked line
+        is moved by its last innovation, gated by ``track_gate`` and followed by moving edges (``track_search``
+        either side); one not tracked is gated by the pose's uncertainty (``sigmas``: one sigma of position, m,
+        and heading, rad), and one imaged shorter than ``MIN_SEGMENT_PX`` is not looked for. Where the tracker
+        does not confirm it, the line is associated with the segments detected in its gate's windows."""
+        K = self.intrinsics
+        track = self._track(ln.landmark_id)
+        if track is None and math.dist(*ln.ends_uv.tolist()) < MIN_SEGMENT_PX:
+            return None, NOT_FOUND  # imaged too short for the detector to find
+        ends = ln.ends_uv if track is None else track(ln.ends_uv)
+        gate = self.track_gate if track is not None else gate_from_uncertainty(
+            _floor_points(ln.ends_uv, believed, K), believed, K, *sigmas, self.gate_sigmas)
+        found = (track_line(looks.frame.profiles, ends, K, self.track_search.px, gate.px)
+                 if track is not None and self.moving_edges else None)
+        why = None
+        if found is None:  # not tracked, or the tracker could not confirm it: detected in its gate's windows
+            segs = looks.segments(line_windows(ends, gate.px, gate.px, K.width_px, K.height_px))
+            found, why = associate_line(segs, ends, K, gate)
+        return found, why
+
+    def _line_observation(self, landmark_id: str, found) -> LineObservation:
+        """The line ``found`` as the measurement reports it: its ends with the image noise (``noise_px``) and the
+        line through them (normalized ``(rho, theta)``), the line as found when no noise is added."""
+        uv = self._noisy(found.ends_uv)
+        if uv is found.ends_uv:  # no noise added: the line as found
+            xy, rho, theta = found.ends_xy, found.rho, found.theta
+        else:
+            xy = _normalized(uv, self.intrinsics)
+            rho, theta = line_through_image_points(xy[0], xy[1])
+        return LineObservation(landmark_id, rho, theta, uv, xy)
+
+    def _door_candidates(self, looks: _Looks, believed, sigmas, attend) -> tuple[dict, dict, dict]:
+        """``(candidates, predictions, gates)`` of the doorways the prediction has in view: each one's post pairs
+        found (:meth:`_door_pairs`), its untracked predicted floor contacts (px), and its ``(contacts, gate, depth
+        gate)``. Every doorway in view competes for the detected posts (all doors look alike; an unattended one
+        predicted across the image's edge by its gate alone), the attended ones are reported; while no doorway is
+        attended (following a wall), none is looked for."""
+        K = self.intrinsics
         candidates, predictions, gates = {}, {}, {}
         ahead = self._doors_ahead(believed)
         if attend is not None and not any(door.id in attend for door in ahead):
@@ -256,36 +290,56 @@ class Recognition:
             if track is not None:
                 pred["contacts"] = track(untracked)
             gate = self.track_gate if track is not None else gate_from_uncertainty(
-                posts_w, believed, K, sxy, sth, self.gate_sigmas)
-            if track is not None and not _in_image(pred["contacts"], K, -self.track_gate.px):
-                # tracked to the image's edge or beyond it: where it is stays known (the track does not age), and
-                # out of the view it is not looked for (nor acquired afresh in the pose uncertainty's wide gate)
-                self._tracks[door.id] = (self._frame, self._tracks[door.id][1])
-                if not _in_image(pred["contacts"], K, self.track_gate.px):
-                    continue
-            if not self._door_in_view(door, posts_w, believed, pred["contacts"], gate):
+                posts_w, believed, K, *sigmas, self.gate_sigmas)
+            if not self._door_looked_for(door, track is not None, posts_w, believed, pred["contacts"], gate):
                 continue
-            depth = depth_gate(posts_w, believed, K, sxy, self.gate_sigmas)
+            depth = depth_gate(posts_w, believed, K, sigmas[0], self.gate_sigmas)
             gates[door.id] = (pred["contacts"], gate, depth)
             if not (attend is None or door.id in attend or _in_image(pred["contacts"], K, self.track_gate.px)):
                 continue  # an unattended doorway predicted across the image's edge: its gate alone competes
             predictions[door.id] = untracked
-            pair = (tracked_pair(looks.frame.profiles, pred, believed, K, door.doorway.width_m, self.track_search,
-                                 depth=depth)
-                    if track is not None and self.moving_edges else None)
-            if pair is not None:  # tracked, and found again across its posts' edges
-                candidates[door.id] = [pair]
-                continue
-            windows = _post_windows(pred, gate, K)
-            whole = looks.covers_frame(windows)
-            if whole and self._frame - self._whole_misses.get(door.id, -FULL_SEARCH_EVERY) < FULL_SEARCH_EVERY:
-                candidates[door.id] = []  # searched for in the whole frame lately, in vain: not again yet
-                continue
-            candidates[door.id] = door_pairs(looks.grey, looks.segments(windows), pred, believed, K,
-                                             door.doorway.width_m, gate, depth=depth)
-            if whole and not candidates[door.id]:
-                self._whole_misses[door.id] = self._frame
-        fixed = False
+            candidates[door.id] = self._door_pairs(door, looks, pred, gate, depth, track is not None, believed)
+        return candidates, predictions, gates
+
+    def _door_looked_for(self, door, tracked: bool, posts_w, believed, contacts_uv, gate: Gate) -> bool:
+        """Whether the doorway is looked for in this frame: in view by the prediction (:meth:`_door_in_view`) and,
+        ``tracked`` to the image's edge or beyond it, inside the image grown by ``track_gate``; there it keeps its
+        track (it does not age), and out of the view it is not looked for (nor acquired in the wide gate)."""
+        K = self.intrinsics
+        if tracked and not _in_image(contacts_uv, K, -self.track_gate.px):
+            self._tracks[door.id] = (self._frame, self._tracks[door.id][1])
+            if not _in_image(contacts_uv, K, self.track_gate.px):
+                return False
+        return self._door_in_view(door, posts_w, believed, contacts_uv, gate)
+
+    def _door_pairs(self, door, looks: _Looks, pred: dict, gate: Gate, depth, tracked: bool, believed) -> list:
+        """The candidate post pairs of a doorway predicted at ``pred``: a ``tracked`` one found again across its
+        posts' edges by moving edges; else those of the segments detected in its posts' windows
+        (:func:`~vgnav.vision.association.door_pairs`), none while a search of the whole frame (its windows
+        covering it) was in vain fewer than ``FULL_SEARCH_EVERY`` frames ago."""
+        K = self.intrinsics
+        pair = (tracked_pair(looks.frame.profiles, pred, believed, K, door.doorway.width_m, self.track_search,
+                             depth=depth)
+                if tracked and self.moving_edges else None)
+        if pair is not None:  # tracked, and found again across its posts' edges
+            return [pair]
+        windows = _post_windows(pred, gate, K)
+        whole = looks.covers_frame(windows)
+        if whole and self._frame - self._whole_misses.get(door.id, -FULL_SEARCH_EVERY) < FULL_SEARCH_EVERY:
+            return []  # searched for in the whole frame lately, in vain: not again yet
+        pairs = door_pairs(looks.grey, looks.segments(windows), pred, believed, K, door.doorway.width_m, gate,
+                           depth=depth)
+        if whole and not pairs:
+            self._whole_misses[door.id] = self._frame
+        return pairs
+
+    def _name_doors(self, candidates: dict, predictions: dict, gates: dict, believed, attend) -> tuple:
+        """``(points, missing, fixed)``: the doorways named among the ``candidates`` (:func:`resolve_doors`), the
+        attended ones' posts as noisy :class:`PointObservation` and the ``(id, reason)`` of those not found; ``fixed``
+        when one is within ``FIX_INNOVATION_PX`` of its untracked prediction (the whole pose confirmed). Each one
+        named is tracked from now on, attended or not (its gate shrinks)."""
+        K = self.intrinsics
+        points, missing, fixed = [], [], False
         for door_id, (found, why) in resolve_doors(candidates, gates, believed, K).items():
             if found is not None and np.max(np.linalg.norm(found - predictions[door_id], axis=1)) <= FIX_INNOVATION_PX:
                 fixed = True  # a doorway where predicted: the whole pose confirmed
@@ -300,12 +354,7 @@ class Recognition:
             xy = _normalized(uv, K)
             for i in range(2):
                 points.append(PointObservation(door_id, i, uv[i], xy[i]))
-        self._confirm(fixed, confirmed_lines)
-        image = frame.image() if self.observer is not None or self.keep_images else None
-        out = Measurement(t_s, tuple(points), tuple(lines), looks.all_segments(), image, tuple(missing))
-        if self.observer is not None:
-            self.observer(t_s, image, out)
-        return out
+        return points, missing, fixed
 
     def _confirm(self, fixed: bool, confirmed_lines: list) -> None:
         """The believed pose confirmed by landmarks found where they were predicted: a doorway, or two wall lines at

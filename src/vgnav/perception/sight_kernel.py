@@ -40,14 +40,8 @@ def visible_wall_parts(cTw, starts, ends, lengths, eye, bounds, min_depth_m, max
 def visible_wall_part(cTw, sx, sy, ex_, ey_, length, eye_x, eye_y, eye_z, bounds, min_depth_m, max_range_m):
     """:func:`visible_wall_parts` of one wall, from ``(sx, sy)`` to ``(ex_, ey_)``: ``(t0, t1)``, NaN for none."""
     nan = math.nan
-    r2 = max_range_m * max_range_m
-    bx0, bx1, by0, by1 = bounds[0], bounds[1], bounds[2], bounds[3]
-    # some point within range of the eye (3-D distance to the segment)
     dx, dy = ex_ - sx, ey_ - sy
-    t = ((eye_x - sx) * dx + (eye_y - sy) * dy) / max(dx * dx + dy * dy, 1e-300)
-    t = min(max(t, 0.0), 1.0)
-    cx, cy = sx + t * dx - eye_x, sy + t * dy - eye_y
-    if not math.sqrt(cx * cx + cy * cy + eye_z * eye_z) <= max_range_m:
+    if not _nearest_within_range(sx, sy, dx, dy, eye_x, eye_y, eye_z, max_range_m):
         return nan, nan
     # camera frame
     p10 = cTw[0, 0] * sx + cTw[0, 1] * sy + cTw[0, 3]
@@ -72,7 +66,31 @@ def visible_wall_part(cTw, sx, sy, ex_, ey_, length, eye_x, eye_y, eye_z, bounds
     az, bz = z1 + t_lo * dz, z1 + t_hi * dz
     ax, ay = (p10 + t_lo * d0) / az, (p11 + t_lo * d1) / az
     bx, by = (p10 + t_hi * d0) / bz, (p11 + t_hi * d1) / bz
-    # Liang-Barsky to the image rectangle
+    inside, u_lo, u_hi = _clip_to_image(ax, ay, bx, by, bounds[0], bounds[1], bounds[2], bounds[3])
+    if not inside or not u_lo <= u_hi:
+        return nan, nan  # outside the image
+    s_lo = _segment_at_ray(p10, p11, p12, d0, d1, d2, ax + u_lo * (bx - ax), ay + u_lo * (by - ay))
+    s_hi = _segment_at_ray(p10, p11, p12, d0, d1, d2, ax + u_hi * (bx - ax), ay + u_hi * (by - ay))
+    t0 = min(s_lo, s_hi) * length
+    t1 = max(s_lo, s_hi) * length
+    return _range_clip(sx, sy, dx, dy, length, eye_x, eye_y, eye_z, t0, t1, max_range_m)
+
+
+@njit(cache=True)
+def _nearest_within_range(sx, sy, dx, dy, eye_x, eye_y, eye_z, max_range_m):
+    """Whether some point of the floor segment from ``(sx, sy)`` along ``(dx, dy)`` (m) is within ``max_range_m`` of
+    the eye ``(eye_x, eye_y, eye_z)``: the segment's point nearest it, by the 3-D distance."""
+    t = ((eye_x - sx) * dx + (eye_y - sy) * dy) / max(dx * dx + dy * dy, 1e-300)
+    t = min(max(t, 0.0), 1.0)
+    cx, cy = sx + t * dx - eye_x, sy + t * dy - eye_y
+    return math.sqrt(cx * cx + cy * cy + eye_z * eye_z) <= max_range_m
+
+
+@njit(cache=True)
+def _clip_to_image(ax, ay, bx, by, bx0, bx1, by0, by1):
+    """Liang-Barsky: the image segment ``(ax, ay)``-``(bx, by)`` (normalized) clipped to the rectangle
+    ``[bx0, bx1] x [by0, by1]``, ``(inside, u_lo, u_hi)``: not ``inside`` when it is parallel to an edge and outside
+    it, else the parameters (0 at a, 1 at b) of the part inside, none where ``u_lo > u_hi``."""
     ux, uy = bx - ax, by - ay
     u_lo, u_hi, inside = 0.0, 1.0, True
     for e in range(4):
@@ -91,39 +109,40 @@ def visible_wall_part(cTw, sx, sy, ex_, ey_, length, eye_x, eye_y, eye_z, bounds
             u_lo = max(u_lo, q / p)
         else:
             u_hi = min(u_hi, q / p)
-    if not inside or not u_lo <= u_hi:
-        return nan, nan  # outside the image
-    # the visible ends back on the segment: s of the point nearest the ray (x, y, 1)
+    return inside, u_lo, u_hi
+
+
+@njit(cache=True)
+def _segment_at_ray(p10, p11, p12, d0, d1, d2, rx, ry):
+    """A visible end back on the segment ``P1 + s d`` (camera frame, m): ``s`` of its point nearest the ray
+    ``lambda (rx, ry, 1)`` through the image point ``(rx, ry)`` (normalized), an end of the wall itself (0 or 1)
+    exactly when within 1e-12 of it (rounding would move the occlusion test's sample grid)."""
     dd = d0 * d0 + d1 * d1 + d2 * d2
     dp = d0 * p10 + d1 * p11 + d2 * p12
-    s_lo, s_hi = 0.0, 0.0
-    for j in range(2):
-        u = u_lo if j == 0 else u_hi
-        rx, ry = ax + u * ux, ay + u * uy
-        dr = d0 * rx + d1 * ry + d2
-        rr = rx * rx + ry * ry + 1.0
-        rp = rx * p10 + ry * p11 + p12
-        s = (-dp * rr + dr * rp) / (dd * rr - dr * dr)
-        # an end of the wall itself, exactly (rounding would move the occlusion test's sample grid)
-        s = 0.0 if abs(s) <= 1e-12 else (1.0 if abs(s - 1.0) <= 1e-12 else s)
-        if j == 0:
-            s_lo = s
-        else:
-            s_hi = s
-    t0 = min(s_lo, s_hi) * length
-    t1 = max(s_lo, s_hi) * length
-    # floor points within range: |S + t dir - eye|^2 <= r^2
+    dr = d0 * rx + d1 * ry + d2
+    rr = rx * rx + ry * ry + 1.0
+    rp = rx * p10 + ry * p11 + p12
+    s = (-dp * rr + dr * rp) / (dd * rr - dr * dr)
+    return 0.0 if abs(s) <= 1e-12 else (1.0 if abs(s - 1.0) <= 1e-12 else s)
+
+
+@njit(cache=True)
+def _range_clip(sx, sy, dx, dy, length, eye_x, eye_y, eye_z, t0, t1, max_range_m):
+    """The stretch ``[t0, t1]`` (m from the wall's start ``(sx, sy)``, along ``(dx, dy)`` of norm ``length``) cut to
+    the floor points within ``max_range_m`` of the eye, ``|S + t dir - eye|^2 <= r^2``: ``(lo, hi)``, NaN where
+    no more than 1e-6 m is left."""
+    r2 = max_range_m * max_range_m
     ox, oy = (sx - eye_x), (sy - eye_y)
     dirx, diry = dx / length, dy / length
     b = ox * dirx + oy * diry
     c = ox * ox + oy * oy + eye_z * eye_z - r2
     disc = b * b - c
     if disc < 0.0:
-        return nan, nan
+        return math.nan, math.nan
     lo, hi = max(t0, -b - math.sqrt(disc)), min(t1, -b + math.sqrt(disc))
     if hi - lo > 1e-6:
         return lo, hi
-    return nan, nan
+    return math.nan, math.nan
 
 
 @njit(cache=True)

@@ -131,72 +131,106 @@ def build_place_graph(places, gateways, doorways, walls, params: GraphParams,
     # where the robot's centre may be: radius + safety margin off walls
     if drive_region is None and free_space is not None:
         drive_region = free_space.buffer(-params.clearance_m)
-    for p in places:
-        G.add_node(p.id, kind="place", place_kind=p.kind, landmark=p.landmark, polygon=p.polygon)
-    for g in gateways:
-        G.add_node(g.id, kind="gateway", places=list(g.places), polygon=g.polygon)
-        for pid in g.places:
-            G.add_edge(g.id, pid, strategy=None, landmark=None, text="", cost=0.0)
+    _add_places_and_gateways(G, places, gateways)
     doors = {f"door:{getattr(d, 'doorway', d).name}": d for d in doorways}
     wall_by_id = {w.id: w for w in walls}
-    corner_at = {}
-    for c in corners:
-        corner_at[(c.walls[0], "end")] = c.id    # the first wall runs into the corner at its end
-        corner_at[(c.walls[1], "start")] = c.id  # the second leaves it at its start
+    corner_at = _corners_by_wall_end(corners)
     for p in places:
         samples = place_samples(p.polygon, params.cost_samples)
         if p.kind == "door":
-            item = doors[p.landmark]
-            side_name = p.id.split(":")[2].split("#")[0]
-            way = door_pass(item, 1.0 if side_name == "front" else -1.0, params.door_setpoint_angle_rad, params.pass_m,
-                            drive_region)
-            if way is None:
-                continue  # no setpoint from which the way through is clear
-            end, setpoint, near_mid, through = way.end, way.setpoint, way.near_mid, way.through
-            cost = float(door_path_length(samples, setpoint, end).mean())
-            text = f"RelPosition({p.landmark}, {side_name}) : Pass({p.landmark})"
-            G.nodes[p.id]["anchor"] = [float(v) for v in near_mid - 0.6 * through]
-            ends = [(end, text, cost, "door", "", setpoint)]
+            edge = _door_edge(G, p, doors[p.landmark], samples, params, drive_region)
         elif p.kind == "wall":
-            w = wall_by_id[p.landmark]
-            a, b = np.asarray(w.start, float), np.asarray(w.end, float)
-            d = (b - a) / np.linalg.norm(b - a)
-            n = np.array([-d[1], d[0]])  # into free space
-            G.nodes[p.id]["anchor"] = [float(v) for v in 0.5 * (a + b) + 0.5 * n]
-            side = p.id.split(":")[2].split("#")[0]
-            dist, stop = params.wall_distance_m, params.stop_before_m
-            if free_space is not None:  # a clear line and stop point (a place is built only where there is one)
-                dist, stop = following_setpoints(free_space, a, b, side, params.wall_distance_m,
-                                                 params.stop_before_m, params.clearance_m)
-                if stop is None:
-                    continue
-            tip, direction, which = (b, d, "end") if side == "right" else (a, -d, "start")
-            end = tip - stop * direction + dist * n
-            corner = corner_at.get((p.landmark, which), "")
-            text = f"FollowWall({p.landmark}, {side}) : Stop({corner or which})"
-            ends = [(end, text, float(wall_path_length(samples, end).mean()), "wall", corner, direction)]
+            edge = _wall_edge(G, p, wall_by_id[p.landmark], samples, params, free_space, corner_at)
         else:
             continue
-        for end, text, cost, strategy, corner, aux in ends:  # aux: a wall's travel direction, a door's setpoint
-            if strategy == "wall":  # the desired distance and the travel direction
-                extra = {"distance_m": dist, "along": [float(aux[0]), float(aux[1])],
-                         "length_m": float(np.linalg.norm(b - a)), "stop_before_m": stop,
-                         "approach_rad": params.approach_rad}
-            else:  # the door's setpoint on its axis (the path goes there first)
-                extra = {"setpoint": [float(aux[0]), float(aux[1])]}
-            targets = _targets(G, end, p.id)
-            if not targets:  # the strategy leaves the robot in no place: at a fix, odometry moves go on
-                targets = [f"fix:{p.id}"]
-                G.add_node(targets[0], kind="fix", polygon=Point(float(end[0]), float(end[1])), places=[])
-            for target in targets:
-                G.add_edge(p.id, target, strategy=strategy, landmark=p.landmark, text=text, cost=cost,
-                           end=[float(end[0]), float(end[1])], corner=corner, **extra)
+        if edge is not None:
+            _add_strategy_edges(G, p, *edge)
     if free_space is not None:
         G.graph["drive_region"] = drive_region
         if params.odometry_move_m > 0:
             add_odometry_moves(G, G.graph["drive_region"], params.odometry_move_m)
     _landmark_sets(G)
     return G
+
+
+def _add_places_and_gateways(G: nx.DiGraph, places, gateways) -> None:
+    """The place nodes (``kind="place"``) and gateway nodes (``kind="gateway"``) of :mod:`vgnav.places.cover`'s
+    ``places`` and ``gateways``, each gateway handing over to each of its places at no cost (an edge without a
+    strategy)."""
+    for p in places:
+        G.add_node(p.id, kind="place", place_kind=p.kind, landmark=p.landmark, polygon=p.polygon)
+    for g in gateways:
+        G.add_node(g.id, kind="gateway", places=list(g.places), polygon=g.polygon)
+        for pid in g.places:
+            G.add_edge(g.id, pid, strategy=None, landmark=None, text="", cost=0.0)
+
+
+def _corners_by_wall_end(corners) -> dict:
+    """``{(wall id, "end" or "start"): corner id}``: the corner each wall end runs into (a corner's first wall at its
+    end, its second at its start)."""
+    corner_at = {}
+    for c in corners:
+        corner_at[(c.walls[0], "end")] = c.id    # the first wall runs into the corner at its end
+        corner_at[(c.walls[1], "start")] = c.id  # the second leaves it at its start
+    return corner_at
+
+
+def _door_edge(G: nx.DiGraph, p, item, samples: np.ndarray, params: GraphParams, drive_region):
+    """Door servoing from the door place ``p`` through its doorway ``item``: ``(strategy, end, text, cost, corner,
+    extra)`` for :func:`_add_strategy_edges`, its cost the mean path length (m, :func:`door_path_length`) from
+    the place's ``samples`` and ``extra`` its setpoint on the axis (the path goes there first); None where no
+    setpoint has the way through clear (:func:`~vgnav.places.door_place.door_pass`). Sets the place's
+    ``anchor``."""
+    side_name = p.id.split(":")[2].split("#")[0]
+    way = door_pass(item, 1.0 if side_name == "front" else -1.0, params.door_setpoint_angle_rad, params.pass_m,
+                    drive_region)
+    if way is None:
+        return None  # no setpoint from which the way through is clear
+    end, setpoint, near_mid, through = way.end, way.setpoint, way.near_mid, way.through
+    cost = float(door_path_length(samples, setpoint, end).mean())
+    text = f"RelPosition({p.landmark}, {side_name}) : Pass({p.landmark})"
+    G.nodes[p.id]["anchor"] = [float(v) for v in near_mid - 0.6 * through]
+    return "door", end, text, cost, "", {"setpoint": [float(setpoint[0]), float(setpoint[1])]}
+
+
+def _wall_edge(G: nx.DiGraph, p, w, samples: np.ndarray, params: GraphParams, free_space, corner_at: dict):
+    """Wall following from the wall place ``p`` along its wall ``w`` (towards its end for ``right``, its start for
+    ``left``) to the stop point, at the desired distance, ``stop_before_m`` short of that end (with ``free_space``
+    :func:`~vgnav.places.wall_setpoints.following_setpoints`' clear line and stop point, None where there is
+    none): ``(strategy, end, text, cost, corner, extra)`` for :func:`_add_strategy_edges`, its cost the mean
+    path length (m, :func:`wall_path_length`) from the place's ``samples``, ``extra`` what the planner needs.
+    Sets the place's ``anchor``."""
+    a, b = np.asarray(w.start, float), np.asarray(w.end, float)
+    d = (b - a) / np.linalg.norm(b - a)
+    n = np.array([-d[1], d[0]])  # into free space
+    G.nodes[p.id]["anchor"] = [float(v) for v in 0.5 * (a + b) + 0.5 * n]
+    side = p.id.split(":")[2].split("#")[0]
+    dist, stop = params.wall_distance_m, params.stop_before_m
+    if free_space is not None:  # a clear line and stop point (a place is built only where there is one)
+        dist, stop = following_setpoints(free_space, a, b, side, params.wall_distance_m,
+                                         params.stop_before_m, params.clearance_m)
+        if stop is None:
+            return None
+    tip, direction, which = (b, d, "end") if side == "right" else (a, -d, "start")
+    end = tip - stop * direction + dist * n
+    corner = corner_at.get((p.landmark, which), "")
+    text = f"FollowWall({p.landmark}, {side}) : Stop({corner or which})"
+    extra = {"distance_m": dist, "along": [float(direction[0]), float(direction[1])],
+             "length_m": float(np.linalg.norm(b - a)), "stop_before_m": stop, "approach_rad": params.approach_rad}
+    return "wall", end, text, float(wall_path_length(samples, end).mean()), corner, extra
+
+
+def _add_strategy_edges(G: nx.DiGraph, p, strategy: str, end, text: str, cost: float, corner: str, extra: dict) -> None:
+    """The strategy's edges from place ``p``: to every gateway that holds its ``end`` pose (m), or outside gateways
+    to the place that does; a strategy that leaves the robot in no place ends in a fix node ``fix:<place>``
+    (``kind="fix"``, from which odometry moves go on)."""
+    targets = _targets(G, end, p.id)
+    if not targets:  # the strategy leaves the robot in no place: at a fix, odometry moves go on
+        targets = [f"fix:{p.id}"]
+        G.add_node(targets[0], kind="fix", polygon=Point(float(end[0]), float(end[1])), places=[])
+    for target in targets:
+        G.add_edge(p.id, target, strategy=strategy, landmark=p.landmark, text=text, cost=cost,
+                   end=[float(end[0]), float(end[1])], corner=corner, **extra)
 
 
 def _landmark_sets(G: nx.DiGraph) -> None:

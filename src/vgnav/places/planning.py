@@ -213,89 +213,131 @@ def plan_route(G: nx.DiGraph, start_xy, goal: str | Goal, roadmap=None, max_odom
     start = np.asarray(start_xy, float)
     sources = set(places_at(G, start))
     goal = parse_goal(goal)
-    goal_text = goal.text
-    if goal.kind == "pose":
-        # the plan ends with the last stretch: from where a strategy leaves the robot in the goal's places, or
-        # from any such end within the odometry limit of the goal (a goal in no place has only those)
-        targets = set(places_at(G, goal.xy))
-        here = shapely.Point(goal.xy)
-        reach_m = max_odometry_m + (max_along_m if fix_sight is not None else 0.0)
-        if not targets and not any(d["kind"] in ("place", "fix") and d["polygon"].distance(here) <= reach_m
-                                   for _, d in G.nodes(data=True)):
-            raise ArgumentError(f"no place holds the goal ({goal.xy[0]:g}, {goal.xy[1]:g}) or lies within "
-                                f"{reach_m:g} m of it", "goal")
-    else:
-        targets = set(goal_nodes(G, goal))
+    targets, reach_m = _goal_targets(G, goal, max_odometry_m + (max_along_m if fix_sight is not None else 0.0))
     completes = set()
     if goal.kind == "node" and not (goal.node in G.nodes and G.nodes[goal.node]["kind"] == "place"):
         completes = {(u, e["text"]) for u, _, e in goal_edges(G, goal.node)}
     elif goal.kind == "node" and sources & targets:
         return 0.0, []
-
     if roadmap is None:
         from vgnav.geometry.roadmap import VisibilityRoadmap
 
         roadmap = VisibilityRoadmap(G.graph.get("drive_region") or place_region(G))
-
     marks = np.array([tuple(map(float, q)) for q in blocked]).reshape(-1, 2) if len(blocked) else None
+    clear = _clear_way(roadmap, marks)
+    moves = _start_moves(G, start, sources, max_odometry_m, clear, goal.kind == "pose" and fix_sight is not None)
+    H = handover_graph(G, start, sources, moves, max_odometry_m)
+    if goal.kind == "pose":
+        _add_last_stretches(H, roadmap, np.asarray(goal.xy, float), targets, reach_m, max_odometry_m, marks,
+                            fix_sight, max_along_m)
+    else:
+        _add_arrivals(H, targets, completes)
+    H.add_node(GOAL)
+    weight = _handover_weight(H, clear, strategies)
+    cost, path = _search(G, H, goal, sources, targets, weight)
+    return float(cost), _plan_steps(H, path, weight, strategies)
 
-    def past_mark(way) -> bool:
-        """The way (a polyline) passes a mark nearer than ``BLOCKED_CLEARANCE_M``, and nearer than its start by
-        ``MARK_APPROACH_M`` (a way that leaves from beside a mark, after the back-off, is not held against it)."""
-        line = shapely.LineString(way)
-        near = shapely.distance(line, shapely.points(marks))
-        start = np.linalg.norm(marks - np.asarray(way[0], float), axis=1)
-        return bool(np.any(near < np.minimum(BLOCKED_CLEARANCE_M, start - MARK_APPROACH_M)))
 
+def _goal_targets(G: nx.DiGraph, goal: Goal, reach_m: float) -> tuple[set, float]:
+    """``(targets, reach_m)``: the place graph's nodes the goal lies in (a pose goal's places, a landmark's or a
+    place's goal nodes) and, for a pose goal, how far (m) from it a last stretch may leave from. A pose goal in no
+    place and farther than ``reach_m`` from every place and fix is an :class:`~vgnav.errors.ArgumentError` naming
+    ``goal``."""
+    if goal.kind != "pose":
+        return set(goal_nodes(G, goal)), reach_m
+    # the plan ends with the last stretch: from where a strategy leaves the robot in the goal's places, or
+    # from any such end within the odometry limit of the goal (a goal in no place has only those)
+    targets = set(places_at(G, goal.xy))
+    here = shapely.Point(goal.xy)
+    if not targets and not any(d["kind"] in ("place", "fix") and d["polygon"].distance(here) <= reach_m
+                               for _, d in G.nodes(data=True)):
+        raise ArgumentError(f"no place holds the goal ({goal.xy[0]:g}, {goal.xy[1]:g}) or lies within "
+                            f"{reach_m:g} m of it", "goal")
+    return targets, reach_m
+
+
+def _past_mark(marks: np.ndarray, way) -> bool:
+    """The way (a polyline) passes a mark (``marks`` (M, 2), m) nearer than ``BLOCKED_CLEARANCE_M``, and nearer than
+    its start by ``MARK_APPROACH_M`` (a way that leaves from beside a mark, after the back-off, is not held
+    against it)."""
+    line = shapely.LineString(way)
+    near = shapely.distance(line, shapely.points(marks))
+    start = np.linalg.norm(marks - np.asarray(way[0], float), axis=1)
+    return bool(np.any(near < np.minimum(BLOCKED_CLEARANCE_M, start - MARK_APPROACH_M)))
+
+
+def _clear_way(roadmap, marks):
+    """``clear(a, b) -> bool``: whether the straight way a-b is in the drive region (``roadmap``'s) and keeps
+    ``BLOCKED_CLEARANCE_M`` from every mark (``marks`` (M, 2) m, or None for none, :func:`_past_mark`)."""
     def clear(a, b) -> bool:
         """The straight way a-b is in the drive region and keeps ``BLOCKED_CLEARANCE_M`` from every mark."""
         qa, qb = roadmap.snap(a)[0], roadmap.snap(b)[0]
-        if marks is not None and past_mark([a, b]):
+        if marks is not None and _past_mark(marks, [a, b]):
             return False
         return bool(roadmap.in_sight(qa, qb)[0])
+    return clear
 
-    # from the start (its pose is given: a fix) a move on odometry into the places it is not in
+
+def _start_moves(G: nx.DiGraph, start, sources, max_odometry_m: float, clear, straight_to_goal: bool) -> list:
+    """From the start (its pose is given: a fix), the moves on odometry into the places it is not in
+    (:func:`~vgnav.places.odometry.odometry_targets`, at most ``max_odometry_m``, where ``clear``). A start in no
+    place (``sources`` empty) with no such move is an :class:`~vgnav.errors.ArgumentError` naming ``start``, unless
+    a last stretch may leave from it (``straight_to_goal``)."""
     places = [(n, d["polygon"]) for n, d in G.nodes(data=True) if d["kind"] == "place"]
     moves = odometry_targets(places, start, max_odometry_m, clear, exclude=sources)
-    if not sources and not moves and not (goal.kind == "pose" and fix_sight is not None):  # (else: straight to the goal?)
+    if not sources and not moves and not straight_to_goal:  # (else: straight to the goal?)
         raise ArgumentError(f"no place holds the start ({start[0]:g}, {start[1]:g}) or lies within "
                             f"{max_odometry_m:g} m of it in the clear", "start")
-    H = handover_graph(G, start, sources, moves, max_odometry_m)
-    ends = {k: d for k, d in H.nodes(data=True) if k != "start"}
-    if goal.kind == "pose":  # the last stretch's cost from each position that may end the plan
-        gxy = np.asarray(goal.xy, float)
-        # from where a strategy ends in the goal's places or within the odometry limit of it; and from any end
-        # whose way to the goal is within reach, where the map's fixes carry it there
-        near = [k for k, d in H.nodes(data=True) if not _on_odometry(H, k)
-                and (d["places"] & targets or np.linalg.norm(d["position"] - gxy) <= max_odometry_m)]
-        far = []  # (a last stretch leaves from a fix: a strategy's end or the start, not after a move)
-        if fix_sight is not None:
-            taken = set(near)
-            far = [k for k, d in H.nodes(data=True) if k not in taken and not _on_odometry(H, k)
-                   and np.linalg.norm(d["position"] - gxy) <= reach_m]
-        for group, bound in ((near, np.inf), (far, reach_m)):
-            if not group:
-                continue
-            lengths, ways = roadmap.paths_to(gxy, np.array([H.nodes[k]["position"] for k in group]), max_m=bound)
-            for k, d, way in zip(group, lengths, ways):
-                if not np.isfinite(d):
-                    continue
-                cost = _last_stretch_cost(float(d), max_odometry_m)
-                way = [H.nodes[k]["position"], *way]
-                if marks is not None and past_mark(way):
-                    continue  # past where the robot was stopped (the map lacks what is in the way)
-                if fix_sight is not None and d > max_odometry_m:
-                    if fix_sight.spent(way, max_odometry_m, max_along_m) > 1.0:
-                        if bound < np.inf:
-                            continue
-                        cost += UNFIXED_M
-                H.add_edge(k, GOAL, cost=cost)
-    else:  # a landmark goal on completing one of its strategies, a place goal on arriving in it
-        for k, d in ends.items():
-            if (k in completes) if completes else bool(d["places"] & targets):
-                H.add_edge(k, GOAL, cost=0.0)
-    H.add_node(GOAL)
+    return moves
 
+
+def _add_last_stretches(H: nx.DiGraph, roadmap, gxy: np.ndarray, targets: set, reach_m: float, max_odometry_m: float,
+                        marks, fix_sight, max_along_m: float) -> None:
+    """The hand-over graph's edges to ``GOAL`` for a pose goal at ``gxy`` (m): the last stretch from each position
+    that may end the plan, costed :func:`_last_stretch_cost` of its roadmap path. From where a strategy ends in
+    the goal's places (``targets``) or within ``max_odometry_m`` of it; with ``fix_sight``, also from any end whose
+    way to the goal is within ``reach_m``, where the map's fixes carry it there (one longer than the odometry
+    limit that runs out of fixes costs ``UNFIXED_M`` more, or is not offered from such a far end). A last stretch
+    leaves from a fix (a strategy's end or the start, not after a move) and not past a mark (``marks``)."""
+    near = [k for k, d in H.nodes(data=True) if not _on_odometry(H, k)
+            and (d["places"] & targets or np.linalg.norm(d["position"] - gxy) <= max_odometry_m)]
+    far = []
+    if fix_sight is not None:
+        taken = set(near)
+        far = [k for k, d in H.nodes(data=True) if k not in taken and not _on_odometry(H, k)
+               and np.linalg.norm(d["position"] - gxy) <= reach_m]
+    for group, bound in ((near, np.inf), (far, reach_m)):
+        if not group:
+            continue
+        lengths, ways = roadmap.paths_to(gxy, np.array([H.nodes[k]["position"] for k in group]), max_m=bound)
+        for k, d, way in zip(group, lengths, ways):
+            if not np.isfinite(d):
+                continue
+            cost = _last_stretch_cost(float(d), max_odometry_m)
+            way = [H.nodes[k]["position"], *way]
+            if marks is not None and _past_mark(marks, way):
+                continue  # past where the robot was stopped (the map lacks what is in the way)
+            if fix_sight is not None and d > max_odometry_m:
+                if fix_sight.spent(way, max_odometry_m, max_along_m) > 1.0:
+                    if bound < np.inf:
+                        continue
+                    cost += UNFIXED_M
+            H.add_edge(k, GOAL, cost=cost)
+
+
+def _add_arrivals(H: nx.DiGraph, targets: set, completes: set) -> None:
+    """The hand-over graph's edges to ``GOAL`` (cost 0) for a landmark goal, from completing one of its strategies
+    (``completes``, hand-over keys), or for a place goal, from each strategy that ends in one of ``targets``."""
+    ends = {k: d for k, d in H.nodes(data=True) if k != "start"}
+    for k, d in ends.items():
+        if (k in completes) if completes else bool(d["places"] & targets):
+            H.add_edge(k, GOAL, cost=0.0)
+
+
+def _handover_weight(H: nx.DiGraph, clear, strategies):
+    """The hand-over graph's weight function ``weight(u, v, e)``: a strategy's cost (m) from ``u``'s position
+    (:func:`strategy_cost`; None: not offered, as two moves on odometry in a row are), an edge to ``GOAL`` its
+    ``cost``."""
     def weight(u, v, e):
         """The hand-over graph's weight function: a strategy's cost from ``u``'s position (None: not offered)."""
         if v == GOAL:
@@ -303,9 +345,18 @@ def plan_route(G: nx.DiGraph, start_xy, goal: str | Goal, roadmap=None, max_odom
         if _on_odometry(H, u) and _on_odometry(H, v):
             return None  # two moves on odometry in a row: together they may run past the limit without a fix
         return strategy_cost(H.nodes[v]["edge"], H.nodes[u]["position"], clear, strategies)
+    return weight
 
+
+def _search(G: nx.DiGraph, H: nx.DiGraph, goal: Goal, sources: set, targets: set, weight) -> tuple[float, list]:
+    """``(cost_m, path)`` from ``"start"`` to ``GOAL`` on the hand-over graph ``H``: A* to a pose goal (the
+    heuristic: the straight distance from a position to the goal, which no strategy, odometry move or last
+    stretch undercuts), Dijkstra to a landmark or a place. No path is a :class:`~vgnav.errors.VgnavError`
+    naming the places the start reaches and those the goal lies in (``targets``)."""
     try:
         if goal.kind == "pose":  # A*: a strategy costs at least the way it displaces the robot, the last stretch too
+            gxy = np.asarray(goal.xy, float)
+
             def to_goal(n, _=None) -> float:
                 return 0.0 if n == GOAL else float(np.hypot(*(H.nodes[n]["position"] - gxy)))
             path = nx.astar_path(H, "start", GOAL, heuristic=to_goal, weight=weight)
@@ -319,8 +370,15 @@ def plan_route(G: nx.DiGraph, start_xy, goal: str | Goal, roadmap=None, max_odom
         def name(nodes):
             shown = sorted(n for n in nodes if G.nodes[n]["kind"] == "place")
             return ", ".join(shown[:4]) + (f" and {len(shown) - 4} more" if len(shown) > 4 else "")
-        raise VgnavError(f"goal {goal_text} is unreachable: the start reaches only {name(reached)}; "
+        raise VgnavError(f"goal {goal.text} is unreachable: the start reaches only {name(reached)}; "
                          f"the goal lies in {name(targets) or 'no place'}") from None
+    return cost, path
+
+
+def _plan_steps(H: nx.DiGraph, path: list, weight, strategies) -> list[PlanStep]:
+    """The plan's steps along the hand-over ``path`` (``"start"`` to ``GOAL``): each strategy's :class:`PlanStep`,
+    its cost from where the step starts (``weight``) and the length it drives (m: an odometry move's straight
+    way, a strategy's path without its penalty or its ``p_success``)."""
     steps = []
     for u, v in zip(path[:-2], path[1:-1]):
         d = H.nodes[v]
@@ -330,7 +388,7 @@ def plan_route(G: nx.DiGraph, start_xy, goal: str | Goal, roadmap=None, max_odom
                   else strategy_cost({**e, "penalty_m": 0.0, "p_success": None}, here, None, strategies))
         steps.append(PlanStep(e["strategy"], e["landmark"], d["from"], d["to"], e["text"], weight(u, v, None), length,
                               tuple(float(x) for x in e["end"])))
-    return float(cost), steps
+    return steps
 
 
 def handover_graph(G: nx.DiGraph, start_xy, sources, start_moves=(), max_odometry_m: float = 2.0) -> nx.DiGraph:

@@ -183,10 +183,7 @@ def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None
     n = _inward_normal(plan, start, end)
     out_m, past_m = _reach(params, length)
     window = _rect(a, d, n, -past_m, length + past_m, -0.2, out_m)
-    local = shapely.clip_by_rect(free, *window.bounds).intersection(window)
-    parts = [g for g in getattr(local, "geoms", [local]) if g.geom_type == "Polygon" and not g.is_empty]
-    corners = shapely.get_coordinates(free.boundary)
-    corners = corners[shapely.contains_xy(window, corners[:, 0], corners[:, 1])]
+    parts, corners = _free_in_window(free, window)
     s = _samples(length, params.step_m)
     pts, inside = _points_at(plan, start, end, s, params.inset_m, n)
     run = np.concatenate([[0], np.cumsum(inside)])
@@ -206,22 +203,45 @@ def wall_band(plan: FloorPlan, start, end, params: WallPlaceParams, outline=None
         va, vb = seen_end(i), seen_end(i + k)
         if va is None or vb is None:
             continue
-        qa, qb = pts[i], pts[i + k]
-        disc, centre, radius = _horopter_disc(qa, qb, n, params.min_angle_rad)
-        region = shapely.intersection_all([va, vb, disc])
-        if region.is_empty:
-            continue
-        inner = corners[(np.hypot(*(corners - centre).T) < radius) & ((corners - qa) @ n > 1e-9)]
-        if len(inner):
-            region = region.difference(shapely.union_all(cones(inner, qa, qb, 2.0 * radius)))
-        if not far:
-            region = region.intersection(_disc(qa, params.range_m)).intersection(_disc(qb, params.range_m))
-        region = region.difference(LineString([qa, qb]).buffer(params.near_m, 4))
+        region = _piece_region(pts[i], pts[i + k], va, vb, n, corners, params, far)
         if not region.is_empty:
             pieces.append(region)
     if not pieces:
         return Polygon()
-    band = shapely.union_all(pieces)
+    return _clipped_to_shrunk(shapely.union_all(pieces), plan, params, shrunk)
+
+
+def _free_in_window(free, window: Polygon) -> tuple[list, np.ndarray]:
+    """``(parts, corners)``: the polygons of the free space ``free`` within the (convex) ``window`` round a wall,
+    where visibility polygons are exact, and the vertices (M, 2, m) of ``free``'s boundary inside the window."""
+    local = shapely.clip_by_rect(free, *window.bounds).intersection(window)
+    parts = [g for g in getattr(local, "geoms", [local]) if g.geom_type == "Polygon" and not g.is_empty]
+    corners = shapely.get_coordinates(free.boundary)
+    corners = corners[shapely.contains_xy(window, corners[:, 0], corners[:, 1])]
+    return parts, corners
+
+
+def _piece_region(qa, qb, va, vb, n, corners: np.ndarray, params: WallPlaceParams, far: bool):
+    """Where the piece ``qa``-``qb`` (its ends' visibility polygons ``va``, ``vb``; ``n`` into free space) is seen
+    whole under at least ``min_angle_rad`` (:func:`wall_band`): ``V(q_a) n V(q_b) n disc`` less the cones of the
+    boundary vertices ``corners`` in the horopter disc, within ``range_m`` of both ends (unless ``far``: the
+    whole window is), less the ``near_m`` buffer round the piece. Empty when nowhere."""
+    disc, centre, radius = _horopter_disc(qa, qb, n, params.min_angle_rad)
+    region = shapely.intersection_all([va, vb, disc])
+    if region.is_empty:
+        return region
+    inner = corners[(np.hypot(*(corners - centre).T) < radius) & ((corners - qa) @ n > 1e-9)]
+    if len(inner):
+        region = region.difference(shapely.union_all(cones(inner, qa, qb, 2.0 * radius)))
+    if not far:
+        region = region.intersection(_disc(qa, params.range_m)).intersection(_disc(qb, params.range_m))
+    return region.difference(LineString([qa, qb]).buffer(params.near_m, 4))
+
+
+def _clipped_to_shrunk(band, plan: FloorPlan, params: WallPlaceParams, shrunk=None):
+    """The band clipped to the free space shrunk by the robot's clearance (``clearance_m``): ``shrunk`` (cut to the
+    band's bounds) when the caller has it, else the plan's free space near the band shrunk here (where it is the
+    whole one's)."""
     if shrunk is None:  # the free space shrunk by the clearance near the band (where it is the whole one's)
         x0, y0, x1, y1 = band.bounds
         grow = params.clearance_m + 0.1

@@ -206,6 +206,33 @@ def robot_config_from_mapping(
     default) fills the keys ``data`` leaves out. Raises
     :class:`~vgnav.errors.ConfigError` naming ``source`` and the key.
     """
+    perception, resolved = _resolved_sections(data, source, defaults)
+    b, c, p, t, st = (resolved[k] for k in ("base", "camera", "pan", "tilt", "strategies"))
+    _check_base_and_camera(b, c, p, source)
+    intr = _intrinsics(c, source)
+    _check_head(p, t, source)
+    strategies = _strategy_config(st, source)
+    if strategies.centring_gain_per_s / c["frame_rate"] >= 1.0:
+        raise ConfigError(f"strategies.centring_gain_per_s ({strategies.centring_gain_per_s:g}) times the frame period "
+                          f"(1/{c['frame_rate']:g} s) must stay below 1: the discrete pan loop overshoots beyond", source)
+    return RobotConfig(
+        base=BaseConfig(b["radius"], b["max_speed"], b["max_accel"], b["max_turn_rate"], b["max_turn_accel"],
+                        b["safety_margin"]),
+        camera=CameraConfig(intr, c["frame_rate"], c["offset"], c["max_range"]),
+        pan=PanConfig(p["min"], p["max"], p["max_rate"]),
+        tilt=TiltConfig(t["wall_following"], t["door_servoing"]),
+        strategies=strategies,
+        perception=perception_config(perception["sensor"], c["offset"][2], perception["fiducial_above_camera"],
+                                     perception["post_foot_height"], source),
+        source=source or "default",
+    )
+
+
+def _resolved_sections(data: Any, source: str | None, defaults: Mapping[str, Mapping[str, Any]] | None):
+    """``(perception, resolved)``: the ``perception`` section read (:func:`_perception`, over the defaults'), and
+    every other section's SI values by stem (``data`` checked, overlaid on ``defaults`` and read,
+    :func:`_check_section`, :func:`_merge`, :func:`_read_section`). A mapping that is not one, an unknown section
+    or a section that lacks a value (besides the intrinsics) is a :class:`~vgnav.errors.ConfigError`."""
     if data is None:
         data = {}
     if not isinstance(data, Mapping):
@@ -228,8 +255,12 @@ def robot_config_from_mapping(
         if missing:
             raise ConfigError(f"{name}: missing {', '.join(missing)}", source)
         resolved[name] = section
+    return perception, resolved
 
-    b, c, p, t, st = (resolved[k] for k in ("base", "camera", "pan", "tilt", "strategies"))
+
+def _check_base_and_camera(b: dict, c: dict, p: dict, source: str | None) -> None:
+    """Refuse a base, camera or pan section (SI values by stem) whose rates, limits or range are not positive, a
+    negative safety margin, or a camera whose optical centre is not above the floor (``offset`` dz > 0 m)."""
     _positive(b, "base", ("radius", "max_speed", "max_accel", "max_turn_rate", "max_turn_accel"), source)
     if b["safety_margin"] < 0:
         raise ConfigError(f"base.safety_margin_m: must not be negative, got {b['safety_margin']:g}", source)
@@ -238,23 +269,31 @@ def robot_config_from_mapping(
     if not c["offset"][2] > 0:
         raise ConfigError(f"camera.offset_m: the optical centre must be above the floor (dz > 0), got {c['offset'][2]:g}", source)
 
+
+def _intrinsics(c: dict, source: str | None) -> CameraIntrinsics:
+    """The camera's intrinsics from its section (SI values by stem): from ``fx`` (px; ``fy`` defaults to it, the
+    principal point to the image's centre) or from ``hfov`` (rad), never both; ``fy``, ``cx`` or ``cy`` without
+    ``fx`` is a :class:`~vgnav.errors.ConfigError`."""
     if "fx" in c and "hfov" in c:
         raise ConfigError("camera: give either hfov or fx_px, not both", source)
     try:
         if "fx" in c:
             fx = c["fx"]
-            intr = CameraIntrinsics(
+            return CameraIntrinsics(
                 c["width"], c["height"], fx, c.get("fy", fx), c.get("cx", c["width"] / 2), c.get("cy", c["height"] / 2)
             )
-        else:
-            if "fy" in c or "cx" in c or "cy" in c:
-                raise ConfigError("camera: fy_px, cx_px and cy_px need fx_px", source)
-            if "hfov" not in c:
-                raise ConfigError("camera: give hfov_deg (or hfov_rad) or fx_px", source)
-            intr = CameraIntrinsics.from_fov(c["width"], c["height"], c["hfov"])
+        if "fy" in c or "cx" in c or "cy" in c:
+            raise ConfigError("camera: fy_px, cx_px and cy_px need fx_px", source)
+        if "hfov" not in c:
+            raise ConfigError("camera: give hfov_deg (or hfov_rad) or fx_px", source)
+        return CameraIntrinsics.from_fov(c["width"], c["height"], c["hfov"])
     except ConfigError as err:
         raise ConfigError(err.message, source) from None
 
+
+def _check_head(p: dict, t: dict, source: str | None) -> None:
+    """Refuse pan limits (rad) out of order or beyond +-360 deg, and a strategy's tilt (rad) not strictly between
+    -90 and 90 deg."""
     if not p["min"] < p["max"]:
         raise ConfigError(
             f"pan: min ({math.degrees(p['min']):g} deg) must be below max ({math.degrees(p['max']):g} deg)", source
@@ -266,22 +305,6 @@ def robot_config_from_mapping(
             raise ConfigError(
                 f"tilt.{stem}: must be between -90 and 90 deg, got {math.degrees(t[stem]):g} deg", source
             )
-
-    strategies = _strategy_config(st, source)
-    if strategies.centring_gain_per_s / c["frame_rate"] >= 1.0:
-        raise ConfigError(f"strategies.centring_gain_per_s ({strategies.centring_gain_per_s:g}) times the frame period "
-                          f"(1/{c['frame_rate']:g} s) must stay below 1: the discrete pan loop overshoots beyond", source)
-    return RobotConfig(
-        base=BaseConfig(b["radius"], b["max_speed"], b["max_accel"], b["max_turn_rate"], b["max_turn_accel"],
-                        b["safety_margin"]),
-        camera=CameraConfig(intr, c["frame_rate"], c["offset"], c["max_range"]),
-        pan=PanConfig(p["min"], p["max"], p["max_rate"]),
-        tilt=TiltConfig(t["wall_following"], t["door_servoing"]),
-        strategies=strategies,
-        perception=perception_config(perception["sensor"], c["offset"][2], perception["fiducial_above_camera"],
-                                     perception["post_foot_height"], source),
-        source=source or "default",
-    )
 
 
 _PERCEPTION_KEYS = {"sensor": None, "fiducial_above_camera_m": (0.0, 2.0), "post_foot_height_m": (0.0, 2.0)}

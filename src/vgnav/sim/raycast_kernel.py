@@ -172,6 +172,8 @@ def _relative_azimuth(dx, dy, heading):
     return (r + math.pi) % (2.0 * math.pi) - math.pi
 
 
+# The per-pixel loop reads its arrays here, in one function: a helper handed arrays, called per pixel, made it 1.4
+# to 3 times slower (their reference counts); the helpers it calls per pixel take scalars, or were there before.
 @njit(cache=True, fastmath=True)
 def shade_pixels(pixels, q_rel, slope, sample_of, heading, e, a, b, normal, unit, lambert, post_ptr, post_xy, n_walls,
                  sample_wall, sample_lintel, wall_h, door_h, frame_w, texture, tex_contrast, exposure, colours, rgb, label):
@@ -185,11 +187,7 @@ def shade_pixels(pixels, q_rel, slope, sample_of, heading, e, a, b, normal, unit
     ex, ey, ez = e[0], e[1], e[2]
     size = texture.shape[0]
     last = sample_wall.shape[0] - 1
-    any_lintel = False  # no lintel in view: no pixel needs the lintel test
-    for i in range(sample_lintel.shape[0]):
-        if sample_lintel[i] >= 0:
-            any_lintel = True
-            break
+    any_lintel = _any_segment(sample_lintel)  # no lintel in view: no pixel needs the lintel test
     head = door_h + frame_w
     for j in range(pixels.shape[0]):
         p = pixels[j]
@@ -211,19 +209,7 @@ def shade_pixels(pixels, q_rel, slope, sample_of, heading, e, a, b, normal, unit
         sl = slope[p]
         if any_lintel and (sl > 0.0 or ez >= door_h):  # a ray not going up from below the lintel never meets it
             seg_l, r_l = _nearest_candidate(sample_lintel, ks, ex, ey, qx, qy, a, b)
-        r_floor = -ez / sl if sl < 0.0 else math.inf
-        kind, r, sid = -2, math.inf, -1  # the ceiling
-        if r_floor <= r_wall:
-            kind, r = -1, r_floor
-        elif seg >= 0:
-            z = ez + sl * r_wall
-            if z >= 0.0 and z <= wall_h:
-                kind, r, sid = 0, r_wall, seg
-        if seg_l >= 0 and r_l < r_wall and (kind != -1 or r_l < r_floor):
-            z = ez + sl * r_l
-            if z >= door_h and z <= wall_h:
-                kind, r, sid = 0, r_l, seg_l
-        # colour
+        kind, r, sid = _surface_met(seg, r_wall, seg_l, r_l, sl, ez, wall_h, door_h)
         if kind == -1:
             hx, hy = ex + qx * r, ey + qy * r
             col = 2
@@ -249,6 +235,35 @@ def shade_pixels(pixels, q_rel, slope, sample_of, heading, e, a, b, normal, unit
             v = colours[col, ch] * fade
             rgb[p, ch] = 255.0 if v > 255.0 else (0.0 if v < 0.0 else v)
         label[p] = kind if kind < 0 else sid
+
+
+@njit(cache=True)
+def _any_segment(samples):
+    """Whether any of the azimuth samples ``samples`` names a segment (is not -1)."""
+    for i in range(samples.shape[0]):
+        if samples[i] >= 0:
+            return True
+    return False
+
+
+@njit(cache=True, fastmath=True, inline="always")
+def _surface_met(seg, r_wall, seg_l, r_l, sl, ez, wall_h, door_h):
+    """What a pixel's ray of slope ``sl`` from the eye at height ``ez`` (m) meets, from the nearest wall ``seg`` at
+    ``r_wall`` and lintel ``seg_l`` at ``r_l`` (m, horizontal): ``(kind, r, sid)``, ``kind`` -2 the ceiling, -1 the
+    floor, 0 the wall (up to ``wall_h``) or lintel (from ``door_h``) ``sid``; ``r`` its distance (m, inf: ceiling)."""
+    r_floor = -ez / sl if sl < 0.0 else math.inf
+    kind, r, sid = -2, math.inf, -1  # the ceiling
+    if r_floor <= r_wall:
+        kind, r = -1, r_floor
+    elif seg >= 0:
+        z = ez + sl * r_wall
+        if z >= 0.0 and z <= wall_h:
+            kind, r, sid = 0, r_wall, seg
+    if seg_l >= 0 and r_l < r_wall and (kind != -1 or r_l < r_floor):
+        z = ez + sl * r_l
+        if z >= door_h and z <= wall_h:
+            kind, r, sid = 0, r_l, seg_l
+    return kind, r, sid
 
 
 @njit(cache=True, fastmath=True)

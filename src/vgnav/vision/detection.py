@@ -248,21 +248,9 @@ def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outwa
     n = np.array([-up[1], up[0]])
     out = np.asarray(outward_uv, float)
     side = n if out @ n >= 0 else -n  # the frame's side of the edge
-    a, b = segments[:, :2], segments[:, 2:]
-    sd = b - a
-    length = np.linalg.norm(sd, axis=1)
-    # a post is vertical: its image runs to the vanishing point of the verticals wherever it is
     vp = np.asarray(vertical_vp, float)
-    to_vp = vp[:2][None, :] - 0.5 * (a + b) * vp[2]
-    cos = np.abs(np.einsum("ij,ij->i", sd, to_vp)) / np.maximum(length * np.linalg.norm(to_vp, axis=1), 1e-12)
-    cos_min = np.cos(np.radians(VERTICAL_TOL_DEG) + np.arctan(VERTICAL_TOL_PX / np.maximum(length, 1e-12)))
-    off = np.abs((a - c) @ n)
-    low = np.minimum((a - c) @ up, (b - c) @ up)  # the segment's lower end along the post (0 at the contact)
     reach = gate_px + 0.3 * float(np.linalg.norm(t - c))  # the edge may stop short of the floor (the corner)
-    ok = ((cos >= cos_min) & (off <= gate_px) & (low >= -gate_px) & (low <= reach)
-          & (length >= min_length_px))
-    ok &= (np.abs((b - c) @ n) <= gate_px + length * math.sin(math.radians(gate_deg)))
-    idx = np.flatnonzero(ok)
+    idx = _post_segments(segments, c, up, n, vp, reach, gate_px, gate_deg, min_length_px)
     if not len(idx):
         return []
     idx = idx[_side_contrast(grey, segments[idx], side) >= MIN_CONTRAST]
@@ -270,22 +258,51 @@ def post_edges(grey: np.ndarray, segments: np.ndarray, contact_uv, top_uv, outwa
         return []
     floor_dir = np.asarray(floor_out_uv, float) - c
     floor_dir = floor_dir / max(float(np.linalg.norm(floor_dir)), 1e-12)
-    found = []
-    for g in _vertical_groups(segments[idx], vp, c[1]):
-        ends = g.reshape(-1, 2)
-        w = np.repeat(np.hypot(g[:, 2] - g[:, 0], g[:, 3] - g[:, 1]), 2)
-        centre = (w @ ends) / w.sum()  # the vertical through the group's weighted centre: the line to the vanishing point
-        d = vp[:2] - centre * vp[2]
-        d = d / max(float(np.linalg.norm(d)), 1e-12)
-        d = d if d @ up >= 0 else -d
-        foot = centre + ((ends - centre) @ d).min() * d
-        floor = _floor_line_at(segments, centre, d, foot, floor_dir, gate_deg + 5.0, reach)
-        if floor is not None:
-            x = _intersect(centre, d, floor[0], floor[1] - floor[0])
-            if x is not None:
-                foot = x
-        found.append(PostFoot(foot, floor))
+    found = [_group_foot(g, segments, vp, up, floor_dir, gate_deg, reach)
+             for g in _vertical_groups(segments[idx], vp, c[1])]
     return _outermost(found, side, SAME_POST_PX)
+
+
+def _post_segments(segments: np.ndarray, c, up, n, vp, reach: float, gate_px: float, gate_deg: float,
+                   min_length_px: float) -> np.ndarray:
+    """The indices of the ``segments`` (N, 4, px) that may be the post's edge (:func:`post_edges`): running to the
+    verticals' vanishing point ``vp`` (homogeneous) within ``VERTICAL_TOL_DEG`` plus the angle ``VERTICAL_TOL_PX``
+    subtends over each, within ``gate_px`` of the predicted contact ``c`` across the post (``n``, the unit normal to
+    its direction ``up``) and within ``gate_deg`` of it at the far end, the lower end within ``-gate_px`` to
+    ``reach`` px up the post from the contact, at least ``min_length_px`` long."""
+    a, b = segments[:, :2], segments[:, 2:]
+    sd = b - a
+    length = np.linalg.norm(sd, axis=1)
+    # a post is vertical: its image runs to the vanishing point of the verticals wherever it is
+    to_vp = vp[:2][None, :] - 0.5 * (a + b) * vp[2]
+    cos = np.abs(np.einsum("ij,ij->i", sd, to_vp)) / np.maximum(length * np.linalg.norm(to_vp, axis=1), 1e-12)
+    cos_min = np.cos(np.radians(VERTICAL_TOL_DEG) + np.arctan(VERTICAL_TOL_PX / np.maximum(length, 1e-12)))
+    off = np.abs((a - c) @ n)
+    low = np.minimum((a - c) @ up, (b - c) @ up)  # the segment's lower end along the post (0 at the contact)
+    ok = ((cos >= cos_min) & (off <= gate_px) & (low >= -gate_px) & (low <= reach)
+          & (length >= min_length_px))
+    ok &= (np.abs((b - c) @ n) <= gate_px + length * math.sin(math.radians(gate_deg)))
+    return np.flatnonzero(ok)
+
+
+def _group_foot(g: np.ndarray, segments: np.ndarray, vp, up, floor_dir, gate_deg: float, reach: float) -> PostFoot:
+    """One candidate post from a group ``g`` of its edge's segments (px): the vertical through the group's
+    length-weighted centre (its line to the vanishing point ``vp``), its contact the corner where that line meets
+    the wall's floor line beside it (:func:`_floor_line_at`, among all ``segments``), else the group's lowest end
+    along it."""
+    ends = g.reshape(-1, 2)
+    w = np.repeat(np.hypot(g[:, 2] - g[:, 0], g[:, 3] - g[:, 1]), 2)
+    centre = (w @ ends) / w.sum()  # the vertical through the group's weighted centre: the line to the vanishing point
+    d = vp[:2] - centre * vp[2]
+    d = d / max(float(np.linalg.norm(d)), 1e-12)
+    d = d if d @ up >= 0 else -d
+    foot = centre + ((ends - centre) @ d).min() * d
+    floor = _floor_line_at(segments, centre, d, foot, floor_dir, gate_deg + 5.0, reach)
+    if floor is not None:
+        x = _intersect(centre, d, floor[0], floor[1] - floor[0])
+        if x is not None:
+            foot = x
+    return PostFoot(foot, floor)
 
 
 def _vertical_groups(segments: np.ndarray, vp: np.ndarray, row_v: float, tol_px: float = 2.0) -> list[np.ndarray]:

@@ -97,13 +97,10 @@ def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, alo
     code, first, last, c0, c1 = edge_sites_fit(grey, start, idx, b_pred, float(gate_px), float(min_step), lo_p, hi_p,
                                                int(limit_a), float(2 * along_px + 1))
     if code in (5, 6):
-        end, k = (last, int(np.searchsorted(idx, last))) if code == 6 else (first, int(np.searchsorted(idx, first)))
-        outermost = k == (len(idx) - 1 if code == 6 else 0)
+        outermost, gap = _end_not_found(code, first, last, idx)
         if reach_again and outermost:  # the edge runs on past the dense stretch: once more, twice as far
             return track_line(read, predicted_ends_uv, K, gate_px, 2 * along_px, min_step, why, reach_again=False)
         if reach_again:  # the run stops between two sparse sites: once more with every pixel between them
-            other = int(idx[k + 1] if code == 6 else idx[k - 1])
-            gap = np.arange(end + 1, other) if code == 6 else np.arange(other + 1, end)
             return track_line(read, predicted_ends_uv, K, gate_px, along_px, min_step, why, reach_again=False,
                               extra_sites=np.concatenate([extra, gap]))
         if outermost:  # the edge runs on past the last site even so: the end is put there
@@ -111,16 +108,43 @@ def track_line(read, predicted_ends_uv, K: CameraIntrinsics, gate_px: float, alo
                                                        lo_p, hi_p, int(limit_a), float(2 * along_px + 1), True)
     if code:
         return decline(DECLINED[code])
+    ends = _run_ends_uv(first, last, c0, c1, ax, limit_a, pa0 > pa1)
+    norm = math.hypot(du, dv)
+    if max(abs((u - pu0) * -dv + (v - pv0) * du) / norm for u, v in ends) > gate_px:
+        return decline("off the gate")  # the fitted line outside the gate round the prediction
+    return _detected_line(ends, K)
+
+
+def _end_not_found(code: int, first: int, last: int, idx: np.ndarray) -> tuple[bool, np.ndarray | None]:
+    """For an end :func:`edge_sites_fit` did not find (``code`` 6: the last, at pixel ``last``; 5: the first, at
+    ``first``; sites ``idx``, px along the axis): ``(outermost, gap)``, whether the run reaches the outermost site
+    on that side (the edge runs on past it), else the pixels between the run's end and the next site beyond it
+    (None when outermost)."""
+    end, k = (last, int(np.searchsorted(idx, last))) if code == 6 else (first, int(np.searchsorted(idx, first)))
+    outermost = k == (len(idx) - 1 if code == 6 else 0)
+    if outermost:
+        return True, None
+    other = int(idx[k + 1] if code == 6 else idx[k - 1])
+    return False, (np.arange(end + 1, other) if code == 6 else np.arange(other + 1, end))
+
+
+def _run_ends_uv(first: int, last: int, c0: float, c1: float, ax: int, limit_a, reverse: bool) -> list:
+    """The fitted line ``b = c0 + c1 a`` at the run's outer pixel boundaries (``first`` to ``last`` along axis ``ax``,
+    the image's edge where the run reaches it: ``limit_a`` px), as two ``(u, v)`` image points (px), in the
+    prediction's order (``reverse``: its first end lies further along the axis)."""
     a_lo = 0.0 if first == 0 else float(first)  # the run's outer pixel boundaries
     a_hi = float(limit_a) if last == limit_a - 1 else float(last + 1)
     ends = [(a_lo, c0 + c1 * a_lo), (a_hi, c0 + c1 * a_hi)]
     if ax == 1:
         ends = [(b, a) for a, b in ends]
-    if pa0 > pa1:
+    if reverse:
         ends = ends[::-1]  # in the prediction's order
-    norm = math.hypot(du, dv)
-    if max(abs((u - pu0) * -dv + (v - pv0) * du) / norm for u, v in ends) > gate_px:
-        return decline("off the gate")  # the fitted line outside the gate round the prediction
+    return ends
+
+
+def _detected_line(ends: list, K: CameraIntrinsics) -> DetectedLine:
+    """The :class:`DetectedLine` through the image points ``ends`` (two ``(u, v)``, px): its normalized ends and
+    ``(rho, theta)`` (:func:`~vgnav.vision.lines.line_through_image_points`, in floats), its length (px)."""
     (u0, v0), (u1, v1) = ends
     x0, y0 = (u0 - K.cx_px) / K.fx_px, (v0 - K.cy_px) / K.fy_px
     x1, y1 = (u1 - K.cx_px) / K.fx_px, (v1 - K.cy_px) / K.fy_px

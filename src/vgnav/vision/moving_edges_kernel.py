@@ -146,10 +146,39 @@ def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limi
     n = grey.shape[0]
     s = idx + 0.5
     t, has, sign = site_edges(grey, start, b_pred, gate_px, min_step, 0.0)
-    # one polarity along the line (module docstring)
+    if _keep_major_polarity(has, sign) < MIN_SITES:
+        return 2, 0, 0, 0.0, 0.0
+    # the fit: from the prediction shifted by the median offset, then least squares on the inliers
+    ok, c0, c1, inl = _robust_fit(s, t, has, b_pred, MIN_SITES, 4)
+    if not ok:
+        return 3, 0, 0, 0.0, 0.0
+    run_a, run_b = _best_run(idx, inl, lo_p, hi_p)
+    first, last = idx[run_a], idx[run_b]
+    inside, inside_on = _extent_on_run(idx, inl, first, last, lo_p, hi_p)
+    if inside_on < MIN_INLIER_FRACTION * max(1.0, inside):
+        return 4, 0, 0, 0.0, 0.0
+    keep = np.zeros(n, np.bool_)
+    for k in range(run_a, run_b + 1):
+        keep[k] = inl[k]
+    res = t - (c0 + c1 * s)
+    code, first, last = _run_ends(idx, res, keep, run_a, run_b, first, last, limit, reach_px, open_ends)
+    if code != 0:
+        return code, first, last, 0.0, 0.0
+    for k in range(n):
+        keep[k] = keep[k] and idx[k] >= first and idx[k] <= last
+    if keep.sum() < MIN_SITES:
+        return 3, 0, 0, 0.0, 0.0
+    c0, c1 = _fit(s, t, keep)
+    return 0, first, last, c0, c1
+
+
+@njit(cache=True)
+def _keep_major_polarity(has, sign):
+    """One polarity along the line (module docstring): the sites ``has`` whose step's ``sign`` is not the majority's
+    (brighter onwards on a tie) dropped from ``has`` (in place); the count of sites left."""
     pos = 0
     neg = 0
-    for k in range(n):
+    for k in range(has.shape[0]):
         if has[k]:
             if sign[k] > 0:
                 pos += 1
@@ -157,19 +186,20 @@ def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limi
                 neg += 1
     major = 1.0 if pos >= neg else -1.0
     count = 0
-    for k in range(n):
+    for k in range(has.shape[0]):
         if has[k] and sign[k] != major:
             has[k] = False
         if has[k]:
             count += 1
-    if count < MIN_SITES:
-        return 2, 0, 0, 0.0, 0.0
-    # the fit: from the prediction shifted by the median offset, then least squares on the inliers
-    ok, c0, c1, inl = _robust_fit(s, t, has, b_pred, MIN_SITES, 4)
-    if not ok:
-        return 3, 0, 0, 0.0, 0.0
-    # runs of sites on the line: sites with it more than GAP_PX apart are one run only when no site between them
-    # lacks it (coarse sites are SPACING_PX apart); the run overlapping the predicted extent most
+    return count
+
+
+@njit(cache=True)
+def _best_run(idx, inl, lo_p, hi_p):
+    """The run of sites on the line (``inl``) overlapping the predicted extent ``[lo_p, hi_p]`` (px along the axis)
+    most, the first of equal overlap: ``(run_a, run_b)``, its first and last sites. Sites with the edge more than
+    ``GAP_PX`` apart are one run only when no site between them lacks it (coarse sites are ``SPACING_PX`` apart)."""
+    n = idx.shape[0]
     best_overlap, run_a, run_b = -np.inf, -1, -1
     a = -1
     prev = -1
@@ -185,9 +215,15 @@ def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limi
                 best_overlap, run_a, run_b = ov, a, prev
         a = k
         prev = k
-    first, last = idx[run_a], idx[run_b]
-    # the share of the predicted extent on the run's line: each site standing for the pixels half-way to its
-    # neighbours (a coarse site for SPACING_PX, a dense one for one)
+    return run_a, run_b
+
+
+@njit(cache=True)
+def _extent_on_run(idx, inl, first, last, lo_p, hi_p):
+    """``(inside, inside_on)`` (px): the predicted extent ``[lo_p, hi_p]``'s pixels the sites stand for, and those of
+    them on the run ``first`` to ``last`` (px along the axis) and its line (``inl``), each site standing for the
+    pixels half-way to its neighbours (a coarse site for ``SPACING_PX``, a dense one for one)."""
+    n = idx.shape[0]
     inside = 0.0
     inside_on = 0.0
     for k in range(n):
@@ -196,31 +232,28 @@ def edge_sites_fit(grey, start, idx, b_pred, gate_px, min_step, lo_p, hi_p, limi
             inside += w
             if inl[k] and idx[k] >= first and idx[k] <= last:
                 inside_on += w
-    if inside_on < MIN_INLIER_FRACTION * max(1.0, inside):
-        return 4, 0, 0, 0.0, 0.0
-    # each end found to a pixel where it was predicted: at a corner (the next wall's floor line turning off this
-    # one: _corner cuts the run back to it), or where the site a pixel beyond lacks the edge, or on the image's
-    # border
-    keep = np.zeros(n, np.bool_)
-    for k in range(run_a, run_b + 1):
-        keep[k] = inl[k]
-    res = t - (c0 + c1 * s)
+    return inside, inside_on
+
+
+@njit(cache=True)
+def _run_ends(idx, res, keep, run_a, run_b, first, last, limit, reach_px, open_ends):
+    """``(code, first, last)``: the run's end pixels ``first``, ``last`` (along the axis, sites ``run_a``, ``run_b``)
+    each found to a pixel where it was predicted, at a corner (the next wall's floor line turning off this one:
+    :func:`_corner` cuts the run back to it, from the residuals ``res`` (px) of the sites ``keep``), or where the
+    site a pixel beyond lacks the edge, or on the image's border (``limit`` px); ``code`` 6 (the last end) or 5
+    (the first) where an end is not found, with the run's end pixels (where to look again, :func:`track_line`)."""
+    n = idx.shape[0]
     if last != limit - 1:
         cut = _corner(idx, res, keep, run_b, -1, reach_px)
         if cut == last and not (run_b < n - 1 and idx[run_b + 1] == last + 1) and not (open_ends and run_b == n - 1):
-            return 6, first, last, 0.0, 0.0  # the run's end pixels: where to look again (track_line)
+            return 6, first, last
         last = cut
     if first != 0:
         cut = _corner(idx, res, keep, run_a, 1, reach_px)
         if cut == first and not (run_a > 0 and idx[run_a - 1] == first - 1) and not (open_ends and run_a == 0):
-            return 5, first, last, 0.0, 0.0
+            return 5, first, last
         first = cut
-    for k in range(n):
-        keep[k] = keep[k] and idx[k] >= first and idx[k] <= last
-    if keep.sum() < MIN_SITES:
-        return 3, 0, 0, 0.0, 0.0
-    c0, c1 = _fit(s, t, keep)
-    return 0, first, last, c0, c1
+    return 0, first, last
 
 
 @njit(cache=True)

@@ -150,42 +150,73 @@ def draw_door_view(ax, view, plan, zoom_m: float | None = None):
     """A doorway's places on both sides (the paper's Fig. 6): where both posts are in sight (grey), each side's
     place (hatched), the far and near horopters with their angles, the range and near limits round the posts,
     the field of view at the near horopter (the posts at the image's edges), the posts and the setpoints."""
-    deg = math.degrees
     for s in view.sides:
-        colour = DOOR_COLOURS[s.side]
-        draw_region(ax, s.seen, facecolor="0.55", alpha=0.16, edgecolor="none", zorder=1,
-                    label="both posts in sight" if s.side == "front" else None)
-        for k, p in enumerate(s.places):
-            draw_region(ax, p.polygon, facecolor=colour, alpha=0.35, edgecolor=colour, hatch=HATCHES[s.side], lw=1.2,
-                        zorder=2, label=f"place {place_name(p.id)} ({p.polygon.area:.1f} m2)")
-        for h, style, name in ((s.far, "--", "far"), (s.near, "-", "near")):
-            ax.plot(h.arc[:, 0], h.arc[:, 1], style, color="tab:red" if name == "far" else "tab:green", lw=1.4,
-                    zorder=5, label=(f"horopter {deg(h.angle_rad):.0f} deg: the posts seen under the least angle"
-                                     if name == "far" else
-                                     f"horopter {deg(h.angle_rad):.0f} deg: the posts fill the field of view")
-                    if s.side == "front" else None)
-            q = h.arc[int(0.3 * (len(h.arc) - 1))]  # beside the arc, off the axis (the setpoint is on it)
-            out = (q - h.centre) / np.linalg.norm(q - h.centre)
-            _text(ax, q + 0.22 * out, f"{deg(h.angle_rad):.0f}\N{DEGREE SIGN}",
-                  color="tab:red" if name == "far" else "darkgreen", fontsize=10, fontweight="bold")
-        # the field of view at the near horopter's apex: the posts at its edges
-        apex, to_door = s.near.apex, -s.normal
-        reach = float(np.linalg.norm(apex - s.post_a)) * 1.15
-        c = math.atan2(to_door[1], to_door[0])
-        wedge = np.array([apex, apex + reach * np.array([math.cos(c + view.hfov_rad / 2), math.sin(c + view.hfov_rad / 2)]),
-                          apex + reach * np.array([math.cos(c - view.hfov_rad / 2), math.sin(c - view.hfov_rad / 2)])])
-        ax.fill(wedge[:, 0], wedge[:, 1], color="tab:green", alpha=0.12, lw=0, zorder=3,
-                label=f"field of view {deg(view.hfov_rad):.0f} deg at the near horopter" if s.side == "front" else None)
-        ax.plot(*apex, "o", color="darkgreen", ms=4, zorder=6)
-        if view.near_m > 0:
-            t = np.linspace(0, 2 * math.pi, 90)
-            for q in (s.post_a, s.post_b):
-                ax.plot(q[0] + view.near_m * np.cos(t), q[1] + view.near_m * np.sin(t), ":", color="tab:brown",
-                        lw=1.0, zorder=5)
-        if s.setpoint is not None:
-            ax.plot(*s.setpoint, "X", color="tab:red", ms=9, mec="white", zorder=7,
-                    label=(f"setpoints (posts seen under {deg(view.setpoint_angle_rad):.0f} deg)"
-                           if s.side == "front" else None))
+        _door_side(ax, view, s)
+    _door_posts(ax, view)
+    a, b = view.sides[0].post_a, view.sides[0].post_b
+    geoms = [p.polygon for s in view.sides for p in s.places]
+    if zoom_m is None:
+        _view(ax, plan, geoms, [s.far.apex for s in view.sides] + [s.setpoint for s in view.sides], margin_m=0.8)
+    else:  # the doorway close up
+        m = 0.5 * (a + b)
+        ax.set_xlim(m[0] - zoom_m, m[0] + zoom_m)
+        ax.set_ylim(m[1] - zoom_m, m[1] + zoom_m)
+    fill_axes(ax)
+    _door_range_limits(ax, view)
+
+
+def _door_side(ax, view, s):
+    """One side ``s`` of a doorway's view: where both posts are in sight, its places, its far and near horopters
+    (:func:`_door_horopters`), the field of view (``view.hfov_rad``) at the near horopter's apex with the posts at
+    its edges, the near limit (``view.near_m``) round each post, and its setpoint (m). The legend's labels go with
+    the front side."""
+    deg = math.degrees
+    colour = DOOR_COLOURS[s.side]
+    draw_region(ax, s.seen, facecolor="0.55", alpha=0.16, edgecolor="none", zorder=1,
+                label="both posts in sight" if s.side == "front" else None)
+    for k, p in enumerate(s.places):
+        draw_region(ax, p.polygon, facecolor=colour, alpha=0.35, edgecolor=colour, hatch=HATCHES[s.side], lw=1.2,
+                    zorder=2, label=f"place {place_name(p.id)} ({p.polygon.area:.1f} m2)")
+    _door_horopters(ax, s)
+    # the field of view at the near horopter's apex: the posts at its edges
+    apex, to_door = s.near.apex, -s.normal
+    reach = float(np.linalg.norm(apex - s.post_a)) * 1.15
+    c = math.atan2(to_door[1], to_door[0])
+    wedge = np.array([apex, apex + reach * np.array([math.cos(c + view.hfov_rad / 2), math.sin(c + view.hfov_rad / 2)]),
+                      apex + reach * np.array([math.cos(c - view.hfov_rad / 2), math.sin(c - view.hfov_rad / 2)])])
+    ax.fill(wedge[:, 0], wedge[:, 1], color="tab:green", alpha=0.12, lw=0, zorder=3,
+            label=f"field of view {deg(view.hfov_rad):.0f} deg at the near horopter" if s.side == "front" else None)
+    ax.plot(*apex, "o", color="darkgreen", ms=4, zorder=6)
+    if view.near_m > 0:
+        t = np.linspace(0, 2 * math.pi, 90)
+        for q in (s.post_a, s.post_b):
+            ax.plot(q[0] + view.near_m * np.cos(t), q[1] + view.near_m * np.sin(t), ":", color="tab:brown",
+                    lw=1.0, zorder=5)
+    if s.setpoint is not None:
+        ax.plot(*s.setpoint, "X", color="tab:red", ms=9, mec="white", zorder=7,
+                label=(f"setpoints (posts seen under {deg(view.setpoint_angle_rad):.0f} deg)"
+                       if s.side == "front" else None))
+
+
+def _door_horopters(ax, s):
+    """A doorway side's far horopter (the posts seen under the least angle, red dashed) and near one (the posts
+    filling the field of view, green), each with its angle (deg) written beside the arc, off the axis."""
+    deg = math.degrees
+    for h, style, name in ((s.far, "--", "far"), (s.near, "-", "near")):
+        ax.plot(h.arc[:, 0], h.arc[:, 1], style, color="tab:red" if name == "far" else "tab:green", lw=1.4,
+                zorder=5, label=(f"horopter {deg(h.angle_rad):.0f} deg: the posts seen under the least angle"
+                                 if name == "far" else
+                                 f"horopter {deg(h.angle_rad):.0f} deg: the posts fill the field of view")
+                if s.side == "front" else None)
+        q = h.arc[int(0.3 * (len(h.arc) - 1))]  # beside the arc, off the axis (the setpoint is on it)
+        out = (q - h.centre) / np.linalg.norm(q - h.centre)
+        _text(ax, q + 0.22 * out, f"{deg(h.angle_rad):.0f}\N{DEGREE SIGN}",
+              color="tab:red" if name == "far" else "darkgreen", fontsize=10, fontweight="bold")
+
+
+def _door_posts(ax, view):
+    """A doorway's posts (each side's: the corners of the wall's face on that side), each side's name beside its
+    face, the doorway's id, and the legend's entries for the posts and the near limit."""
     a, b = view.sides[0].post_a, view.sides[0].post_b
     for s in view.sides:  # each side's posts: the corners of the wall's face on that side
         for q in (s.post_a, s.post_b):
@@ -198,14 +229,11 @@ def draw_door_view(ax, view, plan, zoom_m: float | None = None):
     _text(ax, 0.5 * (a + b) + 0.25 * np.array([1.0, 1.0]) * 0, view.id.split(":")[1], fontsize=11, fontweight="bold",
           color="darkgreen")
     ax.plot([], [], "o", color="darkgreen", mec="k", label="posts A, B of each side's face of the wall")
-    geoms = [p.polygon for s in view.sides for p in s.places]
-    if zoom_m is None:
-        _view(ax, plan, geoms, [s.far.apex for s in view.sides] + [s.setpoint for s in view.sides], margin_m=0.8)
-    else:  # the doorway close up
-        m = 0.5 * (a + b)
-        ax.set_xlim(m[0] - zoom_m, m[0] + zoom_m)
-        ax.set_ylim(m[1] - zoom_m, m[1] + zoom_m)
-    fill_axes(ax)
+
+
+def _door_range_limits(ax, view):
+    """The range limit on each side of a doorway: where both posts are within ``view.range_m`` (m) of the eye
+    (:func:`_lens`), dotted, and its legend entry (noting when no part of it falls within the picture)."""
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
     shown = False
     for s in view.sides:  # the range limit: where both posts are within range, on each side

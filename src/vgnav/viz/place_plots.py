@@ -68,6 +68,9 @@ def _short(place_id: str) -> str:
     return parts[1] + (" " + parts[2][0] + parts[2][len(parts[2].split("#")[0]):] if len(parts) > 2 else "")
 
 
+_STRATEGY_COLOUR = {"door": "tab:orange", "wall": "tab:blue", "odometry": "0.45"}
+
+
 def plot_place_graph(G, path, plan=None, title=None):
     """The place graph (the paper's Fig. 10), in two panels.
 
@@ -80,16 +83,27 @@ def plot_place_graph(G, path, plan=None, title=None):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import networkx as nx
+
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(18, 8), gridspec_kw={"width_ratios": [1.3, 1]})
+    places = [(n, d) for n, d in G.nodes(data=True) if d["kind"] == "place"]
+    _strategies_on_floor(ax, G, places, plan)
+    _place_diagram(bx, G, places)
+    fig.suptitle(title or f"place graph: {sum(bool(d.get('strategy')) for *_, d in G.edges(data=True))} strategy edges")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _strategies_on_floor(ax, G, places, plan=None):
+    """Over the floor (m): each place (``places``, ``(id, data)``) as a node at its anchor and each strategy edge
+    of ``G`` once, as an arrow from there to the pose it ends in (an odometry move from the pose it leaves)."""
     from matplotlib.patches import FancyArrowPatch
 
-    colour = {"door": "tab:orange", "wall": "tab:blue", "odometry": "0.45"}
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(18, 8), gridspec_kw={"width_ratios": [1.3, 1]})
+    colour = _STRATEGY_COLOUR
     if plan is not None:
         for ring in [plan.free_space.exterior, *plan.free_space.interiors]:
             xy = np.asarray(ring.coords)
             ax.plot(xy[:, 0], xy[:, 1], color="0.6", lw=1.5)
-    places = [(n, d) for n, d in G.nodes(data=True) if d["kind"] == "place"]
     anchor = {n: np.asarray(d.get("anchor") or d["polygon"].representative_point().coords[0]) for n, d in places}
     drawn = set()
     for u, v, d in G.edges(data=True):
@@ -112,7 +126,14 @@ def plot_place_graph(G, path, plan=None, title=None):
     ax.legend(loc="upper right", fontsize=8)
     ax.set_aspect("equal")
     ax.set_title("strategies: from each place (at its landmark) to the pose they end in")
-    # the diagram
+
+
+def _place_diagram(bx, G, places):
+    """The graph seen place to place (:func:`place_transitions`) as a diagram (Kamada-Kawai layout): one edge per
+    pair of places, door servoing's where there is one (thick), then wall following's and odometry moves' (thin)."""
+    import networkx as nx
+
+    colour = _STRATEGY_COLOUR
     moves = place_transitions(G)
     H = nx.DiGraph()
     H.add_nodes_from(n for n, _ in places)
@@ -131,7 +152,3 @@ def plot_place_graph(G, path, plan=None, title=None):
     n_gw = sum(d["kind"] == "gateway" for _, d in G.nodes(data=True))
     bx.set_title(f"place to place: {len(places)} places, {H.number_of_edges()} transitions "
                  f"(through {n_gw} gateways)")
-    fig.suptitle(title or f"place graph: {sum(bool(d.get('strategy')) for *_, d in G.edges(data=True))} strategy edges")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)

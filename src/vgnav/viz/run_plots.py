@@ -73,8 +73,8 @@ def _image_line_endpoints(rho, theta, K):
 
 
 def plot_wall_run(ep, scenario, robot, strategy, metrics, path, title=None):
-    stop_before = strategy.params.stop_before_m
     """One wall-following run: map, image tracks, errors vs travel, velocities vs time."""
+    stop_before = strategy.params.stop_before_m
     plt = _plt()
     fig = plt.figure(figsize=(16, 9))
     gs = fig.add_gridspec(2, 4, height_ratios=[1.0, 1.1])
@@ -82,61 +82,77 @@ def plot_wall_run(ep, scenario, robot, strategy, metrics, path, title=None):
     ax_img, ax_err = fig.add_subplot(gs[1, 0]), fig.add_subplot(gs[1, 1])
     ax_feat, ax_vel = fig.add_subplot(gs[1, 2]), fig.add_subplot(gs[1, 3])
     _wall_map(ax_map, ep, scenario, robot, stop_before_m=stop_before)
-    K = robot.camera.intrinsics
-    # image: measured line end points over time, desired line dashed
-    ax_img.add_patch(plt.Rectangle((0, 0), K.width_px, K.height_px, fill=False, color="0.3"))
+    _wall_image(ax_img, ep, strategy, robot.camera.intrinsics, plt)
+    _wall_errors(ax_err, ep, scenario, metrics)
+    t = ep.trajectory[:-1, 0] if len(ep.commands) < len(ep.trajectory) else ep.trajectory[:, 0]
+    _commands(ax_vel, t[: len(ep.commands)], ep.commands)
+    _wall_image_errors(ax_feat, ep)
+    fig.suptitle(title or "wall following")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _wall_image(ax, ep, strategy, K, plt):
+    """The image (px): the measured wall line's end points over the run (colour: time, s), the desired line
+    dashed."""
+    ax.add_patch(plt.Rectangle((0, 0), K.width_px, K.height_px, fill=False, color="0.3"))
     ends = [(i, m.line(strategy.wall_id)) for i, m in enumerate(ep.measurements) if m is not None]
     ends = [(i, ln) for i, ln in ends if ln is not None]
     if ends:
         idx = np.array([i for i, _ in ends])
         uv = np.array([ln.ends_uv for _, ln in ends])
         for j in range(2):
-            ax_img.scatter(uv[:, j, 0], uv[:, j, 1], c=idx * ep.dt_s, s=3, cmap="viridis")
+            ax.scatter(uv[:, j, 0], uv[:, j, 1], c=idx * ep.dt_s, s=3, cmap="viridis")
     d = _image_line_endpoints(*strategy.s_d, K)
-    ax_img.plot(d[:, 0], d[:, 1], "r--", lw=1.5, label="desired line")
-    ax_img.set_xlim(-20, K.width_px + 20)
-    ax_img.set_ylim(K.height_px + 20, -20)
-    ax_img.set_aspect("equal")
-    ax_img.set_title("image: line end points (colour = time)")
-    ax_img.legend(fontsize=8, loc="lower left")
-    # errors against travel
+    ax.plot(d[:, 0], d[:, 1], "r--", lw=1.5, label="desired line")
+    ax.set_xlim(-20, K.width_px + 20)
+    ax.set_ylim(K.height_px + 20, -20)
+    ax.set_aspect("equal")
+    ax.set_title("image: line end points (colour = time)")
+    ax.legend(fontsize=8, loc="lower left")
+
+
+def _wall_errors(ax, ep, scenario, metrics):
+    """The true lateral (cm) and heading (deg) errors against the travel (m), the settling travel dotted and the
+    +-2 band shaded."""
     s = travel_along(ep.trajectory)
     lat = np.array([scenario.lateral_error_m(y) for y in ep.trajectory[:, 2]])
     head = np.degrees(np.unwrap(ep.trajectory[:, 3]))
     head = head - 360 * np.round(head[-1] / 360)
-    ax_err.plot(s, lat * 100, label="lateral (cm)")
-    ax_err.plot(s, head, label="heading (deg)")
-    ax_err.axvline(metrics["settle_m"], color="0.5", ls=":")
-    ax_err.axhspan(-2, 2, color="tab:green", alpha=0.1)
-    ax_err.set_xlabel("travel (m)")
+    ax.plot(s, lat * 100, label="lateral (cm)")
+    ax.plot(s, head, label="heading (deg)")
+    ax.axvline(metrics["settle_m"], color="0.5", ls=":")
+    ax.axhspan(-2, 2, color="tab:green", alpha=0.1)
+    ax.set_xlabel("travel (m)")
     span = max(5.0, min(130.0, 1.05 * max(np.abs(head).max(), np.abs(lat * 100).max())))
-    ax_err.set_ylim(-span, span)
-    ax_err.legend(fontsize=8)
-    ax_err.grid(True, alpha=0.3)
-    ax_err.set_title("true errors vs travel (band: +-2)")
-    # velocities
-    t = ep.trajectory[:-1, 0] if len(ep.commands) < len(ep.trajectory) else ep.trajectory[:, 0]
-    t = t[: len(ep.commands)]
-    ax_vel.plot(t, ep.commands[:, 0], label="v (m/s)")
-    ax_vel.plot(t, ep.commands[:, 1], label="w (rad/s)")
-    ax_vel.plot(t, ep.commands[:, 2], label="pan rate (rad/s)", lw=0.8)
-    ax_vel.set_xlabel("time (s)")
-    ax_vel.legend(fontsize=8)
-    ax_vel.grid(True, alpha=0.3)
-    ax_vel.set_title("commands")
-    # image errors in the virtual pan-0 camera
+    ax.set_ylim(-span, span)
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    ax.set_title("true errors vs travel (band: +-2)")
+
+
+def _commands(ax, t_s, commands):
+    """The commands (rows ``v`` m/s, ``w`` rad/s, pan rate rad/s) against the time ``t_s`` (s)."""
+    ax.plot(t_s, commands[:, 0], label="v (m/s)")
+    ax.plot(t_s, commands[:, 1], label="w (rad/s)")
+    ax.plot(t_s, commands[:, 2], label="pan rate (rad/s)", lw=0.8)
+    ax.set_xlabel("time (s)")
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    ax.set_title("commands")
+
+
+def _wall_image_errors(ax, ep):
+    """The image errors ``rho - rho_d`` and ``theta - theta_d`` (rad) in the virtual pan-0 camera against time (s)."""
     e = np.array([[i.get("e_rho", np.nan), i.get("e_theta", np.nan)] for i in ep.infos])
     tt = ep.trajectory[: len(e), 0]
-    ax_feat.plot(tt, e[:, 0], label="rho - rho_d")
-    ax_feat.plot(tt, e[:, 1], label="theta - theta_d (rad)")
-    ax_feat.set_xlabel("time (s)")
-    ax_feat.legend(fontsize=8)
-    ax_feat.grid(True, alpha=0.3)
-    ax_feat.set_title("image error (virtual pan-0 camera)")
-    fig.suptitle(title or "wall following")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    ax.plot(tt, e[:, 0], label="rho - rho_d")
+    ax.plot(tt, e[:, 1], label="theta - theta_d (rad)")
+    ax.set_xlabel("time (s)")
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    ax.set_title("image error (virtual pan-0 camera)")
 
 
 def _wall_map(ax, ep, scenario, robot, color="tab:blue", label=None, cones=12, stop_before_m=None):
@@ -175,50 +191,71 @@ def plot_wall_runs(runs, scenario, robot, path, title=None, stop_before_m=None):
 def plot_door_run(ep, scenario, robot, strategy, setpoint, path, title=None):
     """One door-servoing run: map with horopters, post tracks in the image, distance and angle, commands."""
     plt = _plt()
-    from vgnav.places.horopter import visual_angle
-
     fig = plt.figure(figsize=(16, 9))
     gs = fig.add_gridspec(2, 4, height_ratios=[1.2, 1.0])
     ax_map = fig.add_subplot(gs[0, :2])
     ax_img = fig.add_subplot(gs[0, 2:])
     ax_d, ax_a, ax_vel = fig.add_subplot(gs[1, 0]), fig.add_subplot(gs[1, 1]), fig.add_subplot(gs[1, 2:])
+    _door_map(ax_map, ep, scenario, robot, strategy, setpoint)
+    _door_image(ax_img, ep, strategy, robot.camera.intrinsics, plt)
+    _door_errors(ax_d, ep, strategy, setpoint)
+    _door_visual_angle(ax_a, ep.trajectory, scenario, strategy)
+    _commands(ax_vel, ep.trajectory[: len(ep.commands), 0], ep.commands)
+    fig.suptitle(title or "door servoing")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _door_map(ax, ep, scenario, robot, strategy, setpoint):
+    """The floor before the door with the horopters of the smallest, the setpoint's and the largest usable visual
+    angle (circles through the posts), view cones along the path, the path and the setpoint (m)."""
     tr = ep.trajectory
     x_lo = min(-2.0, tr[:, 1].min() - 0.5)
     y_lo, y_hi = min(-1.5, tr[:, 2].min() - 0.5), max(1.5, tr[:, 2].max() + 0.5)
-    draw_floor(ax_map, scenario.world, bounds=(x_lo, y_lo, 1.2, y_hi))
+    draw_floor(ax, scenario.world, bounds=(x_lo, y_lo, 1.2, y_hi))
     w = scenario.width_m
     alpha_min = robot.strategies.min_visual_angle_rad
     for alpha, style in ((alpha_min, ":"), (strategy.alpha_max, "--"), (strategy.alpha_setpoint, "-.")):
         c = -0.5 * w / math.tan(alpha)
         r = 0.5 * w / math.sin(alpha)
         t = np.linspace(0, 2 * math.pi, 200)
-        ax_map.plot(c + r * np.cos(t), r * np.sin(t), style, color="tab:purple", lw=0.8)
+        ax.plot(c + r * np.cos(t), r * np.sin(t), style, color="tab:purple", lw=0.8)
     hfov = robot.camera.intrinsics.hfov_rad
     for k in range(0, len(tr), max(1, len(tr) // 14)):
-        draw_view_cone(ax_map, tr[k, 1], tr[k, 2], tr[k, 3], tr[k, 4], hfov, reach_m=0.6)
-    ax_map.plot(tr[:, 1], tr[:, 2], color="tab:blue", lw=1.5)
-    ax_map.plot(*setpoint, "x", color="tab:red", ms=10, mew=2)
-    _draw_robot(ax_map, *tr[0, 1:4], robot.base.radius_m, "0.4")
-    _draw_robot(ax_map, *tr[-1, 1:4], robot.base.radius_m, "tab:blue")
-    ax_map.set_title(f"path; horopters {math.degrees(alpha_min):g} deg (dotted), setpoint angle (dash-dot), "
-                     "largest usable (dashed)")
-    K = robot.camera.intrinsics
-    ax_img.add_patch(plt.Rectangle((0, 0), K.width_px, K.height_px, fill=False, color="0.3"))
+        draw_view_cone(ax, tr[k, 1], tr[k, 2], tr[k, 3], tr[k, 4], hfov, reach_m=0.6)
+    ax.plot(tr[:, 1], tr[:, 2], color="tab:blue", lw=1.5)
+    ax.plot(*setpoint, "x", color="tab:red", ms=10, mew=2)
+    _draw_robot(ax, *tr[0, 1:4], robot.base.radius_m, "0.4")
+    _draw_robot(ax, *tr[-1, 1:4], robot.base.radius_m, "tab:blue")
+    ax.set_title(f"path; horopters {math.degrees(alpha_min):g} deg (dotted), setpoint angle (dash-dot), "
+                 "largest usable (dashed)")
+
+
+def _door_image(ax, ep, strategy, K, plt):
+    """The image (px): each post's measured points over the run, and where the setpoint would see them."""
+    ax.add_patch(plt.Rectangle((0, 0), K.width_px, K.height_px, fill=False, color="0.3"))
     for j, color in ((0, "tab:orange"), (1, "tab:green")):
         pts = [(i, m.point(strategy.door_id, j)) for i, m in enumerate(ep.measurements) if m is not None]
         pts = [(i, p) for i, p in pts if p is not None]
         if pts:
             uv = np.array([p.uv for _, p in pts])
-            ax_img.plot(uv[:, 0], uv[:, 1], ".", color=color, ms=2, label=f"post {'AB'[j]}")
+            ax.plot(uv[:, 0], uv[:, 1], ".", color=color, ms=2, label=f"post {'AB'[j]}")
     sd = K.to_pixels(strategy.desired_post_images())
-    ax_img.plot(sd[:, 0], sd[:, 1], "rx", ms=10, mew=2, label="desired (from the setpoint)")
-    ax_img.set_xlim(-20, K.width_px + 20)
-    ax_img.set_ylim(K.height_px + 20, -20)
-    ax_img.set_aspect("equal")
-    ax_img.legend(fontsize=8)
-    ax_img.set_title("image: post tracks")
+    ax.plot(sd[:, 0], sd[:, 1], "rx", ms=10, mew=2, label="desired (from the setpoint)")
+    ax.set_xlim(-20, K.width_px + 20)
+    ax.set_ylim(K.height_px + 20, -20)
+    ax.set_aspect("equal")
+    ax.legend(fontsize=8)
+    ax.set_title("image: post tracks")
+
+
+def _door_errors(ax, ep, strategy, setpoint):
+    """Against time (s), log scale: the true distance to the setpoint (m) and the posts' image error
+    ``|s - s_d|`` (normalized, pan-centred; NaN where a post is not seen)."""
+    tr = ep.trajectory
     t = tr[:, 0]
-    ax_d.plot(t, np.hypot(tr[:, 1] - setpoint[0], tr[:, 2] - setpoint[1]), label="true distance to setpoint (m)")
+    ax.plot(t, np.hypot(tr[:, 1] - setpoint[0], tr[:, 2] - setpoint[1]), label="true distance to setpoint (m)")
     sd = strategy.desired_post_images()
     err = []
     for m_ in ep.measurements:
@@ -226,32 +263,27 @@ def plot_door_run(ep, scenario, robot, strategy, setpoint, path, title=None):
         pb = m_.point(strategy.door_id, 1) if m_ is not None else None
         err.append(np.linalg.norm(np.concatenate([pa.xy - sd[0], pb.xy - sd[1]])) if pa is not None and pb is not None
                    else np.nan)
-    ax_d.plot(t[: len(err)], err, label="|s - s_d| of the posts (image, pan-centred)", lw=0.8)
-    ax_d.set_yscale("log")
-    ax_d.set_xlabel("time (s)")
-    ax_d.set_title("errors")
-    ax_d.legend(fontsize=7)
-    ax_d.grid(True, which="both", alpha=0.3)
+    ax.plot(t[: len(err)], err, label="|s - s_d| of the posts (image, pan-centred)", lw=0.8)
+    ax.set_yscale("log")
+    ax.set_xlabel("time (s)")
+    ax.set_title("errors")
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+
+
+def _door_visual_angle(ax, tr, scenario, strategy):
+    """The true visual angle of the posts (deg) against time (s), before the door (x < 0), with the largest
+    usable angle dashed and the setpoint's dash-dotted."""
+    from vgnav.places.horopter import visual_angle
+
     a, b = scenario.posts_xy
     ang = [math.degrees(visual_angle(p, a, b)) if p[0] < 0 else np.nan for p in tr[:, 1:3]]
-    ax_a.plot(t, ang)
-    ax_a.axhline(math.degrees(strategy.alpha_max), color="tab:red", ls="--", lw=0.8)
-    ax_a.axhline(math.degrees(strategy.alpha_setpoint), color="0.5", ls="-.", lw=0.8)
-    ax_a.set_xlabel("time (s)")
-    ax_a.set_title("visual angle (deg)")
-    ax_a.grid(True, alpha=0.3)
-    tc = t[: len(ep.commands)]
-    ax_vel.plot(tc, ep.commands[:, 0], label="v (m/s)")
-    ax_vel.plot(tc, ep.commands[:, 1], label="w (rad/s)")
-    ax_vel.plot(tc, ep.commands[:, 2], label="pan rate (rad/s)", lw=0.8)
-    ax_vel.legend(fontsize=8)
-    ax_vel.set_xlabel("time (s)")
-    ax_vel.grid(True, alpha=0.3)
-    ax_vel.set_title("commands")
-    fig.suptitle(title or "door servoing")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    ax.plot(tr[:, 0], ang)
+    ax.axhline(math.degrees(strategy.alpha_max), color="tab:red", ls="--", lw=0.8)
+    ax.axhline(math.degrees(strategy.alpha_setpoint), color="0.5", ls="-.", lw=0.8)
+    ax.set_xlabel("time (s)")
+    ax.set_title("visual angle (deg)")
+    ax.grid(True, alpha=0.3)
 
 
 def plot_landmarks(plan, landmarks, path, title=None):
