@@ -35,7 +35,8 @@ def test_bench_without_peers_times_vgnav_and_names_each_missing_peer(tmp_path, c
     assert "ratio" not in row and not list(tmp_path.glob("*.part"))
     servo = data["benchmarks"]["servo"]
     assert servo["starts"] == 3 and servo["peer_status"] == "not installed" and "mvtb" not in servo
-    assert abs(servo["numpy"]["pose_book"][2][3] - 2.0) < 1e-3 and servo["numpy"]["steps_book"] > 10
+    assert abs(servo["vgnav"]["pose_book"][2][3] - 2.0) < 1e-3 and servo["vgnav"]["steps_book"] > 10
+    assert servo["vgnav"]["status_book"] == "succeeded" and servo["vgnav"]["n"] == 3
     loop = data["benchmarks"]["full-loop"]
     assert loop["peer_status"] == "not installed" and "ir-sim" not in loop["scenes"]["fig4"]
     assert loop["scenes"]["fig4"]["vgnav"]["n"] == 2 and min(loop["scenes"]["fig4"]["vgnav"]["steps"]) > 100

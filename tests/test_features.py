@@ -156,3 +156,33 @@ def test_feature_objects():
     np.testing.assert_allclose(line.error(line_d), [0.0, -0.02], atol=1e-12)  # theta error wrapped
     flipped = LineFeature(-0.3, 0.01, plane)  # the same line as (0.3, pi + 0.01)
     np.testing.assert_allclose(flipped.error(line_d), [0.0, 0.0], atol=1e-12)
+
+
+def test_points_as_one_feature_stack_the_point_rows_bit_for_bit(rng):
+    """PointFeatures' matrix (the rows' law compiled) is the points' matrices stacked, to the bit; the rows'
+    law is the one point_interaction_matrix and the mean abscissa use."""
+    from vgnav.vision.features import MeanAbscissaFeature, PointFeatures, point_x_row, point_y_row
+
+    xy, Z = rng.normal(0, 0.4, (5, 2)), rng.uniform(0.3, 6, 5)
+    points = [PointFeature(float(x), float(y), float(z)) for (x, y), z in zip(xy, Z)]
+    feature = PointFeatures(xy, Z)
+    np.testing.assert_array_equal(feature.interaction_matrix(), np.vstack([p.interaction_matrix() for p in points]))
+    np.testing.assert_array_equal(feature.s, xy.ravel())
+    desired = PointFeatures(xy[::-1], Z)
+    np.testing.assert_array_equal(feature.error(desired), (xy - xy[::-1]).ravel())
+    assert feature.aligned_to(desired) is feature
+    x, y, z = points[0].x, points[0].y, points[0].Z
+    np.testing.assert_array_equal(point_interaction_matrix(x, y, z), [point_x_row(x, y, z), point_y_row(x, y, z)])
+    mean = MeanAbscissaFeature(tuple(points)).interaction_matrix()
+    np.testing.assert_allclose(mean[0], feature.interaction_matrix()[::2].mean(axis=0), rtol=1e-15, atol=1e-16)
+
+
+def test_points_as_one_feature_refuse_a_point_behind_and_a_mismatch():
+    from vgnav.vision.features import PointFeatures
+
+    with pytest.raises(VgnavError, match="depth Z must be positive, got -1"):
+        PointFeatures([[0.1, 0.2], [0.0, 0.0]], [1.0, -1.0]).interaction_matrix()
+    with pytest.raises(VgnavError, match="shape"):
+        PointFeatures([[0.1, 0.2]], [1.0, 2.0])
+    with pytest.raises(VgnavError, match="2 points against 1 desired"):
+        PointFeatures([[0.1, 0.2], [0.0, 0.0]], [1.0, 1.0]).error(PointFeatures([[0.1, 0.2]], [1.0]))

@@ -114,3 +114,44 @@ def test_step_budget_is_a_timeout(setup, intrinsics, robot):
     r = run_free_camera_ibvs(task, points, perturbed_pose(wTc_d, starts[0]), intrinsics, robot.camera.frame_period_s,
                              max_steps=20)
     assert r.status == "failed" and r.reason == "timeout" and r.steps == 20
+
+
+def test_the_compiled_view_and_motion_are_the_projection_and_the_exponential(intrinsics):
+    """free_camera_kernel.view gives point_features' projection (NaN behind the camera, the same points in the
+    image), moved gives wTc exp(dt [T]^), both to rounding."""
+    from vgnav.geometry.se3 import se3_exp
+    from vgnav.sim.free_camera_kernel import moved, view
+
+    rng = np.random.default_rng(7)
+    K = intrinsics
+    for _ in range(300):
+        wTc = perturbed_pose(desired_pose_facing(rng.uniform(0.3, 3)),
+                             StartOffset(*rng.uniform(-0.5, 0.5, 3), *rng.uniform(-1.5, 1.5, 3)))
+        points = rng.uniform([-1, -1, -0.5], [1, 1, 0.5], (6, 3))
+        proj, (features,) = point_features(wTc, points, K)
+        xy, Z, n_in = view(wTc, points, K.fx_px, K.fy_px, K.cx_px, K.cy_px, float(K.width_px), float(K.height_px))
+        np.testing.assert_allclose(xy, proj.xy, rtol=1e-13, atol=1e-13)
+        assert np.array_equal(np.isnan(xy), np.isnan(proj.xy)) and n_in == proj.in_image.sum()
+        np.testing.assert_allclose(Z, proj.depth_m, atol=1e-14)
+        np.testing.assert_array_equal(features.s, proj.xy.ravel())
+        T, dt = rng.normal(0, 1, 6), rng.uniform(0.01, 0.5)
+        np.testing.assert_allclose(moved(wTc, T, dt), wTc @ se3_exp(T * dt), atol=1e-14)
+
+
+@pytest.mark.parametrize("choice", ["desired", "current", "mean"])
+def test_the_points_as_one_feature_servo_as_the_points_one_by_one(setup, intrinsics, robot, choice):
+    """The run of vgnav servo ibvs (the points as one PointFeatures) and the same task on four PointFeature
+    objects (the general path: one matrix a feature, stacked): the same run to rounding."""
+    from vgnav.vision.features import PointFeature
+
+    points, wTc_d, desired, starts = setup
+    one_by_one = [PointFeature(float(x), float(y), float(z)) for (x, y), z in zip(desired[0].xy, desired[0].Z)]
+    for offset in starts[:4]:
+        start, dt = perturbed_pose(wTc_d, offset), robot.camera.frame_period_s
+        a = run_free_camera_ibvs(ServoTask(desired, ConstantGain(LAMBDA), choice), points, start, intrinsics, dt)
+        b = run_free_camera_ibvs(ServoTask(one_by_one, ConstantGain(LAMBDA), choice), points, start, intrinsics, dt)
+        assert (a.status, a.reason, a.steps) == (b.status, b.reason, b.steps)
+        for name in ("error_norms", "image_xy", "screws", "poses", "gains", "desired_xy"):
+            np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=1e-12, atol=1e-12, err_msg=name)
+        margins = intrinsics.margin_px(a.image_xy)
+        assert a.min_margin_px == pytest.approx(b.min_margin_px, abs=1e-9) and a.min_margin_px == margins.min()

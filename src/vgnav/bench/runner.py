@@ -80,25 +80,25 @@ def _visibility_lines(result: dict) -> list[str]:
 
 
 def _servo_lines(r: dict) -> list[str]:
-    out = [f"2. a servo iteration (project 4 points, interaction matrices, control law, pose update) against the "
-           f"{r['peer']}'s IBVS on its book's scene, {r['starts']} starts ({r['peer_status']})", "",
+    out = [f"2. a servo iteration (project 4 points, interaction matrices, control law, pose update): vgnav's "
+           f"ServoTask as `vgnav servo ibvs` runs it ({r['interaction']} L, lambda {r['lambda_per_s']:g}/s, dt {r['dt_s']:g} s, "
+           f"run_free_camera_ibvs) against the {r['peer']}'s IBVS on its book's scene, {r['starts']} starts "
+           f"({r['peer_status']})", "",
            "| | us / iteration (median [quartiles]) | iterations from the book's start | ratio | converged pose "
            "against the toolbox's |", "|---|---|---|---|---|"]
-    for name in ("numpy", "compiled", "mvtb"):
+    for name in ("vgnav", "mvtb"):
         if name not in r:
             continue
         t = r[name]
-        label = {"numpy": "vgnav, numpy", "compiled": "vgnav, compiled (numba)", "mvtb": r["peer"]}[name]
+        label = {"vgnav": "vgnav ServoTask", "mvtb": r["peer"]}[name]
         diff = t.get("pose_difference")
         out.append(f"| {label} | {1e6 * t['median_s']:.1f} [{1e6 * t['q1_s']:.1f}-{1e6 * t['q3_s']:.1f}] | "
                    f"{t['steps_book']} | " + (f"{t['ratio']:.1f} | " if "ratio" in t else "- | ")
                    + (f"{1000 * diff['translation_m']:.2f} mm, {np.degrees(diff['rotation_rad']):.3f} deg |" if diff
                       else "- |"))
     if "mvtb" in r:
-        out.append("")
-        out.append("targets: numpy " + ("met" if r["numpy"]["ratio"] >= 10 else "missed") + " (10x)"
-                   + (", compiled " + ("met" if r["compiled"]["ratio"] >= 30 else "missed") + " (30x)"
-                      if "compiled" in r else ""))
+        out += ["", "target: ServoTask at least 10x the toolbox's iteration: "
+                + ("met" if r["vgnav"]["ratio"] >= 10 else "missed")]
     return out
 
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from vgnav.errors import UnderconstrainedTaskError
 
-__all__ = ["RankReport", "check_rank", "require_full_rank"]
+__all__ = ["RankReport", "check_rank", "rank_report", "require_full_rank"]
 
 
 @dataclass(frozen=True)
@@ -76,19 +76,22 @@ def check_rank(L, rtol: float = 1e-8, condition_limit: float = 1e6) -> RankRepor
         sv, Vt = np.array([math.sqrt(float(L[:, 0] @ L[:, 0]))]), np.ones((1, 1))
     else:
         _, sv, Vt = np.linalg.svd(L, full_matrices=True)
-    s_max = sv[0] if sv.size else 0.0
-    rank = int(np.sum(sv > rtol * s_max)) if s_max > 0 else 0
-    s_min = sv[m - 1] if sv.size >= m else 0.0
-    condition = float(s_max / s_min) if s_min > 0 else float("inf")
-    return RankReport(
-        n_features=k,
-        n_dof=m,
-        rank=rank,
-        singular_values=sv,
-        condition=condition,
-        condition_limit=condition_limit,
-        unconstrained=Vt[rank:].T,
-    )
+    return rank_report(sv, Vt.T, k, rtol, condition_limit)
+
+
+def rank_report(sv: np.ndarray, V: np.ndarray, k: int, rtol: float = 1e-8,
+                condition_limit: float = 1e6) -> RankReport:
+    """The :class:`RankReport` of a k x m matrix from its singular values ``sv`` (descending, min(k, m) of
+    them) and right singular vectors ``V`` (m x m, columns in their order): the rank counts those above
+    ``rtol`` times the largest; the condition is the largest over the m-th (inf when there is none or it is
+    0); the columns of ``V`` past the rank are the motions no feature sees."""
+    m, values = V.shape[0], sv.tolist()
+    s_max = values[0] if values else 0.0
+    cut = rtol * s_max
+    rank = len([v for v in values if v > cut]) if s_max > 0 else 0
+    s_min = values[m - 1] if len(values) >= m else 0.0
+    condition = s_max / s_min if s_min > 0 else math.inf
+    return RankReport(k, m, rank, sv, condition, condition_limit, V[:, rank:])
 
 
 def require_full_rank(L, dof_names=None, **kwargs) -> RankReport:

@@ -18,12 +18,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vgnav.errors import UnderconstrainedTaskError
-from vgnav.geometry.se3 import rot_x, rot_y, rot_z, se3_exp, se3_inverse, transform_points
+from vgnav.geometry.se3 import rot_x, rot_y, rot_z, se3_inverse, transform_points
 from vgnav.servo.gain import AdaptiveGain
 from vgnav.servo.task import ServoTask
 from vgnav.interfaces import Status
 from vgnav.vision.camera import CameraIntrinsics, project_points
-from vgnav.vision.features import PointFeature
+from vgnav.vision.features import PointFeature, PointFeatures
 
 __all__ = [
     "check_ibvs_setup",
@@ -83,11 +83,11 @@ def perturbed_pose(wTc_desired: np.ndarray, offset: StartOffset) -> np.ndarray:
 
 
 def point_features(wTc: np.ndarray, points_world: np.ndarray, intrinsics: CameraIntrinsics):
-    """The projection of the points seen from ``wTc`` and their features (true depths)."""
+    """The projection of the points seen from ``wTc`` and their features (true depths): a list of one
+    :class:`~vgnav.vision.features.PointFeatures`, the N points as a task takes them."""
     P = transform_points(se3_inverse(wTc), points_world)
     proj = project_points(P, intrinsics)
-    feats = [PointFeature(float(x), float(y), float(z)) for (x, y), z in zip(proj.xy, proj.depth_m)]
-    return proj, feats
+    return proj, [PointFeatures(proj.xy, proj.depth_m)]
 
 
 def sample_start_offsets(
@@ -202,22 +202,30 @@ def run_free_camera_ibvs(
     tol_ratio: float = 1e-6,
     patience_s: float = 10.0,
 ) -> FreeCameraRun:
-    """Servo the camera from ``wTc_start`` with ``task`` until it converges or fails."""
-    wTc = np.array(wTc_start, dtype=float)
-    errors, images, screws, poses, gains = [], [], [], [wTc.copy()], []
+    """Servo the camera from ``wTc_start`` with ``task`` until it converges or fails.
+
+    Each control period sees the points (:func:`_camera_view`: the projection :func:`point_features` gives,
+    compiled), asks the task for the command on their features and moves
+    (:func:`~vgnav.sim.free_camera_kernel.moved`, compiled)."""
+    from vgnav.sim.free_camera_kernel import moved
+
+    wTc, dt = np.array(wTc_start, dtype=float, order="C"), float(dt_s)
+    see = _camera_view(task, points_world, intrinsics)
+    errors, images, screws, poses, gains = [], [], [], [wTc], []
     status, reason = Status.FAILED, "timeout"
     best, best_step = math.inf, 0
-    min_margin = math.inf
     for k in range(max_steps + 1):
-        proj, feats = point_features(wTc, points_world, intrinsics)
-        images.append(proj.xy)
-        min_margin = min(min_margin, float(np.min(intrinsics.margin_px(proj.xy))))
-        if not np.all(proj.in_image):
-            in_front = bool(np.all(proj.in_front))
-            errors.append(float(np.linalg.norm(task.error(feats))) if in_front else math.nan)
+        xy, current, all_in_image = see(wTc)
+        images.append(xy)
+        if not all_in_image:
+            errors.append(_norm(task.error(current)) if not np.isnan(xy).any() else math.nan)
             status, reason = Status.FAILED, "features_lost"
             break
-        e_norm = float(np.linalg.norm(task.error(feats)))
+        try:  # (the command carries the error; a singular task is reported once the checks before it pass)
+            cmd = task.command(current)
+        except UnderconstrainedTaskError:
+            cmd = None
+        e_norm = _norm(task.error(current) if cmd is None else cmd.error)
         errors.append(e_norm)
         if e_norm <= tol_ratio * errors[0]:
             status, reason = Status.SUCCEEDED, None
@@ -229,27 +237,46 @@ def run_free_camera_ibvs(
             break
         if k == max_steps:
             break
-        try:
-            cmd = task.command(feats)
-        except UnderconstrainedTaskError:
+        if cmd is None:
             status, reason = Status.FAILED, "singular"
             break
         screws.append(cmd.u)
         gains.append(cmd.gain)
-        wTc = wTc @ se3_exp(cmd.u * dt_s)
-        poses.append(wTc.copy())
-    return FreeCameraRun(
-        status=status,
-        reason=reason,
-        dt_s=dt_s,
-        error_norms=np.array(errors),
-        image_xy=np.array(images),
-        screws=np.array(screws).reshape(-1, 6),
-        poses=np.array(poses),
-        gains=np.array(gains),
-        desired_xy=np.array([f.s for f in task.desired]),
-        min_margin_px=min_margin,
-    )
+        wTc = moved(wTc, cmd.u, dt)
+        poses.append(wTc)
+    images = np.array(images)
+    return FreeCameraRun(status=status, reason=reason, dt_s=dt_s, error_norms=np.array(errors), image_xy=images,
+                         screws=np.array(screws).reshape(-1, 6), poses=np.array(poses), gains=np.array(gains),
+                         desired_xy=np.array(task.s_d).reshape(-1, 2),
+                         min_margin_px=float(np.min(intrinsics.margin_px(images))))
+
+
+def _camera_view(task: ServoTask, points_world: np.ndarray, intrinsics: CameraIntrinsics):
+    """``wTc -> (xy, features, all in the image)``: the points seen from ``wTc``
+    (:func:`~vgnav.sim.free_camera_kernel.view`, compiled) and their features as ``task`` takes them, one
+    :class:`~vgnav.vision.features.PointFeatures` (as :func:`point_features` gives them) or one
+    :class:`~vgnav.vision.features.PointFeature` a point."""
+    from vgnav.sim.free_camera_kernel import view
+
+    P = np.ascontiguousarray(points_world, dtype=float)
+    K = (float(intrinsics.fx_px), float(intrinsics.fy_px), float(intrinsics.cx_px), float(intrinsics.cy_px),
+         float(intrinsics.width_px), float(intrinsics.height_px))
+    as_one = len(task.desired) == 1 and isinstance(task.desired[0], PointFeatures)
+
+    def see(wTc):
+        xy, Z, n_in_image = view(wTc, P, *K)
+        if as_one:
+            features = [PointFeatures(xy, Z)]
+        else:
+            features = [PointFeature(x, y, z) for (x, y), z in zip(xy.tolist(), Z.tolist())]
+        return xy, features, n_in_image == len(P)
+
+    return see
+
+
+def _norm(e: np.ndarray) -> float:
+    """``|e|``, as ``numpy.linalg.norm`` computes it (``sqrt(e . e)``)."""
+    return math.sqrt(float(e @ e))
 
 
 def largest_gain(gain) -> float:

@@ -7,6 +7,8 @@ import math
 import numpy as np
 from numba import njit
 
+from vgnav.vision.features_kernel import point_x_row
+
 __all__ = ["centring_law"]
 
 
@@ -14,7 +16,7 @@ __all__ = ["centring_law"]
 def centring_law(xy, depths_m, pan_rad, tilt_rad, dx, dy, v_m_s, w_rad_s, gain_per_s):
     """The law's numbers (compiled): ``(w_c, e, L_m J_c, L_m* J_c)`` for the points ``xy`` (N, 2) at depths
     ``depths_m`` (N,), ``e = x_m - x_m*`` against the same points shifted to a zero mean, ``L_m`` the mean of
-    the points' ``L_x`` rows (``[-1/Z, 0, x/Z, x y, -(1 + x^2), y]``) and ``J`` the platform Jacobian
+    the points' ``L_x`` rows (:func:`~vgnav.vision.features.point_x_row`, compiled) and ``J`` the platform Jacobian
     (:func:`~vgnav.platform.kinematics.platform_jacobian`, camera offset ``(dx, dy)``)."""
     n = xy.shape[0]
     sx = 0.0
@@ -28,18 +30,11 @@ def centring_law(xy, depths_m, pan_rad, tilt_rad, dx, dy, v_m_s, w_rad_s, gain_p
     cur = np.zeros(6)
     des = np.zeros(6)
     for i in range(n):
-        x, y, iz = xy[i, 0], xy[i, 1], 1.0 / depths_m[i]
-        xd = x - x_m
-        cur[0] += -iz
-        cur[2] += x * iz
-        cur[3] += x * y
-        cur[4] += -(1.0 + x * x)
-        cur[5] += y
-        des[0] += -iz
-        des[2] += xd * iz
-        des[3] += xd * y
-        des[4] += -(1.0 + xd * xd)
-        des[5] += y
+        x, y = xy[i, 0], xy[i, 1]
+        now, wanted = point_x_row(x, y, depths_m[i]), point_x_row(x - x_m, y, depths_m[i])
+        for j in range(6):
+            cur[j] += now[j]
+            des[j] += wanted[j]
     for j in range(6):
         cur[j] /= n
         des[j] /= n

@@ -14,6 +14,7 @@ interaction matrix and their error with respect to a desired feature.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
@@ -24,45 +25,56 @@ from vgnav.geometry.angles import wrap_angle
 from vgnav.vision.lines import nearest_line_representation
 
 __all__ = [
+    "point_x_row",
+    "point_y_row",
     "point_interaction_matrix",
     "line_interaction_matrix",
     "stack_interaction_matrices",
     "Feature",
     "PointFeature",
+    "PointFeatures",
     "LineFeature",
     "MeanAbscissaFeature",
 ]
 
 
+def point_x_row(x, y, Z) -> tuple:
+    """The row ``L_x = [-1/Z, 0, x/Z, x y, -(1 + x^2), y]`` of a normalized image point ``(x, y)`` at depth
+    ``Z`` (m): ``dx/dt = L_x T``.
+
+    One law for every caller: floats or arrays (elementwise) from numpy, and compiled as it is for the
+    kernels (:mod:`vgnav.vision.features_kernel`, the pan's centring law).
+    """
+    iz = 1.0 / Z
+    return (-iz, 0.0, x * iz, x * y, -(1.0 + x * x), y)
+
+
+def point_y_row(x, y, Z) -> tuple:
+    """The row ``L_y = [0, -1/Z, y/Z, 1 + y^2, -x y, -x]`` (as :func:`point_x_row`)."""
+    iz = 1.0 / Z
+    return (0.0, -iz, y * iz, 1.0 + y * y, -x * y, -x)
+
+
 def point_interaction_matrix(x, y, Z) -> np.ndarray:
-    """Interaction matrix of a normalized image point ``(x, y)`` at depth ``Z`` (m).
+    """Interaction matrix of a normalized image point ``(x, y)`` at depth ``Z`` (m): the rows
+    :func:`point_x_row` and :func:`point_y_row`.
 
     ``L_x = [-1/Z, 0, x/Z, x y, -(1 + x^2), y]``
     ``L_y = [0, -1/Z, y/Z, 1 + y^2, -x y, -x]``
 
     Scalars give ``(2, 6)``; arrays of shape ``(N,)`` give ``(N, 2, 6)``.
     """
-    if type(x) is float and type(y) is float and type(Z) is float:  # one point: the matrix written out
+    if type(x) is float and type(y) is float and type(Z) is float:  # one point
         if not Z > 0:
             raise VgnavError(f"point depth Z must be positive, got {Z:g}")
-        iz = 1.0 / Z
-        return np.array([[-iz, 0.0, x * iz, x * y, -(1.0 + x * x), y],
-                         [0.0, -iz, y * iz, 1.0 + y * y, -x * y, -x]])
+        return np.array([point_x_row(x, y, Z), point_y_row(x, y, Z)])
     x, y, Z = (np.asarray(v, dtype=float) for v in (x, y, Z))
     if np.any(~(Z > 0)):
         raise VgnavError(f"point depth Z must be positive, got {float(np.ravel(Z[~(Z > 0)])[0]):g}")
-    iz = 1.0 / Z
     L = np.zeros(np.broadcast_shapes(x.shape, y.shape, Z.shape) + (2, 6))
-    L[..., 0, 0] = -iz
-    L[..., 0, 2] = x * iz
-    L[..., 0, 3] = x * y
-    L[..., 0, 4] = -(1.0 + x * x)
-    L[..., 0, 5] = y
-    L[..., 1, 1] = -iz
-    L[..., 1, 2] = y * iz
-    L[..., 1, 3] = 1.0 + y * y
-    L[..., 1, 4] = -x * y
-    L[..., 1, 5] = -x
+    for i, row in enumerate((point_x_row(x, y, Z), point_y_row(x, y, Z))):
+        for j, value in enumerate(row):
+            L[..., i, j] = value
     return L
 
 
@@ -162,6 +174,54 @@ class PointFeature:
         return self
 
 
+def _kernel():
+    """:mod:`vgnav.vision.features_kernel`, imported on first use (``import vgnav.vision`` loads no numba)."""
+    module = sys.modules.get("vgnav.vision.features_kernel")
+    if module is None:
+        from vgnav.vision import features_kernel as module
+    return module
+
+
+class PointFeatures:
+    """N normalized image points ``xy`` (N, 2) and their depths ``Z`` (N,) (m) as one feature of 2N values,
+    ``s = (x_1, y_1, ..., x_N, y_N)``: the points of a task held as arrays.
+
+    Its interaction matrix stacks the points' rows (:func:`point_x_row`, :func:`point_y_row`),
+    ``L = [L_x1; L_y1; ...; L_xN; L_yN]`` (2N x 6), the same numbers as :func:`point_interaction_matrix`
+    point by point, built by the rows' law compiled (:func:`~vgnav.vision.features_kernel.point_set_interaction`).
+    """
+
+    __slots__ = ("_xy", "_Z", "_s")
+
+    def __init__(self, xy, Z):
+        xy, Z = np.ascontiguousarray(xy, dtype=float), np.ascontiguousarray(Z, dtype=float)
+        if xy.ndim != 2 or xy.shape[1] != 2 or Z.shape != (xy.shape[0],):
+            raise VgnavError(f"points need xy of shape (N, 2) and Z of shape (N,), got {xy.shape} and {Z.shape}")
+        self._xy, self._Z, self._s = xy, Z, xy.reshape(-1)
+
+    xy = property(lambda self: self._xy, doc="The normalized image points (N, 2).")
+    Z = property(lambda self: self._Z, doc="Their depths (N,), m.")
+    s = property(lambda self: self._s, doc="``(x_1, y_1, ..., x_N, y_N)`` (a view of ``xy``).")
+
+    def __repr__(self) -> str:
+        return f"PointFeatures(xy={self._xy.tolist()!r}, Z={self._Z.tolist()!r})"
+
+    def interaction_matrix(self) -> np.ndarray:
+        L, ok = _kernel().point_set_interaction(self._xy, self._Z)
+        if not ok:
+            raise VgnavError(f"point depth Z must be positive, got {float(self._Z[~(self._Z > 0)][0]):g}")
+        return L
+
+    def error(self, desired: "PointFeatures") -> np.ndarray:
+        """``s - s_d``, point by point."""
+        if desired._s.shape != self._s.shape:
+            raise VgnavError(f"{len(self._xy)} points against {len(desired._xy)} desired ones")
+        return self._s - desired._s
+
+    def aligned_to(self, desired: "PointFeatures") -> "PointFeatures":
+        return self
+
+
 @dataclass(frozen=True)
 class LineFeature:
     """An image line ``(rho, theta)`` and a 3-D plane ``(A, B, C, D)`` through it (camera frame)."""
@@ -206,7 +266,7 @@ class MeanAbscissaFeature:
         n = len(self.points)
         if any(not p.Z > 0 for p in self.points):
             raise VgnavError(f"point depth Z must be positive, got {next(p.Z for p in self.points if not p.Z > 0):g}")
-        rows = [(-1.0 / p.Z, 0.0, p.x * (1.0 / p.Z), p.x * p.y, -(1.0 + p.x * p.x), p.y) for p in self.points]
+        rows = [point_x_row(p.x, p.y, p.Z) for p in self.points]
         return np.array([[sum(col) for col in zip(*rows)]]) / n  # the mean of the points' L_x rows
 
     def error(self, desired: "MeanAbscissaFeature") -> np.ndarray:
