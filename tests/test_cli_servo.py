@@ -91,3 +91,18 @@ def test_servo_json_gives_the_metres_driven_in_each_mode(capsys):
     assert main(["servo", "door", "--start=-3,0.8,10", "--json"]) == 0
     door = json.loads(capsys.readouterr().out)
     assert door["mode_distance_m"]["image"] > 1.0 and door["mode_distance_m"]["odometry"] > 0.5
+
+
+def test_servo_wall_law_paper(capsys):
+    """--law paper runs eq. 6 and says so; --kp needs it and a positive number."""
+    code, out, err = run_cli(capsys, "servo", "wall", "--heading", "-120", "--offset", "0.5", "--law", "paper",
+                             "--json")
+    assert code == 0, err
+    paper = json.loads(out)
+    code, out, _ = run_cli(capsys, "servo", "wall", "--heading", "-120", "--offset", "0.5", "--json")
+    designed = json.loads(out)
+    assert paper["law"] == "paper" and designed["law"] == "designed"
+    assert paper["converged_after_m"] > designed["converged_after_m"] + 2.0
+    for argv in (["--kp", "0.3"], ["--law", "paper", "--kp", "-1"]):
+        code, out, err = run_cli(capsys, "servo", "wall", "--heading", "0", "--offset", "0", *argv)
+        assert code == 2 and out == "" and err.count("\n") == 1 and "--kp" in err

@@ -220,6 +220,39 @@ def test_task_law_is_the_designed_feedback_near_the_goal(robot, side):
     assert (float(slow.image_law(_line_from_pose(slow, h, 0), v).u[0]) - float(slow.image_law(_line_from_pose(slow, -h, 0), v).u[0])) / (2 * h) == pytest.approx(-sigma * a**2 * v / 4, rel=1e-5)
 
 
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_the_paper_law_is_eq6_on_rho_alone(robot, side):
+    """law="paper": w = -k_p (rho - rho_d), whatever theta is, k_p the designed law's rho gain unless given;
+    the compiled tick's law gives the same numbers."""
+    from vgnav.strategies import wall_following_kernel as kernel
+    from vgnav.strategies.wall_following import WallFollowingParams
+
+    designed = WallFollowing("w", robot, WallFollowingParams.for_robot(robot, side=side))
+    lam, C = designed.task.gain(0.0), designed.C[0]
+    k_p = lam * C[0] / float(C @ designed.desired_interaction_matrix() @ designed.J_vw[:, 1])
+    rng = np.random.default_rng(5)
+    for gain, want_k in ((None, k_p), (0.25, math.copysign(0.25, k_p))):
+        st = WallFollowing("w", robot, WallFollowingParams.for_robot(robot, side=side, law="paper",
+                                                                     paper_gain_per_s=gain))
+        for _ in range(50):
+            s = st.s_d + rng.normal(0, [0.05, 0.3])
+            w = float(st.image_law(s, 0.0).u[0])
+            assert w == pytest.approx(-want_k * (s[0] - st.s_d[0]), rel=1e-9, abs=1e-12)
+            assert kernel.image_law(st.constants, float(s[0]), float(s[1]), 0.0)[0] == pytest.approx(w, rel=1e-12)
+    with pytest.raises(ValueError, match="law must be"):
+        WallFollowingParams.for_robot(robot, law="ideal")
+
+
+def test_the_paper_law_converges_slower_than_the_designed_one(robot):
+    """From the Fig. 4 start at heading 0, 1 m inside the line: the designed law settles within 2 cm / 1 deg in
+    under 6 m; the paper's rho-only law is still far off at the stop point (its slow mode decays by e every
+    13 m or so, the module's docstring)."""
+    designed = wall_following_run(robot, 0.0, -1.0).metrics
+    paper = wall_following_run(robot, 0.0, -1.0, law="paper").metrics
+    assert designed["converged_after_m"] is not None and designed["converged_after_m"] < 6.0
+    assert paper["converged_after_m"] is None and abs(paper["final_lateral_error_m"]) > 0.2
+
+
 def test_positivity_holds_on_every_image_law_tick_of_the_figure4_runs(robot):
     """C L(s) J_w > 0 (L at the current line) on every tick driven by the image law, along the four Fig. 4 runs;
     each run drives most of its way on the image law and reports its metres per mode."""

@@ -3,12 +3,15 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from vgnav.cli.common import camera_outputs, load_robot, modes_text, plot_path, print_json
 from vgnav.cli.flags import add_noise_flags, add_output_flags, add_sensor_flags
 from vgnav.errors import ArgumentError
 from vgnav.figures import FIGURE4_STARTS
+from vgnav.strategies.wall_following import LAWS
 
 __all__ = ["add_parser", "run"]
 
@@ -26,6 +29,11 @@ def add_parser(subparsers, parents) -> None:
                    help="desired distance (default: the robot file's strategies.wall_distance_m)")
     p.add_argument("--stop-before", type=float, metavar="M",
                    help="stop this far before the end (default: the robot file's strategies.stop_before_m)")
+    p.add_argument("--law", choices=LAWS, default="designed",
+                   help="the image law: designed (on the line's rho and theta, critically damped; the default) or "
+                        "paper (the paper's eq. 6, w = -k_p (rho - rho_d), the forward speed set)")
+    p.add_argument("--kp", type=float, metavar="RAD_S",
+                   help="with --law paper: k_p, rad/s per unit of rho (default: the designed law's rho gain)")
     add_noise_flags(p)
     add_sensor_flags(p)
     p.add_argument("--figure4", action="store_true", help="the four runs of the paper's Fig. 4 on one page (with --plot)")
@@ -45,6 +53,8 @@ def run(args) -> int:
     stop_before = cfg.strategies.stop_before_m if args.stop_before is None else args.stop_before
     check_wall_setup(cfg, distance, stop_before)
     check_noise(args.noise_px, args.seed)
+    if args.kp is not None and (args.law != "paper" or not (math.isfinite(args.kp) and args.kp > 0)):
+        raise ArgumentError("takes a positive number with --law paper", "--kp")
     scenario = wall_scenario(distance_m=distance, post_height_m=cfg.camera.height_m)
     if args.figure4:
         return _figure4(args, cfg, scenario, stop_before, plot)
@@ -66,12 +76,14 @@ def _figure4(args, cfg, scenario, stop_before: float, plot) -> int:
     for h, o in FIGURE4_STARTS:
         with np.errstate(all="ignore"):
             r = wall_following_run(cfg, h, o, stop_before_m=stop_before, noise_px=args.noise_px,
-                                   seed=args.seed, scenario=scenario)
+                                   seed=args.seed, scenario=scenario, **_law(args))
         ep, m = r.episode, r.metrics
         runs.append((f"heading {h:g} deg, offset {o:+g} m: {ep.status.value}", ep))
-        summaries.append({"heading_deg": h, "offset_m": o, "status": ep.status, "reason": ep.reason, **m})
+        summaries.append({"heading_deg": h, "offset_m": o, "law": args.law, "status": ep.status, "reason": ep.reason,
+                          **m})
     with atomic_output(plot, "--plot") as tmp:
-        plot_wall_runs(runs, scenario, cfg, tmp, title="wall following from the paper's Fig. 4 headings",
+        plot_wall_runs(runs, scenario, cfg, tmp, title="wall following from the paper's Fig. 4 headings"
+                       + ("" if args.law == "designed" else f", the {args.law} law"),
                        stop_before_m=stop_before)
     if args.json:
         print_json({"runs": summaries})
@@ -84,19 +96,25 @@ def _figure4(args, cfg, scenario, stop_before: float, plot) -> int:
     return 0 if all(s["status"] == "succeeded" for s in summaries) else 1
 
 
+def _law(args) -> dict:
+    """The image law the flags choose (:class:`~vgnav.strategies.wall_following.WallFollowingParams`)."""
+    return {"law": args.law, "paper_gain_per_s": args.kp}
+
+
 def _one_run(args, cfg, scenario, stop_before: float, plot) -> int:
     from vgnav.sim.experiments import wall_following_run
 
     with np.errstate(all="ignore"), camera_outputs(cfg, args.frames) as (observer, _):
         wall_run = wall_following_run(cfg, args.heading, args.offset, stop_before_m=stop_before,
-                                      noise_px=args.noise_px, seed=args.seed, scenario=scenario, observer=observer)
+                                      noise_px=args.noise_px, seed=args.seed, scenario=scenario, observer=observer,
+                                      **_law(args))
     ep = wall_run.episode
     summary = _summary(wall_run, scenario.wall_end_x_m() - stop_before)
     if plot is not None:
         from vgnav.io import atomic_output
         from vgnav.viz.run_plots import plot_wall_run
 
-        title = (f"wall following: heading {args.heading:g} deg, offset {args.offset:+g} m, "
+        title = (f"wall following ({args.law} law): heading {args.heading:g} deg, offset {args.offset:+g} m, "
                  f"noise {args.noise_px:g} px: {ep.status.value}" + (f" ({ep.reason})" if ep.reason else ""))
         with atomic_output(plot, "--plot") as tmp:
             plot_wall_run(ep, scenario, cfg, wall_run.strategy, wall_run.metrics, tmp, title=title)
@@ -113,6 +131,7 @@ def _summary(wall_run, stop_target_x_m: float) -> dict:
 
     ep, m = wall_run.episode, wall_run.metrics
     return {
+        "law": wall_run.strategy.params.law,
         "status": ep.status,
         "reason": ep.reason,
         "steps": ep.steps,

@@ -86,11 +86,13 @@ def check_door_setup(robot: RobotConfig, width_m: float, start=None) -> None:
 def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, distance_m: float | None = None,
                        stop_before_m: float | None = None, noise_px: float = 0.0, seed=0, fault=None,
                        max_time_s: float = 180.0, scenario: WallScenario | None = None,
-                       sensor: str | None = None, observer=None) -> WallRun:
+                       sensor: str | None = None, observer=None, law: str = "designed",
+                       paper_gain_per_s: float | None = None) -> WallRun:
     """Wall following from ``(offset, heading)`` on the Fig. 4 wall; ``fault`` wraps the sensor (e.g. a blackout);
     ``sensor``: ``geometric`` or ``rendered`` (default: the robot's own, :func:`~vgnav.sim.sensors.make_sensor`);
     ``observer`` sees
-    each rendered frame.
+    each rendered frame; ``law``: the image law, ``designed`` or ``paper`` (eq. 6, its ``k_p`` ``paper_gain_per_s``;
+    :class:`~vgnav.strategies.wall_following.WallFollowingParams`).
     The distance and stop-before default to the robot's strategy configuration."""
     distance_m = robot.strategies.wall_distance_m if distance_m is None else distance_m
     stop_before_m = robot.strategies.stop_before_m if stop_before_m is None else stop_before_m
@@ -100,7 +102,8 @@ def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, 
     robot = _robot_for(robot, sensor)
     sc = scenario or wall_scenario(distance_m=distance_m, post_height_m=robot.camera.height_m)
     x, y, th = sc.start_pose(offset_m, heading_deg)
-    params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side)
+    params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side,
+                                           law=law, paper_gain_per_s=paper_gain_per_s)
     robot_map = _map_of(sc, robot)
     ep = wall_following_episode(sc.world, robot, sc.wall_id, (x, y, th), params,
                                 make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=robot_map),

@@ -28,6 +28,14 @@ travelled: ``y_e'' + 2 a y_e' + a^2 y_e = 0``, ``y_e ~ (1 + a s) e^(-a s)``
 
 ``C = [sigma a / 2, 1] M^-1``  (``e ~ sigma (a/2) y_e + psi_e``),  ``lambda = 2 a v``.
 
+The paper's own law (its eq. 6, ``law="paper"``) is the same task function with the ``theta`` term left out:
+``C = [1, 0]``, ``e = rho - rho_d``, so ``w = -k_p (rho - rho_d)`` (the set ``v`` fed forward, which at
+``s_d`` moves no line); ``k_p`` is ``paper_gain_per_s``, by default the designed law's own ``rho``
+coefficient (``lambda C_rho / C L(s_d) J_w``). Near the goal ``rho`` moves with both errors,
+``d rho = M_11 y_e + M_12 psi_e``, so this closes the loop on one fixed mixture of them: with the default
+robot ``M_12 / M_11`` is about 14 m, and the slow mode decays by e only every 13 m travelled (MODEL.md 5:
+"far too slowly"); no ``k_p`` does better than critical damping at ``2 M_11 / M_12`` per metre.
+
 (``L`` at the current line would make ``de/dt = -lambda e`` hold exactly,
 but ``C L(s) J_w`` then crosses zero 20-30 deg off the wall's direction:
 the desired value keeps the positivity condition over the whole image mode.)
@@ -86,7 +94,11 @@ from vgnav.strategies.wall_records import (CONSTANTS, LINE, REASON_OF, STATUS_OF
                                            StepKind, new_state, record)
 from vgnav.vision.features import LineFeature
 
-__all__ = ["WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired_wall_line"]
+__all__ = ["LAWS", "WallFollowingParams", "WallFollowing", "wall_line_in_base", "desired_wall_line"]
+
+
+LAWS = ("designed", "paper")
+"""Wall following's image laws: the designed task function on ``(rho, theta)``, or the paper's eq. 6 on ``rho``."""
 
 
 @dataclass(frozen=True)
@@ -114,10 +126,16 @@ class WallFollowingParams:
     bridge_max_m: float = 3.0            # across a doorway gap to the next wall in line: give up after this far
     max_back_m: float = 1.0              # the end seen so late the stop point is behind: back up to it, this far at most
     across_m: float = math.inf           # a corridor's free width, the wall to the opposite one (the map's; inf: open)
+    law: str = "designed"                # the image law: "designed" (rho and theta) or "paper" (eq. 6, rho alone)
+    paper_gain_per_s: float | None = None  # the paper law's k_p (rad/s per unit of rho; None: the designed law's)
 
     def __post_init__(self):
         if self.side not in ("right", "left"):
             raise ValueError("side must be 'right' or 'left'")
+        if self.law not in LAWS:
+            raise ValueError(f"law must be one of {', '.join(LAWS)}, got {self.law!r}")
+        if self.paper_gain_per_s is not None and not (math.isfinite(self.paper_gain_per_s) and self.paper_gain_per_s > 0):
+            raise ValueError(f"paper_gain_per_s must be a positive number, got {self.paper_gain_per_s!r}")
 
     @classmethod
     def for_robot(cls, robot: RobotConfig, **overrides) -> "WallFollowingParams":
@@ -177,10 +195,9 @@ class WallFollowing:
         a, v = p.spatial_rate_per_m, p.speed_m_s
         self.k_y = self._side_sign * a**2 * v
         self.k_psi = 2.0 * a * v
-        # the task: e = C (s - s_d), C = [sigma a / 2, 1] M^-1, lambda = 2 a v, L at s_d (module docstring)
         desired = LineFeature(float(self.s_d[0]), float(self.s_d[1]), self.floor_plane)
-        self.C = np.array([[0.5 * self._side_sign * a, 1.0]]) @ np.linalg.inv(self.error_jacobian())
-        self.task = ServoTask([desired], gain=ConstantGain(2.0 * a * v), interaction="desired",
+        self.C, gain_per_s = self.combination()
+        self.task = ServoTask([desired], gain=ConstantGain(gain_per_s), interaction="desired",
                               jacobian=self.J_vw[:, [1]], input_names=("w",), combination=self.C)
         self._search = PanSearch(SearchParams.sweep(robot, p.search_rate_rad_s),
                                  direction=-1.0 if p.side == "right" else 1.0)
@@ -209,6 +226,21 @@ class WallFollowing:
         self.state.phase = Phase.FINISHING if value == "finishing" else Phase.FOLLOWING
 
     # --- geometry from one measurement ---------------------------------------------------
+
+    def combination(self) -> tuple[np.ndarray, float]:
+        """The task's ``C`` (1 x 2) and ``lambda`` (1/s), L at ``s_d`` (module docstring): the designed law's
+        ``C = [sigma a / 2, 1] M^-1``, ``lambda = 2 a v``; the paper's (eq. 6) ``C = [1, 0]`` and the ``lambda``
+        that makes ``w = -k_p (rho - rho_d)``: ``lambda = k_p L_rho(s_d) J_w``."""
+        p = self.params
+        a, v = p.spatial_rate_per_m, p.speed_m_s
+        C = np.array([[0.5 * self._side_sign * a, 1.0]]) @ np.linalg.inv(self.error_jacobian())
+        gain = 2.0 * a * v
+        if p.law == "designed":
+            return C, gain
+        L_rho_Jw = float(self.desired_interaction_matrix()[0] @ self.J_vw[:, 1])
+        designed_k_p = gain * C[0, 0] / float(C[0] @ self.desired_interaction_matrix() @ self.J_vw[:, 1])
+        k_p = designed_k_p if p.paper_gain_per_s is None else math.copysign(p.paper_gain_per_s, designed_k_p)
+        return np.array([[1.0, 0.0]]), k_p * L_rho_Jw
 
     def error_jacobian(self) -> np.ndarray:
         """``M = d s / d(y_e, psi_e)`` at the goal: ``L(s_d) [T_lat, J_w]``.
