@@ -6,11 +6,21 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from shapely.geometry import Point
+import shapely
+from shapely.geometry import Point, box
 
+from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.floorplan.loaders import load_floor_plan
+from vgnav.floorplan.model import POST_HEIGHT_M
+from vgnav.io import default_robot_config
 from vgnav.places import horopter, visual_angle
-from vgnav.places.door_place import DoorPlaceParams, door_place_region, in_door_place
+from vgnav.places.build import build_place_model
+from vgnav.places.door_place import (DoorPlaceParams, door_place_region, face_for_side, in_door_place,
+                                     side_of_place)
+from vgnav.places.horopter import min_post_distance
+from vgnav.platform import world_T_camera
+from vgnav.sim.geometric_sensor import GeometricSensor
+from vgnav.sim.world import World
 
 
 @pytest.mark.parametrize("alpha_deg", [10, 30, 60, 100])
@@ -174,3 +184,137 @@ def test_a_corridor_meeting_the_opening_square_on_offers_no_rendered_place(robot
         assert not door_place_region(plan, door, 1.0, params).is_empty
         assert door_place_region(plan, door, -1.0, params).is_empty != corridor_place
         assert in_door_place(plan, door, -1.0, params, (2.4, 1.5)) == corridor_place
+
+
+# --- door places leave out the near zone round each post ------------------------------------------------------
+
+def _one_door_plan():
+    """Two 4 x 4 m rooms either side of a 0.1 m wall (x 4-4.1), a 1 m opening at y 1.5-2.5; the doorway's
+    posts on the left room's face (its normal (-1, 0): the front is the left room)."""
+    free = box(0, 0, 4, 4).union(box(4.1, 0, 8.1, 4)).union(box(4.0, 1.5, 4.1, 2.5))
+    return FloorPlan(free, (Doorway("D1", (4.0, 1.5), (4.0, 2.5)),))
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_a_door_place_holds_no_point_within_near_m_of_a_post(robot, side):
+    plan = _one_door_plan()
+    door = plan.doorways[0]
+    params = DoorPlaceParams.for_robot(robot)
+    assert params.near_m == pytest.approx(min_post_distance(robot, POST_HEIGHT_M) + 0.1)
+    region = door_place_region(plan, door, side, params)
+    free_of_near = door_place_region(plan, door, side, dataclasses.replace(params, near_m=0.0))
+    assert not region.is_empty
+    for post in (door.post_a, door.post_b):
+        # the disc is a 128-gon inscribed in the circle: its edges lie at most r (1 - cos(pi / 128)) inside
+        assert region.distance(Point(post)) >= params.near_m - 1e-3
+        assert free_of_near.distance(Point(post)) < params.near_m - 0.05  # there is something to leave out
+    assert free_of_near.area > region.area + 0.005
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_in_door_place_agrees_with_the_region_near_the_posts(robot, side):
+    plan = _one_door_plan()
+    door = plan.doorways[0]
+    params = DoorPlaceParams.for_robot(robot)
+    region = door_place_region(plan, door, side, params)
+    edge = region.boundary
+    checked = inside = 0
+    for post in (np.array(door.post_a), np.array(door.post_b)):
+        g = np.arange(-1.0, 1.0001, 0.03)
+        pts = (post + np.stack(np.meshgrid(g, g), axis=-1).reshape(-1, 2))
+        pts = pts[np.linalg.norm(pts - post, axis=1) <= 1.0]
+        for p in pts:
+            if edge.distance(Point(p)) < 0.01:
+                continue
+            want = region.covers(Point(p))
+            got = in_door_place(plan, door, side, params, p)
+            assert got == want, (p.tolist(), got, want, float(np.linalg.norm(p - post)))
+            checked += 1
+            inside += want
+            if want:
+                assert np.linalg.norm(p - door.post_a) >= params.near_m
+                assert np.linalg.norm(p - door.post_b) >= params.near_m
+    assert checked > 1000 and inside > 50  # both answers were exercised
+
+
+# --- the sensor sees a doorway's posts from its places --------------------------------------------------------
+
+HOME = Path(__file__).parent / "data" / "maps" / "9ce9ab501a92ac343ab5f176545881c5.json"  # three doorways (one through a thick wall), builds in < 1 s
+
+
+@pytest.fixture(scope="module")
+def home():
+    plan = load_floor_plan(HOME)
+    return build_place_model(plan, default_robot_config())
+
+
+def _uniform(polygon, n, rng):
+    x0, y0, x1, y1 = polygon.bounds
+    out = np.empty((0, 2))
+    while len(out) < n:
+        q = rng.uniform([x0, y0], [x1, y1], size=(4 * n, 2))
+        out = np.vstack([out, q[shapely.contains_xy(polygon, q[:, 0], q[:, 1])]])
+    return out[:n]
+
+
+def _rim(polygon, n, inset_m=0.01):
+    """Points ``inset_m`` inside the place's outline (its visibility edges are where sight is marginal)."""
+    ring = polygon.buffer(-inset_m).boundary
+    return np.array([ring.interpolate(t, normalized=True).coords[0] for t in np.linspace(0, 1, n, endpoint=False)])
+
+
+def _door_places(model):
+    return [p for p in model.places if p.kind == "door"]
+
+
+def test_the_posts_are_in_line_of_sight_from_every_door_place(home):
+    rng = np.random.default_rng(502)
+    world = World(home.plan, landmarks=home.landmarks)
+    places = _door_places(home)
+    assert {side_of_place(p.id) for p in places} == {1.0, -1.0}
+    for p in places:
+        door = world.landmark(p.landmark)
+        pts = np.vstack([_uniform(p.polygon, 150, rng), _rim(p.polygon, 150)])
+        seen = np.array([bool(world.line_of_sight(q, door.sight_points(q)).all()) for q in pts])
+        assert seen.mean() >= 0.99, (p.id, float(seen.mean()))
+
+
+def test_the_sensor_reports_both_posts_from_the_door_places(home, robot):
+    """End to end: the robot in a door place, turned so that the bisector of the posts' directions is ahead,
+    at the door-servoing tilt: the geometric sensor reports both posts (in the image, in range, not occluded)."""
+    rng = np.random.default_rng(292)
+    world = World(home.plan, landmarks=home.landmarks)
+    sensor = GeometricSensor(world, robot.camera.intrinsics, robot.camera.max_range_m)
+    tilt = robot.tilt_rad("door_servoing")
+    for p in _door_places(home):
+        door = world.landmark(p.landmark)
+        pts = _uniform(p.polygon, 60, rng)
+        both = []
+        for q in pts:
+            posts = door.posts_facing(q)[:, :2]
+            u = (posts - q) / np.linalg.norm(posts - q, axis=1)[:, None]
+            ahead = u[0] + u[1]
+            wTc = world_T_camera(q[0], q[1], math.atan2(ahead[1], ahead[0]), 0.0, tilt, robot.camera.offset_m)
+            m = sensor.true_measurement(0.0, wTc, attend={door.id})
+            both.append(m.point(door.id, 0) is not None and m.point(door.id, 1) is not None)
+        assert np.mean(both) >= 0.99, (p.id, float(np.mean(both)))
+
+
+def test_sight_points_lie_on_the_eyes_side_within_a_centimetre_of_its_face_posts(home):
+    world = World(home.plan, landmarks=home.landmarks)
+    items = {x.id: x for x in home.landmarks.doorways}
+    rng = np.random.default_rng(7)
+    for p in _door_places(home):
+        side = side_of_place(p.id)
+        door = world.landmark(p.landmark)
+        face = face_for_side(items[p.landmark], side)
+        posts = np.array([face.post_a, face.post_b])
+        n = side * door.doorway.normal
+        for eye in _uniform(p.polygon, 20, rng):
+            sight = door.sight_points(eye)
+            assert np.linalg.norm(sight - posts, axis=1).max() <= 0.0101, (p.id, sight.tolist(), posts.tolist())
+            if side > 0:  # the front: moved into free space on the front, off the doorway's line
+                assert ((sight - posts) @ n).min() > 0.005, (p.id, sight.tolist(), posts.tolist())
+                assert ((sight - door.doorway.midpoint) @ n).min() > 0.005
+            else:  # never past the back face towards the front
+                assert ((sight - posts) @ n).min() >= -1e-9, (p.id, sight.tolist(), posts.tolist())

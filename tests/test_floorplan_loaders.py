@@ -3,13 +3,23 @@
 import json
 from pathlib import Path
 
+import networkx as nx
 import numpy as np
 import pytest
 import shapely
+import yaml
+from hypothesis import given
+from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon
 
+import vgnav.floorplan.loaders as loaders
+from mutations import SETTINGS, loads_or_refuses, mutated, values
 from vgnav import MapError
-from vgnav.floorplan.loaders import load_floor_plan
+from vgnav.floorplan import FloorPlan
+from vgnav.floorplan.loaders import (floor_plan_from_geojson, floor_plan_from_houseexpo, floor_plan_from_yaml_mapping,
+                                     load_floor_plan)
+from vgnav.io import default_robot_config
+from vgnav.places.build import build_place_model
 
 DATA = Path(__file__).parent / "data" / "maps"
 
@@ -159,3 +169,109 @@ def test_map_server_round_trip_within_a_cell(tmp_path, negate):
 def test_unreadable_files(tmp_path, make, message):
     with pytest.raises(MapError, match=message):
         load_floor_plan(make(tmp_path))
+
+
+# --- occupancy grids simplified at GRID_SIMPLIFY_CELLS --------------------------------------------------------
+
+SANDBOX = DATA / "tb3_sandbox.yaml"
+
+
+@pytest.fixture(scope="module")
+def sandbox_model():
+    return build_place_model(load_floor_plan(SANDBOX), default_robot_config())
+
+
+def test_the_sandbox_grid_gives_the_arena_walls(sandbox_model):
+    assert len(sandbox_model.landmarks.walls) >= 6  # the hexagon's sides at least
+    assert sum(d["kind"] == "place" for _, d in sandbox_model.graph.nodes(data=True)) >= 6
+
+
+def test_the_sandbox_place_graph_is_connected(sandbox_model):
+    """The hexagon's sides are short (about 2.2 m) and pillars stand 1.4 m off the bottom wall: its line is
+    followed nearer (the line followed keeps the clearance from them), so it has places, and the graph is
+    one part."""
+    G = sandbox_model.graph
+    place_nodes = {n for n, d in G.nodes(data=True) if d["kind"] == "place"}
+    assert any(place_nodes <= c for c in nx.weakly_connected_components(G))
+
+
+def test_at_half_a_cell_the_sandbox_grid_staircases_break_up_the_walls(sandbox_model, monkeypatch):
+    monkeypatch.setattr(loaders, "GRID_SIMPLIFY_CELLS", 0.5)
+    fine = build_place_model(load_floor_plan(SANDBOX), default_robot_config())
+    assert len(fine.landmarks.walls) < len(sandbox_model.landmarks.walls)
+
+
+def test_the_simplified_grid_outline_stays_within_its_tolerance_of_the_cells(sandbox_model, monkeypatch):
+    """GRID_SIMPLIFY_CELLS' docstring: the outline stays within 1.5 cells (7.5 cm at 0.05 m) of the cells'
+    boundary (Douglas-Peucker's bound)."""
+    monkeypatch.setattr(loaders, "GRID_SIMPLIFY_CELLS", 0.0)
+    cells = load_floor_plan(SANDBOX).free_space
+    outline = sandbox_model.plan.free_space
+    assert outline.boundary.hausdorff_distance(cells.boundary) <= 1.5 * 0.05 + 1e-9
+
+
+# --- random and mutated inputs load or raise map errors -------------------------------------------------------
+
+ROOM_MAPPING = {"name": "room", "free_space": {"exterior": [[0, 0], [6, 0], [6, 4], [0, 4]],
+                                       "holes": [[[2, 1], [3, 1], [3, 2]]]},
+        "doorways": [{"name": "D1", "posts": [[6, 1], [6, 2]]}]}
+
+
+@SETTINGS
+@given(st.data())
+def test_vgnav_yaml_mappings_load_or_raise_map_errors(data):
+    plan = loads_or_refuses(floor_plan_from_yaml_mapping, mutated(ROOM_MAPPING, data), "m.yaml", error=MapError)
+    if plan is not None:
+        assert isinstance(plan, FloorPlan) and plan.free_space.is_valid and plan.free_space.area > 0
+
+
+@SETTINGS
+@given(values)
+def test_any_value_as_a_vgnav_yaml_mapping(value):
+    loads_or_refuses(floor_plan_from_yaml_mapping, value, "m.yaml", error=MapError)
+
+
+GEOJSON = {"type": "FeatureCollection", "features": [
+    {"type": "Feature", "properties": {}, "geometry": {"type": "Polygon",
+                                                       "coordinates": [[[0, 0], [6, 0], [6, 4], [0, 4], [0, 0]]]}},
+    {"type": "Feature", "properties": {"doorway": "D1"}, "geometry": {"type": "LineString",
+                                                                      "coordinates": [[6, 1], [6, 2]]}}]}
+
+
+@SETTINGS
+@given(st.data())
+def test_geojson_loads_or_raises_map_errors(data):
+    doc = mutated(GEOJSON, data)
+    if isinstance(doc, dict) and "type" in doc:
+        plan = loads_or_refuses(floor_plan_from_geojson, doc, "m.geojson", error=MapError)
+        assert plan is None or plan.free_space.is_valid
+
+
+@SETTINGS
+@given(st.data())
+def test_houseexpo_loads_or_raises_map_errors(data):
+    doc = mutated({"id": "h", "verts": [[0, 0], [5, 0], [5, 3], [2, 3], [2, 5], [0, 5]]}, data)
+    if isinstance(doc, dict):
+        loads_or_refuses(floor_plan_from_houseexpo, doc, "h.json", error=MapError)
+
+
+@SETTINGS
+@given(st.binary(max_size=300), st.sampled_from([".yaml", ".json", ".geojson"]))
+def test_random_bytes_as_a_map_file(tmp_path_factory, raw, suffix):
+    path = tmp_path_factory.mktemp("m") / f"m{suffix}"
+    path.write_bytes(raw)
+    loads_or_refuses(load_floor_plan, path, error=MapError)
+
+
+@SETTINGS
+@given(st.data())
+def test_map_server_yaml_fields_load_or_raise(tmp_path_factory, data):
+    folder = tmp_path_factory.mktemp("g")
+    rows = [bytes([0] * 20)] + [bytes([0] + [254] * 18 + [0])] * 13 + [bytes([0] * 20)]
+    (folder / "m.pgm").write_bytes(b"P5\n20 15\n255\n" + b"".join(rows))
+    fields = mutated({"image": "m.pgm", "resolution": 0.05, "origin": [0.0, 0.0, 0.0], "negate": 0,
+                      "occupied_thresh": 0.65, "free_thresh": 0.196}, data)
+    if not isinstance(fields, dict) or "image" not in fields or "resolution" not in fields:
+        return
+    (folder / "m.yaml").write_text(yaml.safe_dump(fields))
+    loads_or_refuses(load_floor_plan, folder / "m.yaml", error=MapError)

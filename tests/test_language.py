@@ -4,6 +4,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from mutations import SETTINGS
 from vgnav.language import (PAPER_DEFINITIONS, Call, Landmark, Name, Number, Parallel, Sequence, TaskSyntaxError,
                             parse_definitions, parse_expression, to_text)
 
@@ -77,3 +78,16 @@ exprs = st.recursive(calls, lambda inner: st.one_of(
 def test_print_then_parse_is_the_same_tree(e):
     text = to_text(e)
     assert parse_expression(text) == e, text
+
+
+TOKENS = ["RelPosition", "Pass", "FollowWall", "Stop", "Search", "ServoC", "(", ")", ",", ":", "||", "door:D1",
+          "wall:W3", "corner:C2", "back", "2.5", "-1", ":=", "s", " ", "\n", "#", "end", "1e999", "(s)"]
+
+
+@SETTINGS
+@given(st.lists(st.sampled_from(TOKENS), max_size=14).map("".join) | st.text(max_size=40))
+def test_task_texts_parse_or_raise_syntax_errors(text):
+    try:
+        parse_expression(text)
+    except TaskSyntaxError as err:
+        assert "line" in str(err)

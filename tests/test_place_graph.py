@@ -2,17 +2,19 @@
 section in the graph and the planner."""
 
 import math
+from pathlib import Path
 
 import networkx as nx
 import numpy as np
 import pytest
-from shapely.geometry import Point, box
+from shapely.geometry import LineString, Point, box
 
 from vgnav.errors import ArgumentError
 from vgnav.floorplan import load_floor_plan
 from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.floorplan.rooms import room_of, rooms
 from vgnav.io import default_robot_config
+from vgnav.places.build import build_place_model
 from vgnav.places.cover import find_gateways, split_place
 from vgnav.places.door_place import DoorPlaceParams, door_places
 from vgnav.places.graph import GraphParams, build_place_graph, places_at
@@ -346,3 +348,48 @@ def test_the_robot_files_strategies_go_on_the_edges_the_planner_reads(office_gra
     assert WallPlaceParams.for_robot(robot).min_run_m == 3.0
     assert default.covers(Point(*(end - 2.0 * along))) and not longer.covers(Point(*(end - 2.0 * along)))
     assert longer.covers(Point(*(end - 3.5 * along)))
+
+
+# --- fix nodes where a strategy ends in no place --------------------------------------------------------------
+
+# of the ten HouseExpo homes the fastest to build (0.7 s) with fix nodes: 7, of door and wall strategies
+HOME = Path(__file__).parent / "data" / "maps" / "9ce9ab501a92ac343ab5f176545881c5.json"
+
+
+@pytest.fixture(scope="module")
+def home_model():
+    return build_place_model(load_floor_plan(HOME), default_robot_config())
+
+
+def _fixes(G):
+    return sorted(n for n, d in G.nodes(data=True) if d["kind"] == "fix")
+
+
+def test_a_strategy_that_ends_in_no_place_ends_at_a_fix_that_odometry_moves_leave_from(home_model):
+    G = home_model.graph
+    robot = default_robot_config()
+    max_m = robot.strategies.odometry_move_m
+    drive = G.graph["drive_region"]
+    fixes = _fixes(G)
+    assert fixes, "the home is expected to have a strategy that ends in no place"
+    moves = 0
+    for f in fixes:
+        xy = np.asarray(G.nodes[f]["polygon"].coords[0], float)
+        ins = list(G.in_edges(f, data=True))
+        assert len(ins) == 1, f
+        u, _, e = ins[0]
+        assert f == f"fix:{u}"
+        assert e["strategy"] in ("door", "wall")
+        assert np.allclose(e["end"], xy, atol=1e-9)
+        # in no place (but perhaps the one it left) and no gateway: why it is a fix
+        assert not [p for p in places_at(G, xy) if p != u], f
+        assert not [n for n, d in G.nodes(data=True) if d["kind"] == "gateway" and d["polygon"].covers(Point(xy))]
+        for _, v, o in G.out_edges(f, data=True):
+            moves += 1
+            assert o["strategy"] == "odometry", (f, v)
+            assert np.allclose(o["from_position"], xy, atol=1e-9)
+            target = np.asarray(o["end"], float)
+            assert np.linalg.norm(target - xy) <= max_m + 1e-9
+            assert G.nodes[v]["kind"] == "place" and G.nodes[v]["polygon"].covers(Point(target)), (f, v)
+            assert drive.covers(LineString([xy, target])), (f, v)  # the straight way is drivable
+    assert moves > 0

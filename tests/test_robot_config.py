@@ -2,9 +2,13 @@ import math
 
 import pytest
 import yaml
+from hypothesis import given
+from hypothesis import strategies as st
 
+from mutations import SETTINGS, loads_or_refuses, mutated
 from vgnav import ConfigError
 from vgnav.io import default_robot_config, dump_robot_config, load_robot_config
+from vgnav.robot import RobotConfig, robot_config_from_mapping, robot_config_to_mapping
 
 
 def test_default_is_the_documented_one(robot):
@@ -171,3 +175,26 @@ def test_strategies_section_read_and_checked(tmp_path):
     f.write_text("strategies:\n  wall_distance: 1.2\n")
     with pytest.raises(ConfigError, match="unknown key"):
         load_robot_config(f)
+
+
+# --- random and mutated inputs load or raise config errors ----------------------------------------------------
+
+DEFAULT_ROBOT = {k: v for k, v in robot_config_to_mapping(load_robot_config()).items()}
+
+
+@SETTINGS
+@given(st.data())
+def test_robot_mappings_load_or_raise_config_errors(data):
+    cfg = loads_or_refuses(robot_config_from_mapping, mutated(DEFAULT_ROBOT, data), "r.yaml", error=ConfigError)
+    if cfg is not None:
+        assert isinstance(cfg, RobotConfig)
+        assert 0 < cfg.camera.frame_rate_hz <= 1000 and 0 < cfg.base.radius_m <= 1
+        assert math.isfinite(cfg.camera.max_range_m) and cfg.camera.intrinsics.fx_px > 0
+
+
+@SETTINGS
+@given(st.text(max_size=200))
+def test_random_text_as_a_robot_file(tmp_path_factory, text):
+    path = tmp_path_factory.mktemp("r") / "r.yaml"
+    path.write_text(text)
+    loads_or_refuses(load_robot_config, path, error=ConfigError)

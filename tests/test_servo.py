@@ -7,6 +7,7 @@ import pytest
 
 from vgnav import AdaptiveGain, ConstantGain, LineFeature, PointFeature, ServoTask, UnderconstrainedTaskError, VgnavError
 from vgnav.servo import check_rank
+from vgnav.strategies.wall_following import WallFollowing
 
 
 def square(z=1.0, h=0.15, dx=0.0):
@@ -206,3 +207,19 @@ def test_combination_matrix_task_function():
     assert spin.command([PointFeature(0.09, 0.06, 2.0)]).positive
     with pytest.raises(Exception, match="combination must be 2 x 4"):
         ServoTask(desired, jacobian=J, combination=np.ones((3, 4)))
+
+
+def test_a_desired_interaction_task_reuses_its_matrix_and_commands_the_same(robot):
+    """With ``interaction="desired"`` and the task's own Jacobian, ``C L J`` is the construction's: the command
+    is the one computed afresh (the Jacobian passed in, which takes the general path)."""
+    wf = WallFollowing("wall:W1", robot)
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        s = wf.s_d + rng.normal(0, [0.05, 0.1])
+        f = [LineFeature(float(s[0]), float(s[1]), wf.floor_plane)]
+        ff = wf.J_vw[:, 0] * rng.uniform(0, 0.5)
+        a = wf.task.command(f, feedforward_screw=ff)
+        b = wf.task.command(f, jacobian=wf.task.jacobian, feedforward_screw=ff)
+        np.testing.assert_array_equal(a.u, b.u)
+        np.testing.assert_array_equal(a.CLJ, b.CLJ)
+        assert a.positive == b.positive and a.rank.rank == b.rank.rank and a.gain == b.gain

@@ -2,18 +2,22 @@
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 import shapely
-from shapely.geometry import Polygon, box
+from shapely.geometry import LineString, Polygon, box
 
 from vgnav import FloorPlan
+from vgnav.floorplan.landmarks import extract_landmarks
+from vgnav.floorplan.loaders import load_floor_plan
 from vgnav.platform import world_T_camera
 from vgnav.platform.floor import image_line_of_floor_line
 from vgnav.sim.scenarios import door_scenario, wall_scenario
 from vgnav.sim.world import World
 from vgnav.sim.geometric_sensor import GeometricSensor, SensorNoise
+from vgnav.vision.camera import project_points
 from vgnav.vision.lines import nearest_line_representation
 
 
@@ -211,3 +215,108 @@ def test_the_camera_sees_the_face_of_a_thick_wall_on_its_side():
         face_mid = posts[:, :2].mean(axis=0)
         assert (face_mid - m) @ (side * n) >= -1e-9  # the face on the viewer's side
         assert (posts[1, :2] - posts[0, :2]) @ d1.doorway.direction > 0  # oriented like the doorway
+
+
+# --- sight, clearance and door posts against shapely and each door alone --------------------------------------
+
+MAPS = ["default", str(Path(__file__).parent / "data" / "maps" / "0a1b29dba355df2ab02630133187bfab.json")]
+
+
+def _eyes(plan, rng, n):
+    fs = plan.free_space
+    x0, y0, x1, y1 = fs.bounds
+    out = []
+    while len(out) < n:
+        p = rng.uniform([x0, y0], [x1, y1])
+        if fs.contains(shapely.Point(p)):
+            out.append(p)
+    return out
+
+
+@pytest.mark.parametrize("path", MAPS)
+def test_sight_lines_and_triangles_agree_with_shapely(path):
+    world = World(load_floor_plan(path))
+    fs, rng = world.plan.free_space, np.random.default_rng(7)
+    x0, y0, x1, y1 = fs.bounds
+    blocked_lines = blocked_triangles = 0
+    for eye in _eyes(world.plan, rng, 25):
+        targets = rng.uniform([x0, y0], [x1, y1], (40, 2))
+        d = eye - targets
+        dist = np.linalg.norm(d, axis=1)
+        pulled = targets + d * (np.minimum(1e-3, 0.5 * dist) / dist)[:, None]
+        lines = shapely.linestrings(np.stack([np.broadcast_to(eye, targets.shape), pulled], axis=1))
+        expected = ~shapely.intersects(lines, _obstacles(world))
+        np.testing.assert_array_equal(world.line_of_sight(eye, targets), expected)
+        blocked_lines += int((~expected).sum())
+        for a, b in zip(targets[::2], targets[1::2]):
+            tri = shapely.polygons([eye, a, b, eye])
+            expected_clear = not shapely.intersects(tri, _obstacles(world))
+            assert world.sees_whole_segment(eye, a, b) == expected_clear
+            blocked_triangles += not expected_clear
+    assert 0 < blocked_lines < 25 * 40 and 0 < blocked_triangles < 25 * 20  # both answers occur
+
+
+def _obstacles(world):
+    """The world's obstacles as one shapely geometry: the free space's boundary and the panels."""
+    return shapely.union_all([world.plan.free_space.boundary, *world.blocks])
+
+
+def test_a_pillar_inside_the_sight_triangle_blocks_it():
+    room = Polygon([(0, 0), (10, 0), (10, 10), (0, 10)], [[(4, 4.5), (4, 5.5), (5, 5.5), (5, 4.5)]])
+    world = World(FloorPlan(room, ()))
+    assert not world.sees_whole_segment((1.0, 5.0), (9.0, 2.0), (9.0, 8.0))  # the pillar lies inside: no side crossed
+    assert world.sees_whole_segment((1.0, 5.0), (9.0, 8.0), (9.0, 9.0))
+
+
+@pytest.mark.parametrize("path", MAPS)
+def test_clearance_agrees_with_shapely_inside_and_out_and_with_a_panel(path):
+    world = World(load_floor_plan(path))
+    x0, y0, x1, y1 = world.plan.free_space.bounds
+    c = world.plan.free_space.representative_point()
+    blocked = world.block_door(world.doors[0].id) if world.doors else world.with_blocks(
+        [LineString([(c.x - 0.5, c.y), (c.x + 0.5, c.y)])])
+    x0, y0, x1, y1 = world.plan.free_space.bounds
+    rng = np.random.default_rng(5)
+    outside = 0
+    for w in (world, blocked):
+        for p in rng.uniform([x0 - 1, y0 - 1], [x1 + 1, y1 + 1], (300, 2)):
+            q = shapely.Point(p)
+            d = _obstacles(w).distance(q)
+            expected = (d if w.plan.free_space.covers(q) else -d) - 0.2
+            assert w.clearance_m(p[0], p[1], 0.2) == pytest.approx(expected, abs=1e-12)
+            outside += expected < -0.2
+    assert 0 < outside < 600
+    if world.doors:
+        door = world.doors[0].doorway
+        mid = 0.5 * (np.asarray(door.post_a) + np.asarray(door.post_b))
+    else:
+        mid = np.array([c.x + 0.2, c.y])
+    assert blocked.clearance_m(*mid) == pytest.approx(0.0, abs=1e-9)  # on the panel
+    assert world.clearance_m(*mid) > 0.3
+
+
+@pytest.mark.parametrize("path", MAPS)
+def test_the_doors_posts_projected_together_are_each_doors_own(path, robot):
+    """The sensor's door posts (all doors at once, :meth:`World.door_sides`) against each door projected alone
+    from its face on the eye's side, seen within range and in sight (thick walls' faces included)."""
+    plan = load_floor_plan(path)
+    world = World.for_robot(plan, robot, extract_landmarks(plan))
+    sensor = GeometricSensor.for_robot(world, robot)
+    rng, compared = np.random.default_rng(2), 0
+    for eye in _eyes(plan, rng, 150):
+        wTc = world_T_camera(eye[0], eye[1], rng.uniform(-np.pi, np.pi), rng.uniform(-1, 1), rng.uniform(0, 0.3),
+                             robot.camera.offset_m)
+        cTw, e = np.linalg.inv(wTc), wTc[:3, 3]
+        expected = []
+        for door in world.doors:
+            posts = door.posts_facing(e[:2])
+            proj = project_points(posts @ cTw[:3, :3].T + cTw[:3, 3], sensor.intrinsics)
+            ok = proj.in_image & (np.linalg.norm(posts - e, axis=1) <= sensor.max_range_m)
+            ok &= world.line_of_sight(e[:2], door.sight_points(e[:2]))
+            expected += [(door.id, int(i), proj.uv[i]) for i in np.flatnonzero(ok)]
+        got = sensor.true_measurement(0.0, wTc).points
+        assert [(p.landmark_id, p.index) for p in got] == [x[:2] for x in expected]
+        for p, x in zip(got, expected):
+            np.testing.assert_allclose(p.uv, x[2], atol=1e-9)
+        compared += len(got)
+    assert compared > 20

@@ -1,4 +1,6 @@
-"""The task language means what it says: RelPosition's side, Track's s_d, Stop(end) against Stop(corner:C).
+"""The standard registry (processes.registry): the task language means what it says. RelPosition's side,
+Track's s_d, Stop(end) against Stop(corner:C) as ``standard_registry`` binds them, and ``check_task`` refusing a
+corner off the wall's line before running.
 
 Each test changes one argument of a task and sees the outcome change with it, on the default office in the
 simulator (MODEL.md 7; paper 3.1).
