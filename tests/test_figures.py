@@ -49,7 +49,7 @@ def test_figure_all_writes_each_picture_at_its_size(figures, name):
     picture(figures / f"{name}.png", FIGURE_SIZES[name], FIGURE_DPI)
 
 
-def test_figure_all_writes_an_index_with_relative_links_and_three_captions_each(figures):
+def test_figure_all_writes_an_index_with_relative_links_and_three_captions_each(figures, paper):
     text = (figures / "index.html").read_text()
     sources = re.findall(r'<img src="([^"]+)"', text)
     assert sources == [f"{n}.png" for n in FIGURE_NAMES]  # relative, in order, each there
@@ -58,7 +58,14 @@ def test_figure_all_writes_an_index_with_relative_links_and_three_captions_each(
         assert text.count(f"<dt>{heading}</dt>") == len(FIGURE_NAMES)
     body = text.split("</style>", 1)[1]
     assert "{" not in body  # every number in the captions filled in
-    assert "5.1 m" in text and "237 gateways" in text  # D1's far horopter; the office's gateways
+    # the numbers are the model's: the office's gateways, and the distance within which D1's far horopter lies
+    # (on the door's axis at that distance the posts are seen under the smallest visual angle)
+    m = paper.model
+    assert f"The office has {len(m.gateways)} gateways" in text
+    door = next(d for d in m.landmarks.doorways if d.id == "door:D1").doorway
+    far = float(re.search(r"horopter lies within ([0-9.]+) m of this door", text).group(1))
+    eye = np.asarray(door.midpoint) + far * np.asarray(door.normal)
+    assert visual_angle(eye, door.post_a, door.post_b) == pytest.approx(m.door_params.alpha_min_rad, abs=0.005)
 
 
 def test_help_lists_the_figure_command(capsys):
@@ -101,20 +108,25 @@ def test_unknown_landmark_is_one_line_naming_it_and_the_map_and_no_picture(capsy
     assert not png.exists() and list(tmp_path.iterdir()) == []
 
 
-def test_places_landmark_draws_one_doorway(capsys, tmp_path):
+def test_places_landmark_draws_one_doorway(capsys, tmp_path, paper):
     png = tmp_path / "d1.png"
     assert main(["places", "default", "--landmark", "D1", "--plot", str(png), "-q"]) == 0  # the bare name
     out = capsys.readouterr().out
-    assert "door:D1: door:D1:front (4.81 m2), door:D1:back (18.48 m2)" in out
+    places = {p.id: p.polygon.area for p in paper.model.places if p.landmark == "door:D1"}
+    assert sorted(places) == ["door:D1:back", "door:D1:front"]  # one place a side, each in one piece
+    listed = re.search(r"^\s*door:D1: (.*)$", out, flags=re.M).group(1)
+    assert dict(re.findall(r"(\S+) \(([0-9.]+) m2\)", listed)) == {k: f"{a:.2f}" for k, a in places.items()}
     picture(png, LANDMARK_FIGSIZE, DPI)
 
 
-def test_places_gateways_draws_and_lists_them(capsys, tmp_path):
+def test_places_gateways_draws_and_lists_them(capsys, tmp_path, paper):
     png = tmp_path / "gw.png"
     assert main(["places", "default", "--gateways", "--plot", str(png), "-q"]) == 0
     out = capsys.readouterr().out
-    listed = re.findall(r"^\s+G(\d+)\s+gw:\S+", out, flags=re.M)
-    assert [int(k) for k in listed] == list(range(1, 238))  # G1 ... G237, in --json's order
+    listed = re.findall(r"^\s+G(\d+)\s+(gw:\S+)", out, flags=re.M)
+    gateways = [g.id for g in paper.model.gateways]  # in --json's order
+    assert [int(k) for k, _ in listed] == list(range(1, len(gateways) + 1))  # G1 ... G<n>
+    assert [g for _, g in listed] == gateways
     picture(png, GATEWAYS_FIGSIZE, DPI)
 
 

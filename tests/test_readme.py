@@ -1,10 +1,9 @@
 """The README's promises: two quickstart commands, the test one in .ci/run, the Python example runs."""
 
+import ast
 import re
 import shlex
 from pathlib import Path
-
-
 
 ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text()
@@ -15,10 +14,18 @@ def blocks(lang):
 
 
 def test_quickstart_is_two_commands_and_ci_runs_the_second():
-    commands = [line for line in blocks("sh")[0].splitlines() if line.strip()]
-    assert len(commands) == 2
-    assert "vgnav " in commands[0] and "pytest" in commands[1] and "[test]" in commands[1]
-    assert commands[1] in (ROOT / ".ci" / "run").read_text()
+    """The quickstart's promise: the first command installs vgnav and runs ``vgnav demo``, the second installs the
+    test extras and runs the tests, the command CI (``.ci/run``) runs as written."""
+    first, second = [line for line in blocks("sh")[0].splitlines() if line.strip()]
+    install, demo = [shlex.split(part) for part in first.split("&&")][-2:]
+    assert install[-2:] == ["install", "."] and Path(install[0]).name == "pip"
+    assert Path(demo[0]).name == "vgnav" and demo[1:] == ["demo"]
+    install, tests = [shlex.split(part) for part in second.split("&&")][-2:]
+    assert install[-2:] == ["install", ".[test]"] and Path(install[0]).name == "pip"
+    assert tests[-2:] == ["-m", "pytest"] and Path(tests[0]).name.startswith("python")
+    ci = [line for line in (ROOT / ".ci" / "run").read_text().splitlines()
+          if line.strip() and not line.startswith(("#", "set ", "cd "))]
+    assert ci == [second]
 
 
 def test_quickstart_vgnav_call_is_valid(capsys, tmp_path, monkeypatch):
@@ -36,7 +43,9 @@ def test_quickstart_vgnav_call_is_valid(capsys, tmp_path, monkeypatch):
 def test_python_navigation_example_runs(capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code = blocks("python")[0]
-    assert code.count("\n") <= 8  # "a handful of lines"
+    calls = [n.func.attr for n in ast.walk(ast.parse(code))
+             if isinstance(n, ast.Call) and isinstance(n.func, ast.Attribute)]
+    assert calls.count("navigate") == 1  # "the navigation job in one call"
     exec(compile(code, "README.md", "exec"), {})
     out = capsys.readouterr().out
     assert out.startswith("succeeded ['RelPosition(door:D1, back) : Pass(door:D1)']")

@@ -11,15 +11,19 @@ from shapely.geometry import box
 from vgnav.errors import ArgumentError, ConfigError
 from vgnav.floorplan import Doorway, FloorPlan
 from vgnav.io import default_robot_config
+from vgnav.geometry.se3 import transform_points
 from vgnav.platform.frames import world_T_camera
 from vgnav.robot import robot_config_from_mapping, robot_config_to_mapping
 from vgnav.sim.experiments import door_servoing_run, door_world, wall_following_run
 from vgnav.interfaces import Reason
 from vgnav.navigation.localization import PoseUncertainty
-from vgnav.perception.camera_models import floor_contact_tilt_rad, rendered_camera, robot_for_sensor
+from vgnav.perception.camera_models import NARROW_DOOR_M, floor_contact_tilt_rad, rendered_camera, robot_for_sensor
+from vgnav.places.horopter import door_visual_angles, setpoint_distance
 from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.sim.sensors import RecognitionProbe, rendered_recognition, true_post_height_m
 from vgnav.sim.world import World
+from vgnav.strategies.door_servoing import DoorServoingParams
+from vgnav.vision.camera import project_points
 
 OFF = PoseUncertainty(sigma_xy_m=0.1, sigma_theta_rad=math.radians(5.0 / 3.0), xy_per_m=0.0, theta_per_m=0.0)
 
@@ -54,8 +58,19 @@ def truth(robot, world, pose, door_id):
 def test_the_rendered_robot_looks_down_for_the_posts_feet_and_says_so_in_its_configuration():
     base = default_robot_config()
     r = robot_for_sensor(base, "rendered")
-    assert math.degrees(floor_contact_tilt_rad(base)) == pytest.approx(18.0)
-    assert r.tilt_rad("door_servoing") == pytest.approx(math.radians(18.0))
+    tilt = floor_contact_tilt_rad(base)
+    assert r.tilt_rad("door_servoing") == pytest.approx(tilt) and tilt > base.tilt_rad("door_servoing")
+    # the tilt's promise (docs/design.md): the floor at a narrow door's setpoint, over the post guard's margin,
+    # stays in the image (projected through the camera model); a degree less and it is below the bottom edge
+    margin = DoorServoingParams.__dataclass_fields__["post_distance_margin"].default
+    near = setpoint_distance(NARROW_DOOR_M, door_visual_angles(base)[1]) / margin
+    off = np.asarray(base.camera.offset_m, float)
+
+    def floor_seen(t):
+        cTw = np.linalg.inv(world_T_camera(0.0, 0.0, 0.0, 0.0, t, off))
+        floor = transform_points(cTw, [[off[0] + near, off[1], 0.0]])
+        return bool(project_points(floor, base.camera.intrinsics).in_image[0])
+    assert floor_seen(tilt) and not floor_seen(tilt - math.radians(1.0))
     assert r.tilt_rad("wall_following") == base.tilt_rad("wall_following")
     assert r.door_post_height_m == 0.0 and base.door_post_height_m == pytest.approx(0.75)
     assert r.perception.posts_framed and not base.perception.posts_framed
