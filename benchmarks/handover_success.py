@@ -3,10 +3,10 @@ sampled hand-over poses in its source place.
 
 For each map (default: the shared homes 0a1b29db, a13f74d4 and 49a664d9, from ``../shared/maps/houseexpo``
 or, where that is absent, their copies in ``tests/data/maps``) the place model is built once
-(:func:`vgnav.sim.handover.handover_setup`), and every run set of its door and wall edges (one per
-``(place, task text)``, :func:`~vgnav.sim.handover.edge_run_sets`) runs from ``--poses`` hand-over
+(:func:`vgnav.sim.evaluation.handover.handover_setup`), and every run set of its door and wall edges (one per
+``(place, task text)``, :func:`~vgnav.sim.evaluation.handover.edge_run_sets`) runs from ``--poses`` hand-over
 poses: positions uniform in the source place, heading uniform, seeded ``[crc32(map name), edge index]``,
-1 px of pixel noise on the odd-numbered poses (:func:`~vgnav.sim.handover.run_edge`). A run succeeds
+1 px of pixel noise on the odd-numbered poses (:func:`~vgnav.sim.evaluation.handover.run_edge`). A run succeeds
 when the strategy succeeds without contact. ``--max-edges K`` runs a seeded subset of K run sets per map
 (``default_rng(crc32(map name))``; the same edges, and the same poses, as in the full run); ``--strategies``
 keeps only the edges of those strategies (of that subset).
@@ -28,18 +28,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import multiprocessing
 import sys
 import time
-import zlib
-from collections import Counter
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
-import numpy as np
-
-from vgnav.sim.handover import MEASURED_STRATEGIES
+from vgnav.sim.evaluation.handover import MEASURED_STRATEGIES
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT.parent / "shared" / "maps" / "houseexpo"
@@ -68,51 +63,13 @@ def resolve(names) -> list[Path]:
     return out
 
 
-def chosen_edges(name: str, n_sets: int, max_edges: int | None) -> list[int]:
-    """The run sets to run: all, or a seeded subset of ``max_edges`` (``default_rng(crc32(name))``), in order."""
-    if max_edges is None or max_edges >= n_sets:
-        return list(range(n_sets))
-    rng = np.random.default_rng(zlib.crc32(name.encode()))
-    return sorted(int(i) for i in rng.choice(n_sets, size=max_edges, replace=False))
-
-
-def _error_record(setup, edge, k: int, pose, err: BaseException) -> dict:
-    """A run that raised instead of running: a failure with reason ``error TYPE``, its pose unmeasured."""
-    nan = float("nan")
-    return dict(map=setup.name, index=edge.index, place=edge.place, text=edge.text, strategy=edge.strategy, k=k,
-                noise=1.0 if k % 2 else 0.0, pose=(float(pose[0]), float(pose[1]), math.degrees(pose[2])),
-                success=False, status="error", reason=f"error {type(err).__name__}", error=str(err), contacts=0,
-                sim_s=0.0, wall_s=0.0, end_error_m=nan, in_target=False, landmark_m=nan, bearing_deg=nan,
-                place_edge_m=nan, clearance_m=nan)
-
-
 def run_job(job) -> list[dict]:
     """One run set in a worker: ``(map name, edge index, poses)`` -> its records."""
-    from vgnav.sim.handover import run_edge, sample_poses
+    from vgnav.sim.evaluation.handover import run_edge_set
 
     name, index, n = job
     setup, sets = _SETUPS[name]
-    edge = sets[index]
-    poses = sample_poses(setup.model.graph.nodes[edge.place]["polygon"], setup.name, edge.index, n)
-    out = []
-    for k, pose in enumerate(poses):
-        try:
-            out.append(run_edge(setup, edge, pose, k))
-        except Exception as err:  # one run's internal error is a measured failure, not the benchmark's end
-            out.append(_error_record(setup, edge, k, pose, err))
-    return out
-
-
-def _short(text: str) -> str:
-    return text if len(text) <= 58 else text[:55] + "..."
-
-
-def edge_line(records: list[dict]) -> str:
-    r0 = records[0]
-    ok = sum(r["success"] for r in records)
-    why = Counter(r["reason"] for r in records if not r["success"])
-    return (f"{r0['map'][:8]} #{r0['index']:<3} {r0['place']:<18} {_short(r0['text']):<58} {ok:>2}/{len(records):<2}"
-            + ("  " + ", ".join(f"{k} {v}" for k, v in why.most_common()) if why else ""))
+    return run_edge_set(setup, sets[index], n)
 
 
 def save_path(template: str, name: str, several: bool) -> Path:
@@ -132,7 +89,7 @@ def write_records(path: str, args, records: list[dict]) -> None:
     tmp.replace(path)
 
 
-def main():
+def _arguments():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--maps", nargs="+", default=list(DEFAULT_MAPS), help="homes (default: the three shared ones)")
     ap.add_argument("--poses", type=int, default=20, help="hand-over poses per edge (default 20)")
@@ -143,22 +100,65 @@ def main():
     ap.add_argument("--save", metavar="FILE", help="write each map's place graph with the measured p_success")
     ap.add_argument("--json", metavar="FILE", help="write every run's record")
     ap.add_argument("--worst", type=int, default=10, help="how many of the worst edges to list (default 10)")
-    args = ap.parse_args()
-    from vgnav.io.place_graph_file import save_place_graph
-    from vgnav.sim.handover import annotate_graph, edge_run_sets, handover_setup, pose_kind_lines, summary_lines
+    return ap.parse_args()
 
-    sources = resolve(args.maps)
-    t0 = time.perf_counter()
+
+def _jobs(args) -> list[tuple]:
+    """Each map's set-up built (into ``_SETUPS``) and its run sets chosen: the jobs, the maps interleaved."""
+    from vgnav.sim.evaluation.handover import chosen_edges, edge_run_sets, handover_setup
+
     jobs = []
-    for source in sources:
+    for source in resolve(args.maps):
         setup = handover_setup(source)
         sets = edge_run_sets(setup.model.graph)
         _SETUPS[setup.name] = (setup, sets)
-        picked = [i for i in chosen_edges(setup.name, len(sets), args.max_edges) if sets[i].strategy in args.strategies]
+        picked = chosen_edges(setup.name, sets, args.max_edges, args.strategies)
         print(f"{setup.name}: {len(sets)} door/wall edges (place, text), running {len(picked)} x {args.poses} poses "
               f"(model {setup.build_s:.1f} s)", flush=True)
         jobs += [(rank, setup.name, i) for rank, i in enumerate(picked)]
-    jobs = [(name, i, args.poses) for _, name, i in sorted(jobs)]  # the maps interleaved: a partial run has each
+    return [(name, i, args.poses) for _, name, i in sorted(jobs)]  # the maps interleaved: a partial run has each
+
+
+def _report(args, done: dict, everything: list[dict]) -> None:
+    """Per map and overall, the worst edges, success by kind of pose."""
+    from vgnav.sim.evaluation.handover_poses import pose_kind_lines
+    from vgnav.sim.evaluation.handover_summary import edge_line, summary_lines, worst_edges
+
+    for name, sets in done.items():
+        print(f"\n{name}:")
+        print("\n".join(summary_lines([r for rs in sets for r in rs])))
+    if len(done) > 1:
+        print("\nall maps:")
+        print("\n".join(summary_lines(everything)))
+    worst = worst_edges([rs for name in done for rs in done[name]], args.worst)
+    if worst:
+        print(f"\nthe worst {len(worst)} edges:")
+        for rs in worst:
+            print("  " + edge_line(rs))
+    print("\nsuccess by kind of hand-over pose:")
+    print("\n".join(pose_kind_lines(everything)))
+
+
+def _save(args, done: dict) -> None:
+    """Each map's place graph with the measured p_success, to ``--save``."""
+    from vgnav.io.place_graph_file import save_place_graph
+    from vgnav.sim.evaluation.handover_summary import annotate_graph
+
+    for name, (setup, _) in _SETUPS.items():
+        G = setup.model.graph.copy()
+        n = annotate_graph(G, [r for rs in done[name] for r in rs])
+        path = save_path(args.save, name, len(_SETUPS) > 1)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        save_place_graph(G, path, "--save")
+        print(f"wrote {path} ({n} edges with p_success)")
+
+
+def main():
+    args = _arguments()
+    from vgnav.sim.evaluation.handover_summary import edge_line
+
+    t0 = time.perf_counter()
+    jobs = _jobs(args)
     done: dict[str, list[list[dict]]] = {name: [] for name in _SETUPS}
     with ProcessPoolExecutor(max_workers=args.workers, mp_context=multiprocessing.get_context("fork")) as pool:
         futures = [pool.submit(run_job, job) for job in jobs]
@@ -172,29 +172,9 @@ def main():
     print()
     print(f"{len(done)} maps, {args.poses} poses per edge; {time.perf_counter() - t0:.0f} s wall clock with "
           f"{args.workers} workers")
-    for name, sets in done.items():
-        print(f"\n{name}:")
-        print("\n".join(summary_lines([r for rs in sets for r in rs])))
-    if len(done) > 1:
-        print("\nall maps:")
-        print("\n".join(summary_lines(everything)))
-    worst = sorted((rs for name in done for rs in done[name]), key=lambda rs: (sum(r["success"] for r in rs) / len(rs),
-                                                                            rs[0]["map"], rs[0]["index"]))
-    worst = [rs for rs in worst if not all(r["success"] for r in rs)][:args.worst]
-    if worst:
-        print(f"\nthe worst {len(worst)} edges:")
-        for rs in worst:
-            print("  " + edge_line(rs))
-    print("\nsuccess by kind of hand-over pose:")
-    print("\n".join(pose_kind_lines(everything)))
+    _report(args, done, everything)
     if args.save:
-        for name, (setup, _) in _SETUPS.items():
-            G = setup.model.graph.copy()
-            n = annotate_graph(G, [r for rs in done[name] for r in rs])
-            path = save_path(args.save, name, len(_SETUPS) > 1)
-            path.parent.mkdir(parents=True, exist_ok=True)
-            save_place_graph(G, path, "--save")
-            print(f"wrote {path} ({n} edges with p_success)")
+        _save(args, done)
     if args.json:
         write_records(args.json, args, everything)
 

@@ -2,10 +2,10 @@
 
 Over every map of ``../shared/maps/houseexpo`` (the HouseExpo homes) and the TurtleBot3 sandbox
 (``../shared/maps/map_server/tb3_sandbox.yaml``), when ``../shared/maps`` is there (skipped with a message
-otherwise): the first ``--pairs`` start/goal pairs of :func:`vgnav.sim.evaluation.draw_pairs` for
+otherwise): the first ``--pairs`` start/goal pairs of :func:`vgnav.sim.evaluation.pairs.draw_pairs` for
 ``--seed`` (start and goal uniform in the free space shrunk by 0.5 m, at least 3 m apart, in one connected
 part of the free space shrunk by the robot's radius; 1 px of pixel noise on the odd pairs), each navigated
-to its goal ``X,Y`` (:func:`~vgnav.sim.evaluation.run_map_trial`). The maps run in a process pool
+to its goal ``X,Y`` (:func:`~vgnav.sim.evaluation.real_maps.run_map_trial`). The maps run in a process pool
 (``--workers``, default 2), the largest first; each worker builds its map's place model once. Prints a
 line per map as it finishes, then the per-map table and the summary (success rate, failure reasons,
 contacts, the odometry-move share, path against the shortest path, wall time) with every failed trial
@@ -54,23 +54,11 @@ ROBOT = None  # the robot with the run's sensor and image size, set in main (for
 
 
 def evaluate_map(job) -> tuple[str, float | None, list[dict]]:
-    """One map's trials in a worker: ``(name, build seconds or None, records)``; a map whose model does not
-    build gives error records, and so does a trial that raises."""
-    from vgnav.sim.evaluation import error_record, map_name, map_setup, run_map_trial
+    """One map's trials in a worker (:func:`vgnav.sim.evaluation.real_maps.evaluate_map` with ``ROBOT``)."""
+    from vgnav.sim.evaluation.real_maps import evaluate_map as evaluate
 
     source, seed, n = job
-    name = map_name(source)
-    try:
-        setup = map_setup(source, ROBOT)
-    except Exception as err:  # the map's failure is the evaluation's result, not its end
-        return name, None, [error_record(name, seed, k, err) for k in range(n)]
-    records = []
-    for k in range(n):
-        try:
-            records.append(run_map_trial(setup, seed, k))
-        except Exception as err:
-            records.append(error_record(name, seed, k, err))
-    return name, setup.build_s, records
+    return evaluate(source, seed, n, ROBOT)
 
 
 def _size(source: str) -> int:
@@ -89,7 +77,7 @@ def main():
     args = ap.parse_args()
     global ROBOT
     from vgnav.io import default_robot_config
-    from vgnav.sim.evaluation import summary_lines, table_lines
+    from vgnav.sim.evaluation.real_map_summary import summary_lines, table_lines
     from vgnav.perception.camera_models import rendered_camera, robot_for_sensor
 
     ROBOT = robot_for_sensor(default_robot_config(), args.sensor)

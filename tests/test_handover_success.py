@@ -19,7 +19,7 @@ from vgnav.io import default_robot_config
 import shapely
 from shapely.geometry import box
 
-from vgnav.sim.handover import (annotate_graph, edge_run_sets, handover_setup, measured_p_success, pose_features, run_edge, sample_poses, summarize_runs)
+from vgnav.sim.evaluation import (annotate_graph, edge_run_sets, handover_setup, measured_p_success, pose_features, run_edge, sample_poses, summarize_runs)
 from vgnav.places.planning import plan_route, strategy_cost
 
 ROOT = Path(__file__).resolve().parents[1]

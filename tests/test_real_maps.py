@@ -16,7 +16,8 @@ import pytest
 from shapely.geometry import Point, box
 
 from vgnav.floorplan import load_floor_plan
-from vgnav.sim.evaluation import (LAST_STRETCH, _step_strategies, draw_pairs, error_record, failure_kind, map_name, map_setup, pair_space, run_map_trial, step_lengths, summarize, summary_lines, table_lines)
+from vgnav.sim.evaluation import (LAST_STRETCH, draw_pairs, error_record, failure_kind, map_name, map_setup, pair_space, run_map_trial, step_lengths, summarize, summary_lines, table_lines)
+from vgnav.sim.evaluation.real_maps import _step_strategies
 
 MAPS = Path(__file__).parent / "data" / "maps"
 FIVE = ["616b8b90", "9ce9ab50", "1ee1491a", "604846b5", "51891573"]  # 40, 51, 53, 76, 91 vertices

@@ -21,7 +21,7 @@ robot (:class:`~vgnav.robot.StrategyConfig`); an edge without it (a
 hand-made edge) takes the ``strategies`` given (the robot's). The edges' own ``cost`` (the mean over the place) is used only
 for edges without a setpoint or travel direction. An edge that carries a
 measured ``p_success`` (the fraction of its runs from sampled hand-over
-poses that succeeded, :mod:`vgnav.sim.handover`) costs its length
+poses that succeeded, :mod:`vgnav.sim.evaluation.handover`) costs its length
 over ``p_success``, the expected cost of trying until it works; with
 ``p_success`` 0 it is not offered.
 

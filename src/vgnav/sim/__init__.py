@@ -6,7 +6,7 @@ cameras (the geometric oracle, :mod:`~vgnav.sim.geometric_sensor`; the rendered 
 with :mod:`~vgnav.sim.render` and its compiled loops) and their factory (:mod:`~vgnav.sim.sensors`), the robot under
 its limits (:mod:`~vgnav.sim.robot`), the body with the safety monitor (:mod:`~vgnav.sim.body`); a navigation run judged
 by the truth (:mod:`~vgnav.sim.navigation`), what it needs in one call (:mod:`~vgnav.sim.setup`), the studies over
-many runs (:mod:`~vgnav.sim.evaluation`, :mod:`~vgnav.sim.handover`); a strategy's episode (:mod:`~vgnav.sim.episode`)
+many runs (:mod:`~vgnav.sim.evaluation`: a module per study); a strategy's episode (:mod:`~vgnav.sim.episode`)
 on the paper's set-ups (:mod:`~vgnav.sim.scenarios`, :mod:`~vgnav.sim.experiments`), the wall-following batch
 (:mod:`~vgnav.sim.batch`), a free-flying camera for IBVS (:mod:`~vgnav.sim.free_camera`). The names here load on first
 use (PEP 562).
