@@ -147,6 +147,24 @@ def test_vectorized_forms_match_scalar(rng):
         np.testing.assert_array_equal(Ll[i], line_interaction_matrix(rho[i], theta[i], planes[i]))
 
 
+def test_line_matrix_is_the_one_line_law(rng):
+    """One line's matrix is line_interaction_rows as it is (the law the kernels compile), to the bit, compiled or
+    not; N lines' matrices are the same law on arrays."""
+    from vgnav.geometry.kernels import compiled
+    from vgnav.vision.line_interaction import line_interaction_rows
+
+    fast = compiled(line_interaction_rows)
+    rho, theta = rng.normal(size=6), rng.normal(size=6)
+    planes = np.column_stack([rng.normal(size=(6, 3)), rng.uniform(0.5, 2, 6)])
+    many = line_interaction_matrix(rho, theta, planes)
+    for i in range(6):
+        args = (float(rho[i]), float(theta[i]), *(float(v) for v in planes[i]))
+        one = line_interaction_matrix(args[0], args[1], tuple(args[2:]))
+        np.testing.assert_array_equal(one, line_interaction_rows(*args))
+        np.testing.assert_array_equal(one, fast(*args))
+        np.testing.assert_allclose(many[i], one, rtol=1e-14, atol=1e-15)  # numpy's cos and sin against math's
+
+
 def test_feature_objects():
     p, pd = PointFeature(0.1, 0.2, 1.0), PointFeature(0.0, 0.25, 1.0)
     np.testing.assert_allclose(p.error(pd), [0.1, -0.05])

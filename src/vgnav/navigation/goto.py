@@ -14,6 +14,7 @@ from vgnav.navigation.localization import OdometryLocalization
 from vgnav.navigation.params import NavigationParams
 from vgnav.perception.fixes import FIX_FAR_M, best_fix, door_fix, walls_fix
 from vgnav.places.fix_sight import MIN_WALL_M, path_points, sight_lines_clear, wall_marks
+from vgnav.platform.pan_head import pan_rate_towards
 
 __all__ = ["LOOK_MIN_M", "LOOK_RETRY_M", "LOOK_GIVE_UP_M", "GoTo", "map_sight", "fixing_walls", "go_to"]
 
@@ -176,8 +177,7 @@ class GoTo(Process):
             pan_target = min(max(pan_target, self.pan_limits[0]), self.pan_limits[1])
         else:
             pan_target = 0.0
-        ctx.command("pan", float(np.clip(self.pan_k * (pan_target - p.pan_rad) - p.w_rad_s, -self.max_pan_rate,
-                                         self.max_pan_rate)))
+        ctx.command("pan", float(pan_rate_towards(pan_target, p.pan_rad, p.w_rad_s, self.pan_k, self.max_pan_rate)))
         if not self.arrived and (self.via or dist > self.tol):
             err = math.remainder(math.atan2(d[1], d[0]) - th, math.tau)
             slow = 0.8 * dist if not self.via else self.speed

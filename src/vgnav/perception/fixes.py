@@ -15,6 +15,7 @@ import numpy as np
 
 from vgnav.geometry.se2 import rot2
 from vgnav.interfaces import PoseFix
+from vgnav.places.fix_sight import WALLS_FIX_MIN_ANGLE_RAD
 from vgnav.platform.floor import floor_points_from_image
 from vgnav.platform.landmark_geometry import elevated_points_in_base, pose_from_point_pair
 
@@ -62,7 +63,7 @@ FIX_NEAR_M = 2.0  # a fix's weight is 1 from landmarks this near, and falls with
 FIX_FAR_M = 5.0  # fixes from a doorway's posts farther than this are not used (two points: their bearings too close)
 
 
-def walls_fix(robot_cfg, landmark_map, wall_ids, min_angle_rad: float = math.radians(30.0), tilt_rad: float | None = None):
+def walls_fix(robot_cfg, landmark_map, wall_ids, min_angle_rad: float = WALLS_FIX_MIN_ANGLE_RAD, tilt_rad: float | None = None):
     """A pose fix from wall/floor lines in view (MODEL.md: a corner's two wall lines fix the pose):
     ``fix(ctx, estimate) -> PoseFix`` or None.
 

@@ -42,6 +42,7 @@ from vgnav.interfaces import (CameraFrame, LineObservation, Localization, Measur
 from vgnav.perception.landmark_map import LandmarkMap
 from vgnav.perception.recognition_kernel import door_points_image, doors_near
 from vgnav.perception.sight import Sight
+from vgnav.places.fix_sight import WALLS_FIX_MIN_ANGLE_RAD
 from vgnav.vision.association import (NOT_FOUND, Gate, associate_line, depth_gate, door_pairs, floor_point,
                                       gate_from_uncertainty, resolve_doors, tracked_pair)
 from vgnav.vision.attention import MARGIN_PX, Window, box_around, clip_segments, line_windows
@@ -358,10 +359,11 @@ class Recognition:
 
     def _confirm(self, fixed: bool, confirmed_lines: list) -> None:
         """The believed pose confirmed by landmarks found where they were predicted: a doorway, or two wall lines at
-        30 deg or more, fix the position and the heading; a wall line the heading (a fix across it, ``normal``)."""
+        ``WALLS_FIX_MIN_ANGLE_RAD`` or more, fix the position and the heading; a wall line the heading (a fix across
+        it, ``normal``)."""
         if not fixed and not confirmed_lines:
             return
-        full = fixed or any(abs(float(a[0] * b[1] - a[1] * b[0])) >= math.sin(math.radians(30.0))
+        full = fixed or any(abs(float(a[0] * b[1] - a[1] * b[0])) >= math.sin(WALLS_FIX_MIN_ANGLE_RAD)
                             for a, _ in confirmed_lines for b, _ in confirmed_lines)
         x, y, theta = self.localization.pose  # the belief confirmed as it is (weight 0: nothing to correct)
         self.localization.update(PoseFix(np.array([x, y]), theta, 0.0, None if full else confirmed_lines[0][1]))
@@ -434,8 +436,8 @@ PREDICTION_STEP_M = 0.2  # the predictor's occlusion sampling along a wall (its 
 
 FIX_INNOVATION_PX = 4.0
 """A landmark found this near (px) its untracked prediction confirms the believed pose: the uncertainty's growth
-with odometry starts again from there (a wall line: the heading; a doorway, or two walls at 30 deg or more: the
-position too)."""
+with odometry starts again from there (a wall line: the heading; a doorway, or two walls at
+``WALLS_FIX_MIN_ANGLE_RAD`` or more: the position too)."""
 
 
 def _off_predicted_line(found_uv, predicted_uv) -> float:

@@ -27,7 +27,15 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-__all__ = ["MARK_SPACING_M", "MIN_WALL_M", "CACHE_GRID_M", "FULL", "ACROSS", "NONE", "wall_marks", "FixSight", "path_points", "sight_lines_clear"]
+__all__ = ["WALLS_FIX_MIN_ANGLE_RAD", "MARK_SPACING_M", "MIN_WALL_M", "CACHE_GRID_M", "FULL", "ACROSS", "NONE",
+           "wall_marks", "FixSight", "path_points", "sight_lines_clear"]
+
+WALLS_FIX_MIN_ANGLE_RAD = math.radians(30.0)
+"""Two wall lines in view whose directions differ by at least this fix the whole pose (MODEL.md 6: a corner's two
+wall lines fix the pose; the least squares across both lines is well posed); lines all alike (one wall, or
+parallel ones, ``|u x v| < sin`` of it) fix the heading and the position across the nearest only. The one
+threshold of :func:`~vgnav.perception.fixes.walls_fix` (a frame's fix), the recognizer's confirmation
+(:class:`~vgnav.perception.recognition.Recognition`) and :class:`FixSight` (the fixes predicted from the map)."""
 
 MARK_SPACING_M = 1.0  # a wall is looked for at points this far apart along it
 MIN_WALL_M = 1.0  # shorter walls are not used for fixes
@@ -76,7 +84,7 @@ class FixSight:
     doorway_middles: np.ndarray
     range_m: float = 10.0
     door_range_m: float = 5.0
-    min_angle_rad: float = math.radians(30.0)
+    min_angle_rad: float = WALLS_FIX_MIN_ANGLE_RAD
 
     def __post_init__(self):
         self._region = self.free_space.buffer(1e-6)

@@ -13,7 +13,6 @@ interaction matrix and their error with respect to a desired feature.
 
 from __future__ import annotations
 
-import math
 import sys
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
@@ -22,6 +21,7 @@ import numpy as np
 
 from vgnav.errors import VgnavError
 from vgnav.geometry.angles import wrap_angle
+from vgnav.vision.line_interaction import line_interaction_rows, line_rows_cos_sin
 from vgnav.vision.lines import nearest_line_representation
 
 __all__ = [
@@ -90,40 +90,26 @@ def line_interaction_matrix(rho, theta, plane) -> np.ndarray:
     ``L_rho   = [lambda_rho cos, lambda_rho sin, -lambda_rho rho, (1 + rho^2) sin, -(1 + rho^2) cos, 0]``
     ``L_theta = [lambda_theta cos, lambda_theta sin, -lambda_theta rho, -rho cos, -rho sin, -1]``
 
-    Rows are rho then theta. Any plane through the 3-D line gives the same
-    matrix. Scalars with ``plane`` (4,) give ``(2, 6)``; N lines with
+    Rows are rho then theta (the law :func:`~vgnav.vision.line_interaction.line_interaction_rows`, for N
+    lines :func:`~vgnav.vision.line_interaction.line_rows_cos_sin` on arrays). Any plane through the 3-D line
+    gives the same matrix. Scalars with ``plane`` (4,) give ``(2, 6)``; N lines with
     planes (N, 4) give ``(N, 2, 6)``.
     """
     if type(rho) is float and type(theta) is float and isinstance(plane, tuple) and len(plane) == 4:
-        A, B, C, D = (float(v) for v in plane)  # one line: the matrix written out
+        A, B, C, D = (float(v) for v in plane)  # one line: the law on floats
         if abs(D) < 1e-12:
             raise VgnavError("line plane passes through the optical centre (D = 0): choose another plane through the line")
-        c, s = math.cos(theta), math.sin(theta)
-        lr, lt, q = (A * rho * c + B * rho * s + C) / D, (A * s - B * c) / D, 1.0 + rho * rho
-        return np.array([[lr * c, lr * s, -lr * rho, q * s, -q * c, 0.0],
-                         [lt * c, lt * s, -lt * rho, -rho * c, -rho * s, -1.0]])
+        return np.array(line_interaction_rows(rho, theta, A, B, C, D))
     rho = np.asarray(rho, dtype=float)
     theta = np.asarray(theta, dtype=float)
     plane = np.asarray(plane, dtype=float)
     A, B, C, D = (plane[..., i] for i in range(4))
     if np.any(np.abs(D) < 1e-12):
         raise VgnavError("line plane passes through the optical centre (D = 0): choose another plane through the line")
-    c, s = np.cos(theta), np.sin(theta)
-    lam_rho = (A * rho * c + B * rho * s + C) / D
-    lam_theta = (A * s - B * c) / D
-    q = 1.0 + rho * rho
     L = np.zeros(np.broadcast_shapes(rho.shape, theta.shape, A.shape) + (2, 6))
-    L[..., 0, 0] = lam_rho * c
-    L[..., 0, 1] = lam_rho * s
-    L[..., 0, 2] = -lam_rho * rho
-    L[..., 0, 3] = q * s
-    L[..., 0, 4] = -q * c
-    L[..., 1, 0] = lam_theta * c
-    L[..., 1, 1] = lam_theta * s
-    L[..., 1, 2] = -lam_theta * rho
-    L[..., 1, 3] = -rho * c
-    L[..., 1, 4] = -rho * s
-    L[..., 1, 5] = -1.0
+    for i, row in enumerate(line_rows_cos_sin(rho, np.cos(theta), np.sin(theta), A, B, C, D)):
+        for j, value in enumerate(row):
+            L[..., i, j] = value
     return L
 
 
