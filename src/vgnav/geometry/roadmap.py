@@ -114,15 +114,6 @@ class VisibilityRoadmap:
                     H.add_edge(name, int(k), weight=float(np.linalg.norm(self.vertices[k] - q)))
         return H
 
-    def _from(self, goal: np.ndarray) -> dict[int, float]:
-        """Path lengths from ``goal`` (inside the region) to every vertex that a path reaches."""
-        H = self._joined(goal=goal)
-        if "goal" not in H:
-            return {}
-        dist = nx.single_source_dijkstra_path_length(H, "goal", weight="weight")
-        dist.pop("goal", None)
-        return dist
-
     def lengths_to(self, goal, points) -> np.ndarray:
         """Shortest path length (m) from each of ``points`` (N, 2) to ``goal`` in the region; inf where none."""
         return self.paths_to(goal, points, waypoints=False)[0]

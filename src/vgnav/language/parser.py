@@ -28,9 +28,6 @@ from vgnav.language.syntax import Call, Definition, Landmark, Name, Number, Para
 
 __all__ = ["TaskSyntaxError", "parse_expression", "parse_definitions", "tokenize"]
 
-LANDMARK_KINDS = ("door", "wall", "corner")
-
-
 class TaskSyntaxError(VgnavError):
     """A syntax error: ``line``, ``column`` (1-based) and the message say where and what was expected."""
 

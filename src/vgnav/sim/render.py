@@ -122,7 +122,6 @@ class Renderer:
         # per segment, the posts it frames (the frame is drawn only there: vgnav.floorplan.door_frame), on the
         # walls of the door's face only (a thick wall's jambs, across it, keep the wall's colour)
         self.near_posts = frame_walls(self.a, self.b, self.posts, post_dir, self.options.frame_width_m)
-        self.has_post = np.array([len(n) > 0 for n in self.near_posts], bool)
         self.post_ptr = np.concatenate([[0], np.cumsum([len(n) for n in self.near_posts])]).astype(np.int64)
         self.post_xy = (self.posts[np.concatenate(self.near_posts).astype(int)] if len(self.posts)
                         else np.zeros((0, 2))).reshape(-1, 2)

@@ -275,7 +275,7 @@ def _corner(idx, res, keep, end_k: int, inward: int, reach_px: float) -> int:
     best, cut = CORNER_GAIN_PX2, end
     for m in range(3, m_all - 2):  # the m outermost sites past the corner
         x0 = float(idx[order[m]])
-        n, sxx, sxy, sy, syy = 0, 0.0, 0.0, 0.0, 0.0
+        n, sxx, sxy, sy = 0, 0.0, 0.0, 0.0
         for q in range(m):
             x = abs(float(idx[order[q]]) - x0)
             r = res[order[q]]
@@ -283,7 +283,6 @@ def _corner(idx, res, keep, end_k: int, inward: int, reach_px: float) -> int:
             sxx += x * x
             sxy += x * r
             sy += r
-            syy += r * r
         # a turn (the residual growing from zero at the corner) or a step (a constant offset past it)
         gain = max(sxy * sxy / sxx if sxx > 0 else 0.0, sy * sy / n)
         if gain > best:
