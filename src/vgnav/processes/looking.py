@@ -219,8 +219,8 @@ class ServoC(Process):
         v_cmd, w_cmd = ctx.commands.get("base", (0.0, 0.0))  # the base's command of this tick (ticked before us)
         v, w = applied_base_rates(v_cmd, w_cmd, ctx.proprio, robot.base, robot.camera.frame_period_s)
         xy, Z, tilt = points
-        rate, self.last_command = centring_pan_rate(xy, Z, pan, tilt, robot.camera.offset_m, v, w,
-                                                    robot.strategies.centring_gain_per_s, p.pan_rate_max_rad_s)
+        rate, _ = centring_pan_rate(xy, Z, pan, tilt, robot.camera.offset_m, v, w,
+                                     robot.strategies.centring_gain_per_s, p.pan_rate_max_rad_s)
         ctx.command("pan", rate)
         return Status.RUNNING
 

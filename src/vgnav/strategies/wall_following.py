@@ -410,8 +410,7 @@ def wall_constants(strategy: WallFollowing):
     plane, ``J_w``) and the pose law's gains."""
     p, robot, P = strategy.params, strategy.robot, record(CONSTANTS)
     b, pan, cam = robot.base, robot.pan, robot.camera
-    P.distance_m, P.speed_m_s, P.stop_before_m, P.rate_per_m = p.distance_m, p.speed_m_s, p.stop_before_m, \
-        p.spatial_rate_per_m
+    P.distance_m, P.speed_m_s, P.stop_before_m = p.distance_m, p.speed_m_s, p.stop_before_m
     P.approach_rad, P.end_length_m, P.min_image_length_px = p.approach_rad, p.end_length_m, p.min_image_length_px
     P.side_sign = 1.0 if p.side == "right" else -1.0
     P.pan_gain_per_s, P.lost_after_s, P.filter_time_s = p.pan_gain_per_s, p.lost_after_s, p.filter_time_s

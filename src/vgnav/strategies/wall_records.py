@@ -19,7 +19,7 @@ __all__ = ["CONSTANTS", "STATE", "LINE", "STEP", "Phase", "StepKind", "Steer", "
 
 CONSTANTS = np.dtype([
     # the strategy's tuning (WallFollowingParams)
-    ("distance_m", "f8"), ("speed_m_s", "f8"), ("stop_before_m", "f8"), ("rate_per_m", "f8"),
+    ("distance_m", "f8"), ("speed_m_s", "f8"), ("stop_before_m", "f8"),
     ("approach_rad", "f8"), ("end_length_m", "f8"), ("min_image_length_px", "f8"),
     ("side_sign", "f8"),                 # +1: the wall on the right, -1: on the left
     ("pan_gain_per_s", "f8"), ("lost_after_s", "f8"), ("filter_time_s", "f8"), ("not_converging_after_m", "f8"),
