@@ -8,6 +8,7 @@ import sys
 import pytest
 
 from vgnav.cli import main
+from vgnav.io.robot_file import default_robot_config
 
 
 def run_cli(capsys, *argv):
@@ -45,7 +46,8 @@ def test_robot_prints_the_strategies_section(capsys, tmp_path):
     assert code == 0
     st = json.loads(out)["strategies"]
     assert st["stop_before_m"] == 2.0 and st["approach_deg"] == pytest.approx(40.0)
-    assert st["wall_distance_m"] == 1.5 and st["pass_m"] == 0.5  # the rest from the packaged default
+    default = default_robot_config().strategies  # the rest from the packaged default
+    assert st["wall_distance_m"] == default.wall_distance_m and st["pass_m"] == default.pass_m
     assert {"min_run_m", "min_line_fraction", "door_setpoint_margin_deg", "min_visual_angle_deg",
             "max_visual_angle_deg"} <= set(st)
     code, out, _ = run_cli(capsys, "robot", "--robot", str(f))
