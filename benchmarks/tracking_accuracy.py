@@ -5,7 +5,9 @@ landmark is tracked (:class:`vgnav.perception.recognition.Recognition` hands it 
 the same prediction is also detected by line segments in its gate's windows (what recognition does where the
 tracker declines), and both are compared with the noiseless geometric projection from the true pose: a wall
 line's end points (px) and theta (deg), a doorway's posts' floor contacts (px). The tracker's declines are
-counted by reason (they are handed to the windows' detector in a run). Prints one table per feature.
+counted by reason (they are handed to the windows' detector in a run). Prints one table per feature. The
+study is :mod:`vgnav.sim.evaluation.tracking`; this script watches the recognition's tracker calls (it wraps
+them, as the recognition has no hook for an observer).
 
     python benchmarks/tracking_accuracy.py [--size 320x240] [--noise-px 0]
 """
@@ -13,47 +15,24 @@ counted by reason (they are handed to the windows' detector in a run). Prints on
 from __future__ import annotations
 
 import argparse
-import collections
-import math
 
 import numpy as np
 
 import vgnav.perception.recognition as rs
-from vgnav.io import default_robot_config
-from vgnav.sim.setup import navigation_setup
-from vgnav.perception.camera_models import rendered_camera
+from vgnav.sim.evaluation.tracking import (
+    GOAL,
+    START,
+    TrackingRecord,
+    end_errors,
+    tracking_lines,
+    tracking_setup,
+)
 from vgnav.sim.geometric_sensor import GeometricSensor
 from vgnav.vision.association import associate_line, door_pairs
 from vgnav.vision.attention import line_windows
 
-START, GOAL = (3.5, 2.5, 0.0), "15,2.5,90"
 
-
-def _theta_deg(uv):
-    d = uv[1] - uv[0]
-    return math.degrees(math.atan2(d[1], d[0])) % 180.0
-
-
-def _end_errors(found_uv, true_uv):
-    """Each found end's distance (px) to the true end nearer to it, and theta's error (deg)."""
-    f, t = np.asarray(found_uv, float), np.asarray(true_uv, float)
-    if np.linalg.norm(f[0] - t[0]) + np.linalg.norm(f[1] - t[1]) > np.linalg.norm(f[0] - t[1]) + np.linalg.norm(
-            f[1] - t[0]):
-        t = t[::-1]
-    dth = abs((_theta_deg(f) - _theta_deg(t) + 90.0) % 180.0 - 90.0)
-    return list(np.linalg.norm(f - t, axis=1)), dth
-
-
-class Record:
-    def __init__(self):
-        self.ends = collections.defaultdict(list)
-        self.theta = collections.defaultdict(list)
-        self.posts = collections.defaultdict(list)
-        self.declined = collections.Counter()
-        self.tracked = collections.Counter()
-
-
-def instrument(camera, rec: rs.Recognition, truth: GeometricSensor, out: Record):
+def instrument(camera, rec: rs.Recognition, truth: GeometricSensor, out: TrackingRecord):
     """Wrap ``rec``'s tracker calls so that each tracked landmark is also detected by the windows and checked against
     the ``truth`` of each frame ``camera`` captures (from the true camera pose)."""
     state = {}
@@ -81,7 +60,7 @@ def instrument(camera, rec: rs.Recognition, truth: GeometricSensor, out: Record)
         lsd, _ = associate_line(looks.segments(line_windows(ends, g.px, g.px, K.width_px, K.height_px)), ends, K, g)
         for name, got in (("tracker", found), ("windows", lsd)):
             if got is not None:
-                e, dth = _end_errors(got.ends_uv, true)
+                e, dth = end_errors(got.ends_uv, true)
                 out.ends[name] += e
                 out.theta[name].append(dth)
         return found
@@ -108,44 +87,20 @@ def instrument(camera, rec: rs.Recognition, truth: GeometricSensor, out: Record)
     return lambda: setattr(rs, "track_line", track_line) or setattr(rs, "tracked_pair", tracked_pair)
 
 
-def _row(name, v):
-    v = np.asarray(v, float)
-    if not len(v):
-        return f"| {name} | 0 | - | - | - | - |"
-    return (f"| {name} | {len(v)} | {np.median(v):.2f} | {np.percentile(v, 95):.2f} | {v.max():.2f} | "
-            f"{100 * np.mean(v > 3.0):.1f} % |")
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--size", default="320x240", help="the camera's image WxH (default 320x240)")
     ap.add_argument("--noise-px", type=float, default=0.0, help="the robot's feature noise (default 0)")
     args = ap.parse_args()
     w, h = (int(v) for v in args.size.lower().split("x"))
-    robot = rendered_camera(default_robot_config(), w, h)
-    nav = navigation_setup("default", robot, sensor="rendered", noise_px=args.noise_px)
-    rec = nav.sensor.perception
-    # the truth: the rendered world's own geometry (posts at their floor contacts) projected from the true pose
-    truth = GeometricSensor(nav.world, rec.intrinsics, rec.max_range_m)
-    out = Record()
-    restore = instrument(nav.sensor.model, rec, truth, out)
+    nav, truth = tracking_setup(w, h, args.noise_px)
+    out = TrackingRecord()
+    restore = instrument(nav.sensor.model, nav.sensor.perception, truth, out)
     try:
         r = nav.navigate(START, GOAL)
     finally:
         restore()
-    print(f"demo route, rendered {w}x{h}: {r.status.value}, {len(r.trajectory)} frames; tracked {out.tracked['lines']} "
-          f"lines and {out.tracked['doorways']} doorways; declined: "
-          + (", ".join(f"{k} {v}" for k, v in out.declined.most_common()) or "none") + "\n")
-    print("| errors against the geometric projection | n | median px | p95 px | max px | over 3 px |")
-    print("|---|---|---|---|---|---|")
-    for name in ("tracker", "windows"):
-        print(_row(f"line ends, {name}", out.ends[name]))
-    for name in ("tracker", "windows"):
-        print(_row(f"door posts, {name}", out.posts[name]))
-    for name in ("tracker", "windows"):
-        v = np.asarray(out.theta[name])
-        if len(v):
-            print(f"\ntheta, {name}: median {np.median(v):.3f} deg, p95 {np.percentile(v, 95):.3f} deg")
+    print("\n".join(tracking_lines(r, w, h, out)))
 
 
 if __name__ == "__main__":

@@ -11,6 +11,14 @@ A module per study, each run a pure function of its seeds (so runs go in any ord
 - :mod:`~vgnav.sim.evaluation.handover`, :mod:`~vgnav.sim.evaluation.handover_poses`,
   :mod:`~vgnav.sim.evaluation.handover_summary`: each strategy edge of a place graph run from sampled hand-over
   poses, what the poses were like, the measured ``p_success`` (``benchmarks/handover_success.py``);
+- :mod:`~vgnav.sim.evaluation.detection`: recognition in rendered images against the geometric projection on
+  the same poses, and two identical doorways in view (``benchmarks/detection_accuracy.py``);
+- :mod:`~vgnav.sim.evaluation.tracking`: the moving-edges tracker and line segments in its windows against the
+  truth along the demo route (``benchmarks/tracking_accuracy.py``);
+- :mod:`~vgnav.sim.evaluation.places`: places on real homes, what they leave uncovered and why, and each
+  place against its definition (``benchmarks/houseexpo_places.py``);
+- :mod:`~vgnav.sim.evaluation.ibvs`: 4-point IBVS of a free-flying camera per interaction-matrix choice, and
+  the interaction matrices against finite differences (``benchmarks/ibvs_sweep.py``);
 - :mod:`~vgnav.sim.evaluation.records`: what the records share (successes counted by a key, medians, counts as
   text).
 
@@ -34,6 +42,12 @@ _NAMES = {
     **{name: "handover_poses" for name in ("pose_features", "POSE_KINDS", "pose_kind_lines")},
     **{name: "handover_summary" for name in ("measured_p_success", "annotate_graph", "summarize_runs", "edge_line",
                                              "worst_edges")},
+    **{name: "detection" for name in ("believed", "recognise", "Tally", "wall_frames", "door_frames",
+                                      "two_doors", "two_doors_line")},
+    **{name: "tracking" for name in ("tracking_setup", "end_errors", "TrackingRecord", "error_row",
+                                     "tracking_lines")},
+    **{name: "places" for name in ("diagnose", "evaluate", "map_lines")},
+    **{name: "ibvs" for name in ("IbvsSetup", "choice_sweep", "choice_line", "fd_errors", "fd_line")},
 }
 
 __all__ = sorted(_NAMES)
