@@ -113,3 +113,14 @@ def test_wall_place_agrees_with_the_pointwise_definition(office, index, side):
         n += 1
         bad += region.covers(Point(q)) != in_wall_place(plan, wall.start, wall.end, params, q, side=side)
     assert bad / n * (x1 - x0) * (y1 - y0) <= 0.01 * region.area
+
+
+@pytest.mark.parametrize("length_m", [2.221, 3.849])
+def test_the_pointwise_definition_takes_walls_of_any_length(length_m):
+    """Walls whose length is no multiple of the sampling step: the last piece, rounded to the point-wise test's
+    finer resolution, reaches past the wall's end; the test answers (as the band does) instead of failing."""
+    plan = FloorPlan(box(0, 0, length_m, 4), ())
+    params = WallPlaceParams()
+    band = wall_band(plan, (0.0, 0.0), (length_m, 0.0), params)
+    for q in [(length_m / 2, 1.5), (length_m / 2, 3.0)]:
+        assert band.covers(Point(q)) == in_wall_place(plan, (0.0, 0.0), (length_m, 0.0), params, q)

@@ -359,6 +359,7 @@ def in_wall_place(plan: FloorPlan, start, end, params: WallPlaceParams, p, side:
         pieces = _piece_starts(len(coarse), length / (len(coarse) - 1), [piece_m])
         i = np.unique([int(round(i0 * scale)) for _, i0 in pieces])
         k = int(round(pieces[0][0] * scale))  # the piece's span, in samples at this resolution
+        i = i[i + k < len(s)]  # (rounded to this resolution, a last piece can reach past the wall's end)
         i = i[run[i + k + 1] - run[i] == k + 1]  # samples i..i+k all seen
         if not len(i):
             continue
