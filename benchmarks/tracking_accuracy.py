@@ -19,6 +19,7 @@ import argparse
 import numpy as np
 
 import vgnav.perception.recognition as rs
+from vgnav.perception.frame_looks import FrameLooks
 from vgnav.sim.evaluation.tracking import (
     GOAL,
     START,
@@ -55,7 +56,7 @@ def instrument(camera, rec: rs.Recognition, truth: GeometricSensor, out: Trackin
             out.declined[why[0] if why else "?"] += 1
         if true is None:
             return found
-        looks = rs._Looks(read.__self__)
+        looks = FrameLooks(read.__self__)
         g = rec.track_gate  # where the tracker declines, recognition detects in the track gate's windows
         lsd, _ = associate_line(looks.segments(line_windows(ends, g.px, g.px, K.width_px, K.height_px)), ends, K, g)
         for name, got in (("tracker", found), ("windows", lsd)):
@@ -74,7 +75,7 @@ def instrument(camera, rec: rs.Recognition, truth: GeometricSensor, out: Trackin
         true = np.array([uv[0], uv[1]]) if len(uv) == 2 else None
         if true is None:
             return found
-        looks = rs._Looks(read.__self__)
+        looks = FrameLooks(read.__self__)
         segs = looks.segments(rs._post_windows(pred, rec.track_gate, K))
         lsd = door_pairs(looks.grey, segs, pred, wTc, K, width_m, rec.track_gate, depth=depth)
         for name, got in (("tracker", found), ("windows", lsd[0] if len(lsd) == 1 else None)):

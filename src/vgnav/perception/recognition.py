@@ -37,115 +37,27 @@ from typing import Callable
 
 import numpy as np
 
-from vgnav.interfaces import (CameraFrame, LineObservation, Localization, Measurement, PointObservation, PoseFix,
+from vgnav.interfaces import (LineObservation, Localization, Measurement, PointObservation, PoseFix,
                               Sensing)
+from vgnav.perception.frame_looks import FULL_FRAME_FRACTION, FrameLooks
 from vgnav.perception.landmark_map import LandmarkMap
 from vgnav.perception.recognition_kernel import door_points_image, doors_near
 from vgnav.perception.sight import Sight
 from vgnav.places.fix_sight import WALLS_FIX_MIN_ANGLE_RAD
 from vgnav.vision.association import (NOT_FOUND, Gate, associate_line, depth_gate, door_pairs, floor_point,
                                       gate_from_uncertainty, resolve_doors, tracked_pair)
-from vgnav.vision.attention import MARGIN_PX, Window, box_around, clip_segments, line_windows
-from vgnav.vision.detection import MIN_SEGMENT_PX, line_segments
+from vgnav.vision.attention import MARGIN_PX, box_around, line_windows
+from vgnav.vision.detection import MIN_SEGMENT_PX
 from vgnav.vision.lines import line_through_image_points
 from vgnav.vision.moving_edges import track_line
 
 __all__ = ["Recognition", "FULL_FRAME_FRACTION", "FULL_SEARCH_EVERY", "FIX_INNOVATION_PX", "PREDICTION_STEP_M"]
 
 
-FULL_FRAME_FRACTION = 0.5
-"""Windows covering this much of the image or more are not worth cutting: the whole frame is detected once."""
-
 FULL_SEARCH_EVERY = 3
 """A doorway searched for in the whole frame (its gate covering the image) and not found there is searched for
 again this many frames later, not every frame: a whole frame costs as much as some 25 tracked ones, and from one
 frame to the next the view moves a few pixels (``not_found`` meanwhile)."""
-
-
-class _Looks:
-    """The line segments of one frame where recognition looks (:mod:`vgnav.vision.attention`): each window's
-    pixels rendered and detected once; ``grey`` reads the grey levels anywhere (:class:`_Grey`)."""
-
-    def __init__(self, frame: CameraFrame):
-        self.frame, self.W, self.H = frame, frame.W, frame.H
-        self.grey = _Grey(frame)
-        self._found = {}
-        self._full = None
-
-    def _detect(self, w: Window) -> np.ndarray:
-        key = (w.x0, w.y0, w.x1, w.y1)
-        if key not in self._found:
-            grey = self.grey.window(w.x0, w.y0, w.x1, w.y1)
-            segs = line_segments(grey)
-            self._found[key] = segs + np.array([w.x0, w.y0, w.x0, w.y0], float) if len(segs) else segs
-        return clip_segments(self._found[key], w)
-
-    def full(self) -> np.ndarray:
-        if self._full is None:
-            self._full = self._detect(Window(0, 0, self.W, self.H))
-        return self._full
-
-    def covers_frame(self, windows: list) -> bool:
-        """Whether detecting in ``windows`` means detecting in the whole frame (:data:`FULL_FRAME_FRACTION`)."""
-        return sum(w.area for w in windows) >= FULL_FRAME_FRACTION * self.W * self.H
-
-    def segments(self, windows: list) -> np.ndarray:
-        """The segments found in ``windows`` (N, 4, image pixels)."""
-        if self._full is not None or self.covers_frame(windows):
-            return self.full()
-        found = [self._detect(w) for w in windows]
-        return np.vstack(found) if found else np.zeros((0, 4))
-
-    def all_segments(self) -> np.ndarray:
-        """Every segment detected this frame (as each window found it)."""
-        if self._full is not None:
-            return self._full
-        return np.vstack(list(self._found.values())) if self._found else np.zeros((0, 4))
-
-
-BOX_READ_PX = 4096
-"""Pixels read scattered within a box this small (px) are rendered as the box at once (a window's cost is mostly
-its fixed part); else a column's run of rows at a time, unless more than 16 columns are read."""
-
-
-class _Grey:
-    """A frame's grey levels (uint8, OpenCV's RGB to grey), read like an (H, W) array: the pixels read are
-    rendered on first reading (their box when it is small or many columns are read, else a column's run of rows
-    at a time)."""
-
-    def __init__(self, frame: CameraFrame):
-        self.frame = frame
-        self.shape = (frame.H, frame.W)
-        self._grey = self._done = None  # allocated when first read (a frame followed by moving edges never is)
-
-    def _allocate(self) -> None:
-        if self._grey is None:
-            self._grey, self._done = np.zeros(self.shape, np.uint8), np.zeros(self.shape, bool)
-
-    def window(self, x0: int, y0: int, x1: int, y1: int) -> np.ndarray:
-        """The grey pixels ``[y0, y1) x [x0, x1)`` (a view), rendered where not yet."""
-        self._allocate()
-        if not self._done[y0:y1, x0:x1].all():
-            import cv2
-
-            self._grey[y0:y1, x0:x1] = cv2.cvtColor(self.frame.window(x0, y0, x1, y1), cv2.COLOR_RGB2GRAY)
-            self._done[y0:y1, x0:x1] = True
-        return self._grey[y0:y1, x0:x1]
-
-    def __getitem__(self, index):
-        j, i = index
-        ja, ia = np.atleast_1d(np.asarray(j)), np.atleast_1d(np.asarray(i))
-        self._allocate()
-        if ja.size and not self._done[ja, ia].all():
-            columns = np.unique(ia)
-            box = (int(ia.max()) - int(ia.min()) + 1) * (int(ja.max()) - int(ja.min()) + 1)
-            if len(columns) > 16 or box <= BOX_READ_PX:
-                self.window(int(ia.min()), int(ja.min()), int(ia.max()) + 1, int(ja.max()) + 1)
-            else:
-                for c in columns:
-                    rows = ja[ia == c]
-                    self.window(int(c), int(rows.min()), int(c) + 1, int(rows.max()) + 1)
-        return self._grey[j, i]
 
 
 @dataclass
@@ -212,7 +124,7 @@ class Recognition:
         # the pose's uncertainty (one sigma), grown with the odometry driven since the last fixes
         cov = self.localization.covariance
         sigmas = (math.sqrt(cov[0, 0]), math.sqrt(cov[2, 2]))
-        looks = _Looks(frame)
+        looks = FrameLooks(frame)
         lines, confirmed_lines, missing = self._recognise_lines(predicted, looks, believed, sigmas)
         candidates, predictions, gates = self._door_candidates(looks, believed, sigmas, attend)
         points, missing_doors, fixed = self._name_doors(candidates, predictions, gates, believed, attend)
@@ -223,7 +135,7 @@ class Recognition:
             self.observer(t_s, image, out)
         return out
 
-    def _recognise_lines(self, predicted: list, looks: _Looks, believed, sigmas) -> tuple[list, list, list]:
+    def _recognise_lines(self, predicted: list, looks: FrameLooks, believed, sigmas) -> tuple[list, list, list]:
         """``(lines, confirmed, missing)``: the wall lines ``predicted`` found in the frame (:meth:`_find_line`) as
         noisy :class:`LineObservation`; the ``(direction, normal)`` of those within ``FIX_INNOVATION_PX`` of their
         prediction (they confirm the heading); the ``(id, reason)`` of those not found. Those found are tracked."""
@@ -240,7 +152,7 @@ class Recognition:
                 confirmed.append((wall.direction, wall.normal))
         return lines, confirmed, missing
 
-    def _find_line(self, ln, looks: _Looks, believed, sigmas) -> tuple:
+    def _find_line(self, ln, looks: FrameLooks, believed, sigmas) -> tuple:
         """``(found, why)``: the predicted wall line ``ln`` found in the frame, or None and the reason. A tracked line
         is moved by its last innovation, gated by ``track_gate`` and followed by moving edges (``track_search``
         either side); one not tracked is gated by the pose's uncertainty (``sigmas``: one sigma of position, m,
@@ -272,7 +184,7 @@ class Recognition:
             rho, theta = line_through_image_points(xy[0], xy[1])
         return LineObservation(landmark_id, rho, theta, uv, xy)
 
-    def _door_candidates(self, looks: _Looks, believed, sigmas, attend) -> tuple[dict, dict, dict]:
+    def _door_candidates(self, looks: FrameLooks, believed, sigmas, attend) -> tuple[dict, dict, dict]:
         """``(candidates, predictions, gates)`` of the doorways the prediction has in view: each one's post pairs
         found (:meth:`_door_pairs`), its untracked predicted floor contacts (px), and its ``(contacts, gate, depth
         gate)``. Every doorway in view competes for the detected posts (all doors look alike; an unattended one
@@ -313,7 +225,7 @@ class Recognition:
                 return False
         return self._door_in_view(door, posts_w, believed, contacts_uv, gate)
 
-    def _door_pairs(self, door, looks: _Looks, pred: dict, gate: Gate, depth, tracked: bool, believed) -> list:
+    def _door_pairs(self, door, looks: FrameLooks, pred: dict, gate: Gate, depth, tracked: bool, believed) -> list:
         """The candidate post pairs of a doorway predicted at ``pred``: a ``tracked`` one found again across its
         posts' edges by moving edges; else those of the segments detected in its posts' windows
         (:func:`~vgnav.vision.association.door_pairs`), none while a search of the whole frame (its windows
