@@ -18,6 +18,7 @@ from numba import njit
 
 from vgnav.geometry.occlusion_kernel import segments_blocked, triangle_blocked
 from vgnav.vision.lines_kernel import line_scalar
+from vgnav.vision.kernels import pinhole, to_pixels
 
 __all__ = ["visible_wall_parts", "visible_wall_part", "visible_posts", "longest_unoccluded", "floor_stretch_image", "line_of_pixels"]
 
@@ -167,9 +168,9 @@ def visible_posts(cTw, eye, midpoints, normals, posts, fx, fy, cx, cy, width, he
             Z = cTw[2, 0] * px + cTw[2, 1] * py + cTw[2, 2] * pz + cTw[2, 3]
             if not Z > 1e-6:
                 continue
-            x = (cTw[0, 0] * px + cTw[0, 1] * py + cTw[0, 2] * pz + cTw[0, 3]) / Z
-            y = (cTw[1, 0] * px + cTw[1, 1] * py + cTw[1, 2] * pz + cTw[1, 3]) / Z
-            u, v = fx * x + cx, fy * y + cy
+            x, y = pinhole(cTw[0, 0] * px + cTw[0, 1] * py + cTw[0, 2] * pz + cTw[0, 3],
+                           cTw[1, 0] * px + cTw[1, 1] * py + cTw[1, 2] * pz + cTw[1, 3], Z)
+            u, v = to_pixels(x, y, fx, fy, cx, cy)
             if not (u >= 0.0 and u <= width and v >= 0.0 and v <= height):
                 continue
             if not math.sqrt((px - eye[0]) ** 2 + (py - eye[1]) ** 2 + (pz - eye[2]) ** 2) <= max_range_m:
@@ -274,8 +275,8 @@ def floor_stretch_image(cTw, sx, sy, dx, dy, t0, t1, fx, fy, cx, cy, uv, xy):
         X = cTw[0, 0] * px + cTw[0, 1] * py + cTw[0, 3]
         Y = cTw[1, 0] * px + cTw[1, 1] * py + cTw[1, 3]
         Z = cTw[2, 0] * px + cTw[2, 1] * py + cTw[2, 3]
-        xy[j, 0], xy[j, 1] = X / Z, Y / Z
-        uv[j, 0], uv[j, 1] = fx * xy[j, 0] + cx, fy * xy[j, 1] + cy
+        xy[j, 0], xy[j, 1] = pinhole(X, Y, Z)
+        uv[j, 0], uv[j, 1] = to_pixels(xy[j, 0], xy[j, 1], fx, fy, cx, cy)
     x1, y1, x2, y2 = xy[0, 0], xy[0, 1], xy[1, 0], xy[1, 1]
     return line_scalar(y1 - y2, x2 - x1, x1 * y2 - y1 * x2)
 

@@ -17,6 +17,7 @@ import numpy as np
 from numba import njit
 
 from vgnav.geometry.se3 import se3_exp_elements
+from vgnav.vision.kernels import pinhole, to_pixels
 
 __all__ = ["view", "moved"]
 
@@ -41,8 +42,8 @@ def view(wTc, points_w, fx, fy, cx, cy, width, height):  # pragma: no cover - co
             P[c] = points_w[i, 0] * wTc[0, c] + points_w[i, 1] * wTc[1, c] + points_w[i, 2] * wTc[2, c] + rt[c]
         Z[i] = P[2]
         if P[2] > MIN_DEPTH_M:
-            xy[i, 0], xy[i, 1] = P[0] / P[2], P[1] / P[2]
-            u, v = fx * xy[i, 0] + cx, fy * xy[i, 1] + cy
+            xy[i, 0], xy[i, 1] = pinhole(P[0], P[1], P[2])
+            u, v = to_pixels(xy[i, 0], xy[i, 1], fx, fy, cx, cy)
             if u >= 0.0 and u <= width and v >= 0.0 and v <= height:
                 n_in_image += 1
         else:

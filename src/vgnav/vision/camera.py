@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vgnav.errors import ConfigError
+from vgnav.vision.projection import pinhole, to_pixels
 
 __all__ = ["CameraIntrinsics", "PointProjection", "project_points"]
 
@@ -86,7 +87,7 @@ class CameraIntrinsics:
     def to_pixels(self, xy) -> np.ndarray:
         """Normalized ``(..., 2)`` to pixels: ``u = fx x + cx, v = fy y + cy``."""
         xy = np.asarray(xy, dtype=float)
-        return np.stack([self.fx_px * xy[..., 0] + self.cx_px, self.fy_px * xy[..., 1] + self.cy_px], axis=-1)
+        return np.stack(to_pixels(xy[..., 0], xy[..., 1], self.fx_px, self.fy_px, self.cx_px, self.cy_px), axis=-1)
 
     def to_normalized(self, uv) -> np.ndarray:
         """Pixels ``(..., 2)`` to normalized: ``x = (u - cx) / fx, y = (v - cy) / fy``."""
@@ -150,6 +151,6 @@ def project_points(P_cam, intrinsics: CameraIntrinsics, min_depth_m: float = 1e-
     Z = P[:, 2]
     in_front = Z > min_depth_m
     xy = np.full((P.shape[0], 2), np.nan)
-    xy[in_front] = P[in_front, :2] / Z[in_front, None]
+    xy[in_front, 0], xy[in_front, 1] = pinhole(P[in_front, 0], P[in_front, 1], Z[in_front])
     in_image = intrinsics.in_image(xy) & in_front
     return PointProjection(xy=xy, uv=intrinsics.to_pixels(xy), depth_m=Z, in_front=in_front, in_image=in_image)
