@@ -1,30 +1,16 @@
 """The wall view's compiled fast path (perception.sight_kernel.visible_wall_parts) against the projected
 segments it replaces, cut to the camera's range."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
-import shapely
+from free_points import MAPS, free_points
 
 from vgnav.floorplan.loaders import load_floor_plan
 from vgnav.perception.sight_kernel import visible_wall_parts
 from vgnav.platform import world_T_camera
 from vgnav.sim.world import World
 from vgnav.vision.lines import project_segments
-
-MAPS = ["default", str(Path(__file__).parent / "data" / "maps" / "0a1b29dba355df2ab02630133187bfab.json")]
-
-
-def _eyes(plan, rng, n):
-    fs = plan.free_space
-    x0, y0, x1, y1 = fs.bounds
-    out = []
-    while len(out) < n:
-        p = rng.uniform([x0, y0], [x1, y1])
-        if fs.contains(shapely.Point(p)):
-            out.append(p)
-    return out
 
 
 @pytest.mark.parametrize("path", MAPS)
@@ -33,7 +19,7 @@ def test_visible_wall_parts_are_the_projected_segments_within_range(path, robot)
     K, r = robot.camera.intrinsics, robot.camera.max_range_m
     rng = np.random.default_rng(11)
     seen = 0
-    for eye in _eyes(world.plan, rng, 60):
+    for eye in free_points(world.plan, rng, 60):
         th, pan, tilt = rng.uniform(-np.pi, np.pi), rng.uniform(-1, 1), rng.uniform(0.0, 0.3)
         wTc = world_T_camera(eye[0], eye[1], th, pan, tilt, robot.camera.offset_m)
         cTw = np.linalg.inv(wTc)

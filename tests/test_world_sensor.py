@@ -2,11 +2,11 @@
 
 import dataclasses
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 import shapely
+from free_points import MAPS, free_points
 from shapely.geometry import LineString, Polygon, box
 
 from vgnav import FloorPlan
@@ -14,9 +14,9 @@ from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.floorplan.loaders import load_floor_plan
 from vgnav.platform import world_T_camera
 from vgnav.platform.floor import image_line_of_floor_line
+from vgnav.sim.geometric_sensor import GeometricSensor, SensorNoise
 from vgnav.sim.scenarios import door_scenario, wall_scenario
 from vgnav.sim.world import World
-from vgnav.sim.geometric_sensor import GeometricSensor, SensorNoise
 from vgnav.vision.camera import project_points
 from vgnav.vision.lines import nearest_line_representation
 
@@ -219,18 +219,6 @@ def test_the_camera_sees_the_face_of_a_thick_wall_on_its_side():
 
 # --- sight, clearance and door posts against shapely and each door alone --------------------------------------
 
-MAPS = ["default", str(Path(__file__).parent / "data" / "maps" / "0a1b29dba355df2ab02630133187bfab.json")]
-
-
-def _eyes(plan, rng, n):
-    fs = plan.free_space
-    x0, y0, x1, y1 = fs.bounds
-    out = []
-    while len(out) < n:
-        p = rng.uniform([x0, y0], [x1, y1])
-        if fs.contains(shapely.Point(p)):
-            out.append(p)
-    return out
 
 
 @pytest.mark.parametrize("path", MAPS)
@@ -239,7 +227,7 @@ def test_sight_lines_and_triangles_agree_with_shapely(path):
     fs, rng = world.plan.free_space, np.random.default_rng(7)
     x0, y0, x1, y1 = fs.bounds
     blocked_lines = blocked_triangles = 0
-    for eye in _eyes(world.plan, rng, 25):
+    for eye in free_points(world.plan, rng, 25):
         targets = rng.uniform([x0, y0], [x1, y1], (40, 2))
         d = eye - targets
         dist = np.linalg.norm(d, axis=1)
@@ -303,7 +291,7 @@ def test_the_doors_posts_projected_together_are_each_doors_own(path, robot):
     world = World.for_robot(plan, robot, extract_landmarks(plan))
     sensor = GeometricSensor.for_robot(world, robot)
     rng, compared = np.random.default_rng(2), 0
-    for eye in _eyes(plan, rng, 150):
+    for eye in free_points(plan, rng, 150):
         wTc = world_T_camera(eye[0], eye[1], rng.uniform(-np.pi, np.pi), rng.uniform(-1, 1), rng.uniform(0, 0.3),
                              robot.camera.offset_m)
         cTw, e = np.linalg.inv(wTc), wTc[:3, 3]
