@@ -15,7 +15,7 @@ __all__ = ["centring_law"]
 def centring_law(xy, depths_m, pan_rad, tilt_rad, dx, dy, v_m_s, w_rad_s, gain_per_s):
     """The law's numbers (compiled): ``(w_c, e, L_m J_c, L_m* J_c)`` for the points ``xy`` (N, 2) at depths
     ``depths_m`` (N,), ``e = x_m - x_m*`` against the same points shifted to a zero mean, ``L_m`` the mean of
-    the points' ``L_x`` rows (:func:`~vgnav.vision.features.point_x_row`, compiled) and ``J`` the platform Jacobian
+    the points' ``L_x`` rows (:func:`~vgnav.vision.point_laws.point_x_row`, compiled) and ``J`` the platform Jacobian
     (its columns :func:`~vgnav.platform.kinematics.platform_jacobian_columns`, compiled, camera offset
     ``(dx, dy)``)."""
     n = xy.shape[0]

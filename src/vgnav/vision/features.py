@@ -23,6 +23,7 @@ from vgnav.errors import VgnavError
 from vgnav.geometry.angles import wrap_angle
 from vgnav.vision.line_interaction import line_interaction_rows, line_rows_cos_sin
 from vgnav.vision.lines import nearest_line_representation
+from vgnav.vision.point_laws import point_x_row, point_y_row
 
 __all__ = [
     "point_x_row",
@@ -36,23 +37,6 @@ __all__ = [
     "LineFeature",
     "MeanAbscissaFeature",
 ]
-
-
-def point_x_row(x, y, Z) -> tuple:
-    """The row ``L_x = [-1/Z, 0, x/Z, x y, -(1 + x^2), y]`` of a normalized image point ``(x, y)`` at depth
-    ``Z`` (m): ``dx/dt = L_x T``.
-
-    One law for every caller: floats or arrays (elementwise) from numpy, and compiled as it is for the
-    kernels (:mod:`vgnav.vision.features_kernel`, the pan's centring law).
-    """
-    iz = 1.0 / Z
-    return (-iz, 0.0, x * iz, x * y, -(1.0 + x * x), y)
-
-
-def point_y_row(x, y, Z) -> tuple:
-    """The row ``L_y = [0, -1/Z, y/Z, 1 + y^2, -x y, -x]`` (as :func:`point_x_row`)."""
-    iz = 1.0 / Z
-    return (0.0, -iz, y * iz, 1.0 + y * y, -x * y, -x)
 
 
 def point_interaction_matrix(x, y, Z) -> np.ndarray:

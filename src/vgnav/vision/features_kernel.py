@@ -1,4 +1,4 @@
-"""The point rows' law compiled (numba): :func:`vgnav.vision.features.point_x_row` and ``point_y_row`` as they
+"""The point rows' law compiled (numba): :func:`vgnav.vision.point_laws.point_x_row` and ``point_y_row`` as they
 are, for :class:`~vgnav.vision.features.PointFeatures` and the strategies' kernels (the pan's centring law).
 
 :mod:`vgnav.vision.features` imports it on first use, so that ``import vgnav.vision`` loads no numba.
@@ -9,15 +9,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from vgnav.vision import features
+from vgnav.vision import point_laws
 
 __all__ = ["point_x_row", "point_y_row", "point_set_interaction"]
 
-point_x_row = njit(cache=True)(features.point_x_row)
-""":func:`vgnav.vision.features.point_x_row`, compiled."""
+point_x_row = njit(cache=True)(point_laws.point_x_row)
+""":func:`vgnav.vision.point_laws.point_x_row`, compiled."""
 
-point_y_row = njit(cache=True)(features.point_y_row)
-""":func:`vgnav.vision.features.point_y_row`, compiled."""
+point_y_row = njit(cache=True)(point_laws.point_y_row)
+""":func:`vgnav.vision.point_laws.point_y_row`, compiled."""
 
 
 @njit(cache=True)
