@@ -15,7 +15,7 @@ import numpy as np
 
 from vgnav.geometry.se2 import rot2
 from vgnav.interfaces import PoseFix
-from vgnav.places.fix_sight import WALLS_FIX_MIN_ANGLE_RAD
+from vgnav.places.fix_sight import FIX_FAR_M, FIX_NEAR_M, WALLS_FIX_MIN_ANGLE_RAD
 from vgnav.platform.floor import floor_points_from_image
 from vgnav.platform.landmark_geometry import elevated_points_in_base, pose_from_point_pair
 
@@ -55,12 +55,6 @@ def door_fix(robot_cfg, landmark_map, door_id: str, tilt_rad: float | None = Non
                 return PoseFix(t, th, min(1.0, (FIX_NEAR_M / reach) ** 2)) if reach <= FIX_FAR_M else None
         return None
     return fix
-
-
-FIX_NEAR_M = 2.0  # a fix's weight is 1 from landmarks this near, and falls with the square of their distance beyond
-
-
-FIX_FAR_M = 5.0  # fixes from a doorway's posts farther than this are not used (two points: their bearings too close)
 
 
 def walls_fix(robot_cfg, landmark_map, wall_ids, min_angle_rad: float = WALLS_FIX_MIN_ANGLE_RAD, tilt_rad: float | None = None):

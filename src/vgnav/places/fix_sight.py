@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-__all__ = ["WALLS_FIX_MIN_ANGLE_RAD", "MARK_SPACING_M", "MIN_WALL_M", "CACHE_GRID_M", "FULL", "ACROSS", "NONE",
+__all__ = ["WALLS_FIX_MIN_ANGLE_RAD", "FIX_NEAR_M", "FIX_FAR_M", "MARK_SPACING_M", "MIN_WALL_M", "CACHE_GRID_M", "FULL", "ACROSS", "NONE",
            "wall_marks", "FixSight", "path_points", "sight_lines_clear"]
 
 WALLS_FIX_MIN_ANGLE_RAD = math.radians(30.0)
@@ -36,6 +36,14 @@ wall lines fix the pose; the least squares across both lines is well posed); lin
 parallel ones, ``|u x v| < sin`` of it) fix the heading and the position across the nearest only. The one
 threshold of :func:`~vgnav.perception.fixes.walls_fix` (a frame's fix), the recognizer's confirmation
 (:class:`~vgnav.perception.recognition.Recognition`) and :class:`FixSight` (the fixes predicted from the map)."""
+
+FIX_NEAR_M = 2.0
+"""A frame's fix has weight 1 from landmarks this near (m); it falls with the square of their distance beyond
+(:mod:`vgnav.perception.fixes`)."""
+
+FIX_FAR_M = 5.0
+"""Fixes from a doorway's posts farther than this (m) are not used (two points: their bearings too close): the
+executor's (:func:`~vgnav.perception.fixes.door_fix`) and the planner's (:class:`FixSight`'s ``door_range_m``)."""
 
 MARK_SPACING_M = 1.0  # a wall is looked for at points this far apart along it
 MIN_WALL_M = 1.0  # shorter walls are not used for fixes
@@ -83,7 +91,7 @@ class FixSight:
     walls: list
     doorway_middles: np.ndarray
     range_m: float = 10.0
-    door_range_m: float = 5.0
+    door_range_m: float = FIX_FAR_M
     min_angle_rad: float = WALLS_FIX_MIN_ANGLE_RAD
 
     def __post_init__(self):
