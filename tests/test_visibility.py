@@ -8,19 +8,14 @@ from shapely.geometry import LineString, Point, Polygon, box
 
 from vgnav import VgnavError
 from vgnav.floorplan.loaders import load_floor_plan
+from vgnav.geometry.sampling import uniform_points_in
 from vgnav.places import visibility_polygon
 
 DATA = Path(__file__).parent / "data" / "maps"
 
 
 def samples(poly, rng, n):
-    x0, y0, x1, y1 = poly.bounds
-    out = []
-    while len(out) < n:
-        q = rng.uniform([x0, y0], [x1, y1])
-        if poly.contains(Point(q)):
-            out.append(q)
-    return out
+    return uniform_points_in(poly, n, rng)
 
 
 def disagreements(F, observer, points, band=1e-3):

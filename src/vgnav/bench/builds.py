@@ -77,18 +77,14 @@ print(json.dumps(out))
 def planning_queries(graph, n: int, seed: int = 0) -> list[tuple[np.ndarray, np.ndarray]]:
     """``n`` seeded planning queries on a place graph: each a start and a goal point (2,) drawn uniform in two
     places picked at random (the start's place first)."""
-    import shapely
+    from vgnav.geometry.sampling import uniform_point_in
 
     places = [d["polygon"] for _, d in graph.nodes(data=True) if d["kind"] == "place"]
     rng = np.random.default_rng(seed)
 
-    def inside(poly) -> np.ndarray:
-        x0, y0, x1, y1 = poly.bounds
-        while True:
-            p = rng.uniform([x0, y0], [x1, y1])
-            if poly.contains(shapely.Point(p)):
-                return p
-    return [(inside(places[rng.integers(len(places))]), inside(places[rng.integers(len(places))])) for _ in range(n)]
+    def inside() -> np.ndarray:  # a place picked at random, then a point of it
+        return uniform_point_in(places[rng.integers(len(places))], rng)
+    return [(inside(), inside()) for _ in range(n)]
 
 
 def _build(kind: str, arg: str, timeout_s: float, queries: int = 0) -> dict:

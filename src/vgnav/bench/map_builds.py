@@ -46,6 +46,7 @@ def _plans(plan, model, robot, parts, k: int) -> dict:
     import shapely
 
     from vgnav.geometry.roadmap import VisibilityRoadmap
+    from vgnav.geometry.sampling import uniform_points_in
     from vgnav.navigation.params import NavigationParams
     from vgnav.navigation.planner import fix_sight
     from vgnav.places.planning import plan_route
@@ -54,12 +55,7 @@ def _plans(plan, model, robot, parts, k: int) -> dict:
     G = model.graph
     region = plan.free_space.buffer(-robot.base.clearance_m)
     rng = np.random.default_rng(zlib.crc32(plan.name.encode()))
-    x0, y0, x1, y1 = region.bounds
-    points = []
-    while len(points) < k:
-        p = rng.uniform([x0, y0], [x1, y1])
-        if shapely.contains_xy(region, *p):
-            points.append(p)
+    points = uniform_points_in(region, k, rng)
     part = [next((i for i, g in enumerate(parts) if g.covers(shapely.Point(p))), -1) for p in points]
     roadmap = VisibilityRoadmap(G.graph["drive_region"])
     sight = fix_sight(World(plan, landmarks=model.landmarks), robot)  # the fixes the last stretch has, as vgnav run plans
