@@ -44,3 +44,14 @@ def intrinsics(robot):
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261214)
+
+
+@pytest.fixture(scope="session")
+def home_model(robot):
+    """The place model of :data:`place_models.HOME_WITH_FIXES` for the default robot."""
+    from place_models import HOME_WITH_FIXES
+
+    from vgnav.floorplan import load_floor_plan
+    from vgnav.places.build import build_place_model
+
+    return build_place_model(load_floor_plan(HOME_WITH_FIXES), robot)

@@ -3,32 +3,18 @@ raise map errors, and what loads is what a planner may rely on."""
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from mutations import loads_or_refuses, mutated
+from place_models import fix_nodes
 
 from vgnav.errors import MapError
-from vgnav.floorplan import load_floor_plan
-from vgnav.io import default_robot_config, load_place_graph
+from vgnav.io import load_place_graph
 from vgnav.io.place_graph_file import save_place_graph
 from vgnav.language import parse_expression
-from vgnav.places.build import build_place_model
-
-# of the ten HouseExpo homes the fastest to build (0.7 s) with fix nodes: 7, of door and wall strategies
-HOME = Path(__file__).parent / "data" / "maps" / "9ce9ab501a92ac343ab5f176545881c5.json"
-
-
-@pytest.fixture(scope="module")
-def home_model():
-    return build_place_model(load_floor_plan(HOME), default_robot_config())
-
-
-def _fixes(G):
-    return sorted(n for n, d in G.nodes(data=True) if d["kind"] == "fix")
 
 
 @pytest.mark.parametrize("suffix", [".json", ".graphml"])
@@ -37,9 +23,9 @@ def test_fix_nodes_survive_saving_and_loading(home_model, tmp_path, suffix):
     path = tmp_path / f"graph{suffix}"
     save_place_graph(G, path)
     H = load_place_graph(path)
-    assert _fixes(G)
-    assert _fixes(H) == _fixes(G)
-    for f in _fixes(G):
+    assert fix_nodes(G)
+    assert fix_nodes(H) == fix_nodes(G)
+    for f in fix_nodes(G):
         assert H.nodes[f]["polygon"].equals_exact(G.nodes[f]["polygon"], 1e-9)
         assert set(H.predecessors(f)) == set(G.predecessors(f))
         assert set(H.successors(f)) == set(G.successors(f))

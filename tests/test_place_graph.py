@@ -2,11 +2,11 @@
 section in the graph and the planner."""
 
 import math
-from pathlib import Path
 
 import networkx as nx
 import numpy as np
 import pytest
+from place_models import fix_nodes
 from shapely.geometry import LineString, Point, box
 
 from vgnav.errors import ArgumentError
@@ -14,7 +14,6 @@ from vgnav.floorplan import load_floor_plan
 from vgnav.floorplan.landmarks import extract_landmarks
 from vgnav.floorplan.rooms import room_of, rooms
 from vgnav.io import default_robot_config
-from vgnav.places.build import build_place_model
 from vgnav.places.cover import find_gateways, split_place
 from vgnav.places.door_place import DoorPlaceParams, door_places
 from vgnav.places.graph import GraphParams, build_place_graph, places_at
@@ -352,17 +351,6 @@ def test_the_robot_files_strategies_go_on_the_edges_the_planner_reads(office_gra
 
 # --- fix nodes where a strategy ends in no place --------------------------------------------------------------
 
-# of the ten HouseExpo homes the fastest to build (0.7 s) with fix nodes: 7, of door and wall strategies
-HOME = Path(__file__).parent / "data" / "maps" / "9ce9ab501a92ac343ab5f176545881c5.json"
-
-
-@pytest.fixture(scope="module")
-def home_model():
-    return build_place_model(load_floor_plan(HOME), default_robot_config())
-
-
-def _fixes(G):
-    return sorted(n for n, d in G.nodes(data=True) if d["kind"] == "fix")
 
 
 def test_a_strategy_that_ends_in_no_place_ends_at_a_fix_that_odometry_moves_leave_from(home_model):
@@ -370,7 +358,7 @@ def test_a_strategy_that_ends_in_no_place_ends_at_a_fix_that_odometry_moves_leav
     robot = default_robot_config()
     max_m = robot.strategies.odometry_move_m
     drive = G.graph["drive_region"]
-    fixes = _fixes(G)
+    fixes = fix_nodes(G)
     assert fixes, "the home is expected to have a strategy that ends in no place"
     moves = 0
     for f in fixes:
