@@ -8,18 +8,10 @@ import numpy as np
 import pytest
 from shapely.geometry import LineString, MultiPoint, Point, Polygon, box
 
-from vgnav.floorplan import (
-    ExtractionParams,
-    FloorPlan,
-    extract_landmarks,
-    load_floor_plan,
-)
-from vgnav.sim.true_plan import (
-    CLIP_SIGMAS,
-    DOOR_CLEARANCE_M,
-    OBSTACLE_GAP_M,
-    true_floor_plan,
-)
+from vgnav.floorplan import Doorway, ExtractionParams, FloorPlan, extract_landmarks, load_floor_plan
+from vgnav.sim.true_plan import CLIP_SIGMAS, DOOR_CLEARANCE_M, OBSTACLE_GAP_M
+from vgnav.sim.true_plan import true_floor_plan, true_landmarks
+from vgnav.floorplan.landmarks import Landmarks, Wall
 from vgnav.sim.world import World
 
 MAPS = Path(__file__).parent / "data" / "maps"
@@ -98,6 +90,28 @@ def test_posts_slide_along_their_walls_with_their_jambs(office):
         assert np.allclose(new_v[i] - old_v[i], new_v[j] - old_v[j], atol=1e-12)
 
 
+def test_posts_inside_an_edge_slide_along_it():
+    plan = FloorPlan.from_rings([(0, 0), (6, 0), (6, 4), (0, 4)], [[(2, 2), (3, 2), (3, 3), (2, 3)]],
+                                [Doorway("D1", (6.0, 1.0), (6.0, 2.0))])
+    for seed in range(5):
+        true = true_floor_plan(plan, 0.02, 0.02, 0.0, np.random.default_rng(seed)).plan
+        ring = np.asarray(true.free_space.exterior.coords)
+        edge = LineString(ring[1:3])  # the wall from (6, 0) to (6, 4), displaced
+        d = true.doorway("D1")
+        assert all(edge.distance(Point(p)) <= 1e-12 for p in (d.post_a, d.post_b))
+        assert abs(d.width_m - 1.0) <= 4 * CLIP_SIGMAS * 0.02
+        lm = true_landmarks(plan, true, extract_landmarks(plan))
+        assert lm.doorways[0].doorway == d and lm.doorways[0].faces[0] == (d.post_a, d.post_b)
+        inside = true_landmarks(plan, true, Landmarks(walls=[Wall("wall:X", (6.0, 0.5), (6.0, 3.5))])).walls[0]
+        assert inside.start != (6.0, 0.5) and inside.end != (6.0, 3.5)
+        carried = true_landmarks(plan, true, Landmarks(walls=[Wall("wall:D", (6.0, 1.0), (6.0, 2.0))])).walls[0]
+        offsets = [math.dist(carried.start, d.post_a), math.dist(carried.end, d.post_b)]
+        assert 0 < min(offsets) and max(offsets) <= CLIP_SIGMAS * 0.02 + 1e-12  # the posts' own offsets
+        on_edges = [q for w in [*lm.walls, inside] for q in (w.start, w.end)]
+        assert max(edge.distance(Point(q)) for q in (inside.start, inside.end)) <= 1e-12
+        assert max(true.free_space.boundary.distance(Point(q)) for q in on_edges) <= 1e-9
+
+
 def test_same_seed_same_plan_other_seed_another(office):
     def draw(seed):
         return true_floor_plan(office, 0.02, 0.02, 3.0, np.random.default_rng(seed))
@@ -169,6 +183,37 @@ def test_the_five_homes_stay_valid(prefix):
         d = shifts(plan, true.plan)
         assert np.all(d > 0) and d.max() <= CLIP_SIGMAS * 0.02 + 1e-12
         assert_placed_well(plan, true)
+
+
+def landmark_points(lm) -> np.ndarray:
+    return np.array([q for w in lm.walls for q in (w.start, w.end)] + [c.point for c in lm.corners]
+                    + [q for d in lm.doorways for f in d.faces for q in f], float)
+
+
+@pytest.mark.parametrize("source", ["default", *FIVE])
+def test_the_maps_landmarks_move_onto_the_true_plan(source):
+    plan = load_floor_plan(source if source == "default" else next(MAPS.glob(f"{source}*.json")))
+    lm = extract_landmarks(plan, ExtractionParams(min_door_m=2 * RADIUS_M + 0.2))
+    true = true_floor_plan(plan, 0.02, 0.02, 3.0, np.random.default_rng(5), RADIUS_M, landmarks=lm).plan
+    moved = true_landmarks(plan, true, lm)
+    assert [w.id for w in moved.walls] == [w.id for w in lm.walls]
+    assert [d.id for d in moved.doorways] == [d.id for d in lm.doorways]
+    old, new = landmark_points(lm), landmark_points(moved)
+    assert np.all(np.linalg.norm(new - old, axis=1) > 0)
+    assert max(true.free_space.boundary.distance(Point(q)) for q in new) <= 1e-9
+    for d in moved.doorways:  # a doorway given with the map is the true plan's, its posts offset
+        if d.given:
+            assert d.doorway == true.doorway(d.doorway.name) and (d.doorway.post_a, d.doorway.post_b) in d.faces
+    world = World(true, landmarks=moved)
+    assert [tuple(x.posts[0, :2]) for x in world.doors] == [d.doorway.post_a for d in moved.doorways]
+
+
+def test_landmarks_stay_put_without_displacement(office):
+    lm = extract_landmarks(office, ExtractionParams(min_door_m=2 * RADIUS_M + 0.2))
+    true = true_floor_plan(office, 0.0, 0.0, 3.0, np.random.default_rng(6), RADIUS_M, landmarks=lm).plan
+    moved = true_landmarks(office, true, lm)
+    assert landmark_points(moved).tobytes() == landmark_points(lm).tobytes()
+    assert moved.walls == lm.walls and moved.doorways == lm.doorways
 
 
 def test_an_undisplaceable_plan_is_refused():

@@ -21,6 +21,9 @@ the world").
    leaves the free space the robot's disc can reach in as many parts as before; a draw that fails is drawn
    again, at most ``PLACE_TRIES`` times, then the piece is skipped.
 
+:func:`true_landmarks` carries the landmarks extracted from the map (the place graph's, whose ids the world's
+scene uses) onto the true plan: their walls, corners and doorways where the true plan's walls and posts are.
+
 The result is validated as any plan is (:class:`~vgnav.floorplan.FloorPlan`), with the map's doorway names;
 a displacement that makes it invalid is drawn again, at most ``DISPLACE_TRIES`` times.
 """
@@ -40,10 +43,11 @@ from shapely.geometry import MultiPoint, Point, Polygon, box
 
 from vgnav.errors import MapError
 from vgnav.floorplan import Doorway, ExtractionParams, FloorPlan, extract_landmarks
+from vgnav.floorplan.landmarks import Corner, ExtractedDoorway, Landmarks, Wall
 from vgnav.geometry.sampling import uniform_point_in
 
 __all__ = ["CLIP_SIGMAS", "DISPLACE_TRIES", "DOOR_CLEARANCE_M", "OBSTACLE_GAP_M", "PLACE_TRIES", "TruePlan",
-           "displaced_plan", "opening_regions", "true_floor_plan", "unmapped_obstacles"]
+           "displaced_plan", "opening_regions", "true_floor_plan", "true_landmarks", "unmapped_obstacles"]
 
 CLIP_SIGMAS = 3.0  # every offset (a vertex's, a post's) is clipped to this many standard deviations
 DOOR_CLEARANCE_M = 0.1  # obstacles keep the robot's radius plus this off doorways and the keep_free points
@@ -351,3 +355,47 @@ def unmapped_obstacles(free: Polygon, count: int, rng, robot_radius_m: float, ke
                 placed.append((kind, legs))
                 break
     return placed
+
+
+# --- the map's landmarks on the true plan ---------------------------------------------------------------------
+
+
+def _mover(plan: FloorPlan, true: FloorPlan):
+    """The map of points of ``plan``'s rings onto ``true``'s (the same rings first, vertex for vertex): a ring
+    vertex to its moved self, another point to the same fraction along its edge (and the same offset off it)."""
+    old = _rings(plan.free_space)
+    new = _rings(true.free_space)[:len(old)]
+
+    def move(p) -> tuple[float, float]:
+        a = _anchor(old, p)
+        if a.s is None:
+            q = new[a.ring][a.index]
+            return float(q[0]), float(q[1])
+        return _edge_post(new, a, 0.0, 1.0)
+
+    return move
+
+
+def true_landmarks(plan: FloorPlan, true: FloorPlan, landmarks: Landmarks) -> Landmarks:
+    """``landmarks`` extracted from the map's ``plan``, under the same ids, moved onto the ``true`` plan drawn
+    from it (:func:`true_floor_plan`): every wall's ends, corner and doorway face where the true rings put the
+    map's points (:func:`_mover`), a doorway given with the map at the true plan's doorway of its name (its posts
+    offset along their walls). The outline is moved vertex by vertex and not validated."""
+    move = _mover(plan, true)
+    given = {d.name: d for d in true.doorways}
+
+    def door(x: ExtractedDoorway) -> ExtractedDoorway:
+        d = given[x.doorway.name] if x.given and x.doorway.name in given else None
+        posts = (x.doorway.post_a, x.doorway.post_b)
+        faces = tuple((d.post_a, d.post_b) if d is not None and tuple(f) == posts else (move(f[0]), move(f[1]))
+                      for f in x.faces)
+        moved = d if d is not None else Doorway(x.doorway.name, move(posts[0]), move(posts[1]))
+        return ExtractedDoorway(x.id, moved, faces, x.given)
+
+    outline = landmarks.outline
+    if outline is not None:
+        moved_rings = [[move(p) for p in c] for c in _rings(outline)]
+        outline = Polygon(moved_rings[0], moved_rings[1:])
+    return Landmarks([Wall(w.id, move(w.start), move(w.end)) for w in landmarks.walls],
+                     [Corner(c.id, move(c.point), c.walls) for c in landmarks.corners],
+                     [door(x) for x in landmarks.doorways], outline, [door(x) for x in landmarks.too_narrow])
