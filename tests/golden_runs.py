@@ -83,9 +83,15 @@ def trajectory_record(trajectory) -> dict:
     return {"trajectory_sha256": digest(rows), "trajectory_rows": int(len(rows)), "trajectory_sample": sample}
 
 
+PRE_OUTCOME_KEYS = ("outcome", "truth", "errors")  # what a run's JSON holds since the errors issue (32)
+
+
 def navigation_record(result) -> dict:
-    """A :class:`NavigationResult` as ``vgnav run --json`` gives it, its trajectory as :func:`trajectory_record`."""
-    out = {k: v for k, v in result.to_dict().items() if k != "trajectory"}
+    """A :class:`NavigationResult` as ``vgnav run --json`` gave it when the goldens were recorded, its trajectory as
+    :func:`trajectory_record`: its status then was the truth's (the robot's, but a success the truth denied for a pose
+    or place goal: today's ``judged_status`` and ``judged_reason``), and it had no outcome, truth or errors."""
+    out = {k: v for k, v in result.to_dict().items() if k != "trajectory" and k not in PRE_OUTCOME_KEYS}
+    out["status"], out["reason"] = result.judged_status, result.judged_reason
     return plain({**out, **trajectory_record(result.trajectory)})
 
 

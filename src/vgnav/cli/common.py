@@ -115,7 +115,30 @@ def load_robot(args):
 
         w, h = image_size(args.image_size)
         cfg = rendered_camera(cfg, w, h)
+    if getattr(args, "errors", None) is not None:
+        from dataclasses import replace
+
+        cfg = replace(cfg, errors=error_model(args.errors, limits(args)))
     return cfg
+
+
+def error_model(value: str, input_limits=None):
+    """``--errors``: a preset's name (:data:`~vgnav.robot.ERROR_PRESETS`) or a YAML file holding an ``errors:``
+    section (or the section's mapping itself); a bad one is a :class:`~vgnav.errors.ConfigError` naming it."""
+    from vgnav.errors import ConfigError
+    from vgnav.inputs import DEFAULT_LIMITS, parse_yaml, read_input_text
+    from vgnav.robot import ERROR_PRESETS
+    from vgnav.robot.errors_mapping import error_model_from_mapping
+
+    if value in ERROR_PRESETS:
+        return ERROR_PRESETS[value]
+    if not value.strip():
+        raise ConfigError("the errors file name is empty", "--errors")
+    lim = input_limits or DEFAULT_LIMITS
+    data = parse_yaml(read_input_text(value, value, ConfigError, lim), value, ConfigError, lim)
+    if isinstance(data, dict) and set(data) == {"errors"}:
+        data = data["errors"]
+    return error_model_from_mapping(data, value)
 
 
 def image_size(text: str) -> tuple[int, int]:

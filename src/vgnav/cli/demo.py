@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from vgnav.cli.common import floats, load_robot, output_folder
-from vgnav.cli.flags import add_noise_flags, add_sensor_flags
+from vgnav.cli.flags import add_noise_flags, add_errors_flag, add_sensor_flags
 from vgnav.cli.place_setup import build_progress
 from vgnav.cli.simulated_run import goal_xy, run_navigation, summary_lines, write_run_outputs
 from vgnav.figures import DEMO_GOAL, DEMO_START
@@ -22,6 +22,7 @@ def add_parser(subparsers, parents) -> None:
     p.add_argument("--out", default="vgnav-demo", metavar="DIR", help="where to write (default ./vgnav-demo)")
     add_noise_flags(p)
     add_sensor_flags(p)
+    add_errors_flag(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=run)
 
@@ -56,7 +57,7 @@ def run(args) -> int:
     print("\n".join(summary_lines(result)))
     print(f"pictures: {out / 'run.png'}, {out / 'run.gif'}, {out / 'place_graph.png'}; "
           f"data: {out / 'run.json'}, {out / 'trajectory.csv'}")
-    return 0 if result.status == "succeeded" else 1
+    return 0 if result.succeeded else 1
 
 
 def _default_office(cfg, noise_px: float, seed: int, quiet: bool):
@@ -66,4 +67,10 @@ def _default_office(cfg, noise_px: float, seed: int, quiet: bool):
 
     plan = load_floor_plan("default")
     with build_progress(plan.name, quiet) as progress:
-        return navigation_setup(plan, cfg, build_progress=progress, blocked_doors=[], noise_px=noise_px, seed=seed)
+        return navigation_setup(plan, cfg, build_progress=progress, blocked_doors=[], noise_px=noise_px, seed=seed,
+                                keep_free=[_xy(DEMO_START), _xy(DEMO_GOAL)])
+
+
+def _xy(pose: str) -> tuple[float, float]:
+    x, y = (float(v) for v in pose.split(",")[:2])
+    return x, y

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from vgnav.cli.common import Parser
 
-__all__ = ["robot_file_flags", "add_sensor_flags", "add_noise_flags", "add_output_flags", "add_limit_flags",
-           "add_place_flags"]
+__all__ = ["robot_file_flags", "add_sensor_flags", "add_noise_flags", "add_errors_flag", "add_output_flags",
+           "add_limit_flags", "add_place_flags"]
 
 
 def robot_file_flags() -> Parser:
@@ -32,6 +32,14 @@ def add_noise_flags(p, seed_help: str = "seed of the sensor noise (default 0)") 
     """``--seed`` and ``--noise-px`` (the simulated camera's Gaussian pixel noise), then the sensor flags."""
     p.add_argument("--seed", type=int, default=0, help=seed_help)
     p.add_argument("--noise-px", type=float, default=0.0, metavar="S", help="Gaussian pixel noise sigma (default 0)")
+
+
+def add_errors_flag(p) -> None:
+    """``--errors none|realistic|rough|FILE``: how the simulated robot and world differ from the robot's model."""
+    p.add_argument("--errors", metavar="none|realistic|rough|FILE", default=None,
+                   help="the errors a real robot has, drawn per run from --seed: none (the ideal robot in its own "
+                        "map), realistic (calibrated as a lab calibrates it), rough (uncalibrated), or a YAML file of "
+                        "an errors: section (see the packaged robot file); default the robot file's errors (none)")
 
 
 def add_output_flags(p, plot_help: str = "write a picture of the run (.png, .pdf or .svg)") -> None:

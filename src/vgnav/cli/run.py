@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from vgnav.cli.common import floats, output_path, plot_path, print_json
-from vgnav.cli.flags import add_noise_flags, add_output_flags, add_place_flags, add_sensor_flags
+from vgnav.cli.flags import add_noise_flags, add_output_flags, add_place_flags, add_errors_flag, add_sensor_flags
 from vgnav.cli.place_setup import navigation_for, place_robot, recorded_map_line
 from vgnav.cli.simulated_run import goal_xy, run_navigation, summary_lines, write_run_outputs
 
@@ -36,6 +36,7 @@ def add_parser(subparsers, parents) -> None:
     p.add_argument("--gif", metavar="FILE", help="animate the run with the camera's view cone (and, rendered, "
                                                   "the camera's images with the features it found)")
     add_sensor_flags(p)
+    add_errors_flag(p)
     p.add_argument("--trajectory", metavar="FILE.csv", help="write t, x, y, theta, pan per frame")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(func=run)
@@ -57,7 +58,8 @@ def run(args) -> int:
     cfg = place_robot(args)
     start = (x, y, math.radians(th))
     result, nav, camera = run_navigation(
-        lambda: navigation_for(args, cfg, blocked_doors=args.block, noise_px=args.noise_px, seed=args.seed),
+        lambda: navigation_for(args, cfg, blocked_doors=args.block, noise_px=args.noise_px, seed=args.seed,
+                               keep_free=[(x, y)] + ([goal_xy(args.goal)] if goal_xy(args.goal) else [])),
         cfg, start, args.goal, params, frames=args.frames, gif=gif is not None, quiet=args.quiet)
     write_run_outputs(result, nav, start, goal_xy(args.goal), plot, gif, trajectory, camera)
     if args.json:
@@ -67,4 +69,4 @@ def run(args) -> int:
     else:
         recorded = recorded_map_line(nav)
         print("\n".join(([recorded] if recorded else []) + summary_lines(result)))
-    return 0 if result.status == "succeeded" else 1
+    return 0 if result.succeeded else 1

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from vgnav.cli.common import camera_outputs, floats, load_robot, modes_text, plot_path, print_json
-from vgnav.cli.flags import add_noise_flags, add_output_flags, add_sensor_flags
+from vgnav.cli.flags import add_noise_flags, add_output_flags, add_errors_flag, add_sensor_flags
 from vgnav.errors import ArgumentError
 
 __all__ = ["add_parser", "run"]
@@ -26,6 +26,7 @@ def add_parser(subparsers, parents) -> None:
     p.add_argument("--width", type=float, default=0.9, metavar="M", help="door width (default 0.9 m)")
     add_noise_flags(p, "seed of the start draw and the sensor noise (default 0)")
     add_sensor_flags(p)
+    add_errors_flag(p)
     add_output_flags(p)
     p.set_defaults(func=run)
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from vgnav.cli.common import camera_outputs, load_robot, modes_text, plot_path, print_json
-from vgnav.cli.flags import add_noise_flags, add_output_flags, add_sensor_flags
+from vgnav.cli.flags import add_noise_flags, add_output_flags, add_errors_flag, add_sensor_flags
 from vgnav.errors import ArgumentError
 from vgnav.figures import FIGURE4_STARTS
 from vgnav.strategies.wall_following import LAWS
@@ -36,6 +36,7 @@ def add_parser(subparsers, parents) -> None:
                    help="with --law paper: k_p, rad/s per unit of rho (default: the designed law's rho gain)")
     add_noise_flags(p)
     add_sensor_flags(p)
+    add_errors_flag(p)
     p.add_argument("--figure4", action="store_true", help="the four runs of the paper's Fig. 4 on one page (with --plot)")
     add_output_flags(p)
     p.set_defaults(func=run)

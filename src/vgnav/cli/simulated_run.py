@@ -64,6 +64,11 @@ def summary_lines(result) -> list[str]:
     for e in result.executed:
         lines.append(f"  {e['status'].value:9s} {e['duration_s']:6.1f} s  {e['text']}"
                      + (f"  ({e['reason']})" if e["reason"] else ""))
+    truth = result.truth
+    if truth and result.outcome != "success":
+        lines.append(f"  the truth: {result.outcome.replace('_', ' ')}" + (f" ({truth['reason']})" if truth.get("reason")
+                                                                            else "")
+                     + (f", {truth['error_m']:.3f} m off" if truth.get("error_m") is not None else ""))
     if result.final_position_error_m is not None:
         lines.append(f"  final position error {result.final_position_error_m:.3f} m; last stretch: {result.approach}")
     return lines

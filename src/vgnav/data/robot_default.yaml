@@ -10,6 +10,7 @@ base:
   max_turn_rate_rad_s: 1.0    # |w|
   max_turn_accel_rad_s2: 2.0  # |dw/dt|
   safety_margin_m: 0.05       # the safety monitor stops the robot this near a wall (places keep this clear)
+  track_width_m: 0.3          # between the drive wheels (a differential drive: w = (v_right - v_left) / track)
 camera:
   width_px: 640
   height_px: 480
@@ -44,3 +45,6 @@ perception:                   # the camera, and what the robot assumes of the la
                               # rendered: a camera's images (landmarks recognised without ids; vgnav run --sensor)
   fiducial_above_camera_m: 0.25  # geometric: a doorway's posts are fiducials this far above the optical centre
   post_foot_height_m: 0.0     # rendered: a doorway's posts are its frame's inner edges, seen where they meet the floor
+# errors:                     # how the real robot differs from this model (the simulator's; vgnav run --errors):
+#   preset: realistic         # none (the ideal robot, the default), realistic (calibrated), rough (uncalibrated);
+#   wheel_scale_fraction: 0.005  # each key below overrides the preset: the standard deviation of a per-run draw

@@ -259,7 +259,7 @@ def check_graph_robot(G: nx.DiGraph, robot, graph_source: str = "the place graph
     texts follow from the robot's radius, camera and strategy configuration) or by another vgnav; the
     :class:`~vgnav.errors.MapError` names the values that differ."""
     from vgnav._version import __version__
-    from vgnav.robot import robot_config_to_mapping
+    from vgnav.robot import place_robot_mapping
 
     built_by = G.graph.get("vgnav_version")
     if built_by is not None and str(built_by) != __version__:
@@ -269,7 +269,7 @@ def check_graph_robot(G: nx.DiGraph, robot, graph_source: str = "the place graph
     if recorded is None:
         raise MapError("this place graph does not record the robot it was built for (saved by an earlier vgnav): "
                        "rebuild it (vgnav places MAP --save FILE)", graph_source)
-    ours = robot_config_to_mapping(robot)
+    ours = place_robot_mapping(robot)
     differ = []
     for section in sorted(set(recorded) | set(ours)):
         a, b = recorded.get(section) or {}, ours.get(section) or {}

@@ -158,9 +158,9 @@ def build_place_model(plan: FloorPlan, robot, progress=None) -> PlaceModel:
                               shrunk if math.isclose(gp.clearance_m, clearance) else None)
     # what the graph was built from, saved with it (vgnav.io.place_graph_file)
     from vgnav._version import __version__
-    from vgnav.robot import robot_config_to_mapping
+    from vgnav.robot import place_robot_mapping
 
-    graph.graph.update(floor_plan=plan, robot=robot_config_to_mapping(robot), vgnav_version=__version__)
+    graph.graph.update(floor_plan=plan, robot=place_robot_mapping(robot), vgnav_version=__version__)
     report(total, total, "place graph")
     return PlaceModel(plan, lm, places, gateways, graph, float(plan.free_space.area),
                       float(uncovered(shrunk, places).area), robot.base.radius_m, dp, wp, cut, clearance)

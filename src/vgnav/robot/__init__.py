@@ -7,8 +7,9 @@ values are SI inside. Robot files are read and written by :mod:`vgnav.io.robot_f
 
 from vgnav.robot.config import (SENSORS, STRATEGIES, BaseConfig, CameraConfig, PanConfig, PerceptionConfig, RobotConfig,
                                 StrategyConfig, TiltConfig, perception_config)
-from vgnav.robot.mapping import BOUNDS, robot_config_from_mapping, robot_config_to_mapping
+from vgnav.robot.errors import ERROR_PRESETS, NO_ERRORS, ErrorModel
+from vgnav.robot.mapping import BOUNDS, place_robot_mapping, robot_config_from_mapping, robot_config_to_mapping
 
 __all__ = ["BaseConfig", "CameraConfig", "PanConfig", "TiltConfig", "StrategyConfig", "PerceptionConfig",
            "perception_config", "RobotConfig", "SENSORS", "STRATEGIES", "BOUNDS", "robot_config_from_mapping",
-           "robot_config_to_mapping"]
+           "robot_config_to_mapping", "place_robot_mapping", "ErrorModel", "ERROR_PRESETS", "NO_ERRORS"]

@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from vgnav.errors import ConfigError, brief
+from vgnav.robot.errors import NO_ERRORS, ErrorModel
 from vgnav.vision.camera import CameraIntrinsics
 
 __all__ = ["STRATEGIES", "BaseConfig", "CameraConfig", "PanConfig", "TiltConfig", "StrategyConfig", "SENSORS",
@@ -19,8 +20,10 @@ STRATEGIES = ("wall_following", "door_servoing")
 
 @dataclass(frozen=True)
 class BaseConfig:
-    """The unicycle base: disc radius, limits on ``v``, ``w`` and their rates, and the safety margin (the
-    safety monitor stops the robot when its disc comes closer than ``safety_margin_m`` to a wall)."""
+    """The unicycle base: disc radius, limits on ``v``, ``w`` and their rates, the safety margin (the
+    safety monitor stops the robot when its disc comes closer than ``safety_margin_m`` to a wall), and the drive
+    wheels' track width ``b`` (a differential drive: the base's ``(v, w)`` are its wheels' mean speed and their
+    difference over ``b``)."""
 
     radius_m: float
     max_speed_m_s: float
@@ -28,6 +31,12 @@ class BaseConfig:
     max_turn_rate_rad_s: float
     max_turn_accel_rad_s2: float
     safety_margin_m: float = 0.05
+    track_width_m: float = 0.3
+
+    @property
+    def half_track_m(self) -> float:
+        """Half the distance between the drive wheels' contact points (m): a wheel's speed is ``v +- w b / 2``."""
+        return 0.5 * self.track_width_m
 
     @property
     def clearance_m(self) -> float:
@@ -170,7 +179,9 @@ def perception_config(sensor: str, camera_height_m: float, fiducial_above_camera
 
 @dataclass(frozen=True)
 class RobotConfig:
-    """The whole robot. ``source`` names where it came from (a file, or ``"default"``)."""
+    """The whole robot. ``source`` names where it came from (a file, or ``"default"``); ``errors``: how the real
+    robot differs from this model of it (:class:`~vgnav.robot.errors.ErrorModel`: the simulator's, never read by
+    the robot's own software)."""
 
     base: BaseConfig
     camera: CameraConfig
@@ -179,6 +190,7 @@ class RobotConfig:
     strategies: StrategyConfig
     perception: PerceptionConfig
     source: str = "default"
+    errors: ErrorModel = NO_ERRORS
 
     @property
     def sensor(self) -> str:

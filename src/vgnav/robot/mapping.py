@@ -12,10 +12,11 @@ import math
 from typing import Any, Mapping
 
 from vgnav.errors import ConfigError, brief
+from vgnav.robot.errors_mapping import error_model_from_mapping, error_model_to_mapping
 from vgnav.robot.config import (SENSORS, STRATEGIES, BaseConfig, CameraConfig, PanConfig, RobotConfig, StrategyConfig, TiltConfig, perception_config)
 from vgnav.vision.camera import CameraIntrinsics
 
-__all__ = ["BOUNDS", "robot_config_from_mapping", "robot_config_to_mapping"]
+__all__ = ["BOUNDS", "robot_config_from_mapping", "robot_config_to_mapping", "place_robot_mapping"]
 
 _UNITS = {
     # kind: {suffix: factor to SI}
@@ -40,6 +41,7 @@ _SCHEMA: dict[str, list[tuple[str, str]]] = {
         ("max_turn_rate", "rate"),
         ("max_turn_accel", "ang_accel"),
         ("safety_margin", "m"),
+        ("track_width", "m"),
     ],
     "camera": [
         ("width", "px"),
@@ -86,7 +88,7 @@ _DEG = math.pi / 180.0
 BOUNDS: dict[tuple[str, str], tuple[float, float]] = {
     ("base", "radius"): (0.05, 1.0), ("base", "max_speed"): (0.01, 5.0), ("base", "max_accel"): (0.01, 20.0),
     ("base", "max_turn_rate"): (0.01, 20.0), ("base", "max_turn_accel"): (0.01, 100.0),
-    ("base", "safety_margin"): (0.0, 0.5),
+    ("base", "safety_margin"): (0.0, 0.5), ("base", "track_width"): (0.02, 2.0),
     ("camera", "width"): (16, 8192), ("camera", "height"): (16, 8192), ("camera", "hfov"): (1 * _DEG, 179 * _DEG),
     ("camera", "fx"): (1.0, 1e5), ("camera", "fy"): (1.0, 1e5), ("camera", "cx"): (0.0, 8192.0),
     ("camera", "cy"): (0.0, 8192.0), ("camera", "frame_rate"): (1.0, 1000.0), ("camera", "offset"): (-2.0, 2.0),
@@ -206,6 +208,10 @@ def robot_config_from_mapping(
     default) fills the keys ``data`` leaves out. Raises
     :class:`~vgnav.errors.ConfigError` naming ``source`` and the key.
     """
+    errors = error_model_from_mapping(data.get("errors") if isinstance(data, Mapping) else None, source,
+                                      error_model_from_mapping((defaults or {}).get("errors"), source))
+    if isinstance(data, Mapping):
+        data = {k: v for k, v in data.items() if k != "errors"}
     perception, resolved = _resolved_sections(data, source, defaults)
     b, c, p, t, st = (resolved[k] for k in ("base", "camera", "pan", "tilt", "strategies"))
     _check_base_and_camera(b, c, p, source)
@@ -217,7 +223,7 @@ def robot_config_from_mapping(
                           f"(1/{c['frame_rate']:g} s) must stay below 1: the discrete pan loop overshoots beyond", source)
     return RobotConfig(
         base=BaseConfig(b["radius"], b["max_speed"], b["max_accel"], b["max_turn_rate"], b["max_turn_accel"],
-                        b["safety_margin"]),
+                        b["safety_margin"], b["track_width"]),
         camera=CameraConfig(intr, c["frame_rate"], c["offset"], c["max_range"]),
         pan=PanConfig(p["min"], p["max"], p["max_rate"]),
         tilt=TiltConfig(t["wall_following"], t["door_servoing"]),
@@ -225,6 +231,7 @@ def robot_config_from_mapping(
         perception=perception_config(perception["sensor"], c["offset"][2], perception["fiducial_above_camera"],
                                      perception["post_foot_height"], source),
         source=source or "default",
+        errors=errors,
     )
 
 
@@ -244,7 +251,7 @@ def _resolved_sections(data: Any, source: str | None, defaults: Mapping[str, Map
     data = {k: v for k, v in data.items() if k != "perception"}
     for key in data:
         if key not in _SCHEMA:
-            raise ConfigError(f"{key}: unknown section (allowed: {', '.join([*_SCHEMA, 'perception'])})", source)
+            raise ConfigError(f"{key}: unknown section (allowed: {', '.join([*_SCHEMA, 'perception', 'errors'])})", source)
     checked = {name: _check_section(name, data[name] if data[name] is not None else {}, source) for name in data}
     merged = _merge(defaults or {}, checked)
     resolved: dict[str, dict[str, Any]] = {}
@@ -262,6 +269,9 @@ def _check_base_and_camera(b: dict, c: dict, p: dict, source: str | None) -> Non
     """Refuse a base, camera or pan section (SI values by stem) whose rates, limits or range are not positive, a
     negative safety margin, or a camera whose optical centre is not above the floor (``offset`` dz > 0 m)."""
     _positive(b, "base", ("radius", "max_speed", "max_accel", "max_turn_rate", "max_turn_accel"), source)
+    if not b["track_width"] <= 2 * b["radius"]:
+        raise ConfigError(f"base.track_width_m: the wheels must lie within the disc (at most 2 x radius_m = "
+                          f"{2 * b['radius']:g}), got {b['track_width']:g}", source)
     if b["safety_margin"] < 0:
         raise ConfigError(f"base.safety_margin_m: must not be negative, got {b['safety_margin']:g}", source)
     _positive(c, "camera", ("frame_rate", "max_range"), source)
@@ -385,6 +395,7 @@ def robot_config_to_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
             "max_turn_rate_rad_s": cfg.base.max_turn_rate_rad_s,
             "max_turn_accel_rad_s2": cfg.base.max_turn_accel_rad_s2,
             "safety_margin_m": cfg.base.safety_margin_m,
+            "track_width_m": cfg.base.track_width_m,
         },
         "camera": {
             "width_px": K.width_px,
@@ -401,4 +412,14 @@ def robot_config_to_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
         "tilt": {f"{s}_deg": deg(cfg.tilt_rad(s)) for s in STRATEGIES},
         "strategies": _strategies_to_mapping(cfg.strategies),
         **perception,
+        **({} if cfg.errors.is_none else {"errors": error_model_to_mapping(cfg.errors)}),
     }
+
+
+def place_robot_mapping(cfg: RobotConfig) -> dict[str, dict[str, Any]]:
+    """What of the robot its places follow from, in file form (:func:`robot_config_to_mapping` without the wheels'
+    track width and the simulator's ``errors``): what a place graph records of the robot it was built for."""
+    out = robot_config_to_mapping(cfg)
+    out.pop("errors", None)
+    out["base"] = {k: v for k, v in out["base"].items() if k != "track_width_m"}
+    return out

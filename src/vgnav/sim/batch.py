@@ -29,7 +29,9 @@ import numpy as np
 
 from vgnav.interfaces import Reason, Status
 from vgnav.sim.batch_kernel import OUTCOME, SCENE, TIMEOUT, TOO_CLOSE, episode
-from vgnav.sim.robot import limits_of
+from vgnav.sim.robot import NO_SILLS, limits_of
+from vgnav.sim.run_errors import NO_RUN_ERRORS
+from vgnav.sim.wheels import DRAW_L, DRAW_R, ENC_THETA, ENC_X, ENC_Y, WHEEL_STATE
 from vgnav.interfaces.motion import PROPRIOCEPTION
 from vgnav.strategies import wall_records
 from vgnav.strategies.wall_records import LINE, REASON_OF, STATUS_OF, STEP, new_state
@@ -69,13 +71,14 @@ class BatchResult:
 
 def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, noise_px: float = 0.0, seed: int = 0,
                              max_time_s: float = 180.0, record: bool = False, sensor=None,
-                             first_episode: int = 0) -> BatchResult:
+                             first_episode: int = 0, errors=None) -> BatchResult:
     """Follow ``wall_id`` of ``world`` from each start ``(x, y, theta_rad)`` (N, 3), as N single runs would
     (module docstring). ``params``: the strategy's (default the robot's); ``noise_px``: the pixel noise's sigma;
     ``sensor``: a :class:`~vgnav.sim.geometric_sensor.GeometricSensor` whose geometry to use (default the robot's, as
     :func:`~vgnav.sim.sensors.make_sensor` makes it); ``record``: keep each trajectory; ``first_episode``: the
     index of the first start among a study's episodes (its noise seed, :func:`episode_seed`), for a study run in
-    chunks."""
+    chunks; ``errors``: the episodes' :class:`~vgnav.sim.run_errors.RunErrors`, one per start (default none): their
+    wheels and the true camera's offsets and intrinsics (the batch takes the exact proximity: no sonar)."""
     from vgnav.sim.geometric_sensor import GeometricSensor, check_noise
     from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
 
@@ -91,12 +94,16 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
     outcomes = np.zeros(n, OUTCOME).view(np.recarray)
     trajectories = [] if record else None
     plan = strategy.search_plan
+    errors = [NO_RUN_ERRORS] * n if errors is None else list(errors)
+    if len(errors) != n or any(e.model.proximity != "exact" for e in errors):
+        raise ValueError("the batch takes one RunErrors per start, with the exact proximity")
     for i, start in enumerate(starts):
         rows = np.empty((scene.max_ticks + 2, 5)) if record else np.empty((0, 5))
         rng = np.random.default_rng(episode_seed(seed, first_episode + i))
         records = (strategy.constants, new_state(), plan.state.copy(), plan.params_record)
-        episode(records, scene, world.obstacle_edges, world.boundary_edges, tuple(float(v) for v in start),
-                float(noise_px), rng, rows, scratch, outcomes[i])
+        episode(records, _true_camera(scene, errors[i], sensor.intrinsics), world.obstacle_edges,
+                world.boundary_edges, tuple(float(v) for v in start), float(noise_px), rng, rows, scratch,
+                outcomes[i], _wheels(errors[i], robot, start))
         if record:
             trajectories.append(rows[:outcomes[i].rows].copy())
     status = [STATUS_OF[c] for c in outcomes.status]
@@ -105,6 +112,31 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
     final = np.column_stack([outcomes.x_m, outcomes.y_m, outcomes.theta_rad])
     return BatchResult(status, reasons, outcomes.steps.copy(), final, outcomes.travel_m.copy(),
                        outcomes.min_clearance_m.copy(), outcomes.contacts.copy(), trajectories)
+
+
+def _wheels(errors, robot, start) -> tuple:
+    """An episode's wheels as :func:`~vgnav.sim.robot_kernel.base_step` takes them (the single run's,
+    :class:`~vgnav.sim.robot.SimulatedRobot`): the motion record, the encoders at ``start``, no sills, the
+    generators."""
+    enc = np.zeros(WHEEL_STATE)
+    enc[[ENC_X, ENC_Y, ENC_THETA]] = [float(v) for v in start]
+    enc[[DRAW_R, DRAW_L]] = np.nan
+    return (errors.motion_record(robot.base), enc, NO_SILLS,
+            *(errors.generator(s) for s in ("wheel_right", "wheel_left", "sills")))
+
+
+def _true_camera(scene, errors, K):
+    """``scene`` with the true camera of an episode whose calibration errs by ``errors`` (its tilt, height and pan
+    zero, its intrinsics ``K`` erring: :meth:`~vgnav.sim.run_errors.RunErrors.true_intrinsics`)."""
+    if errors.is_none:
+        return scene
+    sc = scene.copy()
+    T = errors.true_intrinsics(K)
+    sc.bounds, sc.fx_px, sc.fy_px, sc.cx_px, sc.cy_px = T.normalized_bounds, T.fx_px, T.fy_px, T.cx_px, T.cy_px
+    sc.tilt_rad = float(scene.tilt_rad) + errors.tilt_rad
+    sc.offset_m = [scene.offset_m[0], scene.offset_m[1], scene.offset_m[2] + errors.height_m]
+    sc.pan_offset_rad = errors.pan_rad
+    return sc
 
 
 def _scene(world, robot, wall_id: str, sensor, tilt_rad: float, max_time_s: float):

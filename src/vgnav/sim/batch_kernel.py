@@ -2,7 +2,7 @@
 
 Each tick as the one closed loop of a single run (:func:`~vgnav.processes.loop.run_process` on the simulated body:
 :mod:`vgnav.sim.body`): the true state recorded, the disc's clearance logged and the safety monitor's stop
-(``too_close``), the camera's frame of the attended wall, the proprioception, the strategy's tick, then the command
+(``too_close``), the camera's frame of the attended wall, the proprioception (from the encoders), the strategy's tick, then the command
 held by the safety monitor (:mod:`vgnav.sim.safety`, compiled) and applied for a frame. Its arguments are records (numpy structured scalars, their fields by name): the strategy's (its constants, state,
 search plan and search parameters: :mod:`vgnav.strategies.wall_records`), the :data:`SCENE` (the attended wall, the
 camera, the robot's disc and limits), the obstacles' edges, the start, the noise, and the :data:`OUTCOME` it fills.
@@ -24,6 +24,7 @@ from vgnav.sim.safety import HOLD_MAX_S
 from vgnav.sim.safety_kernel import braking_reach, held, probe_point
 from vgnav.strategies.wall_following_kernel import wall_following_tick
 from vgnav.strategies.wall_records import StepStatus
+from vgnav.sim.wheels import ENC_THETA, ENC_X, ENC_Y
 
 __all__ = ["SCENE", "OUTCOME", "TIMEOUT", "TOO_CLOSE", "episode"]
 
@@ -37,7 +38,7 @@ SCENE = np.dtype([
     # the camera: the image's normalized bounds, the intrinsics, its range, the sight's occlusion sampling
     ("bounds", "f8", (4,)), ("fx_px", "f8"), ("fy_px", "f8"), ("cx_px", "f8"), ("cy_px", "f8"),
     ("max_range_m", "f8"), ("occlusion_step_m", "f8"), ("refine_tol_m", "f8"),
-    ("tilt_rad", "f8"), ("offset_m", "f8", (3,)),
+    ("tilt_rad", "f8"), ("offset_m", "f8", (3,)), ("pan_offset_rad", "f8"),  # the true camera's tilt, offset, pan zero
     # the robot
     ("radius_m", "f8"), ("limits", LIMITS), ("frame_period_s", "f8"), ("max_ticks", "i8"),
     ("safety_margin_m", "f8"),           # the safety monitor's margin
@@ -64,7 +65,7 @@ def _clearance(x, y, edges, boundary, radius):
 def _camera_frames(scene, x, y, theta, pan, wTc, cTw):
     """``wTc`` and its inverse ``cTw`` (written in place) of the camera at the base pose and pan."""
     o = scene.offset_m
-    camera_pose_into(wTc, x, y, theta, pan, scene.tilt_rad, o[0], o[1], o[2])
+    camera_pose_into(wTc, x, y, theta, pan + scene.pan_offset_rad, scene.tilt_rad, o[0], o[1], o[2])
     for i in range(3):
         for j in range(3):
             cTw[i, j] = wTc[j, i]
@@ -121,12 +122,15 @@ def _held_speed(scene, edges, boundary, x, y, theta, v_now, v_cmd, w_cmd, cleara
 
 
 @njit(cache=True)
-def episode(strategy, scene, edges, boundary, start, sigma, rng, rows, scratch, outcome):
+def episode(strategy, scene, edges, boundary, start, sigma, rng, rows, scratch, outcome, wheels):
     """One episode to its end (the single run's loop, module docstring) from ``start = (x, y, theta)``:
     ``strategy`` the records ``(constants, state, plan, search)``, ``scratch`` the records ``(line, proprio,
-    step)`` it writes each tick, ``rows`` (max_ticks + 2, 5) filled when it has rows, ``outcome`` filled."""
+    step)`` it writes each tick, ``rows`` (max_ticks + 2, 5) filled when it has rows, ``outcome`` filled;
+    ``wheels`` the run's wheels as :func:`~vgnav.sim.robot_kernel.base_step` takes them: ``(motion, encoders,
+    sills, rng_right, rng_left, rng_sills)``, the encoders starting at ``start``."""
     P, S, plan, search = strategy
     line, pro, out = scratch
+    motion, enc, sills, rng_r, rng_l, rng_sill = wheels
     dt = scene.frame_period_s
     x, y, theta = start
     x0, y0, th0 = x, y, theta
@@ -148,9 +152,9 @@ def episode(strategy, scene, edges, boundary, start, sigma, rng, rows, scratch, 
         _camera_frames(scene, x, y, theta, pan, wTc, cTw)
         _see_wall(scene, edges, wTc, cTw, sigma, rng, line)
         # proprioception: odometry from the start, the pan encoder, the applied speeds
-        pro.odom_x_m, pro.odom_y_m = odometry(x0, y0, th0, x, y)
-        pro.t_s, pro.odom_theta_rad, pro.pan_rad, pro.v_m_s, pro.w_rad_s, pro.travel_m = t, theta - th0, pan, v, w, \
-            travel
+        pro.odom_x_m, pro.odom_y_m = odometry(x0, y0, th0, enc[ENC_X], enc[ENC_Y])  # the encoders'
+        pro.t_s, pro.odom_theta_rad, pro.pan_rad, pro.v_m_s, pro.w_rad_s, pro.travel_m = t, enc[ENC_THETA] - th0, \
+            pan, v, w, travel
         wall_following_tick(P, S, plan, search, pro, pro, line, False, out)
         if out.status != StepStatus.RUNNING:
             outcome.status, outcome.reason = out.status, out.reason
@@ -162,7 +166,7 @@ def episode(strategy, scene, edges, boundary, start, sigma, rng, rows, scratch, 
             outcome.reason = TOO_CLOSE
             break
         x, y, theta, pan, _, v, w = base_step(x, y, theta, pan, v, w, v_held, out.w_rad_s, out.pan_rate_rad_s,
-                                              scene.limits, dt)
+                                              scene.limits, dt, motion, enc, sills, rng_r, rng_l, rng_sill)
         t += dt
         travel += abs(v) * dt
     else:

@@ -98,12 +98,13 @@ class GeometricSensor:
                             self.wall_inset_m, self.refine_tol_m)
 
     @classmethod
-    def for_robot(cls, world, robot, noise_px: float = 0.0, seed=0) -> "GeometricSensor":
-        """The sensor of ``robot``'s camera (its intrinsics and range) in ``world``, with Gaussian pixel
-        noise of ``noise_px`` (sigma, px) drawn from a generator seeded with ``seed`` (an int or a sequence
-        of ints, as :func:`numpy.random.default_rng` takes), both checked by :func:`check_noise`."""
+    def for_robot(cls, world, robot, noise_px: float = 0.0, seed=0, true_intrinsics=None) -> "GeometricSensor":
+        """The sensor of ``robot``'s camera (its intrinsics, or the true camera's ``true_intrinsics`` when its
+        calibration errs, and its range) in ``world``, with Gaussian pixel noise of ``noise_px`` (sigma, px) drawn
+        from a generator seeded with ``seed`` (an int or a sequence of ints, as :func:`numpy.random.default_rng`
+        takes), both checked by :func:`check_noise`."""
         check_noise(noise_px, seed)
-        return cls(world, robot.camera.intrinsics, robot.camera.max_range_m, SensorNoise(pixel_sigma_px=float(noise_px)),
+        return cls(world, true_intrinsics or robot.camera.intrinsics, robot.camera.max_range_m, SensorNoise(pixel_sigma_px=float(noise_px)),
                    np.random.default_rng(seed))
 
     def observe(self, t_s: float, wTc: np.ndarray, attend=None) -> Measurement | None:

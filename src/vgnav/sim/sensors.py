@@ -71,14 +71,15 @@ class SimulatedCamera:
 
 
 def rendered_recognition(world, robot, noise_px: float = 0.0, seed=0, options: RenderOptions | None = None,
-                         robot_map: LandmarkMap | None = None) -> SimulatedCamera:
+                         robot_map: LandmarkMap | None = None, true_intrinsics=None) -> SimulatedCamera:
     """The rendered camera of ``robot`` in ``world`` and the robot's recognition on ``robot_map`` (default: the map
     of the world's floor plan and landmarks, the doorways' posts where the robot's perception sees them); the image
-    noise and the recognition's pixel noise ``noise_px`` drawn from one generator seeded ``seed``."""
+    noise and the recognition's pixel noise ``noise_px`` drawn from one generator seeded ``seed``. The camera images
+    through ``true_intrinsics`` (default the robot's calibrated ones, which its recognition thinks with)."""
     check_noise(noise_px, seed)
     rng = np.random.default_rng(seed)
     K = robot.camera.intrinsics
-    model = RenderedSensor(world, K, options or DEFAULT_RENDER, rng)
+    model = RenderedSensor(world, true_intrinsics or K, options or DEFAULT_RENDER, rng)
     if robot_map is None:
         robot_map = LandmarkMap.for_robot(world.plan, robot, world.landmarks)
     recognition = Recognition(robot_map, K, robot.camera.max_range_m, noise_px=float(noise_px), rng=rng)
@@ -86,15 +87,17 @@ def rendered_recognition(world, robot, noise_px: float = 0.0, seed=0, options: R
 
 
 def make_sensor(world, robot, noise_px: float = 0.0, seed=0, fault=None, observer=None, sensor: str | None = None,
-                robot_map: LandmarkMap | None = None) -> SimulatedCamera:
+                robot_map: LandmarkMap | None = None, true_intrinsics=None) -> SimulatedCamera:
     """``robot``'s camera in ``world`` (``sensor``, default the robot's: ``geometric``, a
     :class:`~vgnav.sim.geometric_sensor.GeometricSensor`; ``rendered``, a
     :class:`~vgnav.sim.rendered_sensor.RenderedSensor` and the robot's recognition, :func:`rendered_recognition`,
-    which calls ``observer(t_s, image, measurement)`` each frame); ``fault`` wraps the camera."""
+    which calls ``observer(t_s, image, measurement)`` each frame); ``fault`` wraps the camera. It images through
+    ``true_intrinsics`` (default the robot's: a camera as calibrated)."""
     if _kind(robot, sensor) == "geometric":
-        made = SimulatedCamera(GeometricSensor.for_robot(world, robot, noise_px, seed))
+        made = SimulatedCamera(GeometricSensor.for_robot(world, robot, noise_px, seed, true_intrinsics))
     else:
-        made = rendered_recognition(world, robot, noise_px, seed, robot_map=robot_map)
+        made = rendered_recognition(world, robot, noise_px, seed, robot_map=robot_map,
+                                    true_intrinsics=true_intrinsics)
         made.observer = observer
     if fault is not None:
         made.model = fault(made.model)

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Iterable
 
 import networkx as nx
+import numpy as np
 
 from vgnav.errors import ArgumentError
 from vgnav.floorplan import FloorPlan, load_floor_plan
@@ -28,13 +29,14 @@ from vgnav.perception.camera_models import robot_for_sensor
 from vgnav.perception.landmark_map import LandmarkMap
 from vgnav.places.build import PlaceModel, build_place_model
 from vgnav.places.planning import plan_route
-from vgnav.robot import RobotConfig
+from vgnav.robot import ErrorModel, RobotConfig
 from vgnav.sim.geometric_sensor import check_noise
 from vgnav.sim.navigation import NavigationResult, navigate
+from vgnav.sim.run_errors import NO_RUN_ERRORS, RunErrors, draw_run_errors
 from vgnav.sim.sensors import SimulatedCamera, make_sensor
 from vgnav.sim.world import World
 
-__all__ = ["NavigationSetup", "navigation_setup"]
+__all__ = ["NavigationSetup", "navigation_setup", "true_world", "error_seed"]
 
 
 @dataclass
@@ -43,7 +45,8 @@ class NavigationSetup:
     ``plan`` and ``landmarks``), run with ``sensor`` in ``world`` (the simulated truth, today of the same plan).
 
     ``model`` is the place model when the graph was built here (None when it was loaded from
-    ``graph_source``)."""
+    ``graph_source``); ``errors`` the run's drawn errors (:class:`~vgnav.sim.run_errors.RunErrors`: the world built
+    from the true floor plan they give, the camera imaging through the true camera, the robot's wheels)."""
 
     robot: RobotConfig
     plan: FloorPlan
@@ -54,12 +57,13 @@ class NavigationSetup:
     robot_map: LandmarkMap
     model: PlaceModel | None = None
     graph_source: str | None = None
+    errors: RunErrors = NO_RUN_ERRORS
 
     def navigate(self, start, goal: str, params: NavigationParams | None = None, progress=None) -> NavigationResult:
         """Plan from ``start = (x_m, y_m, theta_rad)`` to ``goal`` (a landmark id, a place id, ``X,Y`` or
         ``X,Y,THETA_DEG``) and run it (:func:`~vgnav.sim.navigation.navigate`)."""
         return navigate(self.graph, self.world, self.robot, _start_pose(start), goal, self.sensor, params,
-                        progress=progress, robot_map=self.robot_map)
+                        progress=progress, robot_map=self.robot_map, errors=self.errors)
 
     def plot(self, result: NavigationResult, path, goal_xy=None, title: str | None = None) -> None:
         """Draw the floor, the places, the plans and the executed path with view cones to ``path`` (.png, .pdf,
@@ -98,7 +102,7 @@ def _start_pose(start) -> tuple[float, float, float]:
 def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: RobotConfig | None = None, *,
                      graph: nx.DiGraph | str | Path | None = None, blocked_doors: Iterable[str] = (),
                      noise_px: float = 0.0, seed=0, build_progress=None, graph_source: str | None = None,
-                     sensor: str | None = None) -> NavigationSetup:
+                     sensor: str | None = None, errors: ErrorModel | None = None, keep_free=()) -> NavigationSetup:
     """Everything a navigation needs for ``robot`` (default: the packaged robot) on ``floor_plan`` (a
     :class:`~vgnav.floorplan.FloorPlan`, a map file or ``"default"``).
 
@@ -113,6 +117,9 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
     rendered and detected, landmarks recognised without ids); default the robot's own. A rendered robot
     tilts its camera for door servoing (:func:`~vgnav.perception.camera_models.robot_for_sensor`), so its places
     and graph are its own.
+    ``errors``: how the real robot and world differ from the robot's model (default the robot's own ``errors``,
+    :class:`~vgnav.robot.errors.ErrorModel`), drawn for the run from ``seed`` (:func:`error_seed`); ``keep_free``:
+    points ``(x, y)`` no unmapped obstacle of the true world covers (the run's start and goal).
     """
     check_noise(noise_px, seed)  # before the places build
     robot = robot or default_robot_config()
@@ -135,6 +142,35 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
                                 None if plan is None else (plan.source or str(floor_plan)))
         landmarks = extract_landmarks(plan, ExtractionParams.for_robot(robot))
     robot_map = LandmarkMap.for_robot(plan, robot, landmarks)
-    world = World.for_robot(plan, robot, landmarks, blocked_doors)
-    camera = make_sensor(world, robot, noise_px, seed, robot_map=robot_map)
-    return NavigationSetup(robot, plan, landmarks, G, world, camera, robot_map, model, graph_source)
+    drawn = draw_run_errors(robot.errors if errors is None else errors, error_seed(seed))
+    world = true_world(plan, landmarks, robot, drawn, blocked_doors, keep_free)
+    true_k = drawn.true_intrinsics(robot.camera.intrinsics)
+    camera = make_sensor(world, robot, noise_px, seed, robot_map=robot_map,
+                         true_intrinsics=None if true_k is robot.camera.intrinsics else true_k)
+    return NavigationSetup(robot, plan, landmarks, G, world, camera, robot_map, model, graph_source, drawn)
+
+
+ERRORS_STREAM = 32
+"""The errors' draw is seeded by the run's seed and this (the seed's sensor noise stays as it was)."""
+
+
+def error_seed(seed) -> list[int]:
+    """The entropy of a run's errors (:func:`~vgnav.sim.run_errors.draw_run_errors`) for the run seeded ``seed`` (an
+    int or a sequence of ints)."""
+    return [*(np.atleast_1d(np.asarray(seed, dtype=np.int64)).tolist()), ERRORS_STREAM]
+
+
+def true_world(plan: FloorPlan, landmarks: Landmarks, robot: RobotConfig, errors: RunErrors,
+               blocked_doors: Iterable[str] = (), keep_free=()) -> World:
+    """The world a run's robot truly moves in: the map's floor plan, or with the run's map errors the true floor
+    plan drawn from it (:func:`~vgnav.sim.true_plan.true_floor_plan`: walls displaced, posts offset, obstacles the
+    map does not have, never on the ``keep_free`` points), the map's landmarks moved onto it (their ids kept:
+    :func:`~vgnav.sim.true_plan.true_landmarks`)."""
+    m = errors.model
+    if m.walls_m == 0.0 and m.posts_m == 0.0 and m.obstacles_per_100m2 == 0.0:
+        return World.for_robot(plan, robot, landmarks, blocked_doors)
+    from vgnav.sim.true_plan import true_floor_plan, true_landmarks
+
+    truth = true_floor_plan(plan, m.walls_m, m.posts_m, m.obstacles_per_100m2, errors.generator("world"),
+                            robot.base.radius_m, keep_free, landmarks)
+    return World.for_robot(truth.plan, robot, true_landmarks(plan, truth.plan, landmarks), blocked_doors)

@@ -3,11 +3,13 @@
 Transducer ``i`` faces outward at the bearing ``phi_i = 2 pi i / 16`` in the robot frame (x forward, y left). Its
 beam is a cone ``SONAR_BEAM_RAD`` wide (25 deg); it hears an echo from ``SONAR_MIN_RANGE_M`` to
 ``SONAR_MAX_RANGE_M`` (0.15 m to 5 m, from the transducer), from a surface met at no more than
-``SONAR_MAX_INCIDENCE_RAD`` (30 deg between the ray and the surface's normal), and reads the nearest echo in its
-cone with a Gaussian error of ``SONAR_NOISE_M`` (1 cm, one sigma); no echo reads ``inf``. The cone is sampled by
-``SONAR_RAYS`` rays (:mod:`vgnav.sim.sonar_kernel` casts them against the world's obstacle pieces,
-:attr:`vgnav.sim.world.World.obstacle_edges`). The ring fires at ``SONAR_RATE_HZ`` (10 Hz): :class:`SonarRing`
-holds its reading between firings.
+``SONAR_MAX_INCIDENCE_RAD`` (30 deg between the ray and the surface's normal: a specular echo), or from a convex
+corner in its cone (an end point of the obstacle pieces: a door post, a pillar's or a table's edge) in sight within
+``SONAR_CORNER_RANGE_M`` (1.5 m: an edge diffracts the pulse back whatever the faces' incidence, but the echo is
+weak, so heard near only), and reads the nearest echo of either kind with a Gaussian error of ``SONAR_NOISE_M``
+(1 cm, one sigma); no echo reads ``inf``. The cone is sampled by ``SONAR_RAYS`` rays (:mod:`vgnav.sim.sonar_kernel`
+casts them against the world's obstacle pieces, :attr:`vgnav.sim.world.World.obstacle_edges`, and states both
+laws). The ring fires at ``SONAR_RATE_HZ`` (10 Hz): :class:`SonarRing` holds its reading between firings.
 
 The sonars are blind nearer than 0.15 m, yet the safety margin is a few cm: the transducers are mounted inset, on a
 ring of radius ``radius_m - SONAR_MIN_RANGE_M`` about the centre, so that a wall touching the disc's edge lies at
@@ -21,10 +23,19 @@ a probe point ``c`` of the robot frame, is estimated as ``min_i |p_i - c| - radi
 ``|p_i|`` exceeds the centre's distance to the point that echoed (at most half a cone off the axis) by at most
 ``(1 - cos(SONAR_BEAM_RAD / 2)) min(ring radius, r_i)``: 2.4 % of the ring's radius (1.2 mm on a 0.2 m disc).
 
-The estimate errs high where the nearest obstacle is a convex corner (a door post, a pillar's edge) seen
-diagonally: its two faces are met beyond 30 deg, so no beam hears it (the law models specular walls only, no
-diffraction at edges); a straight wall is always heard, since the cones (25 deg every 22.5 deg) cover every
-bearing and the one holding the wall's normal meets it at under 12.5 deg.
+A straight wall is always heard: the cones (25 deg every 22.5 deg) cover every bearing and the one holding the
+wall's normal meets it at under 12.5 deg. A convex corner (a door post, a pillar's or a table's edge) seen
+diagonally has both its faces met beyond 30 deg, so no ray echoes from it; its diffraction echo does, from up to
+``SONAR_CORNER_RANGE_M``. Only convex end points echo so (seen from the transducer, the free wedge that holds it
+is wider than a straight angle): a reflex corner's nearest point to the disc lies on a face, which the beam along
+that face's normal hears, and a vertex along a straight wall is no edge.
+
+The cones cover every bearing from the disc's centre, not from the inset transducers: a point at ``D`` from the
+centre, ``a`` off a beam's axis, is ``atan2(D sin a, D cos a - ring radius)`` off it seen from the transducer.
+Between two beams (``a`` = 11.25 deg) that exceeds the half cone for ``D`` under about 0.5 m on a 0.2 m disc: a
+corner that near and that far off both axes is in neither cone (at the disc's edge, for 1 heading in 6), and the
+estimate errs high there, by up to the distance to the next echo (a parallax gap; a straight wall is still heard,
+by the ray along its normal).
 """
 
 from __future__ import annotations
@@ -36,8 +47,8 @@ import numpy as np
 from vgnav.sim.sonar_kernel import clearance_from_echoes, sonar_ranges
 
 __all__ = ["SONAR_COUNT", "SONAR_BEAM_RAD", "SONAR_MIN_RANGE_M", "SONAR_MAX_RANGE_M", "SONAR_NOISE_M",
-           "SONAR_RATE_HZ", "SONAR_MAX_INCIDENCE_RAD", "SONAR_RAYS", "ring_radius_m", "sonar_mounts",
-           "true_ranges", "echo_points", "clearance_from_echoes", "SonarRing"]
+           "SONAR_RATE_HZ", "SONAR_MAX_INCIDENCE_RAD", "SONAR_CORNER_RANGE_M", "SONAR_RAYS", "ring_radius_m",
+           "sonar_mounts", "true_ranges", "echo_points", "clearance_from_echoes", "SonarRing"]
 
 SONAR_COUNT = 16
 SONAR_BEAM_RAD = math.radians(25.0)  # the cone's full width
@@ -46,6 +57,7 @@ SONAR_MAX_RANGE_M = 5.0
 SONAR_NOISE_M = 0.01  # one sigma of the range error
 SONAR_RATE_HZ = 10.0
 SONAR_MAX_INCIDENCE_RAD = math.radians(30.0)  # between the ray and the surface's normal
+SONAR_CORNER_RANGE_M = 1.5  # a corner's diffraction echo is weak: heard from the transducer to this range only
 SONAR_RAYS = 9  # rays across a cone, its edges included
 _CLOCK_SLACK_S = 1e-9  # 0.3 - 0.2 is 0.0999...: a firing due on the frame that reaches it
 
@@ -71,7 +83,8 @@ def true_ranges(x_m: float, y_m: float, theta_rad: float, mounts: np.ndarray, ed
     out = np.empty(len(mounts))
     return sonar_ranges(float(x_m), float(y_m), float(theta_rad), np.ascontiguousarray(mounts, np.float64),
                         np.ascontiguousarray(edges, np.float64).reshape(-1, 4), z, float(noise_m), SONAR_BEAM_RAD,
-                        SONAR_RAYS, SONAR_MAX_INCIDENCE_RAD, SONAR_MIN_RANGE_M, SONAR_MAX_RANGE_M, out)
+                        SONAR_RAYS, SONAR_MAX_INCIDENCE_RAD, SONAR_MIN_RANGE_M, SONAR_MAX_RANGE_M,
+                        SONAR_CORNER_RANGE_M, out)
 
 
 def echo_points(ranges: np.ndarray, mounts: np.ndarray) -> np.ndarray:

@@ -27,7 +27,14 @@ from vgnav.geometry.occlusion_kernel import distance_and_inside
 from vgnav.perception.landmark_map import LandmarkMap, edges_of
 from vgnav.sim.sensors import FIDUCIAL_ABOVE_CAMERA_M, true_post_height_m
 
-__all__ = ["World"]
+__all__ = ["World", "sills_of"]
+
+
+def sills_of(world) -> np.ndarray:
+    """The sills of ``world``'s doorways, rows ``(ax, ay, bx, by)``: the segment between each doorway's posts (where
+    the real base's heading is kicked as it crosses, :func:`~vgnav.sim.robot_kernel.base_step`)."""
+    rows = [(*d.doorway.post_a, *d.doorway.post_b) for d in world.doors]
+    return np.array(rows, float).reshape(-1, 4)
 
 @dataclass
 class World:

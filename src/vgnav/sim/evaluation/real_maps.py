@@ -142,8 +142,8 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
                   m=m) for e, k, m in zip(r.executed, _step_strategies(r.executed, setup.strategies, goal), lengths)]
     odometry = float(sum(s["m"] for s in steps if s["strategy"] == "odometry"))
     path = float(r.path_length_m)
-    record.update(success=error <= SUCCESS_M, final=final, error=error, status=str(getattr(r.status, "value", r.status)),
-                  reason=r.reason, failed_steps=[[s["text"], s["reason"]] for s in steps if s["status"] != "succeeded"],
+    record.update(success=error <= SUCCESS_M, final=final, error=error, status=str(r.judged_status.value),
+                  reason=r.judged_reason, outcome=r.outcome, failed_steps=[[s["text"], s["reason"]] for s in steps if s["status"] != "succeeded"],
                   steps=steps, contacts=int(r.collisions), replans=int(r.replans), path=path,
                   ratio=path / shortest if math.isfinite(shortest) and shortest > 0 else None, odometry_m=odometry,
                   odometry_share=odometry / path if path > 0 else 0.0,

@@ -92,8 +92,8 @@ def run_trial(setup: TrialSetup, i: int, j: int, s: int, g: int, noise_px: float
     t = time.perf_counter()
     r = navigate(model.graph, world, robot, (start[0], start[1], math.radians(start[2])),
                  f"{goal[0]:.3f},{goal[1]:.3f},{goal[2]:.1f}", sensor)
-    return dict(pair=(i, j), start_index=s, goal_index=g, noise=noise_px, start=start, goal=goal, status=r.status,
-                reason=r.reason, contacts=r.collisions, replans=r.replans, error=r.final_position_error_m,
+    return dict(pair=(i, j), start_index=s, goal_index=g, noise=noise_px, start=start, goal=goal, status=r.judged_status,
+                reason=r.judged_reason, outcome=r.outcome, contacts=r.collisions, replans=r.replans, error=r.final_position_error_m,
                 path=r.path_length_m, sim=r.time_s, steps=len(r.executed), wall=time.perf_counter() - t,
                 failed_steps=[[e["text"], e["reason"]] for e in r.executed if e["status"] != "succeeded"])
 
