@@ -8,7 +8,9 @@ import pytest
 from vgnav.floorplan.loaders import load_floor_plan
 from vgnav.sim.batch import episode_seed, run_wall_following_batch
 from vgnav.sim.experiments import wall_following_episode
+from vgnav.robot import ERROR_PRESETS
 from vgnav.sim.robot import RobotState, SimulatedRobot
+from vgnav.sim.run_errors import NO_RUN_ERRORS, draw_run_errors
 from vgnav.sim.scenarios import wall_scenario
 from vgnav.sim.geometric_sensor import GeometricSensor, SensorNoise
 from vgnav.perception.sight_kernel import longest_unoccluded, visible_wall_parts
@@ -18,9 +20,12 @@ from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
 HOME = Path(__file__).parent / "data" / "maps" / "0a1b29dba355df2ab02630133187bfab.json"
 
 
-def single_runs(world, robot, wall_id, starts, params, noise_px, seed, max_time_s=180.0):
+def single_runs(world, robot, wall_id, starts, params, noise_px, seed, max_time_s=180.0, errors=None):
+    errors = errors or [NO_RUN_ERRORS] * len(starts)
     return [wall_following_episode(world, robot, wall_id, start, params,
-                                   GeometricSensor.for_robot(world, robot, noise_px, episode_seed(seed, i)), max_time_s)
+                                   GeometricSensor.for_robot(world, robot, noise_px, episode_seed(seed, i),
+                                                             errors[i].true_intrinsics(robot.camera.intrinsics)),
+                                   max_time_s, errors=errors[i])
             for i, start in enumerate(starts)]
 
 
@@ -52,6 +57,25 @@ def test_a_hundred_noisy_fig4_starts_equal_their_single_runs(fig4, robot):
     other = run_wall_following_batch(fig4.world, robot, fig4.wall_id, starts[:3], params, noise_px=1.0, seed=8,
                                      record=True)
     assert not np.allclose(other.trajectories[0][:50], batch.trajectories[0][:50], atol=1e-6)
+
+
+def test_with_the_wheels_and_the_camera_erring_the_batch_equals_its_single_runs(fig4, robot):
+    """Each episode with its own draw of the rough errors (wheels: scale, drift, track, travel noise, slip; the
+    camera's focal length, principal point, tilt, height and pan offset), the exact proximity: the batch and the
+    single runs agree to 1e-9, and the errors move the runs."""
+    rng = np.random.default_rng(16)
+    starts = np.array([fig4.start_pose(o, h) for h, o in zip(rng.uniform(-90, 0, 30), rng.uniform(-1, 1, 30))])
+    model = ERROR_PRESETS["rough"]
+    from dataclasses import replace
+
+    errors = [draw_run_errors(replace(model, proximity="exact"), [5, i]) for i in range(len(starts))]
+    params = WallFollowingParams.for_robot(robot, distance_m=fig4.distance_m, side=fig4.side)
+    batch = run_wall_following_batch(fig4.world, robot, fig4.wall_id, starts, params, noise_px=1.0, seed=9,
+                                     record=True, errors=errors)
+    assert_same(batch, single_runs(fig4.world, robot, fig4.wall_id, starts, params, 1.0, 9, errors=errors))
+    ideal = run_wall_following_batch(fig4.world, robot, fig4.wall_id, starts, params, noise_px=1.0, seed=9)
+    moved = np.hypot(*(batch.final_pose[:, :2] - ideal.final_pose[:, :2]).T)
+    assert np.median(moved) > 0.01
 
 
 def test_a_home_with_occlusion_and_failures_equals_its_single_runs(robot):

@@ -65,7 +65,7 @@ def run(args) -> int:
         print_json(summary)
     else:
         _print_summary(summary, plot)
-    return 0 if ep.status == "succeeded" else 1
+    return 0 if ep.outcome == "success" else 1
 
 
 def _start(args, cfg, scenario) -> tuple[float, float, float]:
@@ -93,6 +93,8 @@ def _summary(door_run, width_m: float, start, in_place: bool) -> dict:
     return {
         "status": ep.status,
         "reason": ep.reason,
+        "outcome": ep.outcome,
+        "truth": ep.truth,
         "steps": ep.steps,
         "time_s": ep.time_s,
         "width_m": width_m,
@@ -121,6 +123,7 @@ def _print_summary(s: dict, plot) -> None:
           f"(fits up to {s['largest_fitting_visual_angle_deg']:.1f})")
     print(f"  passed: {s['passed']}; closest approach to the door frame {s['min_clearance_m']:.3f} m")
     print(f"  metres per mode: {modes_text(s['mode_distance_m'])}")
+    print(f"  the truth: {s['outcome'].replace('_', ' ')}" + (f" ({s['truth']['reason']})" if s["truth"]["reason"] else ""))
     if not s["start_in_place"]:
         print("  note: the start is outside the doorway's place")
     if plot is not None:

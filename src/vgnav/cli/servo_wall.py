@@ -81,7 +81,7 @@ def _figure4(args, cfg, scenario, stop_before: float, plot) -> int:
         ep, m = r.episode, r.metrics
         runs.append((f"heading {h:g} deg, offset {o:+g} m: {ep.status.value}", ep))
         summaries.append({"heading_deg": h, "offset_m": o, "law": args.law, "status": ep.status, "reason": ep.reason,
-                          **m})
+                          "outcome": ep.outcome, "truth": ep.truth, **m})
     with atomic_output(plot, "--plot") as tmp:
         plot_wall_runs(runs, scenario, cfg, tmp, title="wall following from the paper's Fig. 4 headings"
                        + ("" if args.law == "designed" else f", the {args.law} law"),
@@ -94,7 +94,7 @@ def _figure4(args, cfg, scenario, stop_before: float, plot) -> int:
             print(f"heading {s['heading_deg']:g} deg, offset {s['offset_m']:+g} m: {s['status'].value}, "
                   f"within 2 cm / 1 deg {conv}, stopped at x = {s['stop_x_m']:.3f} m")
         print(f"  picture: {plot}")
-    return 0 if all(s["status"] == "succeeded" for s in summaries) else 1
+    return 0 if all(s["outcome"] == "success" for s in summaries) else 1
 
 
 def _law(args) -> dict:
@@ -123,7 +123,7 @@ def _one_run(args, cfg, scenario, stop_before: float, plot) -> int:
         print_json(summary)
     else:
         _print_summary(summary, plot)
-    return 0 if ep.status == "succeeded" else 1
+    return 0 if ep.outcome == "success" else 1
 
 
 def _summary(wall_run, stop_target_x_m: float) -> dict:
@@ -135,6 +135,8 @@ def _summary(wall_run, stop_target_x_m: float) -> dict:
         "law": wall_run.strategy.params.law,
         "status": ep.status,
         "reason": ep.reason,
+        "outcome": ep.outcome,
+        "truth": ep.truth,
         "steps": ep.steps,
         "time_s": ep.time_s,
         "converged_after_m": m["converged_after_m"],
@@ -163,5 +165,8 @@ def _print_summary(s: dict, plot) -> None:
     print(f"  wall end detected: {s['wall_end_detected']}; stopped at x = {s['stop_x_m']:.3f} m "
           f"(target {s['stop_target_x_m']:.2f} m); closest approach to the wall {s['min_clearance_m']:.3f} m")
     print(f"  metres per mode: {modes_text(s['mode_distance_m'])}")
+    t = s["truth"]
+    print(f"  the truth: {s['outcome'].replace('_', ' ')}, {t['error_m']:.3f} m from the stop point"
+          + (f" ({t['reason']})" if t["reason"] else ""))
     if plot is not None:
         print(f"  picture: {plot}")

@@ -209,7 +209,7 @@ def run_simulated(world, robot: SimulatedRobot, sensor, root, max_time_s: float 
     from vgnav.sim.sensors import SimulatedCamera
 
     camera = sensor if isinstance(sensor, SimulatedCamera) else SimulatedCamera(sensor)
-    belief = OdometryLocalization(robot.start_pose)
+    belief = OdometryLocalization(robot.told_start_pose)
     if camera.perception is not None:
         offset = robot.config.camera.offset_m
         camera.perception.follow(belief, lambda: belief.camera_pose(robot.tilt_rad, offset))

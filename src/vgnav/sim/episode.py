@@ -39,6 +39,8 @@ class Episode:
     contacts: int = 0
     travel_m: float = 0.0
     sessions: dict = field(default_factory=dict)  # the strategies the processes shared, by ("door"|"wall", id)
+    outcome: str | None = None  # the truth's judgement of the robot's verdict (vgnav.sim.verdict), when judged
+    truth: dict | None = None  # the true final pose, its error, whether the landmark's goal was truly reached
 
     @property
     def steps(self) -> int:

@@ -8,11 +8,12 @@ parameters), in the one closed loop with the safety monitor (:func:`~vgnav.sim.e
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from vgnav.errors import ArgumentError
 from vgnav.perception.camera_models import robot_for_sensor
 from vgnav.perception.landmark_map import LandmarkMap
+from vgnav.places.graph import Goal
 from vgnav.robot import RobotConfig
 from vgnav.processes.registry import standard_registry
 from vgnav.sim.episode import Episode, run_task
@@ -20,7 +21,10 @@ from vgnav.sim.evaluate import door_servoing_metrics, wall_following_metrics
 from vgnav.sim.geometric_sensor import check_noise
 from vgnav.sim.robot import RobotState, SimulatedRobot
 from vgnav.sim.scenarios import DoorScenario, WallScenario, door_scenario, wall_scenario
+from vgnav.sim.run_errors import NO_RUN_ERRORS, RunErrors, run_errors_for
 from vgnav.sim.sensors import make_sensor, true_post_height_m
+from vgnav.sim.verdict import outcome_of, truth_of
+from vgnav.sim.world import sills_of
 from vgnav.strategies.door_servoing import DoorServoing
 from vgnav.strategies.wall_following import WallFollowing, WallFollowingParams
 
@@ -105,21 +109,39 @@ def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, 
     params = WallFollowingParams.for_robot(robot, distance_m=sc.distance_m, stop_before_m=stop_before_m, side=sc.side,
                                            law=law, paper_gain_per_s=paper_gain_per_s)
     robot_map = _map_of(sc, robot)
+    errors = run_errors_for(robot, seed)
     ep = wall_following_episode(sc.world, robot, sc.wall_id, (x, y, th), params,
-                                make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=robot_map),
-                                max_time_s, robot_map)
+                                _sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map, errors),
+                                max_time_s, robot_map, errors)
     strategy = ep.sessions[("wall", sc.wall_id)]
+    stop = replace(robot.strategies, wall_distance_m=sc.distance_m, stop_before_m=stop_before_m)
+    _judge(ep, sc.world, sc.wall_id, stop)
     return WallRun(ep, sc, strategy, wall_following_metrics(ep, sc, stop_before_m=stop_before_m))
 
 
+def _sensor(world, robot, noise_px, seed, fault, observer, robot_map, errors):
+    """The camera of a run whose calibration errs by ``errors``: imaging through the true camera."""
+    true_k = errors.true_intrinsics(robot.camera.intrinsics)
+    return make_sensor(world, robot, noise_px, seed, fault, observer, robot_map=robot_map,
+                       true_intrinsics=None if true_k is robot.camera.intrinsics else true_k)
+
+
+def _judge(ep: Episode, world, landmark_id: str, strategies) -> None:
+    """The episode's truth and outcome (:mod:`vgnav.sim.verdict`): a wall's stop point reached, a doorway passed."""
+    truth = truth_of(Goal(landmark_id, node=landmark_id), ep.trajectory, world, None, None, strategies, ep.time_s)
+    ep.truth, ep.outcome = truth, outcome_of(ep.status, truth)
+
+
 def wall_following_episode(world, robot: RobotConfig, wall_id: str, start, params: WallFollowingParams, sensor,
-                           max_time_s: float = 180.0, robot_map: LandmarkMap | None = None) -> Episode:
+                           max_time_s: float = 180.0, robot_map: LandmarkMap | None = None,
+                           errors: RunErrors = NO_RUN_ERRORS) -> Episode:
     """``FollowWall(wall_id, side) : Stop(end)`` from ``start = (x, y, theta_rad)`` in ``world`` with ``sensor``, the
     strategy's ``params`` given (its side the task's), on the robot's map ``robot_map`` (default: the world's plan
-    and landmarks, :func:`_map_of`): the run every wall-following experiment makes (the batch equals it)."""
+    and landmarks, :func:`_map_of`), the robot's wheels and camera erring by ``errors``: the run every
+    wall-following experiment makes (the batch equals it)."""
     robot_map = robot_map or LandmarkMap.for_robot(world.plan, robot, world.landmarks)
     registry = standard_registry(robot, robot_map, make_wall=lambda wall, side: WallFollowing(wall, robot, params))
-    return run_task(world, SimulatedRobot(robot, RobotState(*start)), sensor,
+    return run_task(world, SimulatedRobot(robot, RobotState(*start), errors=errors, sills=sills_of(world)), sensor,
                     f"FollowWall({wall_id}, {params.side}) : Stop(end)", registry, robot.tilt_rad("wall_following"),
                     {wall_id}, max_time_s)
 
@@ -155,10 +177,12 @@ def door_servoing_run(robot: RobotConfig, start, width_m: float = 0.9, noise_px:
     setpoint_m = DoorServoing.on_robot(sc.door_id, width_m, robot).setpoint_distance_m
     registry = standard_registry(robot, robot_map,
                                  make_door=lambda door_id: DoorServoing.on_robot(door_id, width_m, robot))
-    ep = run_task(sc.world, SimulatedRobot(robot, RobotState(*start)),
-                  make_sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map=robot_map),
+    errors = run_errors_for(robot, seed)
+    ep = run_task(sc.world, SimulatedRobot(robot, RobotState(*start), errors=errors, sills=sills_of(sc.world)),
+                  _sensor(sc.world, robot, noise_px, seed, fault, observer, robot_map, errors),
                   f"RelPosition({sc.door_id}, {setpoint_m!r}) : Pass({sc.door_id})", registry,
                   robot.tilt_rad("door_servoing"), {sc.door_id}, max_time_s)
     strategy = ep.sessions.get(("door", sc.door_id)) or DoorServoing.on_robot(sc.door_id, width_m, robot)
     setpoint = (-strategy.setpoint_distance_m, 0.0)
+    _judge(ep, sc.world, sc.door_id, robot.strategies)
     return DoorRun(ep, sc, strategy, door_servoing_metrics(ep, sc, setpoint), setpoint)

@@ -19,7 +19,7 @@ import numpy as np
 from vgnav.robot import NO_ERRORS, ErrorModel
 from vgnav.vision.camera import CameraIntrinsics
 
-__all__ = ["RunErrors", "draw_run_errors", "NO_RUN_ERRORS"]
+__all__ = ["RunErrors", "draw_run_errors", "NO_RUN_ERRORS", "ERRORS_STREAM", "error_seed", "run_errors_for"]
 
 _STREAMS = ("values", "wheel_right", "wheel_left", "sills", "world", "sonar")
 
@@ -126,3 +126,18 @@ def draw_run_errors(model: ErrorModel, seed=0) -> RunErrors:
         focal=m.focal * z[7], cx_px=m.principal_point_px * z[8], cy_px=m.principal_point_px * z[9],
         tilt_rad=m.tilt_rad * z[10], height_m=m.camera_height_m * z[11], pan_rad=m.pan_offset_rad * z[12],
         seeds=children)
+
+
+ERRORS_STREAM = 32
+"""A run's errors are seeded by the run's seed and this (the seed's sensor noise stays as it was)."""
+
+
+def error_seed(seed) -> list[int]:
+    """The entropy of a run's errors (:func:`draw_run_errors`) for the run seeded ``seed`` (an int or a sequence of
+    ints, as the sensor's noise takes it)."""
+    return [*(np.atleast_1d(np.asarray(seed, dtype=np.int64)).tolist()), ERRORS_STREAM]
+
+
+def run_errors_for(robot, seed) -> RunErrors:
+    """The errors of ``robot``'s run seeded ``seed``: its model (``robot.errors``) drawn from :func:`error_seed`."""
+    return draw_run_errors(robot.errors, error_seed(seed))

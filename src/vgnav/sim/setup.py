@@ -16,7 +16,6 @@ from pathlib import Path
 from typing import Iterable
 
 import networkx as nx
-import numpy as np
 
 from vgnav.errors import ArgumentError
 from vgnav.floorplan import FloorPlan, load_floor_plan
@@ -32,11 +31,11 @@ from vgnav.places.planning import plan_route
 from vgnav.robot import ErrorModel, RobotConfig
 from vgnav.sim.geometric_sensor import check_noise
 from vgnav.sim.navigation import NavigationResult, navigate
-from vgnav.sim.run_errors import NO_RUN_ERRORS, RunErrors, draw_run_errors
+from vgnav.sim.run_errors import NO_RUN_ERRORS, RunErrors, draw_run_errors, error_seed
 from vgnav.sim.sensors import SimulatedCamera, make_sensor
 from vgnav.sim.world import World
 
-__all__ = ["NavigationSetup", "navigation_setup", "true_world", "error_seed"]
+__all__ = ["NavigationSetup", "navigation_setup", "true_world"]
 
 
 @dataclass
@@ -148,16 +147,6 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
     camera = make_sensor(world, robot, noise_px, seed, robot_map=robot_map,
                          true_intrinsics=None if true_k is robot.camera.intrinsics else true_k)
     return NavigationSetup(robot, plan, landmarks, G, world, camera, robot_map, model, graph_source, drawn)
-
-
-ERRORS_STREAM = 32
-"""The errors' draw is seeded by the run's seed and this (the seed's sensor noise stays as it was)."""
-
-
-def error_seed(seed) -> list[int]:
-    """The entropy of a run's errors (:func:`~vgnav.sim.run_errors.draw_run_errors`) for the run seeded ``seed`` (an
-    int or a sequence of ints)."""
-    return [*(np.atleast_1d(np.asarray(seed, dtype=np.int64)).tolist()), ERRORS_STREAM]
 
 
 def true_world(plan: FloorPlan, landmarks: Landmarks, robot: RobotConfig, errors: RunErrors,
