@@ -1,5 +1,5 @@
-"""The sonar ring (vgnav.sim.sonar): its readings against walls of known geometry, its inset mounts, its 10 Hz hold,
-its seeded noise and the clearance its echoes give."""
+"""The sonar ring (vgnav.sim.sonar): its readings against walls of known geometry, its convex corners' diffraction
+echoes, its inset mounts, its 10 Hz hold, its seeded noise and the clearance its echoes give."""
 
 import math
 
@@ -9,13 +9,17 @@ import pytest
 from free_points import free_points
 from vgnav.floorplan import FloorPlan
 from vgnav.floorplan.loaders import load_floor_plan
-from vgnav.sim.sonar import (SONAR_BEAM_RAD, SONAR_COUNT, SONAR_MAX_INCIDENCE_RAD, SONAR_MIN_RANGE_M, SONAR_NOISE_M,
-                             SonarRing, clearance_from_echoes, echo_points, ring_radius_m, sonar_mounts, true_ranges)
+from vgnav.sim.sonar import (SONAR_BEAM_RAD, SONAR_CORNER_RANGE_M, SONAR_COUNT, SONAR_MAX_INCIDENCE_RAD,
+                             SONAR_MIN_RANGE_M, SONAR_NOISE_M, SonarRing, clearance_from_echoes, echo_points,
+                             ring_radius_m, sonar_mounts, true_ranges)
 from vgnav.sim.world import World
 
 RADIUS_M = 0.2
 ROOM = World(FloorPlan.from_rings([(0, 0), (8, 0), (8, 6), (0, 6)], name="room"))
 TOL_M = 4 * SONAR_NOISE_M
+OFFICE = World(load_floor_plan("default"))
+PILLAR_CORNER = np.array([4.4, 9.4])  # the office pillar's corner, its free diagonal (1, 1) / sqrt(2)
+DOOR_POST = np.array([3.9, 5.05])  # door D1's post, its free diagonal (-1, 1) / sqrt(2)
 
 
 def wall_through(point, normal_rad, half_length_m=4.0):
@@ -130,20 +134,118 @@ def test_the_clearance_ahead_is_smaller_when_driving_toward_the_wall():
     assert abs(ahead - ROOM.clearance_m(x + 0.5, y, RADIUS_M)) < TOL_M
 
 
-def test_the_estimate_never_much_below_the_true_clearance_in_the_office():
-    """Every echo is a point of a wall (plus noise) put on its beam's axis, at least as far as the point: the
-    estimate is at least the true clearance less the noise; and it is near it where no wall is met only
-    obliquely: most of the office, but for its convex corners seen diagonally (no echo, the estimate too high)."""
-    world = World(load_floor_plan("default"))
+def diagonal_pose(corner, diagonal_deg, distance_m, off_axis_deg=0.0):
+    """The centre ``distance_m`` from ``corner`` along the bearing ``diagonal_deg``, and the heading that puts the
+    corner ``off_axis_deg`` to the left of beam 0's axis (0: facing it)."""
+    d = math.radians(diagonal_deg)
+    x, y = np.asarray(corner, float) + distance_m * np.array([math.cos(d), math.sin(d)])
+    return x, y, d + math.pi - math.radians(off_axis_deg)
+
+
+def cones_holding(x, y, theta, point):
+    """The beams whose cone, seen from their transducer, holds ``point`` within the sonar ranges."""
+    c, s = math.cos(theta), math.sin(theta)
+    beams = []
+    for i, (mx, my, bearing) in enumerate(sonar_mounts(RADIUS_M)):
+        dx, dy = point[0] - (x + c * mx - s * my), point[1] - (y + s * mx + c * my)
+        off = abs((math.atan2(dy, dx) - theta - bearing + math.pi) % (2 * math.pi) - math.pi)
+        if off <= SONAR_BEAM_RAD / 2 and SONAR_MIN_RANGE_M <= math.hypot(dx, dy) <= SONAR_CORNER_RANGE_M:
+            beams.append(i)
+    return beams
+
+
+def test_the_pillar_corner_met_diagonally_at_3_cm_gives_the_clearance():
+    """Both faces at 45 deg, beyond 30 deg from every ray of the beam facing the corner: only its diffraction echo
+    tells the corner (before it, the estimate was 2.1 m too high here)."""
+    x, y, theta = diagonal_pose(PILLAR_CORNER, 45.0, RADIUS_M + 0.03)
+    ring = SonarRing(RADIUS_M, seed=6)
+    r = ring.read(0.0, x, y, theta, OFFICE.obstacle_edges)
+    assert abs(r[0] - (0.03 + SONAR_MIN_RANGE_M)) < TOL_M
+    assert OFFICE.clearance_m(x, y, RADIUS_M) == pytest.approx(0.03)
+    assert abs(ring.clearance_m() - OFFICE.clearance_m(x, y, RADIUS_M)) < 0.05
+
+
+@pytest.mark.parametrize("distance_m, heard", [(1.0, True), (1.5, True), (1.6, False), (2.0, False)])
+def test_a_door_post_met_diagonally_is_heard_within_the_corner_range_only(distance_m, heard):
+    """Door D1's post, the centre ``distance_m`` from it on its free diagonal, beam 0 facing it: its transducer is
+    ``distance_m - ring`` from the post, heard up to SONAR_CORNER_RANGE_M; farther, beam 0 reads only specular
+    echoes (none near: its rays meet the wall's faces at 45 +- 12.5 deg), not the post."""
+    x, y, theta = diagonal_pose(DOOR_POST, 135.0, distance_m)
+    post_range = distance_m - ring_radius_m(RADIUS_M)
+    assert cones_holding(x, y, theta, DOOR_POST) == ([0] if heard else [])
+    assert OFFICE.line_of_sight((x, y), DOOR_POST[None, :]).all()
+    r = true_ranges(x, y, theta, sonar_mounts(RADIUS_M), OFFICE.obstacle_edges)
+    if heard:
+        assert r[0] == pytest.approx(post_range, abs=1e-9)
+    else:
+        assert not r[0] < post_range + 0.5
+
+
+def corner_pieces(kind):
+    """Obstacle pieces (n, 4) with a vertex at (1, 0) on beam 0's axis (the robot at the origin facing +x): a
+    panel's end, a wedge's apex pointing at the robot, a V's apex opening toward it (reflex), a straight wall
+    split there (its faces all met beyond 42.5 deg: no specular echo on beam 0), or the panel's end behind an
+    oblique wall through (0.5, 0)."""
+    v = (1.0, 0.0)
+    if kind == "panel end":
+        return np.array([[*v, 3.0, 0.5]])
+    if kind == "convex wedge":
+        return np.array([[*v, 1.8, 0.5], [*v, 1.8, -0.5]])
+    if kind == "reflex V":
+        return np.array([[*v, 0.2, 0.5], [*v, 0.2, -0.5]])
+    if kind == "split wall":
+        (ax, ay, bx, by), = wall_through(v, math.radians(60.0), 3.0)
+        return np.array([[ax, ay, *v], [*v, bx, by]])
+    return np.vstack([corner_pieces("panel end"), wall_through((0.5, 0.0), math.radians(60.0))])
+
+
+@pytest.mark.parametrize("kind, echoes", [("panel end", True), ("convex wedge", True), ("reflex V", False),
+                                          ("split wall", False), ("behind a wall", False)])
+def test_only_a_convex_end_point_in_sight_echoes(kind, echoes):
+    r = true_ranges(0.0, 0.0, 0.0, sonar_mounts(RADIUS_M), corner_pieces(kind))
+    if echoes:
+        assert r[0] == pytest.approx(1.0 - ring_radius_m(RADIUS_M), abs=1e-12)
+    else:
+        assert np.isinf(r[0])
+
+
+def test_a_corner_near_the_disc_between_two_beams_is_in_the_parallax_gap():
+    """The pillar corner 1 cm from the disc, 11.25 deg off beams 0 and 1 (halfway): seen from the inset
+    transducers it is atan2(D sin a, D cos a - ring) = 14.7 deg off both axes, beyond the half cone, so neither
+    hears it and the estimate errs high (sonar module docstring); facing it, it is heard."""
+    x, y, theta = diagonal_pose(PILLAR_CORNER, 45.0, RADIUS_M + 0.01, off_axis_deg=11.25)
+    assert cones_holding(x, y, theta, PILLAR_CORNER) == []
+    r = true_ranges(x, y, theta, sonar_mounts(RADIUS_M), OFFICE.obstacle_edges)
+    true = OFFICE.clearance_m(x, y, RADIUS_M)
+    assert clearance_from_echoes(echo_points(r, sonar_mounts(RADIUS_M)), 0.0, 0.0, RADIUS_M) - true > 0.1
+    x, y, theta = diagonal_pose(PILLAR_CORNER, 45.0, RADIUS_M + 0.01, off_axis_deg=5.0)
+    r = true_ranges(x, y, theta, sonar_mounts(RADIUS_M), OFFICE.obstacle_edges)
+    assert cones_holding(x, y, theta, PILLAR_CORNER) == [0]
+    assert clearance_from_echoes(echo_points(r, sonar_mounts(RADIUS_M)), 0.0, 0.0, RADIUS_M) - true < 0.01
+
+
+def test_near_the_office_walls_the_estimate_is_never_much_off_but_in_the_parallax_gap():
+    """300 free points of the office with a true clearance under 0.3 m, random headings: every echo is a point of
+    an obstacle (plus noise) put on its beam's axis, at least as far as the point, so the estimate is at least the
+    true clearance less the noise; and it is at most 0.10 m too high, walls and convex corners heard, but where
+    the nearest obstacle point is a corner in no beam's cone (the parallax gap); fewer than 1 % are 5 cm high."""
     rng = np.random.default_rng(5)
     ring = SonarRing(RADIUS_M, rng)
+    ends = OFFICE.obstacle_edges.reshape(-1, 2)
     errors = []
-    for k, (x, y) in enumerate(free_points(world.plan, rng, 300)):
-        true = world.clearance_m(x, y, RADIUS_M)
-        if true < 0:
+    while len(errors) < 300:
+        x, y = free_points(OFFICE.plan, rng, 1)[0]
+        true = OFFICE.clearance_m(x, y, RADIUS_M)
+        if not 0.0 <= true < 0.3:
             continue
-        ring.read(0.1 * k, x, y, rng.uniform(-np.pi, np.pi), world.obstacle_edges)
+        theta = rng.uniform(-np.pi, np.pi)
+        ring.read(0.1 * len(errors), x, y, theta, OFFICE.obstacle_edges)
         errors.append(ring.clearance_m() - true)
+        if errors[-1] > 0.10:
+            gaps = np.hypot(*(ends - (x, y)).T) - RADIUS_M
+            corner = ends[np.argmin(gaps)]
+            assert gaps.min() == pytest.approx(true, abs=1e-9) and cones_holding(x, y, theta, corner) == []
     errors = np.array(errors)
     assert errors.min() > -5 * SONAR_NOISE_M
-    assert np.median(np.abs(errors)) < 0.05
+    assert np.mean(errors > 0.05) < 0.01
+    assert np.median(np.abs(errors)) < 0.02
