@@ -35,7 +35,7 @@ from vgnav.sim.run_errors import NO_RUN_ERRORS, RunErrors, draw_run_errors, erro
 from vgnav.sim.sensors import SimulatedCamera, make_sensor
 from vgnav.sim.world import World
 
-__all__ = ["NavigationSetup", "navigation_setup", "true_world"]
+__all__ = ["NavigationSetup", "navigation_setup", "true_world", "run_world_and_camera"]
 
 
 @dataclass
@@ -142,10 +142,8 @@ def navigation_setup(floor_plan: FloorPlan | str | Path | None = None, robot: Ro
         landmarks = extract_landmarks(plan, ExtractionParams.for_robot(robot))
     robot_map = LandmarkMap.for_robot(plan, robot, landmarks)
     drawn = draw_run_errors(robot.errors if errors is None else errors, error_seed(seed))
-    world = true_world(plan, landmarks, robot, drawn, blocked_doors, keep_free)
-    true_k = drawn.true_intrinsics(robot.camera.intrinsics)
-    camera = make_sensor(world, robot, noise_px, seed, robot_map=robot_map,
-                         true_intrinsics=None if true_k is robot.camera.intrinsics else true_k)
+    world, camera = run_world_and_camera(plan, landmarks, robot, drawn, noise_px, seed, keep_free, robot_map,
+                                         blocked_doors)
     return NavigationSetup(robot, plan, landmarks, G, world, camera, robot_map, model, graph_source, drawn)
 
 
@@ -163,3 +161,16 @@ def true_world(plan: FloorPlan, landmarks: Landmarks, robot: RobotConfig, errors
     truth = true_floor_plan(plan, m.walls_m, m.posts_m, m.obstacles_per_100m2, errors.generator("world"),
                             robot.base.radius_m, keep_free, landmarks)
     return World.for_robot(truth.plan, robot, true_landmarks(plan, truth.plan, landmarks), blocked_doors)
+
+
+def run_world_and_camera(plan: FloorPlan, landmarks: Landmarks, robot: RobotConfig, errors: RunErrors, noise_px, seed,
+                         keep_free=(), robot_map: LandmarkMap | None = None, blocked_doors: Iterable[str] = ()):
+    """``(world, camera)`` of one run on the map ``plan`` (its ``landmarks``) whose errors are ``errors``: the true
+    world (:func:`true_world`) and the robot's camera in it, imaging through the true camera
+    (:func:`~vgnav.sim.sensors.make_sensor`, its noise ``noise_px`` seeded ``seed``), the robot's recognition on
+    ``robot_map``."""
+    world = true_world(plan, landmarks, robot, errors, blocked_doors, keep_free)
+    true_k = errors.true_intrinsics(robot.camera.intrinsics)
+    camera = make_sensor(world, robot, noise_px, seed, robot_map=robot_map,
+                         true_intrinsics=None if true_k is robot.camera.intrinsics else true_k)
+    return world, camera

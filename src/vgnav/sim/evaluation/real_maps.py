@@ -25,8 +25,9 @@ from vgnav.io import default_robot_config
 from vgnav.places.build import build_place_model
 from vgnav.sim.evaluation.pairs import PairSpace, draw_pairs, map_name, pair_space
 from vgnav.sim.navigation import navigate
-from vgnav.sim.sensors import make_sensor
-from vgnav.sim.world import World
+from vgnav.robot import NO_ERRORS, ErrorModel
+from vgnav.sim.run_errors import draw_run_errors, error_seed
+from vgnav.sim.setup import run_world_and_camera
 
 __all__ = ["PAIR_NOISE_PX", "SUCCESS_M", "LAST_STRETCH", "MapSetup", "map_setup", "step_lengths", "run_map_trial",
            "error_record", "failure_kind", "evaluate_map"]
@@ -99,7 +100,7 @@ def _step_strategies(executed: list[dict], strategies: dict, goal_xy) -> list[st
     return out
 
 
-def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
+def run_map_trial(setup: MapSetup, seed: int, index: int, errors: ErrorModel = NO_ERRORS) -> dict:
     """Pair ``index`` of :func:`draw_pairs` for ``(setup's map, seed)``, navigated to the pose goal ``X,Y``
     (:func:`~vgnav.sim.navigation.navigate`, as :func:`run_trial` does) with ``PAIR_NOISE_PX`` of pixel noise where
     ``index`` is odd, none where it is even; the sensor's generator seeded ``[seed, crc32(name), index, 1]``.
@@ -113,20 +114,24 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
     (path / shortest), ``odometry_m`` (driven on odometry-move steps: strategy ``odometry``),
     ``odometry_share`` (of ``path``), ``last_stretch_m`` (driven by the last stretch to the goal), ``plan``
     (the first plan's texts), ``sim`` (simulated s), ``wall`` (s). A plan that cannot be made at the start
-    (the goal unreachable, no place holds the start or the goal) is a failed trial with that reason."""
+    (the goal unreachable, no place holds the start or the goal) is a failed trial with that reason. With
+    ``errors`` the run's are drawn from the sensor's seed (:func:`~vgnav.sim.run_errors.error_seed`); the record adds
+    ``outcome``, the robot's ``verdict`` and the ``truth``."""
     robot, model, name = setup.robot, setup.model, setup.name
     start, goal = draw_pairs(setup.space, name, seed, index + 1)[index]
     noise = PAIR_NOISE_PX if index % 2 else 0.0
     shortest = float(setup.roadmap.lengths_to(np.array(goal), np.array([start[:2]]))[0])
     record = dict(map=name, seed=int(seed), index=int(index), noise=noise, start=start, goal=goal,
                   shortest=shortest if math.isfinite(shortest) else None)
-    world = World.for_robot(setup.plan, robot, model.landmarks)
     # (the trailing 1: numpy's SeedSequence reads [a, b] and [a, b, 0] alike, and the pairs use [seed, crc32])
-    sensor = make_sensor(world, robot, noise, [int(seed), zlib.crc32(name.encode()), int(index), 1])
+    run_seed = [int(seed), zlib.crc32(name.encode()), int(index), 1]
+    drawn = draw_run_errors(errors, error_seed(run_seed))
     t = time.perf_counter()
     try:
+        world, sensor = run_world_and_camera(setup.plan, model.landmarks, robot, drawn, noise, run_seed,
+                                             keep_free=[start[:2], goal[:2]])
         r = navigate(model.graph, world, robot, (start[0], start[1], math.radians(start[2])),
-                     f"{goal[0]:.4f},{goal[1]:.4f}", sensor)
+                     f"{goal[0]:.4f},{goal[1]:.4f}", sensor, errors=drawn)
     except VgnavError as err:  # no plan from the start: nothing ran
         error = float(np.hypot(start[0] - goal[0], start[1] - goal[1]))
         record.update(success=False, final=start[:2], error=error, status="failed", reason=str(err),
@@ -148,7 +153,8 @@ def run_map_trial(setup: MapSetup, seed: int, index: int) -> dict:
                   ratio=path / shortest if math.isfinite(shortest) and shortest > 0 else None, odometry_m=odometry,
                   odometry_share=odometry / path if path > 0 else 0.0,
                   last_stretch_m=float(sum(s["m"] for s in steps if s["strategy"] == LAST_STRETCH)),
-                  plan=list(r.plan), sim=float(r.time_s), wall=wall)
+                  plan=list(r.plan), sim=float(r.time_s), wall=wall, verdict=[str(r.status.value), r.reason],
+                  truth=r.truth)
     record["failure"] = failure_kind(record)
     return record
 

@@ -34,8 +34,9 @@ from vgnav.io import default_robot_config
 from vgnav.places.build import build_place_model
 from vgnav.sim.evaluation.records import success_by
 from vgnav.sim.navigation import navigate
-from vgnav.sim.sensors import make_sensor
-from vgnav.sim.world import World
+from vgnav.robot import NO_ERRORS, ErrorModel
+from vgnav.sim.run_errors import draw_run_errors, error_seed
+from vgnav.sim.setup import run_world_and_camera
 
 __all__ = ["TrialSetup", "trial_setup", "draw_pose", "trial_poses", "run_trial", "trial_or_error", "sweep_cells",
            "sweep_jobs", "sweep_head", "sweep_lines"]
@@ -79,23 +80,28 @@ def trial_poses(setup: TrialSetup, i: int, j: int, s: int, g: int, clearance_m: 
     return start, goal
 
 
-def run_trial(setup: TrialSetup, i: int, j: int, s: int, g: int, noise_px: float, clearance_m: float = 0.5) -> dict:
+def run_trial(setup: TrialSetup, i: int, j: int, s: int, g: int, noise_px: float, clearance_m: float = 0.5,
+              errors: ErrorModel = NO_ERRORS) -> dict:
     """Trial ``(s, g)`` from room ``i`` to room ``j`` with ``noise_px`` of pixel noise (the sensor's generator
     seeded ``(i, j, s, g, 1)``): ``{pair, start_index, goal_index, noise, start, goal, status, reason,
     contacts, replans, error, path, sim, steps, wall, failed_steps}`` (``error`` the final position error,
     m; ``sim`` simulated and ``wall`` wall-clock seconds; ``failed_steps`` each failed strategy's text and
-    reason)."""
+    reason). With ``errors`` the run's are drawn from the same seed (:func:`~vgnav.sim.run_errors.error_seed`), the
+    record adds ``outcome``, the robot's ``verdict`` and the ``truth``."""
     robot, plan, model = setup.robot, setup.plan, setup.model
     start, goal = trial_poses(setup, i, j, s, g, clearance_m)
-    world = World.for_robot(plan, robot, model.landmarks)
-    sensor = make_sensor(world, robot, noise_px, [i, j, s, g, 1])
+    seed = [i, j, s, g, 1]
+    drawn = draw_run_errors(errors, error_seed(seed))
+    world, sensor = run_world_and_camera(plan, model.landmarks, robot, drawn, noise_px, seed,
+                                         keep_free=[start[:2], goal[:2]])
     t = time.perf_counter()
     r = navigate(model.graph, world, robot, (start[0], start[1], math.radians(start[2])),
-                 f"{goal[0]:.3f},{goal[1]:.3f},{goal[2]:.1f}", sensor)
+                 f"{goal[0]:.3f},{goal[1]:.3f},{goal[2]:.1f}", sensor, errors=drawn)
     return dict(pair=(i, j), start_index=s, goal_index=g, noise=noise_px, start=start, goal=goal, status=r.judged_status,
                 reason=r.judged_reason, outcome=r.outcome, contacts=r.collisions, replans=r.replans, error=r.final_position_error_m,
                 path=r.path_length_m, sim=r.time_s, steps=len(r.executed), wall=time.perf_counter() - t,
-                failed_steps=[[e["text"], e["reason"]] for e in r.executed if e["status"] != "succeeded"])
+                failed_steps=[[e["text"], e["reason"]] for e in r.executed if e["status"] != "succeeded"],
+                verdict=[str(r.status.value), r.reason], truth=r.truth)
 
 
 
