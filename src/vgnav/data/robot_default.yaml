@@ -45,6 +45,12 @@ perception:                   # the camera, and what the robot assumes of the la
                               # rendered: a camera's images (landmarks recognised without ids; vgnav run --sensor)
   fiducial_above_camera_m: 0.25  # geometric: a doorway's posts are fiducials this far above the optical centre
   post_foot_height_m: 0.0     # rendered: a doorway's posts are its frame's inner edges, seen where they meet the floor
-# errors:                     # how the real robot differs from this model (the simulator's; vgnav run --errors):
-#   preset: realistic         # none (the ideal robot, the default), realistic (calibrated), rough (uncalibrated);
-#   wheel_scale_fraction: 0.005  # each key below overrides the preset: the standard deviation of a per-run draw
+errors: none                  # how the real robot differs from this model: the simulator's, never the robot's
+                              # (vgnav run/demo/servo --errors overrides it). A preset (none: the ideal robot in
+                              # its own map; realistic: calibrated as a lab calibrates it; rough: uncalibrated), or
+                              # a mapping: preset: NAME, then any of these, each the standard deviation of a
+                              # per-run draw of random sign: wheel_scale_fraction, wheel_drift_deg_m,
+                              # turn_scale_fraction, wheel_noise_k_m (variance k|ds|), slip_fraction, sill_kick_deg,
+                              # start_xy_m, start_heading_deg, focal_fraction, principal_point_px, tilt_deg,
+                              # camera_height_m, pan_offset_deg, walls_m, posts_m; obstacles_per_100m2 (unmapped
+                              # boxes and tables) and proximity: exact | sonar (what the safety monitor reads)
