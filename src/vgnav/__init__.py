@@ -24,7 +24,7 @@ _NAMES = {
     "VgnavError": "errors", "ArgumentError": "errors", "ConfigError": "errors", "MapError": "errors",
     "UnderconstrainedTaskError": "errors",
     "Doorway": "floorplan", "FloorPlan": "floorplan", "load_floor_plan": "floorplan", "extract_landmarks": "floorplan",
-    "RobotConfig": "robot",
+    "RobotConfig": "robot", "ErrorModel": "robot", "ERROR_PRESETS": "robot",
     "default_robot_config": "io", "load_robot_config": "io", "load_place_graph": "io", "save_place_graph": "io",
     "PlaceModel": "places", "build_place_model": "places", "plan_route": "places", "visibility_polygon": "places",
     "parse_expression": "language", "to_text": "language",

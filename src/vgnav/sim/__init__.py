@@ -4,8 +4,10 @@ simulated run.
 The world (the true floor plan extruded, its landmarks, the run-time panels: :mod:`~vgnav.sim.world`), the simulated
 cameras (the geometric oracle, :mod:`~vgnav.sim.geometric_sensor`; the rendered one, :mod:`~vgnav.sim.rendered_sensor`
 with :mod:`~vgnav.sim.render` and its compiled loops) and their factory (:mod:`~vgnav.sim.sensors`), the robot under
-its limits (:mod:`~vgnav.sim.robot`), the body with the safety monitor (:mod:`~vgnav.sim.body`); a navigation run judged
-by the truth (:mod:`~vgnav.sim.navigation`), what it needs in one call (:mod:`~vgnav.sim.setup`), the studies over
+its limits and its real wheels (:mod:`~vgnav.sim.robot`, :mod:`~vgnav.sim.wheels`), the body with the safety monitor
+and its sonars (:mod:`~vgnav.sim.body`, :mod:`~vgnav.sim.sonar`), a run's errors drawn (:mod:`~vgnav.sim.run_errors`)
+and the true floor plan they give (:mod:`~vgnav.sim.true_plan`); a navigation run, its verdict beside the truth
+(:mod:`~vgnav.sim.navigation`, :mod:`~vgnav.sim.verdict`), what it needs in one call (:mod:`~vgnav.sim.setup`), the studies over
 many runs (:mod:`~vgnav.sim.evaluation`: a module per study); a strategy's episode (:mod:`~vgnav.sim.episode`)
 on the paper's set-ups (:mod:`~vgnav.sim.scenarios`, :mod:`~vgnav.sim.experiments`), the wall-following batch
 (:mod:`~vgnav.sim.batch`), a free-flying camera for IBVS (:mod:`~vgnav.sim.free_camera`). The names here load on first
@@ -31,7 +33,9 @@ _NAMES = {
     "FIDUCIAL_ABOVE_CAMERA_M": "sensors", "World": "world",
     "SimulatedBody": "body",
     "NavigationResult": "navigation", "navigate": "navigation",
-    "NavigationSetup": "setup", "navigation_setup": "setup",
+    "NavigationSetup": "setup", "navigation_setup": "setup", "true_world": "setup",
+    "RunErrors": "run_errors", "draw_run_errors": "run_errors", "SonarRing": "sonar", "true_floor_plan": "true_plan",
+    "OUTCOMES": "verdict",
 }
 
 __all__ = sorted(_NAMES)
