@@ -29,9 +29,10 @@ import numpy as np
 
 from vgnav.interfaces import Reason, Status
 from vgnav.sim.batch_kernel import OUTCOME, SCENE, TIMEOUT, TOO_CLOSE, episode
-from vgnav.sim.robot import NO_SILLS, limits_of
+from vgnav.sim.robot import limits_of
 from vgnav.sim.run_errors import NO_RUN_ERRORS
 from vgnav.sim.wheels import DRAW_L, DRAW_R, ENC_THETA, ENC_X, ENC_Y, WHEEL_STATE
+from vgnav.sim.world import sills_of
 from vgnav.interfaces.motion import PROPRIOCEPTION
 from vgnav.strategies import wall_records
 from vgnav.strategies.wall_records import LINE, REASON_OF, STATUS_OF, STEP, new_state
@@ -95,6 +96,7 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
     trajectories = [] if record else None
     plan = strategy.search_plan
     errors = [NO_RUN_ERRORS] * n if errors is None else list(errors)
+    sills = sills_of(world)
     if len(errors) != n or any(e.model.proximity != "exact" for e in errors):
         raise ValueError("the batch takes one RunErrors per start, with the exact proximity")
     for i, start in enumerate(starts):
@@ -103,7 +105,7 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
         records = (strategy.constants, new_state(), plan.state.copy(), plan.params_record)
         episode(records, _true_camera(scene, errors[i], sensor.intrinsics), world.obstacle_edges,
                 world.boundary_edges, tuple(float(v) for v in start), float(noise_px), rng, rows, scratch,
-                outcomes[i], _wheels(errors[i], robot, start))
+                outcomes[i], _wheels(errors[i], robot, start, sills))
         if record:
             trajectories.append(rows[:outcomes[i].rows].copy())
     status = [STATUS_OF[c] for c in outcomes.status]
@@ -114,14 +116,14 @@ def run_wall_following_batch(world, robot, wall_id: str, starts, params=None, no
                        outcomes.min_clearance_m.copy(), outcomes.contacts.copy(), trajectories)
 
 
-def _wheels(errors, robot, start) -> tuple:
+def _wheels(errors, robot, start, sills) -> tuple:
     """An episode's wheels as :func:`~vgnav.sim.robot_kernel.base_step` takes them (the single run's,
-    :class:`~vgnav.sim.robot.SimulatedRobot`): the motion record, the encoders at ``start``, no sills, the
-    generators."""
+    :class:`~vgnav.sim.robot.SimulatedRobot`): the motion record, the encoders at ``start``, the world's ``sills``,
+    the generators."""
     enc = np.zeros(WHEEL_STATE)
     enc[[ENC_X, ENC_Y, ENC_THETA]] = [float(v) for v in start]
     enc[[DRAW_R, DRAW_L]] = np.nan
-    return (errors.motion_record(robot.base), enc, NO_SILLS,
+    return (errors.motion_record(robot.base), enc, sills,
             *(errors.generator(s) for s in ("wheel_right", "wheel_left", "sills")))
 
 
