@@ -209,29 +209,28 @@ def test_only_a_convex_end_point_in_sight_echoes(kind, echoes):
         assert np.isinf(r[0])
 
 
-def test_a_corner_near_the_disc_between_two_beams_is_in_the_parallax_gap():
+def test_a_corner_near_the_disc_between_two_beams_is_heard():
     """The pillar corner 1 cm from the disc, 11.25 deg off beams 0 and 1 (halfway): seen from the inset
-    transducers it is atan2(D sin a, D cos a - ring) = 14.7 deg off both axes, beyond the half cone, so neither
-    hears it and the estimate errs high (sonar module docstring); facing it, it is heard."""
+    transducers it is atan2(D sin a, D cos a - ring) = 14.7 deg off both axes, beyond the half cone (the parallax
+    gap), yet its corner echo is heard, by a beam whose cone holds it seen from the ring's centre (sonar module
+    docstring), and the estimate is within a few centimetres; facing it, it is heard too."""
     x, y, theta = diagonal_pose(PILLAR_CORNER, 45.0, RADIUS_M + 0.01, off_axis_deg=11.25)
     assert cones_holding(x, y, theta, PILLAR_CORNER) == []
     r = true_ranges(x, y, theta, sonar_mounts(RADIUS_M), OFFICE.obstacle_edges)
     true = OFFICE.clearance_m(x, y, RADIUS_M)
-    assert clearance_from_echoes(echo_points(r, sonar_mounts(RADIUS_M)), 0.0, 0.0, RADIUS_M) - true > 0.1
+    assert abs(clearance_from_echoes(echo_points(r, sonar_mounts(RADIUS_M)), 0.0, 0.0, RADIUS_M) - true) < 0.03
     x, y, theta = diagonal_pose(PILLAR_CORNER, 45.0, RADIUS_M + 0.01, off_axis_deg=5.0)
     r = true_ranges(x, y, theta, sonar_mounts(RADIUS_M), OFFICE.obstacle_edges)
     assert cones_holding(x, y, theta, PILLAR_CORNER) == [0]
     assert clearance_from_echoes(echo_points(r, sonar_mounts(RADIUS_M)), 0.0, 0.0, RADIUS_M) - true < 0.01
 
 
-def test_near_the_office_walls_the_estimate_is_never_much_off_but_in_the_parallax_gap():
-    """300 free points of the office with a true clearance under 0.3 m, random headings: every echo is a point of
-    an obstacle (plus noise) put on its beam's axis, at least as far as the point, so the estimate is at least the
-    true clearance less the noise; and it is at most 0.10 m too high, walls and convex corners heard, but where
-    the nearest obstacle point is a corner in no beam's cone (the parallax gap); fewer than 1 % are 5 cm high."""
+def test_near_the_office_walls_the_estimate_is_never_much_off():
+    """300 free points of the office with a true clearance under 0.3 m, random headings: the estimate is at least
+    the true clearance less the noise, at most 0.05 m too high (walls and convex corners heard at every bearing),
+    its median error under 2 cm."""
     rng = np.random.default_rng(5)
     ring = SonarRing(RADIUS_M, rng)
-    ends = OFFICE.obstacle_edges.reshape(-1, 2)
     errors = []
     while len(errors) < 300:
         x, y = free_points(OFFICE.plan, rng, 1)[0]
@@ -241,11 +240,7 @@ def test_near_the_office_walls_the_estimate_is_never_much_off_but_in_the_paralla
         theta = rng.uniform(-np.pi, np.pi)
         ring.read(0.1 * len(errors), x, y, theta, OFFICE.obstacle_edges)
         errors.append(ring.clearance_m() - true)
-        if errors[-1] > 0.10:
-            gaps = np.hypot(*(ends - (x, y)).T) - RADIUS_M
-            corner = ends[np.argmin(gaps)]
-            assert gaps.min() == pytest.approx(true, abs=1e-9) and cones_holding(x, y, theta, corner) == []
     errors = np.array(errors)
     assert errors.min() > -5 * SONAR_NOISE_M
-    assert np.mean(errors > 0.05) < 0.01
+    assert errors.max() < 0.05
     assert np.median(np.abs(errors)) < 0.02

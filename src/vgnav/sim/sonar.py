@@ -31,11 +31,11 @@ is wider than a straight angle): a reflex corner's nearest point to the disc lie
 that face's normal hears, and a vertex along a straight wall is no edge.
 
 The cones cover every bearing from the disc's centre, not from the inset transducers: a point at ``D`` from the
-centre, ``a`` off a beam's axis, is ``atan2(D sin a, D cos a - ring radius)`` off it seen from the transducer.
-Between two beams (``a`` = 11.25 deg) that exceeds the half cone for ``D`` under about 0.5 m on a 0.2 m disc: a
-corner that near and that far off both axes is in neither cone (at the disc's edge, for 1 heading in 6), and the
-estimate errs high there, by up to the distance to the next echo (a parallax gap; a straight wall is still heard,
-by the ray along its normal).
+centre, ``a`` off a beam's axis, is ``atan2(D sin a, D cos a - ring radius)`` off it seen from the transducer, so
+a corner near the disc and halfway between two beams would be in neither transducer's cone (a parallax gap, through
+which a robot once drove into an unmapped box's corner). A corner's weak echo reaches its transducer off the main
+lobe: a corner is heard by the beam whose cone, seen from the ring's centre, holds it, so the ring hears a corner
+at any bearing within ``SONAR_CORNER_RANGE_M``.
 """
 
 from __future__ import annotations

@@ -122,11 +122,13 @@ def _in_sight(ex, ey, vx, vy, d, edges, near):
 
 
 @njit(cache=True)
-def corner_range(ex, ey, axis_rad, edges, near, beam_rad, min_range_m, corner_range_m):
+def corner_range(ex, ey, axis_rad, edges, near, beam_rad, min_range_m, corner_range_m, ox, oy):
     """The beam's nearest diffraction echo (m, ``inf`` for none), from (ex, ey) along the world bearing
     ``axis_rad``: the nearest end point ``v`` of the pieces ``edges[near]`` (all those within ``corner_range_m`` of
-    the transducer) in the cone (``angle(axis, v - e) <= beam_rad / 2``), at ``min_range_m <= d = |v - e| <=
-    corner_range_m``, in sight of it and convex seen from it (module docstring)."""
+    the transducer) in the cone as the ring's centre ``o`` sees it (``angle(axis, v - o) <= beam_rad / 2``: a near
+    corner's weak echo reaches the transducer off its main lobe, so that the ring, whose beams are 22.5 deg apart,
+    hears a corner at any bearing), at ``min_range_m <= d = |v - e| <= corner_range_m``, in sight of the transducer
+    and convex seen from it (module docstring)."""
     cx, cy = math.cos(axis_rad), math.sin(axis_rad)
     cos_half = math.cos(0.5 * beam_rad)
     best = math.inf
@@ -135,7 +137,8 @@ def corner_range(ex, ey, axis_rad, edges, near, beam_rad, min_range_m, corner_ra
         for vx, vy in ((edges[k, 0], edges[k, 1]), (edges[k, 2], edges[k, 3])):
             dx, dy = vx - ex, vy - ey
             d = math.hypot(dx, dy)
-            if d < min_range_m or d > corner_range_m or d >= best or dx * cx + dy * cy < cos_half * d:
+            qx, qy = vx - ox, vy - oy
+            if d < min_range_m or d > corner_range_m or d >= best or qx * cx + qy * cy < cos_half * math.hypot(qx, qy):
                 continue
             if not _in_sight(ex, ey, vx, vy, d, edges, near):
                 continue
@@ -164,7 +167,7 @@ def sonar_ranges(x, y, theta, mounts, edges, noise, noise_m, beam_rad, n_rays, m
         axis = theta + mounts[i, 2]
         r = specular_range(ex, ey, axis, edges, near, beam_rad, n_rays, max_incidence_rad, min_range_m,
                            max_range_m)
-        r = min(r, corner_range(ex, ey, axis, edges, near_corner, beam_rad, min_range_m, corner_range_m))
+        r = min(r, corner_range(ex, ey, axis, edges, near_corner, beam_rad, min_range_m, corner_range_m, x, y))
         out[i] = r + noise_m * noise[i] if r < math.inf else math.inf
     return out
 
