@@ -54,9 +54,12 @@ def plot_navigation(G, world, result, start, goal_xy, path, hfov_rad: float, tit
     if goal_xy is not None:
         ax.plot(*goal_xy, "*", color="tab:red", ms=14, label="goal")
     ax.legend(loc="upper right", fontsize=8)
+    outcome = getattr(result, "outcome", "success")
+    truth = "" if outcome == "success" else f"; the truth: {outcome.replace('_', ' ')}" + (
+        f", {result.truth['error_m']:.2f} m off" if (result.truth or {}).get("error_m") is not None else "")
     ax.set_title(title or f"{result.status.value}{' (' + result.reason + ')' if result.reason else ''}: "
                           f"{len(result.executed)} strategies, {result.path_length_m:.1f} m, {result.time_s:.0f} s, "
-                          f"{result.replans} replans, {result.collisions} contacts")
+                          f"{result.replans} replans, {result.collisions} contacts{truth}", **({"fontsize": 10} if truth else {}))
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
