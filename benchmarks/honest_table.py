@@ -10,6 +10,9 @@ compare run for run. Every run's record goes to ``--jsonl`` as it finishes (``--
 not run again); at the end a table per sensor: runs, success, silent failures, false failures, contacts and the
 commonest failure reasons. Needs ``../shared/maps`` for the homes (only the office without it).
 
+The records of the runs made so far are kept in ``benchmarks/results/honest_table_{geometric,rendered}.jsonl.gz``
+(gunzip one to the ``--jsonl`` file and ``--resume`` to add the rest).
+
 Run: python benchmarks/honest_table.py [--sensor geometric rendered] [--conditions none realistic ...]
      [--pairs 5] [--workers 2] [--jsonl FILE] [--resume] [--image-size 320x240] [--maps N]
 """
