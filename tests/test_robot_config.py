@@ -135,7 +135,8 @@ def test_packaged_default_file_is_valid_yaml():
     from importlib import resources
 
     data = yaml.safe_load(resources.files("vgnav.data").joinpath("robot_default.yaml").read_text())
-    assert set(data) == {"base", "camera", "pan", "tilt", "strategies", "perception"}
+    assert set(data) == {"base", "camera", "pan", "tilt", "strategies", "perception", "errors"}
+    assert data["errors"] == "none"  # the ideal robot unless a file or --errors says otherwise
 
 
 def test_the_perception_section_says_where_the_robot_sees_a_doorways_posts(tmp_path):
