@@ -121,10 +121,18 @@ def _wheels(errors, robot, start, sills) -> tuple:
     :class:`~vgnav.sim.robot.SimulatedRobot`): the motion record, the encoders at ``start``, the world's ``sills``,
     the generators."""
     enc = np.zeros(WHEEL_STATE)
-    enc[[ENC_X, ENC_Y, ENC_THETA]] = [float(v) for v in start]
-    enc[[DRAW_R, DRAW_L]] = np.nan
+    enc[ENC_X], enc[ENC_Y], enc[ENC_THETA] = (float(v) for v in start)
+    enc[DRAW_R] = enc[DRAW_L] = np.nan
+    if errors.is_none:  # the ideal wheels draw nothing: one record and one set of generators serve every episode
+        if _IDEAL.get("base") != robot.base:
+            _IDEAL.update(base=robot.base, record=errors.motion_record(robot.base),
+                          generators=tuple(errors.generator(s) for s in ("wheel_right", "wheel_left", "sills")))
+        return (_IDEAL["record"], enc, sills, *_IDEAL["generators"])
     return (errors.motion_record(robot.base), enc, sills,
             *(errors.generator(s) for s in ("wheel_right", "wheel_left", "sills")))
+
+
+_IDEAL: dict = {}  # the ideal wheels' record and (never drawn from) generators, for the last base asked
 
 
 def _true_camera(scene, errors, K):

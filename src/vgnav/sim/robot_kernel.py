@@ -45,6 +45,10 @@ def base_step(x, y, theta, pan, v_now, w_now, v_cmd, w_cmd, pan_rate_cmd, limits
                          limits.max_accel_m_s2, limits.max_turn_accel_rad_s2, dt_s)
     rate = min(max(pan_rate_cmd, -limits.pan_max_rate_rad_s), limits.pan_max_rate_rad_s)
     new_pan = min(max(pan + rate * dt_s, limits.pan_min_rad), limits.pan_max_rad)
+    if motion.ideal:  # the ideal wheels: the true arc is the encoders' (they start at the true pose and stay on it)
+        x1, y1, theta1 = unicycle_step(x, y, theta, v, w, dt_s)
+        enc[ENC_X], enc[ENC_Y], enc[ENC_THETA] = x1, y1, theta1
+        return x1, y1, theta1, new_pan, (new_pan - pan) / dt_s, v, w
     enc[ENC_X], enc[ENC_Y], enc[ENC_THETA] = unicycle_step(enc[ENC_X], enc[ENC_Y], enc[ENC_THETA], v, w, dt_s)
     n_r = n_l = 0.0
     h = motion.half_track_m

@@ -67,6 +67,8 @@ class RunErrors:
         r.scale, r.drift_rad_m, r.turn_scale, r.k_m, r.slip = (self.scale, self.drift_rad_m, self.turn_scale,
                                                                self.k_m, self.slip)
         r.sill_kick_rad, r.half_track_m = self.sill_kick_rad, base.half_track_m
+        r.ideal = all(v == 0.0 for v in (self.scale, self.drift_rad_m, self.turn_scale, self.k_m, self.slip,
+                                         self.sill_kick_rad))
         return r
 
     def true_intrinsics(self, K: CameraIntrinsics) -> CameraIntrinsics:

@@ -35,9 +35,10 @@ WHEEL_NOISE_INCREMENT_M = 0.01
 """A wheel's random travel error is drawn afresh for every centimetre it turns (its variance ``k`` times that)."""
 
 MOTION = np.dtype([("scale", "f8"), ("drift_rad_m", "f8"), ("turn_scale", "f8"), ("k_m", "f8"), ("slip", "f8"),
-                   ("sill_kick_rad", "f8"), ("half_track_m", "f8")])
+                   ("sill_kick_rad", "f8"), ("half_track_m", "f8"), ("ideal", "b1")])
 """One run's wheel errors as the compiled base step takes them (drawn values, not standard deviations; the sill
-kick a standard deviation, drawn at each crossing)."""
+kick a standard deviation, drawn at each crossing); ``ideal``: all of them zero (the true rates are the applied
+ones, :func:`true_rates` exact, so the step need not compute them)."""
 
 WHEEL_STATE = 7
 """The length of a run's wheel state: the encoders' pose, and each wheel's place in its noise increment."""
