@@ -31,7 +31,7 @@ from vgnav.interfaces import Reason, Status
 from vgnav.sim.batch_kernel import OUTCOME, SCENE, TIMEOUT, TOO_CLOSE, episode
 from vgnav.sim.robot import limits_of
 from vgnav.sim.run_errors import NO_RUN_ERRORS
-from vgnav.sim.wheels import DRAW_L, DRAW_R, ENC_THETA, ENC_X, ENC_Y, WHEEL_STATE
+from vgnav.sim.wheels import encoders_at
 from vgnav.sim.world import sills_of
 from vgnav.interfaces.motion import PROPRIOCEPTION
 from vgnav.strategies import wall_records
@@ -120,9 +120,7 @@ def _wheels(errors, robot, start, sills) -> tuple:
     """An episode's wheels as :func:`~vgnav.sim.robot_kernel.base_step` takes them (the single run's,
     :class:`~vgnav.sim.robot.SimulatedRobot`): the motion record, the encoders at ``start``, the world's ``sills``,
     the generators."""
-    enc = np.zeros(WHEEL_STATE)
-    enc[ENC_X], enc[ENC_Y], enc[ENC_THETA] = (float(v) for v in start)
-    enc[DRAW_R] = enc[DRAW_L] = np.nan
+    enc = encoders_at(start)
     if errors.is_none:  # the ideal wheels draw nothing: one record and one set of generators serve every episode
         if _IDEAL.get("base") != robot.base:
             _IDEAL.update(base=robot.base, record=errors.motion_record(robot.base),

@@ -121,9 +121,8 @@ def wall_following_run(robot: RobotConfig, heading_deg: float, offset_m: float, 
 
 def _sensor(world, robot, noise_px, seed, fault, observer, robot_map, errors):
     """The camera of a run whose calibration errs by ``errors``: imaging through the true camera."""
-    true_k = errors.true_intrinsics(robot.camera.intrinsics)
     return make_sensor(world, robot, noise_px, seed, fault, observer, robot_map=robot_map,
-                       true_intrinsics=None if true_k is robot.camera.intrinsics else true_k)
+                       true_intrinsics=errors.true_intrinsics(robot.camera.intrinsics))
 
 
 def _judge(ep: Episode, world, landmark_id: str, strategies) -> None:

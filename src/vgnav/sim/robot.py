@@ -20,7 +20,7 @@ from vgnav.platform.frames import camera_pose
 from vgnav.robot import RobotConfig
 from vgnav.sim.robot_kernel import base_step, odometry
 from vgnav.sim.run_errors import NO_RUN_ERRORS, RunErrors
-from vgnav.sim.wheels import ENC_THETA, ENC_X, ENC_Y, WHEEL_STATE, DRAW_L, DRAW_R
+from vgnav.sim.wheels import ENC_THETA, ENC_X, ENC_Y, encoders_at
 
 NO_SILLS = np.zeros((0, 4))
 """No doorway sills (the rows ``(ax, ay, bx, by)`` :func:`base_step` kicks the heading at)."""
@@ -76,9 +76,7 @@ class SimulatedRobot:
         self._motion = errors.motion_record(config.base)
         self._sills = np.asarray(sills, float).reshape(-1, 4)
         self._rngs = tuple(errors.generator(s) for s in ("wheel_right", "wheel_left", "sills"))
-        self.encoders = np.zeros(WHEEL_STATE)  # the encoders' pose (from the start, in the world frame) and noise
-        self.encoders[[ENC_X, ENC_Y, ENC_THETA]] = self._start
-        self.encoders[[DRAW_R, DRAW_L]] = np.nan
+        self.encoders = encoders_at(self._start)  # the encoders' pose (from the start, in the world frame) and noise
 
     @property
     def start_pose(self) -> tuple[float, float, float]:

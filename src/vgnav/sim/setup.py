@@ -170,7 +170,6 @@ def run_world_and_camera(plan: FloorPlan, landmarks: Landmarks, robot: RobotConf
     (:func:`~vgnav.sim.sensors.make_sensor`, its noise ``noise_px`` seeded ``seed``), the robot's recognition on
     ``robot_map``."""
     world = true_world(plan, landmarks, robot, errors, blocked_doors, keep_free)
-    true_k = errors.true_intrinsics(robot.camera.intrinsics)
     camera = make_sensor(world, robot, noise_px, seed, robot_map=robot_map,
-                         true_intrinsics=None if true_k is robot.camera.intrinsics else true_k)
+                         true_intrinsics=errors.true_intrinsics(robot.camera.intrinsics))
     return world, camera

@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 __all__ = ["WHEEL_NOISE_INCREMENT_M", "MOTION", "WHEEL_STATE", "ENC_X", "ENC_Y", "ENC_THETA", "FRAC_R", "FRAC_L",
-           "DRAW_R", "DRAW_L", "true_rates", "noise_over", "straight_covariance", "crosses"]
+           "DRAW_R", "DRAW_L", "encoders_at", "true_rates", "noise_over", "straight_covariance", "crosses"]
 
 WHEEL_NOISE_INCREMENT_M = 0.01
 """A wheel's random travel error is drawn afresh for every centimetre it turns (its variance ``k`` times that)."""
@@ -43,6 +43,14 @@ ones, :func:`true_rates` exact, so the step need not compute them)."""
 WHEEL_STATE = 7
 """The length of a run's wheel state: the encoders' pose, and each wheel's place in its noise increment."""
 ENC_X, ENC_Y, ENC_THETA, FRAC_R, FRAC_L, DRAW_R, DRAW_L = range(WHEEL_STATE)
+
+
+def encoders_at(start) -> np.ndarray:
+    """A run's wheel state at ``start = (x, y, theta)``: the encoders' pose there, no noise increment drawn yet."""
+    enc = np.zeros(WHEEL_STATE)
+    enc[ENC_X], enc[ENC_Y], enc[ENC_THETA] = (float(v) for v in start)
+    enc[DRAW_R] = enc[DRAW_L] = np.nan
+    return enc
 
 
 def true_rates(v, w, v_now, max_accel, dt_s, scale, drift_rad_m, turn_scale, slip, half_track_m, n_r, n_l):
